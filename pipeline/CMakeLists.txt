@@ -1,0 +1,2 @@
+add_subdirectory(pack)
+add_subdirectory(tools)

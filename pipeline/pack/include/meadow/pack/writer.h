@@ -1,0 +1,95 @@
+// Building and writing packs. The builder encodes payloads as they are added and lays out the
+// file deterministically: chunks in the order they were added, the string table last, offsets
+// aligned, padding zeroed. The same calls give the same bytes.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "meadow/pack/error.h"
+#include "meadow/pack/format.h"
+
+namespace meadow::pack {
+
+class PackBuilder {
+ public:
+  explicit PackBuilder(PackKind kind);
+
+  PackKind kind() const { return kind_; }
+
+  // Interns a string; the same text always yields the same reference. Text with an embedded
+  // NUL is cut at the NUL.
+  StringRef add_string(std::string_view text);
+
+  // Appends a table chunk holding `rows` verbatim and returns its TOC index. The builder does
+  // not validate row contents: the reader does.
+  template <TableRow T>
+  uint32_t add_table(std::span<const T> rows, uint16_t flags = kChunkRequired) {
+    const auto* p = reinterpret_cast<const uint8_t*>(rows.data());
+    return add_chunk(uint32_t(TableKind<T>::value), Codec::Raw, flags,
+                     std::vector<uint8_t>(p, p + rows.size_bytes()), rows.size_bytes(),
+                     rows.size(), sizeof(T), 0, 0);
+  }
+  template <TableRow T>
+  uint32_t add_row(const T& row, uint16_t flags = kChunkRequired) {
+    return add_table(std::span<const T>(&row, 1), flags);
+  }
+
+  // Interleaved vertices described by VertexLayout `layout` of the pack's VertexLayouts table.
+  // MeshoptVertex needs a stride that is a multiple of 4 and at most kMaxVertexStride.
+  Result<uint32_t> add_vertices(std::span<const uint8_t> vertices, uint32_t stride,
+                                uint32_t layout, Codec codec);
+
+  // A triangle list over the Vertices chunk `vertex_chunk` (a TOC index returned earlier),
+  // stored with 2- or 4-byte indices. Every index must be below that chunk's vertex count.
+  Result<uint32_t> add_indices(std::span<const uint32_t> indices, uint32_t index_size,
+                               uint32_t vertex_chunk, Codec codec);
+
+  // One mip level of one face of texture `texture` (an index into the Textures table).
+  uint32_t add_texture_mip(uint32_t texture, uint32_t face, uint32_t mip,
+                           std::span<const uint8_t> texels, uint32_t bytes_per_texel);
+
+  // The general form, for kinds without a helper and for tests that need a malformed chunk.
+  uint32_t add_chunk(uint32_t kind, Codec codec, uint16_t flags, std::vector<uint8_t> stored,
+                     uint64_t raw_size, uint64_t count, uint32_t stride, uint32_t param0,
+                     uint32_t param1);
+
+  uint32_t chunk_count() const { return uint32_t(chunks_.size()); }
+
+  // The finished file.
+  std::vector<uint8_t> serialize() const;
+
+ private:
+  struct Pending {
+    ChunkEntry entry;
+    std::vector<uint8_t> stored;
+  };
+
+  PackKind kind_;
+  std::vector<Pending> chunks_;
+  std::vector<char> strings_{'\0'};
+  std::map<std::string, uint32_t, std::less<>> string_offsets_;
+};
+
+// Writes `bytes` to `path` atomically: a temporary file in the same folder, flushed to disk,
+// then renamed over `path`. On failure the previous file at `path` is untouched and the
+// temporary file is removed.
+Status write_file_atomic(const std::filesystem::path& path, std::span<const uint8_t> bytes);
+
+inline Status write_pack(const PackBuilder& builder, const std::filesystem::path& path) {
+  return write_file_atomic(path, builder.serialize());
+}
+
+// XXH64 with seed 0, the hash of chunk checksums.
+uint64_t hash_bytes(std::span<const uint8_t> bytes);
+
+// The header's content hash of a whole pack file: XXH64 (seed 0) of every byte, with the
+// content_hash field itself read as zero. `file` must hold at least a FileHeader.
+uint64_t content_hash(std::span<const uint8_t> file);
+
+}  // namespace meadow::pack

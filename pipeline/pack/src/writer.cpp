@@ -1,0 +1,261 @@
+#include "meadow/pack/writer.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <meshoptimizer.h>
+#include <mutex>
+#define XXH_STATIC_LINKING_ONLY  // XXH64_state_t on the stack
+#include <xxhash.h>
+
+namespace meadow::pack {
+
+namespace {
+
+// meshopt's encoder versions are process-wide settings; pin them once to the versions the
+// format names so no other code in the process can change what a pack contains.
+void pin_meshopt_versions() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    meshopt_encodeVertexVersion(0);
+    meshopt_encodeIndexVersion(1);
+  });
+}
+
+uint64_t align_up(uint64_t v, uint64_t a) { return (v + a - 1) / a * a; }
+
+Error io_error(const std::filesystem::path& path, const char* what, int err) {
+  return Error{ErrorKind::Io, std::string(what) + " " + path.string() + ": " + std::strerror(err)};
+}
+
+}  // namespace
+
+uint64_t hash_bytes(std::span<const uint8_t> bytes) {
+  return XXH64(bytes.data(), bytes.size(), 0);
+}
+
+uint64_t content_hash(std::span<const uint8_t> file) {
+  FileHeader h;
+  std::memcpy(&h, file.data(), sizeof h);
+  h.content_hash = 0;
+  XXH64_state_t state;
+  XXH64_reset(&state, 0);
+  XXH64_update(&state, &h, sizeof h);
+  XXH64_update(&state, file.data() + sizeof h, file.size() - sizeof h);
+  return XXH64_digest(&state);
+}
+
+PackBuilder::PackBuilder(PackKind kind) : kind_(kind) {}
+
+StringRef PackBuilder::add_string(std::string_view text) {
+  text = text.substr(0, text.find('\0'));
+  if (text.empty()) return StringRef{0};
+  if (auto it = string_offsets_.find(text); it != string_offsets_.end()) return {it->second};
+  uint32_t offset = uint32_t(strings_.size());
+  strings_.insert(strings_.end(), text.begin(), text.end());
+  strings_.push_back('\0');
+  string_offsets_.emplace(std::string(text), offset);
+  return StringRef{offset};
+}
+
+uint32_t PackBuilder::add_chunk(uint32_t kind, Codec codec, uint16_t flags,
+                                std::vector<uint8_t> stored, uint64_t raw_size, uint64_t count,
+                                uint32_t stride, uint32_t param0, uint32_t param1) {
+  ChunkEntry e{};
+  e.kind = kind;
+  e.codec = uint16_t(codec);
+  e.flags = flags;
+  e.stored_size = stored.size();
+  e.raw_size = raw_size;
+  e.count = count;
+  e.stride = stride;
+  e.param0 = param0;
+  e.param1 = param1;
+  e.checksum = hash_bytes(stored);
+  chunks_.push_back(Pending{e, std::move(stored)});
+  return uint32_t(chunks_.size() - 1);
+}
+
+Result<uint32_t> PackBuilder::add_vertices(std::span<const uint8_t> vertices, uint32_t stride,
+                                           uint32_t layout, Codec codec) {
+  if (stride == 0 || vertices.size() % stride != 0)
+    return Error{ErrorKind::InvalidArgument, "vertex bytes are not a whole number of vertices"};
+  const size_t count = vertices.size() / stride;
+  std::vector<uint8_t> stored;
+  if (codec == Codec::Raw) {
+    stored.assign(vertices.begin(), vertices.end());
+  } else if (codec == Codec::MeshoptVertex) {
+    if (stride % 4 != 0 || stride > kMaxVertexStride)
+      return Error{ErrorKind::InvalidArgument,
+                   "meshopt vertex codec needs a stride that is a multiple of 4, at most 256"};
+    pin_meshopt_versions();
+    stored.resize(meshopt_encodeVertexBufferBound(count, stride));
+    size_t n = meshopt_encodeVertexBuffer(stored.data(), stored.size(), vertices.data(), count,
+                                          stride);
+    if (n == 0) return Error{ErrorKind::InvalidArgument, "meshopt vertex encoding failed"};
+    stored.resize(n);
+  } else {
+    return Error{ErrorKind::InvalidArgument, "vertices take the raw or meshopt vertex codec"};
+  }
+  return add_chunk(uint32_t(ChunkKind::Vertices), codec, kChunkRequired, std::move(stored),
+                   vertices.size(), count, stride, layout, 0);
+}
+
+Result<uint32_t> PackBuilder::add_indices(std::span<const uint32_t> indices, uint32_t index_size,
+                                          uint32_t vertex_chunk, Codec codec) {
+  if (vertex_chunk >= chunks_.size() ||
+      chunks_[vertex_chunk].entry.kind != uint32_t(ChunkKind::Vertices))
+    return Error{ErrorKind::InvalidArgument, "indices must refer to a Vertices chunk"};
+  if (index_size != 2 && index_size != 4)
+    return Error{ErrorKind::InvalidArgument, "index size must be 2 or 4"};
+  if (indices.size() % 3 != 0)
+    return Error{ErrorKind::InvalidArgument, "indices must form a triangle list"};
+  const uint64_t vertex_count = chunks_[vertex_chunk].entry.count;
+  for (uint32_t i : indices) {
+    if (i >= vertex_count)
+      return Error{ErrorKind::InvalidArgument, "index " + std::to_string(i) +
+                                                   " is not below the vertex count " +
+                                                   std::to_string(vertex_count)};
+    if (index_size == 2 && i > 0xFFFF)
+      return Error{ErrorKind::InvalidArgument, "index does not fit in 16 bits"};
+  }
+  std::vector<uint8_t> stored;
+  if (codec == Codec::Raw) {
+    stored.resize(indices.size() * index_size);
+    for (size_t k = 0; k < indices.size(); ++k) {
+      if (index_size == 2) {
+        uint16_t v = uint16_t(indices[k]);
+        std::memcpy(stored.data() + 2 * k, &v, 2);
+      } else {
+        std::memcpy(stored.data() + 4 * k, &indices[k], 4);
+      }
+    }
+  } else if (codec == Codec::MeshoptIndex) {
+    pin_meshopt_versions();
+    stored.resize(meshopt_encodeIndexBufferBound(indices.size(), vertex_count));
+    size_t n = meshopt_encodeIndexBuffer(stored.data(), stored.size(), indices.data(),
+                                         indices.size());
+    if (n == 0) return Error{ErrorKind::InvalidArgument, "meshopt index encoding failed"};
+    stored.resize(n);
+  } else {
+    return Error{ErrorKind::InvalidArgument, "indices take the raw or meshopt index codec"};
+  }
+  return add_chunk(uint32_t(ChunkKind::Indices), codec, kChunkRequired, std::move(stored),
+                   uint64_t(indices.size()) * index_size, indices.size(), index_size,
+                   vertex_chunk, 0);
+}
+
+uint32_t PackBuilder::add_texture_mip(uint32_t texture, uint32_t face, uint32_t mip,
+                                      std::span<const uint8_t> texels, uint32_t bytes_per_texel) {
+  return add_chunk(uint32_t(ChunkKind::TextureData), Codec::Raw, kChunkRequired,
+                   std::vector<uint8_t>(texels.begin(), texels.end()), texels.size(),
+                   bytes_per_texel ? texels.size() / bytes_per_texel : 0, bytes_per_texel,
+                   texture, face << 16 | mip);
+}
+
+std::vector<uint8_t> PackBuilder::serialize() const {
+  std::vector<ChunkEntry> toc;
+  std::vector<const std::vector<uint8_t>*> payloads;
+  toc.reserve(chunks_.size() + 1);
+  for (const Pending& p : chunks_) {
+    toc.push_back(p.entry);
+    payloads.push_back(&p.stored);
+  }
+  std::vector<uint8_t> string_bytes;
+  if (strings_.size() > 1) {
+    string_bytes.assign(strings_.begin(), strings_.end());
+    ChunkEntry e{};
+    e.kind = uint32_t(ChunkKind::Strings);
+    e.codec = uint16_t(Codec::Raw);
+    e.flags = kChunkRequired;
+    e.stored_size = e.raw_size = e.count = string_bytes.size();
+    e.stride = 1;
+    e.checksum = hash_bytes(string_bytes);
+    toc.push_back(e);
+    payloads.push_back(&string_bytes);
+  }
+
+  const uint64_t toc_end = sizeof(FileHeader) + toc.size() * sizeof(ChunkEntry);
+  uint64_t cursor = toc_end;
+  bool compressed = false;
+  for (ChunkEntry& e : toc) {
+    const uint64_t align =
+        e.stored_size >= kLargePayloadThreshold ? kLargePayloadAlignment : kPayloadAlignment;
+    e.offset = align_up(cursor, align);
+    cursor = e.offset + e.stored_size;
+    compressed |= e.codec != uint16_t(Codec::Raw);
+  }
+
+  std::vector<uint8_t> out(cursor, 0);
+  std::memcpy(out.data() + sizeof(FileHeader), toc.data(), toc.size() * sizeof(ChunkEntry));
+  for (size_t i = 0; i < toc.size(); ++i) {
+    if (!payloads[i]->empty())
+      std::memcpy(out.data() + toc[i].offset, payloads[i]->data(), payloads[i]->size());
+  }
+
+  FileHeader h{};
+  std::memcpy(h.magic, kMagic, sizeof(kMagic));
+  h.version = kFormatVersion;
+  h.kind = uint16_t(kind_);
+  h.header_size = sizeof(FileHeader);
+  h.required_flags = 0;
+  h.optional_flags = compressed ? kOptionalCompressed : 0u;
+  h.toc_offset = sizeof(FileHeader);
+  h.toc_count = uint32_t(toc.size());
+  h.toc_entry_size = sizeof(ChunkEntry);
+  h.file_size = out.size();
+  std::memcpy(out.data(), &h, sizeof(h));
+  h.content_hash = content_hash(out);
+  std::memcpy(out.data(), &h, sizeof(h));
+  return out;
+}
+
+Status write_file_atomic(const std::filesystem::path& path, std::span<const uint8_t> bytes) {
+  const std::filesystem::path dir =
+      path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+  std::string tmpl = (dir / ("." + path.filename().string() + ".tmp-XXXXXX")).string();
+  int fd = ::mkstemp(tmpl.data());
+  if (fd < 0) return io_error(path, "cannot create a temporary file for", errno);
+
+  auto fail = [&](const char* what) {
+    int err = errno;
+    ::close(fd);
+    ::unlink(tmpl.c_str());
+    return Status(io_error(path, what, err));
+  };
+
+  size_t done = 0;
+  while (done < bytes.size()) {
+    ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      if (n == 0) errno = EIO;
+      return fail("cannot write");
+    }
+    done += size_t(n);
+  }
+  // mkstemp creates 0600; a pack is an ordinary build product.
+  if (::fchmod(fd, 0644) != 0) return fail("cannot set permissions of");
+  if (::fsync(fd) != 0) return fail("cannot flush");
+  if (::close(fd) != 0) {
+    int err = errno;
+    ::unlink(tmpl.c_str());
+    return Status(io_error(path, "cannot close", err));
+  }
+  if (::rename(tmpl.c_str(), path.c_str()) != 0) {
+    int err = errno;
+    ::unlink(tmpl.c_str());
+    return Status(io_error(path, "cannot rename the temporary file onto", err));
+  }
+  // Make the rename itself durable; a failure here cannot undo it, so it is not an error.
+  if (int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY); dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
+  return {};
+}
+
+}  // namespace meadow::pack

@@ -1,0 +1,4 @@
+find_package(nlohmann_json REQUIRED)
+
+add_executable(meadow-pack meadow_pack.cpp)
+target_link_libraries(meadow-pack PRIVATE meadow_pack nlohmann_json::nlohmann_json meadow_warnings)

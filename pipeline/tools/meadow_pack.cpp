@@ -1,0 +1,265 @@
+// meadow-pack: inspect, validate and compare packs. A thin CLI over the pack library: it maps
+// arguments to calls and results to output and exit codes.
+#include <cstdio>
+#include <cstring>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "meadow/pack/reader.h"
+#include "meadow/version.h"
+
+namespace {
+
+using namespace meadow::pack;
+
+// Exit codes.
+constexpr int kOk = 0;
+constexpr int kInvalid = 1;  // a pack is invalid or unreadable; for diff: the packs differ
+constexpr int kUsage = 2;
+constexpr int kDiffUnreadable = 3;  // diff only: a pack could not be read
+
+const char* kUsageText =
+    "usage: meadow-pack info PACK [--json]\n"
+    "       meadow-pack validate [--quiet] PACK...\n"
+    "       meadow-pack diff A B\n"
+    "       meadow-pack --help | --version\n";
+
+const char* kHelpText =
+    "Inspect, validate and compare Meadow packs (.mpk).\n"
+    "\n"
+    "commands:\n"
+    "  info PACK [--json]   header, chunks (kind, codec, sizes, checksum) and totals\n"
+    "  validate PACK...     check every byte of each pack; one line per bad pack on stderr\n"
+    "                       as 'PACK: error: WHAT (chunk N, offset X)'\n"
+    "  diff A B             chunks added, removed or changed from A to B, and by how much\n"
+    "\n"
+    "exit codes:\n"
+    "  0  success (validate: every pack is valid; diff: the packs have the same content)\n"
+    "  1  a pack is invalid or unreadable (info, validate); the packs differ (diff)\n"
+    "  2  usage error\n"
+    "  3  diff only: a pack could not be read\n";
+
+std::string hex(uint64_t v) {
+  char buf[24];
+  std::snprintf(buf, sizeof buf, "0x%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+
+std::string kind_text(uint32_t kind) {
+  if (const char* n = chunk_kind_name(kind)) return n;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "?%08x", kind);
+  return buf;
+}
+
+void report(const std::string& path, const Error& e) {
+  std::fprintf(stderr, "%s: error: %s\n", path.c_str(), e.describe().c_str());
+}
+
+nlohmann::ordered_json totals_json(const PackSummary& s) {
+  return {{"vertices", s.vertices},     {"triangles", s.triangles},
+          {"batches", s.batches},       {"meshes", s.meshes},
+          {"materials", s.materials},   {"instances", s.instances},
+          {"textures", s.textures},     {"texture_bytes", s.texture_bytes},
+          {"lights", s.lights},         {"tour_points", s.tour_points},
+          {"paths", s.paths},           {"stored_bytes", s.stored_bytes},
+          {"raw_bytes", s.raw_bytes},   {"unknown_chunks", s.unknown_chunks}};
+}
+
+int cmd_info(const std::vector<std::string_view>& args) {
+  bool json = false;
+  std::string path;
+  for (auto a : args) {
+    if (a == "--json") json = true;
+    else if (!a.empty() && a[0] == '-') {
+      std::fprintf(stderr, "meadow-pack: error: unknown option '%.*s'\n%s", int(a.size()),
+                   a.data(), kUsageText);
+      return kUsage;
+    } else if (path.empty()) path = a;
+    else {
+      std::fprintf(stderr, "meadow-pack: error: info takes one pack\n%s", kUsageText);
+      return kUsage;
+    }
+  }
+  if (path.empty()) {
+    std::fprintf(stderr, "meadow-pack: error: info needs a pack\n%s", kUsageText);
+    return kUsage;
+  }
+  auto pack = Pack::open(path);
+  if (!pack) {
+    report(path, pack.error());
+    return kInvalid;
+  }
+  const FileHeader& h = pack->header();
+  const PackSummary s = summarize(*pack);
+  if (json) {
+    nlohmann::ordered_json j;
+    j["path"] = path;
+    j["kind"] = pack_kind_name(h.kind);
+    j["version"] = h.version;
+    j["size"] = h.file_size;
+    j["content_hash"] = hex(h.content_hash);
+    j["compressed"] = bool(h.optional_flags & kOptionalCompressed);
+    auto& chunks = j["chunks"] = nlohmann::ordered_json::array();
+    for (uint32_t i = 0; i < pack->chunks().size(); ++i) {
+      const ChunkEntry& e = pack->chunks()[i];
+      chunks.push_back({{"index", i},
+                        {"kind", kind_text(e.kind)},
+                        {"codec", codec_name(e.codec)},
+                        {"required", bool(e.flags & kChunkRequired)},
+                        {"offset", e.offset},
+                        {"stored_size", e.stored_size},
+                        {"raw_size", e.raw_size},
+                        {"count", e.count},
+                        {"stride", e.stride},
+                        {"param0", e.param0},
+                        {"param1", e.param1},
+                        {"checksum", hex(e.checksum)}});
+    }
+    j["totals"] = totals_json(s);
+    std::printf("%s\n", j.dump(2).c_str());
+    return kOk;
+  }
+  std::printf("%s: %s pack, format version %u, %llu bytes%s\n", path.c_str(),
+              pack_kind_name(h.kind), h.version, static_cast<unsigned long long>(h.file_size),
+              (h.optional_flags & kOptionalCompressed) ? ", compressed" : "");
+  std::printf("content hash %s\n\n", hex(h.content_hash).c_str());
+  std::printf("%4s  %-13s %-14s %10s %10s %9s %6s  %s\n", "#", "kind", "codec", "stored", "raw",
+              "count", "stride", "checksum");
+  for (uint32_t i = 0; i < pack->chunks().size(); ++i) {
+    const ChunkEntry& e = pack->chunks()[i];
+    std::printf("%4u  %-13s %-14s %10llu %10llu %9llu %6u  %s\n", i, kind_text(e.kind).c_str(),
+                codec_name(e.codec), static_cast<unsigned long long>(e.stored_size),
+                static_cast<unsigned long long>(e.raw_size),
+                static_cast<unsigned long long>(e.count), e.stride, hex(e.checksum).c_str());
+  }
+  auto u = [](uint64_t v) { return static_cast<unsigned long long>(v); };
+  std::printf(
+      "\ntotals: %llu vertices, %llu triangles, %llu batches, %llu meshes, %llu materials, "
+      "%llu instances, %llu textures (%llu bytes), %llu lights, %llu tour points, %llu paths\n",
+      u(s.vertices), u(s.triangles), u(s.batches), u(s.meshes), u(s.materials), u(s.instances),
+      u(s.textures), u(s.texture_bytes), u(s.lights), u(s.tour_points), u(s.paths));
+  std::printf("payloads: %llu bytes stored, %llu bytes decoded\n", u(s.stored_bytes),
+              u(s.raw_bytes));
+  return kOk;
+}
+
+int cmd_validate(const std::vector<std::string_view>& args) {
+  bool quiet = false;
+  std::vector<std::string> paths;
+  for (auto a : args) {
+    if (a == "--quiet" || a == "-q") quiet = true;
+    else if (!a.empty() && a[0] == '-') {
+      std::fprintf(stderr, "meadow-pack: error: unknown option '%.*s'\n%s", int(a.size()),
+                   a.data(), kUsageText);
+      return kUsage;
+    } else paths.emplace_back(a);
+  }
+  if (paths.empty()) {
+    std::fprintf(stderr, "meadow-pack: error: validate needs at least one pack\n%s", kUsageText);
+    return kUsage;
+  }
+  int rc = kOk;
+  for (const auto& p : paths) {
+    auto pack = Pack::open(p);
+    if (!pack) {
+      report(p, pack.error());
+      rc = kInvalid;
+    } else if (!quiet) {
+      std::printf("%s: ok (%s, %zu chunks)\n", p.c_str(), pack_kind_name(pack->header().kind),
+                  pack->chunks().size());
+    }
+  }
+  return rc;
+}
+
+int cmd_diff(const std::vector<std::string_view>& args) {
+  if (args.size() != 2) {
+    std::fprintf(stderr, "meadow-pack: error: diff takes two packs\n%s", kUsageText);
+    return kUsage;
+  }
+  const std::string pa(args[0]), pb(args[1]);
+  auto a = Pack::open(pa);
+  auto b = Pack::open(pb);
+  if (!a) report(pa, a.error());
+  if (!b) report(pb, b.error());
+  if (!a || !b) return kDiffUnreadable;
+
+  auto label = [](const ChunkDiff& d) {
+    std::string s = kind_text(d.kind);
+    if (d.param0 || d.param1)
+      s += "[" + std::to_string(d.param0) + "," + std::to_string(d.param1) + "]";
+    if (d.ordinal) s += "#" + std::to_string(d.ordinal);
+    return s;
+  };
+  auto delta = [](uint64_t x, uint64_t y) {
+    long long dlt = static_cast<long long>(y) - static_cast<long long>(x);
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%llu -> %llu (%+lld)", static_cast<unsigned long long>(x),
+                  static_cast<unsigned long long>(y), dlt);
+    return std::string(buf);
+  };
+  int same = 0, changed = 0, added = 0, removed = 0;
+  for (const ChunkDiff& d : diff(*a, *b)) {
+    switch (d.change) {
+      case ChunkDiff::Change::Same: ++same; break;
+      case ChunkDiff::Change::Changed:
+        ++changed;
+        std::printf("changed  %-24s stored %s bytes, count %s\n", label(d).c_str(),
+                    delta(d.a_stored, d.b_stored).c_str(), delta(d.a_count, d.b_count).c_str());
+        break;
+      case ChunkDiff::Change::Added:
+        ++added;
+        std::printf("added    %-24s %llu bytes, count %llu\n", label(d).c_str(),
+                    static_cast<unsigned long long>(d.b_stored),
+                    static_cast<unsigned long long>(d.b_count));
+        break;
+      case ChunkDiff::Change::Removed:
+        ++removed;
+        std::printf("removed  %-24s %llu bytes, count %llu\n", label(d).c_str(),
+                    static_cast<unsigned long long>(d.a_stored),
+                    static_cast<unsigned long long>(d.a_count));
+        break;
+    }
+  }
+  const bool kind_differs = a->header().kind != b->header().kind;
+  if (kind_differs)
+    std::printf("kind     %s -> %s\n", pack_kind_name(a->header().kind),
+                pack_kind_name(b->header().kind));
+  std::printf("%d same, %d changed, %d added, %d removed; file %s bytes\n", same, changed, added,
+              removed, delta(a->size(), b->size()).c_str());
+  return (changed || added || removed || kind_differs) ? kInvalid : kOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string_view> args(argv + 1, argv + argc);
+  if (args.empty()) {
+    std::fputs(kUsageText, stderr);
+    return kUsage;
+  }
+  const std::string_view cmd = args[0];
+  if (cmd == "--help" || cmd == "-h" || cmd == "help") {
+    std::printf("%s\n%s", kUsageText, kHelpText);
+    return kOk;
+  }
+  if (cmd == "--version") {
+    std::printf("meadow-pack %s (pack format %u)\n", MEADOW_VERSION, kFormatVersion);
+    return kOk;
+  }
+  std::vector<std::string_view> rest(args.begin() + 1, args.end());
+  for (auto a : rest)
+    if (a == "--help" || a == "-h") {
+      std::printf("%s\n%s", kUsageText, kHelpText);
+      return kOk;
+    }
+  if (cmd == "info") return cmd_info(rest);
+  if (cmd == "validate") return cmd_validate(rest);
+  if (cmd == "diff") return cmd_diff(rest);
+  std::fprintf(stderr, "meadow-pack: error: unknown command '%.*s'\n%s", int(cmd.size()),
+               cmd.data(), kUsageText);
+  return kUsage;
+}

@@ -1,0 +1,528 @@
+#include <gtest/gtest.h>
+
+#include <cstddef>
+#include <random>
+
+#include "meadow/pack/reader.h"
+#include "meadow/pack/writer.h"
+#include "sample_pack.h"
+
+using namespace meadow::pack;
+using namespace meadow::test;
+
+namespace {
+
+Result<Pack> open_bytes(std::vector<uint8_t> bytes) { return Pack::from_bytes(std::move(bytes)); }
+
+// Asserts that `bytes` is refused with `kind`, and returns the error for further checks.
+Error expect_rejected(std::vector<uint8_t> bytes, ErrorKind kind) {
+  auto r = open_bytes(std::move(bytes));
+  EXPECT_FALSE(r.ok()) << "expected " << error_kind_name(kind);
+  if (r.ok()) return {};
+  EXPECT_EQ(r.error().kind, kind) << "got " << error_kind_name(r.error().kind) << ": "
+                                  << r.error().describe();
+  return r.error();
+}
+
+FileHeader header_of(const std::vector<uint8_t>& b) { return read_at<FileHeader>(b, 0); }
+
+}  // namespace
+
+// ---- Round trip ---------------------------------------------------------------------------
+
+TEST(PackRoundTrip, EveryChunkKindReadsBackAsWritten) {
+  auto r = open_bytes(make_sample_pack());
+  ASSERT_TRUE(r.ok()) << r.error().describe();
+  const Pack& p = *r;
+  EXPECT_EQ(p.kind(), PackKind::Model);
+
+  // Geometry decodes to exactly what went in.
+  const SampleGeometry g = make_grid(6);
+  const ChunkEntry& ve = p.chunks()[kSampleVertices];
+  EXPECT_EQ(ve.codec, uint16_t(Codec::MeshoptVertex));
+  EXPECT_LT(ve.stored_size, ve.raw_size);
+  std::vector<uint8_t> verts(ve.raw_size);
+  ASSERT_TRUE(p.decode(kSampleVertices, verts));
+  EXPECT_EQ(0, std::memcmp(verts.data(), g.vertices.data(), verts.size()));
+
+  std::vector<uint16_t> idx(g.indices.size());
+  ASSERT_TRUE(p.decode(kSampleIndices, {reinterpret_cast<uint8_t*>(idx.data()), idx.size() * 2}));
+  for (size_t i = 0; i < idx.size(); ++i) ASSERT_EQ(idx[i], g.indices[i]);
+  std::vector<uint32_t> coarse(6);
+  ASSERT_TRUE(p.decode(kSampleRawIndices, {reinterpret_cast<uint8_t*>(coarse.data()), 24}));
+  EXPECT_EQ(coarse, (std::vector<uint32_t>{0, 30, 5, 5, 30, 35}));
+
+  auto layouts = p.table<VertexLayout>();
+  ASSERT_EQ(layouts.size(), 1u);
+  EXPECT_EQ(layouts[0].stride, sizeof(SampleVertex));
+  EXPECT_EQ(layouts[0].attributes[2].format, uint8_t(AttributeFormat::Unorm16x2));
+
+  auto batches = p.table<Batch>();
+  ASSERT_EQ(batches.size(), 2u);
+  EXPECT_EQ(batches[1].lod, 1u);
+  EXPECT_FLOAT_EQ(batches[1].lod_error, 0.05f);
+
+  auto meshes = p.table<Mesh>();
+  ASSERT_EQ(meshes.size(), 1u);
+  EXPECT_EQ(p.string(meshes[0].name), "grid");
+  EXPECT_EQ(meshes[0].lod_count, 2u);
+
+  auto mats = p.table<Material>();
+  ASSERT_EQ(mats.size(), 2u);
+  EXPECT_EQ(p.string(mats[0].name), "leaves");
+  EXPECT_EQ(mats[0].alpha_mode, uint8_t(AlphaMode::Cutout));
+  EXPECT_FLOAT_EQ(mats[0].alpha_cutoff, 0.5f);
+  EXPECT_EQ(p.string(mats[1].name), "plaster");
+
+  auto tex = p.table<Texture>();
+  ASSERT_EQ(tex.size(), 2u);
+  EXPECT_EQ(tex[0].mip_count, 3);
+  EXPECT_TRUE(tex[1].flags & kTextureCubemap);
+  for (uint32_t mip = 0; mip < 3; ++mip) {
+    auto c = p.texture_mip(0, 0, mip);
+    ASSERT_TRUE(c);
+    uint32_t s = mip_extent(4, mip);
+    auto data = p.stored(*c);
+    ASSERT_EQ(data.size(), s * s * 4);
+    EXPECT_EQ(data[1], uint8_t(37 + mip * 11));
+  }
+  for (uint32_t face = 0; face < 6; ++face)
+    EXPECT_EQ(p.stored(*p.texture_mip(1, face, 1))[0], uint8_t(40 * face + 1));
+  EXPECT_FALSE(p.texture_mip(1, 6, 0));
+
+  auto inst = p.table<Instance>();
+  ASSERT_EQ(inst.size(), 3u);
+  EXPECT_FLOAT_EQ(inst[2].transform[3], 20.0f);
+  EXPECT_FLOAT_EQ(inst[1].params[0], 0.7f);
+
+  auto lights = p.table<Light>();
+  ASSERT_EQ(lights.size(), 5u);
+  EXPECT_EQ(lights[0].type, uint8_t(LightType::Directional));
+  EXPECT_EQ(p.string(lights[3].name), "StreetLampL");
+
+  auto tour = p.table<TourSample>();
+  ASSERT_EQ(tour.size(), 10u);
+  EXPECT_FLOAT_EQ(tour[0].position[0], 27.0f);
+
+  auto paths = p.table<AnimationPath>();
+  ASSERT_EQ(paths.size(), 1u);
+  EXPECT_EQ(p.string(paths[0].name), "balloon_flight");
+  EXPECT_EQ(p.table<PathSample>().size(), 8u);
+
+  ASSERT_NE(p.single<Sky>(), nullptr);
+  EXPECT_EQ(p.single<Sky>()->day_cubemap, 1u);
+  ASSERT_NE(p.single<SceneSettings>(), nullptr);
+  EXPECT_EQ(p.single<SceneSettings>()->rain_drop_count, 4000u);
+  auto refs = p.table<PackRef>();
+  ASSERT_EQ(refs.size(), 1u);
+  EXPECT_EQ(p.string(refs[0].file), "static.mpk");
+  EXPECT_EQ(refs[0].content_hash, 0x1234abcdULL);
+}
+
+TEST(PackRoundTrip, SummaryCountsWhatThePackHolds) {
+  auto r = open_bytes(make_sample_pack());
+  ASSERT_TRUE(r.ok());
+  PackSummary s = summarize(*r);
+  EXPECT_EQ(s.vertices, 36u);
+  EXPECT_EQ(s.triangles, 50u + 2u);
+  EXPECT_EQ(s.batches, 2u);
+  EXPECT_EQ(s.instances, 3u);
+  EXPECT_EQ(s.textures, 2u);
+  EXPECT_EQ(s.texture_bytes, (16 + 4 + 1) * 4u + 6 * (4 + 1) * 4u);
+  EXPECT_EQ(s.lights, 5u);
+  EXPECT_EQ(s.tour_points, 10u);
+}
+
+TEST(PackRoundTrip, OpensFromAFileByMapping) {
+  auto path = std::filesystem::path(::testing::TempDir()) / "meadow_reader_map.mpk";
+  ASSERT_TRUE(write_pack(make_sample_builder(), path));
+  auto r = Pack::open(path);
+  ASSERT_TRUE(r.ok()) << r.error().describe();
+  EXPECT_EQ(r->table<Light>().size(), 5u);
+}
+
+TEST(PackRoundTrip, AMissingFileIsAnIoError) {
+  auto r = Pack::open("/nonexistent/meadow.mpk");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().kind, ErrorKind::Io);
+}
+
+TEST(PackRoundTrip, UnknownOptionalChunksAreSkipped) {
+  PackBuilder b = make_sample_builder();
+  b.add_chunk(fourcc('F', 'U', 'T', 'R'), Codec::Raw, 0, {1, 2, 3, 4}, 4, 1, 4, 0, 0);
+  auto r = open_bytes(b.serialize());
+  ASSERT_TRUE(r.ok()) << r.error().describe();
+  EXPECT_EQ(summarize(*r).unknown_chunks, 1u);
+}
+
+TEST(PackRoundTrip, DecodeRefusesAnOutputOfTheWrongSize) {
+  auto r = open_bytes(make_sample_pack());
+  ASSERT_TRUE(r.ok());
+  std::vector<uint8_t> small(10);
+  Status s = r->decode(kSampleVertices, small);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.error().kind, ErrorKind::InvalidArgument);
+}
+
+// ---- Rejections: file-level -----------------------------------------------------------------
+
+TEST(PackReader, RejectsEveryTruncatedPrefix) {
+  const auto full = make_sample_pack();
+  for (size_t n = 0; n < full.size(); ++n) {
+    auto r = open_bytes(std::vector<uint8_t>(full.begin(), full.begin() + n));
+    ASSERT_FALSE(r.ok()) << "prefix of " << n << " bytes was accepted";
+    ASSERT_EQ(r.error().kind, ErrorKind::Truncated) << n << ": " << r.error().describe();
+  }
+}
+
+TEST(PackReader, RejectsTrailingBytes) {
+  auto b = make_sample_pack();
+  b.push_back(0);
+  expect_rejected(b, ErrorKind::TrailingData);
+}
+
+TEST(PackReader, RejectsBytesAfterTheLastPayloadEvenWhenTheHeaderCountsThem) {
+  auto b = make_sample_pack();
+  b.resize(b.size() + 64, 0);
+  auto h = header_of(b);
+  h.file_size = b.size();
+  write_at(b, 0, h);
+  reseal(b);
+  expect_rejected(b, ErrorKind::TrailingData);
+}
+
+TEST(PackReader, RejectsAFlippedByteInEachChunkWithThatChunksChecksum) {
+  const auto good = make_sample_pack();
+  const uint32_t n = header_of(good).toc_count;
+  for (uint32_t i = 0; i < n; ++i) {
+    ChunkEntry e = entry(good, i);
+    if (e.stored_size == 0) continue;
+    auto b = good;
+    b[e.offset + e.stored_size / 2] ^= 0x10;
+    Error err = expect_rejected(b, ErrorKind::ChecksumMismatch);
+    EXPECT_EQ(err.chunk, int64_t(i));
+    EXPECT_EQ(err.offset, e.offset);
+  }
+}
+
+TEST(PackReader, RejectsAFlippedBitAnywhere) {
+  const auto good = make_sample_pack();
+  for (size_t i = 0; i < good.size(); ++i) {
+    auto b = good;
+    b[i] ^= uint8_t(1u << (i % 8));
+    auto r = open_bytes(std::move(b));
+    ASSERT_FALSE(r.ok()) << "flip at byte " << i << " was accepted";
+  }
+}
+
+TEST(PackReader, RejectsAFlippedPaddingByteByContentHash) {
+  auto b = make_sample_pack();
+  ChunkEntry layouts = entry(b, kSampleLayouts);  // 36 bytes, padded to 64
+  ASSERT_NE(layouts.stored_size % kPayloadAlignment, 0u);
+  b[layouts.offset + layouts.stored_size] = 0xAA;
+  expect_rejected(b, ErrorKind::ContentHashMismatch);
+}
+
+TEST(PackReader, RejectsAChangedOptionalFlagByContentHash) {
+  auto b = make_sample_pack();
+  auto h = header_of(b);
+  h.optional_flags ^= 1u << 9;
+  write_at(b, 0, h);
+  expect_rejected(b, ErrorKind::ContentHashMismatch);
+}
+
+TEST(PackReader, RejectsBadMagic) {
+  auto b = make_sample_pack();
+  b[0] = 'X';
+  expect_rejected(b, ErrorKind::BadMagic);
+}
+
+TEST(PackReader, RejectsAnotherFormatVersion) {
+  auto b = make_sample_pack();
+  auto h = header_of(b);
+  h.version = kFormatVersion + 1;
+  write_at(b, 0, h);
+  expect_rejected(b, ErrorKind::UnsupportedVersion);
+}
+
+TEST(PackReader, RejectsUnknownRequiredHeaderFlagsButNotOptionalOnes) {
+  auto b = make_sample_pack();
+  auto h = header_of(b);
+  h.required_flags = 1u << 7;
+  write_at(b, 0, h);
+  expect_rejected(b, ErrorKind::UnknownRequiredFlag);
+
+  b = make_sample_pack();
+  h = header_of(b);
+  h.optional_flags |= 1u << 20;
+  write_at(b, 0, h);
+  reseal(b);
+  EXPECT_TRUE(open_bytes(b).ok());
+}
+
+TEST(PackReader, RejectsAnUnknownPackKind) {
+  auto b = make_sample_pack();
+  auto h = header_of(b);
+  h.kind = 99;
+  write_at(b, 0, h);
+  expect_rejected(b, ErrorKind::BadEnum);
+}
+
+TEST(PackReader, RejectsATocThatRunsPastTheFile) {
+  auto b = make_sample_pack();
+  auto h = header_of(b);
+  h.toc_count = uint32_t(b.size() / sizeof(ChunkEntry));
+  write_at(b, 0, h);
+  expect_rejected(b, ErrorKind::TocOutOfBounds);
+}
+
+// ---- Rejections: chunk table ----------------------------------------------------------------
+
+TEST(PackReader, RejectsOverlappingChunks) {
+  auto b = make_sample_pack();
+  ChunkEntry a = entry(b, kSampleTextures), c = entry(b, kSampleFirstMip);
+  c.offset = a.offset;  // two payloads at one place
+  set_entry(b, kSampleFirstMip, c);
+  Error e = expect_rejected(b, ErrorKind::ChunkOverlap);
+  EXPECT_NE(e.chunk, Error::kNoChunk);
+}
+
+TEST(PackReader, RejectsAMisalignedChunk) {
+  auto b = make_sample_pack();
+  ChunkEntry e = entry(b, kSampleMaterials);
+  e.offset += 4;
+  set_entry(b, kSampleMaterials, e);
+  Error err = expect_rejected(b, ErrorKind::ChunkMisaligned);
+  EXPECT_EQ(err.chunk, kSampleMaterials);
+}
+
+TEST(PackReader, RejectsAChunkOutsideTheFile) {
+  auto b = make_sample_pack();
+  ChunkEntry e = entry(b, kSampleMaterials);
+  e.offset = (b.size() + 64) / 64 * 64;
+  set_entry(b, kSampleMaterials, e);
+  expect_rejected(b, ErrorKind::ChunkOutOfBounds);
+
+  b = make_sample_pack();
+  e = entry(b, kSampleMaterials);
+  e.stored_size = ~uint64_t(0) - 10;  // offset + size wraps around
+  set_entry(b, kSampleMaterials, e);
+  expect_rejected(b, ErrorKind::ChunkOutOfBounds);
+}
+
+TEST(PackReader, RejectsACountTimesStrideThatOverflows) {
+  auto b = make_sample_pack();
+  ChunkEntry e = entry(b, kSampleVertices);
+  e.count = uint64_t(1) << 62;
+  e.stride = 20;
+  set_entry(b, kSampleVertices, e);
+  Error err = expect_rejected(b, ErrorKind::CountOverflow);
+  EXPECT_EQ(err.chunk, kSampleVertices);
+}
+
+TEST(PackReader, RejectsACountThatDisagreesWithTheRawSize) {
+  auto b = make_sample_pack();
+  ChunkEntry e = entry(b, kSampleLights);
+  e.count += 1;
+  set_entry(b, kSampleLights, e);
+  expect_rejected(b, ErrorKind::BadStride);
+}
+
+TEST(PackReader, RejectsATableWithTheWrongStride) {
+  PackBuilder b(PackKind::Scene);
+  std::vector<uint8_t> rows(2 * 60);
+  b.add_chunk(uint32_t(ChunkKind::Lights), Codec::Raw, kChunkRequired, rows, rows.size(), 2, 60, 0, 0);
+  expect_rejected(b.serialize(), ErrorKind::BadStride);
+}
+
+TEST(PackReader, RejectsAnUnknownCodec) {
+  auto b = make_sample_pack();
+  ChunkEntry e = entry(b, kSampleVertices);
+  e.codec = 9;
+  set_entry(b, kSampleVertices, e);
+  expect_rejected(b, ErrorKind::BadCodec);
+}
+
+TEST(PackReader, RejectsACodecTheChunkKindCannotUse) {
+  auto b = make_sample_pack();
+  ChunkEntry e = entry(b, kSampleIndices);
+  e.codec = uint16_t(Codec::MeshoptVertex);
+  set_entry(b, kSampleIndices, e);
+  reseal(b);
+  expect_rejected(b, ErrorKind::BadCodec);
+}
+
+TEST(PackReader, RejectsUnknownRequiredChunks) {
+  PackBuilder b = make_sample_builder();
+  b.add_chunk(fourcc('F', 'U', 'T', 'R'), Codec::Raw, kChunkRequired, {1, 2, 3, 4}, 4, 1, 4, 0, 0);
+  expect_rejected(b.serialize(), ErrorKind::UnknownRequiredChunk);
+}
+
+TEST(PackReader, RejectsASecondChunkOfAOnceOnlyKind) {
+  PackBuilder b = make_sample_builder();
+  SceneSettings s{};
+  s.fov_y_degrees = 60;
+  s.near_plane = 0.1f;
+  s.far_plane = 100;
+  b.add_row(s);
+  expect_rejected(b.serialize(), ErrorKind::DuplicateChunk);
+}
+
+// ---- Rejections: contents -------------------------------------------------------------------
+
+TEST(PackReader, RejectsBadEnumsInTables) {
+  {
+    PackBuilder b(PackKind::Scene);
+    Light l{};
+    l.type = 7;
+    l.range = 1;
+    b.add_row(l);
+    Error e = expect_rejected(b.serialize(), ErrorKind::BadEnum);
+    EXPECT_NE(e.message.find("light type"), std::string::npos) << e.message;
+  }
+  {
+    PackBuilder b(PackKind::Model);
+    Material m{};
+    m.base_color_texture = m.normal_texture = m.specular_texture = kNone;
+    m.alpha_mode = 3;
+    b.add_row(m);
+    Error e = expect_rejected(b.serialize(), ErrorKind::BadEnum);
+    EXPECT_NE(e.message.find("alpha mode"), std::string::npos) << e.message;
+  }
+  {
+    PackBuilder b(PackKind::Model);
+    VertexLayout l{};
+    l.stride = 12;
+    l.attribute_count = 1;
+    l.attributes[0] = {uint8_t(Semantic::Position), 42, 0};
+    b.add_row(l);
+    Error e = expect_rejected(b.serialize(), ErrorKind::BadEnum);
+    EXPECT_NE(e.message.find("attribute format"), std::string::npos) << e.message;
+  }
+}
+
+TEST(PackReader, RejectsOutOfRangeIndicesInRawChunks) {
+  PackBuilder b = make_sample_builder();
+  std::vector<uint8_t> raw(6 * 2);
+  const uint16_t idx[] = {0, 1, 2, 3, 36, 4};  // the sample has 36 vertices
+  std::memcpy(raw.data(), idx, sizeof idx);
+  b.add_chunk(uint32_t(ChunkKind::Indices), Codec::Raw, kChunkRequired, raw, 12, 6, 2,
+              kSampleVertices, 0);
+  Error e = expect_rejected(b.serialize(), ErrorKind::IndexOutOfRange);
+  EXPECT_NE(e.message.find("36"), std::string::npos) << e.message;
+}
+
+TEST(PackReader, RejectsOutOfRangeIndicesInCodedChunks) {
+  // Encode indices over a 36-vertex grid, then attach them to a 4-vertex chunk.
+  auto bytes = make_sample_pack();
+  PackBuilder tiny(PackKind::Model);
+  SampleGeometry g = make_grid(2);
+  tiny.add_row(read_at<VertexLayout>(bytes, entry(bytes, kSampleLayouts).offset));
+  uint32_t v = tiny.add_vertices({reinterpret_cast<const uint8_t*>(g.vertices.data()),
+                                  g.vertices.size() * sizeof(SampleVertex)},
+                                 sizeof(SampleVertex), 0, Codec::Raw)
+                   .value();
+  ChunkEntry coded = entry(bytes, kSampleIndices);
+  std::vector<uint8_t> stored(bytes.begin() + coded.offset,
+                              bytes.begin() + coded.offset + coded.stored_size);
+  tiny.add_chunk(uint32_t(ChunkKind::Indices), Codec::MeshoptIndex, kChunkRequired, stored,
+                 coded.raw_size, coded.count, coded.stride, v, 0);
+  expect_rejected(tiny.serialize(), ErrorKind::IndexOutOfRange);
+}
+
+TEST(PackReader, RejectsACorruptMeshoptPayloadWithValidChecksums) {
+  auto b = make_sample_pack();
+  ChunkEntry e = entry(b, kSampleVertices);
+  b[e.offset] = 0x00;  // the vertex codec's header byte
+  reseal(b);
+  Error err = expect_rejected(b, ErrorKind::DecodeFailed);
+  EXPECT_EQ(err.chunk, kSampleVertices);
+}
+
+TEST(PackReader, RejectsReferencesToMissingRows) {
+  auto b = make_sample_pack();
+  ChunkEntry e = entry(b, kSampleBatches);
+  Batch batch = read_at<Batch>(b, e.offset);
+  batch.material = 2;  // the sample has two materials
+  write_at(b, e.offset, batch);
+  reseal(b);
+  Error err = expect_rejected(b, ErrorKind::BadReference);
+  EXPECT_EQ(err.chunk, kSampleBatches);
+  EXPECT_EQ(err.offset, e.offset + offsetof(Batch, material));
+}
+
+TEST(PackReader, RejectsABatchRangeBeyondItsIndexChunk) {
+  auto b = make_sample_pack();
+  ChunkEntry e = entry(b, kSampleBatches);
+  Batch batch = read_at<Batch>(b, e.offset + sizeof(Batch));
+  batch.index_count = 9;  // the coarse chunk holds 6
+  write_at(b, e.offset + sizeof(Batch), batch);
+  reseal(b);
+  expect_rejected(b, ErrorKind::BadReference);
+}
+
+TEST(PackReader, RejectsAStringReferenceIntoTheMiddleOfAString) {
+  auto b = make_sample_pack();
+  ChunkEntry e = entry(b, kSampleMeshes);
+  Mesh m = read_at<Mesh>(b, e.offset);
+  m.name.offset += 1;  // "rid"
+  write_at(b, e.offset, m);
+  reseal(b);
+  expect_rejected(b, ErrorKind::BadString);
+}
+
+TEST(PackReader, RejectsATextureWithAMissingMip) {
+  PackBuilder b(PackKind::Model);
+  Texture t{{}, 4, 4, 3, 1, uint8_t(TextureFormat::RGBA8), 0, 0};
+  b.add_row(t);
+  std::vector<uint8_t> m0(64), m1(16);
+  b.add_texture_mip(0, 0, 0, m0, 4);
+  b.add_texture_mip(0, 0, 1, m1, 4);
+  Error e = expect_rejected(b.serialize(), ErrorKind::MissingData);
+  EXPECT_NE(e.message.find("mip 2"), std::string::npos) << e.message;
+}
+
+TEST(PackReader, RejectsAMipOfTheWrongSize) {
+  PackBuilder b(PackKind::Model);
+  Texture t{{}, 4, 4, 1, 1, uint8_t(TextureFormat::RGBA8), 0, 0};
+  b.add_row(t);
+  std::vector<uint8_t> m0(60);
+  b.add_texture_mip(0, 0, 0, m0, 4);
+  expect_rejected(b.serialize(), ErrorKind::BadStride);
+}
+
+TEST(PackReader, RejectsNonFiniteValues) {
+  auto b = make_sample_pack();
+  ChunkEntry e = entry(b, kSampleLights);
+  Light l = read_at<Light>(b, e.offset);
+  l.color[1] = std::numeric_limits<float>::quiet_NaN();
+  write_at(b, e.offset, l);
+  reseal(b);
+  expect_rejected(b, ErrorKind::BadValue);
+}
+
+// Random multi-byte damage, resealed so that it reaches the content checks. Under the asan
+// preset this is the test that proves "never reads out of bounds, whatever the bytes".
+TEST(PackReader, SurvivesRandomDamageBehindValidChecksums) {
+  const auto good = make_sample_pack();
+  std::mt19937 rng(1234);
+  int rejected = 0;
+  for (int iter = 0; iter < 3000; ++iter) {
+    auto b = good;
+    int flips = 1 + int(rng() % 8);
+    for (int k = 0; k < flips; ++k) b[rng() % b.size()] = uint8_t(rng());
+    reseal(b);
+    auto r = open_bytes(std::move(b));
+    if (!r.ok()) {
+      ++rejected;
+      continue;
+    }
+    // Whatever was accepted must be safe to use in full.
+    for (uint32_t i = 0; i < r->chunks().size(); ++i) {
+      std::vector<uint8_t> out(r->chunks()[i].raw_size);
+      (void)r->decode(i, out);
+    }
+    (void)summarize(*r);
+  }
+  EXPECT_GT(rejected, 100);
+}

@@ -1,0 +1,137 @@
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/resource.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "meadow/pack/reader.h"
+#include "meadow/pack/writer.h"
+#include "sample_pack.h"
+
+namespace fs = std::filesystem;
+using namespace meadow::pack;
+using namespace meadow::test;
+
+namespace {
+
+fs::path fresh_dir(const std::string& name) {
+  fs::path d = fs::path(::testing::TempDir()) / ("meadow_writer_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::vector<uint8_t> slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(f), {}};
+}
+
+size_t entries_in(const fs::path& d) {
+  return size_t(std::distance(fs::directory_iterator(d), fs::directory_iterator()));
+}
+
+}  // namespace
+
+TEST(PackWriter, TwoSerializationsOfTheSameContentAreByteIdentical) {
+  EXPECT_EQ(make_sample_pack(), make_sample_pack());
+}
+
+TEST(PackWriter, TwoWritesOfTheSameContentGiveIdenticalFiles) {
+  fs::path d = fresh_dir("identical");
+  ASSERT_TRUE(write_pack(make_sample_builder(), d / "a.mpk"));
+  ASSERT_TRUE(write_pack(make_sample_builder(), d / "b.mpk"));
+  EXPECT_EQ(slurp(d / "a.mpk"), slurp(d / "b.mpk"));
+}
+
+TEST(PackWriter, PayloadsAreAlignedAndPaddingIsZero) {
+  PackBuilder b(PackKind::Static);
+  std::vector<uint8_t> big(100000, 7);  // large enough for the 4 KiB rule
+  b.add_chunk(fourcc('X', 'T', 'R', 'A'), Codec::Raw, 0, {1, 2, 3}, 3, 3, 1, 0, 0);
+  b.add_chunk(fourcc('X', 'T', 'R', 'B'), Codec::Raw, 0, big, big.size(), big.size(), 1, 0, 0);
+  auto bytes = b.serialize();
+  auto small = entry(bytes, 0), large = entry(bytes, 1);
+  EXPECT_EQ(small.offset % kPayloadAlignment, 0u);
+  EXPECT_EQ(large.offset % kLargePayloadAlignment, 0u);
+  for (uint64_t i = small.offset + small.stored_size; i < large.offset; ++i)
+    ASSERT_EQ(bytes[i], 0) << "padding byte at " << i;
+  EXPECT_EQ(bytes.size(), large.offset + large.stored_size);
+  EXPECT_TRUE(Pack::from_bytes(bytes).ok());
+}
+
+TEST(PackWriter, InternsEachStringOnce) {
+  PackBuilder b(PackKind::Scene);
+  StringRef a = b.add_string("lamp"), c = b.add_string("campfire"), a2 = b.add_string("lamp");
+  EXPECT_EQ(a.offset, a2.offset);
+  EXPECT_NE(a.offset, c.offset);
+  EXPECT_EQ(b.add_string("").offset, 0u);
+}
+
+TEST(PackWriter, RejectsIndicesAtOrAboveTheVertexCount) {
+  PackBuilder b(PackKind::Model);
+  SampleGeometry g = make_grid(2);
+  auto v = b.add_vertices({reinterpret_cast<const uint8_t*>(g.vertices.data()),
+                           g.vertices.size() * sizeof(SampleVertex)},
+                          sizeof(SampleVertex), 0, Codec::Raw);
+  ASSERT_TRUE(v.ok());
+  const uint32_t bad[] = {0, 1, 4};
+  auto r = b.add_indices(bad, 2, *v, Codec::Raw);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().kind, ErrorKind::InvalidArgument);
+}
+
+TEST(PackWriter, RejectsAVertexStrideTheMeshoptCodecCannotTake) {
+  PackBuilder b(PackKind::Model);
+  std::vector<uint8_t> v(18 * 3);
+  auto r = b.add_vertices(v, 18, 0, Codec::MeshoptVertex);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().kind, ErrorKind::InvalidArgument);
+}
+
+TEST(PackWriter, FailedWriteLeavesThePreviousFileWholeAndNoTemporary) {
+  fs::path d = fresh_dir("failed");
+  fs::path p = d / "static.mpk";
+  PackBuilder small(PackKind::Static);
+  small.add_chunk(fourcc('X', 'T', 'R', 'A'), Codec::Raw, 0, {1, 2, 3}, 3, 3, 1, 0, 0);
+  ASSERT_TRUE(write_pack(small, p));
+  const auto before = slurp(p);
+
+  PackBuilder large(PackKind::Static);
+  std::vector<uint8_t> big(1 << 20, 9);
+  large.add_chunk(fourcc('X', 'T', 'R', 'A'), Codec::Raw, 0, big, big.size(), big.size(), 1, 0, 0);
+
+  // A real write failure: the process may not grow any file past 64 KiB (EFBIG).
+  struct rlimit old {};
+  ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &old), 0);
+  auto old_handler = signal(SIGXFSZ, SIG_IGN);
+  struct rlimit lim = old;
+  lim.rlim_cur = 64 * 1024;
+  ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &lim), 0);
+  Status s = write_pack(large, p);
+  setrlimit(RLIMIT_FSIZE, &old);
+  signal(SIGXFSZ, old_handler);
+
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.error().kind, ErrorKind::Io);
+  EXPECT_NE(s.error().message.find("static.mpk"), std::string::npos) << s.error().message;
+  EXPECT_EQ(slurp(p), before);
+  EXPECT_EQ(entries_in(d), 1u) << "a temporary file was left behind";
+}
+
+TEST(PackWriter, WriteOverADirectoryFailsAndRemovesItsTemporary) {
+  fs::path d = fresh_dir("over_dir");
+  fs::create_directory(d / "trees.mpk");
+  Status s = write_pack(make_sample_builder(), d / "trees.mpk");
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.error().kind, ErrorKind::Io);
+  EXPECT_TRUE(fs::is_directory(d / "trees.mpk"));
+  EXPECT_EQ(entries_in(d), 1u);
+}
+
+TEST(PackWriter, WriteIntoAMissingFolderNamesThePath) {
+  fs::path p = fresh_dir("missing") / "no" / "such" / "scene.mpk";
+  Status s = write_pack(make_sample_builder(), p);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.error().kind, ErrorKind::Io);
+  EXPECT_NE(s.error().message.find(p.string()), std::string::npos) << s.error().message;
+}
