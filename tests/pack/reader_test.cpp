@@ -461,6 +461,18 @@ TEST(PackReader, RejectsABatchRangeBeyondItsIndexChunk) {
   expect_rejected(b, ErrorKind::BadReference);
 }
 
+TEST(PackReader, RejectsABaseVertexThatPushesIndicesOutOfRange) {
+  auto b = make_sample_pack();
+  ChunkEntry e = entry(b, kSampleBatches);
+  Batch batch = read_at<Batch>(b, e.offset + sizeof(Batch));
+  batch.base_vertex = 1;  // the coarse LOD uses index 35 of 36 vertices
+  write_at(b, e.offset + sizeof(Batch), batch);
+  reseal(b);
+  Error err = expect_rejected(b, ErrorKind::IndexOutOfRange);
+  EXPECT_NE(err.message.find("base vertex"), std::string::npos) << err.message;
+  EXPECT_EQ(err.chunk, kSampleBatches);
+}
+
 TEST(PackReader, RejectsAStringReferenceIntoTheMiddleOfAString) {
   auto b = make_sample_pack();
   ChunkEntry e = entry(b, kSampleMeshes);

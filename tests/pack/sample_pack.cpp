@@ -58,6 +58,7 @@ PackBuilder make_sample_builder(PackKind kind) {
   lod0.material = 0;
   lod0.bounds = box;
   lod0.quant_scale[0] = lod0.quant_scale[1] = lod0.quant_scale[2] = 1;
+  lod0.uv_scale[0] = lod0.uv_scale[1] = 1;
   Batch lod1 = lod0;
   lod1.index_chunk = rchunk;
   lod1.index_count = 6;

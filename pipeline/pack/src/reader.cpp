@@ -390,9 +390,13 @@ class Validator {
                    "LOD error is negative or not finite");
       MEADOW_CHECK(bounds_ok(b.bounds), BadValue, Batch, K, r, bounds,
                    "bounds are empty or not finite");
-      MEADOW_CHECK(finite(b.quant_offset, 3) && finite(b.quant_scale, 3), BadValue, Batch, K, r,
-                   quant_offset, "quantization is not finite");
-      MEADOW_CHECK(b.reserved[0] == 0 && b.reserved[1] == 0, BadValue, Batch, K, r, reserved,
+      MEADOW_CHECK(finite(b.quant_offset, 3) && finite(b.quant_scale, 3) &&
+                       finite(b.uv_offset, 2) && finite(b.uv_scale, 2),
+                   BadValue, Batch, K, r, quant_offset, "quantization is not finite");
+      MEADOW_CHECK(b.base_vertex < toc_[toc_[b.index_chunk].param0].count || b.index_count == 0,
+                   BadReference, Batch, K, r, base_vertex,
+                   "base vertex " + std::to_string(b.base_vertex) + " is past the vertex chunk");
+      MEADOW_CHECK(b.reserved == 0, BadValue, Batch, K, r, reserved,
                    "reserved field is not zero");
     }
 
@@ -820,6 +824,30 @@ Status Pack::decode(uint32_t chunk, std::span<uint8_t> out) const {
                          ", not below the vertex count " + std::to_string(vertices),
                      chunk,
                      e.codec == uint16_t(Codec::Raw) ? e.offset + k * e.stride : e.offset};
+    }
+    // Batches draw their range offset by base_vertex; that sum must stay in range too.
+    const auto batches = table<Batch>();
+    for (size_t r = 0; r < batches.size(); ++r) {
+      const Batch& b = batches[r];
+      if (b.index_chunk != chunk) continue;
+      for (uint64_t k = b.first_index; k < uint64_t(b.first_index) + b.index_count; ++k) {
+        uint32_t idx;
+        if (e.stride == 2) {
+          uint16_t v;
+          std::memcpy(&v, out.data() + 2 * k, 2);
+          idx = v;
+        } else {
+          std::memcpy(&idx, out.data() + 4 * k, 4);
+        }
+        if (uint64_t(idx) + b.base_vertex >= vertices)
+          return Error{ErrorKind::IndexOutOfRange,
+                       "batch " + std::to_string(r) + " index " + std::to_string(k) + " is " +
+                           std::to_string(idx) + " + base vertex " +
+                           std::to_string(b.base_vertex) + ", not below the vertex count " +
+                           std::to_string(vertices),
+                       int64_t(*find(ChunkKind::Batches)),
+                       toc_[*find(ChunkKind::Batches)].offset + r * sizeof(Batch)};
+      }
     }
   }
   return {};

@@ -189,21 +189,26 @@ struct VertexLayout {
 };
 static_assert(sizeof(VertexLayout) == 36);
 
-// A draw: a range of one index chunk with one material. Quantized positions decode as
-// position = quant_offset + quant_scale * q, with q the normalized attribute value.
+// A draw: a range of one index chunk with one material. Indices are relative to base_vertex
+// (glDrawElementsBaseVertex), so 16-bit indices serve large merged buffers. Quantized
+// attributes decode as value = offset + scale * q, with q the normalized attribute value:
+// positions with quant_*, UVs with uv_* (UVs may tile far outside [0, 1]).
 struct Batch {
   uint32_t index_chunk;  // TOC index of an Indices chunk
   uint32_t first_index;
   uint32_t index_count;
+  uint32_t base_vertex;
   uint32_t material;  // index into Materials
   uint32_t lod;       // 0 = full detail
   float lod_error;    // relative simplification error of this LOD (0 for LOD 0)
   Aabb bounds;        // in the pack's model space
   float quant_offset[3];
   float quant_scale[3];
-  uint32_t reserved[2];
+  float uv_offset[2];
+  float uv_scale[2];
+  uint32_t reserved;
 };
-static_assert(sizeof(Batch) == 80);
+static_assert(sizeof(Batch) == 96);
 
 // A named object made of batches, possibly at several LODs: batches
 // [first_batch, first_batch + batch_count) of this mesh, lod ascending.
