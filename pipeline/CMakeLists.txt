@@ -1,2 +1,3 @@
 add_subdirectory(pack)
+add_subdirectory(cook)
 add_subdirectory(tools)

@@ -60,6 +60,8 @@ class PackBuilder {
                      uint32_t param1);
 
   uint32_t chunk_count() const { return uint32_t(chunks_.size()); }
+  // The entry of a chunk added earlier (offset and final position are set by serialize()).
+  const ChunkEntry& entry(uint32_t chunk) const { return chunks_[chunk].entry; }
 
   // The finished file.
   std::vector<uint8_t> serialize() const;

@@ -1,0 +1,74 @@
+// The cook driver: a scene description (or one model) in, a folder of packs out.
+// Incremental (a cache of input hashes in the output folder), deterministic whatever the
+// number of jobs, and all-or-nothing: packs are built in memory, validated, and only then
+// written, each atomically, so a failed cook leaves the previous packs as they were.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "meadow/cook/diagnostics.h"
+#include "meadow/cook/geometry.h"
+#include "meadow/cook/scene.h"
+
+namespace meadow::cook {
+
+struct CookSettings {
+  std::filesystem::path input;    // scene.json, or a .obj/.gltf/.glb model
+  std::filesystem::path out_dir;  // created when missing
+  unsigned jobs = 1;
+  bool force = false;     // ignore the cache
+  bool compress = true;   // meshopt codecs for vertices and indices
+  float static_tile_size = 32.0f;  // metres; static geometry is split into tiles this size
+};
+
+struct LodReport {
+  uint32_t lod = 0;
+  uint64_t triangles = 0;
+  float error = 0;  // worst relative error among the prototype's batches at this LOD
+  bool sloppy = false;
+};
+
+struct PackReport {
+  std::string file;  // e.g. "static.mpk"
+  bool cooked = false;  // false: up to date, skipped
+  uint64_t bytes = 0;
+  uint64_t content_hash = 0;
+  GeometryStats geometry;
+  MeshStats mesh;
+  std::map<std::string, std::vector<LodReport>> lods;  // per tree prototype
+  uint64_t texture_bytes = 0;
+  uint32_t textures = 0;
+  uint64_t instances = 0, lights = 0, tour_samples = 0, path_samples = 0;
+  std::vector<std::string> notes;  // what the cooker decided, e.g. inferred cutout
+  std::vector<std::pair<std::string, double>> stage_seconds;
+};
+
+struct CookResult {
+  enum class Status { Ok, BadInput, OutputError } status = Status::Ok;
+  Diagnostics diags;
+  std::vector<PackReport> packs;
+  double seconds = 0;
+  std::vector<std::filesystem::path> inputs;  // every file the cook read
+};
+
+// Called once per pack as it is finished (from the calling thread, in pack order).
+using PackCallback = std::function<void(const PackReport&)>;
+
+CookResult cook(const CookSettings& settings, const PackCallback& on_pack = {});
+
+// The report as JSON text (the --report file).
+std::string report_json(const CookSettings& settings, const CookResult& result);
+
+// The tour as a smooth path through the waypoints (Catmull-Rom), resampled every `spacing`
+// metres of arc length; time is arc length over `speed`.
+std::vector<pack::TourSample> bake_tour(const std::vector<WaypointDesc>& waypoints, float speed,
+                                        float spacing);
+
+// Version string that takes part in every cache key: a new cooker re-cooks everything.
+const char* cooker_version();
+
+}  // namespace meadow::cook

@@ -1,0 +1,95 @@
+// The scene description, scene.json, as blender/export.py writes it and docs/scene-format.md
+// defines it (schema version 1). Parsed and validated here, with errors that name the file and
+// the place (a line for syntax errors, a JSON pointer for everything else).
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "meadow/cook/diagnostics.h"
+#include "meadow/pack/format.h"
+
+namespace meadow::cook {
+
+inline constexpr int kSceneSchemaVersion = 1;
+
+struct TreePrototypeDesc {
+  std::string name;
+  std::filesystem::path source;
+  std::vector<std::string> objects;  // empty: every object of the source
+};
+
+struct TreeInstanceDesc {
+  uint32_t prototype = 0;
+  glm::vec3 position{0.0f};
+  glm::quat rotation{1, 0, 0, 0};
+  glm::vec3 scale{1.0f};
+  std::optional<float> wind_phase;  // radians; derived from the position when absent
+};
+
+struct PathSampleDesc {
+  glm::vec3 position{0.0f};
+  glm::quat rotation{1, 0, 0, 0};
+};
+
+struct LightDesc {
+  std::string name;
+  pack::LightType type = pack::LightType::Point;
+  glm::vec3 color{1.0f};
+  float intensity = 1.0f;
+  glm::vec3 position{0.0f};
+  glm::vec3 direction{0.0f, -1.0f, 0.0f};
+  float range = 10.0f;
+  float inner_cone_deg = 20.0f, outer_cone_deg = 30.0f;
+};
+
+struct WaypointDesc {
+  glm::vec3 position{0.0f};
+  glm::vec3 target{0.0f};
+};
+
+struct SceneDesc {
+  std::filesystem::path file;
+  std::filesystem::path dir;
+  std::string name;
+
+  std::vector<std::filesystem::path> static_sources;
+  std::vector<TreePrototypeDesc> prototypes;
+  std::vector<TreeInstanceDesc> trees;
+  std::vector<std::filesystem::path> balloon_sources;
+  float balloon_sample_rate = 24.0f;
+  bool balloon_loops = true;
+  std::vector<PathSampleDesc> balloon_path;
+
+  std::vector<LightDesc> lights;
+  std::vector<WaypointDesc> tour;
+  float tour_speed = 4.0f;
+
+  std::optional<std::array<std::filesystem::path, 6>> sky_day, sky_night;  // +X -X +Y -Y +Z -Z
+  glm::vec3 day_ambient{0.32f, 0.36f, 0.42f}, night_ambient{0.03f, 0.04f, 0.08f};
+  glm::vec3 moon_color{0.35f, 0.4f, 0.55f};
+
+  bool fog_enabled = false;
+  float fog_density = 0.015f, fog_density_step = 0.0025f;
+  glm::vec3 fog_color{0.68f, 0.72f, 0.76f};
+  bool rain_enabled = false;
+  uint32_t rain_drops = 6000;
+  float rain_speed = 14.0f, rain_radius = 35.0f;
+  bool start_at_night = false;
+
+  glm::vec3 camera_position{27.0f, 8.0f, -3.5f}, camera_target{0.0f, 2.0f, 0.0f};
+  float fov_y = 60.0f, near_plane = 0.1f, far_plane = 600.0f, move_speed = 6.0f;
+
+  // The JSON each pack is cooked from, for the incremental cache's keys.
+  nlohmann::json static_json, trees_json, balloon_json, scene_json;
+};
+
+bool parse_scene(const std::filesystem::path& file, SceneDesc& out, Diagnostics& diags);
+
+}  // namespace meadow::cook

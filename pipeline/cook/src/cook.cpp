@@ -1,0 +1,1098 @@
+#include "meadow/cook/cook.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <glm/gtc/matrix_transform.hpp>
+#include <limits>
+#include <glm/gtc/quaternion.hpp>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <thread>
+
+#include "meadow/cook/scene.h"
+#include "meadow/cook/source.h"
+#include "meadow/cook/texture.h"
+#include "meadow/pack/reader.h"
+#include "meadow/pack/writer.h"
+#include "meadow/version.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace meadow::cook {
+
+const char* cooker_version() { return MEADOW_VERSION "+cook1"; }
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+std::string hex(uint64_t v) {
+  char b[24];
+  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(v));
+  return b;
+}
+
+// Runs f(0..n-1) on up to `jobs` threads. Results must be written by index so that the
+// outcome does not depend on scheduling.
+void parallel_for(size_t n, unsigned jobs, const std::function<void(size_t)>& f) {
+  if (jobs <= 1 || n <= 1) {
+    for (size_t i = 0; i < n; ++i) f(i);
+    return;
+  }
+  std::atomic<size_t> next{0};
+  std::vector<std::thread> pool;
+  for (unsigned t = 0; t < std::min<size_t>(jobs, n); ++t)
+    pool.emplace_back([&] {
+      for (size_t i; (i = next++) < n;) f(i);
+    });
+  for (auto& t : pool) t.join();
+}
+
+uint64_t hash_file(const fs::path& p, bool& exists) {
+  std::ifstream f(p, std::ios::binary);
+  exists = bool(f);
+  if (!f) return 0;
+  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(f)), {});
+  return pack::hash_bytes(bytes);
+}
+
+// ---- Building one pack ---------------------------------------------------------------------
+
+struct Built {
+  PackReport report;
+  std::vector<uint8_t> bytes;
+  Diagnostics diags;
+  std::vector<fs::path> inputs;
+  bool ok = true;
+};
+
+class Stage {
+ public:
+  Stage(PackReport& r, const char* name) : r_(r), name_(name), t_(Clock::now()) {}
+  ~Stage() { r_.stage_seconds.emplace_back(name_, since(t_)); }
+
+ private:
+  PackReport& r_;
+  const char* name_;
+  Clock::time_point t_;
+};
+
+// Materials and their textures for one pack.
+class MaterialTable {
+ public:
+  MaterialTable(Built& b, unsigned jobs) : b_(b), jobs_(jobs) {}
+
+  uint32_t add(const SourceMaterial& m) {
+    materials_.push_back(m);
+    return uint32_t(materials_.size() - 1);
+  }
+
+  // Decodes and cooks every texture, decides cutout, and writes Materials and Textures.
+  void write(pack::PackBuilder& pack) {
+    struct Job {
+      size_t material;
+      int role;  // 0 base colour (+ alpha mask), 1 normal
+    };
+    std::vector<Job> jobs;
+    for (size_t i = 0; i < materials_.size(); ++i) {
+      if (materials_[i].base_color_texture || materials_[i].alpha_texture) jobs.push_back({i, 0});
+      if (materials_[i].normal_texture) jobs.push_back({i, 1});
+    }
+    std::vector<CookedTexture> cooked(jobs.size());
+    std::vector<Diagnostics> diags(jobs.size());
+    std::vector<int> status(jobs.size(), 0);  // 1 ok, 0 fallback
+    std::vector<bool> inferred(jobs.size(), false);
+    parallel_for(jobs.size(), jobs_, [&](size_t k) {
+      const SourceMaterial& m = materials_[jobs[k].material];
+      std::vector<uint8_t> rgba;
+      uint32_t w = 0, h = 0;
+      int channels = 0;
+      if (jobs[k].role == 1) {
+        if (m.normal_texture.missing || !decode_image(m.normal_texture, rgba, w, h, channels, diags[k])) return;
+        cooked[k] = cook_texture(m.name + ".normal", std::move(rgba), w, h, TextureUsage::Normal, {});
+        status[k] = 1;
+        return;
+      }
+      bool have_base = m.base_color_texture && !m.base_color_texture.missing &&
+                       decode_image(m.base_color_texture, rgba, w, h, channels, diags[k]);
+      if (m.base_color_texture && !have_base) return;  // missing: checker
+      // map_d: the mask's luminance (or alpha) becomes the base texture's alpha.
+      if (m.alpha_texture) {
+        std::vector<uint8_t> mask;
+        uint32_t mw = 0, mh = 0;
+        int mc = 0;
+        if (m.alpha_texture.missing || !decode_image(m.alpha_texture, mask, mw, mh, mc, diags[k])) {
+          if (!have_base) return;
+        } else {
+          if (!have_base) {
+            rgba.assign(size_t(mw) * mh * 4, 255);
+            w = mw;
+            h = mh;
+          }
+          for (uint32_t y = 0; y < h; ++y)
+            for (uint32_t x = 0; x < w; ++x) {
+              const uint8_t* p = &mask[((size_t(y) * mh / h) * mw + size_t(x) * mw / w) * 4];
+              rgba[(size_t(y) * w + x) * 4 + 3] = (mc == 2 || mc == 4) ? p[3] : uint8_t((p[0] + p[1] + p[2]) / 3);
+            }
+        }
+      }
+      TextureOptions opt;
+      bool cutout = m.alpha_mode == pack::AlphaMode::Cutout;
+      if (!cutout && m.alpha_mode == pack::AlphaMode::Opaque && (channels == 2 || channels == 4)) {
+        // Texture alpha on an opaque material: alpha-cut foliage exported without a flag.
+        size_t holes = 0;
+        for (size_t i = 3; i < rgba.size(); i += 4) holes += rgba[i] < 128;
+        if (holes * 100 > rgba.size() / 4) {
+          cutout = true;
+          inferred[k] = true;
+        }
+      }
+      opt.cutout = cutout;
+      opt.cutoff = m.alpha_cutoff;
+      std::string name = !m.base_color_texture.path.empty() ? m.base_color_texture.path.filename().string()
+                         : !m.alpha_texture.path.empty()   ? m.alpha_texture.path.filename().string()
+                                                           : m.name + ".base";
+      cooked[k] = cook_texture(name, std::move(rgba), w, h, TextureUsage::Color, opt);
+      status[k] = 1;
+    });
+
+    std::vector<CookedTexture> textures;
+    int checker = -1;
+    std::vector<pack::Material> rows(materials_.size());
+    for (size_t i = 0; i < materials_.size(); ++i) {
+      const SourceMaterial& m = materials_[i];
+      pack::Material& row = rows[i];
+      row.name = pack.add_string(m.name);
+      row.base_color_texture = row.normal_texture = row.specular_texture = pack::kNone;
+      for (int c = 0; c < 4; ++c) row.base_color[c] = m.base_color[c];
+      for (int c = 0; c < 3; ++c) row.emissive[c] = m.emissive[c];
+      row.specular_strength = m.specular;
+      row.shininess = m.shininess;
+      row.alpha_cutoff = std::clamp(m.alpha_cutoff, 0.0f, 1.0f);
+      row.alpha_mode = uint8_t(m.alpha_mode);
+      row.flags = m.double_sided ? pack::kMaterialDoubleSided : 0;
+    }
+    for (size_t k = 0; k < jobs.size(); ++k) {
+      b_.diags.append(diags[k]);
+      pack::Material& row = rows[jobs[k].material];
+      uint32_t index;
+      if (status[k]) {
+        index = uint32_t(textures.size());
+        textures.push_back(std::move(cooked[k]));
+      } else {
+        if (checker < 0) {
+          checker = int(textures.size());
+          textures.push_back(checker_texture());
+        }
+        index = uint32_t(checker);
+        row.flags |= pack::kMaterialMissingTexture;
+      }
+      if (jobs[k].role == 1) {
+        if (status[k]) row.normal_texture = index;  // no fallback for normals: flat is fine
+      } else {
+        row.base_color_texture = index;
+        if (inferred[k]) {
+          row.alpha_mode = uint8_t(pack::AlphaMode::Cutout);
+          row.flags |= pack::kMaterialCutoutInferred | pack::kMaterialDoubleSided;
+          b_.report.notes.push_back("material '" + materials_[jobs[k].material].name +
+                                    "': cutout inferred from texture alpha");
+        } else if (materials_[jobs[k].material].alpha_texture) {
+          b_.report.notes.push_back("material '" + materials_[jobs[k].material].name + "': cutout from map_d");
+        }
+      }
+    }
+    for (auto& row : rows)
+      if (row.alpha_mode == uint8_t(pack::AlphaMode::Cutout)) row.flags |= pack::kMaterialDoubleSided;
+    pack.add_table<pack::Material>(rows);
+    if (!textures.empty()) write_textures(pack, textures);
+    b_.report.textures = uint32_t(textures.size());
+    for (const auto& t : textures) b_.report.texture_bytes += t.bytes();
+  }
+
+ private:
+  Built& b_;
+  unsigned jobs_;
+  std::vector<SourceMaterial> materials_;
+};
+
+// World-space triangles of one node, appended to `out` with `material` remapped.
+void append_node(const SourceModel& m, const SourceNode& node, const glm::mat4& extra, Triangles& out) {
+  const SourceMesh& mesh = m.meshes[node.mesh];
+  const glm::mat4 xf = extra * node.transform;
+  const glm::mat3 nxf = glm::transpose(glm::inverse(glm::mat3(xf)));
+  const bool flip = glm::determinant(glm::mat3(xf)) < 0;
+  const uint32_t base = uint32_t(out.vertices.size());
+  for (size_t v = 0; v < mesh.positions.size(); ++v) {
+    Vertex vx;
+    vx.position = glm::vec3(xf * glm::vec4(mesh.positions[v], 1.0f));
+    vx.normal = mesh.normals.empty() ? glm::vec3(0) : nxf * mesh.normals[v];
+    vx.uv = mesh.uvs.empty() ? glm::vec2(0) : mesh.uvs[v];
+    out.vertices.push_back(vx);
+  }
+  if (mesh.normals.empty()) out.has_normals = false;
+  for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+    out.indices.push_back(base + mesh.indices[t]);
+    out.indices.push_back(base + mesh.indices[t + (flip ? 2 : 1)]);
+    out.indices.push_back(base + mesh.indices[t + (flip ? 1 : 2)]);
+  }
+}
+
+// Imports every source; materials are merged by name across files.
+bool import_all(const std::vector<fs::path>& sources, std::vector<SourceModel>& models, Built& b) {
+  models.resize(sources.size());
+  bool ok = true;
+  for (size_t i = 0; i < sources.size(); ++i) {
+    ok &= import_model(sources[i], models[i], b.diags);
+    b.inputs.insert(b.inputs.end(), models[i].inputs.begin(), models[i].inputs.end());
+  }
+  return ok;
+}
+
+// Static-like geometry. A mesh placed by one node is baked into world space and merged per
+// material, split into square tiles on the ground plane so the viewer can cull them. A mesh
+// placed by several nodes stays one mesh in its own space, with an instance per node.
+void build_merged(const std::vector<SourceModel>& models, float tile, bool compress, unsigned jobs,
+                  pack::PackBuilder& pack, Built& b) {
+  MaterialTable materials(b, jobs);
+  std::map<std::string, uint32_t> material_index;
+  std::map<std::tuple<int, int, uint32_t>, Triangles> buckets;  // (tile x, tile z, material)
+  struct Shared {
+    const SourceModel* model;
+    uint32_t mesh, material;
+    std::vector<const SourceNode*> nodes;
+  };
+  std::vector<Shared> shared;
+  float max_step = 0.001f;  // metres
+  {
+    Stage s(b.report, "merge");
+    if (tile <= 0) {
+      // Automatic (a single model).
+      glm::vec3 lo(INFINITY), hi(-INFINITY);
+      for (const SourceModel& m : models)
+        for (const SourceNode& node : m.nodes)
+          for (const glm::vec3& p : m.meshes[node.mesh].positions) {
+            glm::vec3 w = glm::vec3(node.transform * glm::vec4(p, 1.0f));
+            lo = glm::min(lo, w);
+            hi = glm::max(hi, w);
+          }
+      // A model is viewed whole: one tile, so no mesh is cut at tile borders.
+      tile = std::numeric_limits<float>::max();
+      // Units are unknown: positions keep 1/16384 of the model's size, as gltfpack's default.
+      max_step = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, 1e-6f}) / 16383.0f;
+    }
+    for (const SourceModel& m : models) {
+      std::vector<uint32_t> remap(m.materials.size());
+      for (size_t i = 0; i < m.materials.size(); ++i) {
+        auto [it, fresh] = material_index.emplace(m.materials[i].name, 0);
+        if (fresh) it->second = materials.add(m.materials[i]);
+        remap[i] = it->second;
+      }
+      std::vector<std::vector<const SourceNode*>> users(m.meshes.size());
+      for (const SourceNode& node : m.nodes) users[node.mesh].push_back(&node);
+      for (uint32_t mi = 0; mi < m.meshes.size(); ++mi)
+        if (users[mi].size() >= 2) shared.push_back({&m, mi, remap[m.meshes[mi].material], users[mi]});
+      for (const SourceNode& node : m.nodes) {
+        if (users[node.mesh].size() >= 2) continue;
+        Triangles tri;
+        append_node(m, node, glm::mat4(1.0f), tri);
+        const uint32_t mat = remap[m.meshes[node.mesh].material];
+        for (size_t t = 0; t + 2 < tri.indices.size(); t += 3) {
+          glm::vec3 c = (tri.vertices[tri.indices[t]].position + tri.vertices[tri.indices[t + 1]].position +
+                         tri.vertices[tri.indices[t + 2]].position) / 3.0f;
+          const int tx = int(std::clamp(std::floor(c.x / tile), -1e6f, 1e6f));
+          const int tz = int(std::clamp(std::floor(c.z / tile), -1e6f, 1e6f));
+          Triangles& dst = buckets[{tx, tz, mat}];
+          if (!tri.has_normals) dst.has_normals = false;
+          for (int k = 0; k < 3; ++k) {
+            dst.indices.push_back(uint32_t(dst.vertices.size()));
+            dst.vertices.push_back(tri.vertices[tri.indices[t + k]]);
+          }
+        }
+      }
+    }
+  }
+  std::vector<std::tuple<int, int, uint32_t>> keys;
+  for (auto& [k, v] : buckets) keys.push_back(k);
+  std::vector<std::vector<ProcessedMesh>> processed(keys.size() + shared.size());
+  {
+    Stage s(b.report, "optimize");
+    parallel_for(processed.size(), jobs, [&](size_t i) {
+      if (i < keys.size()) {
+        processed[i] = split_mesh(process_mesh(std::move(buckets[keys[i]])));
+      } else {
+        const Shared& sh = shared[i - keys.size()];
+        SourceNode local;
+        local.mesh = sh.mesh;
+        Triangles tri;
+        append_node(*sh.model, local, glm::mat4(1.0f), tri);
+        processed[i] = split_mesh(process_mesh(std::move(tri)));
+      }
+    });
+  }
+  std::vector<BatchGroup> groups;
+  std::vector<std::string> mesh_names;
+  std::map<std::pair<int, int>, uint32_t> tile_mesh;
+  auto add_groups = [&](std::vector<ProcessedMesh>& pieces, uint32_t mesh, uint32_t mat, uint64_t placements) {
+    for (ProcessedMesh& pm : pieces) {
+      if (pm.indices.empty()) continue;
+      b.report.mesh.accumulate(pm.stats);
+      BatchGroup g;
+      g.mesh = mesh;
+      g.material = mat;
+      g.vertices = std::move(pm.vertices);
+      g.lods.push_back(Lod{std::move(pm.indices), 0.0f, false});
+      groups.push_back(std::move(g));
+    }
+    (void)placements;
+  };
+  for (size_t i = 0; i < keys.size(); ++i) {
+    auto [tx, tz, mat] = keys[i];
+    auto [it, fresh] = tile_mesh.emplace(std::pair{tx, tz}, uint32_t(mesh_names.size()));
+    if (fresh) mesh_names.push_back("tile_" + std::to_string(tx) + "_" + std::to_string(tz));
+    add_groups(processed[i], it->second, mat, 1);
+  }
+  std::vector<pack::Instance> instances;
+  for (size_t k = 0; k < shared.size(); ++k) {
+    std::vector<ProcessedMesh>& pieces = processed[keys.size() + k];
+    if (pieces.empty() || pieces[0].indices.empty()) continue;
+    const Shared& sh = shared[k];
+    const uint32_t mesh = uint32_t(mesh_names.size());
+    const std::string& name = sh.model->meshes[sh.mesh].name;
+    mesh_names.push_back(name.empty() ? "mesh" + std::to_string(mesh) : name);
+    glm::vec3 lo(INFINITY), hi(-INFINITY);
+    for (const ProcessedMesh& pm : pieces)
+      for (const Vertex& v : pm.vertices) {
+        lo = glm::min(lo, v.position);
+        hi = glm::max(hi, v.position);
+      }
+    for (const SourceNode* node : sh.nodes) {
+      pack::Instance in{};
+      in.mesh = mesh;
+      const glm::mat4& m = node->transform;
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 4; ++c) in.transform[r * 4 + c] = m[c][r];
+      glm::vec3 blo(INFINITY), bhi(-INFINITY);
+      for (int corner = 0; corner < 8; ++corner) {
+        glm::vec3 c((corner & 1) ? hi.x : lo.x, (corner & 2) ? hi.y : lo.y, (corner & 4) ? hi.z : lo.z);
+        glm::vec3 w = glm::vec3(m * glm::vec4(c, 1.0f));
+        blo = glm::min(blo, w);
+        bhi = glm::max(bhi, w);
+      }
+      for (int c = 0; c < 3; ++c) {
+        in.bounds.min[c] = blo[c];
+        in.bounds.max[c] = bhi[c];
+      }
+      instances.push_back(in);
+    }
+    add_groups(pieces, mesh, sh.material, sh.nodes.size());
+  }
+  {
+    Stage s(b.report, "encode");
+    b.report.geometry = write_geometry(pack, std::move(groups), mesh_names, compress, max_step);
+    if (!instances.empty()) pack.add_table<pack::Instance>(instances);
+    b.report.instances = instances.size();
+    // Triangles drawn, counting every placement, for comparison with the source.
+  }
+  Stage s(b.report, "textures");
+  materials.write(pack);
+}
+
+void finish(pack::PackBuilder& pack, Built& b) {
+  Stage s(b.report, "validate");
+  b.bytes = pack.serialize();
+  auto check = pack::Pack::from_bytes(b.bytes);
+  if (!check) {
+    // The cooker produced a pack its own reader refuses: a bug, reported as one.
+    b.diags.error(b.report.file, 0, "internal error: the cooked pack does not validate: " + check.error().describe());
+    b.ok = false;
+    return;
+  }
+  b.report.bytes = b.bytes.size();
+  b.report.content_hash = check->header().content_hash;
+}
+
+Built build_static(const std::vector<fs::path>& sources, const CookSettings& st, pack::PackKind kind,
+                   const std::string& file, float tile) {
+  Built b;
+  b.report.file = file;
+  std::vector<SourceModel> models;
+  {
+    Stage s(b.report, "import");
+    if (!import_all(sources, models, b)) {
+      b.ok = false;
+      return b;
+    }
+  }
+  pack::PackBuilder pack(kind);
+  build_merged(models, tile, st.compress, st.jobs, pack, b);
+  finish(pack, b);
+  return b;
+}
+
+float wind_phase_of(glm::vec3 p) {
+  // Deterministic, spatially uncorrelated phase: neighbouring trees do not sway in step.
+  uint32_t h = uint32_t(int32_t(std::floor(p.x * 10))) * 73856093u ^ uint32_t(int32_t(std::floor(p.z * 10))) * 19349663u;
+  h ^= h >> 13;
+  h *= 0x5bd1e995u;
+  h ^= h >> 15;
+  return float(h % 10000) / 10000.0f * 6.2831853f;
+}
+
+Built build_trees(const SceneDesc& scene, const CookSettings& st) {
+  Built b;
+  b.report.file = "trees.mpk";
+  pack::PackBuilder pack(pack::PackKind::Trees);
+  MaterialTable materials(b, st.jobs);
+  std::map<std::string, uint32_t> material_index;
+  std::vector<BatchGroup> groups;
+  std::vector<std::string> names;
+  std::vector<std::vector<ProcessedMesh>> per_proto(scene.prototypes.size());
+  std::vector<std::vector<uint32_t>> proto_materials(scene.prototypes.size());
+  {
+    Stage s(b.report, "import");
+    std::map<fs::path, SourceModel> cache;
+    for (size_t p = 0; p < scene.prototypes.size(); ++p) {
+      const TreePrototypeDesc& proto = scene.prototypes[p];
+      auto it = cache.find(proto.source);
+      if (it == cache.end()) {
+        SourceModel m;
+        if (!import_model(proto.source, m, b.diags)) {
+          b.ok = false;
+          return b;
+        }
+        b.inputs.insert(b.inputs.end(), m.inputs.begin(), m.inputs.end());
+        it = cache.emplace(proto.source, std::move(m)).first;
+      }
+      const SourceModel& m = it->second;
+      std::map<uint32_t, Triangles> by_material;
+      std::set<std::string> found;
+      for (const SourceNode& node : m.nodes) {
+        const std::string& obj = node.name.empty() ? m.meshes[node.mesh].name : node.name;
+        if (!proto.objects.empty() &&
+            std::find(proto.objects.begin(), proto.objects.end(), obj) == proto.objects.end())
+          continue;
+        found.insert(obj);
+        const SourceMaterial& sm = m.materials[m.meshes[node.mesh].material];
+        auto [mi, fresh] = material_index.emplace(proto.source.string() + "|" + sm.name, 0);
+        if (fresh) mi->second = materials.add(sm);
+        append_node(m, node, glm::mat4(1.0f), by_material[mi->second]);
+      }
+      for (const std::string& o : proto.objects)
+        if (!found.count(o))
+          b.diags.error(scene.file.string(), 0,
+                        "tree prototype '" + proto.name + "': object '" + o + "' is not in " + proto.source.string());
+      if (by_material.empty()) {
+        b.diags.error(scene.file.string(), 0, "tree prototype '" + proto.name + "' has no triangles");
+        b.ok = false;
+        continue;
+      }
+      for (auto& [mat, tri] : by_material) {
+        per_proto[p].push_back(process_mesh(std::move(tri)));
+        proto_materials[p].push_back(mat);
+      }
+    }
+    if (b.diags.has_errors()) b.ok = false;
+    if (!b.ok) return b;
+  }
+  {
+    Stage s(b.report, "lod");
+    // Tree prototypes are small; each must fit 16-bit indices with its LODs sharing vertices.
+    std::vector<std::vector<BatchGroup>> out(scene.prototypes.size());
+    parallel_for(scene.prototypes.size(), st.jobs, [&](size_t p) {
+      for (size_t k = 0; k < per_proto[p].size(); ++k) {
+        ProcessedMesh& pm = per_proto[p][k];
+        BatchGroup g;
+        g.mesh = uint32_t(p);
+        g.material = proto_materials[p][k];
+        Lod l1 = simplify_lod(pm, 0.5f, 0.02f);
+        Lod l2 = simplify_lod(pm, 0.2f, 0.08f);
+        g.lods.push_back(Lod{pm.indices, 0.0f, false});
+        g.lods.push_back(std::move(l1));
+        g.lods.push_back(std::move(l2));
+        g.vertices = pm.vertices;
+        out[p].push_back(std::move(g));
+      }
+    });
+    for (size_t p = 0; p < scene.prototypes.size(); ++p) {
+      names.push_back(scene.prototypes[p].name);
+      std::vector<LodReport> lr(3);
+      for (size_t k = 0; k < out[p].size(); ++k) {
+        b.report.mesh.accumulate(per_proto[p][k].stats);
+        for (uint32_t l = 0; l < 3; ++l) {
+          lr[l].lod = l;
+          lr[l].triangles += out[p][k].lods[l].indices.size() / 3;
+          lr[l].error = std::max(lr[l].error, out[p][k].lods[l].error);
+          lr[l].sloppy |= out[p][k].lods[l].sloppy;
+        }
+        groups.push_back(std::move(out[p][k]));
+      }
+      b.report.lods[scene.prototypes[p].name] = lr;
+    }
+  }
+  {
+    Stage s(b.report, "encode");
+    b.report.geometry = write_geometry(pack, std::move(groups), names, st.compress);
+  }
+  {
+    Stage s(b.report, "instances");
+    // World bounds of each instance: the prototype's box, transformed.
+    std::vector<glm::vec3> lo(scene.prototypes.size(), glm::vec3(INFINITY)), hi(scene.prototypes.size(), glm::vec3(-INFINITY));
+    for (size_t p = 0; p < per_proto.size(); ++p)
+      for (const ProcessedMesh& pm : per_proto[p])
+        for (const Vertex& v : pm.vertices) {
+          lo[p] = glm::min(lo[p], v.position);
+          hi[p] = glm::max(hi[p], v.position);
+        }
+    std::vector<pack::Instance> rows;
+    for (const TreeInstanceDesc& t : scene.trees) {
+      pack::Instance in{};
+      in.mesh = t.prototype;
+      const glm::mat4 m = glm::translate(glm::mat4(1.0f), t.position) * glm::mat4_cast(t.rotation) *
+                          glm::scale(glm::mat4(1.0f), t.scale);
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 4; ++c) in.transform[r * 4 + c] = m[c][r];
+      glm::vec3 blo(INFINITY), bhi(-INFINITY);
+      for (int corner = 0; corner < 8; ++corner) {
+        glm::vec3 c((corner & 1) ? hi[t.prototype].x : lo[t.prototype].x, (corner & 2) ? hi[t.prototype].y : lo[t.prototype].y,
+                    (corner & 4) ? hi[t.prototype].z : lo[t.prototype].z);
+        glm::vec3 w = glm::vec3(m * glm::vec4(c, 1.0f));
+        blo = glm::min(blo, w);
+        bhi = glm::max(bhi, w);
+      }
+      for (int c = 0; c < 3; ++c) {
+        in.bounds.min[c] = blo[c];
+        in.bounds.max[c] = bhi[c];
+      }
+      in.params[0] = t.wind_phase ? *t.wind_phase : wind_phase_of(t.position);
+      in.params[1] = 1.0f;
+      rows.push_back(in);
+    }
+    pack.add_table<pack::Instance>(rows);
+    b.report.instances = rows.size();
+  }
+  {
+    Stage s(b.report, "textures");
+    materials.write(pack);
+  }
+  finish(pack, b);
+  return b;
+}
+
+Built build_balloon(const SceneDesc& scene, const CookSettings& st) {
+  Built b;
+  b.report.file = "balloon.mpk";
+  std::vector<SourceModel> models;
+  {
+    Stage s(b.report, "import");
+    if (!import_all(scene.balloon_sources, models, b)) {
+      b.ok = false;
+      return b;
+    }
+  }
+  pack::PackBuilder pack(pack::PackKind::Balloon);
+  // One tile for the whole balloon: it moves as one.
+  build_merged(models, 1e6f, st.compress, st.jobs, pack, b);
+  std::vector<pack::PathSample> samples;
+  for (const PathSampleDesc& d : scene.balloon_path) {
+    pack::PathSample s{};
+    for (int c = 0; c < 3; ++c) s.position[c] = d.position[c];
+    s.rotation[0] = d.rotation.x;
+    s.rotation[1] = d.rotation.y;
+    s.rotation[2] = d.rotation.z;
+    s.rotation[3] = d.rotation.w;
+    samples.push_back(s);
+  }
+  pack::AnimationPath path{pack.add_string("balloon"), 0, uint32_t(samples.size()), scene.balloon_sample_rate,
+                           scene.balloon_loops ? pack::kPathLoops : 0u, 0, {0, 0}};
+  pack.add_row(path);
+  pack.add_table<pack::PathSample>(samples);
+  b.report.path_samples = samples.size();
+  finish(pack, b);
+  return b;
+}
+
+// ---- Scene pack ----------------------------------------------------------------------------
+
+glm::vec3 catmull_rom(const glm::vec3& p0, const glm::vec3& p1, const glm::vec3& p2, const glm::vec3& p3, float t) {
+  const float t2 = t * t, t3 = t2 * t;
+  return 0.5f * ((2.0f * p1) + (-p0 + p2) * t + (2.0f * p0 - 5.0f * p1 + 4.0f * p2 - p3) * t2 +
+                 (-p0 + 3.0f * p1 - 3.0f * p2 + p3) * t3);
+}
+
+}  // namespace
+
+// Smooth path through the waypoints (Catmull-Rom), resampled at equal arc length so the
+// camera moves at a constant speed.
+std::vector<pack::TourSample> bake_tour(const std::vector<WaypointDesc>& wps, float speed, float spacing) {
+  std::vector<pack::TourSample> out;
+  if (wps.size() < 2) return out;
+  struct Dense {
+    glm::vec3 p, t;
+    float s;
+  };
+  std::vector<Dense> dense;
+  const int steps = 64;
+  const size_t n = wps.size();
+  auto at = [&](long i) { return wps[size_t(std::clamp<long>(i, 0, long(n) - 1))]; };
+  float s = 0;
+  for (size_t seg = 0; seg + 1 < n; ++seg) {
+    for (int k = (seg == 0 ? 0 : 1); k <= steps; ++k) {
+      const float t = float(k) / steps;
+      const long i = long(seg);
+      glm::vec3 p = catmull_rom(at(i - 1).position, at(i).position, at(i + 1).position, at(i + 2).position, t);
+      glm::vec3 tg = catmull_rom(at(i - 1).target, at(i).target, at(i + 1).target, at(i + 2).target, t);
+      if (!dense.empty()) s += glm::length(p - dense.back().p);
+      dense.push_back({p, tg, s});
+    }
+  }
+  const float total = s;
+  size_t j = 0;
+  for (float d = 0;; d += spacing) {
+    d = std::min(d, total);
+    while (j + 1 < dense.size() && dense[j + 1].s < d) ++j;
+    const Dense& a = dense[j];
+    const Dense& b = dense[std::min(j + 1, dense.size() - 1)];
+    const float f = b.s > a.s ? (d - a.s) / (b.s - a.s) : 0.0f;
+    pack::TourSample ts{};
+    const glm::vec3 p = glm::mix(a.p, b.p, f), tg = glm::mix(a.t, b.t, f);
+    for (int c = 0; c < 3; ++c) {
+      ts.position[c] = p[c];
+      ts.target[c] = tg[c];
+    }
+    ts.arc_length = d;
+    ts.time = d / speed;
+    out.push_back(ts);
+    if (d >= total) break;
+  }
+  return out;
+}
+
+namespace {
+
+Built build_scene_pack(const SceneDesc& scene, const std::vector<PackReport>& others, const CookSettings& st) {
+  Built b;
+  b.report.file = "scene.mpk";
+  pack::PackBuilder pack(pack::PackKind::Scene);
+  {
+    Stage s(b.report, "lights");
+    std::vector<pack::Light> lights;
+    for (const LightDesc& d : scene.lights) {
+      pack::Light l{};
+      l.name = pack.add_string(d.name);
+      l.type = uint8_t(d.type);
+      for (int c = 0; c < 3; ++c) {
+        l.color[c] = d.color[c];
+        l.position[c] = d.position[c];
+      }
+      const glm::vec3 dir = glm::length(d.direction) > 0 ? glm::normalize(d.direction) : glm::vec3(0, -1, 0);
+      for (int c = 0; c < 3; ++c) l.direction[c] = dir[c];
+      l.intensity = d.intensity;
+      l.range = d.range;
+      l.inner_cone = std::cos(glm::radians(d.inner_cone_deg));
+      l.outer_cone = std::cos(glm::radians(d.outer_cone_deg));
+      lights.push_back(l);
+    }
+    if (!lights.empty()) pack.add_table<pack::Light>(lights);
+    b.report.lights = lights.size();
+  }
+  {
+    Stage s(b.report, "tour");
+    // Half-metre spacing, coarser for very long tours (a model in millimetres).
+    float length = 0;
+    for (size_t i = 1; i < scene.tour.size(); ++i) length += glm::length(scene.tour[i].position - scene.tour[i - 1].position);
+    auto tour = bake_tour(scene.tour, scene.tour_speed, std::max(0.5f, length / 2000.0f));
+    if (!tour.empty()) pack.add_table<pack::TourSample>(tour);
+    b.report.tour_samples = tour.size();
+  }
+  std::vector<CookedTexture> textures;
+  pack::Sky sky{};
+  sky.day_cubemap = sky.night_cubemap = pack::kNone;
+  {
+    Stage s(b.report, "sky");
+    for (int which = 0; which < 2; ++which) {
+      const auto& faces = which == 0 ? scene.sky_day : scene.sky_night;
+      if (!faces) continue;
+      std::array<TextureRef, 6> refs;
+      for (int f = 0; f < 6; ++f) {
+        refs[f].path = (*faces)[f];
+        refs[f].named_in = scene.file.string();
+        b.inputs.push_back((*faces)[f]);
+      }
+      CookedTexture cube;
+      if (cook_cubemap(which == 0 ? "sky_day" : "sky_night", refs, 1024, cube, b.diags)) {
+        (which == 0 ? sky.day_cubemap : sky.night_cubemap) = uint32_t(textures.size());
+        textures.push_back(std::move(cube));
+      } else {
+        b.diags.warn(scene.file.string(), 0, std::string(which == 0 ? "day" : "night") +
+                                                  " sky could not be cooked; the viewer draws a plain gradient");
+      }
+    }
+    for (int c = 0; c < 3; ++c) {
+      sky.day_ambient[c] = scene.day_ambient[c];
+      sky.night_ambient[c] = scene.night_ambient[c];
+      sky.night_sun_color[c] = scene.moon_color[c];
+    }
+    if (!textures.empty()) write_textures(pack, textures);
+    pack.add_row(sky);
+    b.report.textures = uint32_t(textures.size());
+    for (const auto& t : textures) b.report.texture_bytes += t.bytes();
+  }
+  pack::SceneSettings set{};
+  for (int c = 0; c < 3; ++c) {
+    set.camera_position[c] = scene.camera_position[c];
+    set.camera_target[c] = scene.camera_target[c];
+    set.fog_color[c] = scene.fog_color[c];
+  }
+  set.fov_y_degrees = scene.fov_y;
+  set.near_plane = scene.near_plane;
+  set.far_plane = scene.far_plane;
+  set.move_speed = scene.move_speed;
+  set.fog_density = scene.fog_density;
+  set.fog_density_step = scene.fog_density_step;
+  set.fog_enabled = scene.fog_enabled;
+  set.rain_enabled = scene.rain_enabled;
+  set.rain_drop_count = scene.rain_drops;
+  set.rain_speed = scene.rain_speed;
+  set.rain_radius = scene.rain_radius;
+  set.tour_speed = scene.tour_speed;
+  set.start_at_night = scene.start_at_night;
+  pack.add_row(set);
+
+  std::vector<pack::PackRef> refs;
+  for (const PackReport& r : others) {
+    pack::PackRef ref{};
+    ref.file = pack.add_string(r.file);
+    ref.kind = uint16_t(r.file == "static.mpk"    ? pack::PackKind::Static
+                        : r.file == "trees.mpk"   ? pack::PackKind::Trees
+                        : r.file == "balloon.mpk" ? pack::PackKind::Balloon
+                                                  : pack::PackKind::Model);
+    ref.content_hash = r.content_hash;
+    ref.file_size = r.bytes;
+    refs.push_back(ref);
+  }
+  pack.add_table<pack::PackRef>(refs);
+  (void)st;
+  finish(pack, b);
+  return b;
+}
+
+// A scene for one model: a sun, a camera that frames it and a tour that circles it.
+SceneDesc scene_for_model(const Built& model_pack, const std::vector<uint8_t>& bytes) {
+  SceneDesc d;
+  glm::vec3 lo(0), hi(0);
+  if (auto p = pack::Pack::from_bytes(bytes); p.ok()) {
+    lo = glm::vec3(INFINITY);
+    hi = glm::vec3(-INFINITY);
+    for (const pack::Mesh& m : p->table<pack::Mesh>())
+      for (int c = 0; c < 3; ++c) {
+        lo[c] = std::min(lo[c], m.bounds.min[c]);
+        hi[c] = std::max(hi[c], m.bounds.max[c]);
+      }
+  }
+  (void)model_pack;
+  const glm::vec3 center = 0.5f * (lo + hi);
+  const float radius = std::max(0.5f * glm::length(hi - lo), 0.01f);
+  const float dist = radius / std::tan(glm::radians(30.0f)) * 1.1f;
+  d.camera_position = center + glm::vec3(0.6f, 0.35f, 0.75f) * (dist / glm::length(glm::vec3(0.6f, 0.35f, 0.75f)));
+  d.camera_target = center;
+  d.near_plane = std::max(dist * 0.002f, 1e-4f);
+  d.far_plane = dist * 20.0f;
+  d.move_speed = radius;
+  d.tour_speed = radius * 0.5f;
+  d.fog_density = 0.5f / (dist * 4.0f);
+  d.fog_density_step = d.fog_density * 0.25f;
+  for (int i = 0; i <= 8; ++i) {
+    const float a = float(i) / 8.0f * 6.2831853f;
+    d.tour.push_back({center + glm::vec3(std::cos(a) * dist, radius * 0.5f, std::sin(a) * dist), center});
+  }
+  LightDesc sun;
+  sun.name = "Sun";
+  sun.type = pack::LightType::Directional;
+  sun.color = glm::vec3(1.0f, 0.96f, 0.88f);
+  sun.intensity = 3.0f;
+  sun.direction = glm::normalize(glm::vec3(-0.4f, -0.8f, -0.45f));
+  d.lights.push_back(sun);
+  return d;
+}
+
+// ---- The incremental cache -----------------------------------------------------------------
+
+struct CacheEntry {
+  std::string key;
+  std::string pack_hash;
+  std::vector<std::pair<std::string, std::string>> inputs;  // path, content hash ("" if missing)
+};
+
+const char* kCacheFile = ".meadow-cook-cache.json";
+
+std::map<std::string, CacheEntry> load_cache(const fs::path& dir) {
+  std::map<std::string, CacheEntry> out;
+  std::ifstream f(dir / kCacheFile);
+  if (!f) return out;
+  try {
+    json j = json::parse(f);
+    if (j.value("cooker", "") != cooker_version()) return out;
+    for (auto& [name, e] : j.at("packs").items()) {
+      CacheEntry c;
+      c.key = e.at("key").get<std::string>();
+      c.pack_hash = e.at("pack_hash").get<std::string>();
+      for (auto& in : e.at("inputs")) c.inputs.emplace_back(in.at(0).get<std::string>(), in.at(1).get<std::string>());
+      out[name] = c;
+    }
+  } catch (const std::exception&) {
+    out.clear();  // a damaged cache only costs a full cook
+  }
+  return out;
+}
+
+std::vector<std::pair<std::string, std::string>> hash_inputs(std::vector<fs::path> files) {
+  std::sort(files.begin(), files.end());
+  files.erase(std::unique(files.begin(), files.end()), files.end());
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const fs::path& f : files) {
+    bool exists = false;
+    uint64_t h = hash_file(f, exists);
+    out.emplace_back(f.string(), exists ? hex(h) : "");
+  }
+  return out;
+}
+
+bool up_to_date(const CacheEntry& e, const std::string& key, const fs::path& pack_path) {
+  if (e.key != key) return false;
+  bool exists = false;
+  std::ifstream f(pack_path, std::ios::binary);
+  if (!f) return false;
+  pack::FileHeader h{};
+  if (!f.read(reinterpret_cast<char*>(&h), sizeof h)) return false;
+  if (hex(h.content_hash) != e.pack_hash) return false;
+  for (const auto& [path, hash] : e.inputs) {
+    uint64_t now = hash_file(path, exists);
+    if ((exists ? hex(now) : "") != hash) return false;
+  }
+  return true;
+}
+
+std::string key_of(const std::string& what, const json& desc, const CookSettings& st) {
+  json k = {{"cooker", cooker_version()}, {"format", pack::kFormatVersion}, {"pack", what}, {"desc", desc},
+            {"compress", st.compress}, {"tile", st.static_tile_size}};
+  const std::string s = k.dump();
+  return hex(pack::hash_bytes({reinterpret_cast<const uint8_t*>(s.data()), s.size()}));
+}
+
+}  // namespace
+
+CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
+  const auto t0 = Clock::now();
+  CookResult result;
+  auto finish_with = [&](CookResult::Status s) {
+    result.status = s;
+    result.seconds = since(t0);
+    return result;
+  };
+
+  std::string ext = st.input.extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  const bool model_mode = ext != ".json";
+
+  SceneDesc scene;
+  if (!model_mode && !parse_scene(st.input, scene, result.diags)) return finish_with(CookResult::Status::BadInput);
+
+  std::error_code ec;
+  fs::create_directories(st.out_dir, ec);
+  if (ec || !fs::is_directory(st.out_dir, ec)) {
+    result.diags.error(st.out_dir.string(), 0, "cannot create output folder: " + ec.message());
+    return finish_with(CookResult::Status::OutputError);
+  }
+  auto cache = st.force ? std::map<std::string, CacheEntry>{} : load_cache(st.out_dir);
+  std::map<std::string, CacheEntry> next_cache;
+
+  // The geometry packs, described so that they can be keyed and built independently.
+  struct Job {
+    std::string file;
+    std::string key;
+    std::function<Built()> build;
+  };
+  std::vector<Job> jobs;
+  if (model_mode) {
+    json desc = {{"model", fs::absolute(st.input).lexically_normal().string()}};
+    jobs.push_back({"model.mpk", key_of("model", desc, st),
+                    [&] { return build_static({st.input}, st, pack::PackKind::Model, "model.mpk", 0.0f); }});
+  } else {
+    jobs.push_back({"static.mpk", key_of("static", scene.static_json, st),
+                    [&] { return build_static(scene.static_sources, st, pack::PackKind::Static, "static.mpk", st.static_tile_size); }});
+    if (!scene.prototypes.empty())
+      jobs.push_back({"trees.mpk", key_of("trees", scene.trees_json, st), [&] { return build_trees(scene, st); }});
+    if (!scene.balloon_sources.empty())
+      jobs.push_back({"balloon.mpk", key_of("balloon", scene.balloon_json, st), [&] { return build_balloon(scene, st); }});
+  }
+
+  std::vector<Built> built(jobs.size());
+  std::vector<bool> skip(jobs.size(), false);
+  for (size_t i = 0; i < jobs.size(); ++i) {
+    auto it = cache.find(jobs[i].file);
+    skip[i] = it != cache.end() && up_to_date(it->second, jobs[i].key, st.out_dir / jobs[i].file);
+  }
+  // Packs in parallel; each pack also spreads its own work over the jobs.
+  parallel_for(jobs.size(), std::max(1u, std::min<unsigned>(st.jobs, unsigned(jobs.size()))), [&](size_t i) {
+    if (skip[i]) return;
+    built[i] = jobs[i].build();
+  });
+
+  bool ok = true;
+  std::vector<PackReport> geometry_reports;
+  for (size_t i = 0; i < jobs.size(); ++i) {
+    if (skip[i]) {
+      const CacheEntry& e = cache[jobs[i].file];
+      PackReport r;
+      r.file = jobs[i].file;
+      r.cooked = false;
+      r.content_hash = std::stoull(e.pack_hash, nullptr, 16);
+      r.bytes = fs::file_size(st.out_dir / r.file, ec);
+      next_cache[r.file] = e;
+      geometry_reports.push_back(r);
+      continue;
+    }
+    result.diags.append(built[i].diags);
+    ok &= built[i].ok && !built[i].diags.has_errors();
+    built[i].report.cooked = true;
+    geometry_reports.push_back(built[i].report);
+    result.inputs.insert(result.inputs.end(), built[i].inputs.begin(), built[i].inputs.end());
+  }
+  if (!ok) return finish_with(CookResult::Status::BadInput);
+
+  // The scene pack names the others by content hash, so it is keyed on them too.
+  if (model_mode) {
+    for (size_t i = 0; i < jobs.size(); ++i)
+      if (skip[i]) {
+        std::ifstream f(st.out_dir / jobs[i].file, std::ios::binary);
+        built[i].bytes.assign(std::istreambuf_iterator<char>(f), {});
+      }
+    scene = scene_for_model(built[0], built[0].bytes);
+    scene.file = st.input;
+  }
+  json scene_desc = model_mode ? json{{"model", "orbit"}} : scene.scene_json;
+  json hashes = json::array();
+  for (const PackReport& r : geometry_reports) hashes.push_back({r.file, hex(r.content_hash)});
+  const std::string scene_key = key_of("scene", {{"desc", scene_desc}, {"packs", hashes}}, st);
+  Built scene_built;
+  bool scene_skip = false;
+  if (auto it = cache.find("scene.mpk"); it != cache.end())
+    scene_skip = up_to_date(it->second, scene_key, st.out_dir / "scene.mpk");
+  if (!scene_skip) {
+    scene_built = build_scene_pack(scene, geometry_reports, st);
+    result.diags.append(scene_built.diags);
+    if (!scene_built.ok || scene_built.diags.has_errors()) return finish_with(CookResult::Status::BadInput);
+    scene_built.report.cooked = true;
+    result.inputs.insert(result.inputs.end(), scene_built.inputs.begin(), scene_built.inputs.end());
+  } else {
+    scene_built.report.file = "scene.mpk";
+    scene_built.report.content_hash = std::stoull(cache["scene.mpk"].pack_hash, nullptr, 16);
+    scene_built.report.bytes = fs::file_size(st.out_dir / "scene.mpk", ec);
+    next_cache["scene.mpk"] = cache["scene.mpk"];
+  }
+  if (!model_mode) result.inputs.push_back(st.input);
+
+  // Everything is built and valid: write, each pack atomically, the scene pack last so that a
+  // viewer never sees a scene naming packs that are not there yet.
+  auto write_one = [&](const Built& b, const std::string& key, const std::vector<fs::path>& inputs) {
+    if (pack::Status s = pack::write_file_atomic(st.out_dir / b.report.file, b.bytes); !s) {
+      result.diags.error((st.out_dir / b.report.file).string(), 0, s.error().message);
+      return false;
+    }
+    std::vector<fs::path> in = inputs;
+    if (!model_mode) in.push_back(st.input);
+    next_cache[b.report.file] = CacheEntry{key, hex(b.report.content_hash), hash_inputs(in)};
+    return true;
+  };
+  for (size_t i = 0; i < jobs.size(); ++i) {
+    if (skip[i]) continue;
+    if (!write_one(built[i], jobs[i].key, built[i].inputs)) return finish_with(CookResult::Status::OutputError);
+  }
+  if (!scene_skip && !write_one(scene_built, scene_key, scene_built.inputs))
+    return finish_with(CookResult::Status::OutputError);
+
+  json cj = {{"cooker", cooker_version()}, {"packs", json::object()}};
+  for (const auto& [name, e] : next_cache) {
+    json in = json::array();
+    for (const auto& [p, h] : e.inputs) in.push_back({p, h});
+    cj["packs"][name] = {{"key", e.key}, {"pack_hash", e.pack_hash}, {"inputs", in}};
+  }
+  const std::string cache_text = cj.dump(1);
+  if (pack::Status s = pack::write_file_atomic(st.out_dir / kCacheFile,
+                                               {reinterpret_cast<const uint8_t*>(cache_text.data()), cache_text.size()});
+      !s) {
+    result.diags.warn((st.out_dir / kCacheFile).string(), 0, "cannot write the cook cache: " + s.error().message);
+  }
+
+  for (const PackReport& r : geometry_reports) result.packs.push_back(r);
+  result.packs.push_back(scene_built.report);
+  if (on_pack)
+    for (const PackReport& r : result.packs) on_pack(r);
+  return finish_with(CookResult::Status::Ok);
+}
+
+std::string report_json(const CookSettings& st, const CookResult& r) {
+  json j;
+  j["cooker"] = cooker_version();
+  j["input"] = st.input.string();
+  j["output"] = st.out_dir.string();
+  j["seconds"] = r.seconds;
+  j["status"] = r.status == CookResult::Status::Ok ? "ok" : r.status == CookResult::Status::BadInput ? "bad-input" : "output-error";
+  json diags = json::array();
+  for (const Diagnostic& d : r.diags.items()) diags.push_back(d.format());
+  j["diagnostics"] = diags;
+  json packs = json::array();
+  for (const PackReport& p : r.packs) {
+    json pj;
+    pj["file"] = p.file;
+    pj["cooked"] = p.cooked;
+    pj["bytes"] = p.bytes;
+    pj["content_hash"] = hex(p.content_hash);
+    if (p.cooked) {
+      const GeometryStats& g = p.geometry;
+      pj["vertices"] = g.vertices;
+      pj["triangles"] = g.triangles;
+      pj["batches"] = g.batches;
+      pj["vertex_bytes"] = g.vertex_bytes;
+      pj["index_bytes"] = g.index_bytes;
+      pj["bytes_per_vertex"] = g.vertices ? double(g.vertex_bytes) / double(g.vertices) : 0.0;
+      pj["bytes_per_triangle"] = g.triangles ? double(g.index_bytes) / double(g.triangles) : 0.0;
+      pj["quantized_positions"] = g.quantized_positions;
+      pj["index_size"] = g.index32 ? 4 : 2;
+      pj["acmr"] = {{"before", p.mesh.acmr_before}, {"after", p.mesh.acmr_after}};
+      pj["atvr"] = {{"before", p.mesh.atvr_before}, {"after", p.mesh.atvr_after}};
+      pj["overdraw"] = {{"before", p.mesh.overdraw_before}, {"after", p.mesh.overdraw_after}};
+      pj["welded"] = {{"corners", p.mesh.corners}, {"vertices", p.mesh.vertices}};
+      pj["textures"] = p.textures;
+      pj["texture_bytes"] = p.texture_bytes;
+      pj["instances"] = p.instances;
+      pj["lights"] = p.lights;
+      pj["tour_samples"] = p.tour_samples;
+      pj["path_samples"] = p.path_samples;
+      json lods = json::object();
+      for (const auto& [name, ls] : p.lods) {
+        json a = json::array();
+        for (const LodReport& l : ls)
+          a.push_back({{"lod", l.lod}, {"triangles", l.triangles}, {"error", l.error}, {"sloppy", l.sloppy}});
+        lods[name] = a;
+      }
+      if (!p.lods.empty()) pj["lods"] = lods;
+      pj["notes"] = p.notes;
+      json stages = json::object();
+      for (const auto& [name, sec] : p.stage_seconds) stages[name] = sec;
+      pj["stage_seconds"] = stages;
+    }
+    packs.push_back(pj);
+  }
+  j["packs"] = packs;
+  return j.dump(2);
+}
+
+}  // namespace meadow::cook

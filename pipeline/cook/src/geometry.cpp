@@ -1,0 +1,402 @@
+#include "meadow/cook/geometry.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <meshoptimizer.h>
+#include <numeric>
+
+namespace meadow::cook {
+
+namespace {
+
+// Bits that keep a quantization step at or below `step` over `extent`, between lo and 16.
+// Fewer bits leave the high bits of each 16-bit value nearly constant from vertex to vertex,
+// which the meshopt vertex codec (byte-wise deltas) stores almost for free.
+int bits_for(float extent, float step, int lo) {
+  int bits = lo;
+  while (bits < 16 && extent / float((1 << bits) - 1) > step) ++bits;
+  return bits;
+}
+
+// A value in [0, 1] on the low `bits` bits of a 16-bit unorm.
+uint16_t quantize(float t, int bits) {
+  const uint32_t maxq = (1u << bits) - 1;
+  return uint16_t(std::lround(std::clamp(t, 0.0f, 1.0f) * float(maxq)));
+}
+
+// The scale that turns a `bits`-bit value stored by quantize(), read as a unorm16, back into
+// `extent`: the decode is always offset + scale * q / 65535.
+float dequant_scale(float extent, int bits) { return extent * 65535.0f / float((1u << bits) - 1); }
+
+void compute_normals(std::vector<Vertex>& v, const std::vector<uint32_t>& idx) {
+  // Weld by position only, so faces that share a corner share its normal.
+  std::vector<uint32_t> remap(v.size());
+  size_t unique = meshopt_generateVertexRemap(remap.data(), idx.data(), idx.size(), v.data(),
+                                              v.size(), sizeof(glm::vec3) /* position prefix */);
+  (void)unique;
+  std::vector<glm::vec3> acc(v.size(), glm::vec3(0));
+  for (size_t t = 0; t + 2 < idx.size(); t += 3) {
+    const glm::vec3 &a = v[idx[t]].position, &b = v[idx[t + 1]].position, &c = v[idx[t + 2]].position;
+    glm::vec3 n = glm::cross(b - a, c - a);  // length = twice the area: area weighting
+    for (int k = 0; k < 3; ++k) acc[remap[idx[t + k]]] += n;
+  }
+  for (size_t i = 0; i < v.size(); ++i) {
+    glm::vec3 n = acc[remap[i]];
+    float len = glm::length(n);
+    v[i].normal = len > 1e-20f ? n / len : glm::vec3(0, 1, 0);
+  }
+}
+
+MeshStats analyze(const std::vector<uint32_t>& idx, const std::vector<Vertex>& v, bool overdraw) {
+  MeshStats s;
+  if (idx.empty()) return s;
+  auto vc = meshopt_analyzeVertexCache(idx.data(), idx.size(), v.size(), 16, 0, 0);
+  s.acmr_after = vc.acmr;
+  s.atvr_after = vc.atvr;
+  if (overdraw) {
+    auto od = meshopt_analyzeOverdraw(idx.data(), idx.size(), &v[0].position.x, v.size(), sizeof(Vertex));
+    s.overdraw_after = od.overdraw;
+  }
+  return s;
+}
+
+
+int8_t snorm8(float x) { return int8_t(std::lround(std::clamp(x, -1.0f, 1.0f) * 127.0f)); }
+
+void oct_encode(glm::vec3 n, int8_t out[2]) {
+  n /= (std::abs(n.x) + std::abs(n.y) + std::abs(n.z) + 1e-20f);
+  glm::vec2 e(n.x, n.y);
+  if (n.z < 0) {
+    e = glm::vec2((1.0f - std::abs(n.y)) * (n.x >= 0 ? 1.0f : -1.0f),
+                  (1.0f - std::abs(n.x)) * (n.y >= 0 ? 1.0f : -1.0f));
+  }
+  out[0] = snorm8(e.x);
+  out[1] = snorm8(e.y);
+}
+
+}  // namespace
+
+void MeshStats::accumulate(const MeshStats& o) {
+  const double a = double(triangles), b = double(o.triangles), t = a + b;
+  if (t > 0) {
+    acmr_before = (acmr_before * a + o.acmr_before * b) / t;
+    acmr_after = (acmr_after * a + o.acmr_after * b) / t;
+    overdraw_before = (overdraw_before * a + o.overdraw_before * b) / t;
+    overdraw_after = (overdraw_after * a + o.overdraw_after * b) / t;
+  }
+  const double va = double(vertices), vb = double(o.vertices), vt = va + vb;
+  if (vt > 0) {
+    atvr_before = (atvr_before * va + o.atvr_before * vb) / vt;
+    atvr_after = (atvr_after * va + o.atvr_after * vb) / vt;
+  }
+  corners += o.corners;
+  vertices += o.vertices;
+  triangles += o.triangles;
+}
+
+ProcessedMesh process_mesh(Triangles in, const ProcessOptions& options) {
+  ProcessedMesh out;
+  out.stats.corners = in.vertices.size();
+  if (!in.has_normals) compute_normals(in.vertices, in.indices);
+  // Non-finite data would poison every analyzer; such corners become the origin.
+  for (Vertex& v : in.vertices) {
+    if (!std::isfinite(v.position.x + v.position.y + v.position.z)) v.position = glm::vec3(0);
+    if (!std::isfinite(v.normal.x + v.normal.y + v.normal.z) || glm::dot(v.normal, v.normal) < 1e-20f)
+      v.normal = glm::vec3(0, 1, 0);
+    v.normal = glm::normalize(v.normal);
+    if (!std::isfinite(v.uv.x + v.uv.y)) v.uv = glm::vec2(0);
+  }
+
+  // Weld.
+  std::vector<uint32_t> remap(in.vertices.size());
+  const size_t unique = meshopt_generateVertexRemap(remap.data(), in.indices.data(), in.indices.size(),
+                                                    in.vertices.data(), in.vertices.size(), sizeof(Vertex));
+  out.vertices.resize(unique);
+  meshopt_remapVertexBuffer(out.vertices.data(), in.vertices.data(), in.vertices.size(), sizeof(Vertex), remap.data());
+  std::vector<uint32_t> idx(in.indices.size());
+  meshopt_remapIndexBuffer(idx.data(), in.indices.data(), in.indices.size(), remap.data());
+
+  // Drop degenerate triangles (two equal corners after welding): they cost and show nothing.
+  size_t w = 0;
+  for (size_t t = 0; t + 2 < idx.size(); t += 3)
+    if (idx[t] != idx[t + 1] && idx[t + 1] != idx[t + 2] && idx[t] != idx[t + 2]) {
+      idx[w++] = idx[t];
+      idx[w++] = idx[t + 1];
+      idx[w++] = idx[t + 2];
+    }
+  idx.resize(w);
+
+  MeshStats before = analyze(idx, out.vertices, options.measure_overdraw);
+
+  std::vector<uint32_t> tmp(idx.size());
+  meshopt_optimizeVertexCache(tmp.data(), idx.data(), idx.size(), out.vertices.size());
+  meshopt_optimizeOverdraw(idx.data(), tmp.data(), tmp.size(), &out.vertices[0].position.x,
+                           out.vertices.size(), sizeof(Vertex), options.overdraw_threshold);
+  std::vector<Vertex> fetched(out.vertices.size());
+  const size_t used = meshopt_optimizeVertexFetch(fetched.data(), idx.data(), idx.size(), out.vertices.data(),
+                                                  out.vertices.size(), sizeof(Vertex));
+  fetched.resize(used);  // vertices no triangle uses are dropped
+  out.vertices = std::move(fetched);
+  out.indices = std::move(idx);
+
+  MeshStats after = analyze(out.indices, out.vertices, options.measure_overdraw);
+  out.stats.vertices = out.vertices.size();
+  out.stats.triangles = out.indices.size() / 3;
+  out.stats.acmr_before = before.acmr_after;
+  out.stats.atvr_before = before.atvr_after;
+  out.stats.overdraw_before = before.overdraw_after;
+  out.stats.acmr_after = after.acmr_after;
+  out.stats.atvr_after = after.atvr_after;
+  out.stats.overdraw_after = after.overdraw_after;
+  return out;
+}
+
+std::vector<ProcessedMesh> split_mesh(const ProcessedMesh& mesh, size_t max_vertices) {
+  if (mesh.vertices.size() <= max_vertices) return {mesh};
+  std::vector<ProcessedMesh> pieces;
+  std::vector<uint32_t> local(mesh.vertices.size(), UINT32_MAX);
+  std::vector<uint32_t> touched;
+  ProcessedMesh cur;
+  auto flush = [&] {
+    if (cur.indices.empty()) return;
+    cur.stats = mesh.stats;
+    cur.stats.vertices = cur.vertices.size();
+    cur.stats.triangles = cur.indices.size() / 3;
+    pieces.push_back(std::move(cur));
+    cur = {};
+    for (uint32_t t : touched) local[t] = UINT32_MAX;
+    touched.clear();
+  };
+  for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+    int fresh = 0;
+    for (int k = 0; k < 3; ++k) fresh += local[mesh.indices[t + k]] == UINT32_MAX;
+    if (cur.vertices.size() + size_t(fresh) > max_vertices) flush();
+    for (int k = 0; k < 3; ++k) {
+      uint32_t g = mesh.indices[t + k];
+      if (local[g] == UINT32_MAX) {
+        local[g] = uint32_t(cur.vertices.size());
+        cur.vertices.push_back(mesh.vertices[g]);
+        touched.push_back(g);
+      }
+      cur.indices.push_back(local[g]);
+    }
+  }
+  flush();
+  return pieces;
+}
+
+Lod simplify_lod(const ProcessedMesh& mesh, float target_ratio, float max_error) {
+  Lod lod;
+  const size_t target = std::max<size_t>(3, size_t(double(mesh.indices.size()) * target_ratio) / 3 * 3);
+  std::vector<uint32_t> dst(mesh.indices.size());
+  float err = 0;
+  size_t n = meshopt_simplify(dst.data(), mesh.indices.data(), mesh.indices.size(), &mesh.vertices[0].position.x,
+                              mesh.vertices.size(), sizeof(Vertex), target, max_error, 0, &err);
+  // Separate cards and other open pieces barely simplify with edge collapses; the sloppy
+  // simplifier merges them, under the same error bound.
+  if (n > target + target / 4) {
+    std::vector<uint32_t> sloppy(mesh.indices.size());
+    float serr = 0;
+    size_t m = meshopt_simplifySloppy(sloppy.data(), mesh.indices.data(), mesh.indices.size(),
+                                      &mesh.vertices[0].position.x, mesh.vertices.size(), sizeof(Vertex), target,
+                                      max_error, &serr);
+    if (m >= 3 && m < n && serr <= max_error) {
+      dst.swap(sloppy);
+      n = m;
+      err = serr;
+      lod.sloppy = true;
+    }
+  }
+  dst.resize(n);
+  if (!dst.empty()) {
+    std::vector<uint32_t> opt(dst.size());
+    meshopt_optimizeVertexCache(opt.data(), dst.data(), dst.size(), mesh.vertices.size());
+    dst.swap(opt);
+  }
+  lod.indices = std::move(dst);
+  lod.error = err;
+  return lod;
+}
+
+GeometryStats write_geometry(pack::PackBuilder& pack, std::vector<BatchGroup> groups,
+                             const std::vector<std::string>& mesh_names, bool compress, float max_step) {
+  using namespace meadow::pack;
+  GeometryStats stats;
+
+  // Batches are ordered mesh by mesh, then LOD by LOD, as the Meshes table requires.
+  std::stable_sort(groups.begin(), groups.end(),
+                   [](const BatchGroup& a, const BatchGroup& b) { return a.mesh < b.mesh; });
+
+  struct Bounds {
+    glm::vec3 lo{INFINITY}, hi{-INFINITY};
+    glm::vec2 uvlo{INFINITY}, uvhi{-INFINITY};
+  };
+  std::vector<Bounds> bounds(groups.size());
+  std::vector<int> pos_bits(groups.size(), 16), uv_bits(groups.size(), 16);
+  bool floats = false;
+  size_t total_vertices = 0;
+  for (size_t g = 0; g < groups.size(); ++g) {
+    for (const Vertex& v : groups[g].vertices) {
+      bounds[g].lo = glm::min(bounds[g].lo, v.position);
+      bounds[g].hi = glm::max(bounds[g].hi, v.position);
+      bounds[g].uvlo = glm::min(bounds[g].uvlo, v.uv);
+      bounds[g].uvhi = glm::max(bounds[g].uvhi, v.uv);
+    }
+    if (groups[g].vertices.empty()) bounds[g] = Bounds{glm::vec3(0), glm::vec3(0), glm::vec2(0), glm::vec2(0)};
+    glm::vec3 ext = bounds[g].hi - bounds[g].lo;
+    const float max_ext = std::max({ext.x, ext.y, ext.z});
+    if (max_ext / 65535.0f > max_step) floats = true;
+    pos_bits[g] = bits_for(max_ext, max_step, 14);
+    // Half a texel of a 1024-texel texture across the UV range.
+    const glm::vec2 uvext = bounds[g].uvhi - bounds[g].uvlo;
+    uv_bits[g] = bits_for(std::max(uvext.x, uvext.y), 1.0f / 2048.0f, 10);
+    if (groups[g].vertices.size() > 65536) stats.index32 = true;
+    total_vertices += groups[g].vertices.size();
+  }
+  stats.quantized_positions = !floats;
+
+  VertexLayout layout{};
+  layout.attribute_count = 3;
+  if (floats) {
+    layout.stride = 20;
+    layout.attributes[0] = {uint8_t(Semantic::Position), uint8_t(AttributeFormat::Float32x3), 0};
+    layout.attributes[1] = {uint8_t(Semantic::Normal), uint8_t(AttributeFormat::Snorm8x4), 12};
+    layout.attributes[2] = {uint8_t(Semantic::TexCoord0), uint8_t(AttributeFormat::Unorm16x2), 16};
+  } else {
+    layout.stride = 16;
+    layout.attributes[0] = {uint8_t(Semantic::Position), uint8_t(AttributeFormat::Unorm16x4), 0};
+    layout.attributes[1] = {uint8_t(Semantic::Normal), uint8_t(AttributeFormat::Snorm8x4), 8};
+    layout.attributes[2] = {uint8_t(Semantic::TexCoord0), uint8_t(AttributeFormat::Unorm16x2), 12};
+  }
+  pack.add_row(layout);
+
+  std::vector<uint8_t> vbytes;
+  vbytes.reserve(total_vertices * layout.stride);
+  std::vector<uint32_t> indices;
+  std::vector<Batch> batches;
+  std::vector<Mesh> meshes(mesh_names.size());
+  for (size_t m = 0; m < mesh_names.size(); ++m) {
+    meshes[m].name = pack.add_string(mesh_names[m]);
+    meshes[m].first_batch = UINT32_MAX;
+    meshes[m].bounds = {{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}};
+  }
+
+  struct Pending {
+    size_t group;
+    uint32_t lod;
+    uint32_t first_index, count, base_vertex;
+  };
+  std::vector<Pending> pending;
+  size_t vcursor = 0;
+  std::vector<uint8_t> q;
+  for (size_t g = 0; g < groups.size(); ++g) {
+    BatchGroup& grp = groups[g];
+    const Bounds& b = bounds[g];
+    const glm::vec3 ext = b.hi - b.lo;
+    const glm::vec2 uvext = b.uvhi - b.uvlo;
+    q.assign(grp.vertices.size() * layout.stride, 0);
+    for (size_t i = 0; i < grp.vertices.size(); ++i) {
+      const Vertex& v = grp.vertices[i];
+      uint8_t* dst = q.data() + i * layout.stride;
+      size_t o = 0;
+      if (floats) {
+        std::memcpy(dst, &v.position, 12);
+        o = 12;
+      } else {
+        uint16_t p[4] = {0, 0, 0, 0};
+        for (int c = 0; c < 3; ++c) p[c] = ext[c] > 0 ? quantize((v.position[c] - b.lo[c]) / ext[c], pos_bits[g]) : 0;
+        std::memcpy(dst, p, 8);
+        o = 8;
+      }
+      int8_t n[4] = {0, 0, 0, 0};
+      oct_encode(v.normal, n);
+      std::memcpy(dst + o, n, 4);
+      uint16_t uv[2];
+      for (int c = 0; c < 2; ++c) uv[c] = uvext[c] > 0 ? quantize((v.uv[c] - b.uvlo[c]) / uvext[c], uv_bits[g]) : 0;
+      std::memcpy(dst + o + 4, uv, 4);
+    }
+    // Vertices that quantize to the same bytes are one vertex: weld again, keeping the
+    // fetch order (the remap numbers vertices in order of first use by LOD 0).
+    size_t count = grp.vertices.size();
+    if (!grp.lods.empty() && !grp.lods[0].indices.empty()) {
+      const auto& base = grp.lods[0].indices;
+      std::vector<uint32_t> remap(count);
+      const size_t unique = meshopt_generateVertexRemap(remap.data(), base.data(), base.size(), q.data(), count, layout.stride);
+      if (unique < count) {
+        std::vector<uint8_t> welded(unique * layout.stride);
+        meshopt_remapVertexBuffer(welded.data(), q.data(), count, layout.stride, remap.data());
+        q.swap(welded);
+        for (Lod& lod : grp.lods) meshopt_remapIndexBuffer(lod.indices.data(), lod.indices.data(), lod.indices.size(), remap.data());
+        count = unique;
+      }
+    }
+    vbytes.insert(vbytes.end(), q.begin(), q.end());
+    for (uint32_t l = 0; l < grp.lods.size(); ++l) {
+      pending.push_back({g, l, uint32_t(indices.size()), uint32_t(grp.lods[l].indices.size()), uint32_t(vcursor)});
+      indices.insert(indices.end(), grp.lods[l].indices.begin(), grp.lods[l].indices.end());
+    }
+    vcursor += count;
+  }
+  // Within a mesh: LOD ascending, groups in order.
+  std::stable_sort(pending.begin(), pending.end(), [&](const Pending& x, const Pending& y) {
+    const uint32_t mx = groups[x.group].mesh, my = groups[y.group].mesh;
+    return mx != my ? mx < my : x.lod < y.lod;
+  });
+
+  for (const Pending& p : pending) {
+    const BatchGroup& grp = groups[p.group];
+    const Bounds& b = bounds[p.group];
+    Batch batch{};
+    batch.first_index = p.first_index;
+    batch.index_count = p.count;
+    batch.base_vertex = p.base_vertex;
+    batch.material = grp.material;
+    batch.lod = p.lod;
+    batch.lod_error = grp.lods[p.lod].error;
+    for (int c = 0; c < 3; ++c) {
+      batch.bounds.min[c] = b.lo[c];
+      batch.bounds.max[c] = b.hi[c];
+      batch.quant_offset[c] = floats ? 0.0f : b.lo[c];
+      batch.quant_scale[c] = floats ? 1.0f : dequant_scale(b.hi[c] - b.lo[c], pos_bits[p.group]);
+    }
+    for (int c = 0; c < 2; ++c) {
+      batch.uv_offset[c] = b.uvlo[c];
+      batch.uv_scale[c] = dequant_scale(b.uvhi[c] - b.uvlo[c], uv_bits[p.group]);
+    }
+    Mesh& m = meshes[grp.mesh];
+    if (m.first_batch == UINT32_MAX) m.first_batch = uint32_t(batches.size());
+    m.batch_count++;
+    m.lod_count = std::max<uint32_t>(m.lod_count, p.lod + 1);
+    for (int c = 0; c < 3; ++c) {
+      m.bounds.min[c] = std::min(m.bounds.min[c], b.lo[c]);
+      m.bounds.max[c] = std::max(m.bounds.max[c], b.hi[c]);
+    }
+    batches.push_back(batch);
+    stats.triangles += p.lod == 0 ? p.count / 3 : 0;
+  }
+
+  const Codec vcodec = compress ? Codec::MeshoptVertex : Codec::Raw;
+  const Codec icodec = compress ? Codec::MeshoptIndex : Codec::Raw;
+  const uint32_t vchunk = pack.add_vertices(vbytes, layout.stride, 0, vcodec).value();
+  // Indices are relative to each batch's base vertex; the chunk-level check is against the
+  // whole vertex chunk, which relative indices always satisfy.
+  const uint32_t ichunk = pack.add_indices(indices, stats.index32 ? 4 : 2, vchunk, icodec).value();
+  for (Batch& b : batches) b.index_chunk = ichunk;
+  pack.add_table<Batch>(batches);
+  for (Mesh& m : meshes)
+    if (m.first_batch == UINT32_MAX) {  // a mesh with no triangles: an empty box at the origin
+      m.first_batch = 0;
+      m.lod_count = 1;
+      m.bounds = {{0, 0, 0}, {0, 0, 0}};
+    }
+  pack.add_table<Mesh>(meshes);
+
+  stats.vertex_bytes = pack.entry(vchunk).stored_size;
+  stats.index_bytes = pack.entry(ichunk).stored_size;
+  stats.vertices = vcursor;
+  stats.batches = batches.size();
+  return stats;
+}
+
+}  // namespace meadow::cook

@@ -1,0 +1,388 @@
+// OBJ/MTL import. Geometry goes through assimp. Before that, a fast line scan of the OBJ checks
+// every face index (assimp reports a bad index without a line number, or not at all) and finds
+// the MTL libraries; the MTL files are read here, since their format is a few keywords and
+// assimp loses the line numbers, texture options and paths with spaces that artists need.
+#include <algorithm>
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <charconv>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "meadow/cook/source.h"
+
+namespace fs = std::filesystem;
+
+namespace meadow::cook {
+
+namespace {
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  return s;
+}
+
+std::pair<std::string_view, std::string_view> split_keyword(std::string_view line) {
+  line = trim(line);
+  size_t sp = line.find_first_of(" \t");
+  if (sp == std::string_view::npos) return {line, {}};
+  return {line.substr(0, sp), trim(line.substr(sp))};
+}
+
+std::vector<std::string_view> tokens(std::string_view s) {
+  std::vector<std::string_view> out;
+  size_t i = 0;
+  while (i < s.size()) {
+    while (i < s.size() && (s[i] == ' ' || s[i] == '\t')) ++i;
+    size_t j = i;
+    while (j < s.size() && s[j] != ' ' && s[j] != '\t') ++j;
+    if (j > i) out.push_back(s.substr(i, j - i));
+    i = j;
+  }
+  return out;
+}
+
+bool parse_float(std::string_view t, float& v) {
+  auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+  return ec == std::errc() && p == t.data() + t.size();
+}
+
+// A path as an artist's exporter wrote it: backslashes, spaces, absolute paths from another
+// machine. Resolved against `dir`; an absolute path that does not exist falls back to its file
+// name beside the MTL, which is where exporters that copy textures put them.
+fs::path resolve_path(std::string_view raw, const fs::path& dir, bool& found) {
+  std::string p(raw);
+  for (char& c : p)
+    if (c == '\\') c = '/';
+  fs::path candidate = fs::path(p).is_absolute() ? fs::path(p) : dir / p;
+  std::error_code ec;
+  if (fs::is_regular_file(candidate, ec)) {
+    found = true;
+    return candidate.lexically_normal();
+  }
+  fs::path beside = dir / fs::path(p).filename();
+  if (fs::is_regular_file(beside, ec)) {
+    found = true;
+    return beside.lexically_normal();
+  }
+  found = false;
+  return candidate.lexically_normal();
+}
+
+// Number of arguments each MTL texture option takes (the rest of the line is the file).
+int option_args(std::string_view opt) {
+  if (opt == "-blendu" || opt == "-blendv" || opt == "-cc" || opt == "-clamp" ||
+      opt == "-imfchan" || opt == "-texres" || opt == "-type" || opt == "-bm" || opt == "-boost")
+    return 1;
+  if (opt == "-mm") return 2;
+  if (opt == "-o" || opt == "-s" || opt == "-t") return 3;  // trailing args are optional
+  return 0;
+}
+
+std::string_view texture_file(std::string_view rest) {
+  // Skip "-opt args..." groups; numeric args of -o/-s/-t may be fewer than three.
+  while (true) {
+    rest = trim(rest);
+    if (rest.size() < 2 || rest[0] != '-') return rest;
+    size_t sp = rest.find_first_of(" \t");
+    if (sp == std::string_view::npos) return {};
+    std::string_view opt = rest.substr(0, sp);
+    rest = trim(rest.substr(sp));
+    int n = option_args(opt);
+    for (int k = 0; k < n && !rest.empty(); ++k) {
+      size_t e = rest.find_first_of(" \t");
+      std::string_view arg = rest.substr(0, e);
+      float dummy;
+      bool numeric = parse_float(arg, dummy);
+      if (!numeric && (opt == "-o" || opt == "-s" || opt == "-t") && k > 0) break;
+      rest = e == std::string_view::npos ? std::string_view{} : trim(rest.substr(e));
+    }
+  }
+}
+
+void read_mtl(const fs::path& mtl, std::map<std::string, SourceMaterial>& out,
+              std::vector<fs::path>& inputs, Diagnostics& diags) {
+  std::ifstream in(mtl, std::ios::binary);
+  const std::string file = mtl.string();
+  const fs::path dir = mtl.parent_path();
+  SourceMaterial* cur = nullptr;
+  std::string line;
+  int lineno = 0;
+  auto floats = [&](std::string_view args, float* v, int n, std::string_view key) {
+    auto t = tokens(args);
+    if (int(t.size()) < n) {
+      diags.warn(file, lineno, std::string(key) + " needs " + std::to_string(n) + " numbers");
+      return false;
+    }
+    for (int i = 0; i < n; ++i)
+      if (!parse_float(t[i], v[i])) {
+        diags.warn(file, lineno, std::string(key) + ": '" + std::string(t[i]) + "' is not a number");
+        return false;
+      }
+    return true;
+  };
+  while (std::getline(in, line)) {
+    ++lineno;
+    auto [key, rest] = split_keyword(line);
+    if (key.empty() || key[0] == '#') continue;
+    if (key == "newmtl") {
+      std::string name(rest);
+      cur = &out[name];
+      *cur = SourceMaterial{};
+      cur->name = name;
+      cur->base_color = glm::vec4(0.8f, 0.8f, 0.8f, 1.0f);
+      continue;
+    }
+    if (!cur) continue;
+    float v[3];
+    if (key == "Kd") {
+      if (floats(rest, v, 3, key)) cur->base_color = glm::vec4(v[0], v[1], v[2], cur->base_color.a);
+    } else if (key == "Ke") {
+      if (floats(rest, v, 3, key)) cur->emissive = glm::vec3(v[0], v[1], v[2]);
+    } else if (key == "Ks") {
+      if (floats(rest, v, 3, key)) cur->specular = (v[0] + v[1] + v[2]) / 3.0f;
+    } else if (key == "Ns") {
+      if (floats(rest, v, 1, key)) cur->shininess = std::max(1.0f, v[0]);
+    } else if (key == "d" || key == "Tr") {
+      if (floats(rest, v, 1, key)) {
+        float alpha = key == "d" ? v[0] : 1.0f - v[0];
+        cur->base_color.a = std::clamp(alpha, 0.0f, 1.0f);
+        if (cur->base_color.a < 0.999f && cur->alpha_mode == pack::AlphaMode::Opaque)
+          cur->alpha_mode = pack::AlphaMode::Blend;
+      }
+    } else if (key == "map_Kd" || key == "map_d" || key == "map_Bump" || key == "map_bump" ||
+               key == "bump" || key == "norm") {
+      std::string_view name = texture_file(rest);
+      if (name.empty()) {
+        diags.warn(file, lineno, std::string(key) + " names no file");
+        continue;
+      }
+      bool found = false;
+      TextureRef ref;
+      ref.path = resolve_path(name, dir, found);
+      ref.named_in = file;
+      ref.line = lineno;
+      if (!found) {
+        diags.warn(file, lineno,
+                   "texture '" + std::string(name) + "' not found; material '" + cur->name +
+                       "' gets a checker fallback");
+        ref.missing = true;
+      } else {
+        inputs.push_back(ref.path);
+      }
+      if (key == "map_Kd") cur->base_color_texture = ref;
+      else if (key == "map_d") {
+        cur->alpha_texture = ref;
+        cur->alpha_mode = pack::AlphaMode::Cutout;  // an alpha mask on foliage means cutout
+      } else cur->normal_texture = ref;
+    }
+  }
+}
+
+struct ObjScan {
+  std::vector<fs::path> mtl_files;
+};
+
+// Checks every face index against the vertices defined before it, and finds mtllib lines.
+bool scan_obj(const fs::path& path, ObjScan& scan, std::vector<fs::path>& inputs,
+              Diagnostics& diags) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string file = path.string();
+  int64_t counts[3] = {0, 0, 0};  // v, vt, vn
+  std::string line;
+  int lineno = 0;
+  bool ok = true;
+  int errors = int(diags.items().size()), bad_indices = 0;
+  while (std::getline(in, line)) {
+    ++lineno;
+    auto [key, rest] = split_keyword(line);
+    if (key == "v") ++counts[0];
+    else if (key == "vt") ++counts[1];
+    else if (key == "vn") ++counts[2];
+    else if (key == "f" || key == "l" || key == "p") {
+      for (std::string_view corner : tokens(rest)) {
+        for (int slot = 0; slot < 3 && !corner.empty(); ++slot) {
+          size_t slash = corner.find('/');
+          std::string_view num = corner.substr(0, slash);
+          corner = slash == std::string_view::npos ? std::string_view{} : corner.substr(slash + 1);
+          if (num.empty()) continue;  // "1//3"
+          int64_t idx = 0;
+          auto [p, ec] = std::from_chars(num.data(), num.data() + num.size(), idx);
+          static const char* kWhat[3] = {"vertex", "texture coordinate", "normal"};
+          if (ec != std::errc() || p != num.data() + num.size()) {
+            diags.error(file, lineno, "'" + std::string(num) + "' is not a " + kWhat[slot] + " index");
+            ok = false;
+          } else {
+            int64_t resolved = idx < 0 ? counts[slot] + idx + 1 : idx;
+            if (idx == 0 || resolved < 1 || resolved > counts[slot]) {
+              diags.error(file, lineno,
+                          "face refers to " + std::string(kWhat[slot]) + " " + std::to_string(idx) +
+                              ", but " + std::to_string(counts[slot]) + " are defined so far");
+              ok = false;
+            }
+          }
+          if (!ok && int(diags.items().size()) > errors) {
+            errors = int(diags.items().size());
+            if (++bad_indices >= 20) {
+              diags.error(file, lineno, "too many bad face indices; giving up");
+              return false;
+            }
+          }
+        }
+      }
+    } else if (key == "mtllib") {
+      // One name with spaces, or several names separated by spaces.
+      bool found = false;
+      fs::path whole = resolve_path(rest, path.parent_path(), found);
+      if (found) {
+        scan.mtl_files.push_back(whole);
+        continue;
+      }
+      for (std::string_view name : tokens(rest)) {
+        fs::path p = resolve_path(name, path.parent_path(), found);
+        if (found) scan.mtl_files.push_back(p);
+        else
+          diags.warn(file, lineno,
+                     "material library '" + std::string(name) +
+                         "' not found; its materials become flat grey");
+      }
+    }
+  }
+  if (lineno == 0 && !in.eof()) {
+    diags.error(file, 0, "cannot read file");
+    return false;
+  }
+  inputs.insert(inputs.end(), scan.mtl_files.begin(), scan.mtl_files.end());
+  return ok;
+}
+
+}  // namespace
+
+bool import_obj(const fs::path& path, SourceModel& out, Diagnostics& diags) {
+  const std::string file = path.string();
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) {
+    diags.error(file, 0, "no such file");
+    return false;
+  }
+  out.path = path;
+  out.inputs.push_back(path);
+  ObjScan scan;
+  if (!scan_obj(path, scan, out.inputs, diags)) return false;
+
+  std::map<std::string, SourceMaterial> library;
+  for (const fs::path& mtl : scan.mtl_files) read_mtl(mtl, library, out.inputs, diags);
+
+  Assimp::Importer importer;
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  const aiScene* scene = importer.ReadFile(
+      file, aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_FindInvalidData);
+  if (!scene || !scene->mRootNode) {
+    diags.error(file, 0, std::string("assimp cannot read it: ") + importer.GetErrorString());
+    return false;
+  }
+
+  // Materials in assimp's order, matched by name to the MTL entries read above.
+  std::vector<uint32_t> material_of(scene->mNumMaterials, 0);
+  std::map<std::string, uint32_t> by_name;
+  for (unsigned i = 0; i < scene->mNumMaterials; ++i) {
+    aiString name;
+    scene->mMaterials[i]->Get(AI_MATKEY_NAME, name);
+    std::string n = name.C_Str();
+    if (auto it = by_name.find(n); it != by_name.end()) {
+      material_of[i] = it->second;
+      continue;
+    }
+    SourceMaterial m;
+    if (auto it = library.find(n); it != library.end()) {
+      m = it->second;
+    } else {
+      m.name = n.empty() || n == AI_DEFAULT_MATERIAL_NAME ? "default" : n;
+      m.base_color = glm::vec4(0.7f, 0.7f, 0.7f, 1.0f);
+    }
+    by_name[n] = uint32_t(out.materials.size());
+    material_of[i] = uint32_t(out.materials.size());
+    out.materials.push_back(m);
+  }
+  if (out.materials.empty()) {
+    SourceMaterial m;
+    m.name = "default";
+    m.base_color = glm::vec4(0.7f, 0.7f, 0.7f, 1.0f);
+    out.materials.push_back(m);
+  }
+
+  size_t skipped = 0;
+  std::vector<int> mesh_index(scene->mNumMeshes, -1);
+  for (unsigned i = 0; i < scene->mNumMeshes; ++i) {
+    const aiMesh* am = scene->mMeshes[i];
+    if (!(am->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) || am->mNumFaces == 0) {
+      ++skipped;
+      continue;
+    }
+    SourceMesh m;
+    m.name = am->mName.C_Str();
+    m.material = am->mMaterialIndex < material_of.size() ? material_of[am->mMaterialIndex] : 0;
+    m.positions.resize(am->mNumVertices);
+    for (unsigned v = 0; v < am->mNumVertices; ++v)
+      m.positions[v] = {am->mVertices[v].x, am->mVertices[v].y, am->mVertices[v].z};
+    if (am->HasNormals()) {
+      m.normals.resize(am->mNumVertices);
+      for (unsigned v = 0; v < am->mNumVertices; ++v)
+        m.normals[v] = {am->mNormals[v].x, am->mNormals[v].y, am->mNormals[v].z};
+    }
+    if (am->HasTextureCoords(0)) {
+      m.uvs.resize(am->mNumVertices);
+      // OBJ puts v = 0 at the bottom of the image; packs put it at the first stored row.
+      for (unsigned v = 0; v < am->mNumVertices; ++v)
+        m.uvs[v] = {am->mTextureCoords[0][v].x, 1.0f - am->mTextureCoords[0][v].y};
+    }
+    m.indices.reserve(size_t(am->mNumFaces) * 3);
+    for (unsigned f = 0; f < am->mNumFaces; ++f) {
+      const aiFace& face = am->mFaces[f];
+      if (face.mNumIndices != 3) continue;
+      m.indices.insert(m.indices.end(), {face.mIndices[0], face.mIndices[1], face.mIndices[2]});
+    }
+    mesh_index[i] = int(out.meshes.size());
+    out.meshes.push_back(std::move(m));
+  }
+  if (skipped)
+    diags.warn(file, 0, std::to_string(skipped) + " point or line groups ignored (no triangles)");
+
+  // OBJ has no hierarchy worth keeping, but assimp's node transforms are honoured.
+  std::vector<std::pair<const aiNode*, aiMatrix4x4>> stack = {{scene->mRootNode, aiMatrix4x4()}};
+  while (!stack.empty()) {
+    auto [node, parent] = stack.back();
+    stack.pop_back();
+    aiMatrix4x4 world = parent * node->mTransformation;
+    for (unsigned k = 0; k < node->mNumMeshes; ++k) {
+      int mi = mesh_index[node->mMeshes[k]];
+      if (mi < 0) continue;
+      SourceNode n;
+      n.name = node->mName.C_Str();
+      n.mesh = uint32_t(mi);
+      for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) n.transform[c][r] = world[r][c];
+      out.nodes.push_back(n);
+    }
+    for (int c = int(node->mNumChildren) - 1; c >= 0; --c) stack.push_back({node->mChildren[c], world});
+  }
+  if (out.meshes.empty()) {
+    diags.error(file, 0, "no triangles to cook");
+    return false;
+  }
+  return true;
+}
+
+bool import_model(const fs::path& path, SourceModel& out, Diagnostics& diags) {
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".obj") return import_obj(path, out, diags);
+  if (ext == ".gltf" || ext == ".glb") return import_gltf(path, out, diags);
+  diags.error(path.string(), 0, "unknown model format '" + ext + "' (expected .obj, .gltf or .glb)");
+  return false;
+}
+
+}  // namespace meadow::cook

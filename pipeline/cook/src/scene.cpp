@@ -1,0 +1,320 @@
+#include "meadow/cook/scene.h"
+
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace meadow::cook {
+
+namespace {
+
+// Reads typed values at JSON pointers and reports the first problem at each place.
+class Reader {
+ public:
+  Reader(const std::string& file, Diagnostics& d) : file_(file), diags_(d) {}
+
+  bool ok() const { return ok_; }
+  void fail(const std::string& where, const std::string& msg) {
+    diags_.error(file_, 0, "at " + (where.empty() ? std::string("/") : where) + ": " + msg);
+    ok_ = false;
+  }
+
+  const json* child(const json& j, const std::string& where, const char* key, bool required) {
+    if (!j.is_object()) {
+      fail(where, "expected an object");
+      return nullptr;
+    }
+    auto it = j.find(key);
+    if (it == j.end()) {
+      if (required) fail(where, std::string("missing \"") + key + "\"");
+      return nullptr;
+    }
+    return &*it;
+  }
+
+  void number(const json& j, const std::string& where, const char* key, float& v, bool required = false,
+              float lo = -1e30f, float hi = 1e30f) {
+    const json* c = child(j, where, key, required);
+    if (!c) return;
+    if (!c->is_number()) return fail(where + "/" + key, "expected a number");
+    float x = c->get<float>();
+    if (!(x >= lo && x <= hi))
+      return fail(where + "/" + key, "value " + c->dump() + " is outside [" + fmt(lo) + ", " + fmt(hi) + "]");
+    v = x;
+  }
+  void boolean(const json& j, const std::string& where, const char* key, bool& v) {
+    const json* c = child(j, where, key, false);
+    if (!c) return;
+    if (!c->is_boolean()) return fail(where + "/" + key, "expected true or false");
+    v = c->get<bool>();
+  }
+  void string(const json& j, const std::string& where, const char* key, std::string& v, bool required = false) {
+    const json* c = child(j, where, key, required);
+    if (!c) return;
+    if (!c->is_string() || c->get<std::string>().empty()) return fail(where + "/" + key, "expected a non-empty string");
+    v = c->get<std::string>();
+  }
+  template <int N>
+  void vec(const json& j, const std::string& where, const char* key, glm::vec<N, float>& v, bool required = false) {
+    const json* c = child(j, where, key, required);
+    if (!c) return;
+    if (!c->is_array() || c->size() != N) return fail(where + "/" + key, "expected " + std::to_string(N) + " numbers");
+    for (int i = 0; i < N; ++i) {
+      if (!(*c)[i].is_number()) return fail(where + "/" + key + "/" + std::to_string(i), "expected a number");
+      v[i] = (*c)[i].get<float>();
+    }
+  }
+  void quat(const json& j, const std::string& where, const char* key, glm::quat& q) {
+    glm::vec4 v(q.x, q.y, q.z, q.w);
+    vec<4>(j, where, key, v);
+    float len = glm::length(v);
+    if (!(len > 1e-6f)) return fail(where + "/" + key, "rotation quaternion has zero length");
+    v /= len;
+    q = glm::quat(v.w, v.x, v.y, v.z);
+  }
+  fs::path file_path(const json& j, const std::string& where, const fs::path& dir) {
+    if (!j.is_string() || j.get<std::string>().empty()) {
+      fail(where, "expected a file name");
+      return {};
+    }
+    std::string s = j.get<std::string>();
+    for (char& c : s)
+      if (c == '\\') c = '/';
+    fs::path p = fs::path(s).is_absolute() ? fs::path(s) : dir / s;
+    std::error_code ec;
+    if (!fs::is_regular_file(p, ec)) fail(where, "file '" + s + "' not found");
+    return p.lexically_normal();
+  }
+  std::vector<fs::path> sources(const json& group, const std::string& where, const fs::path& dir) {
+    std::vector<fs::path> out;
+    const json* s = child(group, where, "sources", true);
+    if (!s) return out;
+    if (!s->is_array()) {
+      fail(where + "/sources", "expected a list of files");
+      return out;
+    }
+    for (size_t i = 0; i < s->size(); ++i) out.push_back(file_path((*s)[i], where + "/sources/" + std::to_string(i), dir));
+    return out;
+  }
+
+ private:
+  static std::string fmt(float v) {
+    std::ostringstream o;
+    o << v;
+    return o.str();
+  }
+  const std::string& file_;
+  Diagnostics& diags_;
+  bool ok_ = true;
+};
+
+}  // namespace
+
+bool parse_scene(const fs::path& file, SceneDesc& out, Diagnostics& diags) {
+  const std::string name = file.string();
+  std::ifstream in(file, std::ios::binary);
+  if (!in) {
+    diags.error(name, 0, "cannot open scene description");
+    return false;
+  }
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  json root;
+  try {
+    root = json::parse(text);
+  } catch (const json::parse_error& e) {
+    // nlohmann reports a byte position; artists want the line.
+    const size_t pos = std::min<size_t>(e.byte, text.size());
+    const int line = 1 + int(std::count(text.begin(), text.begin() + long(pos > 0 ? pos - 1 : 0), '\n'));
+    std::string msg = e.what();
+    if (auto k = msg.find("syntax error"); k != std::string::npos) msg = msg.substr(k);
+    diags.error(name, line, msg);
+    return false;
+  }
+
+  Reader r(name, diags);
+  out.file = file;
+  out.dir = file.parent_path();
+  if (!root.is_object()) {
+    r.fail("", "the scene description must be a JSON object");
+    return false;
+  }
+  std::string format;
+  r.string(root, "", "format", format, true);
+  if (!format.empty() && format != "meadow-scene") r.fail("/format", "expected \"meadow-scene\", got \"" + format + "\"");
+  float version = 0;
+  r.number(root, "", "version", version, true);
+  if (r.ok() && int(version) != kSceneSchemaVersion)
+    r.fail("/version", "schema version " + std::to_string(int(version)) + " is not supported (this cooker reads " +
+                           std::to_string(kSceneSchemaVersion) + ")");
+  if (!r.ok()) return false;
+  out.name = file.parent_path().filename().string();
+  r.string(root, "", "name", out.name);
+
+  const json* groups = r.child(root, "", "groups", true);
+  if (!groups) return false;
+  if (const json* s = r.child(*groups, "/groups", "static", true)) {
+    out.static_sources = r.sources(*s, "/groups/static", out.dir);
+    out.static_json = *s;
+  }
+  if (const json* t = r.child(*groups, "/groups", "trees", false)) {
+    out.trees_json = *t;
+    std::map<std::string, uint32_t> index;
+    if (const json* protos = r.child(*t, "/groups/trees", "prototypes", true)) {
+      if (!protos->is_array() || protos->empty()) r.fail("/groups/trees/prototypes", "expected a non-empty list");
+      else
+        for (size_t i = 0; i < protos->size(); ++i) {
+          const std::string w = "/groups/trees/prototypes/" + std::to_string(i);
+          TreePrototypeDesc p;
+          r.string((*protos)[i], w, "name", p.name, true);
+          if (const json* src = r.child((*protos)[i], w, "source", true)) p.source = r.file_path(*src, w + "/source", out.dir);
+          if (const json* objs = r.child((*protos)[i], w, "objects", false)) {
+            if (!objs->is_array()) r.fail(w + "/objects", "expected a list of object names");
+            else
+              for (const auto& o : *objs) {
+                if (o.is_string()) p.objects.push_back(o.get<std::string>());
+                else r.fail(w + "/objects", "expected object names");
+              }
+          }
+          if (index.count(p.name)) r.fail(w + "/name", "prototype '" + p.name + "' is defined twice");
+          index[p.name] = uint32_t(out.prototypes.size());
+          out.prototypes.push_back(std::move(p));
+        }
+    }
+    if (const json* inst = r.child(*t, "/groups/trees", "instances", true)) {
+      if (!inst->is_array()) r.fail("/groups/trees/instances", "expected a list");
+      else
+        for (size_t i = 0; i < inst->size(); ++i) {
+          const std::string w = "/groups/trees/instances/" + std::to_string(i);
+          const json& j = (*inst)[i];
+          TreeInstanceDesc d;
+          std::string proto;
+          r.string(j, w, "prototype", proto, true);
+          if (!proto.empty()) {
+            auto it = index.find(proto);
+            if (it == index.end()) r.fail(w + "/prototype", "no prototype named '" + proto + "'");
+            else d.prototype = it->second;
+          }
+          r.vec<3>(j, w, "position", d.position, true);
+          r.quat(j, w, "rotation", d.rotation);
+          if (const json* sc = r.child(j, w, "scale", false)) {
+            if (sc->is_number()) d.scale = glm::vec3(sc->get<float>());
+            else r.vec<3>(j, w, "scale", d.scale);
+          }
+          if (j.is_object() && j.contains("wind_phase")) {
+            float p = 0;
+            r.number(j, w, "wind_phase", p);
+            d.wind_phase = p;
+          }
+          out.trees.push_back(d);
+        }
+    }
+  }
+  if (const json* b = r.child(*groups, "/groups", "balloon", false)) {
+    out.balloon_json = *b;
+    out.balloon_sources = r.sources(*b, "/groups/balloon", out.dir);
+    if (const json* path = r.child(*b, "/groups/balloon", "path", true)) {
+      r.number(*path, "/groups/balloon/path", "sample_rate", out.balloon_sample_rate, true, 0.1f, 1000.0f);
+      r.boolean(*path, "/groups/balloon/path", "loop", out.balloon_loops);
+      if (const json* samples = r.child(*path, "/groups/balloon/path", "samples", true)) {
+        if (!samples->is_array() || samples->size() < 2) r.fail("/groups/balloon/path/samples", "expected at least two samples");
+        else
+          for (size_t i = 0; i < samples->size(); ++i) {
+            const std::string w = "/groups/balloon/path/samples/" + std::to_string(i);
+            PathSampleDesc s;
+            r.vec<3>((*samples)[i], w, "position", s.position, true);
+            r.quat((*samples)[i], w, "rotation", s.rotation);
+            out.balloon_path.push_back(s);
+          }
+      }
+    }
+  }
+
+  // Everything below goes into the scene pack.
+  out.scene_json = root;
+  out.scene_json.erase("groups");
+  if (const json* lights = r.child(root, "", "lights", false)) {
+    if (!lights->is_array()) r.fail("/lights", "expected a list");
+    else
+      for (size_t i = 0; i < lights->size(); ++i) {
+        const std::string w = "/lights/" + std::to_string(i);
+        const json& j = (*lights)[i];
+        LightDesc l;
+        std::string type;
+        r.string(j, w, "name", l.name);
+        r.string(j, w, "type", type, true);
+        if (type == "sun" || type == "directional") l.type = pack::LightType::Directional;
+        else if (type == "point") l.type = pack::LightType::Point;
+        else if (type == "spot") l.type = pack::LightType::Spot;
+        else if (!type.empty()) r.fail(w + "/type", "unsupported light type '" + type + "' (sun, point or spot)");
+        r.vec<3>(j, w, "color", l.color);
+        r.number(j, w, "intensity", l.intensity, false, 0.0f, 1e6f);
+        r.vec<3>(j, w, "position", l.position, l.type != pack::LightType::Directional);
+        r.vec<3>(j, w, "direction", l.direction, l.type != pack::LightType::Point);
+        r.number(j, w, "range", l.range, false, 0.01f, 1e5f);
+        r.number(j, w, "inner_cone", l.inner_cone_deg, false, 0.0f, 90.0f);
+        r.number(j, w, "outer_cone", l.outer_cone_deg, false, 0.0f, 90.0f);
+        if (l.type != pack::LightType::Point && glm::length(l.direction) < 1e-6f)
+          r.fail(w + "/direction", "direction has zero length");
+        out.lights.push_back(l);
+      }
+  }
+  if (const json* tour = r.child(root, "", "tour", false)) {
+    r.number(*tour, "/tour", "speed", out.tour_speed, false, 0.01f, 1000.0f);
+    if (const json* wps = r.child(*tour, "/tour", "waypoints", true)) {
+      if (!wps->is_array() || wps->size() < 2) r.fail("/tour/waypoints", "a tour needs at least two waypoints");
+      else
+        for (size_t i = 0; i < wps->size(); ++i) {
+          const std::string w = "/tour/waypoints/" + std::to_string(i);
+          WaypointDesc d;
+          r.vec<3>((*wps)[i], w, "position", d.position, true);
+          r.vec<3>((*wps)[i], w, "target", d.target, true);
+          out.tour.push_back(d);
+        }
+    }
+  }
+  if (const json* sky = r.child(root, "", "sky", false)) {
+    static const char* kFaces[6] = {"px", "nx", "py", "ny", "pz", "nz"};
+    for (const char* which : {"day", "night"}) {
+      const json* faces = r.child(*sky, "/sky", which, false);
+      if (!faces) continue;
+      std::array<fs::path, 6> paths;
+      for (int f = 0; f < 6; ++f)
+        if (const json* p = r.child(*faces, std::string("/sky/") + which, kFaces[f], true))
+          paths[f] = r.file_path(*p, std::string("/sky/") + which + "/" + kFaces[f], out.dir);
+      (std::string(which) == "day" ? out.sky_day : out.sky_night) = paths;
+    }
+    r.vec<3>(*sky, "/sky", "day_ambient", out.day_ambient);
+    r.vec<3>(*sky, "/sky", "night_ambient", out.night_ambient);
+    r.vec<3>(*sky, "/sky", "moon_color", out.moon_color);
+    r.boolean(*sky, "/sky", "start_at_night", out.start_at_night);
+  }
+  if (const json* fog = r.child(root, "", "fog", false)) {
+    r.boolean(*fog, "/fog", "enabled", out.fog_enabled);
+    r.number(*fog, "/fog", "density", out.fog_density, false, 0.0f, 10.0f);
+    r.number(*fog, "/fog", "density_step", out.fog_density_step, false, 0.0f, 10.0f);
+    r.vec<3>(*fog, "/fog", "color", out.fog_color);
+  }
+  if (const json* rain = r.child(root, "", "rain", false)) {
+    r.boolean(*rain, "/rain", "enabled", out.rain_enabled);
+    float drops = float(out.rain_drops);
+    r.number(*rain, "/rain", "drops", drops, false, 0.0f, 1e6f);
+    out.rain_drops = uint32_t(drops);
+    r.number(*rain, "/rain", "speed", out.rain_speed, false, 0.0f, 1000.0f);
+    r.number(*rain, "/rain", "radius", out.rain_radius, false, 0.1f, 10000.0f);
+  }
+  if (const json* cam = r.child(root, "", "camera", false)) {
+    r.vec<3>(*cam, "/camera", "position", out.camera_position);
+    r.vec<3>(*cam, "/camera", "target", out.camera_target);
+    r.number(*cam, "/camera", "fov_y", out.fov_y, false, 1.0f, 179.0f);
+    r.number(*cam, "/camera", "near", out.near_plane, false, 1e-4f, 1e4f);
+    r.number(*cam, "/camera", "far", out.far_plane, false, 1e-3f, 1e7f);
+    r.number(*cam, "/camera", "speed", out.move_speed, false, 0.0f, 1e4f);
+    if (out.far_plane <= out.near_plane) r.fail("/camera/far", "far must be greater than near");
+  }
+  return r.ok();
+}
+
+}  // namespace meadow::cook

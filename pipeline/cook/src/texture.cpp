@@ -1,0 +1,233 @@
+#include "meadow/cook/texture.h"
+
+#include <stb_image.h>
+#include <stb_image_resize.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+
+namespace meadow::cook {
+
+namespace {
+
+float srgb_to_linear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
+float linear_to_srgb(float c) {
+  return c <= 0.0031308f ? c * 12.92f : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+}
+
+const std::array<float, 256>& srgb_lut() {
+  static const auto lut = [] {
+    std::array<float, 256> t{};
+    for (int i = 0; i < 256; ++i) t[i] = srgb_to_linear(float(i) / 255.0f);
+    return t;
+  }();
+  return lut;
+}
+
+uint8_t to_byte(float v) { return uint8_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); }
+
+uint32_t pow2_near(uint32_t v, uint32_t max) {
+  uint32_t p = 1;
+  while (p < v) p <<= 1;
+  // Round to the nearer power of two, measured in log space.
+  if (p > 1 && double(v) / double(p >> 1) < double(p) / double(v)) p >>= 1;
+  return std::min(p, max);
+}
+
+std::vector<uint8_t> downsample(const std::vector<uint8_t>& src, uint32_t w, uint32_t h, TextureUsage usage) {
+  const uint32_t nw = std::max(1u, w / 2), nh = std::max(1u, h / 2);
+  std::vector<uint8_t> dst(size_t(nw) * nh * 4);
+  const auto& lut = srgb_lut();
+  for (uint32_t y = 0; y < nh; ++y)
+    for (uint32_t x = 0; x < nw; ++x) {
+      float acc[4] = {0, 0, 0, 0};
+      float n = 0;
+      for (uint32_t dy = 0; dy < (h > 1 ? 2u : 1u); ++dy)
+        for (uint32_t dx = 0; dx < (w > 1 ? 2u : 1u); ++dx) {
+          const uint8_t* p = &src[((size_t(y) * 2 + dy) * w + (size_t(x) * 2 + dx)) * 4];
+          for (int c = 0; c < 3; ++c)
+            acc[c] += usage == TextureUsage::Color ? lut[p[c]] : float(p[c]) / 255.0f * 2.0f - 1.0f;
+          acc[3] += float(p[3]) / 255.0f;
+          n += 1;
+        }
+      uint8_t* d = &dst[(size_t(y) * nw + x) * 4];
+      if (usage == TextureUsage::Color) {
+        for (int c = 0; c < 3; ++c) d[c] = to_byte(linear_to_srgb(acc[c] / n));
+      } else {
+        float len = std::sqrt(acc[0] * acc[0] + acc[1] * acc[1] + acc[2] * acc[2]);
+        for (int c = 0; c < 3; ++c) d[c] = to_byte((len > 1e-8f ? acc[c] / len : (c == 2 ? 1.f : 0.f)) * 0.5f + 0.5f);
+      }
+      d[3] = to_byte(acc[3] / n);
+    }
+  return dst;
+}
+
+double coverage(const std::vector<uint8_t>& rgba, float cutoff, float scale) {
+  size_t pass = 0, n = rgba.size() / 4;
+  for (size_t i = 0; i < n; ++i) pass += float(rgba[i * 4 + 3]) / 255.0f * scale >= cutoff;
+  return n ? double(pass) / double(n) : 1.0;
+}
+
+// Scales alpha so the fraction of texels passing the alpha test matches `target`: without
+// this, averaged alpha drops below the cutoff and foliage thins out with distance.
+void preserve_coverage(std::vector<uint8_t>& rgba, float cutoff, double target) {
+  float lo = 0, hi = 8;
+  for (int it = 0; it < 20; ++it) {
+    float mid = 0.5f * (lo + hi);
+    if (coverage(rgba, cutoff, mid) < target) lo = mid;
+    else hi = mid;
+  }
+  const float scale = hi;
+  for (size_t i = 3; i < rgba.size(); i += 4) rgba[i] = to_byte(float(rgba[i]) / 255.0f * scale);
+}
+
+}  // namespace
+
+uint64_t CookedTexture::bytes() const {
+  uint64_t b = 0;
+  for (const auto& m : mips) b += m.size();
+  return b;
+}
+
+bool decode_image(const TextureRef& ref, std::vector<uint8_t>& rgba, uint32_t& w, uint32_t& h, int& channels,
+                  Diagnostics& diags) {
+  std::vector<uint8_t> encoded = ref.embedded;
+  const std::string name = ref.path.empty() ? ref.named_in + " (" + ref.embedded_name + ")" : ref.path.string();
+  if (encoded.empty()) {
+    std::ifstream f(ref.path, std::ios::binary);
+    if (!f) {
+      diags.warn(name, 0, "cannot open texture");
+      return false;
+    }
+    encoded.assign(std::istreambuf_iterator<char>(f), {});
+  }
+  int iw = 0, ih = 0, comp = 0;
+  stbi_uc* px = stbi_load_from_memory(encoded.data(), int(encoded.size()), &iw, &ih, &comp, 4);
+  if (!px) {
+    diags.warn(name, 0, std::string("cannot decode texture: ") + stbi_failure_reason());
+    return false;
+  }
+  if (iw <= 0 || ih <= 0 || iw > 16384 || ih > 16384) {
+    stbi_image_free(px);
+    diags.warn(name, 0, "texture size " + std::to_string(iw) + "x" + std::to_string(ih) + " is out of range");
+    return false;
+  }
+  w = uint32_t(iw);
+  h = uint32_t(ih);
+  channels = comp;
+  rgba.assign(px, px + size_t(w) * h * 4);
+  stbi_image_free(px);
+  return true;
+}
+
+CookedTexture cook_texture(std::string name, std::vector<uint8_t> rgba, uint32_t w, uint32_t h, TextureUsage usage,
+                           const TextureOptions& options) {
+  CookedTexture t;
+  t.name = std::move(name);
+  t.flags = usage == TextureUsage::Color ? pack::kTextureSrgb : pack::kTextureNormalMap;
+  const uint32_t pw = pow2_near(w, options.max_size), ph = pow2_near(h, options.max_size);
+  if (pw != w || ph != h) {
+    std::vector<uint8_t> resized(size_t(pw) * ph * 4);
+    if (usage == TextureUsage::Color)
+      stbir_resize_uint8_srgb(rgba.data(), int(w), int(h), 0, resized.data(), int(pw), int(ph), 0, 4, 3, 0);
+    else
+      stbir_resize_uint8(rgba.data(), int(w), int(h), 0, resized.data(), int(pw), int(ph), 0, 4);
+    rgba.swap(resized);
+  }
+  t.width = pw;
+  t.height = ph;
+  for (size_t i = 3; i < rgba.size(); i += 4)
+    if (rgba[i] < 250) {
+      t.has_alpha = true;
+      break;
+    }
+  const double target = options.cutout ? coverage(rgba, options.cutoff, 1.0f) : 1.0;
+  t.alpha_coverage = float(options.cutout ? target : coverage(rgba, 0.5f, 1.0f));
+  if (options.cutout) t.flags |= pack::kTextureCutoutCoverage;
+
+  uint32_t cw = pw, ch = ph;
+  t.mips.push_back(rgba);
+  while (cw > 1 || ch > 1) {
+    std::vector<uint8_t> next = downsample(t.mips.back(), cw, ch, usage);
+    cw = std::max(1u, cw / 2);
+    ch = std::max(1u, ch / 2);
+    if (options.cutout) preserve_coverage(next, options.cutoff, target);
+    t.mips.push_back(std::move(next));
+  }
+  t.mip_count = uint32_t(t.mips.size());
+  return t;
+}
+
+bool cook_cubemap(std::string name, const std::array<TextureRef, 6>& faces, uint32_t max_size, CookedTexture& out,
+                  Diagnostics& diags) {
+  out = CookedTexture{};
+  out.name = std::move(name);
+  out.faces = 6;
+  out.flags = pack::kTextureSrgb | pack::kTextureCubemap;
+  std::vector<std::vector<std::vector<uint8_t>>> per_face;
+  uint32_t size = 0;
+  for (size_t f = 0; f < 6; ++f) {
+    std::vector<uint8_t> rgba;
+    uint32_t w = 0, h = 0;
+    int channels = 0;
+    if (!decode_image(faces[f], rgba, w, h, channels, diags)) return false;
+    if (w != h) {
+      diags.warn(faces[f].path.string(), 0, "cubemap face is not square");
+      return false;
+    }
+    TextureOptions opt;
+    opt.max_size = max_size;
+    CookedTexture face = cook_texture("", std::move(rgba), w, h, TextureUsage::Color, opt);
+    if (f == 0) size = face.width;
+    if (face.width != size) {
+      diags.warn(faces[f].path.string(), 0, "cubemap faces differ in size");
+      return false;
+    }
+    per_face.push_back(std::move(face.mips));
+  }
+  out.width = out.height = size;
+  out.mip_count = uint32_t(per_face[0].size());
+  for (auto& face : per_face)
+    for (auto& mip : face) out.mips.push_back(std::move(mip));
+  return true;
+}
+
+CookedTexture checker_texture() {
+  const uint32_t n = 64;
+  std::vector<uint8_t> rgba(n * n * 4);
+  for (uint32_t y = 0; y < n; ++y)
+    for (uint32_t x = 0; x < n; ++x) {
+      const bool odd = ((x / 8) + (y / 8)) % 2;
+      uint8_t* p = &rgba[(y * n + x) * 4];
+      p[0] = odd ? 255 : 60;
+      p[1] = odd ? 0 : 60;
+      p[2] = odd ? 255 : 60;
+      p[3] = 255;
+    }
+  return cook_texture("missing-texture-checker", std::move(rgba), n, n, TextureUsage::Color, {});
+}
+
+void write_textures(pack::PackBuilder& pack, const std::vector<CookedTexture>& textures) {
+  using namespace meadow::pack;
+  std::vector<Texture> rows;
+  for (const CookedTexture& t : textures) {
+    Texture row{};
+    row.name = pack.add_string(t.name);
+    row.width = t.width;
+    row.height = t.height;
+    row.mip_count = uint16_t(t.mip_count);
+    row.face_count = uint8_t(t.faces);
+    row.format = uint8_t(TextureFormat::RGBA8);
+    row.flags = t.flags;
+    rows.push_back(row);
+  }
+  pack.add_table<Texture>(rows);
+  for (uint32_t i = 0; i < textures.size(); ++i)
+    for (uint32_t f = 0; f < textures[i].faces; ++f)
+      for (uint32_t m = 0; m < textures[i].mip_count; ++m)
+        pack.add_texture_mip(i, f, m, textures[i].mips[f * textures[i].mip_count + m], 4);
+}
+
+}  // namespace meadow::cook

@@ -1,0 +1,160 @@
+// meadow-cook: sources to packs. Parses arguments into CookSettings, calls the cooker library,
+// prints its diagnostics and progress, and maps the outcome to an exit code.
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+#include <string_view>
+
+#include "meadow/cook/cook.h"
+#include "meadow/pack/format.h"
+#include "meadow/version.h"
+
+namespace {
+
+constexpr int kOk = 0, kBadInput = 1, kUsage = 2, kOutput = 3;
+
+const char* kUsageText =
+    "usage: meadow-cook SCENE.json|MODEL.obj|MODEL.gltf|MODEL.glb -o OUT_DIR [options]\n"
+    "       meadow-cook --help | --version\n";
+const char* kHelpText =
+    "Cook a scene description (scene.json) or one model into Meadow packs.\n"
+    "\n"
+    "A scene gives static.mpk, trees.mpk, balloon.mpk (each when the scene has that group) and\n"
+    "scene.mpk; a model gives model.mpk and a scene.mpk that frames it.\n"
+    "\n"
+    "options:\n"
+    "  -o, --out DIR        output folder (created when missing)\n"
+    "  -j, --jobs N         worker threads (default 1); the packs are identical for any N\n"
+    "      --report FILE    write a JSON report: sizes, vertex cache and overdraw figures,\n"
+    "                       LOD triangle counts and errors, texture bytes, time per stage\n"
+    "      --depfile FILE   write a Makefile-style list of every input (for build systems)\n"
+    "      --force          cook every pack even when its inputs did not change\n"
+    "      --no-compress    store vertices and indices raw instead of meshopt-encoded\n"
+    "  -q, --quiet          print nothing but errors\n"
+    "  -v, --verbose        also print what the cooker decided and the time per stage\n"
+    "\n"
+    "exit codes: 0 success, 1 bad input, 2 usage error, 3 output or I/O failure\n";
+
+int usage_error(const std::string& msg) {
+  std::fprintf(stderr, "meadow-cook: error: %s\n%s", msg.c_str(), kUsageText);
+  return kUsage;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  meadow::cook::CookSettings st;
+  std::string report, depfile;
+  bool quiet = false, verbose = false;
+  for (int i = 1; i < argc; ++i) {
+    std::string_view a = argv[i];
+    auto value = [&](const char* what) -> const char* {
+      if (i + 1 >= argc) return nullptr;
+      (void)what;
+      return argv[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      std::printf("%s\n%s", kUsageText, kHelpText);
+      return kOk;
+    } else if (a == "--version") {
+      std::printf("meadow-cook %s (cooker %s, pack format %u)\n", MEADOW_VERSION, meadow::cook::cooker_version(),
+                  meadow::pack::kFormatVersion);
+      return kOk;
+    } else if (a == "-o" || a == "--out") {
+      const char* v = value("DIR");
+      if (!v) return usage_error("-o needs a folder");
+      st.out_dir = v;
+    } else if (a == "-j" || a == "--jobs") {
+      const char* v = value("N");
+      char* end = nullptr;
+      long n = v ? std::strtol(v, &end, 10) : 0;
+      if (!v || *end || n < 1 || n > 256) return usage_error("--jobs needs a number from 1 to 256");
+      st.jobs = unsigned(n);
+    } else if (a == "--report") {
+      const char* v = value("FILE");
+      if (!v) return usage_error("--report needs a file");
+      report = v;
+    } else if (a == "--depfile") {
+      const char* v = value("FILE");
+      if (!v) return usage_error("--depfile needs a file");
+      depfile = v;
+    } else if (a == "--force") {
+      st.force = true;
+    } else if (a == "--no-compress") {
+      st.compress = false;
+    } else if (a == "-q" || a == "--quiet") {
+      quiet = true;
+    } else if (a == "-v" || a == "--verbose") {
+      verbose = true;
+    } else if (!a.empty() && a[0] == '-') {
+      return usage_error("unknown option '" + std::string(a) + "'");
+    } else if (st.input.empty()) {
+      st.input = std::string(a);
+    } else {
+      return usage_error("more than one input");
+    }
+  }
+  if (st.input.empty()) return usage_error("no input");
+  if (st.out_dir.empty()) return usage_error("no output folder (-o DIR)");
+
+  const bool tty = isatty(STDERR_FILENO);
+  if (!quiet && tty) std::fprintf(stderr, "cooking %s ...\r", st.input.c_str());
+  auto on_pack = [&](const meadow::cook::PackReport& r) {
+    if (quiet) return;
+    if (!r.cooked) {
+      std::fprintf(stderr, "up to date  %-12s %10llu bytes\n", r.file.c_str(), static_cast<unsigned long long>(r.bytes));
+      return;
+    }
+    double secs = 0;
+    for (const auto& [name, s] : r.stage_seconds) secs += s;
+    std::fprintf(stderr, "cooked      %-12s %10llu bytes  %8llu tris  %5llu batches  %3u textures  %.2f s\n",
+                 r.file.c_str(), static_cast<unsigned long long>(r.bytes),
+                 static_cast<unsigned long long>(r.geometry.triangles), static_cast<unsigned long long>(r.geometry.batches),
+                 r.textures, secs);
+    if (verbose) {
+      for (const std::string& n : r.notes) std::fprintf(stderr, "            note: %s\n", n.c_str());
+      for (const auto& [name, s] : r.stage_seconds) std::fprintf(stderr, "            %-10s %.3f s\n", name.c_str(), s);
+      if (r.geometry.triangles)
+        std::fprintf(stderr, "            ACMR %.3f -> %.3f, overdraw %.3f -> %.3f\n", r.mesh.acmr_before,
+                     r.mesh.acmr_after, r.mesh.overdraw_before, r.mesh.overdraw_after);
+    }
+  };
+  meadow::cook::CookResult result = meadow::cook::cook(st, on_pack);
+  for (const auto& d : result.diags.items()) {
+    if (quiet && d.severity != meadow::cook::Diagnostic::Severity::Error) continue;
+    std::fprintf(stderr, "%s\n", d.format().c_str());
+  }
+  if (!report.empty()) {
+    std::ofstream f(report);
+    f << meadow::cook::report_json(st, result) << "\n";
+    if (!f) {
+      std::fprintf(stderr, "%s: error: cannot write the report\n", report.c_str());
+      return kOutput;
+    }
+  }
+  if (!depfile.empty() && result.status == meadow::cook::CookResult::Status::Ok) {
+    std::ofstream f(depfile);
+    f << (st.out_dir / "scene.mpk").string() << ":";
+    for (const auto& p : result.inputs) {
+      std::string s = p.string();
+      std::string esc;
+      for (char c : s) {
+        if (c == ' ') esc += '\\';
+        esc += c;
+      }
+      f << " \\\n  " << esc;
+    }
+    f << "\n";
+  }
+  switch (result.status) {
+    case meadow::cook::CookResult::Status::Ok:
+      if (!quiet) std::fprintf(stderr, "done in %.2f s: %s\n", result.seconds, st.out_dir.c_str());
+      return kOk;
+    case meadow::cook::CookResult::Status::BadInput: return kBadInput;
+    case meadow::cook::CookResult::Status::OutputError: return kOutput;
+  }
+  return kOutput;
+}
