@@ -16,3 +16,20 @@ target_compile_definitions(pack_tests PRIVATE
   MEADOW_PACK_EXE="$<TARGET_FILE:meadow-pack>")
 add_dependencies(pack_tests meadow-pack)
 gtest_discover_tests(pack_tests PROPERTIES LABELS "quick;pack" DISCOVERY_TIMEOUT 30)
+
+# The cooker.
+add_executable(cook_tests
+  cook/cook_fixture.cpp
+  cook/import_test.cpp
+  cook/cook_test.cpp
+  cook/cli_test.cpp)
+target_link_libraries(cook_tests PRIVATE meadow_cook GTest::gtest_main nlohmann_json::nlohmann_json meadow_warnings)
+target_include_directories(cook_tests PRIVATE /usr/include/stb)
+target_link_libraries(cook_tests PRIVATE stb)
+target_compile_definitions(cook_tests PRIVATE
+  MEADOW_COOK_EXE="$<TARGET_FILE:meadow-cook>"
+  MEADOW_PACK_EXE="$<TARGET_FILE:meadow-pack>")
+add_dependencies(cook_tests meadow-cook meadow-pack)
+gtest_discover_tests(cook_tests TEST_FILTER "-AssimpTestModels.*" PROPERTIES LABELS "quick;cook" DISCOVERY_TIMEOUT 30)
+gtest_discover_tests(cook_tests TEST_FILTER "AssimpTestModels.*" TEST_SUFFIX ".corpus"
+                     PROPERTIES LABELS "corpus;cook" TIMEOUT 1800 DISCOVERY_TIMEOUT 30)

@@ -354,6 +354,7 @@ void build_merged(const std::vector<SourceModel>& models, float tile, bool compr
   };
   for (size_t i = 0; i < keys.size(); ++i) {
     auto [tx, tz, mat] = keys[i];
+    if (processed[i].empty() || processed[i][0].indices.empty()) continue;  // all degenerate
     auto [it, fresh] = tile_mesh.emplace(std::pair{tx, tz}, uint32_t(mesh_names.size()));
     if (fresh) mesh_names.push_back("tile_" + std::to_string(tx) + "_" + std::to_string(tz));
     add_groups(processed[i], it->second, mat, 1);
@@ -392,6 +393,19 @@ void build_merged(const std::vector<SourceModel>& models, float tile, bool compr
       instances.push_back(in);
     }
     add_groups(pieces, mesh, sh.material, sh.nodes.size());
+  }
+  // Counted here, over every piece: pieces left empty are not added as groups.
+  b.report.mesh.dropped_triangles = 0;
+  for (const auto& pieces : processed)
+    if (!pieces.empty()) b.report.mesh.dropped_triangles += pieces[0].stats.dropped_triangles;
+  const std::string label = models.size() == 1 ? models[0].path.string() : b.report.file;
+  if (b.report.mesh.dropped_triangles)
+    b.diags.warn(label, 0, std::to_string(b.report.mesh.dropped_triangles) +
+                                       " triangles with non-finite positions were dropped");
+  if (groups.empty()) {
+    b.diags.error(label, 0, "no drawable triangles are left (all were degenerate or non-finite)");
+    b.ok = false;
+    return;
   }
   {
     Stage s(b.report, "encode");

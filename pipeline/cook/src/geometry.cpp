@@ -30,11 +30,11 @@ uint16_t quantize(float t, int bits) {
 float dequant_scale(float extent, int bits) { return extent * 65535.0f / float((1u << bits) - 1); }
 
 void compute_normals(std::vector<Vertex>& v, const std::vector<uint32_t>& idx) {
+  if (v.empty()) return;
   // Weld by position only, so faces that share a corner share its normal.
   std::vector<uint32_t> remap(v.size());
-  size_t unique = meshopt_generateVertexRemap(remap.data(), idx.data(), idx.size(), v.data(),
-                                              v.size(), sizeof(glm::vec3) /* position prefix */);
-  (void)unique;
+  const meshopt_Stream positions = {&v[0].position, sizeof(glm::vec3), sizeof(Vertex)};
+  meshopt_generateVertexRemapMulti(remap.data(), idx.data(), idx.size(), v.size(), &positions, 1);
   std::vector<glm::vec3> acc(v.size(), glm::vec3(0));
   for (size_t t = 0; t + 2 < idx.size(); t += 3) {
     const glm::vec3 &a = v[idx[t]].position, &b = v[idx[t + 1]].position, &c = v[idx[t + 2]].position;
@@ -99,7 +99,23 @@ ProcessedMesh process_mesh(Triangles in, const ProcessOptions& options) {
   ProcessedMesh out;
   out.stats.corners = in.vertices.size();
   if (!in.has_normals) compute_normals(in.vertices, in.indices);
-  // Non-finite data would poison every analyzer; such corners become the origin.
+  // Non-finite data would poison every analyzer: triangles with such a corner are dropped.
+  {
+    size_t w = 0;
+    for (size_t t = 0; t + 2 < in.indices.size(); t += 3) {
+      bool finite = true;
+      for (int k = 0; k < 3; ++k) {
+        const glm::vec3& p = in.vertices[in.indices[t + k]].position;
+        finite &= std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+      }
+      if (!finite) {
+        ++out.stats.dropped_triangles;
+        continue;
+      }
+      for (int k = 0; k < 3; ++k) in.indices[w++] = in.indices[t + k];
+    }
+    in.indices.resize(w);
+  }
   for (Vertex& v : in.vertices) {
     if (!std::isfinite(v.position.x + v.position.y + v.position.z)) v.position = glm::vec3(0);
     if (!std::isfinite(v.normal.x + v.normal.y + v.normal.z) || glm::dot(v.normal, v.normal) < 1e-20f)
@@ -127,6 +143,10 @@ ProcessedMesh process_mesh(Triangles in, const ProcessOptions& options) {
     }
   idx.resize(w);
 
+  if (idx.empty()) {
+    out.vertices.clear();
+    return out;
+  }
   MeshStats before = analyze(idx, out.vertices, options.measure_overdraw);
 
   std::vector<uint32_t> tmp(idx.size());

@@ -285,17 +285,17 @@ bool import_obj(const fs::path& path, SourceModel& out, Diagnostics& diags) {
     return false;
   }
 
-  // Materials in assimp's order, matched by name to the MTL entries read above.
-  std::vector<uint32_t> material_of(scene->mNumMaterials, 0);
+  // Materials that meshes use, matched by name to the MTL entries read above. (assimp adds a
+  // default material to every OBJ, used or not.)
+  std::vector<int> material_of(scene->mNumMaterials, -1);
   std::map<std::string, uint32_t> by_name;
-  for (unsigned i = 0; i < scene->mNumMaterials; ++i) {
+  auto material_for = [&](unsigned i) -> uint32_t {
+    if (i >= scene->mNumMaterials) i = 0;
+    if (material_of[i] >= 0) return uint32_t(material_of[i]);
     aiString name;
     scene->mMaterials[i]->Get(AI_MATKEY_NAME, name);
     std::string n = name.C_Str();
-    if (auto it = by_name.find(n); it != by_name.end()) {
-      material_of[i] = it->second;
-      continue;
-    }
+    if (auto it = by_name.find(n); it != by_name.end()) return uint32_t(material_of[i] = int(it->second));
     SourceMaterial m;
     if (auto it = library.find(n); it != library.end()) {
       m = it->second;
@@ -304,15 +304,10 @@ bool import_obj(const fs::path& path, SourceModel& out, Diagnostics& diags) {
       m.base_color = glm::vec4(0.7f, 0.7f, 0.7f, 1.0f);
     }
     by_name[n] = uint32_t(out.materials.size());
-    material_of[i] = uint32_t(out.materials.size());
+    material_of[i] = int(out.materials.size());
     out.materials.push_back(m);
-  }
-  if (out.materials.empty()) {
-    SourceMaterial m;
-    m.name = "default";
-    m.base_color = glm::vec4(0.7f, 0.7f, 0.7f, 1.0f);
-    out.materials.push_back(m);
-  }
+    return uint32_t(material_of[i]);
+  };
 
   size_t skipped = 0;
   std::vector<int> mesh_index(scene->mNumMeshes, -1);
@@ -324,7 +319,7 @@ bool import_obj(const fs::path& path, SourceModel& out, Diagnostics& diags) {
     }
     SourceMesh m;
     m.name = am->mName.C_Str();
-    m.material = am->mMaterialIndex < material_of.size() ? material_of[am->mMaterialIndex] : 0;
+    m.material = material_for(am->mMaterialIndex);
     m.positions.resize(am->mNumVertices);
     for (unsigned v = 0; v < am->mNumVertices; ++v)
       m.positions[v] = {am->mVertices[v].x, am->mVertices[v].y, am->mVertices[v].z};
@@ -347,6 +342,12 @@ bool import_obj(const fs::path& path, SourceModel& out, Diagnostics& diags) {
     }
     mesh_index[i] = int(out.meshes.size());
     out.meshes.push_back(std::move(m));
+  }
+  if (out.materials.empty()) {
+    SourceMaterial m;
+    m.name = "default";
+    m.base_color = glm::vec4(0.7f, 0.7f, 0.7f, 1.0f);
+    out.materials.push_back(m);
   }
   if (skipped)
     diags.warn(file, 0, std::to_string(skipped) + " point or line groups ignored (no triangles)");

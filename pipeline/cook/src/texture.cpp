@@ -79,7 +79,9 @@ void preserve_coverage(std::vector<uint8_t>& rgba, float cutoff, double target) 
     if (coverage(rgba, cutoff, mid) < target) lo = mid;
     else hi = mid;
   }
-  const float scale = hi;
+  // Coverage moves in steps on small mips: take whichever side of the step is nearer.
+  const float scale =
+      std::abs(coverage(rgba, cutoff, lo) - target) < std::abs(coverage(rgba, cutoff, hi) - target) ? lo : hi;
   for (size_t i = 3; i < rgba.size(); i += 4) rgba[i] = to_byte(float(rgba[i]) / 255.0f * scale);
 }
 

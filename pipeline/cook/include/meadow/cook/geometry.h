@@ -31,6 +31,7 @@ struct MeshStats {
   uint64_t corners = 0;   // vertices before welding
   uint64_t vertices = 0;  // after welding
   uint64_t triangles = 0;
+  uint64_t dropped_triangles = 0;  // with a non-finite corner
   double acmr_before = 0, acmr_after = 0;  // vertex shader runs per triangle
   double atvr_before = 0, atvr_after = 0;  // vertex shader runs per vertex
   double overdraw_before = 0, overdraw_after = 0;

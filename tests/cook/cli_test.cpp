@@ -1,0 +1,101 @@
+// meadow-cook as a user runs it: exit codes and messages; and the assimp-testmodels corpus.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <sstream>
+
+#include "cook_fixture.h"
+
+using namespace meadow::test;
+
+namespace {
+
+struct Ran {
+  int rc;
+  bool crashed;
+  std::string err;
+};
+
+Ran run_cook(const std::string& args) {
+  const fs::path d = test_dir();
+  fs::create_directories(d);
+  const fs::path err = d / "stderr";
+  const std::string cmd = "timeout 120 " + std::string(MEADOW_COOK_EXE) + " " + args + " >/dev/null 2>" + err.string();
+  const int status = std::system(cmd.c_str());
+  std::ifstream f(err);
+  std::stringstream s;
+  s << f.rdbuf();
+  const int rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  // timeout(1) reports a killed child as 124, or 128+signal; a shell reports 128+signal.
+  return {rc, !WIFEXITED(status) || rc >= 124, s.str()};
+}
+
+}  // namespace
+
+TEST(MeadowCookCli, ExitCodes) {
+  const fs::path d = test_dir();
+  fs::remove_all(d);
+  fs::create_directories(d);
+  EXPECT_EQ(run_cook("").rc, 2);
+  EXPECT_EQ(run_cook("--bogus").rc, 2);
+  EXPECT_EQ(run_cook((d / "x.obj").string()).rc, 2) << "no -o";
+  EXPECT_EQ(run_cook("--help").rc, 0);
+  EXPECT_EQ(run_cook("--version").rc, 0);
+  Ran missing = run_cook((d / "missing.obj").string() + " -o " + (d / "out").string());
+  EXPECT_EQ(missing.rc, 1);
+  EXPECT_NE(missing.err.find("missing.obj: error: no such file"), std::string::npos) << missing.err;
+  write_text(d / "bad.obj", "v 0 0 0\nf 1 1 7\n");
+  Ran bad = run_cook((d / "bad.obj").string() + " -o " + (d / "out").string());
+  EXPECT_EQ(bad.rc, 1);
+  EXPECT_NE(bad.err.find("bad.obj:2: error:"), std::string::npos) << bad.err;
+  write_text(d / "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  write_text(d / "file", "x");
+  EXPECT_EQ(run_cook((d / "ok.obj").string() + " -o " + (d / "file").string()).rc, 3);
+  Ran ok = run_cook((d / "ok.obj").string() + " -o " + (d / "out").string() + " --report " + (d / "r.json").string());
+  EXPECT_EQ(ok.rc, 0) << ok.err;
+  EXPECT_NE(ok.err.find("cooked      model.mpk"), std::string::npos) << ok.err;
+  std::ifstream rep(d / "r.json");
+  auto j = nlohmann::json::parse(rep);
+  EXPECT_EQ(j["packs"][0]["file"], "model.mpk");
+  EXPECT_EQ(j["packs"][0]["triangles"], 1);
+  EXPECT_TRUE(j["packs"][0].contains("acmr"));
+  Ran quiet = run_cook((d / "ok.obj").string() + " -o " + (d / "out").string() + " -q");
+  EXPECT_EQ(quiet.rc, 0);
+  EXPECT_TRUE(quiet.err.empty()) << quiet.err;
+}
+
+// Every OBJ and glTF 2.0 model Debian ships in assimp-testmodels either cooks to packs that
+// validate or fails with a clear error. None crashes or hangs.
+TEST(AssimpTestModels, EachCooksOrFailsCleanly) {
+  const fs::path root = "/usr/share/assimp/models";
+  ASSERT_TRUE(fs::is_directory(root)) << "assimp-testmodels is a test dependency (scripts/setup.sh)";
+  std::vector<fs::path> models;
+  for (const auto& e : fs::recursive_directory_iterator(root)) {
+    const std::string ext = e.path().extension().string();
+    const std::string rel = e.path().lexically_relative(root).string();
+    if (rel.rfind("OBJ/", 0) == 0 && ext == ".obj") models.push_back(e.path());
+    if (rel.rfind("glTF2/", 0) == 0 && (ext == ".gltf" || ext == ".glb")) models.push_back(e.path());
+    if (rel.rfind("invalid/", 0) == 0 && ext == ".obj") models.push_back(e.path());
+  }
+  std::sort(models.begin(), models.end());
+  ASSERT_GT(models.size(), 40u);
+  int cooked = 0, refused = 0;
+  const fs::path out = test_dir() / "out";
+  for (const fs::path& m : models) {
+    fs::remove_all(out);
+    Ran r = run_cook("'" + m.string() + "' -o " + out.string() + " -q");
+    ASSERT_FALSE(r.crashed) << m << " crashed or hung: " << r.err;
+    if (r.rc == 0) {
+      ++cooked;
+      const std::string v = "'" + std::string(MEADOW_PACK_EXE) + "' validate -q " + (out / "model.mpk").string() +
+                            " " + (out / "scene.mpk").string();
+      EXPECT_EQ(std::system(v.c_str()), 0) << m << " cooked to packs that do not validate";
+    } else {
+      ++refused;
+      EXPECT_EQ(r.rc, 1) << m;
+      EXPECT_NE(r.err.find(": error: "), std::string::npos) << m << " failed without an error line: " << r.err;
+    }
+  }
+  std::printf("assimp-testmodels: %d cooked, %d refused with an error\n", cooked, refused);
+  EXPECT_GT(cooked, refused);
+}

@@ -1,0 +1,328 @@
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <set>
+
+#include "cook_fixture.h"
+#include "meadow/cook/geometry.h"
+
+using namespace meadow;
+using namespace meadow::test;
+using cook::CookResult;
+
+namespace {
+
+class SmallScene : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = test_dir();
+    fs::remove_all(dir_);
+    scene_ = write_small_scene(dir_ / "src");
+    out_ = dir_ / "out";
+  }
+  fs::path dir_, scene_, out_;
+};
+
+uint64_t lod0_triangles(const pack::Pack& p) {
+  uint64_t t = 0;
+  for (const pack::Batch& b : p.table<pack::Batch>())
+    if (b.lod == 0) t += b.index_count / 3;
+  return t;
+}
+
+}  // namespace
+
+TEST_F(SmallScene, CooksEveryPackAndTheyValidate) {
+  CookResult r = cook_dir(scene_, out_);
+  ASSERT_EQ(r.status, CookResult::Status::Ok) << diags_text(r);
+  for (const char* f : {"static.mpk", "trees.mpk", "balloon.mpk", "scene.mpk"}) {
+    auto p = pack::Pack::open(out_ / f);
+    EXPECT_TRUE(p.ok()) << f << ": " << (p.ok() ? "" : p.error().describe());
+  }
+}
+
+TEST_F(SmallScene, StaticAndDynamicGeometryAreSplitByGroup) {
+  CookResult r = cook_dir(scene_, out_);
+  ASSERT_EQ(r.status, CookResult::Status::Ok) << diags_text(r);
+  pack::Pack st = open_pack(out_ / "static.mpk");
+  pack::Pack trees = open_pack(out_ / "trees.mpk");
+  pack::Pack balloon = open_pack(out_ / "balloon.mpk");
+  EXPECT_EQ(st.kind(), pack::PackKind::Static);
+  // Terrain 20x20 cells x 2 + the house's 6 quads.
+  EXPECT_EQ(lod0_triangles(st), 800u + 12u);
+  // 80 m of terrain in 32 m tiles: at least 3 x 3 tile meshes, each with bounds.
+  EXPECT_GE(st.table<pack::Mesh>().size(), 9u);
+  std::set<std::string> materials;
+  for (const auto& m : st.table<pack::Material>()) materials.insert(std::string(st.string(m.name)));
+  EXPECT_EQ(materials, (std::set<std::string>{"Grass", "Dirt", "Plaster"}));
+  EXPECT_TRUE(st.table<pack::Instance>().empty());
+
+  EXPECT_EQ(trees.kind(), pack::PackKind::Trees);
+  ASSERT_EQ(trees.table<pack::Mesh>().size(), 2u);
+  EXPECT_EQ(trees.string(trees.table<pack::Mesh>()[0].name), "pine");
+  EXPECT_EQ(trees.table<pack::Instance>().size(), 12u);
+  EXPECT_EQ(balloon.kind(), pack::PackKind::Balloon);
+  ASSERT_EQ(balloon.table<pack::AnimationPath>().size(), 1u);
+  EXPECT_EQ(balloon.table<pack::PathSample>().size(), 4u);
+  EXPECT_TRUE(balloon.table<pack::AnimationPath>()[0].flags & pack::kPathLoops);
+}
+
+TEST_F(SmallScene, TreeInstancesCarryTransformsBoundsAndWindPhases) {
+  ASSERT_EQ(cook_dir(scene_, out_).status, CookResult::Status::Ok);
+  pack::Pack trees = open_pack(out_ / "trees.mpk");
+  auto inst = trees.table<pack::Instance>();
+  std::set<float> phases;
+  for (size_t i = 0; i < inst.size(); ++i) {
+    EXPECT_EQ(inst[i].mesh, i % 3 ? 0u : 1u);
+    EXPECT_FLOAT_EQ(inst[i].transform[3], -30.0f + 5.0f * float(i));  // x translation
+    EXPECT_FLOAT_EQ(inst[i].transform[11], 20.0f - 3.0f * float(i));
+    EXPECT_LE(inst[i].bounds.min[0], inst[i].transform[3]);
+    EXPECT_GE(inst[i].bounds.max[0], inst[i].transform[3]);
+    EXPECT_GT(inst[i].bounds.max[1], 3.0f);  // the crown is up there
+    phases.insert(inst[i].params[0]);
+  }
+  EXPECT_GT(phases.size(), 8u) << "trees should not all sway in step";
+}
+
+TEST_F(SmallScene, DecodedPositionsMatchTheSourceWithinQuantization) {
+  ASSERT_EQ(cook_dir(scene_, out_).status, CookResult::Status::Ok);
+  pack::Pack st = open_pack(out_ / "static.mpk");
+  int house_batches = 0;
+  for (const pack::Batch& b : st.table<pack::Batch>()) {
+    auto pos = batch_positions(st, b);
+    ASSERT_EQ(pos.size(), b.index_count);
+    for (const glm::vec3& p : pos)
+      for (int c = 0; c < 3; ++c) {
+        ASSERT_GE(p[c], b.bounds.min[c] - 0.002f);
+        ASSERT_LE(p[c], b.bounds.max[c] + 0.002f);
+      }
+    if (st.string(st.table<pack::Material>()[b.material].name) != "Plaster") continue;
+    ++house_batches;
+    // Every decoded corner of the house lies on its box within a millimetre.
+    for (const glm::vec3& p : pos) {
+      for (float v : {p.x}) EXPECT_TRUE(std::abs(v - 8) < 1e-3f || std::abs(v - 14) < 1e-3f) << v;
+      EXPECT_TRUE(std::abs(p.y) < 1e-3f || std::abs(p.y - 4) < 1e-3f) << p.y;
+      EXPECT_TRUE(std::abs(p.z) < 1e-3f || std::abs(p.z - 6) < 1e-3f) << p.z;
+    }
+  }
+  EXPECT_GE(house_batches, 1);
+}
+
+TEST_F(SmallScene, TexturesAreMipmappedAndCutoutIsInferredFromAlpha) {
+  CookResult r = cook_dir(scene_, out_);
+  ASSERT_EQ(r.status, CookResult::Status::Ok) << diags_text(r);
+  pack::Pack trees = open_pack(out_ / "trees.mpk");
+  bool found_leaves = false;
+  for (const pack::Material& m : trees.table<pack::Material>()) {
+    if (trees.string(m.name) != "Leaves") continue;
+    found_leaves = true;
+    EXPECT_EQ(m.alpha_mode, uint8_t(pack::AlphaMode::Cutout));
+    EXPECT_TRUE(m.flags & pack::kMaterialCutoutInferred);
+    ASSERT_NE(m.base_color_texture, pack::kNone);
+    const pack::Texture& t = trees.table<pack::Texture>()[m.base_color_texture];
+    EXPECT_EQ(t.width, 32u);
+    EXPECT_EQ(t.mip_count, 6);  // 32, 16, 8, 4, 2, 1
+    EXPECT_TRUE(t.flags & pack::kTextureSrgb);
+    EXPECT_TRUE(t.flags & pack::kTextureCutoutCoverage);
+    // Coverage is kept: the disc covers 44% of the card at level 0, and about as much at level 2.
+    auto mip3 = trees.stored(*trees.texture_mip(m.base_color_texture, 0, 2));
+    int pass = 0;
+    for (size_t i = 3; i < mip3.size(); i += 4) pass += mip3[i] >= 128;
+    EXPECT_NEAR(double(pass) / double(mip3.size() / 4), 0.44, 0.08);
+  }
+  EXPECT_TRUE(found_leaves);
+  bool noted = false;
+  for (const auto& p : r.packs)
+    for (const auto& n : p.notes) noted |= n.find("cutout inferred") != std::string::npos;
+  EXPECT_TRUE(noted) << "the report says when cutout was inferred";
+}
+
+TEST_F(SmallScene, ScenePackHoldsLightsTourSettingsAndPackHashes) {
+  ASSERT_EQ(cook_dir(scene_, out_).status, CookResult::Status::Ok);
+  pack::Pack sc = open_pack(out_ / "scene.mpk");
+  auto lights = sc.table<pack::Light>();
+  ASSERT_EQ(lights.size(), 5u);
+  EXPECT_EQ(lights[0].type, uint8_t(pack::LightType::Directional));
+  for (int i = 1; i < 5; ++i) EXPECT_EQ(lights[i].type, uint8_t(pack::LightType::Point));
+  auto tour = sc.table<pack::TourSample>();
+  ASSERT_GT(tour.size(), 50u);
+  // The baked path passes through the waypoints: it starts and ends at the first one.
+  EXPECT_NEAR(tour.front().position[0], 27.0f, 1e-3f);
+  EXPECT_NEAR(tour.back().position[0], 27.0f, 1e-3f);
+  // Equal arc-length spacing (constant speed).
+  for (size_t i = 1; i + 1 < tour.size(); ++i) EXPECT_NEAR(tour[i].arc_length - tour[i - 1].arc_length, 0.5f, 1e-3f);
+  EXPECT_NEAR(tour.back().time, tour.back().arc_length / 4.0f, 1e-3f);
+  const pack::SceneSettings* set = sc.single<pack::SceneSettings>();
+  ASSERT_NE(set, nullptr);
+  EXPECT_EQ(set->rain_drop_count, 3000u);
+  EXPECT_FLOAT_EQ(set->fog_density, 0.02f);
+  for (const pack::PackRef& ref : sc.table<pack::PackRef>()) {
+    pack::Pack other = open_pack(out_ / std::string(sc.string(ref.file)));
+    EXPECT_EQ(ref.content_hash, other.header().content_hash) << sc.string(ref.file);
+    EXPECT_EQ(ref.kind, uint16_t(other.kind()));
+  }
+  EXPECT_EQ(sc.table<pack::PackRef>().size(), 3u);
+}
+
+TEST_F(SmallScene, OptimizationImprovesTheVertexCacheAndLodsSimplifyWithinTheirBound) {
+  CookResult r = cook_dir(scene_, out_);
+  ASSERT_EQ(r.status, CookResult::Status::Ok) << diags_text(r);
+  for (const auto& p : r.packs) {
+    if (!p.geometry.triangles) continue;
+    EXPECT_LE(p.mesh.acmr_after, p.mesh.acmr_before + 1e-9) << p.file;
+    EXPECT_LE(p.mesh.overdraw_after, p.mesh.overdraw_before * 1.05 + 1e-9) << p.file;
+  }
+  const auto& trees = *std::find_if(r.packs.begin(), r.packs.end(), [](auto& p) { return p.file == "trees.mpk"; });
+  for (const auto& [name, lods] : trees.lods) {
+    ASSERT_EQ(lods.size(), 3u) << name;
+    EXPECT_EQ(lods[0].error, 0.0f);
+    EXPECT_LT(lods[1].triangles, lods[0].triangles) << name;
+    EXPECT_LT(lods[2].triangles, lods[1].triangles) << name;
+    EXPECT_LE(lods[1].error, 0.02f) << name;
+    EXPECT_LE(lods[2].error, 0.08f) << name;
+  }
+  // LOD 0 keeps every source triangle: pine = trunk 8x4x2 + leaves 24x12x2.
+  EXPECT_EQ(trees.lods.at("pine")[0].triangles, 64u + 576u);
+}
+
+TEST_F(SmallScene, CookingIsDeterministicAcrossRunsAndJobCounts) {
+  ASSERT_EQ(cook_dir(scene_, dir_ / "a", 1).status, CookResult::Status::Ok);
+  ASSERT_EQ(cook_dir(scene_, dir_ / "b", 2).status, CookResult::Status::Ok);
+  ASSERT_EQ(cook_dir(scene_, dir_ / "c", 1).status, CookResult::Status::Ok);
+  for (const char* f : {"static.mpk", "trees.mpk", "balloon.mpk", "scene.mpk"}) {
+    EXPECT_EQ(read_bytes(dir_ / "a" / f), read_bytes(dir_ / "b" / f)) << f << " differs between --jobs 1 and 2";
+    EXPECT_EQ(read_bytes(dir_ / "a" / f), read_bytes(dir_ / "c" / f)) << f << " differs between runs";
+  }
+}
+
+TEST_F(SmallScene, AnUnchangedSceneIsNotCookedAgainAndAChangeRecooksWhatItTouches) {
+  CookResult first = cook_dir(scene_, out_);
+  ASSERT_EQ(first.status, CookResult::Status::Ok);
+  for (const auto& p : first.packs) EXPECT_TRUE(p.cooked) << p.file;
+
+  CookResult again = cook_dir(scene_, out_);
+  ASSERT_EQ(again.status, CookResult::Status::Ok);
+  for (const auto& p : again.packs) EXPECT_FALSE(p.cooked) << p.file << " was cooked again";
+
+  // A new leaf texture changes the trees, and so the scene pack that names them.
+  write_png(dir_ / "src/textures/leaves.png", 32, 32, [](int x, int) { return x < 16 ? 0xFF10A010u : 0x00000000u; });
+  const auto static_before = read_bytes(out_ / "static.mpk");
+  CookResult third = cook_dir(scene_, out_);
+  ASSERT_EQ(third.status, CookResult::Status::Ok) << diags_text(third);
+  std::map<std::string, bool> cooked;
+  for (const auto& p : third.packs) cooked[p.file] = p.cooked;
+  EXPECT_FALSE(cooked["static.mpk"]);
+  EXPECT_TRUE(cooked["trees.mpk"]);
+  EXPECT_FALSE(cooked["balloon.mpk"]);
+  EXPECT_TRUE(cooked["scene.mpk"]);
+  EXPECT_EQ(read_bytes(out_ / "static.mpk"), static_before);
+
+  CookResult forced = cook_dir(scene_, out_, 1, true);
+  ASSERT_EQ(forced.status, CookResult::Status::Ok) << diags_text(forced);
+  for (const auto& p : forced.packs) EXPECT_TRUE(p.cooked) << p.file;
+}
+
+TEST_F(SmallScene, ADeletedPackIsCookedAgain) {
+  ASSERT_EQ(cook_dir(scene_, out_).status, CookResult::Status::Ok);
+  fs::remove(out_ / "balloon.mpk");
+  CookResult r = cook_dir(scene_, out_);
+  ASSERT_EQ(r.status, CookResult::Status::Ok);
+  EXPECT_TRUE(fs::exists(out_ / "balloon.mpk"));
+}
+
+TEST_F(SmallScene, ABadInputLeavesThePreviousPacksWhole) {
+  ASSERT_EQ(cook_dir(scene_, out_).status, CookResult::Status::Ok);
+  std::map<std::string, std::vector<uint8_t>> before;
+  for (const auto& e : fs::directory_iterator(out_)) before[e.path().filename().string()] = read_bytes(e.path());
+  // Break the trees' OBJ and the static OBJ: nothing may be written.
+  write_text(dir_ / "src/trees.obj", "v 0 0 0\nf 1 2 3\n");
+  std::ofstream(dir_ / "src/static.obj", std::ios::app) << "f 1 2 99999\n";
+  CookResult r = cook_dir(scene_, out_);
+  EXPECT_EQ(r.status, CookResult::Status::BadInput);
+  EXPECT_NE(diags_text(r).find("trees.obj:2: error"), std::string::npos) << diags_text(r);
+  std::map<std::string, std::vector<uint8_t>> after;
+  for (const auto& e : fs::directory_iterator(out_)) after[e.path().filename().string()] = read_bytes(e.path());
+  EXPECT_EQ(before, after);
+}
+
+TEST_F(SmallScene, AnOutputFolderThatIsAFileIsAnOutputError) {
+  write_text(dir_ / "blocker", "not a folder");
+  CookResult r = cook_dir(scene_, dir_ / "blocker");
+  EXPECT_EQ(r.status, CookResult::Status::OutputError);
+}
+
+TEST(SceneDescription, ErrorsNameTheFileAndThePlace) {
+  fs::path d = test_dir();
+  fs::remove_all(d);
+  write_text(d / "syntax.json", "{\n  \"format\": \"meadow-scene\",\n  \"version\": 1,\n  oops\n}\n");
+  CookResult r = cook_dir(d / "syntax.json", d / "out");
+  EXPECT_EQ(r.status, CookResult::Status::BadInput);
+  EXPECT_NE(diags_text(r).find("syntax.json:4: error: syntax error"), std::string::npos) << diags_text(r);
+
+  write_text(d / "obj.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  write_text(d / "proto.json", R"({"format": "meadow-scene", "version": 1, "groups": {
+    "static": {"sources": ["obj.obj"]},
+    "trees": {"prototypes": [{"name": "pine", "source": "obj.obj"}],
+              "instances": [{"prototype": "oak", "position": [0, 0, 0]}]}},
+    "lights": [{"type": "area", "position": [0, 0, 0]}],
+    "tour": {"waypoints": [{"position": [0, 0, 0], "target": [1, 0, 0]}]}})");
+  r = cook_dir(d / "proto.json", d / "out");
+  EXPECT_EQ(r.status, CookResult::Status::BadInput);
+  const std::string t = diags_text(r);
+  EXPECT_NE(t.find("at /groups/trees/instances/0/prototype: no prototype named 'oak'"), std::string::npos) << t;
+  EXPECT_NE(t.find("at /lights/0/type: unsupported light type 'area'"), std::string::npos) << t;
+  EXPECT_NE(t.find("at /tour/waypoints: a tour needs at least two waypoints"), std::string::npos) << t;
+
+  write_text(d / "version.json", R"({"format": "meadow-scene", "version": 7, "groups": {}})");
+  r = cook_dir(d / "version.json", d / "out");
+  EXPECT_NE(diags_text(r).find("schema version 7 is not supported"), std::string::npos) << diags_text(r);
+}
+
+TEST(TourBake, PassesThroughWaypointsAtConstantSpeed) {
+  std::vector<cook::WaypointDesc> wps = {{{0, 5, 0}, {0, 0, 0}}, {{10, 5, 0}, {0, 0, 0}}, {{10, 5, 10}, {0, 0, 0}}};
+  auto s = cook::bake_tour(wps, 2.0f, 0.25f);
+  ASSERT_GT(s.size(), 40u);
+  EXPECT_FLOAT_EQ(s.front().position[0], 0.0f);
+  EXPECT_NEAR(s.back().position[0], 10.0f, 1e-4f);
+  EXPECT_NEAR(s.back().position[2], 10.0f, 1e-4f);
+  bool passes_middle = false;
+  for (const auto& t : s) passes_middle |= std::abs(t.position[0] - 10) < 0.05f && std::abs(t.position[2]) < 0.05f;
+  EXPECT_TRUE(passes_middle);
+  for (size_t i = 1; i < s.size(); ++i) {
+    const float step = std::hypot(s[i].position[0] - s[i - 1].position[0], s[i].position[2] - s[i - 1].position[2]);
+    EXPECT_LE(step, 0.25f + 1e-3f);
+    EXPECT_NEAR(s[i].time - s[i - 1].time, (s[i].arc_length - s[i - 1].arc_length) / 2.0f, 1e-4f);
+  }
+}
+
+TEST(ModelCook, AModelGetsAModelPackAndAFramingScene) {
+  fs::path d = test_dir();
+  fs::remove_all(d);
+  write_text(d / "ball.obj", sphere_obj("Ball", "None", 2, 0, 0, 0, 16, 8, 1));
+  CookResult r = cook_dir(d / "ball.obj", d / "out");
+  ASSERT_EQ(r.status, CookResult::Status::Ok) << diags_text(r);
+  pack::Pack model = open_pack(d / "out/model.mpk");
+  pack::Pack sc = open_pack(d / "out/scene.mpk");
+  EXPECT_EQ(model.kind(), pack::PackKind::Model);
+  EXPECT_EQ(lod0_triangles(model), 16u * 8u * 2u);
+  const pack::SceneSettings* set = sc.single<pack::SceneSettings>();
+  ASSERT_NE(set, nullptr);
+  const float dist = std::hypot(set->camera_position[0], set->camera_position[1], set->camera_position[2]);
+  EXPECT_GT(dist, 2.0f);
+  EXPECT_LT(dist, 20.0f);
+  EXPECT_EQ(sc.table<pack::Light>().size(), 1u);
+  EXPECT_GT(sc.table<pack::TourSample>().size(), 10u);
+}
+
+TEST(ModelCook, NoCompressStoresRawChunks) {
+  fs::path d = test_dir();
+  fs::remove_all(d);
+  write_text(d / "ball.obj", sphere_obj("Ball", "None", 2, 0, 0, 0, 16, 8, 1));
+  cook::CookSettings st;
+  st.input = d / "ball.obj";
+  st.out_dir = d / "out";
+  st.compress = false;
+  ASSERT_EQ(cook::cook(st).status, CookResult::Status::Ok);
+  pack::Pack model = open_pack(d / "out/model.mpk");
+  for (const auto& e : model.chunks()) EXPECT_EQ(e.codec, uint16_t(pack::Codec::Raw));
+}
