@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(meshoptimizer REQUIRED)
 find_package(nlohmann_json REQUIRED)
 include(GoogleTest)
 
@@ -33,3 +34,8 @@ add_dependencies(cook_tests meadow-cook meadow-pack)
 gtest_discover_tests(cook_tests TEST_FILTER "-AssimpTestModels.*" PROPERTIES LABELS "quick;cook" DISCOVERY_TIMEOUT 30)
 gtest_discover_tests(cook_tests TEST_FILTER "AssimpTestModels.*" TEST_SUFFIX ".corpus"
                      PROPERTIES LABELS "corpus;cook" TIMEOUT 1800 DISCOVERY_TIMEOUT 30)
+
+# Benchmarks: built with the tests, run by scripts/bench.sh (figures, not pass/fail).
+add_executable(cook_bench bench/cook_bench.cpp)
+target_link_libraries(cook_bench PRIVATE meadow_cook meshoptimizer::meshoptimizer meadow_warnings)
+target_include_directories(cook_bench PRIVATE /usr/include/nlohmann /usr/include/stb)

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <string>
 #include <string_view>
+#include <thread>
+#include <algorithm>
 
 #include "meadow/cook/cook.h"
 #include "meadow/pack/format.h"
@@ -27,12 +29,16 @@ const char* kHelpText =
     "\n"
     "options:\n"
     "  -o, --out DIR        output folder (created when missing)\n"
-    "  -j, --jobs N         worker threads (default 1); the packs are identical for any N\n"
+    "  -j, --jobs N         worker threads (default: one per core); packs are identical\n"
+    "                       for any N\n"
     "      --report FILE    write a JSON report: sizes, vertex cache and overdraw figures,\n"
     "                       LOD triangle counts and errors, texture bytes, time per stage\n"
     "      --depfile FILE   write a Makefile-style list of every input (for build systems)\n"
     "      --force          cook every pack even when its inputs did not change\n"
     "      --no-compress    store vertices and indices raw instead of meshopt-encoded\n"
+    "      --overdraw-threshold T\n"
+    "                       vertex cache efficiency the overdraw optimizer may trade for\n"
+    "                       less overdraw (default 1.05; 1 keeps the cache order)\n"
     "  -q, --quiet          print nothing but errors\n"
     "  -v, --verbose        also print what the cooker decided and the time per stage\n"
     "\n"
@@ -48,7 +54,7 @@ int usage_error(const std::string& msg) {
 int main(int argc, char** argv) {
   meadow::cook::CookSettings st;
   std::string report, depfile;
-  bool quiet = false, verbose = false;
+  bool quiet = false, verbose = false, jobs_given = false;
   for (int i = 1; i < argc; ++i) {
     std::string_view a = argv[i];
     auto value = [&](const char* what) -> const char* {
@@ -73,6 +79,7 @@ int main(int argc, char** argv) {
       long n = v ? std::strtol(v, &end, 10) : 0;
       if (!v || *end || n < 1 || n > 256) return usage_error("--jobs needs a number from 1 to 256");
       st.jobs = unsigned(n);
+      jobs_given = true;
     } else if (a == "--report") {
       const char* v = value("FILE");
       if (!v) return usage_error("--report needs a file");
@@ -81,6 +88,12 @@ int main(int argc, char** argv) {
       const char* v = value("FILE");
       if (!v) return usage_error("--depfile needs a file");
       depfile = v;
+    } else if (a == "--overdraw-threshold") {
+      const char* v = value("T");
+      char* end = nullptr;
+      double t = v ? std::strtod(v, &end) : 0;
+      if (!v || *end || t < 1.0 || t > 3.0) return usage_error("--overdraw-threshold needs a number from 1 to 3");
+      st.overdraw_threshold = float(t);
     } else if (a == "--force") {
       st.force = true;
     } else if (a == "--no-compress") {
@@ -98,6 +111,9 @@ int main(int argc, char** argv) {
     }
   }
   if (st.input.empty()) return usage_error("no input");
+  if (!jobs_given) st.jobs = std::max(1u, std::thread::hardware_concurrency());
+  // Overdraw is measured by rasterizing every mesh: only worth it when someone reads it.
+  st.analyze_overdraw = !report.empty() || verbose;
   if (st.out_dir.empty()) return usage_error("no output folder (-o DIR)");
 
   const bool tty = isatty(STDERR_FILENO);
@@ -118,8 +134,8 @@ int main(int argc, char** argv) {
       for (const std::string& n : r.notes) std::fprintf(stderr, "            note: %s\n", n.c_str());
       for (const auto& [name, s] : r.stage_seconds) std::fprintf(stderr, "            %-10s %.3f s\n", name.c_str(), s);
       if (r.geometry.triangles)
-        std::fprintf(stderr, "            ACMR %.3f -> %.3f, overdraw %.3f -> %.3f\n", r.mesh.acmr_before,
-                     r.mesh.acmr_after, r.mesh.overdraw_before, r.mesh.overdraw_after);
+        std::fprintf(stderr, "            ACMR %.3f -> %.3f (stored), overdraw %.3f -> %.3f\n", r.mesh.acmr_before,
+                     r.geometry.acmr, r.mesh.overdraw_before, r.mesh.overdraw_after);
     }
   };
   meadow::cook::CookResult result = meadow::cook::cook(st, on_pack);

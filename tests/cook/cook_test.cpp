@@ -170,6 +170,7 @@ TEST_F(SmallScene, OptimizationImprovesTheVertexCacheAndLodsSimplifyWithinTheirB
   for (const auto& p : r.packs) {
     if (!p.geometry.triangles) continue;
     EXPECT_LE(p.mesh.acmr_after, p.mesh.acmr_before + 1e-9) << p.file;
+    EXPECT_LE(p.geometry.acmr, p.mesh.acmr_before + 1e-9) << p.file << " (as stored)";
     EXPECT_LE(p.mesh.overdraw_after, p.mesh.overdraw_before * 1.05 + 1e-9) << p.file;
   }
   const auto& trees = *std::find_if(r.packs.begin(), r.packs.end(), [](auto& p) { return p.file == "trees.mpk"; });

@@ -258,8 +258,18 @@ bool import_all(const std::vector<fs::path>& sources, std::vector<SourceModel>& 
 // Static-like geometry. A mesh placed by one node is baked into world space and merged per
 // material, split into square tiles on the ground plane so the viewer can cull them. A mesh
 // placed by several nodes stays one mesh in its own space, with an instance per node.
-void build_merged(const std::vector<SourceModel>& models, float tile, bool compress, unsigned jobs,
+ProcessOptions process_options(const CookSettings& st) {
+  ProcessOptions o;
+  o.overdraw_threshold = st.overdraw_threshold;
+  o.measure_overdraw = st.analyze_overdraw;
+  return o;
+}
+
+void build_merged(const std::vector<SourceModel>& models, float tile, const CookSettings& st,
                   pack::PackBuilder& pack, Built& b) {
+  const bool compress = st.compress;
+  const unsigned jobs = st.jobs;
+  ProcessOptions popt = process_options(st);
   MaterialTable materials(b, jobs);
   std::map<std::string, uint32_t> material_index;
   std::map<std::tuple<int, int, uint32_t>, Triangles> buckets;  // (tile x, tile z, material)
@@ -318,6 +328,7 @@ void build_merged(const std::vector<SourceModel>& models, float tile, bool compr
       }
     }
   }
+  popt.position_step = max_step;
   std::vector<std::tuple<int, int, uint32_t>> keys;
   for (auto& [k, v] : buckets) keys.push_back(k);
   std::vector<std::vector<ProcessedMesh>> processed(keys.size() + shared.size());
@@ -325,14 +336,14 @@ void build_merged(const std::vector<SourceModel>& models, float tile, bool compr
     Stage s(b.report, "optimize");
     parallel_for(processed.size(), jobs, [&](size_t i) {
       if (i < keys.size()) {
-        processed[i] = split_mesh(process_mesh(std::move(buckets[keys[i]])));
+        processed[i] = split_mesh(process_mesh(std::move(buckets[keys[i]]), popt));
       } else {
         const Shared& sh = shared[i - keys.size()];
         SourceNode local;
         local.mesh = sh.mesh;
         Triangles tri;
         append_node(*sh.model, local, glm::mat4(1.0f), tri);
-        processed[i] = split_mesh(process_mesh(std::move(tri)));
+        processed[i] = split_mesh(process_mesh(std::move(tri), popt));
       }
     });
   }
@@ -445,7 +456,7 @@ Built build_static(const std::vector<fs::path>& sources, const CookSettings& st,
     }
   }
   pack::PackBuilder pack(kind);
-  build_merged(models, tile, st.compress, st.jobs, pack, b);
+  build_merged(models, tile, st, pack, b);
   finish(pack, b);
   return b;
 }
@@ -508,7 +519,7 @@ Built build_trees(const SceneDesc& scene, const CookSettings& st) {
         continue;
       }
       for (auto& [mat, tri] : by_material) {
-        per_proto[p].push_back(process_mesh(std::move(tri)));
+        per_proto[p].push_back(process_mesh(std::move(tri), process_options(st)));
         proto_materials[p].push_back(mat);
       }
     }
@@ -612,7 +623,7 @@ Built build_balloon(const SceneDesc& scene, const CookSettings& st) {
   }
   pack::PackBuilder pack(pack::PackKind::Balloon);
   // One tile for the whole balloon: it moves as one.
-  build_merged(models, 1e6f, st.compress, st.jobs, pack, b);
+  build_merged(models, 1e6f, st, pack, b);
   std::vector<pack::PathSample> samples;
   for (const PathSampleDesc& d : scene.balloon_path) {
     pack::PathSample s{};
@@ -895,7 +906,7 @@ bool up_to_date(const CacheEntry& e, const std::string& key, const fs::path& pac
 
 std::string key_of(const std::string& what, const json& desc, const CookSettings& st) {
   json k = {{"cooker", cooker_version()}, {"format", pack::kFormatVersion}, {"pack", what}, {"desc", desc},
-            {"compress", st.compress}, {"tile", st.static_tile_size}};
+            {"compress", st.compress}, {"tile", st.static_tile_size}, {"overdraw", st.overdraw_threshold}};
   const std::string s = k.dump();
   return hex(pack::hash_bytes({reinterpret_cast<const uint8_t*>(s.data()), s.size()}));
 }
@@ -982,15 +993,6 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
   if (!ok) return finish_with(CookResult::Status::BadInput);
 
   // The scene pack names the others by content hash, so it is keyed on them too.
-  if (model_mode) {
-    for (size_t i = 0; i < jobs.size(); ++i)
-      if (skip[i]) {
-        std::ifstream f(st.out_dir / jobs[i].file, std::ios::binary);
-        built[i].bytes.assign(std::istreambuf_iterator<char>(f), {});
-      }
-    scene = scene_for_model(built[0], built[0].bytes);
-    scene.file = st.input;
-  }
   json scene_desc = model_mode ? json{{"model", "orbit"}} : scene.scene_json;
   json hashes = json::array();
   for (const PackReport& r : geometry_reports) hashes.push_back({r.file, hex(r.content_hash)});
@@ -1000,6 +1002,14 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
   if (auto it = cache.find("scene.mpk"); it != cache.end())
     scene_skip = up_to_date(it->second, scene_key, st.out_dir / "scene.mpk");
   if (!scene_skip) {
+    if (model_mode) {
+      if (skip[0]) {
+        std::ifstream f(st.out_dir / jobs[0].file, std::ios::binary);
+        built[0].bytes.assign(std::istreambuf_iterator<char>(f), {});
+      }
+      scene = scene_for_model(built[0], built[0].bytes);
+      scene.file = st.input;
+    }
     scene_built = build_scene_pack(scene, geometry_reports, st);
     result.diags.append(scene_built.diags);
     if (!scene_built.ok || scene_built.diags.has_errors()) return finish_with(CookResult::Status::BadInput);
@@ -1080,8 +1090,10 @@ std::string report_json(const CookSettings& st, const CookResult& r) {
       pj["bytes_per_triangle"] = g.triangles ? double(g.index_bytes) / double(g.triangles) : 0.0;
       pj["quantized_positions"] = g.quantized_positions;
       pj["index_size"] = g.index32 ? 4 : 2;
-      pj["acmr"] = {{"before", p.mesh.acmr_before}, {"after", p.mesh.acmr_after}};
-      pj["atvr"] = {{"before", p.mesh.atvr_before}, {"after", p.mesh.atvr_after}};
+      // before: welded source order; optimized: after the optimizers; stored: what the pack
+      // holds after quantized vertices were welded once more.
+      pj["acmr"] = {{"before", p.mesh.acmr_before}, {"optimized", p.mesh.acmr_after}, {"stored", g.acmr}};
+      pj["atvr"] = {{"before", p.mesh.atvr_before}, {"optimized", p.mesh.atvr_after}, {"stored", g.atvr}};
       pj["overdraw"] = {{"before", p.mesh.overdraw_before}, {"after", p.mesh.overdraw_after}};
       pj["welded"] = {{"corners", p.mesh.corners}, {"vertices", p.mesh.vertices}};
       pj["textures"] = p.textures;

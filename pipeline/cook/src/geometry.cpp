@@ -75,6 +75,47 @@ void oct_encode(glm::vec3 n, int8_t out[2]) {
   out[1] = snorm8(e.y);
 }
 
+glm::vec3 oct_decode(const int8_t e[2]) {
+  glm::vec2 f(std::max(float(e[0]) / 127.0f, -1.0f), std::max(float(e[1]) / 127.0f, -1.0f));
+  glm::vec3 n(f.x, f.y, 1.0f - std::abs(f.x) - std::abs(f.y));
+  if (n.z < 0) {
+    n.x = (1.0f - std::abs(f.y)) * (f.x >= 0 ? 1.0f : -1.0f);
+    n.y = (1.0f - std::abs(f.x)) * (f.y >= 0 ? 1.0f : -1.0f);
+  }
+  return glm::normalize(n);
+}
+
+// Moves every attribute onto the grid write_geometry() will store it on, so that welding
+// merges vertices that would be stored identically and the optimizers see the final mesh.
+void snap_to_storage(std::vector<Vertex>& verts, float max_step) {
+  if (verts.empty()) return;
+  glm::vec3 lo(INFINITY), hi(-INFINITY);
+  glm::vec2 uvlo(INFINITY), uvhi(-INFINITY);
+  for (const Vertex& v : verts) {
+    lo = glm::min(lo, v.position);
+    hi = glm::max(hi, v.position);
+    uvlo = glm::min(uvlo, v.uv);
+    uvhi = glm::max(uvhi, v.uv);
+  }
+  const glm::vec3 ext = hi - lo;
+  const glm::vec2 uvext = uvhi - uvlo;
+  const float max_ext = std::max({ext.x, ext.y, ext.z});
+  const bool quantized = max_ext / 65535.0f <= max_step;
+  const int pbits = bits_for(max_ext, max_step, 14);
+  const int ubits = bits_for(std::max(uvext.x, uvext.y), 1.0f / 2048.0f, 10);
+  const float pmax = float((1u << pbits) - 1), umax = float((1u << ubits) - 1);
+  for (Vertex& v : verts) {
+    if (quantized)
+      for (int c = 0; c < 3; ++c)
+        if (ext[c] > 0) v.position[c] = lo[c] + ext[c] * float(quantize((v.position[c] - lo[c]) / ext[c], pbits)) / pmax;
+    for (int c = 0; c < 2; ++c)
+      if (uvext[c] > 0) v.uv[c] = uvlo[c] + uvext[c] * float(quantize((v.uv[c] - uvlo[c]) / uvext[c], ubits)) / umax;
+    int8_t n[2];
+    oct_encode(v.normal, n);
+    v.normal = oct_decode(n);
+  }
+}
+
 }  // namespace
 
 void MeshStats::accumulate(const MeshStats& o) {
@@ -123,6 +164,8 @@ ProcessedMesh process_mesh(Triangles in, const ProcessOptions& options) {
     v.normal = glm::normalize(v.normal);
     if (!std::isfinite(v.uv.x + v.uv.y)) v.uv = glm::vec2(0);
   }
+
+  if (options.position_step > 0) snap_to_storage(in.vertices, options.position_step);
 
   // Weld.
   std::vector<uint32_t> remap(in.vertices.size());
@@ -310,6 +353,7 @@ GeometryStats write_geometry(pack::PackBuilder& pack, std::vector<BatchGroup> gr
   std::vector<Pending> pending;
   size_t vcursor = 0;
   std::vector<uint8_t> q;
+  double acmr_sum = 0, atvr_sum = 0, tri_sum = 0, vert_sum = 0;
   for (size_t g = 0; g < groups.size(); ++g) {
     BatchGroup& grp = groups[g];
     const Bounds& b = bounds[g];
@@ -350,6 +394,14 @@ GeometryStats write_geometry(pack::PackBuilder& pack, std::vector<BatchGroup> gr
         for (Lod& lod : grp.lods) meshopt_remapIndexBuffer(lod.indices.data(), lod.indices.data(), lod.indices.size(), remap.data());
         count = unique;
       }
+    }
+    if (!grp.lods.empty() && !grp.lods[0].indices.empty()) {
+      const auto& base = grp.lods[0].indices;
+      auto vc = meshopt_analyzeVertexCache(base.data(), base.size(), count, 16, 0, 0);
+      acmr_sum += vc.acmr * double(base.size() / 3);
+      atvr_sum += vc.atvr * double(count);
+      tri_sum += double(base.size() / 3);
+      vert_sum += double(count);
     }
     vbytes.insert(vbytes.end(), q.begin(), q.end());
     for (uint32_t l = 0; l < grp.lods.size(); ++l) {
@@ -415,6 +467,8 @@ GeometryStats write_geometry(pack::PackBuilder& pack, std::vector<BatchGroup> gr
   stats.vertex_bytes = pack.entry(vchunk).stored_size;
   stats.index_bytes = pack.entry(ichunk).stored_size;
   stats.vertices = vcursor;
+  stats.acmr = tri_sum > 0 ? acmr_sum / tri_sum : 0;
+  stats.atvr = vert_sum > 0 ? atvr_sum / vert_sum : 0;
   stats.batches = batches.size();
   return stats;
 }

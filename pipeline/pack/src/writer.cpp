@@ -216,7 +216,10 @@ std::vector<uint8_t> PackBuilder::serialize() const {
 Status write_file_atomic(const std::filesystem::path& path, std::span<const uint8_t> bytes) {
   const std::filesystem::path dir =
       path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-  std::string tmpl = (dir / ("." + path.filename().string() + ".tmp-XXXXXX")).string();
+  std::string tmpl = dir.string();
+  tmpl += "/.";
+  tmpl += path.filename().string();
+  tmpl += ".tmp-XXXXXX";
   int fd = ::mkstemp(tmpl.data());
   if (fd < 0) return io_error(path, "cannot create a temporary file for", errno);
 

@@ -23,6 +23,8 @@ struct CookSettings {
   bool force = false;     // ignore the cache
   bool compress = true;   // meshopt codecs for vertices and indices
   float static_tile_size = 32.0f;  // metres; static geometry is split into tiles this size
+  float overdraw_threshold = 1.05f;  // how much ACMR the overdraw optimizer may trade away
+  bool analyze_overdraw = true;      // measure overdraw before and after (for the report)
 };
 
 struct LodReport {

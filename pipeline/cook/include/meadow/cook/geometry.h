@@ -47,6 +47,9 @@ struct ProcessedMesh {
 struct ProcessOptions {
   float overdraw_threshold = 1.05f;
   bool measure_overdraw = true;
+  // When > 0, attributes are first snapped to the grid they will be stored on (positions at
+  // this coarsest step): vertices that would be stored alike are welded before optimizing.
+  float position_step = 0.001f;
 };
 
 // Welds identical corners, computes missing normals, then optimizes for the vertex cache,
@@ -75,6 +78,9 @@ struct BatchGroup {
 
 struct GeometryStats {
   uint64_t vertices = 0, triangles = 0, batches = 0;
+  // Of the stored LOD 0 index buffers, after the final weld of quantized vertices:
+  // what the GPU will see. Triangle-weighted (ACMR) and vertex-weighted (ATVR).
+  double acmr = 0, atvr = 0;
   uint64_t vertex_bytes = 0, index_bytes = 0;  // stored, after any compression
   bool quantized_positions = false;
   bool index32 = false;

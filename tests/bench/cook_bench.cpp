@@ -1,0 +1,160 @@
+// Benchmark: meadow-cook against Debian's gltfpack on the same models, in the same run.
+// Prints, per model: cook time, vertex-cache ACMR (16-entry FIFO) and geometry bytes, each as
+// a ratio to gltfpack's, and the time of a re-cook with nothing changed as a ratio to the
+// full cook. Figures, not assertions: the machine is shared and noisy.
+//
+//   cook_bench [--runs N] [--jobs N] [--overdraw-threshold T] [--gltfpack PATH] MODEL...
+#include <sys/wait.h>
+#include <tiny_gltf.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <meshoptimizer.h>
+#include <string>
+#include <vector>
+
+#include "meadow/cook/cook.h"
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+double seconds_of(const std::function<bool()>& f, bool& ok) {
+  const auto t = Clock::now();
+  ok = f();
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+// Bytes of a GLB's binary chunk: everything gltfpack stores besides its JSON.
+uint64_t glb_bin_bytes(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::vector<uint8_t> b((std::istreambuf_iterator<char>(f)), {});
+  if (b.size() < 20) return 0;
+  uint32_t json_len;
+  std::memcpy(&json_len, &b[12], 4);
+  const size_t bin = 20 + json_len;
+  if (bin + 8 > b.size()) return 0;
+  uint32_t bin_len;
+  std::memcpy(&bin_len, &b[bin], 4);
+  return bin_len;
+}
+
+// Triangle-weighted ACMR over every primitive of an (uncompressed) glTF.
+double gltf_acmr(const fs::path& p) {
+  tinygltf::TinyGLTF loader;
+  tinygltf::Model m;
+  std::string err, warn;
+  if (!loader.LoadBinaryFromFile(&m, &err, &warn, p.string())) return -1;
+  double sum = 0, tris = 0;
+  for (const auto& mesh : m.meshes)
+    for (const auto& prim : mesh.primitives) {
+      if (prim.indices < 0) continue;
+      const auto& a = m.accessors[prim.indices];
+      const auto& v = m.bufferViews[a.bufferView];
+      const uint8_t* base = m.buffers[v.buffer].data.data() + v.byteOffset + a.byteOffset;
+      std::vector<uint32_t> idx(a.count);
+      for (size_t i = 0; i < a.count; ++i) {
+        if (a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) {
+          uint16_t x;
+          std::memcpy(&x, base + 2 * i, 2);
+          idx[i] = x;
+        } else if (a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) {
+          std::memcpy(&idx[i], base + 4 * i, 4);
+        } else {
+          idx[i] = base[i];
+        }
+      }
+      const size_t vcount = m.accessors[prim.attributes.at("POSITION")].count;
+      auto s = meshopt_analyzeVertexCache(idx.data(), idx.size(), vcount, 16, 0, 0);
+      sum += s.acmr * double(idx.size() / 3);
+      tris += double(idx.size() / 3);
+    }
+  return tris > 0 ? sum / tris : -1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int runs = 5;
+  unsigned jobs = 1;
+  float threshold = 1.05f;
+  std::string gltfpack = "gltfpack";
+  std::vector<fs::path> models;
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a == "--runs" && i + 1 < argc) runs = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--jobs" && i + 1 < argc) jobs = unsigned(std::max(1, std::atoi(argv[++i])));
+    else if (a == "--overdraw-threshold" && i + 1 < argc) threshold = float(std::atof(argv[++i]));
+    else if (a == "--gltfpack" && i + 1 < argc) gltfpack = argv[++i];
+    else models.emplace_back(a);
+  }
+  if (models.empty()) {
+    std::fprintf(stderr, "usage: cook_bench [--runs N] [--gltfpack PATH] MODEL...\n");
+    return 2;
+  }
+  const fs::path work = fs::temp_directory_path() / "meadow_cook_bench";
+  fs::remove_all(work);
+  fs::create_directories(work);
+
+  std::printf("%-28s %9s %9s %7s %8s %8s %7s %11s %11s %7s %9s\n", "model", "cook s", "gltfpack", "time", "ACMR",
+              "gltfpack", "ACMR", "geom bytes", "gltfpack", "bytes", "recook");
+  std::printf("%-28s %9s %9s %7s %8s %8s %7s %11s %11s %7s %9s\n", "", "", "-c s", "ratio", "", "", "ratio", "", "-c",
+              "ratio", "/ full");
+  for (const fs::path& model : models) {
+    std::vector<double> ours, theirs, recooks;
+    meadow::cook::CookResult last;
+    for (int r = 0; r < runs; ++r) {
+      meadow::cook::CookSettings st;
+      st.input = model;
+      st.out_dir = work / "meadow";
+      st.force = true;
+      st.jobs = jobs;
+      st.overdraw_threshold = threshold;
+      st.analyze_overdraw = false;  // as meadow-cook without --report
+      bool ok = false;
+      ours.push_back(seconds_of([&] {
+        last = meadow::cook::cook(st);
+        return last.status == meadow::cook::CookResult::Status::Ok;
+      }, ok));
+      if (!ok) {
+        std::fprintf(stderr, "%s: meadow-cook failed\n", model.c_str());
+        return 1;
+      }
+      st.force = false;
+      recooks.push_back(seconds_of([&] { return meadow::cook::cook(st).status == meadow::cook::CookResult::Status::Ok; }, ok));
+      const std::string cmd = gltfpack + " -i '" + model.string() + "' -o '" + (work / "gp.glb").string() + "' -c >/dev/null 2>&1";
+      theirs.push_back(seconds_of([&] { return std::system(cmd.c_str()) == 0; }, ok));
+      if (!ok) {
+        std::fprintf(stderr, "%s: gltfpack failed\n", model.c_str());
+        return 1;
+      }
+    }
+    // gltfpack's ACMR, read from its uncompressed output (same optimization, readable).
+    const std::string plain = gltfpack + " -i '" + model.string() + "' -o '" + (work / "gp_plain.glb").string() + "' >/dev/null 2>&1";
+    if (std::system(plain.c_str()) != 0) return 1;
+    const double their_acmr = gltf_acmr(work / "gp_plain.glb");
+    const uint64_t their_bytes = glb_bin_bytes(work / "gp.glb");
+    const auto& p = last.packs.front();
+    const uint64_t our_bytes = p.geometry.vertex_bytes + p.geometry.index_bytes;
+    const double t_ours = median(ours), t_theirs = median(theirs);
+    std::printf("%-28s %9.3f %9.3f %7.2f %8.3f %8.3f %7.3f %11llu %11llu %7.3f %9.4f\n",
+                model.filename().string().substr(0, 28).c_str(), t_ours, t_theirs, t_ours / t_theirs,
+                p.geometry.acmr, their_acmr, p.geometry.acmr / their_acmr,
+                static_cast<unsigned long long>(our_bytes), static_cast<unsigned long long>(their_bytes),
+                double(our_bytes) / double(their_bytes), median(recooks) / t_ours);
+  }
+  std::printf("(meadow-cook with --jobs %u, overdraw threshold %.2f)\n", jobs, double(threshold));
+  std::printf("(medians of %d runs; ratios are meadow-cook / gltfpack; geometry bytes are vertex + index\n"
+              " streams; gltfpack's are its GLB binary chunk; recook is a cook with nothing changed)\n", runs);
+  return 0;
+}
