@@ -27,3 +27,25 @@ if(MEADOW_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# `assets`: cook the default scene with real dependencies. The cooker lists every file it read
+# in a depfile, so Ninja re-runs it only when one of them changed (and the cooker itself skips
+# packs whose inputs did not change).
+set(MEADOW_ASSETS_SOURCE "${CMAKE_SOURCE_DIR}/assets_src/countryside" CACHE PATH "Scene folder to cook")
+set(MEADOW_ASSETS_OUTPUT "${CMAKE_SOURCE_DIR}/build_assets/countryside" CACHE PATH "Where the packs go")
+if(EXISTS "${MEADOW_ASSETS_SOURCE}/scene.json")
+  set(_stamp "${CMAKE_BINARY_DIR}/assets.stamp")
+  add_custom_command(
+    OUTPUT "${_stamp}"
+    COMMAND meadow-cook "${MEADOW_ASSETS_SOURCE}/scene.json" -o "${MEADOW_ASSETS_OUTPUT}"
+            --depfile "${CMAKE_BINARY_DIR}/assets.d" --stamp "${_stamp}"
+    DEPENDS meadow-cook "${MEADOW_ASSETS_SOURCE}/scene.json"
+    DEPFILE "${CMAKE_BINARY_DIR}/assets.d"
+    COMMENT "Cooking ${MEADOW_ASSETS_SOURCE}"
+    VERBATIM)
+  add_custom_target(assets DEPENDS "${_stamp}")
+else()
+  add_custom_target(assets
+    COMMAND ${CMAKE_COMMAND} -E echo "${MEADOW_ASSETS_SOURCE}/scene.json does not exist: nothing to cook"
+    VERBATIM)
+endif()

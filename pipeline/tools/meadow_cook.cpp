@@ -34,6 +34,7 @@ const char* kHelpText =
     "      --report FILE    write a JSON report: sizes, vertex cache and overdraw figures,\n"
     "                       LOD triangle counts and errors, texture bytes, time per stage\n"
     "      --depfile FILE   write a Makefile-style list of every input (for build systems)\n"
+    "      --stamp FILE     touch FILE after a successful cook; the depfile's target\n"
     "      --force          cook every pack even when its inputs did not change\n"
     "      --no-compress    store vertices and indices raw instead of meshopt-encoded\n"
     "      --overdraw-threshold T\n"
@@ -53,7 +54,7 @@ int usage_error(const std::string& msg) {
 
 int main(int argc, char** argv) {
   meadow::cook::CookSettings st;
-  std::string report, depfile;
+  std::string report, depfile, stamp;
   bool quiet = false, verbose = false, jobs_given = false;
   for (int i = 1; i < argc; ++i) {
     std::string_view a = argv[i];
@@ -94,6 +95,10 @@ int main(int argc, char** argv) {
       double t = v ? std::strtod(v, &end) : 0;
       if (!v || *end || t < 1.0 || t > 3.0) return usage_error("--overdraw-threshold needs a number from 1 to 3");
       st.overdraw_threshold = float(t);
+    } else if (a == "--stamp") {
+      const char* v = value("FILE");
+      if (!v) return usage_error("--stamp needs a file");
+      stamp = v;
     } else if (a == "--force") {
       st.force = true;
     } else if (a == "--no-compress") {
@@ -153,7 +158,7 @@ int main(int argc, char** argv) {
   }
   if (!depfile.empty() && result.status == meadow::cook::CookResult::Status::Ok) {
     std::ofstream f(depfile);
-    f << (st.out_dir / "scene.mpk").string() << ":";
+    f << (stamp.empty() ? (st.out_dir / "scene.mpk").string() : stamp) << ":";
     for (const auto& p : result.inputs) {
       std::string s = p.string();
       std::string esc;
@@ -164,6 +169,14 @@ int main(int argc, char** argv) {
       f << " \\\n  " << esc;
     }
     f << "\n";
+  }
+  if (!stamp.empty() && result.status == meadow::cook::CookResult::Status::Ok) {
+    std::ofstream f(stamp, std::ios::trunc);
+    f << meadow::cook::cooker_version() << "\n";
+    if (!f) {
+      std::fprintf(stderr, "%s: error: cannot write the stamp file\n", stamp.c_str());
+      return kOutput;
+    }
   }
   switch (result.status) {
     case meadow::cook::CookResult::Status::Ok:

@@ -59,6 +59,14 @@ TEST(MeadowCookCli, ExitCodes) {
   EXPECT_EQ(j["packs"][0]["file"], "model.mpk");
   EXPECT_EQ(j["packs"][0]["triangles"], 1);
   EXPECT_TRUE(j["packs"][0].contains("acmr"));
+  Ran dep = run_cook((d / "ok.obj").string() + " -o " + (d / "out").string() + " --depfile " + (d / "dep.d").string() +
+                     " --stamp " + (d / "stamp").string());
+  EXPECT_EQ(dep.rc, 0) << dep.err;
+  EXPECT_TRUE(fs::exists(d / "stamp"));
+  std::ifstream depfile(d / "dep.d");
+  std::string deps((std::istreambuf_iterator<char>(depfile)), {});
+  EXPECT_EQ(deps.rfind((d / "stamp").string() + ":", 0), 0u) << deps;
+  EXPECT_NE(deps.find((d / "ok.obj").string()), std::string::npos) << "an up-to-date cook still lists its inputs: " << deps;
   Ran quiet = run_cook((d / "ok.obj").string() + " -o " + (d / "out").string() + " -q");
   EXPECT_EQ(quiet.rc, 0);
   EXPECT_TRUE(quiet.err.empty()) << quiet.err;

@@ -982,6 +982,7 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
       r.bytes = fs::file_size(st.out_dir / r.file, ec);
       next_cache[r.file] = e;
       geometry_reports.push_back(r);
+      for (const auto& in : e.inputs) result.inputs.emplace_back(in.first);  // for the depfile
       continue;
     }
     result.diags.append(built[i].diags);
@@ -1020,8 +1021,11 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
     scene_built.report.content_hash = std::stoull(cache["scene.mpk"].pack_hash, nullptr, 16);
     scene_built.report.bytes = fs::file_size(st.out_dir / "scene.mpk", ec);
     next_cache["scene.mpk"] = cache["scene.mpk"];
+    for (const auto& in : cache["scene.mpk"].inputs) result.inputs.emplace_back(in.first);
   }
   if (!model_mode) result.inputs.push_back(st.input);
+  std::sort(result.inputs.begin(), result.inputs.end());
+  result.inputs.erase(std::unique(result.inputs.begin(), result.inputs.end()), result.inputs.end());
 
   // Everything is built and valid: write, each pack atomically, the scene pack last so that a
   // viewer never sees a scene naming packs that are not there yet.
