@@ -22,6 +22,7 @@ add_library(meadow_version INTERFACE)
 target_include_directories(meadow_version INTERFACE ${CMAKE_BINARY_DIR}/generated)
 
 add_subdirectory(pipeline)
+add_subdirectory(viewer)
 
 if(MEADOW_BUILD_TESTS)
   enable_testing()

@@ -39,3 +39,8 @@ gtest_discover_tests(cook_tests TEST_FILTER "AssimpTestModels.*" TEST_SUFFIX ".c
 add_executable(cook_bench bench/cook_bench.cpp)
 target_link_libraries(cook_bench PRIVATE meadow_cook meshoptimizer::meshoptimizer meadow_warnings)
 target_include_directories(cook_bench PRIVATE /usr/include/nlohmann /usr/include/stb)
+
+# The viewer's runtime scene, without GL (quick).
+add_executable(view_runtime_tests view/runtime_test.cpp)
+target_link_libraries(view_runtime_tests PRIVATE meadow_runtime GTest::gtest_main meadow_warnings)
+gtest_discover_tests(view_runtime_tests PROPERTIES LABELS "quick;view" DISCOVERY_TIMEOUT 30)

@@ -1,0 +1,60 @@
+// The interface between the viewer's C++ and its GLSL: attribute locations, binding points.
+// Only #defines, so the same text is valid C++ and GLSL; the build prepends it to every shader.
+#ifndef MEADOW_SHADER_INTERFACE_H
+#define MEADOW_SHADER_INTERFACE_H
+
+// Vertex attributes (per vertex).
+#define MEADOW_ATTR_POSITION 0
+#define MEADOW_ATTR_NORMAL 1
+#define MEADOW_ATTR_UV 2
+// Per-instance attributes (divisor 1): a 3x4 transform in three rows, and the batch index.
+#define MEADOW_ATTR_XFORM0 3
+#define MEADOW_ATTR_XFORM1 4
+#define MEADOW_ATTR_XFORM2 5
+#define MEADOW_ATTR_BATCH 6
+#define MEADOW_ATTR_WIND 7
+
+// Buffer binding points.
+#define MEADOW_UBO_FRAME 0
+#define MEADOW_UBO_MATERIAL 1
+#define MEADOW_SSBO_BATCHES 0
+
+// Texture units.
+#define MEADOW_TEX_BASE 0
+#define MEADOW_TEX_SKY_DAY 1
+#define MEADOW_TEX_SKY_NIGHT 2
+#define MEADOW_TEX_SHADOW 3
+
+#define MEADOW_MAX_POINT_LIGHTS 8
+
+// Alpha modes (pack::AlphaMode).
+#define MEADOW_ALPHA_OPAQUE 0
+#define MEADOW_ALPHA_CUTOUT 1
+#define MEADOW_ALPHA_BLEND 2
+
+// The per-frame uniform block, std140; C++ mirrors it as meadow::view::FrameUniforms (whose
+// size is checked against the block's at start-up).
+//   camera_pos.w   time in seconds
+//   sun_dir        direction sunlight travels; w 1 when the sun is up
+//   sun_color      linear rgb times intensity
+//   ambient        rgb; w night factor 0..1
+//   fog            rgb; w density (0: off)
+//   point_pos[i]   xyz; w range.   point_color[i]: rgb times intensity
+//   counts         x point lights on, y sky has a day cubemap, z has a night cubemap
+//   wind           x strength
+#define MEADOW_FRAME_UNIFORMS \
+  layout(std140, binding = MEADOW_UBO_FRAME) uniform Frame { \
+    mat4 view_proj; \
+    mat4 inv_view_proj; \
+    vec4 camera_pos; \
+    vec4 sun_dir; \
+    vec4 sun_color; \
+    vec4 ambient; \
+    vec4 fog; \
+    vec4 point_pos[MEADOW_MAX_POINT_LIGHTS]; \
+    vec4 point_color[MEADOW_MAX_POINT_LIGHTS]; \
+    ivec4 counts; \
+    vec4 wind; \
+  };
+
+#endif

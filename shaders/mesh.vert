@@ -1,0 +1,49 @@
+// Every mesh: static batches, tree instances, the balloon. Positions and UVs arrive quantized;
+// the batch table says how to expand them. Each instance brings its own transform.
+MEADOW_FRAME_UNIFORMS
+
+struct BatchData {
+  vec4 quant_offset;
+  vec4 quant_scale;
+  vec4 uv;  // xy offset, zw scale
+};
+layout(std430, binding = MEADOW_SSBO_BATCHES) readonly buffer Batches { BatchData batches[]; };
+
+layout(location = MEADOW_ATTR_POSITION) in vec3 a_position;
+layout(location = MEADOW_ATTR_NORMAL) in vec2 a_normal;
+layout(location = MEADOW_ATTR_UV) in vec2 a_uv;
+layout(location = MEADOW_ATTR_XFORM0) in vec4 a_xform0;
+layout(location = MEADOW_ATTR_XFORM1) in vec4 a_xform1;
+layout(location = MEADOW_ATTR_XFORM2) in vec4 a_xform2;
+layout(location = MEADOW_ATTR_BATCH) in uint a_batch;
+layout(location = MEADOW_ATTR_WIND) in vec2 a_wind;  // phase, strength
+
+out vec3 v_world;
+out vec3 v_normal;
+out vec2 v_uv;
+
+vec3 oct_decode(vec2 e) {
+  vec3 n = vec3(e, 1.0 - abs(e.x) - abs(e.y));
+  if (n.z < 0.0) n.xy = (1.0 - abs(n.yx)) * vec2(n.x >= 0.0 ? 1.0 : -1.0, n.y >= 0.0 ? 1.0 : -1.0);
+  return normalize(n);
+}
+
+void main() {
+  BatchData b = batches[a_batch];
+  vec4 p = vec4(b.quant_offset.xyz + b.quant_scale.xyz * a_position, 1.0);
+  vec3 world = vec3(dot(a_xform0, p), dot(a_xform1, p), dot(a_xform2, p));
+  // Wind: the crown sways, the base stays; each tree has its own phase.
+  if (a_wind.y > 0.0) {
+    float h = max(p.y, 0.0);
+    float t = camera_pos.w;
+    vec2 sway = vec2(sin(t * 1.3 + a_wind.x), cos(t * 0.9 + a_wind.x * 1.7));
+    world.xz += sway * (0.004 * h * h * a_wind.y * wind.x);
+  }
+  mat3 m = mat3(a_xform0.xyz, a_xform1.xyz, a_xform2.xyz);  // rows, as columns: the transpose
+  // Transforms are rotations with near-uniform scale: the transpose of the inverse-transpose
+  // is the matrix itself, so normals use the same rows.
+  v_normal = normalize(oct_decode(a_normal) * m);
+  v_world = world;
+  v_uv = b.uv.xy + b.uv.zw * a_uv;
+  gl_Position = view_proj * vec4(world, 1.0);
+}

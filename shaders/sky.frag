@@ -1,0 +1,27 @@
+// The sky: the scene's day and night cubemaps, blended by the night factor, or a gradient
+// when the scene has none; the sun's disc on top by day.
+MEADOW_FRAME_UNIFORMS
+layout(binding = MEADOW_TEX_SKY_DAY) uniform samplerCube u_day;
+layout(binding = MEADOW_TEX_SKY_NIGHT) uniform samplerCube u_night;
+
+in vec2 v_ndc;
+out vec4 frag;
+
+void main() {
+  vec4 far = inv_view_proj * vec4(v_ndc, 1.0, 1.0);
+  vec3 dir = normalize(far.xyz / far.w - camera_pos.xyz);
+  float night = ambient.w;
+  float up = clamp(dir.y, -1.0, 1.0);
+  vec3 day_col = counts.y != 0 ? texture(u_day, dir).rgb
+                               : mix(vec3(0.78, 0.85, 0.92), vec3(0.25, 0.47, 0.85), pow(max(up, 0.0), 0.6));
+  vec3 night_col = counts.z != 0 ? texture(u_night, dir).rgb
+                                 : mix(vec3(0.02, 0.025, 0.05), vec3(0.004, 0.006, 0.02), max(up, 0.0));
+  if (up < 0.0 && counts.y == 0) day_col = mix(day_col, vec3(0.35, 0.38, 0.36), min(-up * 4.0, 1.0));
+  vec3 color = mix(day_col, night_col, night);
+  if (sun_dir.w > 0.0 && counts.y == 0) {
+    float c = dot(dir, normalize(-sun_dir.xyz));
+    color += sun_color.rgb * 0.25 * smoothstep(0.9993, 0.9998, c);
+  }
+  if (fog.w > 0.0) color = mix(color, fog.rgb, clamp(fog.w * 40.0, 0.0, 0.85) * (1.0 - max(up, 0.0)));
+  frag = vec4(color, 1.0);  // sky images are display-referred already: no tone curve
+}

@@ -1,0 +1,67 @@
+# meadow-view: the OpenGL 4.5 viewer. The runtime scene (no GL) is a library of its own so
+# tests can drive it; glad's loader is generated here at build time; shaders are checked with
+# glslangValidator and embedded.
+find_package(glfw3 REQUIRED)
+find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+find_package(glm REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB_VIEW REQUIRED IMPORTED_TARGET stb)
+find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
+# glad 2 generates offline only with Debian's own python3 (see DESIGN.md).
+find_program(MEADOW_GLAD_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+
+set(glad_dir ${CMAKE_CURRENT_BINARY_DIR}/glad)
+add_custom_command(
+  OUTPUT ${glad_dir}/src/gl.c ${glad_dir}/include/glad/gl.h
+  COMMAND ${MEADOW_GLAD_PYTHON} -m glad --quiet --reproducible --api gl:core=4.5 --out-path ${glad_dir} c
+  COMMENT "Generating the OpenGL 4.5 loader with glad"
+  VERBATIM)
+add_library(meadow_glad STATIC ${glad_dir}/src/gl.c)
+target_include_directories(meadow_glad PUBLIC ${glad_dir}/include)
+set_target_properties(meadow_glad PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# Shaders: each stage is compiled by glslangValidator as GL will see it, then embedded.
+set(shader_dir ${CMAKE_SOURCE_DIR}/shaders)
+set(shader_files mesh.vert mesh.frag sky.vert sky.frag overlay.vert overlay.frag)
+set(shader_paths)
+set(shader_stamps)
+foreach(s IN LISTS shader_files)
+  list(APPEND shader_paths ${shader_dir}/${s})
+  set(stamp ${CMAKE_CURRENT_BINARY_DIR}/shaders/${s}.ok)
+  add_custom_command(
+    OUTPUT ${stamp}
+    COMMAND ${CMAKE_COMMAND} -DVALIDATOR=${GLSLANG_VALIDATOR} -DINTERFACE=${shader_dir}/interface.h
+            -DSHADER=${shader_dir}/${s} -DSTAMP=${stamp} -P ${CMAKE_SOURCE_DIR}/cmake/check_shader.cmake
+    DEPENDS ${shader_dir}/${s} ${shader_dir}/interface.h ${CMAKE_SOURCE_DIR}/cmake/check_shader.cmake
+    COMMENT "Checking shader ${s}"
+    VERBATIM)
+  list(APPEND shader_stamps ${stamp})
+endforeach()
+set(shader_cpp ${CMAKE_CURRENT_BINARY_DIR}/shader_sources.cpp)
+add_custom_command(
+  OUTPUT ${shader_cpp}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${shader_cpp} -DINTERFACE=${shader_dir}/interface.h
+          "-DSHADERS=${shader_paths}" -P ${CMAKE_SOURCE_DIR}/cmake/embed_shaders.cmake
+  DEPENDS ${shader_paths} ${shader_stamps} ${shader_dir}/interface.h ${CMAKE_SOURCE_DIR}/cmake/embed_shaders.cmake
+  COMMENT "Embedding shaders"
+  VERBATIM)
+
+add_library(meadow_runtime STATIC src/runtime/runtime.cpp)
+target_include_directories(meadow_runtime PUBLIC src)
+target_link_libraries(meadow_runtime PUBLIC meadow_pack glm::glm PRIVATE meadow_warnings)
+
+add_library(meadow_viewer STATIC
+  src/gl.cpp
+  src/loader.cpp
+  src/platform.cpp
+  src/renderer.cpp
+  src/viewer.cpp
+  ${shader_cpp})
+target_include_directories(meadow_viewer PUBLIC src PRIVATE ${CMAKE_SOURCE_DIR}/shaders /usr/include/stb)
+target_link_libraries(meadow_viewer
+  PUBLIC meadow_runtime meadow_glad
+  PRIVATE glfw OpenGL::EGL OpenGL::GL nlohmann_json::nlohmann_json PkgConfig::STB_VIEW meadow_version meadow_warnings)
+
+add_executable(meadow-view src/main.cpp)
+target_link_libraries(meadow-view PRIVATE meadow_viewer meadow_warnings)

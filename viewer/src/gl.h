@@ -1,0 +1,67 @@
+// The thin GL layer: RAII owners of GL objects and program building. Every GL object the
+// viewer makes is one of these, owned by the renderer.
+#pragma once
+
+#include <glad/gl.h>
+
+#include <string>
+#include <utility>
+
+namespace meadow::view::gl {
+
+template <void (*Delete)(GLuint)>
+class Handle {
+ public:
+  Handle() = default;
+  explicit Handle(GLuint id) : id_(id) {}
+  Handle(Handle&& o) noexcept : id_(std::exchange(o.id_, 0)) {}
+  Handle& operator=(Handle&& o) noexcept {
+    if (this != &o) {
+      reset();
+      id_ = std::exchange(o.id_, 0);
+    }
+    return *this;
+  }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  ~Handle() { reset(); }
+  void reset() {
+    if (id_) Delete(id_);
+    id_ = 0;
+  }
+  GLuint id() const { return id_; }
+  explicit operator bool() const { return id_ != 0; }
+
+ private:
+  GLuint id_ = 0;
+};
+
+void delete_buffer(GLuint id);
+void delete_vertex_array(GLuint id);
+void delete_texture(GLuint id);
+void delete_program(GLuint id);
+void delete_framebuffer(GLuint id);
+void delete_renderbuffer(GLuint id);
+void delete_query(GLuint id);
+
+using Buffer = Handle<delete_buffer>;
+using VertexArray = Handle<delete_vertex_array>;
+using Texture = Handle<delete_texture>;
+using Program = Handle<delete_program>;
+using Framebuffer = Handle<delete_framebuffer>;
+using Renderbuffer = Handle<delete_renderbuffer>;
+using Query = Handle<delete_query>;
+
+Buffer make_buffer(GLsizeiptr size, const void* data, GLbitfield flags);
+VertexArray make_vertex_array();
+Texture make_texture(GLenum target);
+Framebuffer make_framebuffer();
+Query make_query(GLenum target);
+
+// Compiles and links; on failure returns an empty Program and the driver's log in `error`.
+Program make_program(const char* vertex_src, const char* fragment_src, const char* name, std::string& error);
+
+// The first pending GL error as text, or empty.
+std::string error_string();
+
+}  // namespace meadow::view::gl

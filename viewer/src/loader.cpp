@@ -1,0 +1,97 @@
+#include "loader.h"
+
+#include <sys/stat.h>
+
+namespace meadow::view {
+
+FileStamp FileStamp::of(const std::filesystem::path& p) {
+  FileStamp s;
+  struct stat st {};
+  if (::stat(p.c_str(), &st) != 0) return s;
+  s.exists = true;
+  s.device = uint64_t(st.st_dev);
+  s.inode = uint64_t(st.st_ino);
+  s.size = uint64_t(st.st_size);
+  s.mtime_ns = int64_t(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec;
+  return s;
+}
+
+Loader::Result load_pack(const std::filesystem::path& path) {
+  Loader::Result r;
+  r.path = path;
+  r.stamp = FileStamp::of(path);
+  // Payloads are checked as they are decoded below, so open() skips its own decode pass.
+  pack::ReadOptions options;
+  options.verify_payloads = false;
+  auto opened = pack::Pack::open(path, options);
+  if (!opened) {
+    r.error = opened.error().describe();
+    return r;
+  }
+  auto loaded = std::make_unique<LoadedPack>(LoadedPack{path, std::move(opened).value(), {}});
+  const pack::Pack& p = loaded->pack;
+  for (uint32_t i = 0; i < p.chunks().size(); ++i) {
+    const pack::ChunkEntry& e = p.chunks()[i];
+    if (e.kind != uint32_t(pack::ChunkKind::Vertices) && e.kind != uint32_t(pack::ChunkKind::Indices)) continue;
+    std::vector<uint8_t> bytes(e.raw_size);
+    if (pack::Status s = p.decode(i, bytes); !s) {
+      r.error = s.error().describe();
+      return r;
+    }
+    loaded->decoded.emplace_back(i, std::move(bytes));
+  }
+  r.pack = std::move(loaded);
+  return r;
+}
+
+Loader::Loader() : thread_([this] { run(); }) {}
+
+Loader::~Loader() {
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+  thread_.join();
+}
+
+void Loader::request(const std::filesystem::path& path) {
+  {
+    std::lock_guard lock(mutex_);
+    queue_.push_back(path);
+  }
+  wake_.notify_one();
+}
+
+std::optional<Loader::Result> Loader::poll() {
+  std::lock_guard lock(mutex_);
+  if (done_.empty()) return std::nullopt;
+  Result r = std::move(done_.front());
+  done_.pop_front();
+  return r;
+}
+
+bool Loader::busy() const {
+  std::lock_guard lock(mutex_);
+  return !queue_.empty() || in_flight_ > 0 || !done_.empty();
+}
+
+void Loader::run() {
+  for (;;) {
+    std::filesystem::path next;
+    {
+      std::unique_lock lock(mutex_);
+      wake_.wait(lock, [&] { return stop_ || !queue_.empty(); });
+      if (stop_) return;
+      next = queue_.front();
+      queue_.pop_front();
+      ++in_flight_;
+    }
+    Result r = load_pack(next);
+    std::lock_guard lock(mutex_);
+    done_.push_back(std::move(r));
+    --in_flight_;
+  }
+}
+
+}  // namespace meadow::view

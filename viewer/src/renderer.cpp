@@ -1,0 +1,663 @@
+#include "renderer.h"
+
+#include <stb_easy_font.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <tuple>
+#include <glm/gtc/type_ptr.hpp>
+
+#include "../../shaders/interface.h"
+#include "shader_sources.h"
+
+namespace meadow::view {
+
+namespace {
+
+static_assert(sizeof(FrameUniforms) == 2 * 64 + 5 * 16 + 2 * 8 * 16 + 16 + 16, "std140 layout of Frame");
+
+struct BatchData {
+  glm::vec4 quant_offset, quant_scale, uv;
+};
+
+struct MaterialUniforms {
+  glm::vec4 base_color, emissive_spec, params;
+};
+
+// One drawn thing: a batch, placed. 64 bytes, matching the instance attributes.
+struct InstanceRecord {
+  float xform[12];
+  uint32_t batch;
+  float wind_phase;
+  float wind_strength;
+  uint32_t pad;
+};
+static_assert(sizeof(InstanceRecord) == 64);
+
+struct DrawCommand {
+  GLuint count, instance_count, first_index;
+  GLint base_vertex;
+  GLuint base_instance;
+};
+
+struct OverlayVertex {
+  float x, y;
+  uint8_t color[4];
+};
+
+bool setup_attribute(GLuint vao, GLuint location, const pack::VertexAttribute& a) {
+  using pack::AttributeFormat;
+  GLint size = 0;
+  GLenum type = GL_FLOAT;
+  GLboolean norm = GL_FALSE;
+  switch (AttributeFormat(a.format)) {
+    case AttributeFormat::Float32x2: size = 2; break;
+    case AttributeFormat::Float32x3: size = 3; break;
+    case AttributeFormat::Float32x4: size = 4; break;
+    case AttributeFormat::Unorm16x2: size = 2; type = GL_UNSIGNED_SHORT; norm = GL_TRUE; break;
+    case AttributeFormat::Unorm16x4: size = 4; type = GL_UNSIGNED_SHORT; norm = GL_TRUE; break;
+    case AttributeFormat::Snorm16x2: size = 2; type = GL_SHORT; norm = GL_TRUE; break;
+    case AttributeFormat::Snorm8x4: size = 4; type = GL_BYTE; norm = GL_TRUE; break;
+    case AttributeFormat::Unorm8x4: size = 4; type = GL_UNSIGNED_BYTE; norm = GL_TRUE; break;
+  }
+  if (!size) return false;
+  // The shaders read positions as vec3, normals and UVs as vec2: GL drops the rest.
+  glVertexArrayAttribFormat(vao, location, size, type, norm, a.offset);
+  glVertexArrayAttribBinding(vao, location, 0);
+  glEnableVertexArrayAttrib(vao, location);
+  return true;
+}
+
+void row_major_3x4(const glm::mat4& m, float out[12]) {
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) out[r * 4 + c] = m[c][r];
+}
+
+}  // namespace
+
+Renderer::~Renderer() = default;
+
+namespace {
+void GLAD_API_PTR debug_message(GLenum, GLenum type, GLuint, GLenum severity, GLsizei, const GLchar* message, const void*) {
+  if (severity == GL_DEBUG_SEVERITY_NOTIFICATION) return;
+  std::fprintf(stderr, "GL %s: %s\n", type == GL_DEBUG_TYPE_ERROR ? "error" : "message", message);
+}
+}  // namespace
+
+bool Renderer::init(int width, int height, std::string& error) {
+  // An error left by context creation or the loader is not ours to report.
+  while (glGetError() != GL_NO_ERROR) {
+  }
+  // MEADOW_GL_DEBUG=1 prints the driver's own explanation of every GL error.
+  if (std::getenv("MEADOW_GL_DEBUG")) {
+    glEnable(GL_DEBUG_OUTPUT);
+    glEnable(GL_DEBUG_OUTPUT_SYNCHRONOUS);
+    glDebugMessageCallback(debug_message, nullptr);
+  }
+  mesh_program_ = gl::make_program(shaders::mesh_vert, shaders::mesh_frag, "mesh", error);
+  if (!mesh_program_) return false;
+  sky_program_ = gl::make_program(shaders::sky_vert, shaders::sky_frag, "sky", error);
+  if (!sky_program_) return false;
+  overlay_program_ = gl::make_program(shaders::overlay_vert, shaders::overlay_frag, "overlay", error);
+  if (!overlay_program_) return false;
+
+  GLint block = glGetUniformBlockIndex(mesh_program_.id(), "Frame");
+  GLint block_size = 0;
+  glGetActiveUniformBlockiv(mesh_program_.id(), GLuint(block), GL_UNIFORM_BLOCK_DATA_SIZE, &block_size);
+  if (block_size != GLint(sizeof(FrameUniforms))) {
+    error = "Frame uniform block is " + std::to_string(block_size) + " bytes in GLSL but " +
+            std::to_string(sizeof(FrameUniforms)) + " in C++";
+    return false;
+  }
+  glGetIntegerv(GL_UNIFORM_BUFFER_OFFSET_ALIGNMENT, &ubo_align_);
+  if (GLAD_GL_EXT_texture_filter_anisotropic || GLAD_GL_ARB_texture_filter_anisotropic) {
+    glGetFloatv(GL_MAX_TEXTURE_MAX_ANISOTROPY, &anisotropy_);
+    anisotropy_ = std::min(anisotropy_, 8.0f);
+  }
+  have_pipeline_stats_ = GLAD_GL_ARB_pipeline_statistics_query;
+
+  frame_ubo_ = gl::make_buffer(sizeof(FrameUniforms), nullptr, GL_DYNAMIC_STORAGE_BIT);
+  empty_vao_ = gl::make_vertex_array();
+  overlay_vao_ = gl::make_vertex_array();
+  for (auto& t : timers_) t = gl::make_query(GL_TIME_ELAPSED);
+  if (have_pipeline_stats_) fragments_query_ = gl::make_query(GL_FRAGMENT_SHADER_INVOCATIONS_ARB);
+
+  white_ = gl::make_texture(GL_TEXTURE_2D);
+  glTextureStorage2D(white_.id(), 1, GL_RGBA8, 1, 1);
+  const uint8_t px[4] = {255, 255, 255, 255};
+  glTextureSubImage2D(white_.id(), 0, 0, 0, 1, 1, GL_RGBA, GL_UNSIGNED_BYTE, px);
+  black_cube_ = gl::make_texture(GL_TEXTURE_CUBE_MAP);
+  glTextureStorage2D(black_cube_.id(), 1, GL_RGBA8, 1, 1);
+  const uint8_t blk[4] = {0, 0, 0, 255};
+  for (int f = 0; f < 6; ++f) glTextureSubImage3D(black_cube_.id(), 0, 0, 0, f, 1, 1, 1, GL_RGBA, GL_UNSIGNED_BYTE, blk);
+
+  resize(width, height);
+  const std::string e = gl::error_string();
+  if (!e.empty()) {
+    error = "GL error during set-up: " + e;
+    return false;
+  }
+  return true;
+}
+
+void Renderer::resize(int width, int height) {
+  width_ = std::max(1, width);
+  height_ = std::max(1, height);
+  color_ = gl::make_texture(GL_TEXTURE_2D);
+  glTextureStorage2D(color_.id(), 1, GL_SRGB8_ALPHA8, width_, height_);
+  depth_ = gl::make_texture(GL_TEXTURE_2D);
+  glTextureStorage2D(depth_.id(), 1, GL_DEPTH_COMPONENT32F, width_, height_);
+  fbo_ = gl::make_framebuffer();
+  glNamedFramebufferTexture(fbo_.id(), GL_COLOR_ATTACHMENT0, color_.id(), 0);
+  glNamedFramebufferTexture(fbo_.id(), GL_DEPTH_ATTACHMENT, depth_.id(), 0);
+}
+
+void Renderer::set_pack(const std::string& key, std::unique_ptr<LoadedPack> loaded) {
+  remove_pack(key);
+  GpuPack g;
+  const pack::Pack& p = loaded->pack;
+  g.kind = p.kind();
+  const auto layouts = p.table<pack::VertexLayout>();
+
+  for (uint32_t i = 0; i < p.chunks().size(); ++i) {
+    const pack::ChunkEntry& e = p.chunks()[i];
+    if (e.kind != uint32_t(pack::ChunkKind::Vertices) && e.kind != uint32_t(pack::ChunkKind::Indices)) continue;
+    const std::vector<uint8_t>* bytes = loaded->decoded_chunk(i);
+    g.buffers.emplace(i, gl::make_buffer(GLsizeiptr(bytes->size()), bytes->data(), 0));
+    bytes_uploaded_ += bytes->size();
+  }
+  for (uint32_t i = 0; i < p.chunks().size(); ++i) {
+    const pack::ChunkEntry& e = p.chunks()[i];
+    if (e.kind != uint32_t(pack::ChunkKind::Indices)) continue;
+    const pack::ChunkEntry& ve = p.chunks()[e.param0];
+    const pack::VertexLayout& layout = layouts[ve.param0];
+    Geometry geo;
+    geo.vao = gl::make_vertex_array();
+    geo.index_type = e.stride == 2 ? GL_UNSIGNED_SHORT : GL_UNSIGNED_INT;
+    const GLuint vao = geo.vao.id();
+    glVertexArrayVertexBuffer(vao, 0, g.buffers.at(e.param0).id(), 0, layout.stride);
+    for (uint32_t a = 0; a < layout.attribute_count; ++a) {
+      const pack::VertexAttribute& at = layout.attributes[a];
+      switch (pack::Semantic(at.semantic)) {
+        case pack::Semantic::Position: setup_attribute(vao, MEADOW_ATTR_POSITION, at); break;
+        case pack::Semantic::Normal: setup_attribute(vao, MEADOW_ATTR_NORMAL, at); break;
+        case pack::Semantic::TexCoord0: setup_attribute(vao, MEADOW_ATTR_UV, at); break;
+        default: break;  // tangents and colours: not used by this renderer
+      }
+    }
+    for (GLuint k = 0; k < 3; ++k) {
+      glVertexArrayAttribFormat(vao, MEADOW_ATTR_XFORM0 + k, 4, GL_FLOAT, GL_FALSE, k * 16);
+      glVertexArrayAttribBinding(vao, MEADOW_ATTR_XFORM0 + k, 1);
+      glEnableVertexArrayAttrib(vao, MEADOW_ATTR_XFORM0 + k);
+    }
+    glVertexArrayAttribIFormat(vao, MEADOW_ATTR_BATCH, 1, GL_UNSIGNED_INT, offsetof(InstanceRecord, batch));
+    glVertexArrayAttribBinding(vao, MEADOW_ATTR_BATCH, 1);
+    glEnableVertexArrayAttrib(vao, MEADOW_ATTR_BATCH);
+    glVertexArrayAttribFormat(vao, MEADOW_ATTR_WIND, 2, GL_FLOAT, GL_FALSE, offsetof(InstanceRecord, wind_phase));
+    glVertexArrayAttribBinding(vao, MEADOW_ATTR_WIND, 1);
+    glEnableVertexArrayAttrib(vao, MEADOW_ATTR_WIND);
+    glVertexArrayBindingDivisor(vao, 1, 1);
+    glVertexArrayElementBuffer(vao, g.buffers.at(i).id());
+    g.geometries.emplace(i, std::move(geo));
+  }
+
+  const auto batches = p.table<pack::Batch>();
+  std::vector<BatchData> bd(std::max<size_t>(batches.size(), 1));
+  for (size_t b = 0; b < batches.size(); ++b) {
+    const pack::Batch& s = batches[b];
+    bd[b].quant_offset = glm::vec4(s.quant_offset[0], s.quant_offset[1], s.quant_offset[2], 0);
+    bd[b].quant_scale = glm::vec4(s.quant_scale[0], s.quant_scale[1], s.quant_scale[2], 0);
+    bd[b].uv = glm::vec4(s.uv_offset[0], s.uv_offset[1], s.uv_scale[0], s.uv_scale[1]);
+  }
+  g.batch_data = gl::make_buffer(GLsizeiptr(bd.size() * sizeof(BatchData)), bd.data(), 0);
+
+  const auto materials = p.table<pack::Material>();
+  g.material_stride = (GLsizeiptr(sizeof(MaterialUniforms)) + ubo_align_ - 1) / ubo_align_ * ubo_align_;
+  std::vector<uint8_t> md(std::max<size_t>(materials.size(), 1) * size_t(g.material_stride), 0);
+  for (size_t m = 0; m < materials.size(); ++m) {
+    const pack::Material& s = materials[m];
+    MaterialUniforms u;
+    u.base_color = glm::make_vec4(s.base_color);
+    u.emissive_spec = glm::vec4(s.emissive[0], s.emissive[1], s.emissive[2], s.specular_strength);
+    u.params = glm::vec4(s.shininess, s.alpha_cutoff, float(s.alpha_mode), 0.0f);  // w set per draw
+    std::memcpy(md.data() + m * size_t(g.material_stride), &u, sizeof u);
+  }
+  g.material_data = gl::make_buffer(GLsizeiptr(md.size()), md.data(), GL_DYNAMIC_STORAGE_BIT);
+
+  for (const pack::Texture& t : p.table<pack::Texture>()) {
+    GpuTexture gt;
+    gt.info = t;
+    const bool cube = t.flags & pack::kTextureCubemap;
+    gt.tex = gl::make_texture(cube ? GL_TEXTURE_CUBE_MAP : GL_TEXTURE_2D);
+    glTextureStorage2D(gt.tex.id(), t.mip_count, (t.flags & pack::kTextureSrgb) ? GL_SRGB8_ALPHA8 : GL_RGBA8,
+                       GLsizei(t.width), GLsizei(t.height));
+    glTextureParameteri(gt.tex.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTextureParameteri(gt.tex.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    const GLint wrap = cube ? GL_CLAMP_TO_EDGE : GL_REPEAT;
+    glTextureParameteri(gt.tex.id(), GL_TEXTURE_WRAP_S, wrap);
+    glTextureParameteri(gt.tex.id(), GL_TEXTURE_WRAP_T, wrap);
+    if (cube) glTextureParameteri(gt.tex.id(), GL_TEXTURE_CUBE_MAP_SEAMLESS, GL_TRUE);
+    if (anisotropy_ > 1.0f && !cube) glTextureParameterf(gt.tex.id(), GL_TEXTURE_MAX_ANISOTROPY, anisotropy_);
+    g.textures.push_back(std::move(gt));
+  }
+  for (uint32_t t = 0; t < g.textures.size(); ++t) {
+    const pack::Texture& info = g.textures[t].info;
+    for (uint32_t mip = 0; mip < info.mip_count; ++mip) {
+      const uint64_t bytes = uint64_t(pack::mip_extent(info.width, mip)) * pack::mip_extent(info.height, mip) * 4 *
+                             info.face_count;
+      mip_jobs_.push_back({key, t, mip, bytes});
+    }
+  }
+  // Smallest mips first, over every texture: everything gets blurry colour at once, then sharpens.
+  std::stable_sort(mip_jobs_.begin(), mip_jobs_.end(), [](const MipJob& a, const MipJob& b) { return a.bytes < b.bytes; });
+
+  g.mesh_instanced.assign(p.table<pack::Mesh>().size(), false);
+  for (const pack::Instance& in : p.table<pack::Instance>()) g.mesh_instanced[in.mesh] = true;
+  g.source = std::move(loaded);
+  packs_.emplace(key, std::move(g));
+}
+
+void Renderer::remove_pack(const std::string& key) {
+  packs_.erase(key);
+  std::erase_if(mip_jobs_, [&](const MipJob& j) { return j.pack == key; });
+}
+
+void Renderer::upload_mip(GpuPack& p, uint32_t t, uint32_t mip) {
+  GpuTexture& gt = p.textures[t];
+  const pack::Texture& info = gt.info;
+  const GLsizei w = GLsizei(pack::mip_extent(info.width, mip)), h = GLsizei(pack::mip_extent(info.height, mip));
+  const bool cube = info.flags & pack::kTextureCubemap;
+  for (uint32_t face = 0; face < info.face_count; ++face) {
+    const auto chunk = p.source->pack.texture_mip(t, face, mip);
+    const auto data = p.source->pack.stored(*chunk);
+    if (cube) glTextureSubImage3D(gt.tex.id(), GLint(mip), 0, 0, GLint(face), w, h, 1, GL_RGBA, GL_UNSIGNED_BYTE, data.data());
+    else glTextureSubImage2D(gt.tex.id(), GLint(mip), 0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, data.data());
+    bytes_uploaded_ += data.size();
+  }
+  // Mips arrive coarse to fine: sample only from the finest one present.
+  if (gt.base_level < 0 || GLint(mip) < gt.base_level) {
+    gt.base_level = GLint(mip);
+    glTextureParameteri(gt.tex.id(), GL_TEXTURE_BASE_LEVEL, gt.base_level);
+  }
+}
+
+uint64_t Renderer::upload(uint64_t budget) {
+  uint64_t spent = 0;
+  size_t done = 0;
+  while (done < mip_jobs_.size() && (spent == 0 || spent + mip_jobs_[done].bytes <= budget)) {
+    const MipJob& j = mip_jobs_[done];
+    upload_mip(packs_.at(j.pack), j.texture, j.mip);
+    spent += j.bytes;
+    ++done;
+  }
+  mip_jobs_.erase(mip_jobs_.begin(), mip_jobs_.begin() + long(done));
+  return spent;
+}
+
+bool Renderer::uploads_pending() const { return !mip_jobs_.empty(); }
+
+void Renderer::render(const FrameInput& in) {
+  stats_ = FrameStats{};
+  const glm::mat4 view_proj = in.proj * in.view;
+
+  FrameUniforms u{};
+  u.view_proj = view_proj;
+  u.inv_view_proj = glm::inverse(view_proj);
+  u.camera_pos = glm::vec4(in.camera_position, in.time);
+  u.sun_dir = glm::vec4(glm::normalize(in.sun_direction), in.sun_up ? 1.0f : 0.0f);
+  u.sun_color = glm::vec4(in.sun_color, 0);
+  u.ambient = glm::vec4(in.ambient, in.night);
+  u.fog = glm::vec4(in.fog_color, in.fog_density);
+  const size_t lights = std::min<size_t>(in.point_lights.size(), MEADOW_MAX_POINT_LIGHTS);
+  for (size_t i = 0; i < lights; ++i) {
+    u.point_pos[i] = glm::vec4(in.point_lights[i].position, in.point_lights[i].range);
+    u.point_color[i] = glm::vec4(in.point_lights[i].color, 0);
+  }
+  u.counts.x = int(lights);
+  u.wind = glm::vec4(in.wind_strength, 0, 0, 0);
+
+  // The sky comes from the scene pack, when it has cubemaps and they have arrived.
+  GLuint day = black_cube_.id(), night = black_cube_.id();
+  for (auto& [key, p] : packs_) {
+    if (p.kind != pack::PackKind::Scene) continue;
+    if (const pack::Sky* sky = p.source->pack.single<pack::Sky>()) {
+      if (sky->day_cubemap != pack::kNone && p.textures[sky->day_cubemap].base_level >= 0) {
+        day = p.textures[sky->day_cubemap].tex.id();
+        u.counts.y = 1;
+      }
+      if (sky->night_cubemap != pack::kNone && p.textures[sky->night_cubemap].base_level >= 0) {
+        night = p.textures[sky->night_cubemap].tex.id();
+        u.counts.z = 1;
+      }
+    }
+  }
+  glNamedBufferSubData(frame_ubo_.id(), 0, sizeof u, &u);
+  glBindBufferBase(GL_UNIFORM_BUFFER, MEADOW_UBO_FRAME, frame_ubo_.id());
+
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
+  glViewport(0, 0, width_, height_);
+  glEnable(GL_FRAMEBUFFER_SRGB);
+  glDepthMask(GL_TRUE);
+  glClearColor(0, 0, 0, 1);
+  glClearDepth(1.0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  const bool stats = measure_ && have_pipeline_stats_;
+  if (stats) glBeginQuery(GL_FRAGMENT_SHADER_INVOCATIONS_ARB, fragments_query_.id());
+
+  // Geometry first, so the sky is shaded only where nothing covers it.
+  if (measure_) glBeginQuery(GL_TIME_ELAPSED, timers_[1].id());
+  draw_geometry(in, view_proj);
+  if (measure_) glEndQuery(GL_TIME_ELAPSED);
+
+  if (measure_) glBeginQuery(GL_TIME_ELAPSED, timers_[0].id());
+  glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+  glUseProgram(sky_program_.id());
+  glBindTextureUnit(MEADOW_TEX_SKY_DAY, day);
+  glBindTextureUnit(MEADOW_TEX_SKY_NIGHT, night);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  glDepthMask(GL_FALSE);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_BLEND);
+  glBindVertexArray(empty_vao_.id());
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  ++stats_.draw_calls;
+  glDepthMask(GL_TRUE);
+  glDepthFunc(GL_LESS);
+  if (measure_) glEndQuery(GL_TIME_ELAPSED);
+  if (stats) glEndQuery(GL_FRAGMENT_SHADER_INVOCATIONS_ARB);
+
+  if (measure_) glBeginQuery(GL_TIME_ELAPSED, timers_[2].id());
+  if (!in.overlay_lines.empty()) draw_overlay(in.overlay_lines);
+  if (measure_) glEndQuery(GL_TIME_ELAPSED);
+
+  if (measure_) {
+    GLuint64 ns[3] = {0, 0, 0};
+    for (int i = 0; i < 3; ++i) glGetQueryObjectui64v(timers_[i].id(), GL_QUERY_RESULT, &ns[i]);
+    stats_.gpu_ms_sky = double(ns[0]) / 1e6;
+    stats_.gpu_ms_geometry = double(ns[1]) / 1e6;
+    stats_.gpu_ms_overlay = double(ns[2]) / 1e6;
+    if (stats) {
+      GLuint64 frags = 0;
+      glGetQueryObjectui64v(fragments_query_.id(), GL_QUERY_RESULT, &frags);
+      stats_.fragments = frags;
+    }
+  }
+}
+
+void Renderer::draw_geometry(const FrameInput& in, const glm::mat4& view_proj) {
+  const Frustum frustum = Frustum::from(view_proj);
+  struct Item {
+    const std::string* pack;
+    uint32_t geometry;  // Indices chunk
+    uint32_t material;
+    uint32_t batch;
+    float distance;  // from the camera to the nearest point of its bounds
+    InstanceRecord record;
+  };
+  auto distance_to = [&](const glm::vec3& lo, const glm::vec3& hi) {
+    return glm::length(glm::clamp(in.camera_position, lo, hi) - in.camera_position);
+  };
+  std::vector<Item> items;
+  const float identity[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
+
+  for (auto& [key, p] : packs_) {
+    const pack::Pack& pk = p.source->pack;
+    const auto batches = pk.table<pack::Batch>();
+    const auto meshes = pk.table<pack::Mesh>();
+    const bool balloon = p.kind == pack::PackKind::Balloon;
+    float place[12];
+    row_major_3x4(in.balloon_transform, place);
+    // Meshes no instance places: drawn where they are (or where the balloon is), LOD 0.
+    for (size_t m = 0; m < meshes.size(); ++m) {
+      if (p.mesh_instanced[m]) continue;
+      for (uint32_t b = meshes[m].first_batch; b < meshes[m].first_batch + meshes[m].batch_count; ++b) {
+        const pack::Batch& batch = batches[b];
+        if (batch.lod != 0) continue;
+        glm::vec3 lo = glm::make_vec3(batch.bounds.min), hi = glm::make_vec3(batch.bounds.max);
+        if (balloon) {
+          const glm::vec3 c = glm::vec3(in.balloon_transform * glm::vec4(0.5f * (lo + hi), 1.0f));
+          const glm::vec3 e = glm::vec3(glm::length(hi - lo) * 0.5f);
+          lo = c - e;
+          hi = c + e;
+        }
+        if (!frustum.intersects(lo, hi)) {
+          ++stats_.culled;
+          continue;
+        }
+        Item it{&key, batch.index_chunk, batch.material, b, distance_to(lo, hi), {}};
+        std::memcpy(it.record.xform, balloon ? place : identity, sizeof identity);
+        it.record.batch = b;
+        items.push_back(it);
+      }
+    }
+    // Instances: culled one by one, LOD by distance.
+    for (const pack::Instance& inst : pk.table<pack::Instance>()) {
+      const glm::vec3 lo = glm::make_vec3(inst.bounds.min), hi = glm::make_vec3(inst.bounds.max);
+      if (!frustum.intersects(lo, hi)) {
+        ++stats_.culled;
+        continue;
+      }
+      ++stats_.instances;
+      const pack::Mesh& mesh = meshes[inst.mesh];
+      const glm::vec3 c = 0.5f * (lo + hi);
+      const uint32_t lod = choose_lod(glm::length(c - in.camera_position), 0.5f * glm::length(hi - lo), mesh.lod_count,
+                                      in.fov_y_radians);
+      for (uint32_t b = mesh.first_batch; b < mesh.first_batch + mesh.batch_count; ++b) {
+        const pack::Batch& batch = batches[b];
+        if (batch.lod != lod) continue;
+        Item it{&key, batch.index_chunk, batch.material, b, distance_to(lo, hi), {}};
+        std::memcpy(it.record.xform, inst.transform, sizeof inst.transform);
+        it.record.batch = b;
+        it.record.wind_phase = inst.params[0];
+        it.record.wind_strength = p.kind == pack::PackKind::Trees ? inst.params[1] : 0.0f;
+        items.push_back(it);
+      }
+    }
+  }
+  if (items.empty()) return;
+
+  // Order: opaque before blended; groups (pack, geometry, material) nearest first; within a
+  // group, batches nearest first, each batch's instances together so that they become one
+  // instanced command. Near-to-far lets the depth test reject hidden fragments early.
+  auto blended = [&](const Item& it) {
+    const auto mats = packs_.at(*it.pack).source->pack.table<pack::Material>();
+    return mats[it.material].alpha_mode == uint8_t(pack::AlphaMode::Blend);
+  };
+  struct GroupKey {
+    const std::string* pack;
+    uint32_t geometry, material;
+    bool operator<(const GroupKey& o) const {
+      return std::tie(*pack, geometry, material) < std::tie(*o.pack, o.geometry, o.material);
+    }
+  };
+  std::map<GroupKey, float> group_near;
+  std::map<std::pair<GroupKey, uint32_t>, float> batch_near;
+  for (const Item& it : items) {
+    const GroupKey k{it.pack, it.geometry, it.material};
+    auto [g, fresh_g] = group_near.emplace(k, it.distance);
+    if (!fresh_g) g->second = std::min(g->second, it.distance);
+    auto [b, fresh_b] = batch_near.emplace(std::pair{k, it.batch}, it.distance);
+    if (!fresh_b) b->second = std::min(b->second, it.distance);
+  }
+  std::stable_sort(items.begin(), items.end(), [&](const Item& a, const Item& b) {
+    const bool ba = blended(a), bb = blended(b);
+    if (ba != bb) return bb;
+    const GroupKey ka{a.pack, a.geometry, a.material}, kb{b.pack, b.geometry, b.material};
+    const float ga = group_near.at(ka), gb = group_near.at(kb);
+    if (ka < kb || kb < ka) return ga != gb ? (ba ? ga > gb : ga < gb) : ka < kb;
+    const float da = batch_near.at({ka, a.batch}), db = batch_near.at({kb, b.batch});
+    if (a.batch != b.batch) return da != db ? (ba ? da > db : da < db) : a.batch < b.batch;
+    return a.distance < b.distance;
+  });
+
+  std::vector<InstanceRecord> records;
+  std::vector<DrawCommand> commands;
+  struct Group {
+    size_t item, first_command, command_count;
+  };
+  std::vector<Group> groups;
+  records.reserve(items.size());
+  for (size_t i = 0; i < items.size(); ++i) {
+    const Item& it = items[i];
+    const bool new_group = i == 0 || *items[i - 1].pack != *it.pack || items[i - 1].geometry != it.geometry ||
+                           items[i - 1].material != it.material;
+    if (new_group) groups.push_back({i, commands.size(), 0});
+    const bool same_batch = !new_group && items[i - 1].batch == it.batch;
+    if (same_batch) {
+      commands.back().instance_count++;
+    } else {
+      const pack::Batch& b = packs_.at(*it.pack).source->pack.table<pack::Batch>()[it.batch];
+      commands.push_back({b.index_count, 1, b.first_index, GLint(b.base_vertex), GLuint(records.size())});
+      groups.back().command_count++;
+    }
+    records.push_back(it.record);
+    stats_.triangles += packs_.at(*it.pack).source->pack.table<pack::Batch>()[it.batch].index_count / 3;
+  }
+
+  auto ensure = [](gl::Buffer& buf, GLsizeiptr& cap, GLsizeiptr need) {
+    if (need <= cap && buf) return;
+    cap = std::max<GLsizeiptr>(need, cap * 2);
+    GLuint id = 0;
+    glCreateBuffers(1, &id);
+    glNamedBufferData(id, cap, nullptr, GL_STREAM_DRAW);
+    buf = gl::Buffer(id);
+  };
+  ensure(instances_, instances_cap_, GLsizeiptr(records.size() * sizeof(InstanceRecord)));
+  ensure(indirect_, indirect_cap_, GLsizeiptr(commands.size() * sizeof(DrawCommand)));
+  glNamedBufferSubData(instances_.id(), 0, GLsizeiptr(records.size() * sizeof(InstanceRecord)), records.data());
+  glNamedBufferSubData(indirect_.id(), 0, GLsizeiptr(commands.size() * sizeof(DrawCommand)), commands.data());
+
+  glUseProgram(mesh_program_.id());
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glPolygonMode(GL_FRONT_AND_BACK, in.mode == RenderMode::Wireframe ? GL_LINE : in.mode == RenderMode::Points ? GL_POINT : GL_FILL);
+  glPointSize(2.0f);
+  glBindBuffer(GL_DRAW_INDIRECT_BUFFER, indirect_.id());
+  for (const Group& g : groups) {
+    const Item& it = items[g.item];
+    GpuPack& p = packs_.at(*it.pack);
+    const pack::Material& mat = p.source->pack.table<pack::Material>()[it.material];
+    const Geometry& geo = p.geometries.at(it.geometry);
+    glBindVertexArray(geo.vao.id());
+    glVertexArrayVertexBuffer(geo.vao.id(), 1, instances_.id(), 0, sizeof(InstanceRecord));
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, MEADOW_SSBO_BATCHES, p.batch_data.id());
+    // The texture is used once its coarsest mip has arrived.
+    GLuint tex = white_.id();
+    float textured = 0.0f;
+    if (mat.base_color_texture != pack::kNone && p.textures[mat.base_color_texture].base_level >= 0) {
+      tex = p.textures[mat.base_color_texture].tex.id();
+      textured = 1.0f;
+    }
+    const GLintptr off = GLintptr(it.material) * p.material_stride;
+    glNamedBufferSubData(p.material_data.id(), off + GLintptr(offsetof(MaterialUniforms, params) + 12), 4, &textured);
+    glBindBufferRange(GL_UNIFORM_BUFFER, MEADOW_UBO_MATERIAL, p.material_data.id(), off, sizeof(MaterialUniforms));
+    glBindTextureUnit(MEADOW_TEX_BASE, tex);
+    if (mat.flags & pack::kMaterialDoubleSided) glDisable(GL_CULL_FACE);
+    else glEnable(GL_CULL_FACE);
+    if (mat.alpha_mode == uint8_t(pack::AlphaMode::Blend)) {
+      glEnable(GL_BLEND);
+      glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+      glDepthMask(GL_FALSE);
+    } else {
+      glDisable(GL_BLEND);
+      glDepthMask(GL_TRUE);
+    }
+    glMultiDrawElementsIndirect(GL_TRIANGLES, geo.index_type,
+                                reinterpret_cast<const void*>(g.first_command * sizeof(DrawCommand)),
+                                GLsizei(g.command_count), 0);
+    ++stats_.draw_calls;
+  }
+  glDisable(GL_BLEND);
+  glDepthMask(GL_TRUE);
+  glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+}
+
+void Renderer::draw_overlay(const std::vector<std::string>& lines) {
+  std::vector<OverlayVertex> verts;
+  // A translucent panel behind the text; text scaled with the framebuffer, 1x to 2x.
+  const float scale = std::clamp(float(width_) / 900.0f, 1.0f, 2.0f);
+  size_t longest = 0;
+  for (const auto& l : lines) longest = std::max(longest, l.size());
+  const float pw = float(longest) * 6.0f * scale + 16, ph = float(lines.size()) * 12.0f * scale + 12;
+  const uint8_t panel[4] = {10, 14, 20, 170};
+  const OverlayVertex quad[6] = {{4, 4, {}}, {4 + pw, 4, {}}, {4 + pw, 4 + ph, {}},
+                                 {4, 4, {}}, {4 + pw, 4 + ph, {}}, {4, 4 + ph, {}}};
+  for (OverlayVertex v : quad) {
+    std::memcpy(v.color, panel, 4);
+    verts.push_back(v);
+  }
+  std::vector<char> buf(64 * 1024);
+  for (size_t i = 0; i < lines.size(); ++i) {
+    unsigned char color[4] = {235, 240, 230, 255};
+    std::string text = lines[i];
+    const int quads = stb_easy_font_print(0, 0, text.data(), color, buf.data(), int(buf.size()));
+    for (int q = 0; q < quads; ++q) {
+      struct EasyVertex {
+        float x, y, z;
+        uint8_t c[4];
+      };
+      const auto* v = reinterpret_cast<const EasyVertex*>(buf.data()) + q * 4;
+      const int order[6] = {0, 1, 2, 0, 2, 3};
+      for (int k : order) {
+        OverlayVertex o{12 + v[k].x * scale, 10 + (float(i) * 12.0f + v[k].y) * scale, {}};
+        std::memcpy(o.color, v[k].c, 4);
+        verts.push_back(o);
+      }
+    }
+  }
+  const GLsizeiptr need = GLsizeiptr(verts.size() * sizeof(OverlayVertex));
+  if (need > overlay_cap_ || !overlay_vbo_) {
+    overlay_cap_ = std::max<GLsizeiptr>(need, overlay_cap_ * 2);
+    GLuint id = 0;
+    glCreateBuffers(1, &id);
+    glNamedBufferData(id, overlay_cap_, nullptr, GL_STREAM_DRAW);
+    overlay_vbo_ = gl::Buffer(id);
+    const GLuint vao = overlay_vao_.id();
+    glVertexArrayVertexBuffer(vao, 0, overlay_vbo_.id(), 0, sizeof(OverlayVertex));
+    glVertexArrayAttribFormat(vao, 0, 2, GL_FLOAT, GL_FALSE, 0);
+    glVertexArrayAttribFormat(vao, 1, 4, GL_UNSIGNED_BYTE, GL_TRUE, offsetof(OverlayVertex, color));
+    glVertexArrayAttribBinding(vao, 0, 0);
+    glVertexArrayAttribBinding(vao, 1, 0);
+    glEnableVertexArrayAttrib(vao, 0);
+    glEnableVertexArrayAttrib(vao, 1);
+  }
+  glNamedBufferSubData(overlay_vbo_.id(), 0, need, verts.data());
+  glUseProgram(overlay_program_.id());
+  glUniform2f(glGetUniformLocation(overlay_program_.id(), "u_viewport"), float(width_), float(height_));
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_CULL_FACE);
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  glBindVertexArray(overlay_vao_.id());
+  glDrawArrays(GL_TRIANGLES, 0, GLsizei(verts.size()));
+  ++stats_.draw_calls;
+  glDisable(GL_BLEND);
+  glEnable(GL_DEPTH_TEST);
+}
+
+void Renderer::blit_to_default(int width, int height) {
+  glBlitNamedFramebuffer(fbo_.id(), 0, 0, 0, width_, height_, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_LINEAR);
+}
+
+std::vector<uint8_t> Renderer::read_pixels() const {
+  std::vector<uint8_t> px(size_t(width_) * size_t(height_) * 4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glGetTextureImage(color_.id(), 0, GL_RGBA, GL_UNSIGNED_BYTE, GLsizei(px.size()), px.data());
+  // GL's first row is the bottom one.
+  std::vector<uint8_t> flipped(px.size());
+  const size_t row = size_t(width_) * 4;
+  for (int y = 0; y < height_; ++y)
+    std::memcpy(&flipped[size_t(y) * row], &px[size_t(height_ - 1 - y) * row], row);
+  return flipped;
+}
+
+std::string Renderer::gl_renderer() const {
+  const char* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  const char* v = reinterpret_cast<const char*>(glGetString(GL_VERSION));
+  return std::string(r ? r : "?") + " / " + (v ? v : "?");
+}
+
+}  // namespace meadow::view

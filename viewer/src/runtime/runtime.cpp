@@ -1,0 +1,206 @@
+#include "runtime.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace meadow::view {
+
+namespace {
+struct Named {
+  Key key;
+  const char* name;
+};
+constexpr Named kNames[] = {
+    {Key::W, "W"},       {Key::A, "A"},         {Key::S, "S"},         {Key::D, "D"},
+    {Key::E, "E"},       {Key::R, "R"},         {Key::Up, "UP"},       {Key::Down, "DOWN"},
+    {Key::Left, "LEFT"}, {Key::Right, "RIGHT"}, {Key::Tab, "TAB"},     {Key::C, "C"},
+    {Key::N, "N"},       {Key::F, "F"},         {Key::L, "L"},         {Key::M, "M"},
+    {Key::P, "P"},       {Key::H, "H"},         {Key::Escape, "ESC"},  {Key::Num0, "0"},
+    {Key::Num1, "1"},    {Key::Num2, "2"},      {Key::Num3, "3"},      {Key::Num4, "4"},
+    {Key::Num5, "5"},    {Key::Num6, "6"},      {Key::Num7, "7"},      {Key::Num8, "8"},
+    {Key::Num9, "9"},
+};
+}  // namespace
+
+Key key_from_name(std::string_view name) {
+  std::string up;
+  for (char c : name) up += char(std::toupper(static_cast<unsigned char>(c)));
+  if (up == "ESCAPE") up = "ESC";
+  for (const Named& n : kNames)
+    if (up == n.name) return n.key;
+  return Key::Unknown;
+}
+
+const char* key_name(Key key) {
+  for (const Named& n : kNames)
+    if (n.key == key) return n.name;
+  return "?";
+}
+
+void Camera::look_at(glm::vec3 position, glm::vec3 target) {
+  position_ = position;
+  glm::vec3 d = target - position;
+  if (glm::length(d) < 1e-6f) d = glm::vec3(0, 0, -1);
+  d = glm::normalize(d);
+  pitch_ = glm::degrees(std::asin(std::clamp(d.y, -1.0f, 1.0f)));
+  pitch_ = std::clamp(pitch_, -89.0f, 89.0f);
+  yaw_ = glm::degrees(std::atan2(d.z, d.x));
+}
+
+void Camera::rotate(float pitch_degrees, float yaw_degrees) {
+  pitch_ = std::clamp(pitch_ + pitch_degrees, -89.0f, 89.0f);
+  yaw_ = std::fmod(yaw_ + yaw_degrees, 360.0f);
+}
+
+glm::vec3 Camera::front() const {
+  const float y = glm::radians(yaw_), p = glm::radians(pitch_);
+  return glm::normalize(glm::vec3(std::cos(y) * std::cos(p), std::sin(p), std::sin(y) * std::cos(p)));
+}
+
+glm::vec3 Camera::right() const { return glm::normalize(glm::cross(front(), glm::vec3(0, 1, 0))); }
+
+glm::mat4 Camera::view() const { return glm::lookAt(position_, position_ + front(), glm::vec3(0, 1, 0)); }
+
+KeyResult press_key(Key key, ViewState& s, const Camera& camera) {
+  KeyResult r;
+  r.handled = true;
+  switch (key) {
+    case Key::Num1: s.mode = RenderMode::Wireframe; break;
+    case Key::Num2: s.mode = RenderMode::Points; break;
+    case Key::Num3: s.mode = RenderMode::Solid; break;
+    case Key::N: s.night = !s.night; break;
+    case Key::F: s.fog = !s.fog; break;
+    case Key::Num7: s.fog_density = std::min(s.fog_density + s.fog_step, 0.5f); break;
+    case Key::Num8: s.fog_density = std::max(s.fog_density - s.fog_step, 0.0f); break;
+    case Key::L: s.point_lights = !s.point_lights; break;
+    case Key::P: s.rain = !s.rain; break;
+    case Key::M: s.shadow_view = !s.shadow_view; break;
+    case Key::Num5: s.sun_angle_degrees -= 5.0f; break;
+    case Key::Num6: s.sun_angle_degrees += 5.0f; break;
+    case Key::Num0:
+      s.touring = !s.touring;
+      r.tour_toggled = true;
+      break;
+    case Key::Tab: s.mouse_captured = !s.mouse_captured; break;
+    case Key::H: s.overlay = !s.overlay; break;
+    case Key::Escape: s.quit = true; break;
+    case Key::C: {
+      const glm::vec3 p = camera.position(), t = camera.position() + camera.front();
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "camera %.3f,%.3f,%.3f:%.3f,%.3f,%.3f", p.x, p.y, p.z, t.x, t.y, t.z);
+      r.message = buf;
+      break;
+    }
+    default: r.handled = false; break;
+  }
+  return r;
+}
+
+void apply_motion(const InputState& in, const ViewState& s, const MotionSettings& m, float dt, Camera& cam) {
+  if (s.touring) return;  // the tour owns the camera
+  const float d = m.move_speed * dt;
+  if (in.is_held(Key::W)) cam.move_forward(d);
+  if (in.is_held(Key::S)) cam.move_forward(-d);
+  if (in.is_held(Key::D)) cam.move_right(d);
+  if (in.is_held(Key::A)) cam.move_right(-d);
+  if (in.is_held(Key::E)) cam.move_up(d);
+  if (in.is_held(Key::R)) cam.move_up(-d);
+  const float turn = m.turn_speed * dt;
+  float pitch = 0, yaw = 0;
+  if (in.is_held(Key::Up)) pitch += turn;
+  if (in.is_held(Key::Down)) pitch -= turn;
+  if (in.is_held(Key::Left)) yaw -= turn;
+  if (in.is_held(Key::Right)) yaw += turn;
+  if (s.mouse_captured) {
+    yaw += float(in.mouse_delta.x) * m.mouse_degrees;
+    pitch -= float(in.mouse_delta.y) * m.mouse_degrees;
+  }
+  if (pitch != 0 || yaw != 0) cam.rotate(pitch, yaw);
+}
+
+TourPlayer::Lerp TourPlayer::at(float t) const {
+  auto it = std::lower_bound(samples_.begin(), samples_.end(), t,
+                             [](const pack::TourSample& s, float v) { return s.time < v; });
+  if (it == samples_.begin()) return {&samples_.front(), &samples_.front(), 0.0f};
+  if (it == samples_.end()) return {&samples_.back(), &samples_.back(), 0.0f};
+  const pack::TourSample* b = &*it;
+  const pack::TourSample* a = b - 1;
+  const float span = b->time - a->time;
+  return {a, b, span > 0 ? (t - a->time) / span : 0.0f};
+}
+
+bool TourPlayer::advance(float dt) {
+  time_ += dt;
+  return !samples_.empty() && time_ < samples_.back().time;
+}
+
+glm::vec3 TourPlayer::position() const {
+  if (samples_.empty()) return glm::vec3(0);
+  Lerp l = at(time_);
+  return glm::mix(glm::vec3(l.a->position[0], l.a->position[1], l.a->position[2]),
+                  glm::vec3(l.b->position[0], l.b->position[1], l.b->position[2]), l.f);
+}
+
+glm::vec3 TourPlayer::target() const {
+  if (samples_.empty()) return glm::vec3(0, 0, -1);
+  Lerp l = at(time_);
+  return glm::mix(glm::vec3(l.a->target[0], l.a->target[1], l.a->target[2]),
+                  glm::vec3(l.b->target[0], l.b->target[1], l.b->target[2]), l.f);
+}
+
+Pose sample_path(std::span<const pack::PathSample> s, float rate, bool loops, float t) {
+  Pose p;
+  if (s.empty()) return p;
+  const float n = float(s.size());
+  float x = t * rate;
+  if (loops) {
+    x = std::fmod(x, n);
+    if (x < 0) x += n;
+  } else {
+    x = std::clamp(x, 0.0f, n - 1);
+  }
+  const size_t i = std::min(size_t(x), s.size() - 1);
+  const size_t j = loops ? (i + 1) % s.size() : std::min(i + 1, s.size() - 1);
+  const float f = x - float(i);
+  auto pos = [](const pack::PathSample& q) { return glm::vec3(q.position[0], q.position[1], q.position[2]); };
+  auto rot = [](const pack::PathSample& q) { return glm::quat(q.rotation[3], q.rotation[0], q.rotation[1], q.rotation[2]); };
+  p.position = glm::mix(pos(s[i]), pos(s[j]), f);
+  p.rotation = glm::slerp(rot(s[i]), rot(s[j]), f);
+  return p;
+}
+
+Frustum Frustum::from(const glm::mat4& m) {
+  Frustum f;
+  const glm::vec4 r0(m[0][0], m[1][0], m[2][0], m[3][0]), r1(m[0][1], m[1][1], m[2][1], m[3][1]),
+      r2(m[0][2], m[1][2], m[2][2], m[3][2]), r3(m[0][3], m[1][3], m[2][3], m[3][3]);
+  f.planes[0] = r3 + r0;
+  f.planes[1] = r3 - r0;
+  f.planes[2] = r3 + r1;
+  f.planes[3] = r3 - r1;
+  f.planes[4] = r3 + r2;
+  f.planes[5] = r3 - r2;
+  for (auto& p : f.planes) p /= glm::length(glm::vec3(p));
+  return f;
+}
+
+bool Frustum::intersects(const glm::vec3& lo, const glm::vec3& hi) const {
+  for (const glm::vec4& p : planes) {
+    // The box corner farthest along the plane's normal.
+    const glm::vec3 c(p.x >= 0 ? hi.x : lo.x, p.y >= 0 ? hi.y : lo.y, p.z >= 0 ? hi.z : lo.z);
+    if (glm::dot(glm::vec3(p), c) + p.w < 0) return false;
+  }
+  return true;
+}
+
+uint32_t choose_lod(float distance, float radius, uint32_t lod_count, float fov_y) {
+  if (lod_count <= 1) return 0;
+  // Fraction of the view height the object's bounding sphere spans.
+  const float size = radius / (std::max(distance, 1e-3f) * std::tan(fov_y * 0.5f));
+  uint32_t lod = size > 0.25f ? 0 : size > 0.08f ? 1 : 2;
+  return std::min(lod, lod_count - 1);
+}
+
+}  // namespace meadow::view

@@ -1,0 +1,149 @@
+// The viewer's runtime scene as plain C++: input, camera, toggles, tour, balloon, culling and
+// LOD choice. No OpenGL here, so tests drive it directly.
+#pragma once
+
+#include <cstdint>
+#include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "meadow/pack/format.h"
+
+namespace meadow::view {
+
+// ---- Input ---------------------------------------------------------------------------------
+
+enum class Key {
+  Unknown, W, A, S, D, E, R, Up, Down, Left, Right, Tab, C, N, F, L, M, P, H, Escape,
+  Num0, Num1, Num2, Num3, Num4, Num5, Num6, Num7, Num8, Num9,
+};
+
+// "W", "tab", "up", "7", ... as --press and the help text write them; Unknown otherwise.
+Key key_from_name(std::string_view name);
+const char* key_name(Key key);
+
+// Held keys and mouse motion since the last frame, as the platform reports them.
+struct InputState {
+  bool held[32] = {};
+  glm::dvec2 mouse_delta{0.0};
+  bool is_held(Key k) const { return held[int(k)]; }
+};
+
+// ---- Camera --------------------------------------------------------------------------------
+
+// The original's camera: free flight, W/A/S/D in the view direction and its right, E up and
+// R down along world up; yaw about world up and pitch about the camera's right.
+class Camera {
+ public:
+  Camera() = default;
+  Camera(glm::vec3 position, glm::vec3 target) { look_at(position, target); }
+
+  void look_at(glm::vec3 position, glm::vec3 target);
+  void move_forward(float d) { position_ += front() * d; }
+  void move_right(float d) { position_ += right() * d; }
+  void move_up(float d) { position_ += glm::vec3(0, 1, 0) * d; }
+  void rotate(float pitch_degrees, float yaw_degrees);
+
+  glm::vec3 position() const { return position_; }
+  glm::vec3 front() const;
+  glm::vec3 right() const;
+  float yaw() const { return yaw_; }
+  float pitch() const { return pitch_; }
+  glm::mat4 view() const;
+
+ private:
+  glm::vec3 position_{0.0f};
+  float yaw_ = -90.0f;  // degrees; -90 looks down -Z
+  float pitch_ = 0.0f;  // degrees, kept within (-89, 89)
+};
+
+// ---- Toggles and their keys ----------------------------------------------------------------
+
+enum class RenderMode { Solid, Wireframe, Points };
+
+struct ViewState {
+  RenderMode mode = RenderMode::Solid;
+  bool overlay = false;
+  bool mouse_captured = false;
+  bool night = false;
+  bool fog = false;
+  float fog_density = 0.015f;
+  float fog_step = 0.0025f;
+  bool point_lights = true;
+  bool rain = false;
+  bool shadow_view = false;
+  bool touring = false;
+  float sun_angle_degrees = 0.0f;  // rotation of the sun about world up, keys 5 and 6
+  bool quit = false;
+};
+
+
+// What a key press did, for the viewer to print or act on.
+struct KeyResult {
+  bool handled = false;
+  std::string message;  // e.g. the camera position for C
+  bool tour_toggled = false;
+};
+
+// The discrete bindings of the original (N F L 1 2 3 0 M P 5 6 7 8 C TAB H, Escape).
+KeyResult press_key(Key key, ViewState& state, const Camera& camera);
+
+// The continuous bindings: movement and arrow-key rotation, independent of frame rate.
+struct MotionSettings {
+  float move_speed = 6.0f;       // metres per second
+  float turn_speed = 90.0f;      // degrees per second for the arrow keys
+  float mouse_degrees = 0.1f;    // per pixel of mouse motion while captured
+};
+void apply_motion(const InputState& input, const ViewState& state, const MotionSettings& m, float dt,
+                  Camera& camera);
+
+// ---- Tour and paths ------------------------------------------------------------------------
+
+// Plays the scene pack's baked tour at its own speed: position and look target over time.
+class TourPlayer {
+ public:
+  explicit TourPlayer(std::vector<pack::TourSample> samples = {}) : samples_(std::move(samples)) {}
+  bool empty() const { return samples_.empty(); }
+  void start() { time_ = 0; }
+  // Advances; returns false when the tour has ended.
+  bool advance(float dt);
+  glm::vec3 position() const;
+  glm::vec3 target() const;
+  float duration() const { return samples_.empty() ? 0.0f : samples_.back().time; }
+  float time() const { return time_; }
+
+ private:
+  struct Lerp {
+    const pack::TourSample* a;
+    const pack::TourSample* b;
+    float f;
+  };
+  Lerp at(float t) const;
+  std::vector<pack::TourSample> samples_;
+  float time_ = 0;
+};
+
+struct Pose {
+  glm::vec3 position{0.0f};
+  glm::quat rotation{1, 0, 0, 0};
+};
+// A sampled animation path at time t (seconds); loops when the path says so, else holds.
+Pose sample_path(std::span<const pack::PathSample> samples, float sample_rate, bool loops, float t);
+
+// ---- Culling and LOD -----------------------------------------------------------------------
+
+struct Frustum {
+  glm::vec4 planes[6];  // inside: dot(plane.xyz, p) + plane.w >= 0
+  static Frustum from(const glm::mat4& view_proj);
+  bool intersects(const glm::vec3& lo, const glm::vec3& hi) const;
+};
+
+// LOD for an object of bounding radius `radius` at `distance`: 0 while it covers much of the
+// view, coarser as it shrinks. Thresholds on the projected size keep the choice independent
+// of the object's own size.
+uint32_t choose_lod(float distance, float radius, uint32_t lod_count, float fov_y_radians);
+
+}  // namespace meadow::view

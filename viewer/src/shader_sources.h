@@ -1,0 +1,11 @@
+// The GLSL of shaders/, as the build embedded it (interface header prepended).
+#pragma once
+
+namespace meadow::view::shaders {
+extern const char* const mesh_vert;
+extern const char* const mesh_frag;
+extern const char* const sky_vert;
+extern const char* const sky_frag;
+extern const char* const overlay_vert;
+extern const char* const overlay_frag;
+}  // namespace meadow::view::shaders

@@ -1,0 +1,529 @@
+#include "viewer.h"
+
+#include <glad/gl.h>
+#include <stb_image_write.h>
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "loader.h"
+#include "meadow/version.h"
+#include "platform.h"
+#include "renderer.h"
+
+namespace fs = std::filesystem;
+
+namespace meadow::view {
+
+namespace {
+
+constexpr int kOk = 0, kFailed = 1, kUsage = 2, kNoContext = 3;
+
+const char* kUsageText =
+    "usage: meadow-view [SCENE_DIR|scene.mpk] [--headless] [--size WxH] [--frames N]\n"
+    "                   [--screenshot FILE.png] [--capture DIR] [--stats FILE.json]\n"
+    "                   [--camera X,Y,Z:TX,TY,TZ] [--time SECONDS] [--fixed-dt S] [--seed N]\n"
+    "                   [--press KEYS] [--vsync on|off]\n"
+    "       meadow-view --help | --version\n";
+
+const char* kHelpText =
+    "Shows a cooked Meadow scene (default: build_assets/countryside).\n"
+    "\n"
+    "  --headless           render through EGL without a window or X (frames and stats only)\n"
+    "  --size WxH           framebuffer size (default 1280x720)\n"
+    "  --frames N           stop after N frames (headless default 1; counted once loaded)\n"
+    "  --screenshot F.png   write the last frame;  --capture DIR  write every frame\n"
+    "  --stats F.json       timings, draw calls, triangles, fragments, memory\n"
+    "  --camera P:T         start at position P looking at T (x,y,z each)\n"
+    "  --time S             start the clock at S seconds;  --fixed-dt S  advance S per frame\n"
+    "  --press \"N F 7\"      press these keys, one per frame from the first\n"
+    "  --seed N             seed for random effects;  --vsync on|off\n"
+    "\n"
+    "keys: W/A/S/D move, E up, R down, arrows turn, mouse looks while captured (TAB),\n"
+    "      C prints the camera, 1 wireframe, 2 points, 3 solid, N day/night, F fog,\n"
+    "      7/8 fog density up/down, L point lights, 5/6 turn the sun, 0 tour, H overlay, Esc quits\n"
+    "\n"
+    "exit codes: 0 ok, 1 a pack could not be used (headless) or a GL error, 2 usage,\n"
+    "            3 no OpenGL 4.5 context\n";
+
+bool parse_vec3(const std::string& s, glm::vec3& v) {
+  float x, y, z;
+  char c1, c2;
+  std::istringstream in(s);
+  if (!(in >> x >> c1 >> y >> c2 >> z) || c1 != ',' || c2 != ',') return false;
+  std::string rest;
+  if (in >> rest) return false;
+  v = glm::vec3(x, y, z);
+  return true;
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, size_t(p * double(v.size() - 1) + 0.5))];
+}
+
+bool write_png(const fs::path& path, int w, int h, const std::vector<uint8_t>& rgba) {
+  return stbi_write_png(path.c_str(), w, h, 4, rgba.data(), w * 4) != 0;
+}
+
+// What the scene pack says, kept on the render thread.
+struct SceneInfo {
+  pack::SceneSettings settings{};
+  bool have_settings = false;
+  pack::Sky sky{};
+  std::vector<pack::Light> lights;
+  std::vector<std::pair<std::string, uint64_t>> refs;  // file, content hash
+};
+
+SceneInfo read_scene(const pack::Pack& p) {
+  SceneInfo s;
+  if (const auto* set = p.single<pack::SceneSettings>()) {
+    s.settings = *set;
+    s.have_settings = true;
+  }
+  if (const auto* sky = p.single<pack::Sky>()) s.sky = *sky;
+  s.lights.assign(p.table<pack::Light>().begin(), p.table<pack::Light>().end());
+  for (const pack::PackRef& r : p.table<pack::PackRef>()) s.refs.emplace_back(std::string(p.string(r.file)), r.content_hash);
+  return s;
+}
+
+}  // namespace
+
+bool parse_arguments(int argc, char** argv, ViewerSettings& s, std::string& message, bool& exit_now) {
+  exit_now = false;
+  bool scene_given = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](std::string& out) {
+      if (i + 1 >= argc) {
+        message = a + " needs a value";
+        return false;
+      }
+      out = argv[++i];
+      return true;
+    };
+    std::string v;
+    if (a == "--help" || a == "-h") {
+      message = std::string(kUsageText) + "\n" + kHelpText;
+      exit_now = true;
+      return true;
+    } else if (a == "--version") {
+      message = std::string("meadow-view ") + MEADOW_VERSION + " (pack format " + std::to_string(pack::kFormatVersion) + ")\n";
+      exit_now = true;
+      return true;
+    } else if (a == "--headless") {
+      s.headless = true;
+    } else if (a == "--size") {
+      if (!value(v)) return false;
+      int w = 0, h = 0;
+      char x = 0;
+      std::istringstream in(v);
+      if (!(in >> w >> x >> h) || x != 'x' || w < 16 || h < 16 || w > 8192 || h > 8192) {
+        message = "--size needs WxH between 16 and 8192";
+        return false;
+      }
+      s.width = w;
+      s.height = h;
+    } else if (a == "--frames") {
+      if (!value(v)) return false;
+      char* end = nullptr;
+      long n = std::strtol(v.c_str(), &end, 10);
+      if (*end || n < 1) {
+        message = "--frames needs a positive number";
+        return false;
+      }
+      s.frames = int(n);
+    } else if (a == "--screenshot") {
+      if (!value(v)) return false;
+      s.screenshot = v;
+    } else if (a == "--capture") {
+      if (!value(v)) return false;
+      s.capture_dir = v;
+    } else if (a == "--stats") {
+      if (!value(v)) return false;
+      s.stats = v;
+    } else if (a == "--camera") {
+      if (!value(v)) return false;
+      const size_t colon = v.find(':');
+      glm::vec3 p, t;
+      if (colon == std::string::npos || !parse_vec3(v.substr(0, colon), p) || !parse_vec3(v.substr(colon + 1), t)) {
+        message = "--camera needs X,Y,Z:TX,TY,TZ";
+        return false;
+      }
+      s.camera = std::pair{p, t};
+    } else if (a == "--time" || a == "--fixed-dt") {
+      if (!value(v)) return false;
+      char* end = nullptr;
+      float f = std::strtof(v.c_str(), &end);
+      if (*end || !(f >= 0) || (a == "--fixed-dt" && !(f > 0 && f < 10))) {
+        message = a + " needs a number of seconds";
+        return false;
+      }
+      if (a == "--time") s.start_time = f;
+      else s.fixed_dt = f;
+    } else if (a == "--seed") {
+      if (!value(v)) return false;
+      s.seed = uint32_t(std::strtoul(v.c_str(), nullptr, 10));
+    } else if (a == "--press") {
+      if (!value(v)) return false;
+      std::istringstream in(v);
+      std::string k;
+      while (in >> k) {
+        Key key = key_from_name(k);
+        if (key == Key::Unknown) {
+          message = "--press: unknown key '" + k + "'";
+          return false;
+        }
+        s.presses.push_back(key);
+      }
+    } else if (a == "--vsync") {
+      if (!value(v)) return false;
+      if (v != "on" && v != "off") {
+        message = "--vsync needs on or off";
+        return false;
+      }
+      s.vsync = v == "on";
+    } else if (!a.empty() && a[0] == '-') {
+      message = "unknown option '" + a + "'";
+      return false;
+    } else if (!scene_given) {
+      s.scene = a;
+      scene_given = true;
+    } else {
+      message = "more than one scene";
+      return false;
+    }
+  }
+  return true;
+}
+
+int run_viewer(const ViewerSettings& st) {
+  using Clock = std::chrono::steady_clock;
+  const auto t_start = Clock::now();
+  auto ms_since = [&](Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); };
+
+  const fs::path scene_file = st.scene.extension() == ".mpk" ? st.scene : st.scene / "scene.mpk";
+  const fs::path dir = scene_file.parent_path();
+
+  PlatformSettings ps;
+  ps.headless = st.headless;
+  ps.width = st.width;
+  ps.height = st.height;
+  ps.vsync = st.vsync;
+  std::string error;
+  auto platform = Platform::create(ps, error);
+  if (!platform) {
+    std::fprintf(stderr, "meadow-view: error: %s\n", error.c_str());
+    return kNoContext;
+  }
+  int fw = st.width, fh = st.height;
+  platform->drawable_size(fw, fh);
+  Renderer renderer;
+  if (!renderer.init(fw, fh, error)) {
+    std::fprintf(stderr, "meadow-view: error: %s\n", error.c_str());
+    return kFailed;
+  }
+  renderer.set_measure(!st.stats.empty());
+  if (!st.capture_dir.empty()) fs::create_directories(st.capture_dir);
+
+  Loader loader;
+  loader.request(scene_file);
+  std::map<std::string, FileStamp> stamps;  // loaded pack file -> what was read
+  std::map<std::string, uint64_t> hashes;   // loaded pack file -> content hash
+  std::vector<std::string> pending_refs;    // named by the scene pack, not loaded yet
+  SceneInfo scene;
+  bool have_scene = false;
+  bool failed = false;
+
+  Camera camera(glm::vec3(27, 8, -3.5f), glm::vec3(0, 2, 0));
+  bool camera_set = false;
+  if (st.camera) {
+    camera.look_at(st.camera->first, st.camera->second);
+    camera_set = true;
+  }
+  ViewState state;
+  MotionSettings motion;
+  TourPlayer tour;
+  InputState input;
+  float sim_time = st.start_time;
+  const std::optional<float> fixed_dt = st.fixed_dt ? st.fixed_dt : (st.headless ? std::optional<float>(1.0f / 60.0f) : std::nullopt);
+  const int frame_limit = st.frames ? *st.frames : (st.headless ? 1 : 0);
+
+  std::vector<double> cpu_ms, gpu_geometry, gpu_sky, gpu_overlay;
+  double first_frame_ms = -1, loaded_ms = -1;
+  uint64_t max_draws = 0, max_tris = 0, max_frags = 0;
+  FrameStats last_stats;
+  int counted = 0;
+  size_t press_index = 0;
+  auto last_frame = Clock::now();
+  auto last_poll = Clock::now();
+  std::vector<uint8_t> pixels;
+
+  auto handle_key = [&](Key k) {
+    const bool was_captured = state.mouse_captured;
+    KeyResult r = press_key(k, state, camera);
+    if (!r.message.empty()) {
+      std::printf("%s\n", r.message.c_str());
+      std::fflush(stdout);
+    }
+    if (state.mouse_captured != was_captured) platform->set_mouse_capture(state.mouse_captured);
+    if (r.tour_toggled && state.touring) {
+      if (tour.empty()) {
+        std::fprintf(stderr, "meadow-view: the scene has no tour\n");
+        state.touring = false;
+      } else {
+        tour.start();
+      }
+    }
+  };
+
+  while (!state.quit && !platform->should_close()) {
+    const auto frame_start = Clock::now();
+    const float real_dt = std::chrono::duration<float>(frame_start - last_frame).count();
+    last_frame = frame_start;
+    const float dt = fixed_dt ? *fixed_dt : std::min(real_dt, 0.1f);
+
+    // Loads that finished.
+    while (auto r = loader.poll()) {
+      const std::string name = r->path.filename().string();
+      if (!r->pack) {
+        std::fprintf(stderr, "%s: error: %s\n", r->path.c_str(), r->error.c_str());
+        stamps[name] = r->stamp;  // do not retry until the file changes
+        failed = true;
+        continue;
+      }
+      stamps[name] = r->stamp;
+      hashes[name] = r->pack->pack.header().content_hash;
+      std::erase(pending_refs, name);
+      if (r->pack->pack.kind() == pack::PackKind::Scene) {
+        scene = read_scene(r->pack->pack);
+        have_scene = true;
+        tour = TourPlayer(std::vector<pack::TourSample>(r->pack->pack.table<pack::TourSample>().begin(),
+                                                        r->pack->pack.table<pack::TourSample>().end()));
+        state.touring = false;
+        if (scene.have_settings) {
+          motion.move_speed = scene.settings.move_speed > 0 ? scene.settings.move_speed : motion.move_speed;
+          if (!camera_set) {
+            camera.look_at(glm::make_vec3(scene.settings.camera_position), glm::make_vec3(scene.settings.camera_target));
+            camera_set = true;  // a reload keeps the camera where the user put it
+          }
+          state.fog_density = scene.settings.fog_density;
+          state.fog_step = scene.settings.fog_density_step;
+          if (counted == 0 && first_frame_ms < 0) {
+            state.fog = scene.settings.fog_enabled;
+            state.rain = scene.settings.rain_enabled;
+            state.night = scene.settings.start_at_night;
+          }
+        }
+        // Request every named pack that is missing or differs from what is loaded.
+        for (const auto& [file, hash] : scene.refs) {
+          auto it = hashes.find(file);
+          if ((it == hashes.end() || it->second != hash) &&
+              std::find(pending_refs.begin(), pending_refs.end(), file) == pending_refs.end()) {
+            pending_refs.push_back(file);
+            loader.request(dir / file);
+          }
+        }
+      }
+      renderer.set_pack(name, std::move(r->pack));
+    }
+
+    // Hot reload: the cooker replaces packs atomically, so a changed file is a whole new pack.
+    if (ms_since(last_poll) > 500) {
+      last_poll = Clock::now();
+      for (auto& [name, stamp] : stamps) {
+        FileStamp now = FileStamp::of(dir / name);
+        if (now.exists && !(now == stamp) && std::find(pending_refs.begin(), pending_refs.end(), name) == pending_refs.end()) {
+          stamp = now;
+          pending_refs.push_back(name);
+          loader.request(dir / name);
+        }
+      }
+    }
+
+    // Input: the platform's keys, then one scripted key per counted frame.
+    platform->poll(input, handle_key);
+    const bool loaded = have_scene && pending_refs.empty() && !loader.busy() && !renderer.uploads_pending();
+    const bool counting = loaded || !st.headless;
+    if (counting && press_index < st.presses.size()) handle_key(st.presses[press_index++]);
+
+    // Camera: the tour, or the user.
+    if (state.touring) {
+      if (!tour.advance(dt)) state.touring = false;
+      camera.look_at(tour.position(), tour.target());
+    } else {
+      apply_motion(input, state, motion, dt, camera);
+    }
+
+    renderer.upload(16ull << 20);
+    int w = fw, h = fh;
+    platform->drawable_size(w, h);
+    if ((w != renderer.width() || h != renderer.height()) && w > 0 && h > 0) renderer.resize(w, h);
+
+    // Lighting for this frame.
+    FrameInput fi;
+    const float aspect = float(renderer.width()) / float(std::max(renderer.height(), 1));
+    const float fov = glm::radians(scene.have_settings ? scene.settings.fov_y_degrees : 60.0f);
+    const float znear = scene.have_settings ? scene.settings.near_plane : 0.1f;
+    const float zfar = scene.have_settings ? scene.settings.far_plane : 1000.0f;
+    fi.view = camera.view();
+    fi.proj = glm::perspective(fov, aspect, znear, zfar);
+    fi.camera_position = camera.position();
+    fi.fov_y_radians = fov;
+    fi.time = sim_time;
+    fi.mode = state.mode;
+    glm::vec3 sun_dir(-0.4f, -0.8f, -0.45f), sun_color(3.0f, 2.85f, 2.6f);
+    for (const pack::Light& l : scene.lights)
+      if (l.type == uint8_t(pack::LightType::Directional)) {
+        sun_dir = glm::make_vec3(l.direction);
+        sun_color = glm::make_vec3(l.color) * l.intensity;
+        break;
+      }
+    sun_dir = glm::vec3(glm::rotate(glm::mat4(1.0f), glm::radians(state.sun_angle_degrees), glm::vec3(0, 1, 0)) *
+                        glm::vec4(sun_dir, 0.0f));
+    const bool have_sky = scene.sky.day_cubemap != 0 || scene.sky.night_cubemap != 0 || have_scene;
+    const glm::vec3 day_ambient = have_sky && have_scene ? glm::make_vec3(scene.sky.day_ambient) : glm::vec3(0.32f, 0.36f, 0.42f);
+    const glm::vec3 night_ambient = have_scene ? glm::make_vec3(scene.sky.night_ambient) : glm::vec3(0.03f, 0.04f, 0.08f);
+    if (state.night) {
+      // The moon: dim, cool, from the other side of the sky.
+      fi.sun_direction = glm::vec3(-sun_dir.x, sun_dir.y, -sun_dir.z);
+      fi.sun_color = have_scene ? glm::make_vec3(scene.sky.night_sun_color) : glm::vec3(0.35f, 0.4f, 0.55f);
+      fi.ambient = night_ambient;
+      fi.night = 1.0f;
+    } else {
+      fi.sun_direction = sun_dir;
+      fi.sun_color = sun_color;
+      fi.ambient = day_ambient;
+    }
+    if (state.point_lights)
+      for (const pack::Light& l : scene.lights)
+        if (l.type != uint8_t(pack::LightType::Directional))
+          fi.point_lights.push_back({glm::make_vec3(l.position), glm::make_vec3(l.color) * l.intensity, l.range});
+    if (state.fog) {
+      fi.fog_density = state.fog_density;
+      const glm::vec3 fog_day = scene.have_settings ? glm::make_vec3(scene.settings.fog_color) : glm::vec3(0.7f);
+      fi.fog_color = state.night ? fog_day * 0.08f : fog_day;
+    }
+    fi.balloon_transform = glm::mat4(1.0f);
+    if (const pack::Pack* b = renderer.pack_of("balloon.mpk")) {
+      const auto paths = b->table<pack::AnimationPath>();
+      if (!paths.empty()) {
+        const auto all = b->table<pack::PathSample>();
+        const Pose pose = sample_path(all.subspan(paths[0].first_sample, paths[0].sample_count), paths[0].sample_rate,
+                                      paths[0].flags & pack::kPathLoops, sim_time);
+        fi.balloon_transform = glm::translate(glm::mat4(1.0f), pose.position) * glm::mat4_cast(pose.rotation);
+      }
+    }
+    if (state.overlay) {
+      char line[160];
+      std::snprintf(line, sizeof line, "%.2f ms cpu  %llu draws  %llu tris  %llu instances", cpu_ms.empty() ? 0.0 : cpu_ms.back(),
+                    static_cast<unsigned long long>(last_stats.draw_calls), static_cast<unsigned long long>(last_stats.triangles),
+                    static_cast<unsigned long long>(last_stats.instances));
+      fi.overlay_lines.push_back(line);
+      std::snprintf(line, sizeof line, "%s  fog %s (%.4f)  lights %s  %s  tour %s", state.night ? "night" : "day",
+                    state.fog ? "on" : "off", double(state.fog_density), state.point_lights ? "on" : "off",
+                    state.mode == RenderMode::Solid ? "solid" : state.mode == RenderMode::Wireframe ? "wireframe" : "points",
+                    state.touring ? "on" : "off");
+      fi.overlay_lines.push_back(line);
+      fi.overlay_lines.push_back("WASD move  E/R up/down  arrows turn  TAB mouse  C camera");
+      fi.overlay_lines.push_back("1/2/3 wire/points/solid  N night  F fog  7/8 density  L lights");
+      fi.overlay_lines.push_back("5/6 sun  0 tour  H this help  Esc quit");
+    }
+
+    renderer.render(fi);
+    const std::string gl_error = gl::error_string();
+    if (!gl_error.empty()) {
+      std::fprintf(stderr, "meadow-view: error: %s in frame %d\n", gl_error.c_str(), counted);
+      return kFailed;
+    }
+    if (!platform->headless()) {
+      platform->drawable_size(w, h);
+      renderer.blit_to_default(w, h);
+    }
+    if (have_scene && first_frame_ms < 0) {
+      glFinish();
+      first_frame_ms = ms_since(t_start);
+    }
+    if (loaded && loaded_ms < 0) loaded_ms = ms_since(t_start);
+
+    if (counting) {
+      last_stats = renderer.stats();
+      if (!st.capture_dir.empty() || (!st.screenshot.empty() && frame_limit > 0 && counted + 1 == frame_limit)) {
+        pixels = renderer.read_pixels();
+        if (!st.capture_dir.empty()) {
+          char name[32];
+          std::snprintf(name, sizeof name, "frame_%05d.png", counted);
+          if (!write_png(st.capture_dir / name, renderer.width(), renderer.height(), pixels)) {
+            std::fprintf(stderr, "%s: error: cannot write frame\n", (st.capture_dir / name).c_str());
+            return kFailed;
+          }
+        }
+      }
+      cpu_ms.push_back(ms_since(frame_start));
+      gpu_geometry.push_back(last_stats.gpu_ms_geometry);
+      gpu_sky.push_back(last_stats.gpu_ms_sky);
+      gpu_overlay.push_back(last_stats.gpu_ms_overlay);
+      max_draws = std::max(max_draws, last_stats.draw_calls);
+      max_tris = std::max(max_tris, last_stats.triangles);
+      max_frags = std::max(max_frags, last_stats.fragments);
+      ++counted;
+      sim_time += dt;
+    }
+    platform->present();
+    if (st.headless && failed) return kFailed;
+    if (frame_limit > 0 && counted >= frame_limit) break;
+    // Headless with nothing loadable: give up rather than wait forever.
+    if (st.headless && !have_scene && !loader.busy() && ms_since(t_start) > 30000) {
+      std::fprintf(stderr, "%s: error: no scene pack arrived\n", scene_file.c_str());
+      return kFailed;
+    }
+  }
+
+  if (!st.screenshot.empty()) {
+    if (pixels.empty()) pixels = renderer.read_pixels();
+    if (!write_png(st.screenshot, renderer.width(), renderer.height(), pixels)) {
+      std::fprintf(stderr, "%s: error: cannot write the screenshot\n", st.screenshot.c_str());
+      return kFailed;
+    }
+  }
+  if (!st.stats.empty()) {
+    struct rusage ru {};
+    getrusage(RUSAGE_SELF, &ru);
+    nlohmann::ordered_json j;
+    j["renderer"] = renderer.gl_renderer();
+    j["size"] = {renderer.width(), renderer.height()};
+    j["frames"] = counted;
+    j["time_to_first_frame_ms"] = first_frame_ms;
+    j["time_to_fully_loaded_ms"] = loaded_ms;
+    j["cpu_frame_ms"] = {{"median", percentile(cpu_ms, 0.5)}, {"p95", percentile(cpu_ms, 0.95)}};
+    j["gpu_ms"] = {{"geometry", percentile(gpu_geometry, 0.5)}, {"sky", percentile(gpu_sky, 0.5)},
+                   {"overlay", percentile(gpu_overlay, 0.5)}};
+    j["draw_calls"] = {{"last", last_stats.draw_calls}, {"max", max_draws}};
+    j["triangles"] = {{"last", last_stats.triangles}, {"max", max_tris}};
+    j["instances_drawn"] = last_stats.instances;
+    j["culled"] = last_stats.culled;
+    j["fragments"] = {{"last", last_stats.fragments}, {"max", max_frags},
+                      {"per_pixel", double(last_stats.fragments) / double(renderer.width() * renderer.height())}};
+    j["bytes_uploaded"] = renderer.bytes_uploaded();
+    j["peak_rss_bytes"] = uint64_t(ru.ru_maxrss) * 1024;
+    std::ofstream f(st.stats);
+    f << j.dump(2) << "\n";
+    if (!f) {
+      std::fprintf(stderr, "%s: error: cannot write stats\n", st.stats.c_str());
+      return kFailed;
+    }
+  }
+  return failed && st.headless ? kFailed : kOk;
+}
+
+}  // namespace meadow::view

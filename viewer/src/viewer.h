@@ -1,0 +1,38 @@
+// The viewer application: settings from the command line, and the frame loop that ties the
+// platform, the loader, the runtime scene and the renderer together.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "runtime/runtime.h"
+
+namespace meadow::view {
+
+struct ViewerSettings {
+  std::filesystem::path scene = "build_assets/countryside";  // a folder or its scene.mpk
+  bool headless = false;
+  int width = 1280, height = 720;
+  std::optional<int> frames;  // stop after N frames (headless default: 1)
+  std::filesystem::path screenshot;
+  std::filesystem::path capture_dir;
+  std::filesystem::path stats;
+  std::optional<std::pair<glm::vec3, glm::vec3>> camera;  // position, target
+  float start_time = 0;
+  std::optional<float> fixed_dt;  // headless default: 1/60
+  uint32_t seed = 1;
+  std::vector<Key> presses;  // one per frame from the first
+  bool vsync = true;
+};
+
+// Parses argv into settings. Returns false with a message on a usage error; sets `exit_now`
+// for --help and --version (whose text goes to `message`).
+bool parse_arguments(int argc, char** argv, ViewerSettings& out, std::string& message, bool& exit_now);
+
+// Runs the viewer; returns the process exit code (0 ok, 1 a pack could not be used headless or
+// a GL error, 2 usage, 3 no OpenGL context).
+int run_viewer(const ViewerSettings& settings);
+
+}  // namespace meadow::view
