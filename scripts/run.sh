@@ -23,12 +23,14 @@ if [[ ${#missing[@]} -gt 0 ]]; then
   exit 0
 fi
 
-$bin/meadow-cook assets_src/countryside/scene.json -o build_assets/countryside
+cmake --build --preset release --target assets
 if [[ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]]; then
   exec $bin/meadow-view build_assets/countryside
 fi
+# No display: fly the tour headless, a frame every 1/10 s of tour time.
 out=build_assets/frames
+rm -rf "$out"
 mkdir -p "$out"
-$bin/meadow-view build_assets/countryside --headless --press 0 --capture "$out" \
-  --stats "$out/stats.json"
-echo "No display: rendered the tour headless; frames are in $out/"
+$bin/meadow-view build_assets/countryside --headless --size 960x540 --press 0 --fixed-dt 0.1 \
+  --frames 400 --capture "$out" --stats "$out/stats.json"
+echo "No display: rendered the tour headless; $(ls "$out" | grep -c png) frames are in $out/"

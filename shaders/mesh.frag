@@ -1,5 +1,7 @@
 // Blinn-Phong in linear light: a sun and coloured point lights with a smooth range falloff,
 // alpha cutout by discard, squared-exponential fog. The framebuffer converts to sRGB.
+// Light intensities are Blender's: a sun's strength is irradiance, so a white diffuse surface
+// facing it has radiance strength / pi; a point light's intensity is its irradiance at 1 m.
 MEADOW_FRAME_UNIFORMS
 layout(std140, binding = MEADOW_UBO_MATERIAL) uniform Material {
   vec4 base_color;
@@ -15,8 +17,9 @@ out vec4 frag;
 
 // A filmic curve (Narkowicz's fit of ACES): sunlight of a few times the display's white
 // rolls off instead of clipping. The framebuffer then encodes sRGB.
+const float kInvPi = 0.31830989;
+
 vec3 tonemap(vec3 x) {
-  x *= 0.8;
   return clamp((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14), 0.0, 1.0);
 }
 
@@ -40,7 +43,7 @@ void main() {
     float ndl = max(dot(n, l), 0.0);
     vec3 h = normalize(l + v);
     float spec = ndl > 0.0 ? pow(max(dot(n, h), 0.0), shininess) : 0.0;
-    color += sun_color.rgb * (base.rgb * ndl + spec_strength * spec);
+    color += sun_color.rgb * kInvPi * (base.rgb * ndl + spec_strength * spec);
   }
   for (int i = 0; i < counts.x; ++i) {
     vec3 d = point_pos[i].xyz - v_world;
@@ -54,7 +57,7 @@ void main() {
     float ndl = max(dot(n, l), 0.0);
     vec3 h = normalize(l + v);
     float spec = ndl > 0.0 ? pow(max(dot(n, h), 0.0), shininess) : 0.0;
-    color += point_color[i].rgb * atten * (base.rgb * ndl + spec_strength * spec);
+    color += point_color[i].rgb * kInvPi * atten * (base.rgb * ndl + spec_strength * spec);
   }
   color += emissive_spec.rgb;
   if (fog.w > 0.0) {

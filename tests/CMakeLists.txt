@@ -16,7 +16,7 @@ target_compile_definitions(pack_tests PRIVATE
   MEADOW_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
   MEADOW_PACK_EXE="$<TARGET_FILE:meadow-pack>")
 add_dependencies(pack_tests meadow-pack)
-gtest_discover_tests(pack_tests PROPERTIES LABELS "quick;pack" DISCOVERY_TIMEOUT 30)
+gtest_discover_tests(pack_tests PROPERTIES LABELS quick DISCOVERY_TIMEOUT 30)
 
 # The cooker.
 add_executable(cook_tests
@@ -31,9 +31,9 @@ target_compile_definitions(cook_tests PRIVATE
   MEADOW_COOK_EXE="$<TARGET_FILE:meadow-cook>"
   MEADOW_PACK_EXE="$<TARGET_FILE:meadow-pack>")
 add_dependencies(cook_tests meadow-cook meadow-pack)
-gtest_discover_tests(cook_tests TEST_FILTER "-AssimpTestModels.*" PROPERTIES LABELS "quick;cook" DISCOVERY_TIMEOUT 30)
+gtest_discover_tests(cook_tests TEST_FILTER "-AssimpTestModels.*" PROPERTIES LABELS quick DISCOVERY_TIMEOUT 30)
 gtest_discover_tests(cook_tests TEST_FILTER "AssimpTestModels.*" TEST_SUFFIX ".corpus"
-                     PROPERTIES LABELS "corpus;cook" TIMEOUT 1800 DISCOVERY_TIMEOUT 30)
+                     PROPERTIES LABELS corpus TIMEOUT 1800 DISCOVERY_TIMEOUT 30)
 
 # Benchmarks: built with the tests, run by scripts/bench.sh (figures, not pass/fail).
 add_executable(cook_bench bench/cook_bench.cpp)
@@ -43,4 +43,12 @@ target_include_directories(cook_bench PRIVATE /usr/include/nlohmann /usr/include
 # The viewer's runtime scene, without GL (quick).
 add_executable(view_runtime_tests view/runtime_test.cpp)
 target_link_libraries(view_runtime_tests PRIVATE meadow_runtime GTest::gtest_main meadow_warnings)
-gtest_discover_tests(view_runtime_tests PROPERTIES LABELS "quick;view" DISCOVERY_TIMEOUT 30)
+gtest_discover_tests(view_runtime_tests PROPERTIES LABELS quick DISCOVERY_TIMEOUT 30)
+
+# The viewer itself, headless on llvmpipe, on scenes cooked by the tests.
+add_executable(view_headless_tests view/headless_test.cpp cook/cook_fixture.cpp)
+target_link_libraries(view_headless_tests PRIVATE meadow_cook GTest::gtest_main nlohmann_json::nlohmann_json stb meadow_warnings)
+target_include_directories(view_headless_tests PRIVATE /usr/include/stb)
+target_compile_definitions(view_headless_tests PRIVATE MEADOW_VIEW_EXE="$<TARGET_FILE:meadow-view>")
+add_dependencies(view_headless_tests meadow-view)
+gtest_discover_tests(view_headless_tests PROPERTIES LABELS headless TIMEOUT 600 DISCOVERY_TIMEOUT 30)

@@ -126,10 +126,12 @@ fs::path write_small_scene(const fs::path& dir, int tree_count) {
         {"name": "oak", "source": "trees.obj", "objects": ["oak_trunk", "oak_leaves"]}
       ],
       "instances": [)";
-  for (int i = 0; i < tree_count; ++i)
-    s << (i ? ",\n" : "\n") << R"(        {"prototype": ")" << (i % 3 ? "pine" : "oak") << R"(", "position": [)"
-      << -30 + 5 * i << ", 0, " << 20 - 3 * i << R"(], "rotation": [0, 0.3826834, 0, 0.9238795], "scale": )"
-      << 0.8 + 0.05 * i << "}";
+  // The first twelve in a line across the valley; more scattered over the terrain.
+  for (int i = 0; i < tree_count; ++i) {
+    const int x = i < 12 ? -30 + 5 * i : -36 + (i * 7) % 72, z = i < 12 ? 20 - 3 * i : -36 + (i * 11) % 72;
+    s << (i ? ",\n" : "\n") << R"(        {"prototype": ")" << (i % 3 ? "pine" : "oak") << R"(", "position": [)" << x
+      << ", 0, " << z << R"(], "rotation": [0, 0.3826834, 0, 0.9238795], "scale": )" << 0.8 + 0.05 * (i % 12) << "}";
+  }
   s << R"(
       ]
     },

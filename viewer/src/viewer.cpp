@@ -5,6 +5,7 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <csignal>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -27,6 +28,11 @@ namespace meadow::view {
 namespace {
 
 constexpr int kOk = 0, kFailed = 1, kUsage = 2, kNoContext = 3;
+
+// SIGINT and SIGTERM end the frame loop cleanly, so a headless run still writes its
+// screenshot and stats.
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
 
 const char* kUsageText =
     "usage: meadow-view [SCENE_DIR|scene.mpk] [--headless] [--size WxH] [--frames N]\n"
@@ -287,7 +293,9 @@ int run_viewer(const ViewerSettings& st) {
     }
   };
 
-  while (!state.quit && !platform->should_close()) {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  while (!state.quit && !platform->should_close() && !g_stop) {
     const auto frame_start = Clock::now();
     const float real_dt = std::chrono::duration<float>(frame_start - last_frame).count();
     last_frame = frame_start;
@@ -302,8 +310,13 @@ int run_viewer(const ViewerSettings& st) {
         failed = true;
         continue;
       }
+      const bool reload = hashes.count(name) != 0;
       stamps[name] = r->stamp;
       hashes[name] = r->pack->pack.header().content_hash;
+      if (reload) {
+        std::printf("meadow-view: reloaded %s\n", name.c_str());
+        std::fflush(stdout);
+      }
       std::erase(pending_refs, name);
       if (r->pack->pack.kind() == pack::PackKind::Scene) {
         scene = read_scene(r->pack->pack);

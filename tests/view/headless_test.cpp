@@ -1,0 +1,325 @@
+// The real viewer, headless on Mesa's llvmpipe, on scenes the tests cook themselves.
+#include <gtest/gtest.h>
+#include <stb_image.h>
+#include <sys/wait.h>
+#include <signal.h>
+
+#include <chrono>
+#include <thread>
+
+#include <sstream>
+
+#include "../cook/cook_fixture.h"
+
+using namespace meadow;
+using namespace meadow::test;
+
+namespace {
+
+struct Image {
+  int w = 0, h = 0;
+  std::vector<uint8_t> px;
+  glm::ivec3 at(int x, int y) const {
+    const uint8_t* p = &px[(size_t(y) * w + x) * 4];
+    return {p[0], p[1], p[2]};
+  }
+  // Mean colour of a rectangle given in fractions of the image.
+  glm::vec3 mean(float x0, float y0, float x1, float y1) const {
+    glm::vec3 s(0);
+    int n = 0;
+    for (int y = int(y0 * h); y < int(y1 * h); ++y)
+      for (int x = int(x0 * w); x < int(x1 * w); ++x) {
+        s += glm::vec3(at(x, y));
+        ++n;
+      }
+    return n ? s / float(n) : s;
+  }
+};
+
+Image load_png(const fs::path& p) {
+  Image img;
+  int comp = 0;
+  stbi_uc* d = stbi_load(p.c_str(), &img.w, &img.h, &comp, 4);
+  if (d) {
+    img.px.assign(d, d + size_t(img.w) * img.h * 4);
+    stbi_image_free(d);
+  }
+  return img;
+}
+
+double mean_abs_diff(const Image& a, const Image& b) {
+  if (a.px.size() != b.px.size() || a.px.empty()) return 1e9;
+  double s = 0;
+  for (size_t i = 0; i < a.px.size(); ++i) s += std::abs(int(a.px[i]) - int(b.px[i]));
+  return s / double(a.px.size());
+}
+
+struct Ran {
+  int rc;
+  std::string out, err;
+};
+
+Ran view(const std::string& args) {
+  const fs::path d = test_dir();
+  fs::create_directories(d);
+  // Under the asan preset, Mesa's EGL and llvmpipe leave a few small allocations at exit that
+  // LeakSanitizer reports without a usable stack (the driver has no frame pointers): leaks are
+  // not checked in the viewer's process; ASan's other checks stay on.
+  const char* asan = std::getenv("ASAN_OPTIONS");
+  const std::string env = std::string("ASAN_OPTIONS='") + (asan ? asan : "") + ":detect_leaks=0' ";
+  const std::string cmd = env + "timeout 300 " + std::string(MEADOW_VIEW_EXE) + " " + args + " >" + (d / "out").string() +
+                          " 2>" + (d / "err").string();
+  const int status = std::system(cmd.c_str());
+  auto slurp = [](const fs::path& p) {
+    std::ifstream f(p);
+    std::stringstream s;
+    s << f.rdbuf();
+    return s.str();
+  };
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(d / "out"), slurp(d / "err")};
+}
+
+// The small scene, cooked into the running test's own folder (ctest runs tests in parallel
+// processes, so nothing is shared between them).
+const fs::path& cooked_scene() {
+  static const fs::path out = [] {
+    const fs::path root = test_dir() / "scene";
+    fs::remove_all(root);
+    const fs::path scene = write_small_scene(root / "src", 24);
+    auto r = cook_dir(scene, root / "packs");
+    EXPECT_EQ(r.status, meadow::cook::CookResult::Status::Ok) << diags_text(r);
+    return root / "packs";
+  }();
+  return out;
+}
+
+const char* kSize = " --size 320x180 ";
+// From the grassy corner of the terrain towards the house, the trees and the dirt beyond.
+const char* kCamera = " --camera 30,6,-30:0,1,0 ";
+
+}  // namespace
+
+TEST(HeadlessView, RendersTheSceneWithSkyTerrainAndTreesWhereTheCameraExpectsThem) {
+  const fs::path shot = test_dir() / "shot.png", stats = test_dir() / "stats.json";
+  fs::create_directories(test_dir());
+  Ran r = view(cooked_scene().string() + " --headless --frames 3" + kSize + kCamera + "--screenshot " + shot.string() +
+               " --stats " + stats.string());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  Image img = load_png(shot);
+  ASSERT_EQ(img.w, 320);
+  ASSERT_EQ(img.h, 180);
+  // Sky: the top rows are light and blue-ish.
+  const glm::vec3 sky = img.mean(0.0f, 0.0f, 1.0f, 0.12f);
+  EXPECT_GT(sky.b, sky.r) << "sky " << sky.r << "," << sky.g << "," << sky.b;
+  EXPECT_GT(sky.b, 150.0f);
+  // Terrain: the bottom rows are grass, green above red and blue.
+  const glm::vec3 ground = img.mean(0.55f, 0.85f, 1.0f, 1.0f);
+  EXPECT_GT(ground.g, ground.r) << "ground " << ground.r << "," << ground.g << "," << ground.b;
+  EXPECT_GT(ground.g, ground.b);
+  // Not blank: the picture has structure.
+  double var = 0;
+  const glm::vec3 m = img.mean(0, 0, 1, 1);
+  for (int y = 0; y < img.h; ++y)
+    for (int x = 0; x < img.w; ++x) var += glm::length(glm::vec3(img.at(x, y)) - m);
+  EXPECT_GT(var / (img.w * img.h), 15.0);
+
+  std::ifstream f(stats);
+  auto j = nlohmann::json::parse(f);
+  EXPECT_EQ(j["frames"], 3);
+  EXPECT_NE(j["renderer"].get<std::string>().find("llvmpipe"), std::string::npos);
+  EXPECT_GT(j["triangles"]["last"].get<int>(), 100);
+  EXPECT_GT(j["instances_drawn"].get<int>(), 0) << "trees should be in view";
+  EXPECT_GT(j["time_to_first_frame_ms"].get<double>(), 0.0);
+  EXPECT_GE(j["time_to_fully_loaded_ms"].get<double>(), j["time_to_first_frame_ms"].get<double>());
+  EXPECT_GT(j["fragments"]["last"].get<int>(), 320 * 180 / 2);
+  EXPECT_GT(j["bytes_uploaded"].get<int>(), 10000);
+}
+
+TEST(HeadlessView, TreesAreDrawnWhereTheyStand) {
+  // The first tree (an oak) stands at (-30, 0, 20); look at its crown from 12 m.
+  const fs::path shot = test_dir() / "tree.png";
+  fs::create_directories(test_dir());
+  Ran r = view(cooked_scene().string() + " --headless" + kSize + "--camera -30,4,32:-30,4,20 --screenshot " + shot.string());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  Image img = load_png(shot);
+  int leafy = 0, n = 0;
+  for (int y = int(img.h * 0.25); y < int(img.h * 0.6); ++y)
+    for (int x = int(img.w * 0.4); x < int(img.w * 0.6); ++x, ++n) {
+      const glm::ivec3 c = img.at(x, y);
+      leafy += c.g > c.r + 20 && c.g > c.b + 20;
+    }
+  EXPECT_GT(leafy, n / 3) << "the crown is green and fills the middle of the view";
+}
+
+TEST(HeadlessView, DrawCallsDoNotGrowWithTheNumberOfTrees) {
+  const fs::path root = test_dir();
+  fs::remove_all(root);
+  auto draws = [&](int trees) {
+    const fs::path scene = write_small_scene(root / ("src" + std::to_string(trees)), trees);
+    EXPECT_EQ(cook_dir(scene, root / ("packs" + std::to_string(trees))).status, meadow::cook::CookResult::Status::Ok);
+    const fs::path stats = root / ("stats" + std::to_string(trees) + ".json");
+    // From high above, every tree is in view.
+    Ran r = view((root / ("packs" + std::to_string(trees))).string() + " --headless --size 160x90 --camera 0,120,1:0,0,0 --stats " +
+                 stats.string());
+    EXPECT_EQ(r.rc, 0) << r.err;
+    std::ifstream f(stats);
+    auto j = nlohmann::json::parse(f);
+    return std::pair{j["draw_calls"]["last"].get<int>(), j["instances_drawn"].get<int>()};
+  };
+  auto [d12, i12] = draws(12);
+  auto [d60, i60] = draws(60);
+  EXPECT_EQ(i12, 12);
+  EXPECT_EQ(i60, 60);
+  EXPECT_EQ(d12, d60);
+}
+
+TEST(HeadlessView, RenderModesChangeTheImageAndSolidRestoresIt) {
+  const fs::path d = test_dir();
+  fs::create_directories(d);
+  auto shot = [&](const std::string& press, const std::string& name) {
+    const fs::path p = d / name;
+    Ran r = view(cooked_scene().string() + " --headless --frames 2" + kSize + kCamera + "--press \"" + press +
+                 "\" --screenshot " + p.string());
+    EXPECT_EQ(r.rc, 0) << r.err;
+    return load_png(p);
+  };
+  const Image solid = shot("3", "solid.png"), wire = shot("1", "wire.png"), points = shot("2", "points.png"),
+              back = shot("1 3", "back.png");
+  EXPECT_GT(mean_abs_diff(solid, wire), 5.0);
+  EXPECT_GT(mean_abs_diff(solid, points), 5.0);
+  EXPECT_GT(mean_abs_diff(wire, points), 1.0);
+  EXPECT_LT(mean_abs_diff(solid, back), 0.5);
+}
+
+TEST(HeadlessView, NightAndFogChangeTheImage) {
+  const fs::path d = test_dir();
+  fs::create_directories(d);
+  auto shot = [&](const std::string& press, const std::string& name) {
+    const fs::path p = d / name;
+    Ran r = view(cooked_scene().string() + " --headless --frames 2" + kSize + kCamera + "--press \"" + press +
+                 "\" --screenshot " + p.string());
+    EXPECT_EQ(r.rc, 0) << r.err;
+    return load_png(p);
+  };
+  const Image day = shot("3", "day.png"), night = shot("N", "night.png"), fog = shot("F 7 7 7", "fog.png");
+  EXPECT_LT(night.mean(0, 0, 1, 1).g, day.mean(0, 0, 1, 1).g * 0.5f) << "night is darker";
+  // Fog pulls the far terrain towards the fog colour: less saturated.
+  const glm::vec3 far_day = day.mean(0.3f, 0.5f, 0.7f, 0.6f), far_fog = fog.mean(0.3f, 0.5f, 0.7f, 0.6f);
+  auto sat = [](glm::vec3 c) { return std::max({c.r, c.g, c.b}) - std::min({c.r, c.g, c.b}); };
+  EXPECT_LT(sat(far_fog), sat(far_day));
+}
+
+TEST(HeadlessView, CPrintsTheCameraAndTabAndMouseAreHarmless) {
+  Ran r = view(cooked_scene().string() + " --headless --frames 3" + kSize + "--camera 1,2,3:1,2,0 --press \"TAB C TAB\"");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("camera 1.000,2.000,3.000:1.000,2.000,2.000"), std::string::npos) << r.out;
+}
+
+TEST(HeadlessView, CaptureWritesEveryFrame) {
+  const fs::path d = test_dir() / "frames";
+  fs::remove_all(d);
+  Ran r = view(cooked_scene().string() + " --headless --frames 4 --size 64x36 --capture " + d.string());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  for (int i = 0; i < 4; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.png", i);
+    EXPECT_TRUE(fs::exists(d / name)) << name;
+  }
+}
+
+TEST(HeadlessView, ACorruptPackIsRefusedWithItsName) {
+  const fs::path d = test_dir();
+  fs::remove_all(d);
+  fs::create_directories(d);
+  fs::copy(cooked_scene(), d / "packs", fs::copy_options::recursive);
+  auto bytes = read_bytes(d / "packs/trees.mpk");
+  bytes[bytes.size() / 2] ^= 0x40;
+  std::ofstream(d / "packs/trees.mpk", std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), long(bytes.size()));
+  Ran r = view((d / "packs").string() + " --headless" + kSize);
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.err.find("trees.mpk: error: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("checksum"), std::string::npos) << r.err;
+
+  Ran missing = view((d / "nowhere").string() + " --headless" + kSize);
+  EXPECT_EQ(missing.rc, 1);
+  EXPECT_NE(missing.err.find("scene.mpk: error: cannot open"), std::string::npos) << missing.err;
+}
+
+TEST(HeadlessView, AMissingTextureFallsBackToAVisibleChecker) {
+  const fs::path d = test_dir();
+  fs::remove_all(d);
+  write_text(d / "src/wall.mtl", "newmtl Wall\nKd 1 1 1\nmap_Kd bricks.png\n");
+  write_text(d / "src/wall.obj",
+             "mtllib wall.mtl\nv -5 0 0\nv 5 0 0\nv 5 10 0\nv -5 10 0\nvt 0 0\nvt 4 0\nvt 4 4\nvt 0 4\nvn 0 0 1\n"
+             "usemtl Wall\nf 1/1/1 2/2/1 3/3/1\nf 1/1/1 3/3/1 4/4/1\n");
+  auto c = cook_dir(d / "src/wall.obj", d / "packs");
+  ASSERT_EQ(c.status, meadow::cook::CookResult::Status::Ok) << diags_text(c);
+  const fs::path shot = d / "wall.png";
+  Ran r = view((d / "packs").string() + " --headless" + kSize + "--camera 0,5,8:0,5,0 --screenshot " + shot.string());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  Image img = load_png(shot);
+  int magenta = 0;
+  for (int y = 0; y < img.h; ++y)
+    for (int x = 0; x < img.w; ++x) {
+      const glm::ivec3 p = img.at(x, y);
+      magenta += p.r > 150 && p.b > 150 && p.g < 90;
+    }
+  EXPECT_GT(magenta, img.w * img.h / 10) << "the checker's magenta squares show";
+}
+
+TEST(HeadlessView, UsageErrorsExitWith2) {
+  EXPECT_EQ(view("--bogus").rc, 2);
+  EXPECT_EQ(view("--size 10").rc, 2);
+  EXPECT_EQ(view("--press \"Q\"").rc, 2);
+  EXPECT_EQ(view("--help").rc, 0);
+  EXPECT_EQ(view("--version").rc, 0);
+}
+
+// An artist re-exports, the cooker replaces a pack atomically, and the running viewer shows
+// the new pack without a restart.
+TEST(HeadlessView, AReplacedPackIsReloadedWithoutARestart) {
+  const fs::path d = test_dir();
+  fs::remove_all(d);
+  const fs::path scene = write_small_scene(d / "src", 6);
+  ASSERT_EQ(cook_dir(scene, d / "packs").status, meadow::cook::CookResult::Status::Ok);
+  const fs::path out = d / "viewer.out", shot = d / "after.png";
+  // Runs until told to stop; the camera looks down at grass.
+  const std::string cmd = std::string("ASAN_OPTIONS='") + (std::getenv("ASAN_OPTIONS") ? std::getenv("ASAN_OPTIONS") : "") +
+                          ":detect_leaks=0' timeout 120 " + MEADOW_VIEW_EXE + " " + (d / "packs").string() +
+                          " --headless --size 96x54 --frames 1000000 --camera 0,10,-20:0,0,-21 --screenshot " +
+                          shot.string() + " >" + out.string() + " 2>&1 & echo $! > " + (d / "pid").string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  // The grass turns red.
+  std::string mtl;
+  {
+    std::ifstream f(d / "src/static.mtl");
+    mtl.assign(std::istreambuf_iterator<char>(f), {});
+  }
+  mtl.replace(mtl.find("map_Kd textures\\grass.png"), std::string("map_Kd textures\\grass.png").size(), "");
+  mtl.replace(mtl.find("Kd 0.3 0.6 0.2"), std::string("Kd 0.3 0.6 0.2").size(), "Kd 0.9 0.05 0.05");
+  write_text(d / "src/static.mtl", mtl);
+  ASSERT_EQ(cook_dir(scene, d / "packs").status, meadow::cook::CookResult::Status::Ok);
+  auto read_out = [&] {
+    std::ifstream f(out);
+    return std::string((std::istreambuf_iterator<char>(f)), {});
+  };
+  bool reloaded = false;
+  for (int i = 0; i < 200 && !reloaded; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    reloaded = read_out().find("reloaded static.mpk") != std::string::npos;
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // a few frames with the new pack
+  std::ifstream pidf(d / "pid");
+  int pid = 0;
+  pidf >> pid;
+  ASSERT_GT(pid, 0);
+  ::kill(pid, SIGTERM);
+  for (int i = 0; i < 100 && !fs::exists(shot); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_TRUE(reloaded) << read_out();
+  Image img = load_png(shot);
+  ASSERT_FALSE(img.px.empty()) << read_out();
+  const glm::vec3 c = img.mean(0.2f, 0.6f, 0.8f, 1.0f);
+  EXPECT_GT(c.r, c.g * 2) << "the grass should be red now: " << c.r << "," << c.g << "," << c.b;
+}
