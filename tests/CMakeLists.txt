@@ -52,3 +52,14 @@ target_include_directories(view_headless_tests PRIVATE /usr/include/stb)
 target_compile_definitions(view_headless_tests PRIVATE MEADOW_VIEW_EXE="$<TARGET_FILE:meadow-view>")
 add_dependencies(view_headless_tests meadow-view)
 gtest_discover_tests(view_headless_tests PROPERTIES LABELS headless TIMEOUT 600 DISCOVERY_TIMEOUT 30)
+
+# Blender: real Blender, headless (scripts/setup.sh installs it).
+find_program(MEADOW_BLENDER blender)
+if(MEADOW_BLENDER)
+  foreach(t export_reproduces_committed broken_conventions moved_tree author_deterministic)
+    add_test(NAME blender.${t}
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/blender/run_blender_tests.py
+                     ${CMAKE_SOURCE_DIR} $<TARGET_FILE_DIR:meadow-cook> ${t})
+    set_tests_properties(blender.${t} PROPERTIES LABELS blender TIMEOUT 1200 ENVIRONMENT "BLENDER=${MEADOW_BLENDER}")
+  endforeach()
+endif()

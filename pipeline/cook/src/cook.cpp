@@ -623,7 +623,7 @@ Built build_balloon(const SceneDesc& scene, const CookSettings& st) {
   }
   pack::PackBuilder pack(pack::PackKind::Balloon);
   // One tile for the whole balloon: it moves as one.
-  build_merged(models, 1e6f, st, pack, b);
+  build_merged(models, std::numeric_limits<float>::max(), st, pack, b);
   std::vector<pack::PathSample> samples;
   for (const PathSampleDesc& d : scene.balloon_path) {
     pack::PathSample s{};

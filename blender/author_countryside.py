@@ -1,0 +1,765 @@
+"""Builds the default countryside scene from nothing: blender -b --factory-startup --python
+blender/author_countryside.py -- [--out assets_src/countryside.blend] [--no-render]
+
+Deterministic (fixed seeds). Authored in the viewer's Y-up metres and converted to Blender's
+Z-up as objects are made. Textures are made with numpy (blender/textures.py); the day sky is
+Blender's Nishita sky rendered to six cube faces with Cycles, the night sky a numpy gradient
+with stars and a moon. --no-render skips the sky and reference renders (the tests use it).
+"""
+
+import math
+import os
+import random
+import sys
+
+import bmesh
+import bpy
+import numpy as np
+from mathutils import Matrix, Vector
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import textures  # noqa: E402
+from meadow_blender import BALLOON_RIG, PROTOTYPES, SKY_FACES, script_args, to_blender  # noqa: E402
+
+# The original program's tour (report, "Scene tour"): position, look target.
+TOUR = [
+    ((27.0, 8.0, -3.5), (0.0, 2.0, 0.0)), ((20.0, 7.0, 5.0), (-2.0, 2.0, 0.0)),
+    ((15.0, 6.0, 10.0), (-3.0, 2.0, -2.0)), ((5.0, 5.5, 8.0), (-8.0, 2.0, -2.0)),
+    ((-5.0, 5.5, 5.0), (-10.0, 2.0, -3.0)), ((-10.0, 6.0, 0.0), (-5.0, 2.0, 0.0)),
+    ((-5.0, 6.5, -10.0), (0.0, 2.0, 0.0)), ((5.0, 7.0, -8.0), (0.0, 1.0, 2.0)),
+    ((15.0, 7.5, -5.0), (0.0, 2.0, 0.0)), ((27.0, 8.0, -3.5), (0.0, 2.0, 0.0)),
+]
+
+HOUSE = (6.0, -4.0)      # centre on the ground (x, z); 8 x 6 m
+BARN = (-11.0, -10.0)    # 10 x 8 m, doors open to +x
+LAKE = (-2.0, 17.0, 8.0)  # centre x, z and radius
+CAMPFIRE = (-14.0, 5.0)
+LAMPS = [(11.5, -6.6), (11.5, -1.4)]
+PATHS = [
+    [(26.0, -4.0), (18.0, -4.0), (11.0, -4.0)],                      # from the east to the door
+    [(10.0, -4.0), (4.0, 1.5), (-4.0, 4.0), (-11.0, 4.5), (-14.0, 5.0)],  # to the campfire
+    [(2.0, 0.0), (-4.0, -5.0), (-5.5, -10.0)],                        # to the barn doors
+    [(-4.0, 4.0), (-3.0, 9.0)],                                       # down to the lake
+]
+TERRAIN = 100.0  # metres, centred on the origin
+
+
+def height(x, z):
+    """The valley: flat floor, hills rising to the rim, a lake basin."""
+    r = math.hypot(x, z)
+    rim = min(1.0, max(0.0, (r - 22.0) / 28.0))
+    h = 11.0 * rim * rim * (3 - 2 * rim) + 4.0 * max(0.0, (r - 50.0) / 20.0)
+    h += 0.6 * math.sin(x * 0.21) * math.cos(z * 0.17) + 0.35 * math.sin(x * 0.07 + z * 0.11)
+    h *= min(1.0, max(0.0, (r - 6.0) / 12.0)) * 0.7 + 0.3
+    d = math.hypot(x - LAKE[0], z - LAKE[1])
+    if d < LAKE[2] + 4:
+        t = max(0.0, 1 - d / (LAKE[2] + 4))
+        h -= 2.2 * (t * t * (3 - 2 * t))
+    return h
+
+
+# ---- Scene set-up ----------------------------------------------------------------------------
+
+def reset():
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    bpy.context.preferences.filepaths.save_version = 0  # no .blend1 backups
+    scene = bpy.context.scene
+    scene.render.fps = 24
+    scene.frame_start = 1
+    scene.frame_end = 24 * 48  # the balloon's loop: 48 s
+    for name in ("Static", "Trees", "Balloon", "Lights", "Tour", "Sky"):
+        scene.collection.children.link(bpy.data.collections.new(name))
+    protos = bpy.data.collections.new(PROTOTYPES)
+    bpy.data.collections["Trees"].children.link(protos)
+    return scene
+
+
+def coll(name):
+    return bpy.data.collections[name]
+
+
+def image(name, rgba, tex_dir):
+    """Saves a numpy RGBA texture as PNG next to the .blend and returns the Blender image."""
+    h, w = rgba.shape[:2]
+    img = bpy.data.images.new(name, w, h, alpha=True)
+    img.pixels.foreach_set(np.ascontiguousarray(rgba[::-1]).astype(np.float32).ravel())
+    path = os.path.join(tex_dir, name + ".png")
+    img.filepath_raw = path
+    img.file_format = "PNG"
+    img.save()
+    img.filepath = bpy.path.relpath(path) if bpy.data.filepath else path
+    return img
+
+
+def material(name, img=None, color=(0.8, 0.8, 0.8), alpha=False, roughness=0.8, specular=0.3, emission=None):
+    m = bpy.data.materials.new(name)
+    m.use_nodes = True
+    nodes, links = m.node_tree.nodes, m.node_tree.links
+    bsdf = nodes["Principled BSDF"]
+    bsdf.inputs["Base Color"].default_value = (*color, 1.0)
+    bsdf.inputs["Roughness"].default_value = roughness
+    bsdf.inputs["Specular"].default_value = specular
+    if emission:
+        bsdf.inputs["Emission"].default_value = (*emission, 1.0)
+        bsdf.inputs["Emission Strength"].default_value = 1.0
+    if img is not None:
+        tex = nodes.new("ShaderNodeTexImage")
+        tex.image = img
+        links.new(tex.outputs["Color"], bsdf.inputs["Base Color"])
+        if alpha:
+            links.new(tex.outputs["Alpha"], bsdf.inputs["Alpha"])
+    if alpha:
+        m.blend_method = "CLIP"
+        m.shadow_method = "CLIP"
+        m.alpha_threshold = 0.5
+        m.use_backface_culling = False
+    return m
+
+
+def mesh_object(name, verts, faces, uvs, mat, collection, smooth=False):
+    """verts in viewer space; faces as index tuples; uvs per face corner (same shape as faces)."""
+    me = bpy.data.meshes.new(name)
+    me.from_pydata([to_blender(*v) for v in verts], [], faces)
+    uv = me.uv_layers.new(name="UVMap")
+    k = 0
+    for poly, face_uvs in zip(me.polygons, uvs):
+        for li, fu in zip(poly.loop_indices, face_uvs):
+            uv.data[li].uv = fu
+            k += 1
+    if smooth:
+        me.polygons.foreach_set("use_smooth", [True] * len(me.polygons))
+    me.materials.append(mat)
+    me.validate()
+    me.update()
+    ob = bpy.data.objects.new(name, me)
+    collection.objects.link(ob)
+    return ob
+
+
+class Builder:
+    """Accumulates quads and triangles for one object, with UVs in metres / tile."""
+
+    def __init__(self):
+        self.v, self.f, self.uv = [], [], []
+
+    def quad(self, a, b, c, d, uv=((0, 0), (1, 0), (1, 1), (0, 1))):
+        """Counter-clockwise seen from the front (the side the normal points to)."""
+        n = len(self.v)
+        self.v += [a, b, c, d]
+        self.f.append((n, n + 1, n + 2, n + 3))
+        self.uv.append(uv)
+
+    def tri(self, a, b, c, uv=((0, 0), (1, 0), (0.5, 1))):
+        n = len(self.v)
+        self.v += [a, b, c]
+        self.f.append((n, n + 1, n + 2))
+        self.uv.append(uv)
+
+    def box(self, center, size, tile=2.0, rot_y=0.0):
+        cx, cy, cz = center
+        sx, sy, sz = (s / 2 for s in size)
+        cr, sr = math.cos(rot_y), math.sin(rot_y)
+
+        def p(x, y, z):
+            return (cx + x * cr + z * sr, cy + y, cz - x * sr + z * cr)
+
+        def uvq(w, h):
+            return ((0, 0), (w / tile, 0), (w / tile, h / tile), (0, h / tile))
+
+        X, Y, Z = size
+        self.quad(p(-sx, -sy, sz), p(sx, -sy, sz), p(sx, sy, sz), p(-sx, sy, sz), uvq(X, Y))      # +z
+        self.quad(p(sx, -sy, -sz), p(-sx, -sy, -sz), p(-sx, sy, -sz), p(sx, sy, -sz), uvq(X, Y))  # -z
+        self.quad(p(sx, -sy, sz), p(sx, -sy, -sz), p(sx, sy, -sz), p(sx, sy, sz), uvq(Z, Y))      # +x
+        self.quad(p(-sx, -sy, -sz), p(-sx, -sy, sz), p(-sx, sy, sz), p(-sx, sy, -sz), uvq(Z, Y))  # -x
+        self.quad(p(-sx, sy, sz), p(sx, sy, sz), p(sx, sy, -sz), p(-sx, sy, -sz), uvq(X, Z))      # top
+        self.quad(p(-sx, -sy, -sz), p(sx, -sy, -sz), p(sx, -sy, sz), p(-sx, -sy, sz), uvq(X, Z))  # bottom
+
+    def cylinder(self, base, radius, h, segments=10, tile=1.0, top_radius=None):
+        bx, by, bz = base
+        tr = radius if top_radius is None else top_radius
+        for s in range(segments):
+            a0, a1 = 2 * math.pi * s / segments, 2 * math.pi * (s + 1) / segments
+            p0 = (bx + radius * math.cos(a0), by, bz + radius * math.sin(a0))
+            p1 = (bx + radius * math.cos(a1), by, bz + radius * math.sin(a1))
+            q1 = (bx + tr * math.cos(a1), by + h, bz + tr * math.sin(a1))
+            q0 = (bx + tr * math.cos(a0), by + h, bz + tr * math.sin(a0))
+            u0, u1 = s / segments, (s + 1) / segments
+            self.quad(p1, p0, q0, q1, ((u1, 0), (u0, 0), (u0, h / tile), (u1, h / tile)))
+
+    def card(self, center, width, height_, yaw, tilt=0.0):
+        """A vertical (or tilted) textured card, for foliage and grass."""
+        cx, cy, cz = center
+        dx, dz = math.cos(yaw) * width / 2, math.sin(yaw) * width / 2
+        up = (math.sin(tilt) * math.sin(yaw + math.pi / 2) * height_ / 2, math.cos(tilt) * height_ / 2,
+              -math.sin(tilt) * math.cos(yaw + math.pi / 2) * height_ / 2)
+        a = (cx - dx - up[0], cy - up[1], cz - dz - up[2])
+        b = (cx + dx - up[0], cy - up[1], cz + dz - up[2])
+        c = (cx + dx + up[0], cy + up[1], cz + dz + up[2])
+        d = (cx - dx + up[0], cy + up[1], cz - dz + up[2])
+        self.quad(a, b, c, d)
+
+    def make(self, name, mat, collection, smooth=False):
+        return mesh_object(name, self.v, self.f, self.uv, mat, collection, smooth)
+
+
+# ---- The valley --------------------------------------------------------------------------------
+
+def seg_dist(px, pz, a, b):
+    ax, az = a
+    bx, bz = b
+    vx, vz = bx - ax, bz - az
+    t = max(0.0, min(1.0, ((px - ax) * vx + (pz - az) * vz) / max(vx * vx + vz * vz, 1e-9)))
+    return math.hypot(px - (ax + t * vx), pz - (az + t * vz))
+
+
+def path_dist(x, z):
+    return min(seg_dist(x, z, p[i], p[i + 1]) for p in PATHS for i in range(len(p) - 1))
+
+
+def terrain(mats):
+    n = 101
+    step = TERRAIN / (n - 1)
+    b = Builder()
+    grid = [[(-TERRAIN / 2 + i * step, height(-TERRAIN / 2 + i * step, -TERRAIN / 2 + j * step), -TERRAIN / 2 + j * step)
+             for i in range(n)] for j in range(n)]
+    verts, faces, uvs = [], [], []
+    for j in range(n):
+        for i in range(n):
+            verts.append(grid[j][i])
+    for j in range(n - 1):
+        for i in range(n - 1):
+            a, bb, c, d = j * n + i, j * n + i + 1, (j + 1) * n + i + 1, (j + 1) * n + i
+            faces.append((a, d, c, bb))
+            uvs.append([(verts[k][0] / 4.0, verts[k][2] / 4.0) for k in (a, d, c, bb)])
+    mesh_object("Terrain", verts, faces, uvs, mats["grass"], coll("Static"), smooth=True)
+
+    # The lake's water surface.
+    w = Builder()
+    cx, cz, r = LAKE
+    segs = 40
+    for s in range(segs):
+        a0, a1 = 2 * math.pi * s / segs, 2 * math.pi * (s + 1) / segs
+        y = -0.55
+        w.tri((cx, y, cz), (cx + (r + 1.5) * math.cos(a1), y, cz + (r + 1.5) * math.sin(a1)),
+              (cx + (r + 1.5) * math.cos(a0), y, cz + (r + 1.5) * math.sin(a0)),
+              ((0.5, 0.5), (0.5 + 0.5 * math.cos(a1), 0.5 + 0.5 * math.sin(a1)),
+               (0.5 + 0.5 * math.cos(a0), 0.5 + 0.5 * math.sin(a0))))
+    w.make("Lake", mats["water"], coll("Static"))
+
+    # Dirt paths hugging the ground, and fences along the way to the campfire.
+    p = Builder()
+    fence = Builder()
+    for k, poly in enumerate(PATHS):
+        for i in range(len(poly) - 1):
+            (ax, az), (bx, bz) = poly[i], poly[i + 1]
+            length = math.hypot(bx - ax, bz - az)
+            steps = max(1, int(length / 1.0))
+            nx, nz = -(bz - az) / length, (bx - ax) / length
+            for s in range(steps):
+                t0, t1 = s / steps, (s + 1) / steps
+                x0, z0 = ax + (bx - ax) * t0, az + (bz - az) * t0
+                x1, z1 = ax + (bx - ax) * t1, az + (bz - az) * t1
+                hw = 0.9
+                def q(x, z):
+                    return (x, height(x, z) + 0.05, z)
+                p.quad(q(x0 - nx * hw, z0 - nz * hw), q(x0 + nx * hw, z0 + nz * hw),
+                       q(x1 + nx * hw, z1 + nz * hw), q(x1 - nx * hw, z1 - nz * hw),
+                       ((0, t0 * length / 2), (1, t0 * length / 2), (1, t1 * length / 2), (0, t1 * length / 2)))
+            if k == 1:  # a fence on the lake side of the path to the campfire
+                posts = max(2, int(length / 2.5))
+                for s in range(posts + 1):
+                    t = s / posts
+                    x, z = ax + (bx - ax) * t + nx * 1.7, az + (bz - az) * t + nz * 1.7
+                    fence.box((x, height(x, z) + 0.55, z), (0.12, 1.1, 0.12), tile=1.0)
+                ang = -math.atan2(bz - az, bx - ax)
+                for rail_y in (0.45, 0.9):
+                    mx, mz = (ax + bx) / 2 + nx * 1.7, (az + bz) / 2 + nz * 1.7
+                    fence.box((mx, height(mx, mz) + rail_y, mz), (length, 0.08, 0.05), tile=1.0, rot_y=ang)
+    p.make("Paths", mats["dirt"], coll("Static"))
+    fence.make("Fences", mats["wood"], coll("Static"))
+
+
+def house(mats):
+    hx, hz = HOUSE
+    y0 = height(hx, hz) - 0.2
+    walls = Builder()
+    walls.box((hx, y0 + 1.5, hz), (8, 5.4, 6))  # reaches 1.2 m into the ground: no gap on slopes
+    # Gables: the triangles under the roof at each end.
+    for sx in (-4, 4):  # wound to face outwards
+        a, b = (hx + sx, y0 + 4.2, hz - 3), (hx + sx, y0 + 4.2, hz + 3)
+        if sx > 0:
+            a, b = b, a
+        walls.tri(a, b, (hx + sx, y0 + 6.4, hz), ((0, 0), (3, 0), (1.5, 1.1)))
+    walls.make("House", mats["plaster"], coll("Static"))
+    roof = Builder()
+    for side in (-1, 1):
+        q = [(hx - 4.5, y0 + 4.0, hz + side * 3.5), (hx + 4.5, y0 + 4.0, hz + side * 3.5),
+             (hx + 4.5, y0 + 6.5, hz), (hx - 4.5, y0 + 6.5, hz)]
+        uv = [(0, 0), (4.5, 0), (4.5, 2.1), (0, 2.1)]
+        if side < 0:  # wound to face up and out
+            q, uv = q[::-1], uv[::-1]
+        roof.quad(*q, uv)
+    roof.make("HouseRoof", mats["roof"], coll("Static"))
+    trim = Builder()
+    trim.box((hx + 4.03, y0 + 1.25, hz), (0.08, 2.3, 1.1), tile=1.0)          # the door, facing east
+    trim.box((hx + 1.5, y0 + 5.8, hz - 1.6), (0.7, 2.0, 0.7), tile=1.0)       # chimney
+    trim.make("HouseTrim", mats["wood"], coll("Static"))
+    win = Builder()
+    for dz in (-2.0, 2.0):
+        win.box((hx + 4.03, y0 + 2.4, hz + dz), (0.06, 1.0, 1.0), tile=1.0)
+    for dx in (-2.2, 0.0, 2.2):
+        win.box((hx + dx, y0 + 2.4, hz + 3.03), (1.0, 1.0, 0.06), tile=1.0)
+        win.box((hx + dx, y0 + 2.4, hz - 3.03), (1.0, 1.0, 0.06), tile=1.0)
+    win.make("HouseWindows", mats["glass"], coll("Static"))
+
+
+def barn(mats):
+    bx, bz = BARN
+    y0 = height(bx, bz) - 0.2
+    w = Builder()
+    # Walls reach 1.5 m into the ground, so the slope never shows a gap under them.
+    w.box((bx, y0 + 1.85, bz - 3.9), (10, 6.7, 0.2))   # north wall
+    w.box((bx, y0 + 1.85, bz + 3.9), (10, 6.7, 0.2))   # south wall
+    w.box((bx - 4.9, y0 + 1.85, bz), (0.2, 6.7, 8))    # back wall
+    w.box((bx + 4.9, y0 + 1.85, bz - 2.9), (0.2, 6.7, 2.2))  # the front, either side of the doors
+    w.box((bx + 4.9, y0 + 1.85, bz + 2.9), (0.2, 6.7, 2.2))
+    w.box((bx + 4.9, y0 + 4.6, bz), (0.2, 1.2, 3.6))  # above the opening
+    for sx in (-5, 5):
+        a, b = (bx + sx, y0 + 5.2, bz - 4), (bx + sx, y0 + 5.2, bz + 4)
+        if sx > 0:
+            a, b = b, a
+        w.tri(a, b, (bx + sx, y0 + 8.2, bz), ((0, 0), (4, 0), (2, 1.5)))
+    w.make("Barn", mats["planks"], coll("Static"))
+    r = Builder()
+    for side in (-1, 1):
+        q = [(bx - 5.4, y0 + 4.9, bz + side * 4.6), (bx + 5.4, y0 + 4.9, bz + side * 4.6),
+             (bx + 5.4, y0 + 8.3, bz), (bx - 5.4, y0 + 8.3, bz)]
+        uv = [(0, 0), (5.4, 0), (5.4, 2.8), (0, 2.8)]
+        if side < 0:
+            q, uv = q[::-1], uv[::-1]
+        r.quad(*q, uv)
+    r.make("BarnRoof", mats["roof"], coll("Static"))
+    d = Builder()  # the big doors, swung open
+    d.box((bx + 6.3, y0 + 2.0, bz - 2.6), (2.8, 4.0, 0.12), rot_y=math.radians(-20))
+    d.box((bx + 6.3, y0 + 2.0, bz + 2.6), (2.8, 4.0, 0.12), rot_y=math.radians(20))
+    d.box((bx - 2.0, y0 + 0.6, bz + 2.0), (1.2, 1.2, 1.2), tile=1.2)  # hay crate inside
+    d.make("BarnDoors", mats["wood"], coll("Static"))
+
+
+def props(mats, rng):
+    cx, cz = CAMPFIRE
+    cy = height(cx, cz)
+    stones, logs = Builder(), Builder()
+    for s in range(9):
+        a = 2 * math.pi * s / 9
+        stones.box((cx + 0.75 * math.cos(a), cy + 0.1, cz + 0.75 * math.sin(a)), (0.32, 0.22, 0.28), tile=0.5, rot_y=a)
+    for s in range(4):
+        a = math.pi * s / 4
+        logs.box((cx, cy + 0.18 + 0.04 * s, cz), (1.2, 0.16, 0.16), tile=0.6, rot_y=a)
+    stones.make("CampfireStones", mats["rock"], coll("Static"))
+    logs.make("CampfireLogs", mats["bark"], coll("Static"))
+    embers = Builder()
+    embers.box((cx, cy + 0.12, cz), (0.5, 0.1, 0.5), tile=0.5)
+    embers.make("CampfireEmbers", mats["embers"], coll("Static"))
+
+    lamp = Builder()
+    heads = Builder()
+    for (lx, lz) in LAMPS:
+        ly = height(lx, lz)
+        lamp.cylinder((lx, ly, lz), 0.07, 3.6, segments=8)
+        lamp.box((lx, ly + 3.65, lz), (0.35, 0.12, 0.35), tile=0.5)
+        heads.box((lx, ly + 3.45, lz), (0.26, 0.3, 0.26), tile=0.5)
+    lamp.make("StreetLamps", mats["iron"], coll("Static"))
+    heads.make("StreetLampGlass", mats["lampglass"], coll("Static"))
+
+    rocks = Builder()
+    bushes = Builder()
+    grass = Builder()
+    placed = 0
+    while placed < 30:
+        x, z = rng.uniform(-46, 46), rng.uniform(-46, 46)
+        if keep_clear(x, z, 2.0):
+            continue
+        s = rng.uniform(0.4, 1.4)
+        rocks.box((x, height(x, z) + s * 0.25, z), (s, s * 0.6, s * 0.8), tile=1.0, rot_y=rng.uniform(0, math.pi))
+        placed += 1
+    placed = 0
+    while placed < 36:
+        x, z = rng.uniform(-44, 44), rng.uniform(-44, 44)
+        if keep_clear(x, z, 2.5):
+            continue
+        y = height(x, z)
+        for k in range(4):
+            bushes.card((x + rng.uniform(-0.3, 0.3), y + 0.6, z + rng.uniform(-0.3, 0.3)), 1.6, 1.3,
+                        rng.uniform(0, math.pi))
+        placed += 1
+    placed = 0
+    while placed < 220:
+        x, z = rng.uniform(-45, 45), rng.uniform(-45, 45)
+        if keep_clear(x, z, 1.2):
+            continue
+        y = height(x, z)
+        a = rng.uniform(0, math.pi)
+        grass.card((x, y + 0.28, z), 0.9, 0.6, a)
+        grass.card((x, y + 0.28, z), 0.9, 0.6, a + math.pi / 2)
+        placed += 1
+    rocks.make("Rocks", mats["rock"], coll("Static"))
+    bushes.make("Bushes", mats["leaves"], coll("Static"))
+    grass.make("GrassTufts", mats["grass_blades"], coll("Static"))
+
+
+def keep_clear(x, z, margin):
+    """True where nothing may stand: the lake, paths, buildings, campfire, lamps."""
+    if math.hypot(x - LAKE[0], z - LAKE[1]) < LAKE[2] + 1.5 + margin:
+        return True
+    if path_dist(x, z) < 1.2 + margin:
+        return True
+    hx, hz = HOUSE
+    if abs(x - hx) < 4 + margin + 1 and abs(z - hz) < 3 + margin + 1:
+        return True
+    bx, bz = BARN
+    if abs(x - bx) < 5 + margin + 2.5 and abs(z - bz) < 4 + margin + 1:
+        return True
+    if math.hypot(x - CAMPFIRE[0], z - CAMPFIRE[1]) < 2.0 + margin:
+        return True
+    if any(math.hypot(x - lx, z - lz) < 0.6 + margin for lx, lz in LAMPS):
+        return True
+    return False
+
+
+# ---- Trees ---------------------------------------------------------------------------------------
+
+def tree_prototypes(mats, rng):
+    protos = {}
+    specs = {
+        "pine": dict(bark="bark", leaves="needles", trunk=(0.22, 7.0, 0.08)),
+        "broadleaf": dict(bark="bark", leaves="leaves", trunk=(0.3, 4.2, 0.18)),
+        "birch": dict(bark="birch_bark", leaves="birch_leaves", trunk=(0.14, 7.5, 0.07)),
+    }
+    for name, spec in specs.items():
+        c = bpy.data.collections.new(name)
+        coll(PROTOTYPES).children.link(c)
+        t = Builder()
+        r, h, tr = spec["trunk"]
+        t.cylinder((0, -0.3, 0), r, h, segments=9, top_radius=tr)
+        crown = Builder()
+        if name == "pine":
+            for tier in range(7):
+                y = 1.8 + tier * 0.8
+                size = 3.4 - tier * 0.38
+                for k in range(4):
+                    crown.card((0, y + size * 0.25, 0), size, size * 0.75, rng.uniform(0, math.pi) + k * math.pi / 4,
+                               tilt=0.25)
+        else:
+            cy, rad, count, size = (5.2, 2.3, 30, 2.2) if name == "broadleaf" else (5.6, 1.5, 22, 1.6)
+            for k in range(count):
+                u, v = rng.uniform(-1, 1), rng.uniform(0, 2 * math.pi)
+                s = math.sqrt(1 - u * u)
+                px, py, pz = rad * s * math.cos(v), rad * u * 0.8, rad * s * math.sin(v)
+                crown.card((px * 0.8, cy + py, pz * 0.8), size, size, rng.uniform(0, math.pi), tilt=rng.uniform(-0.5, 0.5))
+        t.make(name + "_trunk", mats[spec["bark"]], c)
+        crown.make(name + "_leaves", mats[spec["leaves"]], c)
+        protos[name] = c
+    return protos
+
+
+def forest(protos, rng):
+    placed = 0
+    kinds = ["pine", "broadleaf", "birch"]
+    tries = 0
+    while placed < 170 and tries < 20000:
+        tries += 1
+        # Two thirds in the forest to the north-west, the rest scattered about the valley.
+        if placed % 3:
+            x, z = rng.uniform(-47, -14), rng.uniform(-47, -16)
+        else:
+            x, z = rng.uniform(-47, 47), rng.uniform(-47, 47)
+        if keep_clear(x, z, 2.2):
+            continue
+        # Keep the tour's line of flight free.
+        if min(seg_dist(x, z, (TOUR[i][0][0], TOUR[i][0][2]), (TOUR[i + 1][0][0], TOUR[i + 1][0][2]))
+               for i in range(len(TOUR) - 1)) < 4.0:
+            continue
+        kind = kinds[0] if x < -25 and z < -25 and rng.random() < 0.6 else kinds[rng.randrange(3)]
+        e = bpy.data.objects.new("Tree.%03d" % placed, None)
+        e.instance_type = "COLLECTION"
+        e.instance_collection = protos[kind]
+        e.location = to_blender(x, height(x, z) - 0.1, z)
+        e.rotation_euler = (0, 0, rng.uniform(0, 2 * math.pi))
+        s = rng.uniform(0.8, 1.25)
+        e.scale = (s, s, s)
+        coll("Trees").objects.link(e)
+        placed += 1
+    return placed
+
+
+# ---- Balloon, lights, tour -----------------------------------------------------------------------
+
+def balloon(mats):
+    rig = bpy.data.objects.new(BALLOON_RIG, None)
+    coll("Balloon").objects.link(rig)
+    env = Builder()
+    rings, segs = 14, 24
+    for j in range(rings):
+        for i in range(segs):
+            def p(jj, ii):
+                th = math.pi * jj / rings
+                ph = 2 * math.pi * ii / segs
+                # A teardrop: round on top, narrowing to the mouth.
+                r = 4.0 * math.sin(th) * (1.0 if th < math.pi / 2 else 0.55 + 0.45 * math.sin(th))
+                return (r * math.cos(ph), 6.5 + 4.2 * math.cos(th), r * math.sin(ph))
+            env.quad(p(j + 1, i), p(j + 1, i + 1), p(j, i + 1), p(j, i),
+                     ((i / segs, (j + 1) / rings), ((i + 1) / segs, (j + 1) / rings), ((i + 1) / segs, j / rings),
+                      (i / segs, j / rings)))
+    o = env.make("Envelope", mats["fabric"], coll("Balloon"), smooth=True)
+    o.parent = rig
+    b = Builder()
+    b.box((0, 0.5, 0), (1.4, 1.0, 1.4), tile=0.7)
+    ob = b.make("Basket", mats["wood"], coll("Balloon"))
+    ob.parent = rig
+    ropes = Builder()
+    for sx, sz in ((-0.65, -0.65), (0.65, -0.65), (0.65, 0.65), (-0.65, 0.65)):
+        ropes.box((sx * 1.6, 1.9, sz * 1.6), (0.04, 2.8, 0.04), tile=1.0)
+    oc = ropes.make("Ropes", mats["rope"], coll("Balloon"))
+    oc.parent = rig
+    # The flight: a slow loop over the valley, rising and sinking.
+    scene = bpy.context.scene
+    keys = 8
+    for k in range(keys + 1):
+        a = 2 * math.pi * k / keys
+        x, z = 30 * math.cos(a), 26 * math.sin(a)
+        y = 24 + 4 * math.sin(2 * a)
+        rig.location = to_blender(x, y, z)
+        rig.rotation_euler = (0, 0, -a * 0.5)
+        frame = scene.frame_start + round(k * (scene.frame_end - scene.frame_start) / keys)
+        rig.keyframe_insert("location", frame=frame)
+        rig.keyframe_insert("rotation_euler", frame=frame)
+    for fc in rig.animation_data.action.fcurves:
+        fc.modifiers.new("CYCLES")
+        for kp in fc.keyframe_points:
+            kp.interpolation = "BEZIER"
+
+
+def lights():
+    sun = bpy.data.lights.new("Sun", "SUN")
+    sun.energy = 3.2
+    sun.color = (1.0, 0.95, 0.86)
+    o = bpy.data.objects.new("Sun", sun)
+    # Sunlight travelling down and towards north-west: from the south-east, afternoon.
+    d = Vector(to_blender(-0.45, -0.72, -0.52)).normalized()
+    o.rotation_euler = d.to_track_quat("-Z", "Y").to_euler()
+    coll("Lights").objects.link(o)
+    points = [
+        ("Campfire", (CAMPFIRE[0], height(*CAMPFIRE) + 0.7, CAMPFIRE[1]), (1.0, 0.42, 0.10), 450, 12),
+        ("BarnLamp", (BARN[0], height(*BARN) + 3.2, BARN[1]), (1.0, 0.78, 0.40), 380, 11),
+        ("StreetLampNorth", (LAMPS[0][0], height(*LAMPS[0]) + 3.4, LAMPS[0][1]), (0.55, 0.75, 1.0), 320, 10),
+        ("StreetLampSouth", (LAMPS[1][0], height(*LAMPS[1]) + 3.4, LAMPS[1][1]), (0.70, 1.0, 0.55), 320, 10),
+    ]
+    for name, pos, color, watts, rng_m in points:
+        l = bpy.data.lights.new(name, "POINT")
+        l.energy = watts
+        l.color = color
+        l.shadow_soft_size = 0.15
+        l.use_custom_distance = True
+        l.cutoff_distance = rng_m
+        o = bpy.data.objects.new(name, l)
+        o.location = to_blender(*pos)
+        o["range"] = float(rng_m)
+        coll("Lights").objects.link(o)
+
+
+def tour():
+    for i, (pos, target) in enumerate(TOUR):
+        e = bpy.data.objects.new("Tour.%02d" % i, None)
+        e.location = to_blender(*pos)
+        e.empty_display_type = "SINGLE_ARROW"
+        t = bpy.data.objects.new("Tour.%02d.target" % i, None)
+        t.location = to_blender(*target)
+        t.empty_display_type = "SPHERE"
+        t.empty_display_size = 0.3
+        coll("Tour").objects.link(e)
+        coll("Tour").objects.link(t)
+
+
+# ---- Sky -----------------------------------------------------------------------------------------
+
+# GL cube faces (+X -X +Y -Y +Z -Z): the direction each looks along, and the image's up.
+FACE_VIEWS = [((1, 0, 0), (0, 1, 0)), ((-1, 0, 0), (0, 1, 0)), ((0, 1, 0), (0, 0, -1)),
+              ((0, -1, 0), (0, 0, 1)), ((0, 0, 1), (0, 1, 0)), ((0, 0, -1), (0, 1, 0))]
+
+
+def nishita_world(name):
+    world = bpy.data.worlds.new(name)
+    world.use_nodes = True
+    nt = world.node_tree
+    sky = nt.nodes.new("ShaderNodeTexSky")
+    sky.sky_type = "NISHITA"
+    sky.sun_elevation = math.radians(38)
+    sky.sun_rotation = math.radians(140)
+    sky.air_density = 1.2
+    sky.dust_density = 1.5
+    sky.sun_disc = False
+    bg = nt.nodes["Background"]
+    bg.inputs["Strength"].default_value = 0.22
+    nt.links.new(sky.outputs["Color"], bg.inputs["Color"])
+    return world
+
+
+def render_day_sky(sky_dir):
+    scene = bpy.data.scenes.new("SkyRender")
+    scene.world = nishita_world("DaySky")
+    scene.render.engine = "CYCLES"
+    scene.cycles.samples = 4
+    scene.cycles.use_denoising = False
+    scene.render.resolution_x = scene.render.resolution_y = 512
+    scene.render.resolution_percentage = 100
+    scene.view_settings.view_transform = "Standard"  # the faces become sRGB textures
+    cam_data = bpy.data.cameras.new("SkyCam")
+    cam_data.angle = math.radians(90)
+    cam = bpy.data.objects.new("SkyCam", cam_data)
+    scene.collection.objects.link(cam)
+    scene.camera = cam
+    for (fwd, up), face in zip(FACE_VIEWS, SKY_FACES):
+        f = Vector(to_blender(*fwd))
+        u = Vector(to_blender(*up))
+        r = f.cross(u)
+        cam.matrix_world = Matrix((
+            (r.x, u.x, -f.x, 0), (r.y, u.y, -f.y, 0), (r.z, u.z, -f.z, 0), (0, 0, 0, 1)))
+        path = os.path.join(sky_dir, "day_%s.png" % face)
+        scene.render.filepath = path
+        bpy.ops.render.render(write_still=True, scene=scene.name)
+        # GL's cube faces are mirrored left to right relative to a camera's view.
+        img = bpy.data.images.load(path)
+        w, h = img.size
+        px = np.array(img.pixels[:], dtype=np.float32).reshape(h, w, 4)[:, ::-1]
+        img.pixels.foreach_set(np.ascontiguousarray(px).ravel())
+        img.filepath_raw = path
+        img.save()
+        bpy.data.images.remove(img)
+    bpy.data.scenes.remove(scene)
+
+
+def night_sky(sky_dir):
+    for face, name in enumerate(SKY_FACES):
+        rgba = textures.night_sky_face(face)
+        img = bpy.data.images.new("night_" + name, 512, 512, alpha=False)
+        img.pixels.foreach_set(np.ascontiguousarray(rgba[::-1]).astype(np.float32).ravel())
+        img.filepath_raw = os.path.join(sky_dir, "night_%s.png" % name)
+        img.file_format = "PNG"
+        img.save()
+        bpy.data.images.remove(img)
+
+
+def sky_empty(day):
+    e = bpy.data.objects.new("Sky", None)
+    for face in SKY_FACES:
+        if day:
+            e["day_" + face] = "sky/day_%s.png" % face
+        e["night_" + face] = "sky/night_%s.png" % face
+    e["day_ambient"] = [0.30, 0.34, 0.42]
+    e["night_ambient"] = [0.025, 0.03, 0.06]
+    e["moon_color"] = [0.30, 0.36, 0.50]
+    coll("Sky").objects.link(e)
+
+
+def reference_render(scene, path):
+    scene.world = nishita_world("SceneSky")
+    scene.render.engine = "CYCLES"
+    scene.cycles.samples = 24
+    scene.cycles.use_denoising = False
+    scene.cycles.max_bounces = 3
+    scene.render.resolution_x, scene.render.resolution_y = 640, 360
+    scene.render.resolution_percentage = 100
+    scene.render.film_transparent = False
+    scene.view_settings.view_transform = "Filmic"
+    cam_data = bpy.data.cameras.new("ReferenceCam")
+    cam_data.angle_y = math.radians(60)
+    cam_data.sensor_fit = "VERTICAL"
+    cam = bpy.data.objects.new("ReferenceCam", cam_data)
+    scene.collection.objects.link(cam)
+    pos, target = TOUR[0]
+    cam.location = to_blender(*pos)
+    cam.rotation_euler = (Vector(to_blender(*target)) - Vector(to_blender(*pos))).to_track_quat("-Z", "Y").to_euler()
+    scene.camera = cam
+    scene.frame_set(scene.frame_start)
+    scene.render.filepath = path
+    bpy.ops.render.render(write_still=True)
+    # The reference camera is not part of the scene's conventions.
+    bpy.data.objects.remove(cam)
+
+
+def main():
+    args = script_args()
+    out = "assets_src/countryside.blend"
+    render = True
+    i = 0
+    while i < len(args):
+        if args[i] == "--out":
+            out = args[i + 1]
+            i += 1
+        elif args[i] == "--no-render":
+            render = False
+        i += 1
+    out = os.path.abspath(out)
+    base = os.path.splitext(out)[0]
+    tex_dir = os.path.join(base + "_textures")
+    sky_dir = os.path.join(base + "_sky")
+    os.makedirs(tex_dir, exist_ok=True)
+    os.makedirs(sky_dir, exist_ok=True)
+
+    scene = reset()
+    rng = random.Random(1295)
+    imgs = {name: image(name, fn(), tex_dir) for name, fn in textures.ALL.items()}
+    mats = {
+        "grass": material("Grass", imgs["grass"], roughness=0.95, specular=0.1),
+        "dirt": material("Dirt", imgs["dirt"], roughness=1.0, specular=0.05),
+        "rock": material("Rock", imgs["rock"], roughness=0.8, specular=0.2),
+        "water": material("Water", imgs["water"], roughness=0.1, specular=0.8),
+        "plaster": material("Plaster", imgs["plaster"], roughness=0.9, specular=0.1),
+        "wood": material("Wood", imgs["wood"], roughness=0.7, specular=0.2),
+        "planks": material("BarnPlanks", imgs["barn_planks"], roughness=0.8, specular=0.15),
+        "roof": material("RoofTiles", imgs["roof_tiles"], roughness=0.6, specular=0.3),
+        "bark": material("Bark", imgs["bark"], roughness=0.9, specular=0.1),
+        "birch_bark": material("BirchBark", imgs["birch_bark"], roughness=0.8, specular=0.1),
+        "leaves": material("Leaves", imgs["leaves"], alpha=True, roughness=0.7, specular=0.2),
+        "birch_leaves": material("BirchLeaves", imgs["birch_leaves"], alpha=True, roughness=0.7, specular=0.2),
+        "needles": material("PineNeedles", imgs["pine_needles"], alpha=True, roughness=0.8, specular=0.15),
+        "grass_blades": material("GrassBlades", imgs["grass_blades"], alpha=True, roughness=0.9, specular=0.1),
+        "fabric": material("BalloonFabric", imgs["fabric"], roughness=0.5, specular=0.3),
+        "glass": material("WindowGlass", imgs["glass"], roughness=0.05, specular=0.9),
+        "rope": material("Rope", color=(0.55, 0.45, 0.3), roughness=1.0, specular=0.05),
+        "iron": material("Iron", color=(0.08, 0.08, 0.09), roughness=0.4, specular=0.6),
+        "lampglass": material("LampGlass", color=(1.0, 0.95, 0.8), emission=(1.0, 0.9, 0.65)),
+        "embers": material("Embers", color=(0.2, 0.05, 0.02), emission=(1.0, 0.35, 0.05)),
+    }
+    terrain(mats)
+    house(mats)
+    barn(mats)
+    props(mats, rng)
+    protos = tree_prototypes(mats, rng)
+    count = forest(protos, rng)
+    balloon(mats)
+    lights()
+    tour()
+    sky_empty(render)
+    # Scene-wide defaults the exporter writes to scene.json.
+    scene["fog_density"] = 0.018
+    scene["fog_density_step"] = 0.003
+    scene["fog_color"] = [0.66, 0.71, 0.76]
+    scene["rain_drops"] = 8000
+    scene["tour_speed"] = 3.5
+    if render:
+        render_day_sky(sky_dir)
+    night_sky(sky_dir)
+    # Paths relative to the .blend, so the folder can move.
+    bpy.ops.wm.save_as_mainfile(filepath=out, compress=True)
+    for img in bpy.data.images:
+        if img.filepath and not img.filepath.startswith("//"):
+            img.filepath = bpy.path.relpath(bpy.path.abspath(img.filepath))
+    bpy.ops.wm.save_as_mainfile(filepath=out, compress=True)
+    if render:
+        reference_render(scene, base + "_reference.png")
+    print("author_countryside: %d trees, %d objects, saved %s" % (count, len(bpy.data.objects), out))
+
+
+main()

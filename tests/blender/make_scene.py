@@ -1,0 +1,89 @@
+"""Run inside Blender: builds a small scene that follows the conventions, or breaks one of
+them, and saves it. blender -b --factory-startup --python make_scene.py -- CASE OUT.blend
+
+CASE: valid | tree_without_prototype | tour_without_waypoints | area_light | no_lights_collection
+      | moved_tree (valid, with Tree.001 five metres further along +x)
+"""
+
+import os
+import sys
+
+import bpy
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "blender"))
+from meadow_blender import BALLOON_RIG, PROTOTYPES, script_args, to_blender  # noqa: E402
+
+case, out = script_args()[:2]
+bpy.ops.wm.read_factory_settings(use_empty=True)
+bpy.context.preferences.filepaths.save_version = 0
+scene = bpy.context.scene
+names = ["Static", "Trees", "Balloon", "Lights", "Tour", "Sky"]
+if case == "no_lights_collection":
+    names.remove("Lights")
+C = {}
+for n in names:
+    C[n] = bpy.data.collections.new(n)
+    scene.collection.children.link(C[n])
+protos = bpy.data.collections.new(PROTOTYPES)
+C["Trees"].children.link(protos)
+
+
+def box(name, center, size, coll):
+    bpy.ops.mesh.primitive_cube_add(size=1.0, location=to_blender(*center))
+    o = bpy.context.active_object
+    o.name = name
+    o.scale = (size[0], size[2], size[1])
+    bpy.ops.object.transform_apply(scale=True)
+    for c in o.users_collection:
+        c.objects.unlink(o)
+    coll.objects.link(o)
+    return o
+
+
+box("Ground", (0, -0.5, 0), (40, 1, 40), C["Static"])
+box("Shed", (5, 1, 5), (3, 2, 3), C["Static"])
+pine = bpy.data.collections.new("pine")
+protos.children.link(pine)
+box("pine_trunk", (0, 1.5, 0), (0.3, 3, 0.3), pine)
+loose = bpy.data.collections.new("Loose")
+scene.collection.children.link(loose)
+box("loose_thing", (0, 1, 0), (1, 1, 1), loose)
+for i, x in enumerate((-6.0, -2.0, 3.0)):
+    e = bpy.data.objects.new("Tree.%03d" % i, None)
+    e.instance_type = "COLLECTION"
+    e.instance_collection = pine
+    if case == "moved_tree" and i == 1:
+        x += 5.0
+    e.location = to_blender(x, 0, -8)
+    C["Trees"].objects.link(e)
+if case == "tree_without_prototype":
+    e = bpy.data.objects.new("Tree.bad", None)
+    e.instance_type = "COLLECTION"
+    e.instance_collection = loose
+    C["Trees"].objects.link(e)
+rig = bpy.data.objects.new(BALLOON_RIG, None)
+C["Balloon"].objects.link(rig)
+b = box("Envelope", (0, 2, 0), (2, 3, 2), C["Balloon"])
+b.parent = rig
+for f, x in ((1, 0.0), (49, 10.0)):
+    rig.location = to_blender(x, 20, 0)
+    rig.keyframe_insert("location", frame=f)
+scene.frame_start, scene.frame_end = 1, 48
+if "Lights" in C:
+    sun = bpy.data.objects.new("Sun", bpy.data.lights.new("Sun", "SUN"))
+    C["Lights"].objects.link(sun)
+    lamp = bpy.data.objects.new("Lamp", bpy.data.lights.new("Lamp", "POINT"))
+    lamp.location = to_blender(2, 3, 2)
+    C["Lights"].objects.link(lamp)
+    if case == "area_light":
+        area = bpy.data.objects.new("AreaLamp", bpy.data.lights.new("AreaLamp", "AREA"))
+        C["Lights"].objects.link(area)
+if case != "tour_without_waypoints":
+    for i, (p, t) in enumerate((((10, 5, 10), (0, 1, 0)), ((-10, 5, 10), (0, 1, 0)))):
+        e = bpy.data.objects.new("Tour.%02d" % i, None)
+        e.location = to_blender(*p)
+        tt = bpy.data.objects.new("Tour.%02d.target" % i, None)
+        tt.location = to_blender(*t)
+        C["Tour"].objects.link(e)
+        C["Tour"].objects.link(tt)
+bpy.ops.wm.save_as_mainfile(filepath=os.path.abspath(out))

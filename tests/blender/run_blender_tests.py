@@ -1,0 +1,158 @@
+#!/usr/bin/python3
+"""The Blender side, with real Blender: run by ctest as
+  run_blender_tests.py SOURCE_DIR BUILD_BIN_DIR TEST
+TEST: export_reproduces_committed | broken_conventions | moved_tree | author_deterministic
+"""
+
+import json
+import os
+import struct
+import subprocess
+import sys
+import tempfile
+
+SRC, BIN, TEST = sys.argv[1], sys.argv[2], sys.argv[3]
+BLENDER = os.environ.get("BLENDER", "blender")
+
+
+def blender(*args, expect=0):
+    r = subprocess.run([BLENDER, "-b", *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=900)
+    if expect is not None and r.returncode != expect:
+        sys.exit("blender %s exited %d, expected %d\n%s\n%s" % (" ".join(args), r.returncode, expect, r.stdout[-3000:],
+                                                                r.stderr[-3000:]))
+    return r
+
+
+def check(cond, msg):
+    if not cond:
+        sys.exit("FAILED: " + msg)
+    print("ok: " + msg)
+
+
+def obj_stats(path):
+    tris, lo, hi = 0, [1e30] * 3, [-1e30] * 3
+    with open(path) as f:
+        for line in f:
+            if line.startswith("f "):
+                tris += len(line.split()) - 3
+            elif line.startswith("v "):
+                v = [float(x) for x in line.split()[1:4]]
+                lo = [min(a, b) for a, b in zip(lo, v)]
+                hi = [max(a, b) for a, b in zip(hi, v)]
+    return tris, lo, hi
+
+
+def close(a, b, tol=1e-3):
+    if isinstance(a, (list, tuple)):
+        return len(a) == len(b) and all(close(x, y, tol) for x, y in zip(a, b))
+    return abs(a - b) <= tol
+
+
+def pack_instances(path):
+    """Instances of a Meadow pack (format 1), read with the layout of format.h."""
+    data = open(path, "rb").read()
+    magic, version, kind, hsize, req, opt, toc_off, toc_count = struct.unpack_from("<8sIHHIIQI", data, 0)
+    assert magic == b"MEADOWPK" and version == 1
+    for i in range(toc_count):
+        e = toc_off + 64 * i
+        ckind, codec, flags, off, stored, raw, count, stride = struct.unpack_from("<IHHQQQQI", data, e)
+        if ckind == int.from_bytes(b"INST", "little"):
+            return [struct.unpack_from("<II12f6f4f", data, off + 96 * k) for k in range(count)]
+    return []
+
+
+def cook(scene_json, out):
+    r = subprocess.run([os.path.join(BIN, "meadow-cook"), scene_json, "-o", out, "-q"], stderr=subprocess.PIPE, text=True)
+    check(r.returncode == 0, "cooked %s (%s)" % (scene_json, r.stderr.strip()))
+
+
+def export_reproduces_committed():
+    committed = os.path.join(SRC, "assets_src", "countryside")
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "countryside")
+        blender(os.path.join(SRC, "assets_src", "countryside.blend"), "--python", os.path.join(SRC, "blender", "export.py"),
+                "--", "--out", out)
+        a = json.load(open(os.path.join(committed, "scene.json")))
+        b = json.load(open(os.path.join(out, "scene.json")))
+        check(len(a["groups"]["trees"]["instances"]) == len(b["groups"]["trees"]["instances"]) >= 150,
+              "same tree instances (%d)" % len(b["groups"]["trees"]["instances"]))
+        check(all(close(x["position"], y["position"]) and x["prototype"] == y["prototype"]
+                  for x, y in zip(a["groups"]["trees"]["instances"], b["groups"]["trees"]["instances"])),
+              "tree positions and kinds match")
+        check([p["name"] for p in a["groups"]["trees"]["prototypes"]] == [p["name"] for p in b["groups"]["trees"]["prototypes"]],
+              "same prototypes")
+        check([(l["name"], l["type"]) for l in a["lights"]] == [(l["name"], l["type"]) for l in b["lights"]]
+              and len(a["lights"]) == 5, "same lights: a sun and four points")
+        check(all(close(x["position"], y["position"]) and close(x["target"], y["target"])
+                  for x, y in zip(a["tour"]["waypoints"], b["tour"]["waypoints"])) and len(b["tour"]["waypoints"]) == 10,
+              "the ten waypoints")
+        check(len(a["groups"]["balloon"]["path"]["samples"]) == len(b["groups"]["balloon"]["path"]["samples"]),
+              "same balloon path samples")
+        for name in ("static.obj", "trees.obj", "balloon.obj"):
+            ta, loa, hia = obj_stats(os.path.join(committed, name))
+            tb, lob, hib = obj_stats(os.path.join(out, name))
+            check(ta == tb and close(loa, lob) and close(hia, hib), "%s: %d triangles, same bounds" % (name, tb))
+
+
+def broken_conventions():
+    cases = {
+        "tree_without_prototype": "tree 'Tree.bad' instances collection 'Loose', which is not a prototype",
+        "tour_without_waypoints": "collection 'Tour' has no waypoints",
+        "area_light": "light 'AreaLamp' is of type AREA",
+        "no_lights_collection": "the scene has no collection 'Lights'",
+    }
+    with tempfile.TemporaryDirectory() as tmp:
+        for case, message in cases.items():
+            blend = os.path.join(tmp, case + ".blend")
+            blender("--factory-startup", "--python", os.path.join(SRC, "tests", "blender", "make_scene.py"), "--", case, blend)
+            r = blender(blend, "--python", os.path.join(SRC, "blender", "export.py"), "--", "--out",
+                        os.path.join(tmp, case), expect=None)
+            check(r.returncode == 1 and message in r.stderr, "%s: exit 1 with \"%s\" (got %d: %s)" %
+                  (case, message, r.returncode, r.stderr.strip().splitlines()[-1:] if r.stderr.strip() else ""))
+        blend = os.path.join(tmp, "valid.blend")
+        blender("--factory-startup", "--python", os.path.join(SRC, "tests", "blender", "make_scene.py"), "--", "valid", blend)
+        blender(blend, "--python", os.path.join(SRC, "blender", "export.py"), "--", "--out", os.path.join(tmp, "valid"))
+        check(os.path.isfile(os.path.join(tmp, "valid", "scene.json")), "a valid scene exports")
+
+
+def moved_tree():
+    with tempfile.TemporaryDirectory() as tmp:
+        for case in ("valid", "moved_tree"):
+            blend = os.path.join(tmp, case + ".blend")
+            blender("--factory-startup", "--python", os.path.join(SRC, "tests", "blender", "make_scene.py"), "--", case, blend)
+            for fmt in ("obj", "glb"):
+                out = os.path.join(tmp, case + "_" + fmt)
+                blender(blend, "--python", os.path.join(SRC, "blender", "export.py"), "--", "--out", out, "--format", fmt)
+                cook(os.path.join(out, "scene.json"), os.path.join(tmp, case + "_" + fmt + "_packs"))
+        a = json.load(open(os.path.join(tmp, "valid_obj", "scene.json")))["groups"]["trees"]["instances"]
+        b = json.load(open(os.path.join(tmp, "moved_tree_obj", "scene.json")))["groups"]["trees"]["instances"]
+        check(close(b[1]["position"][0] - a[1]["position"][0], 5.0) and close(a[0]["position"], b[0]["position"]),
+              "the moved tree moved 5 m in scene.json, the others did not")
+        for fmt in ("obj", "glb"):
+            pa = pack_instances(os.path.join(tmp, "valid_" + fmt + "_packs", "trees.mpk"))
+            pb = pack_instances(os.path.join(tmp, "moved_tree_" + fmt + "_packs", "trees.mpk"))
+            # transform row 0, column 3: the x translation
+            check(len(pa) == len(pb) == 3 and close(pb[1][2 + 3] - pa[1][2 + 3], 5.0) and close(pb[0][2 + 3], pa[0][2 + 3]),
+                  "%s route: the moved tree moved 5 m in trees.mpk" % fmt)
+        # Both routes cook the same scene.
+        po = pack_instances(os.path.join(tmp, "valid_obj_packs", "trees.mpk"))
+        pg = pack_instances(os.path.join(tmp, "valid_glb_packs", "trees.mpk"))
+        check(all(close(x[2:14], y[2:14]) for x, y in zip(po, pg)), "OBJ and GLB routes give the same instances")
+
+
+def author_deterministic():
+    with tempfile.TemporaryDirectory() as tmp:
+        stats = []
+        for run in ("a", "b"):
+            blend = os.path.join(tmp, run, "countryside.blend")
+            blender("--factory-startup", "--python", os.path.join(SRC, "blender", "author_countryside.py"), "--",
+                    "--out", blend, "--no-render")
+            r = blender(blend, "--python", os.path.join(SRC, "tests", "blender", "scene_stats.py"))
+            line = [l for l in r.stdout.splitlines() if l.startswith("STATS ")][0]
+            stats.append(json.loads(line[6:]))
+        check(stats[0] == stats[1], "two runs give the same %d objects, triangle counts and bounds" % len(stats[0]))
+        trees = [o for o in stats[0] if o.get("instances")]
+        check(len(trees) >= 150 and len({o["instances"] for o in trees}) >= 3, "at least 150 trees of three kinds")
+
+
+globals()[TEST]()
