@@ -180,7 +180,7 @@ def fabric(size=512, seed=15):
     return _rgba(palette[stripes] * (0.9 + 0.15 * n[..., None]))
 
 
-def glass(size=64, seed=16):
+def glass(size=512, seed=16):
     n = _noise(size, 4, seed)
     return _rgba(_mix(np.array([0.35, 0.50, 0.62]), np.array([0.55, 0.70, 0.80]), n))
 

@@ -12,7 +12,15 @@ if [[ ${#models[@]} -eq 0 ]]; then
   models=(/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb
           /usr/share/assimp/models/OBJ/spider.obj
           /usr/share/assimp/models/OBJ/WusonOBJ.obj)
-  [[ -f build_assets/countryside.glb ]] && models+=(build_assets/countryside.glb)
+  # The default scene: its GLB export (the same geometry gltfpack can read), and the whole
+  # scene.json for the full-cook / re-cook ratio.
+  if command -v blender >/dev/null && [[ -f assets_src/countryside.blend ]]; then
+    glb=build/bench/countryside_glb
+    rm -rf "$glb"
+    blender -b assets_src/countryside.blend --python blender/export.py -- --out "$glb" --format glb >/dev/null 2>&1
+    models+=("$glb/static.glb" "$glb/trees.glb")
+  fi
+  [[ -f assets_src/countryside/scene.json ]] && models+=(assets_src/countryside/scene.json)
 fi
 echo "== meadow-cook --jobs 1 (as gltfpack: one thread)"
 build/release/bin/cook_bench --runs 5 --jobs 1 "${models[@]}"

@@ -14,6 +14,8 @@
 #include <filesystem>
 #include <fstream>
 #include <meshoptimizer.h>
+#include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -35,18 +37,29 @@ double seconds_of(const std::function<bool()>& f, bool& ok) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-// Bytes of a GLB's binary chunk: everything gltfpack stores besides its JSON.
-uint64_t glb_bin_bytes(const fs::path& p) {
+// Geometry bytes of a GLB that gltfpack wrote: every buffer view except images, counting a
+// meshopt-compressed view by its compressed size.
+uint64_t glb_geometry_bytes(const fs::path& p) {
   std::ifstream f(p, std::ios::binary);
   std::vector<uint8_t> b((std::istreambuf_iterator<char>(f)), {});
   if (b.size() < 20) return 0;
   uint32_t json_len;
   std::memcpy(&json_len, &b[12], 4);
-  const size_t bin = 20 + json_len;
-  if (bin + 8 > b.size()) return 0;
-  uint32_t bin_len;
-  std::memcpy(&bin_len, &b[bin], 4);
-  return bin_len;
+  const auto j = nlohmann::json::parse(b.begin() + 20, b.begin() + 20 + json_len);
+  std::set<size_t> image_views;
+  for (const auto& img : j.value("images", nlohmann::json::array()))
+    if (img.contains("bufferView")) image_views.insert(img["bufferView"].get<size_t>());
+  uint64_t total = 0;
+  const auto views = j.value("bufferViews", nlohmann::json::array());
+  for (size_t i = 0; i < views.size(); ++i) {
+    if (image_views.count(i)) continue;
+    const auto& v = views[i];
+    if (v.contains("extensions") && v["extensions"].contains("EXT_meshopt_compression"))
+      total += v["extensions"]["EXT_meshopt_compression"]["byteLength"].get<uint64_t>();
+    else
+      total += v["byteLength"].get<uint64_t>();
+  }
+  return total;
 }
 
 // Triangle-weighted ACMR over every primitive of an (uncompressed) glTF.
@@ -106,12 +119,13 @@ int main(int argc, char** argv) {
   fs::remove_all(work);
   fs::create_directories(work);
 
-  std::printf("%-28s %9s %9s %7s %8s %8s %7s %11s %11s %7s %9s\n", "model", "cook s", "gltfpack", "time", "ACMR",
-              "gltfpack", "ACMR", "geom bytes", "gltfpack", "bytes", "recook");
-  std::printf("%-28s %9s %9s %7s %8s %8s %7s %11s %11s %7s %9s\n", "", "", "-c s", "ratio", "", "", "ratio", "", "-c",
-              "ratio", "/ full");
+  std::printf("%-22s %7s %8s %8s %7s %7s %8s %7s %10s %10s %6s %7s\n", "model", "cook s", "no-tex s", "gltfpack",
+              "time", "ACMR", "gltfpack", "ACMR", "geom bytes", "gltfpack", "bytes", "recook");
+  std::printf("%-22s %7s %8s %8s %7s %7s %8s %7s %10s %10s %6s %7s\n", "", "", "", "-c s", "ratio", "", "", "ratio", "",
+              "-c", "ratio", "/ full");
   for (const fs::path& model : models) {
-    std::vector<double> ours, theirs, recooks;
+    const bool scene_json = model.extension() == ".json";
+    std::vector<double> ours, ours_geometry, theirs, recooks;
     meadow::cook::CookResult last;
     for (int r = 0; r < runs; ++r) {
       meadow::cook::CookSettings st;
@@ -130,8 +144,16 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "%s: meadow-cook failed\n", model.c_str());
         return 1;
       }
+      // gltfpack copies images as they are; meadow-cook decodes and mipmaps them. The time
+      // without that stage is the like-for-like figure.
+      double tex = 0;
+      for (const auto& p : last.packs)
+        for (const auto& [stage, sec] : p.stage_seconds)
+          if (stage == "textures" || stage == "sky") tex += sec;
+      ours_geometry.push_back(ours.back() - tex);
       st.force = false;
       recooks.push_back(seconds_of([&] { return meadow::cook::cook(st).status == meadow::cook::CookResult::Status::Ok; }, ok));
+      if (scene_json) continue;  // a whole scene: gltfpack has no equivalent
       const std::string cmd = gltfpack + " -i '" + model.string() + "' -o '" + (work / "gp.glb").string() + "' -c >/dev/null 2>&1";
       theirs.push_back(seconds_of([&] { return std::system(cmd.c_str()) == 0; }, ok));
       if (!ok) {
@@ -139,22 +161,33 @@ int main(int argc, char** argv) {
         return 1;
       }
     }
+    if (scene_json) {
+      uint64_t bytes = 0;
+      for (const auto& p : last.packs) bytes += p.bytes;
+      std::printf("%-22s %7.3f %8.3f %8s %7s %7s %8s %7s %10llu %10s %6s %7.4f\n",
+                  model.parent_path().filename().string().substr(0, 22).c_str(), median(ours), median(ours_geometry), "-",
+                  "-", "-", "-", "-", static_cast<unsigned long long>(bytes), "-", "-", median(recooks) / median(ours));
+      continue;
+    }
     // gltfpack's ACMR, read from its uncompressed output (same optimization, readable).
     const std::string plain = gltfpack + " -i '" + model.string() + "' -o '" + (work / "gp_plain.glb").string() + "' >/dev/null 2>&1";
     if (std::system(plain.c_str()) != 0) return 1;
     const double their_acmr = gltf_acmr(work / "gp_plain.glb");
-    const uint64_t their_bytes = glb_bin_bytes(work / "gp.glb");
+    const uint64_t their_bytes = glb_geometry_bytes(work / "gp.glb");
     const auto& p = last.packs.front();
     const uint64_t our_bytes = p.geometry.vertex_bytes + p.geometry.index_bytes;
     const double t_ours = median(ours), t_theirs = median(theirs);
-    std::printf("%-28s %9.3f %9.3f %7.2f %8.3f %8.3f %7.3f %11llu %11llu %7.3f %9.4f\n",
-                model.filename().string().substr(0, 28).c_str(), t_ours, t_theirs, t_ours / t_theirs,
+    std::printf("%-22s %7.3f %8.3f %8.3f %7.2f %7.3f %8.3f %7.3f %10llu %10llu %6.3f %7.4f\n",
+                model.filename().string().substr(0, 22).c_str(), t_ours, median(ours_geometry), t_theirs,
+                median(ours_geometry) / t_theirs,
                 p.geometry.acmr, their_acmr, p.geometry.acmr / their_acmr,
                 static_cast<unsigned long long>(our_bytes), static_cast<unsigned long long>(their_bytes),
                 double(our_bytes) / double(their_bytes), median(recooks) / t_ours);
   }
   std::printf("(meadow-cook with --jobs %u, overdraw threshold %.2f)\n", jobs, double(threshold));
-  std::printf("(medians of %d runs; ratios are meadow-cook / gltfpack; geometry bytes are vertex + index\n"
-              " streams; gltfpack's are its GLB binary chunk; recook is a cook with nothing changed)\n", runs);
+  std::printf("(medians of %d runs; ratios are meadow-cook / gltfpack; time ratio uses the time without the\n"
+              " texture stage, since gltfpack copies images unprocessed; geometry bytes are vertex + index\n"
+              " streams, gltfpack's its non-image buffer views as compressed; recook is a cook with nothing\n"
+              " changed, over the full cook)\n", runs);
   return 0;
 }
