@@ -253,8 +253,13 @@ void Renderer::set_pack(const std::string& key, std::unique_ptr<LoadedPack> load
   // Smallest mips first, over every texture: everything gets blurry colour at once, then sharpens.
   std::stable_sort(mip_jobs_.begin(), mip_jobs_.end(), [](const MipJob& a, const MipJob& b) { return a.bytes < b.bytes; });
 
-  g.mesh_instanced.assign(p.table<pack::Mesh>().size(), false);
-  for (const pack::Instance& in : p.table<pack::Instance>()) g.mesh_instanced[in.mesh] = true;
+  g.batches = p.table<pack::Batch>();
+  g.meshes = p.table<pack::Mesh>();
+  g.materials = p.table<pack::Material>();
+  g.instances = p.table<pack::Instance>();
+  g.textured.assign(g.materials.size(), 0.0f);
+  g.mesh_instanced.assign(g.meshes.size(), false);
+  for (const pack::Instance& in : g.instances) g.mesh_instanced[in.mesh] = true;
   g.source = std::move(loaded);
   packs_.emplace(key, std::move(g));
 }
@@ -404,9 +409,8 @@ void Renderer::draw_geometry(const FrameInput& in, const glm::mat4& view_proj) {
   const float identity[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
 
   for (auto& [key, p] : packs_) {
-    const pack::Pack& pk = p.source->pack;
-    const auto batches = pk.table<pack::Batch>();
-    const auto meshes = pk.table<pack::Mesh>();
+    const auto batches = p.batches;
+    const auto meshes = p.meshes;
     const bool balloon = p.kind == pack::PackKind::Balloon;
     float place[12];
     row_major_3x4(in.balloon_transform, place);
@@ -434,7 +438,7 @@ void Renderer::draw_geometry(const FrameInput& in, const glm::mat4& view_proj) {
       }
     }
     // Instances: culled one by one, LOD by distance.
-    for (const pack::Instance& inst : pk.table<pack::Instance>()) {
+    for (const pack::Instance& inst : p.instances) {
       const glm::vec3 lo = glm::make_vec3(inst.bounds.min), hi = glm::make_vec3(inst.bounds.max);
       if (!frustum.intersects(lo, hi)) {
         ++stats_.culled;
@@ -463,8 +467,7 @@ void Renderer::draw_geometry(const FrameInput& in, const glm::mat4& view_proj) {
   // group, batches nearest first, each batch's instances together so that they become one
   // instanced command. Near-to-far lets the depth test reject hidden fragments early.
   auto blended = [&](const Item& it) {
-    const auto mats = packs_.at(*it.pack).source->pack.table<pack::Material>();
-    return mats[it.material].alpha_mode == uint8_t(pack::AlphaMode::Blend);
+    return packs_.at(*it.pack).materials[it.material].alpha_mode == uint8_t(pack::AlphaMode::Blend);
   };
   struct GroupKey {
     const std::string* pack;
@@ -509,12 +512,12 @@ void Renderer::draw_geometry(const FrameInput& in, const glm::mat4& view_proj) {
     if (same_batch) {
       commands.back().instance_count++;
     } else {
-      const pack::Batch& b = packs_.at(*it.pack).source->pack.table<pack::Batch>()[it.batch];
+      const pack::Batch& b = packs_.at(*it.pack).batches[it.batch];
       commands.push_back({b.index_count, 1, b.first_index, GLint(b.base_vertex), GLuint(records.size())});
       groups.back().command_count++;
     }
     records.push_back(it.record);
-    stats_.triangles += packs_.at(*it.pack).source->pack.table<pack::Batch>()[it.batch].index_count / 3;
+    stats_.triangles += packs_.at(*it.pack).batches[it.batch].index_count / 3;
   }
 
   auto ensure = [](gl::Buffer& buf, GLsizeiptr& cap, GLsizeiptr need) {
@@ -539,7 +542,7 @@ void Renderer::draw_geometry(const FrameInput& in, const glm::mat4& view_proj) {
   for (const Group& g : groups) {
     const Item& it = items[g.item];
     GpuPack& p = packs_.at(*it.pack);
-    const pack::Material& mat = p.source->pack.table<pack::Material>()[it.material];
+    const pack::Material& mat = p.materials[it.material];
     const Geometry& geo = p.geometries.at(it.geometry);
     glBindVertexArray(geo.vao.id());
     glVertexArrayVertexBuffer(geo.vao.id(), 1, instances_.id(), 0, sizeof(InstanceRecord));
@@ -552,7 +555,10 @@ void Renderer::draw_geometry(const FrameInput& in, const glm::mat4& view_proj) {
       textured = 1.0f;
     }
     const GLintptr off = GLintptr(it.material) * p.material_stride;
-    glNamedBufferSubData(p.material_data.id(), off + GLintptr(offsetof(MaterialUniforms, params) + 12), 4, &textured);
+    if (p.textured[it.material] != textured) {  // changes once, when the texture's first mip arrives
+      p.textured[it.material] = textured;
+      glNamedBufferSubData(p.material_data.id(), off + GLintptr(offsetof(MaterialUniforms, params) + 12), 4, &textured);
+    }
     glBindBufferRange(GL_UNIFORM_BUFFER, MEADOW_UBO_MATERIAL, p.material_data.id(), off, sizeof(MaterialUniforms));
     glBindTextureUnit(MEADOW_TEX_BASE, tex);
     if (mat.flags & pack::kMaterialDoubleSided) glDisable(GL_CULL_FACE);

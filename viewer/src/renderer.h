@@ -7,6 +7,7 @@
 #include <array>
 #include <glm/glm.hpp>
 #include <map>
+#include <span>
 #include <memory>
 #include <string>
 #include <vector>
@@ -125,6 +126,12 @@ class Renderer {
     GLsizeiptr material_stride = 0;
     std::vector<GpuTexture> textures;
     std::vector<bool> mesh_instanced;  // a mesh some instance places (not drawn by itself)
+    // The pack's tables, looked up once (the frame loop reads them for every draw).
+    std::span<const pack::Batch> batches;
+    std::span<const pack::Mesh> meshes;
+    std::span<const pack::Material> materials;
+    std::span<const pack::Instance> instances;
+    std::vector<float> textured;  // per material: 1 once its base texture has a mip, as last uploaded
   };
   struct MipJob {
     std::string pack;

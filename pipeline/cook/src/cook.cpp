@@ -258,6 +258,26 @@ bool import_all(const std::vector<fs::path>& sources, std::vector<SourceModel>& 
 // Static-like geometry. A mesh placed by one node is baked into world space and merged per
 // material, split into square tiles on the ground plane so the viewer can cull them. A mesh
 // placed by several nodes stays one mesh in its own space, with an instance per node.
+// An instance of `mesh` placed by `m`, with the world bounds of its local box [lo, hi].
+pack::Instance place_instance(uint32_t mesh, const glm::mat4& m, const glm::vec3& lo, const glm::vec3& hi) {
+  pack::Instance in{};
+  in.mesh = mesh;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) in.transform[r * 4 + c] = m[c][r];
+  glm::vec3 blo(INFINITY), bhi(-INFINITY);
+  for (int corner = 0; corner < 8; ++corner) {
+    const glm::vec3 c((corner & 1) ? hi.x : lo.x, (corner & 2) ? hi.y : lo.y, (corner & 4) ? hi.z : lo.z);
+    const glm::vec3 w = glm::vec3(m * glm::vec4(c, 1.0f));
+    blo = glm::min(blo, w);
+    bhi = glm::max(bhi, w);
+  }
+  for (int c = 0; c < 3; ++c) {
+    in.bounds.min[c] = blo[c];
+    in.bounds.max[c] = bhi[c];
+  }
+  return in;
+}
+
 ProcessOptions process_options(const CookSettings& st) {
   ProcessOptions o;
   o.overdraw_threshold = st.overdraw_threshold;
@@ -384,25 +404,7 @@ void build_merged(const std::vector<SourceModel>& models, float tile, const Cook
         lo = glm::min(lo, v.position);
         hi = glm::max(hi, v.position);
       }
-    for (const SourceNode* node : sh.nodes) {
-      pack::Instance in{};
-      in.mesh = mesh;
-      const glm::mat4& m = node->transform;
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 4; ++c) in.transform[r * 4 + c] = m[c][r];
-      glm::vec3 blo(INFINITY), bhi(-INFINITY);
-      for (int corner = 0; corner < 8; ++corner) {
-        glm::vec3 c((corner & 1) ? hi.x : lo.x, (corner & 2) ? hi.y : lo.y, (corner & 4) ? hi.z : lo.z);
-        glm::vec3 w = glm::vec3(m * glm::vec4(c, 1.0f));
-        blo = glm::min(blo, w);
-        bhi = glm::max(bhi, w);
-      }
-      for (int c = 0; c < 3; ++c) {
-        in.bounds.min[c] = blo[c];
-        in.bounds.max[c] = bhi[c];
-      }
-      instances.push_back(in);
-    }
+    for (const SourceNode* node : sh.nodes) instances.push_back(place_instance(mesh, node->transform, lo, hi));
     add_groups(pieces, mesh, sh.material, sh.nodes.size());
   }
   // Counted here, over every piece: pieces left empty are not added as groups.
@@ -577,24 +579,9 @@ Built build_trees(const SceneDesc& scene, const CookSettings& st) {
         }
     std::vector<pack::Instance> rows;
     for (const TreeInstanceDesc& t : scene.trees) {
-      pack::Instance in{};
-      in.mesh = t.prototype;
       const glm::mat4 m = glm::translate(glm::mat4(1.0f), t.position) * glm::mat4_cast(t.rotation) *
                           glm::scale(glm::mat4(1.0f), t.scale);
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 4; ++c) in.transform[r * 4 + c] = m[c][r];
-      glm::vec3 blo(INFINITY), bhi(-INFINITY);
-      for (int corner = 0; corner < 8; ++corner) {
-        glm::vec3 c((corner & 1) ? hi[t.prototype].x : lo[t.prototype].x, (corner & 2) ? hi[t.prototype].y : lo[t.prototype].y,
-                    (corner & 4) ? hi[t.prototype].z : lo[t.prototype].z);
-        glm::vec3 w = glm::vec3(m * glm::vec4(c, 1.0f));
-        blo = glm::min(blo, w);
-        bhi = glm::max(bhi, w);
-      }
-      for (int c = 0; c < 3; ++c) {
-        in.bounds.min[c] = blo[c];
-        in.bounds.max[c] = bhi[c];
-      }
+      pack::Instance in = place_instance(t.prototype, m, lo[t.prototype], hi[t.prototype]);
       in.params[0] = t.wind_phase ? *t.wind_phase : wind_phase_of(t.position);
       in.params[1] = 1.0f;
       rows.push_back(in);

@@ -809,15 +809,18 @@ Status Pack::decode(uint32_t chunk, std::span<uint8_t> out) const {
 
   if (e.kind == uint32_t(ChunkKind::Indices)) {
     const uint64_t vertices = toc_[e.param0].count;
-    for (uint64_t k = 0; k < e.count; ++k) {
-      uint32_t idx;
+    auto index_at = [&](uint64_t k) {
       if (e.stride == 2) {
         uint16_t v;
         std::memcpy(&v, out.data() + 2 * k, 2);
-        idx = v;
-      } else {
-        std::memcpy(&idx, out.data() + 4 * k, 4);
+        return uint32_t(v);
       }
+      uint32_t v;
+      std::memcpy(&v, out.data() + 4 * k, 4);
+      return v;
+    };
+    for (uint64_t k = 0; k < e.count; ++k) {
+      const uint32_t idx = index_at(k);
       if (idx >= vertices)
         return Error{ErrorKind::IndexOutOfRange,
                      "index " + std::to_string(k) + " is " + std::to_string(idx) +
@@ -831,14 +834,7 @@ Status Pack::decode(uint32_t chunk, std::span<uint8_t> out) const {
       const Batch& b = batches[r];
       if (b.index_chunk != chunk) continue;
       for (uint64_t k = b.first_index; k < uint64_t(b.first_index) + b.index_count; ++k) {
-        uint32_t idx;
-        if (e.stride == 2) {
-          uint16_t v;
-          std::memcpy(&v, out.data() + 2 * k, 2);
-          idx = v;
-        } else {
-          std::memcpy(&idx, out.data() + 4 * k, 4);
-        }
+        const uint32_t idx = index_at(k);
         if (uint64_t(idx) + b.base_vertex >= vertices)
           return Error{ErrorKind::IndexOutOfRange,
                        "batch " + std::to_string(r) + " index " + std::to_string(k) + " is " +
