@@ -30,16 +30,17 @@ TOUR = [
     ((15.0, 7.5, -5.0), (0.0, 2.0, 0.0)), ((27.0, 8.0, -3.5), (0.0, 2.0, 0.0)),
 ]
 
-HOUSE = (6.0, -4.0)      # centre on the ground (x, z); 8 x 6 m
-BARN = (-11.0, -10.0)    # 10 x 8 m, doors open to +x
+# Laid out around the tour: the camera flies past, never through, the buildings.
+HOUSE = (8.0, 0.5)      # centre on the ground (x, z); 8 x 6 m, door facing east
+BARN = (-16.0, -12.0)    # 10 x 8 m, doors open to +x
 LAKE = (-2.0, 17.0, 8.0)  # centre x, z and radius
-CAMPFIRE = (-14.0, 5.0)
-LAMPS = [(11.5, -6.6), (11.5, -1.4)]
+CAMPFIRE = (-17.0, 2.0)  # at the edge of the forest
+LAMPS = [(13.5, -2.1), (13.5, 3.1)]
 PATHS = [
-    [(26.0, -4.0), (18.0, -4.0), (11.0, -4.0)],                      # from the east to the door
-    [(10.0, -4.0), (4.0, 1.5), (-4.0, 4.0), (-11.0, 4.5), (-14.0, 5.0)],  # to the campfire
-    [(2.0, 0.0), (-4.0, -5.0), (-5.5, -10.0)],                        # to the barn doors
-    [(-4.0, 4.0), (-3.0, 9.0)],                                       # down to the lake
+    [(26.0, 0.5), (18.0, 0.5), (12.6, 0.5)],                        # from the east to the door
+    [(12.4, 0.5), (5.0, 5.0), (-4.0, 4.0), (-11.0, 4.0), (-17.0, 2.0)],  # to the campfire
+    [(3.0, 4.6), (-5.0, -6.0), (-10.5, -12.0)],                        # to the barn doors
+    [(-4.0, 4.0), (-3.0, 9.0)],                                        # down to the lake
 ]
 TERRAIN = 100.0  # metres, centred on the origin
 
@@ -344,6 +345,14 @@ def barn(mats):
     d.box((bx + 6.3, y0 + 2.0, bz + 2.6), (2.8, 4.0, 0.12), rot_y=math.radians(20))
     d.box((bx - 2.0, y0 + 0.6, bz + 2.0), (1.2, 1.2, 1.2), tile=1.2)  # hay crate inside
     d.make("BarnDoors", mats["wood"], coll("Static"))
+    # The barn lamp: a lantern hanging from the ridge, where the BarnLamp light is.
+    lantern = Builder()
+    lantern.cylinder((bx, y0 + 3.5, bz), 0.02, 4.6, segments=4)  # its chain
+    lantern.box((bx, y0 + 3.55, bz), (0.3, 0.08, 0.3), tile=0.5)
+    lantern.make("BarnLanternFrame", mats["iron"], coll("Static"))
+    glow = Builder()
+    glow.box((bx, y0 + 3.3, bz), (0.22, 0.4, 0.22), tile=0.5)
+    glow.make("BarnLantern", mats["lampglass"], coll("Static"))
 
 
 def props(mats, rng):
@@ -478,7 +487,7 @@ def forest(protos, rng):
             continue
         # Keep the tour's line of flight free.
         if min(seg_dist(x, z, (TOUR[i][0][0], TOUR[i][0][2]), (TOUR[i + 1][0][0], TOUR[i + 1][0][2]))
-               for i in range(len(TOUR) - 1)) < 4.0:
+               for i in range(len(TOUR) - 1)) < 6.0:
             continue
         kind = kinds[0] if x < -25 and z < -25 and rng.random() < 0.6 else kinds[rng.randrange(3)]
         e = bpy.data.objects.new("Tree.%03d" % placed, None)
@@ -551,7 +560,7 @@ def lights():
     coll("Lights").objects.link(o)
     points = [
         ("Campfire", (CAMPFIRE[0], height(*CAMPFIRE) + 0.7, CAMPFIRE[1]), (1.0, 0.42, 0.10), 450, 12),
-        ("BarnLamp", (BARN[0], height(*BARN) + 3.2, BARN[1]), (1.0, 0.78, 0.40), 380, 11),
+        ("BarnLamp", (BARN[0], height(*BARN) - 0.2 + 3.3, BARN[1]), (1.0, 0.78, 0.40), 380, 11),
         ("StreetLampNorth", (LAMPS[0][0], height(*LAMPS[0]) + 3.4, LAMPS[0][1]), (0.55, 0.75, 1.0), 320, 10),
         ("StreetLampSouth", (LAMPS[1][0], height(*LAMPS[1]) + 3.4, LAMPS[1][1]), (0.70, 1.0, 0.55), 320, 10),
     ]
