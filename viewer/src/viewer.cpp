@@ -262,7 +262,9 @@ int run_viewer(const ViewerSettings& st) {
   TourPlayer tour;
   InputState input;
   float sim_time = st.start_time;
-  const std::optional<float> fixed_dt = st.fixed_dt ? st.fixed_dt : (st.headless ? std::optional<float>(1.0f / 60.0f) : std::nullopt);
+  // Headless runs advance a fixed 1/60 s per frame unless told otherwise; windows use real time.
+  const bool use_fixed_dt = st.fixed_dt.has_value() || st.headless;
+  const float fixed_step = st.fixed_dt.value_or(1.0f / 60.0f);
   const int frame_limit = st.frames ? *st.frames : (st.headless ? 1 : 0);
 
   std::vector<double> cpu_ms, gpu_geometry, gpu_sky, gpu_overlay;
@@ -299,7 +301,7 @@ int run_viewer(const ViewerSettings& st) {
     const auto frame_start = Clock::now();
     const float real_dt = std::chrono::duration<float>(frame_start - last_frame).count();
     last_frame = frame_start;
-    const float dt = fixed_dt ? *fixed_dt : std::min(real_dt, 0.1f);
+    const float dt = use_fixed_dt ? fixed_step : std::min(real_dt, 0.1f);
 
     // Loads that finished.
     while (auto r = loader.poll()) {

@@ -213,7 +213,11 @@ bool scan_obj(const fs::path& path, ObjScan& scan, std::vector<fs::path>& inputs
           auto [p, ec] = std::from_chars(num.data(), num.data() + num.size(), idx);
           static const char* kWhat[3] = {"vertex", "texture coordinate", "normal"};
           if (ec != std::errc() || p != num.data() + num.size()) {
-            diags.error(file, lineno, "'" + std::string(num) + "' is not a " + kWhat[slot] + " index");
+            std::string msg(1, '\'');
+            msg += num;
+            msg += "' is not a ";
+            msg += kWhat[slot];
+            diags.error(file, lineno, msg + " index");
             ok = false;
           } else {
             int64_t resolved = idx < 0 ? counts[slot] + idx + 1 : idx;
