@@ -30,6 +30,14 @@ Ran run_cook(const std::string& args) {
   return {rc, !WIFEXITED(status) || rc >= 124, s.str()};
 }
 
+// Single-quoted for the shell (appended piecewise: GCC 12 warns falsely on "'" + string).
+std::string quoted(const std::string& s) {
+  std::string q(1, '\'');
+  q += s;
+  q += '\'';
+  return q;
+}
+
 }  // namespace
 
 TEST(MeadowCookCli, ExitCodes) {
@@ -91,11 +99,11 @@ TEST(AssimpTestModels, EachCooksOrFailsCleanly) {
   const fs::path out = test_dir() / "out";
   for (const fs::path& m : models) {
     fs::remove_all(out);
-    Ran r = run_cook("'" + m.string() + "' -o " + out.string() + " -q");
+    Ran r = run_cook(quoted(m.string()) + " -o " + out.string() + " -q");
     ASSERT_FALSE(r.crashed) << m << " crashed or hung: " << r.err;
     if (r.rc == 0) {
       ++cooked;
-      const std::string v = "'" + std::string(MEADOW_PACK_EXE) + "' validate -q " + (out / "model.mpk").string() +
+      const std::string v = quoted(MEADOW_PACK_EXE) + " validate -q " + (out / "model.mpk").string() +
                             " " + (out / "scene.mpk").string();
       EXPECT_EQ(std::system(v.c_str()), 0) << m << " cooked to packs that do not validate";
     } else {

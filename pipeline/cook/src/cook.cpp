@@ -434,7 +434,11 @@ void build_merged(const std::vector<SourceModel>& models, float tile, const Cook
 void finish(pack::PackBuilder& pack, Built& b) {
   Stage s(b.report, "validate");
   b.bytes = pack.serialize();
-  auto check = pack::Pack::from_bytes(b.bytes);
+  // The writer computed every checksum a moment ago: the self-check is of structure,
+  // references and payloads, without copying the pack or hashing it again.
+  pack::ReadOptions options;
+  options.verify_checksums = false;
+  auto check = pack::Pack::view(b.bytes, options);
   if (!check) {
     // The cooker produced a pack its own reader refuses: a bug, reported as one.
     b.diags.error(b.report.file, 0, "internal error: the cooked pack does not validate: " + check.error().describe());

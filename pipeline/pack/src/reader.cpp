@@ -758,6 +758,12 @@ Result<Pack> Pack::from_bytes(std::vector<uint8_t> bytes, const ReadOptions& opt
   return validate(std::move(pack), options);
 }
 
+Result<Pack> Pack::view(std::span<const uint8_t> bytes, const ReadOptions& options) {
+  Pack pack;
+  pack.bytes_ = bytes;
+  return validate(std::move(pack), options);
+}
+
 std::span<const uint8_t> Pack::stored(uint32_t chunk) const {
   const ChunkEntry& e = toc_[chunk];
   return bytes_.subspan(e.offset, e.stored_size);

@@ -29,6 +29,8 @@ class Pack {
   static Result<Pack> open(const std::filesystem::path& path, const ReadOptions& options = {});
   // Validates a pack held in memory; the Pack keeps the bytes.
   static Result<Pack> from_bytes(std::vector<uint8_t> bytes, const ReadOptions& options = {});
+  // Validates bytes the caller keeps alive for as long as the returned Pack is used.
+  static Result<Pack> view(std::span<const uint8_t> bytes, const ReadOptions& options = {});
 
   Pack(Pack&&) noexcept;
   Pack& operator=(Pack&&) noexcept;
