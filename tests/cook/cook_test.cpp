@@ -327,3 +327,17 @@ TEST(ModelCook, NoCompressStoresRawChunks) {
   pack::Pack model = open_pack(d / "out/model.mpk");
   for (const auto& e : model.chunks()) EXPECT_EQ(e.codec, uint16_t(pack::Codec::Raw));
 }
+
+TEST(ModelCook, AModelIsOneTileEvenAcrossTheOrigin) {
+  // A quad whose two triangles lie either side of x = 0 and z = 0: one tile, four vertices.
+  fs::path d = test_dir();
+  fs::remove_all(d);
+  write_text(d / "quad.obj",
+             "v -1 0 -1\nv 1 0 -1\nv 1 0 1\nv -1 0 1\nvn 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+             "f 1/1/1 3/3/1 2/2/1\nf 1/1/1 4/4/1 3/3/1\n");
+  CookResult r = cook_dir(d / "quad.obj", d / "out");
+  ASSERT_EQ(r.status, CookResult::Status::Ok) << diags_text(r);
+  EXPECT_EQ(r.packs[0].geometry.vertices, 4u);
+  EXPECT_EQ(r.packs[0].geometry.batches, 1u);
+  EXPECT_DOUBLE_EQ(r.packs[0].geometry.acmr, 2.0);
+}

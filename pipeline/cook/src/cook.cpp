@@ -336,8 +336,10 @@ void build_merged(const std::vector<SourceModel>& models, float tile, const Cook
         for (size_t t = 0; t + 2 < tri.indices.size(); t += 3) {
           glm::vec3 c = (tri.vertices[tri.indices[t]].position + tri.vertices[tri.indices[t + 1]].position +
                          tri.vertices[tri.indices[t + 2]].position) / 3.0f;
-          const int tx = int(std::clamp(std::floor(c.x / tile), -1e6f, 1e6f));
-          const int tz = int(std::clamp(std::floor(c.z / tile), -1e6f, 1e6f));
+          // One tile (a model, the balloon) must not be cut at the origin by floor(-x / huge) == -1.
+          const bool single = !(tile < 1e30f);
+          const int tx = single ? 0 : int(std::clamp(std::floor(c.x / tile), -1e6f, 1e6f));
+          const int tz = single ? 0 : int(std::clamp(std::floor(c.z / tile), -1e6f, 1e6f));
           Triangles& dst = buckets[{tx, tz, mat}];
           if (!tri.has_normals) dst.has_normals = false;
           for (int k = 0; k < 3; ++k) {
