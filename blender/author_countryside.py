@@ -187,6 +187,24 @@ class Builder:
             u0, u1 = s / segments, (s + 1) / segments
             self.quad(p1, p0, q0, q1, ((u1, 0), (u0, 0), (u0, h / tile), (u1, h / tile)))
 
+    def gables(self, cx, cz, half_x, half_z, y_eave, y_ridge, uv_h):
+        """The triangles under a ridge along x, at both ends, wound to face outwards."""
+        for sx in (-half_x, half_x):
+            a, b = (cx + sx, y_eave, cz - half_z), (cx + sx, y_eave, cz + half_z)
+            if sx > 0:
+                a, b = b, a
+            self.tri(a, b, (cx + sx, y_ridge, cz), ((0, 0), (half_z, 0), (half_z / 2, uv_h)))
+
+    def pitched_roof(self, cx, cz, half_x, half_z, y_eave, y_ridge, uv_h):
+        """Two slopes meeting at a ridge along x, wound to face up and out."""
+        for side in (-1, 1):
+            q = [(cx - half_x, y_eave, cz + side * half_z), (cx + half_x, y_eave, cz + side * half_z),
+                 (cx + half_x, y_ridge, cz), (cx - half_x, y_ridge, cz)]
+            uv = [(0, 0), (half_x, 0), (half_x, uv_h), (0, uv_h)]
+            if side < 0:
+                q, uv = q[::-1], uv[::-1]
+            self.quad(*q, uv)
+
     def card(self, center, width, height_, yaw, tilt=0.0):
         """A vertical (or tilted) textured card, for foliage and grass."""
         cx, cy, cz = center
@@ -285,21 +303,10 @@ def house(mats):
     y0 = height(hx, hz) - 0.2
     walls = Builder()
     walls.box((hx, y0 + 1.5, hz), (8, 5.4, 6))  # reaches 1.2 m into the ground: no gap on slopes
-    # Gables: the triangles under the roof at each end.
-    for sx in (-4, 4):  # wound to face outwards
-        a, b = (hx + sx, y0 + 4.2, hz - 3), (hx + sx, y0 + 4.2, hz + 3)
-        if sx > 0:
-            a, b = b, a
-        walls.tri(a, b, (hx + sx, y0 + 6.4, hz), ((0, 0), (3, 0), (1.5, 1.1)))
+    walls.gables(hx, hz, 4, 3, y0 + 4.2, y0 + 6.4, 1.1)
     walls.make("House", mats["plaster"], coll("Static"))
     roof = Builder()
-    for side in (-1, 1):
-        q = [(hx - 4.5, y0 + 4.0, hz + side * 3.5), (hx + 4.5, y0 + 4.0, hz + side * 3.5),
-             (hx + 4.5, y0 + 6.5, hz), (hx - 4.5, y0 + 6.5, hz)]
-        uv = [(0, 0), (4.5, 0), (4.5, 2.1), (0, 2.1)]
-        if side < 0:  # wound to face up and out
-            q, uv = q[::-1], uv[::-1]
-        roof.quad(*q, uv)
+    roof.pitched_roof(hx, hz, 4.5, 3.5, y0 + 4.0, y0 + 6.5, 2.1)
     roof.make("HouseRoof", mats["roof"], coll("Static"))
     trim = Builder()
     trim.box((hx + 4.03, y0 + 1.25, hz), (0.08, 2.3, 1.1), tile=1.0)          # the door, facing east
@@ -325,20 +332,10 @@ def barn(mats):
     w.box((bx + 4.9, y0 + 1.85, bz - 2.9), (0.2, 6.7, 2.2))  # the front, either side of the doors
     w.box((bx + 4.9, y0 + 1.85, bz + 2.9), (0.2, 6.7, 2.2))
     w.box((bx + 4.9, y0 + 4.6, bz), (0.2, 1.2, 3.6))  # above the opening
-    for sx in (-5, 5):
-        a, b = (bx + sx, y0 + 5.2, bz - 4), (bx + sx, y0 + 5.2, bz + 4)
-        if sx > 0:
-            a, b = b, a
-        w.tri(a, b, (bx + sx, y0 + 8.2, bz), ((0, 0), (4, 0), (2, 1.5)))
+    w.gables(bx, bz, 5, 4, y0 + 5.2, y0 + 8.2, 1.5)
     w.make("Barn", mats["planks"], coll("Static"))
     r = Builder()
-    for side in (-1, 1):
-        q = [(bx - 5.4, y0 + 4.9, bz + side * 4.6), (bx + 5.4, y0 + 4.9, bz + side * 4.6),
-             (bx + 5.4, y0 + 8.3, bz), (bx - 5.4, y0 + 8.3, bz)]
-        uv = [(0, 0), (5.4, 0), (5.4, 2.8), (0, 2.8)]
-        if side < 0:
-            q, uv = q[::-1], uv[::-1]
-        r.quad(*q, uv)
+    r.pitched_roof(bx, bz, 5.4, 4.6, y0 + 4.9, y0 + 8.3, 2.8)
     r.make("BarnRoof", mats["roof"], coll("Static"))
     d = Builder()  # the big doors, swung open
     d.box((bx + 6.3, y0 + 2.0, bz - 2.6), (2.8, 4.0, 0.12), rot_y=math.radians(-20))

@@ -97,6 +97,14 @@ const char* kSize = " --size 320x180 ";
 // From the grassy corner of the terrain towards the house, the trees and the dirt beyond.
 const char* kCamera = " --camera 30,6,-30:0,1,0 ";
 
+// The small scene from kCamera, two frames, after pressing `press`, written to `png`.
+Image shot_after(const std::string& press, const fs::path& png) {
+  Ran r = view(cooked_scene().string() + " --headless --frames 2" + kSize + kCamera + "--press \"" + press +
+               "\" --screenshot " + png.string());
+  EXPECT_EQ(r.rc, 0) << r.err;
+  return load_png(png);
+}
+
 }  // namespace
 
 TEST(HeadlessView, RendersTheSceneWithSkyTerrainAndTreesWhereTheCameraExpectsThem) {
@@ -176,13 +184,7 @@ TEST(HeadlessView, DrawCallsDoNotGrowWithTheNumberOfTrees) {
 TEST(HeadlessView, RenderModesChangeTheImageAndSolidRestoresIt) {
   const fs::path d = test_dir();
   fs::create_directories(d);
-  auto shot = [&](const std::string& press, const std::string& name) {
-    const fs::path p = d / name;
-    Ran r = view(cooked_scene().string() + " --headless --frames 2" + kSize + kCamera + "--press \"" + press +
-                 "\" --screenshot " + p.string());
-    EXPECT_EQ(r.rc, 0) << r.err;
-    return load_png(p);
-  };
+  auto shot = [&](const std::string& press, const std::string& name) { return shot_after(press, d / name); };
   const Image solid = shot("3", "solid.png"), wire = shot("1", "wire.png"), points = shot("2", "points.png"),
               back = shot("1 3", "back.png");
   EXPECT_GT(mean_abs_diff(solid, wire), 5.0);
@@ -194,13 +196,7 @@ TEST(HeadlessView, RenderModesChangeTheImageAndSolidRestoresIt) {
 TEST(HeadlessView, NightAndFogChangeTheImage) {
   const fs::path d = test_dir();
   fs::create_directories(d);
-  auto shot = [&](const std::string& press, const std::string& name) {
-    const fs::path p = d / name;
-    Ran r = view(cooked_scene().string() + " --headless --frames 2" + kSize + kCamera + "--press \"" + press +
-                 "\" --screenshot " + p.string());
-    EXPECT_EQ(r.rc, 0) << r.err;
-    return load_png(p);
-  };
+  auto shot = [&](const std::string& press, const std::string& name) { return shot_after(press, d / name); };
   const Image day = shot("3", "day.png"), night = shot("N", "night.png"), fog = shot("F 7 7 7", "fog.png");
   EXPECT_LT(night.mean(0, 0, 1, 1).g, day.mean(0, 0, 1, 1).g * 0.5f) << "night is darker";
   // Fog pulls the far terrain towards the fog colour: less saturated.

@@ -27,7 +27,7 @@ namespace meadow::view {
 
 namespace {
 
-constexpr int kOk = 0, kFailed = 1, kUsage = 2, kNoContext = 3;
+constexpr int kOk = 0, kFailed = 1, kNoContext = 3;  // 2, usage, is main()'s
 
 // SIGINT and SIGTERM end the frame loop cleanly, so a headless run still writes its
 // screenshot and stats.
@@ -246,7 +246,12 @@ int run_viewer(const ViewerSettings& st) {
   loader.request(scene_file);
   std::map<std::string, FileStamp> stamps;  // loaded pack file -> what was read
   std::map<std::string, uint64_t> hashes;   // loaded pack file -> content hash
-  std::vector<std::string> pending_refs;    // named by the scene pack, not loaded yet
+  std::vector<std::string> pending_refs;    // requested from the loader, not arrived yet
+  auto request = [&](const std::string& name) {  // queues a pack of the scene's folder once
+    if (std::find(pending_refs.begin(), pending_refs.end(), name) != pending_refs.end()) return;
+    pending_refs.push_back(name);
+    loader.request(dir / name);
+  };
   SceneInfo scene;
   bool have_scene = false;
   bool failed = false;
@@ -309,6 +314,7 @@ int run_viewer(const ViewerSettings& st) {
       if (!r->pack) {
         std::fprintf(stderr, "%s: error: %s\n", r->path.c_str(), r->error.c_str());
         stamps[name] = r->stamp;  // do not retry until the file changes
+        std::erase(pending_refs, name);  // so that a corrected pack is requested again
         failed = true;
         continue;
       }
@@ -343,11 +349,7 @@ int run_viewer(const ViewerSettings& st) {
         // Request every named pack that is missing or differs from what is loaded.
         for (const auto& [file, hash] : scene.refs) {
           auto it = hashes.find(file);
-          if ((it == hashes.end() || it->second != hash) &&
-              std::find(pending_refs.begin(), pending_refs.end(), file) == pending_refs.end()) {
-            pending_refs.push_back(file);
-            loader.request(dir / file);
-          }
+          if (it == hashes.end() || it->second != hash) request(file);
         }
       }
       renderer.set_pack(name, std::move(r->pack));
@@ -358,10 +360,9 @@ int run_viewer(const ViewerSettings& st) {
       last_poll = Clock::now();
       for (auto& [name, stamp] : stamps) {
         FileStamp now = FileStamp::of(dir / name);
-        if (now.exists && !(now == stamp) && std::find(pending_refs.begin(), pending_refs.end(), name) == pending_refs.end()) {
+        if (now.exists && !(now == stamp)) {
           stamp = now;
-          pending_refs.push_back(name);
-          loader.request(dir / name);
+          request(name);
         }
       }
     }
@@ -406,8 +407,7 @@ int run_viewer(const ViewerSettings& st) {
       }
     sun_dir = glm::vec3(glm::rotate(glm::mat4(1.0f), glm::radians(state.sun_angle_degrees), glm::vec3(0, 1, 0)) *
                         glm::vec4(sun_dir, 0.0f));
-    const bool have_sky = scene.sky.day_cubemap != 0 || scene.sky.night_cubemap != 0 || have_scene;
-    const glm::vec3 day_ambient = have_sky && have_scene ? glm::make_vec3(scene.sky.day_ambient) : glm::vec3(0.32f, 0.36f, 0.42f);
+    const glm::vec3 day_ambient = have_scene ? glm::make_vec3(scene.sky.day_ambient) : glm::vec3(0.32f, 0.36f, 0.42f);
     const glm::vec3 night_ambient = have_scene ? glm::make_vec3(scene.sky.night_ambient) : glm::vec3(0.03f, 0.04f, 0.08f);
     if (state.night) {
       // The moon: dim, cool, from the other side of the sky.
