@@ -10,6 +10,8 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 add_library(meadow_cook STATIC
   src/cook.cpp
   src/diagnostics.cpp
+  src/file_io.cpp
+  src/huge_pages.cpp
   src/geometry.cpp
   src/import_gltf.cpp
   src/import_obj.cpp

@@ -3,7 +3,7 @@
 // a ratio to gltfpack's, and the time of a re-cook with nothing changed as a ratio to the
 // full cook. Figures, not assertions: the machine is shared and noisy.
 //
-//   cook_bench [--runs N] [--jobs N] [--overdraw-threshold T] [--gltfpack PATH] MODEL...
+//   cook_bench [--runs N] [--jobs N] [--overdraw-threshold T] [--gltfpack PATH] [--meadow-cook PATH] MODEL...
 #include <sys/wait.h>
 #include <tiny_gltf.h>
 
@@ -19,7 +19,6 @@
 #include <string>
 #include <vector>
 
-#include "meadow/cook/cook.h"
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
@@ -102,6 +101,8 @@ int main(int argc, char** argv) {
   unsigned jobs = 1;
   float threshold = 1.05f;
   std::string gltfpack = "gltfpack";
+  // By default the meadow-cook built beside this benchmark.
+  std::string meadow_cook = (fs::read_symlink("/proc/self/exe").parent_path() / "meadow-cook").string();
   std::vector<fs::path> models;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
@@ -109,53 +110,57 @@ int main(int argc, char** argv) {
     else if (a == "--jobs" && i + 1 < argc) jobs = unsigned(std::max(1, std::atoi(argv[++i])));
     else if (a == "--overdraw-threshold" && i + 1 < argc) threshold = float(std::atof(argv[++i]));
     else if (a == "--gltfpack" && i + 1 < argc) gltfpack = argv[++i];
+    else if (a == "--meadow-cook" && i + 1 < argc) meadow_cook = argv[++i];
     else models.emplace_back(a);
   }
   if (models.empty()) {
-    std::fprintf(stderr, "usage: cook_bench [--runs N] [--gltfpack PATH] MODEL...\n");
+    std::fprintf(stderr, "usage: cook_bench [--runs N] [--jobs N] [--overdraw-threshold T] [--gltfpack PATH] [--meadow-cook PATH] MODEL...\n");
     return 2;
   }
   const fs::path work = fs::temp_directory_path() / "meadow_cook_bench";
   fs::remove_all(work);
   fs::create_directories(work);
 
-  std::printf("%-22s %7s %8s %8s %7s %7s %8s %7s %10s %10s %6s %7s\n", "model", "cook s", "no-tex s", "gltfpack",
-              "time", "ACMR", "gltfpack", "ACMR", "geom bytes", "gltfpack", "bytes", "recook");
-  std::printf("%-22s %7s %8s %8s %7s %7s %8s %7s %10s %10s %6s %7s\n", "", "", "", "-c s", "ratio", "", "", "ratio", "",
-              "-c", "ratio", "/ full");
+  std::printf("%-20s %6s %8s %8s %8s %6s %6s %6s %8s %6s %10s %10s %6s %7s\n", "model", "cook s", "no-tex s",
+              "gltfpack", "gltfpack", "time", "time", "ACMR", "gltfpack", "ACMR", "geom bytes", "gltfpack", "bytes",
+              "recook");
+  std::printf("%-20s %6s %8s %8s %8s %6s %6s %6s %8s %6s %10s %10s %6s %7s\n", "", "", "", "-c s", "THP s", "ratio",
+              "/THP", "", "", "ratio", "", "-c", "ratio", "/ full");
   for (const fs::path& model : models) {
     const bool scene_json = model.extension() == ".json";
-    std::vector<double> ours, ours_geometry, theirs, recooks;
-    meadow::cook::CookResult last;
+    std::vector<double> ours, ours_geometry, theirs, theirs_huge, recooks;
+    nlohmann::json last;
+    // meadow-cook is timed as a program, as gltfpack is: start-up and its own heap included.
+    const std::string out = (work / "meadow").string();
+    const std::string base = "'" + meadow_cook + "' '" + model.string() + "' -o '" + out + "' --jobs " +
+                             std::to_string(jobs) + " --overdraw-threshold " + std::to_string(threshold) + " -q";
+    const std::string report = (work / "report.json").string();
     for (int r = 0; r < runs; ++r) {
-      meadow::cook::CookSettings st;
-      st.input = model;
-      st.out_dir = work / "meadow";
-      st.force = true;
-      st.jobs = jobs;
-      st.overdraw_threshold = threshold;
-      st.analyze_overdraw = false;  // as meadow-cook without --report
       bool ok = false;
-      ours.push_back(seconds_of([&] {
-        last = meadow::cook::cook(st);
-        return last.status == meadow::cook::CookResult::Status::Ok;
-      }, ok));
+      ours.push_back(seconds_of([&] { return std::system((base + " --force").c_str()) == 0; }, ok));
       if (!ok) {
         std::fprintf(stderr, "%s: meadow-cook failed\n", model.c_str());
         return 1;
       }
-      // gltfpack copies images as they are; meadow-cook decodes and mipmaps them. The time
-      // without that stage is the like-for-like figure.
+      recooks.push_back(seconds_of([&] { return std::system(base.c_str()) == 0; }, ok));
+      // The texture stage's share, from a report of the same cook (a report also measures
+      // overdraw, so that run is not the timed one). gltfpack copies images as they are;
+      // meadow-cook decodes and mipmaps them: the time without that stage is like for like.
+      if (std::system((base + " --force --report '" + report + "'").c_str()) != 0) return 1;
+      std::ifstream rf(report);
+      last = nlohmann::json::parse(rf);
       double tex = 0;
-      for (const auto& p : last.packs)
-        for (const auto& [stage, sec] : p.stage_seconds)
-          if (stage == "textures" || stage == "sky") tex += sec;
+      for (const auto& p : last["packs"])
+        for (const auto& [stage, sec] : p["stage_seconds"].items())
+          if (stage == "textures" || stage == "sky") tex += sec.get<double>();
       ours_geometry.push_back(ours.back() - tex);
-      st.force = false;
-      recooks.push_back(seconds_of([&] { return meadow::cook::cook(st).status == meadow::cook::CookResult::Status::Ok; }, ok));
       if (scene_json) continue;  // a whole scene: gltfpack has no equivalent
+      // gltfpack as shipped (glibc's default heap), and with the huge-page heap meadow-cook uses.
       const std::string cmd = gltfpack + " -i '" + model.string() + "' -o '" + (work / "gp.glb").string() + "' -c >/dev/null 2>&1";
-      theirs.push_back(seconds_of([&] { return std::system(cmd.c_str()) == 0; }, ok));
+      const std::string shipped = "env -u GLIBC_TUNABLES " + cmd;
+      const std::string huge = "env GLIBC_TUNABLES=glibc.malloc.hugetlb=1 " + cmd;
+      theirs.push_back(seconds_of([&] { return std::system(shipped.c_str()) == 0; }, ok));
+      if (ok) theirs_huge.push_back(seconds_of([&] { return std::system(huge.c_str()) == 0; }, ok));
       if (!ok) {
         std::fprintf(stderr, "%s: gltfpack failed\n", model.c_str());
         return 1;
@@ -163,10 +168,11 @@ int main(int argc, char** argv) {
     }
     if (scene_json) {
       uint64_t bytes = 0;
-      for (const auto& p : last.packs) bytes += p.bytes;
-      std::printf("%-22s %7.3f %8.3f %8s %7s %7s %8s %7s %10llu %10s %6s %7.4f\n",
-                  model.parent_path().filename().string().substr(0, 22).c_str(), median(ours), median(ours_geometry), "-",
-                  "-", "-", "-", "-", static_cast<unsigned long long>(bytes), "-", "-", median(recooks) / median(ours));
+      for (const auto& p : last["packs"]) bytes += p["bytes"].get<uint64_t>();
+      std::printf("%-20s %6.3f %8.3f %8s %8s %6s %6s %6s %8s %6s %10llu %10s %6s %7.4f\n",
+                  model.parent_path().filename().string().substr(0, 20).c_str(), median(ours), median(ours_geometry), "-",
+                  "-", "-", "-", "-", "-", "-", static_cast<unsigned long long>(bytes), "-", "-",
+                  median(recooks) / median(ours));
       continue;
     }
     // gltfpack's ACMR, read from its uncompressed output (same optimization, readable).
@@ -174,19 +180,21 @@ int main(int argc, char** argv) {
     if (std::system(plain.c_str()) != 0) return 1;
     const double their_acmr = gltf_acmr(work / "gp_plain.glb");
     const uint64_t their_bytes = glb_geometry_bytes(work / "gp.glb");
-    const auto& p = last.packs.front();
-    const uint64_t our_bytes = p.geometry.vertex_bytes + p.geometry.index_bytes;
-    const double t_ours = median(ours), t_theirs = median(theirs);
-    std::printf("%-22s %7.3f %8.3f %8.3f %7.2f %7.3f %8.3f %7.3f %10llu %10llu %6.3f %7.4f\n",
-                model.filename().string().substr(0, 22).c_str(), t_ours, median(ours_geometry), t_theirs,
-                median(ours_geometry) / t_theirs,
-                p.geometry.acmr, their_acmr, p.geometry.acmr / their_acmr,
+    const auto& p = last["packs"][0];
+    const uint64_t our_bytes = p["vertex_bytes"].get<uint64_t>() + p["index_bytes"].get<uint64_t>();
+    const double our_acmr = p["acmr"]["stored"].get<double>();
+    const double t_ours = median(ours), t_theirs = median(theirs), t_huge = median(theirs_huge);
+    std::printf("%-20s %6.3f %8.3f %8.3f %8.3f %6.2f %6.2f %6.3f %8.3f %6.3f %10llu %10llu %6.3f %7.4f\n",
+                model.filename().string().substr(0, 20).c_str(), t_ours, median(ours_geometry), t_theirs, t_huge,
+                median(ours_geometry) / t_theirs, median(ours_geometry) / t_huge,
+                our_acmr, their_acmr, our_acmr / their_acmr,
                 static_cast<unsigned long long>(our_bytes), static_cast<unsigned long long>(their_bytes),
                 double(our_bytes) / double(their_bytes), median(recooks) / t_ours);
   }
   std::printf("(meadow-cook with --jobs %u, overdraw threshold %.2f)\n", jobs, double(threshold));
   std::printf("(medians of %d runs; ratios are meadow-cook / gltfpack; time ratio uses the time without the\n"
-              " texture stage, since gltfpack copies images unprocessed; geometry bytes are vertex + index\n"
+              " texture stage; /THP compares with gltfpack given the huge-page heap meadow-cook asks for\n"
+              " (gltfpack copies images unprocessed); geometry bytes are vertex + index\n"
               " streams, gltfpack's its non-image buffer views as compressed; recook is a cook with nothing\n"
               " changed, over the full cook)\n", runs);
   return 0;

@@ -13,6 +13,7 @@
 #include <set>
 #include <thread>
 
+#include "meadow/cook/file_io.h"
 #include "meadow/cook/scene.h"
 #include "meadow/cook/source.h"
 #include "meadow/cook/texture.h"
@@ -56,11 +57,22 @@ void parallel_for(size_t n, unsigned jobs, const std::function<void(size_t)>& f)
 }
 
 uint64_t hash_file(const fs::path& p, bool& exists) {
-  std::ifstream f(p, std::ios::binary);
-  exists = bool(f);
-  if (!f) return 0;
-  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(f)), {});
-  return pack::hash_bytes(bytes);
+  std::vector<uint8_t> bytes;
+  std::string error;
+  exists = read_file(p, bytes, error);
+  return exists ? pack::hash_bytes(bytes) : 0;
+}
+
+// The box around every mesh of a pack (zero when it has none).
+void mesh_bounds(const pack::Pack& p, glm::vec3& lo, glm::vec3& hi) {
+  lo = glm::vec3(INFINITY);
+  hi = glm::vec3(-INFINITY);
+  for (const pack::Mesh& m : p.table<pack::Mesh>())
+    for (int c = 0; c < 3; ++c) {
+      lo[c] = std::min(lo[c], m.bounds.min[c]);
+      hi[c] = std::max(hi[c], m.bounds.max[c]);
+    }
+  if (lo.x > hi.x) lo = hi = glm::vec3(0);
 }
 
 // ---- Building one pack ---------------------------------------------------------------------
@@ -70,6 +82,7 @@ struct Built {
   std::vector<uint8_t> bytes;
   Diagnostics diags;
   std::vector<fs::path> inputs;
+  glm::vec3 bounds_lo{0}, bounds_hi{0};  // around its meshes, for framing a model
   bool ok = true;
 };
 
@@ -449,6 +462,7 @@ void finish(pack::PackBuilder& pack, Built& b) {
   }
   b.report.bytes = b.bytes.size();
   b.report.content_hash = check->header().content_hash;
+  mesh_bounds(*check, b.bounds_lo, b.bounds_hi);
 }
 
 Built build_static(const std::vector<fs::path>& sources, const CookSettings& st, pack::PackKind kind,
@@ -802,19 +816,8 @@ Built build_scene_pack(const SceneDesc& scene, const std::vector<PackReport>& ot
 }
 
 // A scene for one model: a sun, a camera that frames it and a tour that circles it.
-SceneDesc scene_for_model(const Built& model_pack, const std::vector<uint8_t>& bytes) {
+SceneDesc scene_for_model(const glm::vec3& lo, const glm::vec3& hi) {
   SceneDesc d;
-  glm::vec3 lo(0), hi(0);
-  if (auto p = pack::Pack::from_bytes(bytes); p.ok()) {
-    lo = glm::vec3(INFINITY);
-    hi = glm::vec3(-INFINITY);
-    for (const pack::Mesh& m : p->table<pack::Mesh>())
-      for (int c = 0; c < 3; ++c) {
-        lo[c] = std::min(lo[c], m.bounds.min[c]);
-        hi[c] = std::max(hi[c], m.bounds.max[c]);
-      }
-  }
-  (void)model_pack;
   const glm::vec3 center = 0.5f * (lo + hi);
   const float radius = std::max(0.5f * glm::length(hi - lo), 0.01f);
   const float dist = radius / std::tan(glm::radians(30.0f)) * 1.1f;
@@ -997,11 +1000,13 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
     scene_skip = up_to_date(it->second, scene_key, st.out_dir / "scene.mpk");
   if (!scene_skip) {
     if (model_mode) {
-      if (skip[0]) {
-        std::ifstream f(st.out_dir / jobs[0].file, std::ios::binary);
-        built[0].bytes.assign(std::istreambuf_iterator<char>(f), {});
+      if (skip[0]) {  // the model pack on disk, whose content hash the cache just matched
+        pack::ReadOptions hashed;
+        hashed.verify_checksums = false;
+        if (auto p = pack::Pack::open(st.out_dir / jobs[0].file, hashed); p.ok())
+          mesh_bounds(*p, built[0].bounds_lo, built[0].bounds_hi);
       }
-      scene = scene_for_model(built[0], built[0].bytes);
+      scene = scene_for_model(built[0].bounds_lo, built[0].bounds_hi);
       scene.file = st.input;
     }
     scene_built = build_scene_pack(scene, geometry_reports, st);

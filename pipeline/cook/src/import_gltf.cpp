@@ -10,6 +10,7 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <map>
 
+#include "meadow/cook/file_io.h"
 #include "meadow/cook/source.h"
 
 namespace fs = std::filesystem;
@@ -32,13 +33,13 @@ bool fs_exists(const std::string& p, void*) {
 }
 std::string fs_expand(const std::string& p, void*) { return p; }
 bool fs_read(std::vector<unsigned char>* out, std::string* err, const std::string& p, void*) {
-  std::ifstream f(p, std::ios::binary);
-  if (!f) {
-    if (err) *err += "cannot open " + p + "\n";
-    return false;
+  std::string why;
+  if (read_file(p, *out, why)) return true;
+  if (err) {
+    *err += "cannot read " + p + ": " + why;
+    *err += '\n';
   }
-  out->assign(std::istreambuf_iterator<char>(f), {});
-  return true;
+  return false;
 }
 bool fs_write(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
   if (err) *err += "meadow-cook does not write glTF\n";

@@ -1,5 +1,7 @@
 #include "meadow/cook/scene.h"
 
+#include "meadow/cook/file_io.h"
+
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -115,12 +117,11 @@ class Reader {
 
 bool parse_scene(const fs::path& file, SceneDesc& out, Diagnostics& diags) {
   const std::string name = file.string();
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    diags.error(name, 0, "cannot open scene description");
+  std::string text, why;
+  if (!read_file(file, text, why)) {
+    diags.error(name, 0, "cannot open scene description: " + why);
     return false;
   }
-  const std::string text((std::istreambuf_iterator<char>(in)), {});
   json root;
   try {
     root = json::parse(text);

@@ -1,5 +1,7 @@
 #include "meadow/cook/texture.h"
 
+#include "meadow/cook/file_io.h"
+
 #include <stb_image.h>
 #include <stb_image_resize.h>
 
@@ -95,16 +97,16 @@ uint64_t CookedTexture::bytes() const {
 
 bool decode_image(const TextureRef& ref, std::vector<uint8_t>& rgba, uint32_t& w, uint32_t& h, int& channels,
                   Diagnostics& diags) {
-  std::vector<uint8_t> encoded = ref.embedded;
   const std::string name = ref.path.empty() ? ref.named_in + " (" + ref.embedded_name + ")" : ref.path.string();
-  if (encoded.empty()) {
-    std::ifstream f(ref.path, std::ios::binary);
-    if (!f) {
-      diags.warn(name, 0, "cannot open texture");
+  std::vector<uint8_t> from_file;
+  if (ref.embedded.empty()) {
+    std::string why;
+    if (!read_file(ref.path, from_file, why)) {
+      diags.warn(name, 0, "cannot open texture: " + why);
       return false;
     }
-    encoded.assign(std::istreambuf_iterator<char>(f), {});
   }
+  const std::vector<uint8_t>& encoded = ref.embedded.empty() ? from_file : ref.embedded;
   int iw = 0, ih = 0, comp = 0;
   stbi_uc* px = stbi_load_from_memory(encoded.data(), int(encoded.size()), &iw, &ih, &comp, 4);
   if (!px) {
