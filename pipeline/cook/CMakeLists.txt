@@ -11,7 +11,7 @@ add_library(meadow_cook STATIC
   src/cook.cpp
   src/diagnostics.cpp
   src/file_io.cpp
-  src/huge_pages.cpp
+  src/heap.cpp
   src/geometry.cpp
   src/import_gltf.cpp
   src/import_obj.cpp

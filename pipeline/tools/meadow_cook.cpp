@@ -11,7 +11,7 @@
 #include <algorithm>
 
 #include "meadow/cook/cook.h"
-#include "meadow/cook/huge_pages.h"
+#include "meadow/cook/heap.h"
 #include "meadow/pack/format.h"
 #include "meadow/version.h"
 
@@ -54,7 +54,7 @@ int usage_error(const std::string& msg) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  meadow::cook::reexec_with_huge_pages(argv);
+  meadow::cook::tune_heap();
   meadow::cook::CookSettings st;
   std::string report, depfile, stamp;
   bool quiet = false, verbose = false, jobs_given = false;

@@ -1,0 +1,56 @@
+#include "meadow/cook/heap.h"
+
+#include <malloc.h>
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+namespace meadow::cook {
+
+namespace {
+
+// THP's mode, as the kernel shows it: "always [madvise] never" has the chosen one bracketed.
+bool huge_pages_on_request() {
+  std::ifstream f("/sys/kernel/mm/transparent_hugepage/enabled");
+  std::string modes;
+  std::getline(f, modes);
+  return modes.find("[madvise]") != std::string::npos;
+}
+
+}  // namespace
+
+void tune_heap() {
+  // One arena for every thread, so that what one worker frees another reuses; the cooker's
+  // threads allocate coarse buffers, not small objects, so they hardly contend for it.
+  ::mallopt(M_ARENA_MAX, 1);
+  // Freed memory stays with the process and blocks up to 32 MiB (the most glibc allows) come
+  // from the heap too, so a buffer freed by one stage is reused by the next instead of being
+  // faulted in afresh.
+  ::mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  ::mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  if (std::getenv("MEADOW_SMALL_PAGES") || !huge_pages_on_request()) {
+    ::mallopt(M_TOP_PAD, 16 << 20);
+    return;
+  }
+  // Grow the heap once by kHeap and mark it for huge pages: the kernel then backs what is
+  // touched with 2 MiB pages. Address space only: memory is used as it is touched.
+  constexpr size_t kHeap = size_t(512) << 20;
+  ::mallopt(M_TOP_PAD, int(kHeap));
+  void* first = std::malloc(size_t(4) << 20);  // more than the heap has: it grows by kHeap
+  const auto begin = reinterpret_cast<uintptr_t>(first);
+  const auto end = reinterpret_cast<uintptr_t>(::sbrk(0));
+  std::free(first);
+  ::mallopt(M_TOP_PAD, 64 << 20);
+  constexpr uintptr_t kHuge = uintptr_t(2) << 20;
+  const uintptr_t from = (begin + kHuge - 1) & ~(kHuge - 1);
+  // Only when the block came from the heap just grown (not from an mmap, or a sanitizer's
+  // allocator): then [from, end) is that heap and nothing else.
+  if (end > from && end - from <= kHeap + (size_t(8) << 20))
+    ::madvise(reinterpret_cast<void*>(from), end - from, MADV_HUGEPAGE);
+}
+
+}  // namespace meadow::cook
