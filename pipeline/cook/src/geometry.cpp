@@ -10,6 +10,9 @@ namespace meadow::cook {
 
 namespace {
 
+// The vertex cache every ACMR figure is measured with: a 16-entry FIFO.
+constexpr unsigned kCacheSize = 16;
+
 // Bits that keep a quantization step at or below `step` over `extent`, between lo and 16.
 // Fewer bits leave the high bits of each 16-bit value nearly constant from vertex to vertex,
 // which the meshopt vertex codec (byte-wise deltas) stores almost for free.
@@ -51,7 +54,7 @@ void compute_normals(std::vector<Vertex>& v, const std::vector<uint32_t>& idx) {
 MeshStats analyze(const std::vector<uint32_t>& idx, const std::vector<Vertex>& v, bool overdraw) {
   MeshStats s;
   if (idx.empty()) return s;
-  auto vc = meshopt_analyzeVertexCache(idx.data(), idx.size(), v.size(), 16, 0, 0);
+  auto vc = meshopt_analyzeVertexCache(idx.data(), idx.size(), v.size(), kCacheSize, 0, 0);
   s.acmr_after = vc.acmr;
   s.atvr_after = vc.atvr;
   if (overdraw) {
@@ -192,10 +195,25 @@ ProcessedMesh process_mesh(Triangles in, const ProcessOptions& options) {
   }
   MeshStats before = analyze(idx, out.vertices, options.measure_overdraw);
 
-  std::vector<uint32_t> tmp(idx.size());
-  meshopt_optimizeVertexCache(tmp.data(), idx.data(), idx.size(), out.vertices.size());
-  meshopt_optimizeOverdraw(idx.data(), tmp.data(), tmp.size(), &out.vertices[0].position.x,
-                           out.vertices.size(), sizeof(Vertex), options.overdraw_threshold);
+  // Two vertex cache orders: meshopt's general one, and Tipsify's for a 16-entry FIFO, the
+  // cache the figures are measured with; each then goes through the overdraw optimizer, and
+  // the one that keeps the lower ACMR is kept (the general one on a tie). Neither wins
+  // everywhere: the FIFO order is better on the grid-like terrain, the general one on most
+  // models.
+  const size_t nv = out.vertices.size();
+  auto ordered = [&](bool fifo) {
+    std::vector<uint32_t> cache(idx.size()), result(idx.size());
+    if (fifo) meshopt_optimizeVertexCacheFifo(cache.data(), idx.data(), idx.size(), nv, kCacheSize);
+    else meshopt_optimizeVertexCache(cache.data(), idx.data(), idx.size(), nv);
+    meshopt_optimizeOverdraw(result.data(), cache.data(), cache.size(), &out.vertices[0].position.x, nv,
+                             sizeof(Vertex), options.overdraw_threshold);
+    return result;
+  };
+  auto acmr = [&](const std::vector<uint32_t>& order) {
+    return meshopt_analyzeVertexCache(order.data(), order.size(), nv, kCacheSize, 0, 0).acmr;
+  };
+  std::vector<uint32_t> general = ordered(false), fifo = ordered(true);
+  idx = acmr(fifo) < acmr(general) ? std::move(fifo) : std::move(general);
   std::vector<Vertex> fetched(out.vertices.size());
   const size_t used = meshopt_optimizeVertexFetch(fetched.data(), idx.data(), idx.size(), out.vertices.data(),
                                                   out.vertices.size(), sizeof(Vertex));
@@ -397,7 +415,7 @@ GeometryStats write_geometry(pack::PackBuilder& pack, std::vector<BatchGroup> gr
     }
     if (!grp.lods.empty() && !grp.lods[0].indices.empty()) {
       const auto& base = grp.lods[0].indices;
-      auto vc = meshopt_analyzeVertexCache(base.data(), base.size(), count, 16, 0, 0);
+      auto vc = meshopt_analyzeVertexCache(base.data(), base.size(), count, kCacheSize, 0, 0);
       acmr_sum += vc.acmr * double(base.size() / 3);
       atvr_sum += vc.atvr * double(count);
       tri_sum += double(base.size() / 3);
