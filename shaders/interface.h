@@ -19,6 +19,9 @@
 #define MEADOW_UBO_MATERIAL 1
 #define MEADOW_SSBO_BATCHES 0
 
+// Atomic counter bindings.
+#define MEADOW_ATOMIC_SHADED 0
+
 // Texture units.
 #define MEADOW_TEX_BASE 0
 #define MEADOW_TEX_SKY_DAY 1
@@ -40,7 +43,8 @@
 //   ambient        rgb; w night factor 0..1
 //   fog            rgb; w density (0: off)
 //   point_pos[i]   xyz; w range.   point_color[i]: rgb times intensity
-//   counts         x point lights on, y sky has a day cubemap, z has a night cubemap
+//   counts         x point lights on, y sky has a day cubemap, z has a night cubemap,
+//                  w 1 when the lighting and sky shaders count the fragments they shade
 //   wind           x strength
 #define MEADOW_FRAME_UNIFORMS \
   layout(std140, binding = MEADOW_UBO_FRAME) uniform Frame { \
@@ -56,5 +60,20 @@
     ivec4 counts; \
     vec4 wind; \
   };
+
+// A material, std140; C++ mirrors it as MaterialUniforms in renderer.cpp.
+//   params         x shininess, y alpha cutoff, z alpha mode, w 1 when textured
+#define MEADOW_MATERIAL_UNIFORMS \
+  layout(std140, binding = MEADOW_UBO_MATERIAL) uniform Material { \
+    vec4 base_color; \
+    vec4 emissive_spec; \
+    vec4 params; \
+  }; \
+  layout(binding = MEADOW_TEX_BASE) uniform sampler2D u_base;
+
+// Counts a shaded fragment when the frame asks for it (counts.w). With early fragment tests
+// a fragment that fails the depth test never runs the shader, so this counts shading work.
+#define MEADOW_COUNT_SHADED \
+  layout(binding = MEADOW_ATOMIC_SHADED, offset = 0) uniform atomic_uint shaded_fragments;
 
 #endif

@@ -1,14 +1,15 @@
 // Blinn-Phong in linear light: a sun and coloured point lights with a smooth range falloff,
-// alpha cutout by discard, squared-exponential fog. The framebuffer converts to sRGB.
+// squared-exponential fog. The framebuffer converts to sRGB.
+// In solid mode a depth prepass (depth_opaque.frag, depth_cutout.frag) has decided what is
+// visible, alpha cutout included, and this pass runs with depth test EQUAL. There is no
+// discard here, so the test runs before the shader (early fragment tests): each visible
+// fragment is shaded once, and nothing hidden.
 // Light intensities are Blender's: a sun's strength is irradiance, so a white diffuse surface
 // facing it has radiance strength / pi; a point light's intensity is its irradiance at 1 m.
+layout(early_fragment_tests) in;
 MEADOW_FRAME_UNIFORMS
-layout(std140, binding = MEADOW_UBO_MATERIAL) uniform Material {
-  vec4 base_color;
-  vec4 emissive_spec;  // rgb emissive; w specular strength
-  vec4 params;         // x shininess, y alpha cutoff, z alpha mode, w 1 when textured
-};
-layout(binding = MEADOW_TEX_BASE) uniform sampler2D u_base;
+MEADOW_MATERIAL_UNIFORMS  // emissive_spec: rgb emissive, w specular strength
+MEADOW_COUNT_SHADED
 
 in vec3 v_world;
 in vec3 v_normal;
@@ -24,10 +25,10 @@ vec3 tonemap(vec3 x) {
 }
 
 void main() {
+  if (counts.w != 0) atomicCounterIncrement(shaded_fragments);
   vec4 base = base_color;
   if (params.w > 0.5) base *= texture(u_base, v_uv);
   int mode = int(params.z + 0.5);
-  if (mode == MEADOW_ALPHA_CUTOUT && base.a < params.y) discard;
 
   vec3 n = normalize(v_normal);
   if (!gl_FrontFacing) n = -n;  // double-sided leaves and cards

@@ -18,6 +18,10 @@ layout(location = MEADOW_ATTR_XFORM2) in vec4 a_xform2;
 layout(location = MEADOW_ATTR_BATCH) in uint a_batch;
 layout(location = MEADOW_ATTR_WIND) in vec2 a_wind;  // phase, strength
 
+// The depth prepass and the shading pass run this same code; invariance makes their depths
+// bit-identical, which the shading pass's EQUAL test needs.
+invariant gl_Position;
+
 out vec3 v_world;
 out vec3 v_normal;
 out vec2 v_uv;

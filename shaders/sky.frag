@@ -1,6 +1,8 @@
 // The sky: the scene's day and night cubemaps, blended by the night factor, or a gradient
 // when the scene has none; the sun's disc on top by day.
+layout(early_fragment_tests) in;  // drawn last, at the far plane: only where nothing is
 MEADOW_FRAME_UNIFORMS
+MEADOW_COUNT_SHADED
 layout(binding = MEADOW_TEX_SKY_DAY) uniform samplerCube u_day;
 layout(binding = MEADOW_TEX_SKY_NIGHT) uniform samplerCube u_night;
 
@@ -8,6 +10,7 @@ in vec2 v_ndc;
 out vec4 frag;
 
 void main() {
+  if (counts.w != 0) atomicCounterIncrement(shaded_fragments);
   vec4 far = inv_view_proj * vec4(v_ndc, 1.0, 1.0);
   vec3 dir = normalize(far.xyz / far.w - camera_pos.xyz);
   float night = ambient.w;

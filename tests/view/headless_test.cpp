@@ -139,7 +139,15 @@ TEST(HeadlessView, RendersTheSceneWithSkyTerrainAndTreesWhereTheCameraExpectsThe
   EXPECT_GT(j["instances_drawn"].get<int>(), 0) << "trees should be in view";
   EXPECT_GT(j["time_to_first_frame_ms"].get<double>(), 0.0);
   EXPECT_GE(j["time_to_fully_loaded_ms"].get<double>(), j["time_to_first_frame_ms"].get<double>());
-  EXPECT_GT(j["fragments"]["last"].get<int>(), 320 * 180 / 2);
+  // The shading budget (under twice the pixels): with the depth prepass each pixel is shaded
+  // once, by geometry or by the sky, and nothing hidden is shaded at all.
+  const double shaded = j["fragments"]["shaded"]["per_pixel"].get<double>();
+  EXPECT_GT(shaded, 0.95);
+  EXPECT_LT(shaded, 1.2);
+  // The pipeline statistic counts at least what was shaded (llvmpipe counts every rasterized
+  // fragment, prepass included).
+  EXPECT_GE(j["fragments"]["invocations"]["last"].get<uint64_t>(), j["fragments"]["shaded"]["last"].get<uint64_t>());
+  EXPECT_GT(j["fragments"]["invocations"]["prepass"].get<uint64_t>(), 0u);
   EXPECT_GT(j["bytes_uploaded"].get<int>(), 10000);
 }
 

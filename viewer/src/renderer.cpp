@@ -98,6 +98,10 @@ bool Renderer::init(int width, int height, std::string& error) {
   }
   mesh_program_ = gl::make_program(shaders::mesh_vert, shaders::mesh_frag, "mesh", error);
   if (!mesh_program_) return false;
+  depth_opaque_program_ = gl::make_program(shaders::mesh_vert, shaders::depth_opaque_frag, "depth_opaque", error);
+  if (!depth_opaque_program_) return false;
+  depth_cutout_program_ = gl::make_program(shaders::mesh_vert, shaders::depth_cutout_frag, "depth_cutout", error);
+  if (!depth_cutout_program_) return false;
   sky_program_ = gl::make_program(shaders::sky_vert, shaders::sky_frag, "sky", error);
   if (!sky_program_) return false;
   overlay_program_ = gl::make_program(shaders::overlay_vert, shaders::overlay_frag, "overlay", error);
@@ -122,7 +126,10 @@ bool Renderer::init(int width, int height, std::string& error) {
   empty_vao_ = gl::make_vertex_array();
   overlay_vao_ = gl::make_vertex_array();
   for (auto& t : timers_) t = gl::make_query(GL_TIME_ELAPSED);
-  if (have_pipeline_stats_) fragments_query_ = gl::make_query(GL_FRAGMENT_SHADER_INVOCATIONS_ARB);
+  if (have_pipeline_stats_)
+    for (auto& q : fragment_queries_) q = gl::make_query(GL_FRAGMENT_SHADER_INVOCATIONS_ARB);
+  const GLuint zero = 0;
+  shaded_counter_ = gl::make_buffer(sizeof zero, &zero, GL_DYNAMIC_STORAGE_BIT);
 
   white_ = gl::make_texture(GL_TEXTURE_2D);
   glTextureStorage2D(white_.id(), 1, GL_RGBA8, 1, 1);
@@ -321,6 +328,7 @@ void Renderer::render(const FrameInput& in) {
     u.point_color[i] = glm::vec4(in.point_lights[i].color, 0);
   }
   u.counts.x = int(lights);
+  u.counts.w = measure_ ? 1 : 0;
   u.wind = glm::vec4(in.wind_strength, 0, 0, 0);
 
   // The sky comes from the scene pack, when it has cubemaps and they have arrived.
@@ -348,16 +356,16 @@ void Renderer::render(const FrameInput& in) {
   glClearColor(0, 0, 0, 1);
   glClearDepth(1.0);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  const bool stats = measure_ && have_pipeline_stats_;
-  if (stats) glBeginQuery(GL_FRAGMENT_SHADER_INVOCATIONS_ARB, fragments_query_.id());
+  if (measure_) {
+    const GLuint zero = 0;
+    glNamedBufferSubData(shaded_counter_.id(), 0, sizeof zero, &zero);
+  }
+  glBindBufferBase(GL_ATOMIC_COUNTER_BUFFER, MEADOW_ATOMIC_SHADED, shaded_counter_.id());
 
   // Geometry first, so the sky is shaded only where nothing covers it.
-  if (measure_) glBeginQuery(GL_TIME_ELAPSED, timers_[1].id());
   draw_geometry(in, view_proj);
-  if (measure_) glEndQuery(GL_TIME_ELAPSED);
 
-  if (measure_) glBeginQuery(GL_TIME_ELAPSED, timers_[0].id());
-  glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+  begin_pass(kPassSky);
   glUseProgram(sky_program_.id());
   glBindTextureUnit(MEADOW_TEX_SKY_DAY, day);
   glBindTextureUnit(MEADOW_TEX_SKY_NIGHT, night);
@@ -371,24 +379,32 @@ void Renderer::render(const FrameInput& in) {
   ++stats_.draw_calls;
   glDepthMask(GL_TRUE);
   glDepthFunc(GL_LESS);
-  if (measure_) glEndQuery(GL_TIME_ELAPSED);
-  if (stats) glEndQuery(GL_FRAGMENT_SHADER_INVOCATIONS_ARB);
+  end_pass();
 
-  if (measure_) glBeginQuery(GL_TIME_ELAPSED, timers_[2].id());
+  begin_pass(kPassOverlay);
   if (!in.overlay_lines.empty()) draw_overlay(in.overlay_lines);
-  if (measure_) glEndQuery(GL_TIME_ELAPSED);
+  end_pass();
 
   if (measure_) {
-    GLuint64 ns[3] = {0, 0, 0};
-    for (int i = 0; i < 3; ++i) glGetQueryObjectui64v(timers_[i].id(), GL_QUERY_RESULT, &ns[i]);
-    stats_.gpu_ms_sky = double(ns[0]) / 1e6;
-    stats_.gpu_ms_geometry = double(ns[1]) / 1e6;
-    stats_.gpu_ms_overlay = double(ns[2]) / 1e6;
-    if (stats) {
-      GLuint64 frags = 0;
-      glGetQueryObjectui64v(fragments_query_.id(), GL_QUERY_RESULT, &frags);
-      stats_.fragments = frags;
+    std::array<double, kPassCount> ms{};
+    std::array<GLuint64, kPassCount> frags{};
+    for (int p = 0; p < kPassCount; ++p) {
+      GLuint64 ns = 0;
+      glGetQueryObjectui64v(timers_[p].id(), GL_QUERY_RESULT, &ns);
+      ms[p] = double(ns) / 1e6;
+      if (have_pipeline_stats_) glGetQueryObjectui64v(fragment_queries_[p].id(), GL_QUERY_RESULT, &frags[p]);
     }
+    stats_.gpu_ms_geometry = ms[kPassOpaque] + ms[kPassCutout];
+    stats_.gpu_ms_prepass = ms[kPassPrepass];
+    stats_.gpu_ms_sky = ms[kPassSky];
+    stats_.gpu_ms_overlay = ms[kPassOverlay];
+    // The overlay is not the scene's: left out of the fragment figures.
+    stats_.fs_invocations = frags[kPassOpaque] + frags[kPassPrepass] + frags[kPassCutout] + frags[kPassSky];
+    stats_.fs_invocations_prepass = frags[kPassPrepass];
+    glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+    GLuint shaded = 0;
+    glGetNamedBufferSubData(shaded_counter_.id(), 0, sizeof shaded, &shaded);
+    stats_.fragments_shaded = shaded;
   }
 }
 
@@ -461,14 +477,12 @@ void Renderer::draw_geometry(const FrameInput& in, const glm::mat4& view_proj) {
       }
     }
   }
-  if (items.empty()) return;
 
-  // Order: opaque before blended; groups (pack, geometry, material) nearest first; within a
-  // group, batches nearest first, each batch's instances together so that they become one
-  // instanced command. Near-to-far lets the depth test reject hidden fragments early.
-  auto blended = [&](const Item& it) {
-    return packs_.at(*it.pack).materials[it.material].alpha_mode == uint8_t(pack::AlphaMode::Blend);
-  };
+  // Order: opaque, then cutout, then blended; groups (pack, geometry, material) nearest first;
+  // within a group, batches nearest first, each batch's instances together so that they
+  // become one instanced command. Near-to-far lets the depth test reject hidden fragments
+  // early, and opaque first lets it reject cards behind walls and hills.
+  auto alpha_class = [&](const Item& it) { return int(packs_.at(*it.pack).materials[it.material].alpha_mode); };
   struct GroupKey {
     const std::string* pack;
     uint32_t geometry, material;
@@ -486,8 +500,9 @@ void Renderer::draw_geometry(const FrameInput& in, const glm::mat4& view_proj) {
     if (!fresh_b) b->second = std::min(b->second, it.distance);
   }
   std::stable_sort(items.begin(), items.end(), [&](const Item& a, const Item& b) {
-    const bool ba = blended(a), bb = blended(b);
-    if (ba != bb) return bb;
+    const int ca = alpha_class(a), cb = alpha_class(b);
+    if (ca != cb) return ca < cb;
+    const bool ba = ca == int(pack::AlphaMode::Blend);
     const GroupKey ka{a.pack, a.geometry, a.material}, kb{b.pack, b.geometry, b.material};
     const float ga = group_near.at(ka), gb = group_near.at(kb);
     if (ka < kb || kb < ka) return ga != gb ? (ba ? ga > gb : ga < gb) : ka < kb;
@@ -533,13 +548,8 @@ void Renderer::draw_geometry(const FrameInput& in, const glm::mat4& view_proj) {
   glNamedBufferSubData(instances_.id(), 0, GLsizeiptr(records.size() * sizeof(InstanceRecord)), records.data());
   glNamedBufferSubData(indirect_.id(), 0, GLsizeiptr(commands.size() * sizeof(DrawCommand)), commands.data());
 
-  glUseProgram(mesh_program_.id());
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  glPolygonMode(GL_FRONT_AND_BACK, in.mode == RenderMode::Wireframe ? GL_LINE : in.mode == RenderMode::Points ? GL_POINT : GL_FILL);
-  glPointSize(2.0f);
-  glBindBuffer(GL_DRAW_INDIRECT_BUFFER, indirect_.id());
-  for (const Group& g : groups) {
+  // Binds what a group's draws read: its vertices, batch table, material and texture.
+  auto bind_group = [&](const Group& g) -> const pack::Material& {
     const Item& it = items[g.item];
     GpuPack& p = packs_.at(*it.pack);
     const pack::Material& mat = p.materials[it.material];
@@ -563,22 +573,90 @@ void Renderer::draw_geometry(const FrameInput& in, const glm::mat4& view_proj) {
     glBindTextureUnit(MEADOW_TEX_BASE, tex);
     if (mat.flags & pack::kMaterialDoubleSided) glDisable(GL_CULL_FACE);
     else glEnable(GL_CULL_FACE);
-    if (mat.alpha_mode == uint8_t(pack::AlphaMode::Blend)) {
-      glEnable(GL_BLEND);
-      glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-      glDepthMask(GL_FALSE);
-    } else {
-      glDisable(GL_BLEND);
-      glDepthMask(GL_TRUE);
-    }
-    glMultiDrawElementsIndirect(GL_TRIANGLES, geo.index_type,
+    return mat;
+  };
+  auto draw_group = [&](const Group& g) {
+    glMultiDrawElementsIndirect(GL_TRIANGLES, packs_.at(*items[g.item].pack).geometries.at(items[g.item].geometry).index_type,
                                 reinterpret_cast<const void*>(g.first_command * sizeof(DrawCommand)),
                                 GLsizei(g.command_count), 0);
     ++stats_.draw_calls;
-  }
+  };
+
+  auto mode_of = [&](const Group& g) {
+    return pack::AlphaMode(packs_.at(*items[g.item].pack).materials[items[g.item].material].alpha_mode);
+  };
+  // Draws every group of one alpha mode (all of them when `only` is null) with `program`.
+  auto draw_mode = [&](const pack::AlphaMode* only, GLuint program) {
+    glUseProgram(program);
+    for (const Group& g : groups) {
+      if (only && mode_of(g) != *only) continue;
+      bind_group(g);
+      draw_group(g);
+    }
+  };
+  const pack::AlphaMode opaque = pack::AlphaMode::Opaque, cutout = pack::AlphaMode::Cutout,
+                        blend = pack::AlphaMode::Blend;
+  const bool solid = in.mode == RenderMode::Solid;
+
+  glEnable(GL_DEPTH_TEST);
+  glBindBuffer(GL_DRAW_INDIRECT_BUFFER, indirect_.id());
   glDisable(GL_BLEND);
   glDepthMask(GL_TRUE);
-  glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+  glDepthFunc(GL_LESS);
+
+  // Solid mode first decides what is visible: a depth prepass of everything that writes depth,
+  // opaque geometry near to far with an empty shader, then cutout geometry (leaves, cards)
+  // with a shader that only runs the alpha test. Wireframe and points show every primitive
+  // and skip it.
+  begin_pass(kPassPrepass);
+  if (solid) {
+    glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    draw_mode(&opaque, depth_opaque_program_.id());
+    draw_mode(&cutout, depth_cutout_program_.id());
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  }
+  end_pass();
+
+  // Then shading with depth test EQUAL and no depth writes: the lighting shader runs once for
+  // each visible fragment and never for a hidden one (it has no discard, so the test runs
+  // before it).
+  begin_pass(kPassOpaque);
+  if (solid) {
+    glDepthMask(GL_FALSE);
+    glDepthFunc(GL_EQUAL);
+    draw_mode(&opaque, mesh_program_.id());
+  } else {
+    glPolygonMode(GL_FRONT_AND_BACK, in.mode == RenderMode::Wireframe ? GL_LINE : GL_POINT);
+    glPointSize(2.0f);
+    draw_mode(nullptr, mesh_program_.id());
+    glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+  }
+  end_pass();
+
+  // Cutout shading, as opaque; then blended geometry, tested against everything, writing no
+  // depth.
+  begin_pass(kPassCutout);
+  if (solid) {
+    draw_mode(&cutout, mesh_program_.id());
+    glDepthFunc(GL_LESS);
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    draw_mode(&blend, mesh_program_.id());
+    glDisable(GL_BLEND);
+  }
+  glDepthMask(GL_TRUE);
+  glDepthFunc(GL_LESS);
+  end_pass();
+}
+
+void Renderer::begin_pass(Pass pass) {
+  if (measure_) glBeginQuery(GL_TIME_ELAPSED, timers_[pass].id());
+  if (measure_ && have_pipeline_stats_) glBeginQuery(GL_FRAGMENT_SHADER_INVOCATIONS_ARB, fragment_queries_[pass].id());
+}
+
+void Renderer::end_pass() {
+  if (measure_) glEndQuery(GL_TIME_ELAPSED);
+  if (measure_ && have_pipeline_stats_) glEndQuery(GL_FRAGMENT_SHADER_INVOCATIONS_ARB);
 }
 
 void Renderer::draw_overlay(const std::vector<std::string>& lines) {

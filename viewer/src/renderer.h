@@ -1,5 +1,7 @@
 // The renderer: owns every GPU object, uploads packs within a per-frame budget, and draws a
-// frame: sky, then opaque and cutout geometry, then blended geometry, then the overlay. Draws
+// frame: a depth prepass of opaque and cutout geometry (alpha test only); their shading with
+// depth test EQUAL, so each visible fragment is shaded once; blended geometry; the sky, only
+// where nothing is; the overlay. Draws
 // are grouped per pack, geometry and material into multi-draw-indirect calls, so the number of
 // draw calls does not grow with the number of trees.
 #pragma once
@@ -63,8 +65,14 @@ struct FrameStats {
   uint64_t triangles = 0;
   uint64_t instances = 0;
   uint64_t culled = 0;  // batches and instances outside the view
-  uint64_t fragments = 0;  // fragment shader invocations (pipeline statistics), 0 if unknown
-  double gpu_ms_sky = 0, gpu_ms_geometry = 0, gpu_ms_overlay = 0;
+  // Fragment shader invocations over the frame (pipeline statistics; 0 if unknown), and the
+  // part of them in the depth prepass. What a driver counts differs: a GPU counts fragments
+  // that reach the shader after the early depth test; llvmpipe counts every rasterized one.
+  uint64_t fs_invocations = 0, fs_invocations_prepass = 0;
+  // Fragments the lighting and sky shaders actually ran for (an atomic counter in them,
+  // behind early fragment tests): the shading work, the same on every driver.
+  uint64_t fragments_shaded = 0;
+  double gpu_ms_prepass = 0, gpu_ms_sky = 0, gpu_ms_geometry = 0, gpu_ms_overlay = 0;
 };
 
 class Renderer {
@@ -140,12 +148,17 @@ class Renderer {
     uint64_t bytes;
   };
 
+  // The passes of a frame, each timed and its fragment shader invocations counted when
+  // measuring.
+  enum Pass { kPassOpaque, kPassPrepass, kPassCutout, kPassSky, kPassOverlay, kPassCount };
+  void begin_pass(Pass pass);
+  void end_pass();
   void draw_geometry(const FrameInput& in, const glm::mat4& view_proj);
   void draw_overlay(const std::vector<std::string>& lines);
   void upload_mip(GpuPack& p, uint32_t t, uint32_t mip);
 
   int width_ = 0, height_ = 0;
-  gl::Program mesh_program_, sky_program_, overlay_program_;
+  gl::Program mesh_program_, depth_opaque_program_, depth_cutout_program_, sky_program_, overlay_program_;
   gl::Framebuffer fbo_;
   gl::Texture color_, depth_;
   gl::Buffer frame_ubo_;
@@ -153,8 +166,8 @@ class Renderer {
   GLsizeiptr instances_cap_ = 0, indirect_cap_ = 0, overlay_cap_ = 0;
   gl::VertexArray empty_vao_, overlay_vao_;
   gl::Texture white_, black_cube_;
-  std::array<gl::Query, 3> timers_;
-  gl::Query fragments_query_;
+  std::array<gl::Query, kPassCount> timers_, fragment_queries_;
+  gl::Buffer shaded_counter_;
   bool measure_ = false;
   bool have_pipeline_stats_ = false;
   GLint ubo_align_ = 256;

@@ -4,6 +4,8 @@
 namespace meadow::view::shaders {
 extern const char* const mesh_vert;
 extern const char* const mesh_frag;
+extern const char* const depth_opaque_frag;
+extern const char* const depth_cutout_frag;
 extern const char* const sky_vert;
 extern const char* const sky_frag;
 extern const char* const overlay_vert;

@@ -272,9 +272,9 @@ int run_viewer(const ViewerSettings& st) {
   const float fixed_step = st.fixed_dt.value_or(1.0f / 60.0f);
   const int frame_limit = st.frames ? *st.frames : (st.headless ? 1 : 0);
 
-  std::vector<double> cpu_ms, gpu_geometry, gpu_sky, gpu_overlay;
+  std::vector<double> cpu_ms, gpu_prepass, gpu_geometry, gpu_sky, gpu_overlay;
   double first_frame_ms = -1, loaded_ms = -1;
-  uint64_t max_draws = 0, max_tris = 0, max_frags = 0;
+  uint64_t max_draws = 0, max_tris = 0, max_frags = 0, max_shaded = 0;
   FrameStats last_stats;
   int counted = 0;
   size_t press_index = 0;
@@ -490,7 +490,9 @@ int run_viewer(const ViewerSettings& st) {
       gpu_overlay.push_back(last_stats.gpu_ms_overlay);
       max_draws = std::max(max_draws, last_stats.draw_calls);
       max_tris = std::max(max_tris, last_stats.triangles);
-      max_frags = std::max(max_frags, last_stats.fragments);
+      max_frags = std::max(max_frags, last_stats.fs_invocations);
+      max_shaded = std::max(max_shaded, last_stats.fragments_shaded);
+      gpu_prepass.push_back(last_stats.gpu_ms_prepass);
       ++counted;
       sim_time += dt;
     }
@@ -521,14 +523,21 @@ int run_viewer(const ViewerSettings& st) {
     j["time_to_first_frame_ms"] = first_frame_ms;
     j["time_to_fully_loaded_ms"] = loaded_ms;
     j["cpu_frame_ms"] = {{"median", percentile(cpu_ms, 0.5)}, {"p95", percentile(cpu_ms, 0.95)}};
-    j["gpu_ms"] = {{"geometry", percentile(gpu_geometry, 0.5)}, {"sky", percentile(gpu_sky, 0.5)},
-                   {"overlay", percentile(gpu_overlay, 0.5)}};
+    j["gpu_ms"] = {{"prepass", percentile(gpu_prepass, 0.5)}, {"geometry", percentile(gpu_geometry, 0.5)},
+                   {"sky", percentile(gpu_sky, 0.5)}, {"overlay", percentile(gpu_overlay, 0.5)}};
     j["draw_calls"] = {{"last", last_stats.draw_calls}, {"max", max_draws}};
     j["triangles"] = {{"last", last_stats.triangles}, {"max", max_tris}};
     j["instances_drawn"] = last_stats.instances;
     j["culled"] = last_stats.culled;
-    j["fragments"] = {{"last", last_stats.fragments}, {"max", max_frags},
-                      {"per_pixel", double(last_stats.fragments) / double(renderer.width() * renderer.height())}};
+    const double pixels_in_frame = double(renderer.width()) * double(renderer.height());
+    // Shaded: the lighting and sky shaders' own count (what the budget is about). Invocations:
+    // the pipeline statistic, prepass included, as the driver counts it (see FrameStats).
+    j["fragments"] = {
+        {"shaded", {{"last", last_stats.fragments_shaded}, {"max", max_shaded},
+                    {"per_pixel", double(last_stats.fragments_shaded) / pixels_in_frame}}},
+        {"invocations", {{"last", last_stats.fs_invocations}, {"max", max_frags},
+                         {"prepass", last_stats.fs_invocations_prepass},
+                         {"per_pixel", double(last_stats.fs_invocations) / pixels_in_frame}}}};
     j["bytes_uploaded"] = renderer.bytes_uploaded();
     j["peak_rss_bytes"] = uint64_t(ru.ru_maxrss) * 1024;
     std::ofstream f(st.stats);

@@ -1,0 +1,11 @@
+// Depth prepass, alpha-cutout materials (leaves, cards): the alpha test decides coverage, and
+// only the depth of what survives is written. The shading pass then runs on exactly that.
+MEADOW_MATERIAL_UNIFORMS
+
+in vec2 v_uv;
+
+void main() {
+  float a = base_color.a;
+  if (params.w > 0.5) a *= texture(u_base, v_uv).a;
+  if (a < params.y) discard;
+}
