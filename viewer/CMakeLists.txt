@@ -23,7 +23,7 @@ set_target_properties(meadow_glad PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Shaders: each stage is compiled by glslangValidator as GL will see it, then embedded.
 set(shader_dir ${CMAKE_SOURCE_DIR}/shaders)
-set(shader_files mesh.vert mesh.frag depth_opaque.frag depth_cutout.frag sky.vert sky.frag overlay.vert overlay.frag)
+set(shader_files mesh.vert mesh.frag depth_opaque.frag depth_cutout.frag depth_coverage.frag sky.vert sky.frag overlay.vert overlay.frag)
 set(shader_paths)
 set(shader_stamps)
 foreach(s IN LISTS shader_files)

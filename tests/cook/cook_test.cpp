@@ -5,6 +5,7 @@
 
 #include "cook_fixture.h"
 #include "meadow/cook/geometry.h"
+#include "meadow/cook/texture.h"
 
 using namespace meadow;
 using namespace meadow::test;
@@ -135,6 +136,45 @@ TEST_F(SmallScene, TexturesAreMipmappedAndCutoutIsInferredFromAlpha) {
   for (const auto& p : r.packs)
     for (const auto& n : p.notes) noted |= n.find("cutout inferred") != std::string::npos;
   EXPECT_TRUE(noted) << "the report says when cutout was inferred";
+}
+
+TEST(TextureCook, UnseenTexelsTakeTheColourOfTheSeenOnesSoEdgesDoNotDarken) {
+  // A green disc on a card whose cut-away part is black, as paint programs export it.
+  const uint32_t n = 32;
+  std::vector<uint8_t> rgba(n * n * 4, 0);
+  auto inside = [](uint32_t x, uint32_t y) {
+    const float dx = float(x) - 15.5f, dy = float(y) - 15.5f;
+    return dx * dx + dy * dy < 100.0f;
+  };
+  for (uint32_t y = 0; y < n; ++y)
+    for (uint32_t x = 0; x < n; ++x)
+      if (inside(x, y)) {
+        uint8_t* p = &rgba[(y * n + x) * 4];
+        p[0] = 40, p[1] = 160, p[2] = 30, p[3] = 255;
+      }
+  cook::TextureOptions opt;
+  opt.cutout = true;
+  cook::CookedTexture t = cook::cook_texture("leaf", rgba, n, n, cook::TextureUsage::Color, opt);
+  ASSERT_EQ(t.mips.size(), 6u);
+  const auto& top = t.mips[0];
+  for (uint32_t i = 0; i < n * n; ++i) {
+    EXPECT_EQ(top[i * 4 + 3], rgba[i * 4 + 3]) << "alpha is kept";
+    if (rgba[i * 4 + 3] == 255) {
+      EXPECT_EQ(top[i * 4 + 1], 160) << "seen texels are kept";
+    } else {
+      // The cut-away texels carry the disc's colour now, corners included.
+      EXPECT_NEAR(top[i * 4 + 0], 40, 2);
+      EXPECT_NEAR(top[i * 4 + 1], 160, 2);
+      EXPECT_NEAR(top[i * 4 + 2], 30, 2);
+    }
+  }
+  // So every mip stays green all over: no black mixed in at the edge of the disc.
+  for (size_t m = 1; m < t.mips.size(); ++m)
+    for (size_t i = 0; i < t.mips[m].size(); i += 4) EXPECT_GT(t.mips[m][i + 1], 150) << "mip " << m;
+  // An opaque texture is left alone.
+  std::vector<uint8_t> opaque(n * n * 4, 255);
+  cook::CookedTexture o = cook::cook_texture("white", opaque, n, n, cook::TextureUsage::Color, {});
+  EXPECT_EQ(o.mips[0], opaque);
 }
 
 TEST_F(SmallScene, ScenePackHoldsLightsTourSettingsAndPackHashes) {

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <thread>
 
+#include <set>
 #include <sstream>
 
 #include "../cook/cook_fixture.h"
@@ -199,6 +200,34 @@ TEST(HeadlessView, RenderModesChangeTheImageAndSolidRestoresIt) {
   EXPECT_GT(mean_abs_diff(solid, points), 5.0);
   EXPECT_GT(mean_abs_diff(wire, points), 1.0);
   EXPECT_LT(mean_abs_diff(solid, back), 0.5);
+}
+
+TEST(HeadlessView, MultisamplingSmoothsEdgesAndCardsUseAlphaToCoverage) {
+  const fs::path d = test_dir();
+  fs::create_directories(d);
+  auto shot = [&](const std::string& msaa, const std::string& name) {
+    Ran r = view(cooked_scene().string() + " --headless --frames 2" + kSize + kCamera + "--msaa " + msaa +
+                 " --screenshot " + (d / (name + ".png")).string() + " --stats " + (d / (name + ".json")).string());
+    EXPECT_EQ(r.rc, 0) << r.err;
+    std::ifstream f(d / (name + ".json"));
+    return std::pair{load_png(d / (name + ".png")), nlohmann::json::parse(f)};
+  };
+  auto [one, one_stats] = shot("auto", "msaa1");
+  auto [four, four_stats] = shot("4", "msaa4");
+  EXPECT_EQ(one_stats["samples"], 1) << "auto is one sample on llvmpipe";
+  EXPECT_EQ(four_stats["samples"], 4);
+  // The same picture, but edges (trees against the sky, roofs) take in-between colours.
+  const double diff = mean_abs_diff(one, four);
+  EXPECT_GT(diff, 0.05);
+  EXPECT_LT(diff, 4.0);
+  auto distinct = [](const Image& img) {
+    std::set<uint32_t> c;
+    for (size_t i = 0; i < img.px.size(); i += 4) c.insert(uint32_t(img.px[i]) << 16 | uint32_t(img.px[i + 1]) << 8 | img.px[i + 2]);
+    return c.size();
+  };
+  EXPECT_GT(distinct(four), distinct(one));
+  // Still each pixel shaded about once: coverage is decided before shading, per sample.
+  EXPECT_LT(four_stats["fragments"]["shaded"]["per_pixel"].get<double>(), 1.5);
 }
 
 TEST(HeadlessView, NightAndFogChangeTheImage) {

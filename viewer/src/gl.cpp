@@ -37,6 +37,12 @@ Framebuffer make_framebuffer() {
   return Framebuffer(id);
 }
 
+Renderbuffer make_renderbuffer() {
+  GLuint id = 0;
+  glCreateRenderbuffers(1, &id);
+  return Renderbuffer(id);
+}
+
 Query make_query(GLenum) {
   // glGenQueries, not glCreateQueries: Mesa 22's glCreateQueries refuses the pipeline
   // statistics targets. The query object takes its target at its first glBeginQuery.

@@ -56,6 +56,7 @@ Buffer make_buffer(GLsizeiptr size, const void* data, GLbitfield flags);
 VertexArray make_vertex_array();
 Texture make_texture(GLenum target);
 Framebuffer make_framebuffer();
+Renderbuffer make_renderbuffer();
 Query make_query(GLenum target);
 
 // Compiles and links; on failure returns an empty Program and the driver's log in `error`.

@@ -86,7 +86,7 @@ void GLAD_API_PTR debug_message(GLenum, GLenum type, GLuint, GLenum severity, GL
 }
 }  // namespace
 
-bool Renderer::init(int width, int height, std::string& error) {
+bool Renderer::init(int width, int height, int samples, std::string& error) {
   // An error left by context creation or the loader is not ours to report.
   while (glGetError() != GL_NO_ERROR) {
   }
@@ -102,6 +102,8 @@ bool Renderer::init(int width, int height, std::string& error) {
   if (!depth_opaque_program_) return false;
   depth_cutout_program_ = gl::make_program(shaders::mesh_vert, shaders::depth_cutout_frag, "depth_cutout", error);
   if (!depth_cutout_program_) return false;
+  depth_coverage_program_ = gl::make_program(shaders::mesh_vert, shaders::depth_coverage_frag, "depth_coverage", error);
+  if (!depth_coverage_program_) return false;
   sky_program_ = gl::make_program(shaders::sky_vert, shaders::sky_frag, "sky", error);
   if (!sky_program_) return false;
   overlay_program_ = gl::make_program(shaders::overlay_vert, shaders::overlay_frag, "overlay", error);
@@ -140,6 +142,18 @@ bool Renderer::init(int width, int height, std::string& error) {
   const uint8_t blk[4] = {0, 0, 0, 255};
   for (int f = 0; f < 6; ++f) glTextureSubImage3D(black_cube_.id(), 0, 0, 0, f, 1, 1, 1, GL_RGBA, GL_UNSIGNED_BYTE, blk);
 
+  // Multisampling: what was asked, within what the driver has. Software renderers shade every
+  // sample's coverage on the CPU, so "auto" leaves them at one sample.
+  if (samples <= 0) {
+    const char* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    const std::string name = r ? r : "";
+    const bool software = name.find("llvmpipe") != std::string::npos || name.find("softpipe") != std::string::npos ||
+                          name.find("swrast") != std::string::npos;
+    samples = software ? 1 : 4;
+  }
+  GLint max_samples = 1;
+  glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+  samples_ = std::clamp(samples, 1, std::max(1, int(max_samples)));
   resize(width, height);
   const std::string e = gl::error_string();
   if (!e.empty()) {
@@ -154,11 +168,26 @@ void Renderer::resize(int width, int height) {
   height_ = std::max(1, height);
   color_ = gl::make_texture(GL_TEXTURE_2D);
   glTextureStorage2D(color_.id(), 1, GL_SRGB8_ALPHA8, width_, height_);
-  depth_ = gl::make_texture(GL_TEXTURE_2D);
-  glTextureStorage2D(depth_.id(), 1, GL_DEPTH_COMPONENT32F, width_, height_);
   fbo_ = gl::make_framebuffer();
-  glNamedFramebufferTexture(fbo_.id(), GL_COLOR_ATTACHMENT0, color_.id(), 0);
-  glNamedFramebufferTexture(fbo_.id(), GL_DEPTH_ATTACHMENT, depth_.id(), 0);
+  if (samples_ > 1) {
+    color_ms_ = gl::make_renderbuffer();
+    glNamedRenderbufferStorageMultisample(color_ms_.id(), samples_, GL_SRGB8_ALPHA8, width_, height_);
+    depth_ms_ = gl::make_renderbuffer();
+    glNamedRenderbufferStorageMultisample(depth_ms_.id(), samples_, GL_DEPTH_COMPONENT32F, width_, height_);
+    glNamedFramebufferRenderbuffer(fbo_.id(), GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_ms_.id());
+    glNamedFramebufferRenderbuffer(fbo_.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_ms_.id());
+    resolve_fbo_ = gl::make_framebuffer();
+    glNamedFramebufferTexture(resolve_fbo_.id(), GL_COLOR_ATTACHMENT0, color_.id(), 0);
+    depth_ = gl::Texture();
+  } else {
+    depth_ = gl::make_texture(GL_TEXTURE_2D);
+    glTextureStorage2D(depth_.id(), 1, GL_DEPTH_COMPONENT32F, width_, height_);
+    glNamedFramebufferTexture(fbo_.id(), GL_COLOR_ATTACHMENT0, color_.id(), 0);
+    glNamedFramebufferTexture(fbo_.id(), GL_DEPTH_ATTACHMENT, depth_.id(), 0);
+    color_ms_ = gl::Renderbuffer();
+    depth_ms_ = gl::Renderbuffer();
+    resolve_fbo_ = gl::Framebuffer();
+  }
 }
 
 void Renderer::set_pack(const std::string& key, std::unique_ptr<LoadedPack> loaded) {
@@ -384,6 +413,9 @@ void Renderer::render(const FrameInput& in) {
   begin_pass(kPassOverlay);
   if (!in.overlay_lines.empty()) draw_overlay(in.overlay_lines);
   end_pass();
+  if (samples_ > 1)
+    glBlitNamedFramebuffer(fbo_.id(), resolve_fbo_.id(), 0, 0, width_, height_, 0, 0, width_, height_,
+                           GL_COLOR_BUFFER_BIT, GL_NEAREST);
 
   if (measure_) {
     std::array<double, kPassCount> ms{};
@@ -612,7 +644,16 @@ void Renderer::draw_geometry(const FrameInput& in, const glm::mat4& view_proj) {
   if (solid) {
     glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
     draw_mode(&opaque, depth_opaque_program_.id());
-    draw_mode(&cutout, depth_cutout_program_.id());
+    // With multisampling the alpha test becomes alpha to coverage: each sample of a card's
+    // edge is covered or not by its alpha, which smooths the cut. Coverage is still decided
+    // here, so the shading pass's EQUAL test applies it sample by sample.
+    if (samples_ > 1) {
+      glEnable(GL_SAMPLE_ALPHA_TO_COVERAGE);
+      draw_mode(&cutout, depth_coverage_program_.id());
+      glDisable(GL_SAMPLE_ALPHA_TO_COVERAGE);
+    } else {
+      draw_mode(&cutout, depth_cutout_program_.id());
+    }
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   }
   end_pass();
@@ -723,7 +764,8 @@ void Renderer::draw_overlay(const std::vector<std::string>& lines) {
 }
 
 void Renderer::blit_to_default(int width, int height) {
-  glBlitNamedFramebuffer(fbo_.id(), 0, 0, 0, width_, height_, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_LINEAR);
+  glBlitNamedFramebuffer(samples_ > 1 ? resolve_fbo_.id() : fbo_.id(), 0, 0, 0, width_, height_, 0, 0, width, height,
+                         GL_COLOR_BUFFER_BIT, GL_LINEAR);
 }
 
 std::vector<uint8_t> Renderer::read_pixels() const {

@@ -80,8 +80,10 @@ class Renderer {
   Renderer() = default;
   ~Renderer();
 
-  // Compiles the programs and makes the render targets. False with a message on failure.
-  bool init(int width, int height, std::string& error);
+  // Compiles the programs and makes the render targets, with `samples` per pixel (0: 4 on a
+  // GPU, 1 on a software renderer). False with a message on failure.
+  bool init(int width, int height, int samples, std::string& error);
+  int samples() const { return samples_; }
   void resize(int width, int height);
   int width() const { return width_; }
   int height() const { return height_; }
@@ -158,8 +160,14 @@ class Renderer {
   void upload_mip(GpuPack& p, uint32_t t, uint32_t mip);
 
   int width_ = 0, height_ = 0;
-  gl::Program mesh_program_, depth_opaque_program_, depth_cutout_program_, sky_program_, overlay_program_;
-  gl::Framebuffer fbo_;
+  gl::Program mesh_program_, depth_opaque_program_, depth_cutout_program_, depth_coverage_program_, sky_program_,
+      overlay_program_;
+  // The frame is drawn into fbo_ (colour_ and depth_). With multisampling those are
+  // multisampled renderbuffers and the frame is resolved into resolved_ (resolve_fbo_);
+  // without, resolved_ is colour_ itself.
+  int samples_ = 1;
+  gl::Framebuffer fbo_, resolve_fbo_;
+  gl::Renderbuffer color_ms_, depth_ms_;
   gl::Texture color_, depth_;
   gl::Buffer frame_ubo_;
   gl::Buffer instances_, indirect_, overlay_vbo_;

@@ -6,6 +6,7 @@ extern const char* const mesh_vert;
 extern const char* const mesh_frag;
 extern const char* const depth_opaque_frag;
 extern const char* const depth_cutout_frag;
+extern const char* const depth_coverage_frag;
 extern const char* const sky_vert;
 extern const char* const sky_frag;
 extern const char* const overlay_vert;

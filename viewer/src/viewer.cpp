@@ -38,7 +38,7 @@ const char* kUsageText =
     "usage: meadow-view [SCENE_DIR|scene.mpk] [--headless] [--size WxH] [--frames N]\n"
     "                   [--screenshot FILE.png] [--capture DIR] [--stats FILE.json]\n"
     "                   [--camera X,Y,Z:TX,TY,TZ] [--time SECONDS] [--fixed-dt S] [--seed N]\n"
-    "                   [--press KEYS] [--vsync on|off]\n"
+    "                   [--press KEYS] [--vsync on|off] [--msaa N|auto]\n"
     "       meadow-view --help | --version\n";
 
 const char* kHelpText =
@@ -53,6 +53,9 @@ const char* kHelpText =
     "  --time S             start the clock at S seconds;  --fixed-dt S  advance S per frame\n"
     "  --press \"N F 7\"      press these keys, one per frame from the first\n"
     "  --seed N             seed for random effects;  --vsync on|off\n"
+    "  --msaa N|auto        samples per pixel, 1 (off), 2, 4 or 8; alpha-cut leaves use\n"
+    "                       alpha to coverage when N > 1 (default auto: 4 on a GPU, 1 on\n"
+    "                       a software renderer such as llvmpipe)\n"
     "\n"
     "keys: W/A/S/D move, E up, R down, arrows turn, mouse looks while captured (TAB),\n"
     "      C prints the camera, 1 wireframe, 2 points, 3 solid, N day/night, F fog,\n"
@@ -199,6 +202,16 @@ bool parse_arguments(int argc, char** argv, ViewerSettings& s, std::string& mess
         return false;
       }
       s.vsync = v == "on";
+    } else if (a == "--msaa") {
+      if (!value(v)) return false;
+      if (v == "auto") {
+        s.msaa = 0;
+      } else if (v == "1" || v == "2" || v == "4" || v == "8") {
+        s.msaa = std::stoi(v);
+      } else {
+        message = "--msaa needs 1, 2, 4, 8 or auto";
+        return false;
+      }
     } else if (!a.empty() && a[0] == '-') {
       message = "unknown option '" + a + "'";
       return false;
@@ -235,7 +248,7 @@ int run_viewer(const ViewerSettings& st) {
   int fw = st.width, fh = st.height;
   platform->drawable_size(fw, fh);
   Renderer renderer;
-  if (!renderer.init(fw, fh, error)) {
+  if (!renderer.init(fw, fh, st.msaa, error)) {
     std::fprintf(stderr, "meadow-view: error: %s\n", error.c_str());
     return kFailed;
   }
@@ -519,6 +532,7 @@ int run_viewer(const ViewerSettings& st) {
     nlohmann::ordered_json j;
     j["renderer"] = renderer.gl_renderer();
     j["size"] = {renderer.width(), renderer.height()};
+    j["samples"] = renderer.samples();
     j["frames"] = counted;
     j["time_to_first_frame_ms"] = first_frame_ms;
     j["time_to_fully_loaded_ms"] = loaded_ms;

@@ -25,6 +25,7 @@ struct ViewerSettings {
   uint32_t seed = 1;
   std::vector<Key> presses;  // one per frame from the first
   bool vsync = true;
+  int msaa = 0;  // samples per pixel; 0: auto (4 on a GPU, 1 on a software renderer)
 };
 
 // Parses argv into settings. Returns false with a message on a usage error; sets `exit_now`

@@ -26,7 +26,7 @@ using nlohmann::json;
 
 namespace meadow::cook {
 
-const char* cooker_version() { return MEADOW_VERSION "+cook1"; }
+const char* cooker_version() { return MEADOW_VERSION "+cook2"; }
 
 namespace {
 

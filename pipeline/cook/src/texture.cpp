@@ -87,6 +87,77 @@ void preserve_coverage(std::vector<uint8_t>& rgba, float cutoff, double target) 
   for (size_t i = 3; i < rgba.size(); i += 4) rgba[i] = to_byte(float(rgba[i]) / 255.0f * scale);
 }
 
+// Gives the texels nobody sees (alpha below `visible`) the colour of the nearest ones that are
+// seen, by pull-push over a pyramid: average the seen colours level by level down to one
+// texel, then fill each unseen texel from the level above. Without it the texture filter and
+// the mips mix in the colour under the cut (black in most paint programs' exports) and leaf
+// edges get dark fringes; with alpha to coverage, an edge shaded at the pixel centre would
+// show it too. The alpha channel and every seen texel are left as they are.
+void bleed_colour(std::vector<uint8_t>& rgba, uint32_t w, uint32_t h, uint8_t visible) {
+  struct Acc {
+    float r = 0, g = 0, b = 0, n = 0;
+  };
+  std::vector<std::vector<Acc>> levels;
+  std::vector<std::pair<uint32_t, uint32_t>> dims;
+  std::vector<Acc> base(size_t(w) * h);
+  bool any_hidden = false, any_seen = false;
+  for (size_t i = 0; i < base.size(); ++i) {
+    const uint8_t* px = &rgba[i * 4];
+    if (px[3] >= visible) {
+      base[i] = {float(px[0]), float(px[1]), float(px[2]), 1.0f};
+      any_seen = true;
+    } else {
+      any_hidden = true;
+    }
+  }
+  if (!any_hidden || !any_seen) return;
+  levels.push_back(std::move(base));
+  dims.emplace_back(w, h);
+  while (dims.back().first > 1 || dims.back().second > 1) {  // pull
+    const auto [cw, ch] = dims.back();
+    const uint32_t nw = std::max(1u, cw / 2), nh = std::max(1u, ch / 2);
+    std::vector<Acc> next(size_t(nw) * nh);
+    const std::vector<Acc>& cur = levels.back();
+    for (uint32_t y = 0; y < ch; ++y)
+      for (uint32_t x = 0; x < cw; ++x) {
+        const Acc& a = cur[size_t(y) * cw + x];
+        Acc& d = next[size_t(std::min(y / 2, nh - 1)) * nw + std::min(x / 2, nw - 1)];
+        d.r += a.r * a.n;
+        d.g += a.g * a.n;
+        d.b += a.b * a.n;
+        d.n += a.n;
+      }
+    for (Acc& d : next)
+      if (d.n > 0) {
+        d.r /= d.n;
+        d.g /= d.n;
+        d.b /= d.n;
+        d.n = std::min(d.n, 1.0f);  // a filled texel counts as one, however many it averages
+      }
+    levels.push_back(std::move(next));
+    dims.emplace_back(nw, nh);
+  }
+  for (size_t l = levels.size() - 1; l-- > 0;) {  // push
+    const auto [cw, ch] = dims[l];
+    const auto [pw, ph] = dims[l + 1];
+    for (uint32_t y = 0; y < ch; ++y)
+      for (uint32_t x = 0; x < cw; ++x) {
+        Acc& a = levels[l][size_t(y) * cw + x];
+        if (a.n > 0) continue;
+        a = levels[l + 1][size_t(std::min(y / 2, ph - 1)) * pw + std::min(x / 2, pw - 1)];
+        a.n = 1.0f;
+      }
+  }
+  for (size_t i = 0; i < levels[0].size(); ++i) {
+    uint8_t* px = &rgba[i * 4];
+    if (px[3] >= visible) continue;
+    const Acc& a = levels[0][i];
+    px[0] = uint8_t(std::lround(std::clamp(a.r, 0.0f, 255.0f)));
+    px[1] = uint8_t(std::lround(std::clamp(a.g, 0.0f, 255.0f)));
+    px[2] = uint8_t(std::lround(std::clamp(a.b, 0.0f, 255.0f)));
+  }
+}
+
 }  // namespace
 
 uint64_t CookedTexture::bytes() const {
@@ -150,6 +221,11 @@ CookedTexture cook_texture(std::string name, std::vector<uint8_t> rgba, uint32_t
   const double target = options.cutout ? coverage(rgba, options.cutoff, 1.0f) : 1.0;
   t.alpha_coverage = float(options.cutout ? target : coverage(rgba, 0.5f, 1.0f));
   if (options.cutout) t.flags |= pack::kTextureCutoutCoverage;
+  if (t.has_alpha && usage == TextureUsage::Color) {
+    // Unseen: below the alpha test for a cutout texture, fully transparent otherwise.
+    const int visible = options.cutout ? int(std::ceil(options.cutoff * 255.0f)) : 1;
+    bleed_colour(rgba, pw, ph, uint8_t(std::clamp(visible, 1, 255)));
+  }
 
   uint32_t cw = pw, ch = ph;
   t.mips.push_back(rgba);

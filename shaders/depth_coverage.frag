@@ -1,0 +1,18 @@
+// Depth prepass, alpha-cutout materials, multisampled: alpha to coverage instead of the alpha
+// test. The alpha is sharpened to about one pixel around the cutoff (its screen-space rate of
+// change sets the width), so an edge gets partial coverage and the inside stays solid, at any
+// distance and mip level.
+MEADOW_MATERIAL_UNIFORMS
+
+in vec2 v_uv;
+layout(location = 0) out vec4 coverage;
+
+void main() {
+  float a = base_color.a;
+  if (params.w > 0.5) a *= texture(u_base, v_uv).a;
+  // The width is capped at the cutoff, so a fully transparent texel never covers a sample,
+  // even where a card seen edge-on squeezes its whole texture into one pixel.
+  float width = clamp(fwidth(a), 1e-4, max(params.y, 0.05));
+  float edge = (a - params.y) / width + 0.5;
+  coverage = vec4(0.0, 0.0, 0.0, clamp(edge, 0.0, 1.0));
+}
