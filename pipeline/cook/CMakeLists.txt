@@ -13,8 +13,8 @@ add_library(meadow_cook STATIC
   src/file_io.cpp
   src/heap.cpp
   src/geometry.cpp
+  src/import.cpp
   src/import_gltf.cpp
-  src/import_obj.cpp
   src/scene.cpp
   src/texture.cpp
   src/tinygltf_impl.cpp)
@@ -25,4 +25,15 @@ target_include_directories(meadow_cook PRIVATE /usr/include/nlohmann /usr/includ
 set_source_files_properties(src/tinygltf_impl.cpp PROPERTIES COMPILE_OPTIONS "-w")
 target_link_libraries(meadow_cook
   PUBLIC meadow_pack glm::glm nlohmann_json::nlohmann_json
-  PRIVATE assimp::assimp meshoptimizer::meshoptimizer PkgConfig::STB meadow_warnings)
+  PRIVATE meshoptimizer::meshoptimizer PkgConfig::STB meadow_warnings meadow_version ${CMAKE_DL_LIBS})
+
+# The OBJ importer, the only user of assimp, as a module the cooker loads on its first OBJ
+# (see src/obj_module.h): a cook that reads no OBJ never pays for loading assimp. It sits
+# beside the programs in <build>/bin.
+add_library(meadow_obj MODULE src/import_obj.cpp src/diagnostics.cpp)
+target_include_directories(meadow_obj PRIVATE include $<TARGET_PROPERTY:meadow_pack,INTERFACE_INCLUDE_DIRECTORIES>)
+target_link_libraries(meadow_obj PRIVATE assimp::assimp glm::glm meadow_warnings meadow_version)
+set_target_properties(meadow_obj PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin PREFIX "lib"
+                                            OUTPUT_NAME meadow_obj)
+target_compile_definitions(meadow_cook PRIVATE MEADOW_OBJ_MODULE_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(meadow_cook meadow_obj)

@@ -80,6 +80,40 @@ TEST(MeadowCookCli, ExitCodes) {
   EXPECT_TRUE(quiet.err.empty()) << quiet.err;
 }
 
+// The OBJ importer is a module loaded on the first OBJ: when it is missing or from another
+// build, an OBJ cook fails with a message that says which file and why, and a glTF cook, which
+// does not need it, goes on.
+TEST(MeadowCookCli, TheObjImporterModuleIsCheckedBeforeUse) {
+  const fs::path d = test_dir();
+  fs::remove_all(d);
+  fs::create_directories(d);
+  write_text(d / "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  const std::string env_missing = "MEADOW_OBJ_IMPORTER=" + (d / "nowhere.so").string() + " ";
+  auto cook_with = [&](const std::string& env, const fs::path& model) {
+    const std::string cmd = env + "timeout 120 " + std::string(MEADOW_COOK_EXE) + " --force " + model.string() +
+                            " -o " + (d / "out").string() + " >/dev/null 2>" + (d / "err").string();
+    const int status = std::system(cmd.c_str());
+    std::ifstream f(d / "err");
+    std::stringstream s;
+    s << f.rdbuf();
+    return std::pair{WIFEXITED(status) ? WEXITSTATUS(status) : -1, s.str()};
+  };
+  auto [rc1, err1] = cook_with(env_missing, d / "ok.obj");
+  EXPECT_EQ(rc1, 1);
+  EXPECT_NE(err1.find("ok.obj: error: cannot find the OBJ importer"), std::string::npos) << err1;
+  EXPECT_NE(err1.find("nowhere.so"), std::string::npos) << err1;
+  // A shared library that is not the importer (zlib's) is refused by name.
+  const std::string env_other = "MEADOW_OBJ_IMPORTER=/lib/x86_64-linux-gnu/libz.so.1 ";
+  auto [rc2, err2] = cook_with(env_other, d / "ok.obj");
+  EXPECT_EQ(rc2, 1);
+  EXPECT_NE(err2.find("is from another build of Meadow"), std::string::npos) << err2;
+  // glTF needs no module.
+  const fs::path glb = "/usr/share/assimp/models/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb";
+  ASSERT_TRUE(fs::exists(glb)) << "assimp-testmodels is a test dependency";
+  auto [rc3, err3] = cook_with(env_missing, glb);
+  EXPECT_EQ(rc3, 0) << err3;
+}
+
 // Every OBJ and glTF 2.0 model Debian ships in assimp-testmodels either cooks to packs that
 // validate or fails with a clear error. None crashes or hangs.
 TEST(AssimpTestModels, EachCooksOrFailsCleanly) {

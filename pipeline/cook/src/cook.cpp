@@ -1,5 +1,7 @@
 #include "meadow/cook/cook.h"
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -26,7 +28,7 @@ using nlohmann::json;
 
 namespace meadow::cook {
 
-const char* cooker_version() { return MEADOW_VERSION "+cook2"; }
+const char* cooker_version() { return MEADOW_VERSION "+cook3"; }
 
 namespace {
 
@@ -845,11 +847,30 @@ SceneDesc scene_for_model(const glm::vec3& lo, const glm::vec3& hi) {
 
 // ---- The incremental cache -----------------------------------------------------------------
 
+// An input as the cache last saw it: its content hash ("" if it was missing), and its size and
+// modification time. A file whose size and time are unchanged is taken as unchanged, as make
+// and git do; any other file is hashed again, so a touched but identical file costs a hash and
+// no cook. A time too close to the moment it was hashed is not trusted (mtime_ns 0): a write in
+// the same clock tick would not change it.
+struct InputStamp {
+  std::string path, hash;
+  uint64_t size = 0;
+  int64_t mtime_ns = 0;
+};
+
 struct CacheEntry {
   std::string key;
   std::string pack_hash;
-  std::vector<std::pair<std::string, std::string>> inputs;  // path, content hash ("" if missing)
+  std::vector<InputStamp> inputs;
 };
+
+bool stat_file(const fs::path& p, uint64_t& size, int64_t& mtime_ns) {
+  struct stat st {};
+  if (::stat(p.c_str(), &st) != 0) return false;
+  size = uint64_t(st.st_size);
+  mtime_ns = int64_t(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec;
+  return true;
+}
 
 const char* kCacheFile = ".meadow-cook-cache.json";
 
@@ -864,7 +885,12 @@ std::map<std::string, CacheEntry> load_cache(const fs::path& dir) {
       CacheEntry c;
       c.key = e.at("key").get<std::string>();
       c.pack_hash = e.at("pack_hash").get<std::string>();
-      for (auto& in : e.at("inputs")) c.inputs.emplace_back(in.at(0).get<std::string>(), in.at(1).get<std::string>());
+      for (auto& in : e.at("inputs")) {
+        InputStamp s{in.at(0).get<std::string>(), in.at(1).get<std::string>()};
+        s.size = in.at(2).get<uint64_t>();
+        s.mtime_ns = in.at(3).get<int64_t>();
+        c.inputs.push_back(std::move(s));
+      }
       out[name] = c;
     }
   } catch (const std::exception&) {
@@ -873,14 +899,28 @@ std::map<std::string, CacheEntry> load_cache(const fs::path& dir) {
   return out;
 }
 
-std::vector<std::pair<std::string, std::string>> hash_inputs(std::vector<fs::path> files) {
+std::vector<InputStamp> hash_inputs(std::vector<fs::path> files) {
   std::sort(files.begin(), files.end());
   files.erase(std::unique(files.begin(), files.end()), files.end());
-  std::vector<std::pair<std::string, std::string>> out;
+  std::vector<InputStamp> out;
   for (const fs::path& f : files) {
+    InputStamp s{f.string(), ""};
+    uint64_t size_before = 0, size_after = 0;
+    int64_t before = 0, after = 0;
+    const bool statted = stat_file(f, size_before, before);
     bool exists = false;
-    uint64_t h = hash_file(f, exists);
-    out.emplace_back(f.string(), exists ? hex(h) : "");
+    const uint64_t h = hash_file(f, exists);
+    if (exists) s.hash = hex(h);
+    // Trusted only when the file held still while it was hashed, and its time is well in the
+    // past (two seconds covers filesystems that keep whole or even seconds).
+    const int64_t now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                               std::chrono::system_clock::now().time_since_epoch()).count();
+    if (exists && statted && stat_file(f, size_after, after) && size_after == size_before && after == before &&
+        now_ns - after > 2'000'000'000) {
+      s.size = size_before;
+      s.mtime_ns = before;
+    }
+    out.push_back(std::move(s));
   }
   return out;
 }
@@ -893,9 +933,14 @@ bool up_to_date(const CacheEntry& e, const std::string& key, const fs::path& pac
   pack::FileHeader h{};
   if (!f.read(reinterpret_cast<char*>(&h), sizeof h)) return false;
   if (hex(h.content_hash) != e.pack_hash) return false;
-  for (const auto& [path, hash] : e.inputs) {
-    uint64_t now = hash_file(path, exists);
-    if ((exists ? hex(now) : "") != hash) return false;
+  for (const InputStamp& in : e.inputs) {
+    uint64_t size = 0;
+    int64_t mtime = 0;
+    if (in.mtime_ns != 0 && !in.hash.empty() && stat_file(in.path, size, mtime) && size == in.size &&
+        mtime == in.mtime_ns)
+      continue;  // unchanged since it was hashed
+    const uint64_t now = hash_file(in.path, exists);
+    if ((exists ? hex(now) : "") != in.hash) return false;
   }
   return true;
 }
@@ -978,7 +1023,7 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
       r.bytes = fs::file_size(st.out_dir / r.file, ec);
       next_cache[r.file] = e;
       geometry_reports.push_back(r);
-      for (const auto& in : e.inputs) result.inputs.emplace_back(in.first);  // for the depfile
+      for (const auto& in : e.inputs) result.inputs.emplace_back(in.path);  // for the depfile
       continue;
     }
     result.diags.append(built[i].diags);
@@ -1019,7 +1064,7 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
     scene_built.report.content_hash = std::stoull(cache["scene.mpk"].pack_hash, nullptr, 16);
     scene_built.report.bytes = fs::file_size(st.out_dir / "scene.mpk", ec);
     next_cache["scene.mpk"] = cache["scene.mpk"];
-    for (const auto& in : cache["scene.mpk"].inputs) result.inputs.emplace_back(in.first);
+    for (const auto& in : cache["scene.mpk"].inputs) result.inputs.emplace_back(in.path);
   }
   if (!model_mode) result.inputs.push_back(st.input);
   std::sort(result.inputs.begin(), result.inputs.end());
@@ -1047,7 +1092,7 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
   json cj = {{"cooker", cooker_version()}, {"packs", json::object()}};
   for (const auto& [name, e] : next_cache) {
     json in = json::array();
-    for (const auto& [p, h] : e.inputs) in.push_back({p, h});
+    for (const InputStamp& s : e.inputs) in.push_back({s.path, s.hash, s.size, s.mtime_ns});
     cj["packs"][name] = {{"key", e.key}, {"pack_hash", e.pack_hash}, {"inputs", in}};
   }
   const std::string cache_text = cj.dump(1);

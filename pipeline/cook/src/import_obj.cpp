@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "meadow/cook/source.h"
+#include "obj_module.h"
 
 namespace fs = std::filesystem;
 
@@ -265,7 +266,7 @@ bool scan_obj(const fs::path& path, ObjScan& scan, std::vector<fs::path>& inputs
 
 }  // namespace
 
-bool import_obj(const fs::path& path, SourceModel& out, Diagnostics& diags) {
+bool import_obj_with_assimp(const fs::path& path, SourceModel& out, Diagnostics& diags) {
   const std::string file = path.string();
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) {
@@ -381,13 +382,13 @@ bool import_obj(const fs::path& path, SourceModel& out, Diagnostics& diags) {
   return true;
 }
 
-bool import_model(const fs::path& path, SourceModel& out, Diagnostics& diags) {
-  std::string ext = path.extension().string();
-  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  if (ext == ".obj") return import_obj(path, out, diags);
-  if (ext == ".gltf" || ext == ".glb") return import_gltf(path, out, diags);
-  diags.error(path.string(), 0, "unknown model format '" + ext + "' (expected .obj, .gltf or .glb)");
-  return false;
-}
-
 }  // namespace meadow::cook
+
+// The module's entry points (see obj_module.h): looked up by name with dlsym.
+extern "C" {
+const char* meadow_obj_module_build() { return meadow::cook::obj_module_build(); }
+bool meadow_obj_import(const std::filesystem::path* path, meadow::cook::SourceModel* out,
+                       meadow::cook::Diagnostics* diags) {
+  return meadow::cook::import_obj_with_assimp(*path, *out, *diags);
+}
+}
