@@ -38,9 +38,12 @@ const char* kHelpText =
     "      --stamp FILE     touch FILE after a successful cook; the depfile's target\n"
     "      --force          cook every pack even when its inputs did not change\n"
     "      --no-compress    store vertices and indices raw instead of meshopt-encoded\n"
+    "      --sync           flush each pack to the disk (fsync) before it replaces the old\n"
+    "                       one, so it survives a power cut (every write is atomic anyway)\n"
     "      --overdraw-threshold T\n"
     "                       vertex cache efficiency the overdraw optimizer may trade for\n"
-    "                       less overdraw (default 1.05; 1 keeps the cache order)\n"
+    "                       less overdraw on cutout and blended geometry (default 1.05; 1\n"
+    "                       keeps the cache order); opaque geometry keeps it always\n"
     "  -q, --quiet          print nothing but errors\n"
     "  -v, --verbose        also print what the cooker decided and the time per stage\n"
     "\n"
@@ -103,6 +106,8 @@ int main(int argc, char** argv) {
       stamp = v;
     } else if (a == "--force") {
       st.force = true;
+    } else if (a == "--sync") {
+      st.sync = true;
     } else if (a == "--no-compress") {
       st.compress = false;
     } else if (a == "-q" || a == "--quiet") {

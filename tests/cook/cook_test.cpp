@@ -263,6 +263,70 @@ TEST_F(SmallScene, AnUnchangedSceneIsNotCookedAgainAndAChangeRecooksWhatItTouche
   for (const auto& p : forced.packs) EXPECT_TRUE(p.cooked) << p.file;
 }
 
+TEST_F(SmallScene, InputsAreReadAgainOnlyWhenTheirSizeOrTimeChanged) {
+  // Sources an hour old: their size and time are trusted (a file written in the last seconds
+  // is always hashed, since a write in the same clock tick would not change its time).
+  const auto hour_ago = fs::file_time_type::clock::now() - std::chrono::hours(1);
+  for (const auto& e : fs::recursive_directory_iterator(dir_ / "src"))
+    if (e.is_regular_file()) fs::last_write_time(e.path(), hour_ago);
+  ASSERT_EQ(cook_dir(scene_, out_).status, CookResult::Status::Ok);
+  const fs::path leaves = dir_ / "src/textures/leaves.png";
+  // Touched, same bytes: hashed again, found unchanged, nothing cooked.
+  fs::last_write_time(leaves, hour_ago + std::chrono::minutes(5));
+  CookResult touched = cook_dir(scene_, out_);
+  ASSERT_EQ(touched.status, CookResult::Status::Ok);
+  for (const auto& p : touched.packs) EXPECT_FALSE(p.cooked) << p.file;
+  // Other bytes of the same size, with another time: the trees are cooked again.
+  auto bytes = read_bytes(leaves);
+  const auto size = bytes.size();
+  write_png(leaves, 32, 32, [](int x, int) { return x < 16 ? 0xFF10A010u : 0x00000000u; });
+  bytes = read_bytes(leaves);
+  bytes.resize(size, 0);  // PNG readers ignore what follows IEND
+  std::ofstream(leaves, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+  fs::last_write_time(leaves, hour_ago + std::chrono::minutes(10));
+  CookResult changed = cook_dir(scene_, out_);
+  ASSERT_EQ(changed.status, CookResult::Status::Ok) << diags_text(changed);
+  std::map<std::string, bool> cooked;
+  for (const auto& p : changed.packs) cooked[p.file] = p.cooked;
+  EXPECT_TRUE(cooked["trees.mpk"]);
+  EXPECT_FALSE(cooked["static.mpk"]);
+  // And the stamp is what is trusted, as make trusts it: other bytes with the recorded size and
+  // time are not read (so not noticed) until the time moves.
+  bytes.back() ^= 0xFF;
+  std::ofstream(leaves, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+  fs::last_write_time(leaves, hour_ago + std::chrono::minutes(10));
+  CookResult stamped = cook_dir(scene_, out_);
+  ASSERT_EQ(stamped.status, CookResult::Status::Ok);
+  for (const auto& p : stamped.packs) EXPECT_FALSE(p.cooked) << p.file;
+}
+
+TEST_F(SmallScene, APackCutShortIsCookedAgain) {
+  // What an unsynced write may leave after a machine crash: the header, not the rest.
+  ASSERT_EQ(cook_dir(scene_, out_).status, CookResult::Status::Ok);
+  fs::resize_file(out_ / "static.mpk", fs::file_size(out_ / "static.mpk") / 2);
+  CookResult r = cook_dir(scene_, out_);
+  ASSERT_EQ(r.status, CookResult::Status::Ok);
+  for (const auto& p : r.packs)
+    if (p.file == "static.mpk") {
+      EXPECT_TRUE(p.cooked);
+    }
+  EXPECT_TRUE(pack::Pack::open(out_ / "static.mpk").ok());
+}
+
+TEST_F(SmallScene, OpaqueGeometryKeepsItsVertexCacheOrderWhateverTheOverdrawThreshold) {
+  // The overdraw threshold is for cutout and blended geometry; the static group here is opaque.
+  auto cook_with = [&](float threshold, const char* dir) {
+    cook::CookSettings st;
+    st.input = scene_;
+    st.out_dir = dir_ / dir;
+    st.overdraw_threshold = threshold;
+    return cook::cook(st).status;
+  };
+  ASSERT_EQ(cook_with(1.0f, "t100"), CookResult::Status::Ok);
+  ASSERT_EQ(cook_with(1.5f, "t150"), CookResult::Status::Ok);
+  EXPECT_EQ(read_bytes(dir_ / "t100/static.mpk"), read_bytes(dir_ / "t150/static.mpk"));
+}
+
 TEST_F(SmallScene, ADeletedPackIsCookedAgain) {
   ASSERT_EQ(cook_dir(scene_, out_).status, CookResult::Status::Ok);
   fs::remove(out_ / "balloon.mpk");

@@ -44,6 +44,18 @@ TEST(PackWriter, TwoWritesOfTheSameContentGiveIdenticalFiles) {
   EXPECT_EQ(slurp(d / "a.mpk"), slurp(d / "b.mpk"));
 }
 
+TEST(PackWriter, AnUnsyncedWriteGivesTheSameFileAndLeavesNoTemporary) {
+  fs::path d = fresh_dir("unsynced");
+  const auto bytes = make_sample_pack();
+  ASSERT_TRUE(write_file_atomic(d / "a.mpk", bytes));
+  ASSERT_TRUE(write_file_atomic(d / "b.mpk", bytes, {.sync = false}));
+  ASSERT_TRUE(write_file_atomic(d / "b.mpk", bytes, {.sync = false}));  // over the old one
+  EXPECT_EQ(slurp(d / "a.mpk"), slurp(d / "b.mpk"));
+  size_t files = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(d)) ++files;
+  EXPECT_EQ(files, 2u);
+}
+
 TEST(PackWriter, PayloadsAreAlignedAndPaddingIsZero) {
   PackBuilder b(PackKind::Static);
   std::vector<uint8_t> big(100000, 7);  // large enough for the 4 KiB rule

@@ -91,7 +91,16 @@ struct Built {
 class Stage {
  public:
   Stage(PackReport& r, const char* name) : r_(r), name_(name), t_(Clock::now()) {}
-  ~Stage() { r_.stage_seconds.emplace_back(name_, since(t_)); }
+  // A stage run in several steps adds up under its one name.
+  ~Stage() {
+    const double sec = since(t_);
+    for (auto& [name, total] : r_.stage_seconds)
+      if (name == name_) {
+        total += sec;
+        return;
+      }
+    r_.stage_seconds.emplace_back(name_, sec);
+  }
 
  private:
   PackReport& r_;
@@ -109,41 +118,37 @@ class MaterialTable {
     return uint32_t(materials_.size() - 1);
   }
 
-  // Decodes and cooks every texture, decides cutout, and writes Materials and Textures.
-  void write(pack::PackBuilder& pack) {
-    struct Job {
-      size_t material;
-      int role;  // 0 base colour (+ alpha mask), 1 normal
-    };
-    std::vector<Job> jobs;
+  // Decodes and cooks every texture and decides cutout; after this, alpha_mode() is final.
+  void cook() {
+    tex_jobs_.clear();
     for (size_t i = 0; i < materials_.size(); ++i) {
-      if (materials_[i].base_color_texture || materials_[i].alpha_texture) jobs.push_back({i, 0});
-      if (materials_[i].normal_texture) jobs.push_back({i, 1});
+      if (materials_[i].base_color_texture || materials_[i].alpha_texture) tex_jobs_.push_back({i, 0});
+      if (materials_[i].normal_texture) tex_jobs_.push_back({i, 1});
     }
-    std::vector<CookedTexture> cooked(jobs.size());
-    std::vector<Diagnostics> diags(jobs.size());
-    std::vector<int> status(jobs.size(), 0);  // 1 ok, 0 fallback
-    std::vector<bool> inferred(jobs.size(), false);
-    parallel_for(jobs.size(), jobs_, [&](size_t k) {
-      const SourceMaterial& m = materials_[jobs[k].material];
+    cooked_tex_.assign(tex_jobs_.size(), {});
+    tex_diags_.assign(tex_jobs_.size(), {});
+    tex_status_.assign(tex_jobs_.size(), 0);
+    tex_inferred_.assign(tex_jobs_.size(), false);
+    parallel_for(tex_jobs_.size(), jobs_, [&](size_t k) {
+      const SourceMaterial& m = materials_[tex_jobs_[k].material];
       std::vector<uint8_t> rgba;
       uint32_t w = 0, h = 0;
       int channels = 0;
-      if (jobs[k].role == 1) {
-        if (m.normal_texture.missing || !decode_image(m.normal_texture, rgba, w, h, channels, diags[k])) return;
-        cooked[k] = cook_texture(m.name + ".normal", std::move(rgba), w, h, TextureUsage::Normal, {});
-        status[k] = 1;
+      if (tex_jobs_[k].role == 1) {
+        if (m.normal_texture.missing || !decode_image(m.normal_texture, rgba, w, h, channels, tex_diags_[k])) return;
+        cooked_tex_[k] = cook_texture(m.name + ".normal", std::move(rgba), w, h, TextureUsage::Normal, {});
+        tex_status_[k] = 1;
         return;
       }
       bool have_base = m.base_color_texture && !m.base_color_texture.missing &&
-                       decode_image(m.base_color_texture, rgba, w, h, channels, diags[k]);
+                       decode_image(m.base_color_texture, rgba, w, h, channels, tex_diags_[k]);
       if (m.base_color_texture && !have_base) return;  // missing: checker
       // map_d: the mask's luminance (or alpha) becomes the base texture's alpha.
       if (m.alpha_texture) {
         std::vector<uint8_t> mask;
         uint32_t mw = 0, mh = 0;
         int mc = 0;
-        if (m.alpha_texture.missing || !decode_image(m.alpha_texture, mask, mw, mh, mc, diags[k])) {
+        if (m.alpha_texture.missing || !decode_image(m.alpha_texture, mask, mw, mh, mc, tex_diags_[k])) {
           if (!have_base) return;
         } else {
           if (!have_base) {
@@ -166,7 +171,7 @@ class MaterialTable {
         for (size_t i = 3; i < rgba.size(); i += 4) holes += rgba[i] < 128;
         if (holes * 100 > rgba.size() / 4) {
           cutout = true;
-          inferred[k] = true;
+          tex_inferred_[k] = true;
         }
       }
       opt.cutout = cutout;
@@ -174,10 +179,22 @@ class MaterialTable {
       std::string name = !m.base_color_texture.path.empty() ? m.base_color_texture.path.filename().string()
                          : !m.alpha_texture.path.empty()   ? m.alpha_texture.path.filename().string()
                                                            : m.name + ".base";
-      cooked[k] = cook_texture(name, std::move(rgba), w, h, TextureUsage::Color, opt);
-      status[k] = 1;
+      cooked_tex_[k] = cook_texture(name, std::move(rgba), w, h, TextureUsage::Color, opt);
+      tex_status_[k] = 1;
     });
+    textures_cooked_ = true;
+  }
 
+  // A material's alpha mode, cutout inferred from its texture included (after cook()).
+  pack::AlphaMode alpha_mode(uint32_t material) const {
+    for (size_t k = 0; k < tex_jobs_.size(); ++k)
+      if (tex_jobs_[k].material == material && tex_jobs_[k].role == 0 && tex_inferred_[k]) return pack::AlphaMode::Cutout;
+    return materials_[material].alpha_mode;
+  }
+
+  // Writes Materials and Textures (cooking the textures first if cook() was not called).
+  void write(pack::PackBuilder& pack) {
+    if (!textures_cooked_) cook();
     std::vector<CookedTexture> textures;
     int checker = -1;
     std::vector<pack::Material> rows(materials_.size());
@@ -194,13 +211,13 @@ class MaterialTable {
       row.alpha_mode = uint8_t(m.alpha_mode);
       row.flags = m.double_sided ? pack::kMaterialDoubleSided : 0;
     }
-    for (size_t k = 0; k < jobs.size(); ++k) {
-      b_.diags.append(diags[k]);
-      pack::Material& row = rows[jobs[k].material];
+    for (size_t k = 0; k < tex_jobs_.size(); ++k) {
+      b_.diags.append(tex_diags_[k]);
+      pack::Material& row = rows[tex_jobs_[k].material];
       uint32_t index;
-      if (status[k]) {
+      if (tex_status_[k]) {
         index = uint32_t(textures.size());
-        textures.push_back(std::move(cooked[k]));
+        textures.push_back(std::move(cooked_tex_[k]));
       } else {
         if (checker < 0) {
           checker = int(textures.size());
@@ -209,17 +226,17 @@ class MaterialTable {
         index = uint32_t(checker);
         row.flags |= pack::kMaterialMissingTexture;
       }
-      if (jobs[k].role == 1) {
-        if (status[k]) row.normal_texture = index;  // no fallback for normals: flat is fine
+      if (tex_jobs_[k].role == 1) {
+        if (tex_status_[k]) row.normal_texture = index;  // no fallback for normals: flat is fine
       } else {
         row.base_color_texture = index;
-        if (inferred[k]) {
+        if (tex_inferred_[k]) {
           row.alpha_mode = uint8_t(pack::AlphaMode::Cutout);
           row.flags |= pack::kMaterialCutoutInferred | pack::kMaterialDoubleSided;
-          b_.report.notes.push_back("material '" + materials_[jobs[k].material].name +
+          b_.report.notes.push_back("material '" + materials_[tex_jobs_[k].material].name +
                                     "': cutout inferred from texture alpha");
-        } else if (materials_[jobs[k].material].alpha_texture) {
-          b_.report.notes.push_back("material '" + materials_[jobs[k].material].name + "': cutout from map_d");
+        } else if (materials_[tex_jobs_[k].material].alpha_texture) {
+          b_.report.notes.push_back("material '" + materials_[tex_jobs_[k].material].name + "': cutout from map_d");
         }
       }
     }
@@ -232,6 +249,16 @@ class MaterialTable {
   }
 
  private:
+  struct Job {
+    size_t material;
+    int role;  // 0 base colour (+ alpha mask), 1 normal
+  };
+  std::vector<Job> tex_jobs_;
+  std::vector<CookedTexture> cooked_tex_;
+  std::vector<Diagnostics> tex_diags_;
+  std::vector<int> tex_status_;  // 1 ok, 0 fallback
+  std::vector<bool> tex_inferred_;
+  bool textures_cooked_ = false;
   Built& b_;
   unsigned jobs_;
   std::vector<SourceMaterial> materials_;
@@ -293,9 +320,15 @@ pack::Instance place_instance(uint32_t mesh, const glm::mat4& m, const glm::vec3
   return in;
 }
 
-ProcessOptions process_options(const CookSettings& st) {
+// The overdraw optimizer pays where overdraw costs. The viewer draws everything depth-first:
+// opaque geometry with an empty shader, where a hidden fragment costs a depth test, and cutout
+// geometry with a shader that runs the alpha test for every fragment rasterized, nearest
+// first or not. So cutout (and blended) geometry is ordered for overdraw, trading up to
+// `overdraw_threshold` of vertex cache efficiency; opaque geometry, which runs its vertex
+// shader twice (prepass and shading), keeps the cache order the optimizer allows at 1.
+ProcessOptions process_options(const CookSettings& st, pack::AlphaMode mode) {
   ProcessOptions o;
-  o.overdraw_threshold = st.overdraw_threshold;
+  o.overdraw_threshold = mode == pack::AlphaMode::Opaque ? 1.0f : st.overdraw_threshold;
   o.measure_overdraw = st.analyze_overdraw;
   return o;
 }
@@ -304,7 +337,6 @@ void build_merged(const std::vector<SourceModel>& models, float tile, const Cook
                   pack::PackBuilder& pack, Built& b) {
   const bool compress = st.compress;
   const unsigned jobs = st.jobs;
-  ProcessOptions popt = process_options(st);
   MaterialTable materials(b, jobs);
   std::map<std::string, uint32_t> material_index;
   std::map<std::tuple<int, int, uint32_t>, Triangles> buckets;  // (tile x, tile z, material)
@@ -365,7 +397,17 @@ void build_merged(const std::vector<SourceModel>& models, float tile, const Cook
       }
     }
   }
-  popt.position_step = max_step;
+  {
+    // Textures before geometry: cutout inferred from a texture's alpha decides how that
+    // material's triangles are ordered.
+    Stage s(b.report, "textures");
+    materials.cook();
+  }
+  auto popt = [&](uint32_t material) {
+    ProcessOptions o = process_options(st, materials.alpha_mode(material));
+    o.position_step = max_step;
+    return o;
+  };
   std::vector<std::tuple<int, int, uint32_t>> keys;
   for (auto& [k, v] : buckets) keys.push_back(k);
   std::vector<std::vector<ProcessedMesh>> processed(keys.size() + shared.size());
@@ -373,14 +415,14 @@ void build_merged(const std::vector<SourceModel>& models, float tile, const Cook
     Stage s(b.report, "optimize");
     parallel_for(processed.size(), jobs, [&](size_t i) {
       if (i < keys.size()) {
-        processed[i] = split_mesh(process_mesh(std::move(buckets[keys[i]]), popt));
+        processed[i] = split_mesh(process_mesh(std::move(buckets[keys[i]]), popt(std::get<2>(keys[i]))));
       } else {
         const Shared& sh = shared[i - keys.size()];
         SourceNode local;
         local.mesh = sh.mesh;
         Triangles tri;
         append_node(*sh.model, local, glm::mat4(1.0f), tri);
-        processed[i] = split_mesh(process_mesh(std::move(tri), popt));
+        processed[i] = split_mesh(process_mesh(std::move(tri), popt(sh.material)));
       }
     });
   }
@@ -504,6 +546,7 @@ Built build_trees(const SceneDesc& scene, const CookSettings& st) {
   std::vector<std::string> names;
   std::vector<std::vector<ProcessedMesh>> per_proto(scene.prototypes.size());
   std::vector<std::vector<uint32_t>> proto_materials(scene.prototypes.size());
+  std::vector<std::vector<Triangles>> proto_triangles(scene.prototypes.size());  // per material
   {
     Stage s(b.report, "import");
     std::map<fs::path, SourceModel> cache;
@@ -543,12 +586,23 @@ Built build_trees(const SceneDesc& scene, const CookSettings& st) {
         continue;
       }
       for (auto& [mat, tri] : by_material) {
-        per_proto[p].push_back(process_mesh(std::move(tri), process_options(st)));
+        proto_triangles[p].push_back(std::move(tri));
         proto_materials[p].push_back(mat);
       }
     }
     if (b.diags.has_errors()) b.ok = false;
     if (!b.ok) return b;
+  }
+  {
+    Stage s(b.report, "textures");  // before geometry: see process_options
+    materials.cook();
+  }
+  {
+    Stage s(b.report, "optimize");
+    for (size_t p = 0; p < scene.prototypes.size(); ++p)
+      for (size_t k = 0; k < proto_triangles[p].size(); ++k)
+        per_proto[p].push_back(
+            process_mesh(std::move(proto_triangles[p][k]), process_options(st, materials.alpha_mode(proto_materials[p][k]))));
   }
   {
     Stage s(b.report, "lod");
@@ -933,6 +987,9 @@ bool up_to_date(const CacheEntry& e, const std::string& key, const fs::path& pac
   pack::FileHeader h{};
   if (!f.read(reinterpret_cast<char*>(&h), sizeof h)) return false;
   if (hex(h.content_hash) != e.pack_hash) return false;
+  // A pack cut short (a crash before an unsynced write reached the disk) is cooked again.
+  std::error_code ec;
+  if (fs::file_size(pack_path, ec) != h.file_size || ec) return false;
   for (const InputStamp& in : e.inputs) {
     uint64_t size = 0;
     int64_t mtime = 0;
@@ -1073,7 +1130,7 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
   // Everything is built and valid: write, each pack atomically, the scene pack last so that a
   // viewer never sees a scene naming packs that are not there yet.
   auto write_one = [&](const Built& b, const std::string& key, const std::vector<fs::path>& inputs) {
-    if (pack::Status s = pack::write_file_atomic(st.out_dir / b.report.file, b.bytes); !s) {
+    if (pack::Status s = pack::write_file_atomic(st.out_dir / b.report.file, b.bytes, {.sync = st.sync}); !s) {
       result.diags.error((st.out_dir / b.report.file).string(), 0, s.error().message);
       return false;
     }
@@ -1097,7 +1154,8 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
   }
   const std::string cache_text = cj.dump(1);
   if (pack::Status s = pack::write_file_atomic(st.out_dir / kCacheFile,
-                                               {reinterpret_cast<const uint8_t*>(cache_text.data()), cache_text.size()});
+                                               {reinterpret_cast<const uint8_t*>(cache_text.data()), cache_text.size()},
+                                               {.sync = st.sync});
       !s) {
     result.diags.warn((st.out_dir / kCacheFile).string(), 0, "cannot write the cook cache: " + s.error().message);
   }

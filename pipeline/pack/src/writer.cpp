@@ -213,7 +213,8 @@ std::vector<uint8_t> PackBuilder::serialize() const {
   return out;
 }
 
-Status write_file_atomic(const std::filesystem::path& path, std::span<const uint8_t> bytes) {
+Status write_file_atomic(const std::filesystem::path& path, std::span<const uint8_t> bytes,
+                         const WriteOptions& options) {
   const std::filesystem::path dir =
       path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
   std::string tmpl = dir.string();
@@ -242,7 +243,7 @@ Status write_file_atomic(const std::filesystem::path& path, std::span<const uint
   }
   // mkstemp creates 0600; a pack is an ordinary build product.
   if (::fchmod(fd, 0644) != 0) return fail("cannot set permissions of");
-  if (::fsync(fd) != 0) return fail("cannot flush");
+  if (options.sync && ::fsync(fd) != 0) return fail("cannot flush");
   if (::close(fd) != 0) {
     int err = errno;
     ::unlink(tmpl.c_str());
@@ -254,6 +255,7 @@ Status write_file_atomic(const std::filesystem::path& path, std::span<const uint
     return Status(io_error(path, "cannot rename the temporary file onto", err));
   }
   // Make the rename itself durable; a failure here cannot undo it, so it is not an error.
+  if (!options.sync) return {};
   if (int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY); dfd >= 0) {
     ::fsync(dfd);
     ::close(dfd);

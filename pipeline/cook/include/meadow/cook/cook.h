@@ -23,8 +23,14 @@ struct CookSettings {
   bool force = false;     // ignore the cache
   bool compress = true;   // meshopt codecs for vertices and indices
   float static_tile_size = 32.0f;  // metres; static geometry is split into tiles this size
-  float overdraw_threshold = 1.05f;  // how much ACMR the overdraw optimizer may trade away
+  // How much ACMR the overdraw optimizer may trade away on cutout and blended geometry; opaque
+  // geometry keeps its vertex cache order (see process_options in cook.cpp).
+  float overdraw_threshold = 1.05f;
   bool analyze_overdraw = true;      // measure overdraw before and after (for the report)
+  // fsync each pack before it replaces the old one. Off by default, as build tools do: a pack
+  // replaced by rename is whole for every reader whatever happens to the cooker, and one a
+  // machine crash left empty or stale fails the cache's content-hash check and is cooked again.
+  bool sync = false;
 };
 
 struct LodReport {

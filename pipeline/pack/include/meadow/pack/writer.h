@@ -81,7 +81,15 @@ class PackBuilder {
 // Writes `bytes` to `path` atomically: a temporary file in the same folder, flushed to disk,
 // then renamed over `path`. On failure the previous file at `path` is untouched and the
 // temporary file is removed.
-Status write_file_atomic(const std::filesystem::path& path, std::span<const uint8_t> bytes);
+struct WriteOptions {
+  // Also flush the file, and after the rename its folder, to the disk (fsync), so that the
+  // new file survives a power cut or an OS crash. Without it the write is as atomic for every
+  // reader and against a failed or interrupted writer, but a crash of the machine itself may
+  // leave the old file or an empty one.
+  bool sync = true;
+};
+Status write_file_atomic(const std::filesystem::path& path, std::span<const uint8_t> bytes,
+                         const WriteOptions& options = {});
 
 inline Status write_pack(const PackBuilder& builder, const std::filesystem::path& path) {
   return write_file_atomic(path, builder.serialize());
