@@ -419,6 +419,27 @@ TEST(ModelCook, AModelGetsAModelPackAndAFramingScene) {
   EXPECT_GT(sc.table<pack::TourSample>().size(), 10u);
 }
 
+TEST(ModelCook, AnotherModelOrOtherSettingsIntoTheSameFolderAreCooked) {
+  fs::path d = test_dir();
+  fs::remove_all(d);
+  write_text(d / "ball.obj", sphere_obj("Ball", "None", 2, 0, 0, 0, 16, 8, 1));
+  write_text(d / "small.obj", sphere_obj("Small", "None", 1, 0, 0, 0, 8, 4, 1));
+  ASSERT_EQ(cook_dir(d / "ball.obj", d / "out").status, CookResult::Status::Ok);
+  CookResult same = cook_dir(d / "ball.obj", d / "out");
+  for (const auto& p : same.packs) EXPECT_FALSE(p.cooked) << p.file;
+  CookResult other = cook_dir(d / "small.obj", d / "out");
+  ASSERT_EQ(other.status, CookResult::Status::Ok) << diags_text(other);
+  for (const auto& p : other.packs) EXPECT_TRUE(p.cooked) << p.file;
+  EXPECT_EQ(lod0_triangles(open_pack(d / "out/model.mpk")), 8u * 4u * 2u);
+  cook::CookSettings st;
+  st.input = d / "small.obj";
+  st.out_dir = d / "out";
+  st.compress = false;
+  CookResult raw = cook::cook(st);
+  ASSERT_EQ(raw.status, CookResult::Status::Ok);
+  for (const auto& p : raw.packs) EXPECT_TRUE(p.cooked) << p.file << ": other settings, other packs";
+}
+
 TEST(ModelCook, NoCompressStoresRawChunks) {
   fs::path d = test_dir();
   fs::remove_all(d);

@@ -928,13 +928,22 @@ bool stat_file(const fs::path& p, uint64_t& size, int64_t& mtime_ns) {
 
 const char* kCacheFile = ".meadow-cook-cache.json";
 
-std::map<std::string, CacheEntry> load_cache(const fs::path& dir) {
-  std::map<std::string, CacheEntry> out;
+// The cache file: what every pack was cooked from, and for which input and settings.
+struct Cache {
+  std::map<std::string, CacheEntry> packs;
+  std::string input;     // the scene description or model, absolute
+  std::string settings;  // settings_key() of that cook
+};
+
+Cache load_cache(const fs::path& dir) {
+  Cache out;
   std::ifstream f(dir / kCacheFile);
   if (!f) return out;
   try {
     json j = json::parse(f);
     if (j.value("cooker", "") != cooker_version()) return out;
+    out.input = j.value("input", "");
+    out.settings = j.value("settings", "");
     for (auto& [name, e] : j.at("packs").items()) {
       CacheEntry c;
       c.key = e.at("key").get<std::string>();
@@ -945,12 +954,38 @@ std::map<std::string, CacheEntry> load_cache(const fs::path& dir) {
         s.mtime_ns = in.at(3).get<int64_t>();
         c.inputs.push_back(std::move(s));
       }
-      out[name] = c;
+      out.packs[name] = c;
     }
   } catch (const std::exception&) {
-    out.clear();  // a damaged cache only costs a full cook
+    out = Cache{};  // a damaged cache only costs a full cook
   }
   return out;
+}
+
+pack::Status write_cache(const fs::path& dir, const Cache& cache, bool sync) {
+  json cj = {{"cooker", cooker_version()}, {"input", cache.input}, {"settings", cache.settings},
+             {"packs", json::object()}};
+  for (const auto& [name, e] : cache.packs) {
+    json in = json::array();
+    for (const InputStamp& s : e.inputs) in.push_back({s.path, s.hash, s.size, s.mtime_ns});
+    cj["packs"][name] = {{"key", e.key}, {"pack_hash", e.pack_hash}, {"inputs", in}};
+  }
+  const std::string text = cj.dump(1);
+  return pack::write_file_atomic(dir / kCacheFile, {reinterpret_cast<const uint8_t*>(text.data()), text.size()},
+                                 {.sync = sync});
+}
+
+// The size and time to record for a file just hashed, if they can be trusted: the file held
+// still while it was hashed (`before` is its stat from just before), and its time is well in
+// the past (two seconds covers filesystems that keep whole or even seconds).
+void stamp(InputStamp& s, bool statted, uint64_t size_before, int64_t before) {
+  uint64_t size_after = 0;
+  int64_t after = 0;
+  const int64_t now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                             std::chrono::system_clock::now().time_since_epoch()).count();
+  const bool still = statted && stat_file(s.path, size_after, after) && size_after == size_before && after == before;
+  s.size = still && now_ns - after > 2'000'000'000 ? size_before : 0;
+  s.mtime_ns = still && now_ns - after > 2'000'000'000 ? before : 0;
 }
 
 std::vector<InputStamp> hash_inputs(std::vector<fs::path> files) {
@@ -959,29 +994,25 @@ std::vector<InputStamp> hash_inputs(std::vector<fs::path> files) {
   std::vector<InputStamp> out;
   for (const fs::path& f : files) {
     InputStamp s{f.string(), ""};
-    uint64_t size_before = 0, size_after = 0;
-    int64_t before = 0, after = 0;
-    const bool statted = stat_file(f, size_before, before);
+    uint64_t size = 0;
+    int64_t mtime = 0;
+    const bool statted = stat_file(f, size, mtime);
     bool exists = false;
     const uint64_t h = hash_file(f, exists);
-    if (exists) s.hash = hex(h);
-    // Trusted only when the file held still while it was hashed, and its time is well in the
-    // past (two seconds covers filesystems that keep whole or even seconds).
-    const int64_t now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                               std::chrono::system_clock::now().time_since_epoch()).count();
-    if (exists && statted && stat_file(f, size_after, after) && size_after == size_before && after == before &&
-        now_ns - after > 2'000'000'000) {
-      s.size = size_before;
-      s.mtime_ns = before;
+    if (exists) {
+      s.hash = hex(h);
+      stamp(s, statted, size, mtime);
     }
     out.push_back(std::move(s));
   }
   return out;
 }
 
-bool up_to_date(const CacheEntry& e, const std::string& key, const fs::path& pack_path) {
+// Whether the pack recorded by `e` is on disk and was cooked with `key` from inputs that did
+// not change. An input hashed again and found unchanged gets a fresh stamp in `e` (and
+// `restamped` is set), so that the next check need not read it.
+bool up_to_date(CacheEntry& e, const std::string& key, const fs::path& pack_path, bool& restamped) {
   if (e.key != key) return false;
-  bool exists = false;
   std::ifstream f(pack_path, std::ios::binary);
   if (!f) return false;
   pack::FileHeader h{};
@@ -990,16 +1021,30 @@ bool up_to_date(const CacheEntry& e, const std::string& key, const fs::path& pac
   // A pack cut short (a crash before an unsynced write reached the disk) is cooked again.
   std::error_code ec;
   if (fs::file_size(pack_path, ec) != h.file_size || ec) return false;
-  for (const InputStamp& in : e.inputs) {
+  for (InputStamp& in : e.inputs) {
     uint64_t size = 0;
     int64_t mtime = 0;
-    if (in.mtime_ns != 0 && !in.hash.empty() && stat_file(in.path, size, mtime) && size == in.size &&
-        mtime == in.mtime_ns)
+    const bool statted = stat_file(in.path, size, mtime);
+    if (in.mtime_ns != 0 && !in.hash.empty() && statted && size == in.size && mtime == in.mtime_ns)
       continue;  // unchanged since it was hashed
+    bool exists = false;
     const uint64_t now = hash_file(in.path, exists);
     if ((exists ? hex(now) : "") != in.hash) return false;
+    if (exists) {
+      const int64_t old = in.mtime_ns;
+      stamp(in, statted, size, mtime);
+      restamped |= in.mtime_ns != old;
+    }
   }
   return true;
+}
+
+// What besides the scene description decides the bytes of every pack.
+std::string settings_key(const CookSettings& st) {
+  json k = {{"cooker", cooker_version()}, {"format", pack::kFormatVersion}, {"compress", st.compress},
+            {"tile", st.static_tile_size}, {"overdraw", st.overdraw_threshold}};
+  const std::string text = k.dump();
+  return hex(pack::hash_bytes({reinterpret_cast<const uint8_t*>(text.data()), text.size()}));
 }
 
 std::string key_of(const std::string& what, const json& desc, const CookSettings& st) {
@@ -1024,17 +1069,54 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   const bool model_mode = ext != ".json";
 
+  const std::string input_id = fs::absolute(st.input).lexically_normal().string();
+  Cache loaded = st.force ? Cache{} : load_cache(st.out_dir);
+  std::error_code ec;
+
+  // Nothing to do? When the cache is of this input with these settings and every pack it
+  // records is current (every pack's inputs include the scene description, so it too is
+  // unchanged, and with it the keys), the cook is over before the description is parsed.
+  if (!loaded.packs.empty() && loaded.packs.count("scene.mpk") && loaded.input == input_id &&
+      loaded.settings == settings_key(st)) {
+    bool current = true, restamped = false;
+    for (auto& [name, e] : loaded.packs) current = current && up_to_date(e, e.key, st.out_dir / name, restamped);
+    if (current) {
+      for (const char* name : {"model.mpk", "static.mpk", "trees.mpk", "balloon.mpk", "scene.mpk"}) {
+        auto it = loaded.packs.find(name);
+        if (it == loaded.packs.end()) continue;
+        PackReport r;
+        r.file = name;
+        r.cooked = false;
+        r.content_hash = std::stoull(it->second.pack_hash, nullptr, 16);
+        r.bytes = fs::file_size(st.out_dir / name, ec);
+        result.packs.push_back(r);
+        for (const auto& in : it->second.inputs) result.inputs.emplace_back(in.path);
+      }
+      if (!model_mode) result.inputs.push_back(st.input);
+      std::sort(result.inputs.begin(), result.inputs.end());
+      result.inputs.erase(std::unique(result.inputs.begin(), result.inputs.end()), result.inputs.end());
+      if (restamped)
+        if (pack::Status w = write_cache(st.out_dir, loaded, st.sync); !w)
+          result.diags.warn((st.out_dir / kCacheFile).string(), 0, "cannot write the cook cache: " + w.error().message);
+      if (on_pack)
+        for (const PackReport& r : result.packs) on_pack(r);
+      return finish_with(CookResult::Status::Ok);
+    }
+  }
+
   SceneDesc scene;
   if (!model_mode && !parse_scene(st.input, scene, result.diags)) return finish_with(CookResult::Status::BadInput);
 
-  std::error_code ec;
   fs::create_directories(st.out_dir, ec);
   if (ec || !fs::is_directory(st.out_dir, ec)) {
     result.diags.error(st.out_dir.string(), 0, "cannot create output folder: " + ec.message());
     return finish_with(CookResult::Status::OutputError);
   }
-  auto cache = st.force ? std::map<std::string, CacheEntry>{} : load_cache(st.out_dir);
-  std::map<std::string, CacheEntry> next_cache;
+  auto cache = std::move(loaded.packs);  // with any stamps the check above refreshed
+  Cache next;
+  next.input = input_id;
+  next.settings = settings_key(st);
+  auto& next_cache = next.packs;
 
   // The geometry packs, described so that they can be keyed and built independently.
   struct Job {
@@ -1060,7 +1142,8 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
   std::vector<bool> skip(jobs.size(), false);
   for (size_t i = 0; i < jobs.size(); ++i) {
     auto it = cache.find(jobs[i].file);
-    skip[i] = it != cache.end() && up_to_date(it->second, jobs[i].key, st.out_dir / jobs[i].file);
+    bool restamped = false;
+    skip[i] = it != cache.end() && up_to_date(it->second, jobs[i].key, st.out_dir / jobs[i].file, restamped);
   }
   // Packs in parallel; each pack also spreads its own work over the jobs.
   parallel_for(jobs.size(), std::max(1u, std::min<unsigned>(st.jobs, unsigned(jobs.size()))), [&](size_t i) {
@@ -1098,8 +1181,10 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
   const std::string scene_key = key_of("scene", {{"desc", scene_desc}, {"packs", hashes}}, st);
   Built scene_built;
   bool scene_skip = false;
-  if (auto it = cache.find("scene.mpk"); it != cache.end())
-    scene_skip = up_to_date(it->second, scene_key, st.out_dir / "scene.mpk");
+  if (auto it = cache.find("scene.mpk"); it != cache.end()) {
+    bool restamped = false;
+    scene_skip = up_to_date(it->second, scene_key, st.out_dir / "scene.mpk", restamped);
+  }
   if (!scene_skip) {
     if (model_mode) {
       if (skip[0]) {  // the model pack on disk, whose content hash the cache just matched
@@ -1146,19 +1231,8 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
   if (!scene_skip && !write_one(scene_built, scene_key, scene_built.inputs))
     return finish_with(CookResult::Status::OutputError);
 
-  json cj = {{"cooker", cooker_version()}, {"packs", json::object()}};
-  for (const auto& [name, e] : next_cache) {
-    json in = json::array();
-    for (const InputStamp& s : e.inputs) in.push_back({s.path, s.hash, s.size, s.mtime_ns});
-    cj["packs"][name] = {{"key", e.key}, {"pack_hash", e.pack_hash}, {"inputs", in}};
-  }
-  const std::string cache_text = cj.dump(1);
-  if (pack::Status s = pack::write_file_atomic(st.out_dir / kCacheFile,
-                                               {reinterpret_cast<const uint8_t*>(cache_text.data()), cache_text.size()},
-                                               {.sync = st.sync});
-      !s) {
+  if (pack::Status s = write_cache(st.out_dir, next, st.sync); !s)
     result.diags.warn((st.out_dir / kCacheFile).string(), 0, "cannot write the cook cache: " + s.error().message);
-  }
 
   for (const PackReport& r : geometry_reports) result.packs.push_back(r);
   result.packs.push_back(scene_built.report);
