@@ -7,7 +7,8 @@ bash scripts/setup.sh >/dev/null
 cmake --preset release >/dev/null
 cmake --build --preset release --target meadow-view meadow-cook >/dev/null
 cmake --build --preset release --target assets
-view=build/release/bin/meadow-view
+# Four samples per pixel, as the viewer uses by default on a GPU (llvmpipe's default is one).
+view="build/release/bin/meadow-view --msaa 4"
 scene=build_assets/countryside
 $view $scene --headless --size 960x540 --screenshot docs/images/day.png
 $view $scene --headless --size 960x540 --press N --screenshot docs/images/night.png
