@@ -138,6 +138,20 @@ TEST_F(SmallScene, TexturesAreMipmappedAndCutoutIsInferredFromAlpha) {
   EXPECT_TRUE(noted) << "the report says when cutout was inferred";
 }
 
+TEST(MeshProcessing, VerticesNoTriangleUsesAreDroppedEvenWhenNormalsAreComputed) {
+  // An indexed mesh as a file may hold it: a quad, and two stray vertices no face uses.
+  cook::Triangles in;
+  for (glm::vec3 p : {glm::vec3(0, 0, 0), glm::vec3(1, 0, 0), glm::vec3(1, 0, 1), glm::vec3(0, 0, 1),
+                      glm::vec3(5, 5, 5), glm::vec3(-5, 5, 5)})
+    in.vertices.push_back({p, glm::vec3(0), glm::vec2(0)});
+  in.indices = {0, 2, 1, 0, 3, 2};
+  in.has_normals = false;
+  cook::ProcessedMesh out = cook::process_mesh(in);
+  ASSERT_EQ(out.indices.size(), 6u);
+  EXPECT_EQ(out.vertices.size(), 4u);
+  for (const cook::Vertex& v : out.vertices) EXPECT_NEAR(std::abs(v.normal.y), 1.0f, 1e-5f);
+}
+
 TEST(TextureCook, UnseenTexelsTakeTheColourOfTheSeenOnesSoEdgesDoNotDarken) {
   // A green disc on a card whose cut-away part is black, as paint programs export it.
   const uint32_t n = 32;

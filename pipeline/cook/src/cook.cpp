@@ -380,14 +380,32 @@ void build_merged(const std::vector<SourceModel>& models, float tile, const Cook
         Triangles tri;
         append_node(m, node, glm::mat4(1.0f), tri);
         const uint32_t mat = remap[m.meshes[node.mesh].material];
+        // Each triangle goes to the tile of its centre. One tile (a model, the balloon) must not
+        // be cut at the origin by floor(-x / huge) == -1.
+        const bool single = !(tile < 1e30f);
+        std::vector<std::pair<int, int>> tiles(tri.indices.size() / 3);
+        bool one_tile = true;
         for (size_t t = 0; t + 2 < tri.indices.size(); t += 3) {
           glm::vec3 c = (tri.vertices[tri.indices[t]].position + tri.vertices[tri.indices[t + 1]].position +
                          tri.vertices[tri.indices[t + 2]].position) / 3.0f;
-          // One tile (a model, the balloon) must not be cut at the origin by floor(-x / huge) == -1.
-          const bool single = !(tile < 1e30f);
           const int tx = single ? 0 : int(std::clamp(std::floor(c.x / tile), -1e6f, 1e6f));
           const int tz = single ? 0 : int(std::clamp(std::floor(c.z / tile), -1e6f, 1e6f));
-          Triangles& dst = buckets[{tx, tz, mat}];
+          tiles[t / 3] = {tx, tz};
+          one_tile = one_tile && tiles[t / 3] == tiles[0];
+        }
+        if (tiles.empty()) continue;
+        if (one_tile) {
+          // The whole node in one tile: its indexed vertices go in as they are.
+          Triangles& dst = buckets[{tiles[0].first, tiles[0].second, mat}];
+          if (!tri.has_normals) dst.has_normals = false;
+          const uint32_t base = uint32_t(dst.vertices.size());
+          dst.vertices.insert(dst.vertices.end(), tri.vertices.begin(), tri.vertices.end());
+          for (size_t t = 0; t + 2 < tri.indices.size(); t += 3)
+            for (int k = 0; k < 3; ++k) dst.indices.push_back(base + tri.indices[t + k]);
+          continue;
+        }
+        for (size_t t = 0; t + 2 < tri.indices.size(); t += 3) {
+          Triangles& dst = buckets[{tiles[t / 3].first, tiles[t / 3].second, mat}];
           if (!tri.has_normals) dst.has_normals = false;
           for (int k = 0; k < 3; ++k) {
             dst.indices.push_back(uint32_t(dst.vertices.size()));

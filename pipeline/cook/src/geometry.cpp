@@ -45,6 +45,10 @@ void compute_normals(std::vector<Vertex>& v, const std::vector<uint32_t>& idx) {
     for (int k = 0; k < 3; ++k) acc[remap[idx[t + k]]] += n;
   }
   for (size_t i = 0; i < v.size(); ++i) {
+    if (remap[i] == ~0u) {  // no triangle uses it (it is dropped later)
+      v[i].normal = glm::vec3(0, 1, 0);
+      continue;
+    }
     glm::vec3 n = acc[remap[i]];
     float len = glm::length(n);
     v[i].normal = len > 1e-20f ? n / len : glm::vec3(0, 1, 0);
