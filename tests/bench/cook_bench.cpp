@@ -169,8 +169,12 @@ int main(int argc, char** argv) {
     if (scene_json) {
       uint64_t bytes = 0;
       for (const auto& p : last["packs"]) bytes += p["bytes"].get<uint64_t>();
-      std::printf("%-20s %6.3f %8.3f %8s %8s %6s %6s %6s %8s %6s %10llu %10s %6s %7.4f\n",
-                  model.parent_path().filename().string().substr(0, 20).c_str(), median(ours), median(ours_geometry), "-",
+      // With packs cooked side by side, their texture stages overlap: wall time minus their sum
+      // means nothing, so the figure is left out.
+      char no_tex[16] = "-";
+      if (jobs == 1) std::snprintf(no_tex, sizeof no_tex, "%.3f", median(ours_geometry));
+      std::printf("%-20s %6.3f %8s %8s %8s %6s %6s %6s %8s %6s %10llu %10s %6s %7.4f\n",
+                  model.parent_path().filename().string().substr(0, 20).c_str(), median(ours), no_tex, "-",
                   "-", "-", "-", "-", "-", "-", static_cast<unsigned long long>(bytes), "-", "-",
                   median(recooks) / median(ours));
       continue;
