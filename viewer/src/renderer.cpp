@@ -96,18 +96,22 @@ bool Renderer::init(int width, int height, int samples, std::string& error) {
     glEnable(GL_DEBUG_OUTPUT_SYNCHRONOUS);
     glDebugMessageCallback(debug_message, nullptr);
   }
-  mesh_program_ = gl::make_program(shaders::mesh_vert, shaders::mesh_frag, "mesh", error);
-  if (!mesh_program_) return false;
-  depth_opaque_program_ = gl::make_program(shaders::mesh_vert, shaders::depth_opaque_frag, "depth_opaque", error);
-  if (!depth_opaque_program_) return false;
-  depth_cutout_program_ = gl::make_program(shaders::mesh_vert, shaders::depth_cutout_frag, "depth_cutout", error);
-  if (!depth_cutout_program_) return false;
-  depth_coverage_program_ = gl::make_program(shaders::mesh_vert, shaders::depth_coverage_frag, "depth_coverage", error);
-  if (!depth_coverage_program_) return false;
-  sky_program_ = gl::make_program(shaders::sky_vert, shaders::sky_frag, "sky", error);
-  if (!sky_program_) return false;
-  overlay_program_ = gl::make_program(shaders::overlay_vert, shaders::overlay_frag, "overlay", error);
-  if (!overlay_program_) return false;
+  // The depth-only programs share the lighting program's vertex shader (see mesh.vert).
+  const struct {
+    gl::Program* program;
+    const char *vertex, *fragment, *name;
+  } programs[] = {
+      {&mesh_program_, shaders::mesh_vert, shaders::mesh_frag, "mesh"},
+      {&depth_opaque_program_, shaders::mesh_vert, shaders::depth_opaque_frag, "depth_opaque"},
+      {&depth_cutout_program_, shaders::mesh_vert, shaders::depth_cutout_frag, "depth_cutout"},
+      {&depth_coverage_program_, shaders::mesh_vert, shaders::depth_coverage_frag, "depth_coverage"},
+      {&sky_program_, shaders::sky_vert, shaders::sky_frag, "sky"},
+      {&overlay_program_, shaders::overlay_vert, shaders::overlay_frag, "overlay"},
+  };
+  for (const auto& p : programs) {
+    *p.program = gl::make_program(p.vertex, p.fragment, p.name, error);
+    if (!*p.program) return false;
+  }
 
   GLint block = glGetUniformBlockIndex(mesh_program_.id(), "Frame");
   GLint block_size = 0;
@@ -444,9 +448,11 @@ void Renderer::draw_geometry(const FrameInput& in, const glm::mat4& view_proj) {
   const Frustum frustum = Frustum::from(view_proj);
   struct Item {
     const std::string* pack;
+    GpuPack* gpu;  // that pack's GPU side
     uint32_t geometry;  // Indices chunk
     uint32_t material;
     uint32_t batch;
+    pack::AlphaMode mode;  // the material's
     float distance;  // from the camera to the nearest point of its bounds
     InstanceRecord record;
   };
@@ -479,7 +485,8 @@ void Renderer::draw_geometry(const FrameInput& in, const glm::mat4& view_proj) {
           ++stats_.culled;
           continue;
         }
-        Item it{&key, batch.index_chunk, batch.material, b, distance_to(lo, hi), {}};
+        Item it{&key, &p, batch.index_chunk, batch.material, b, pack::AlphaMode(p.materials[batch.material].alpha_mode),
+                distance_to(lo, hi), {}};
         std::memcpy(it.record.xform, balloon ? place : identity, sizeof identity);
         it.record.batch = b;
         items.push_back(it);
@@ -500,7 +507,8 @@ void Renderer::draw_geometry(const FrameInput& in, const glm::mat4& view_proj) {
       for (uint32_t b = mesh.first_batch; b < mesh.first_batch + mesh.batch_count; ++b) {
         const pack::Batch& batch = batches[b];
         if (batch.lod != lod) continue;
-        Item it{&key, batch.index_chunk, batch.material, b, distance_to(lo, hi), {}};
+        Item it{&key, &p, batch.index_chunk, batch.material, b, pack::AlphaMode(p.materials[batch.material].alpha_mode),
+                distance_to(lo, hi), {}};
         std::memcpy(it.record.xform, inst.transform, sizeof inst.transform);
         it.record.batch = b;
         it.record.wind_phase = inst.params[0];
@@ -514,7 +522,6 @@ void Renderer::draw_geometry(const FrameInput& in, const glm::mat4& view_proj) {
   // within a group, batches nearest first, each batch's instances together so that they
   // become one instanced command. Near-to-far lets the depth test reject hidden fragments
   // early, and opaque first lets it reject cards behind walls and hills.
-  auto alpha_class = [&](const Item& it) { return int(packs_.at(*it.pack).materials[it.material].alpha_mode); };
   struct GroupKey {
     const std::string* pack;
     uint32_t geometry, material;
@@ -532,9 +539,8 @@ void Renderer::draw_geometry(const FrameInput& in, const glm::mat4& view_proj) {
     if (!fresh_b) b->second = std::min(b->second, it.distance);
   }
   std::stable_sort(items.begin(), items.end(), [&](const Item& a, const Item& b) {
-    const int ca = alpha_class(a), cb = alpha_class(b);
-    if (ca != cb) return ca < cb;
-    const bool ba = ca == int(pack::AlphaMode::Blend);
+    if (a.mode != b.mode) return a.mode < b.mode;
+    const bool ba = a.mode == pack::AlphaMode::Blend;
     const GroupKey ka{a.pack, a.geometry, a.material}, kb{b.pack, b.geometry, b.material};
     const float ga = group_near.at(ka), gb = group_near.at(kb);
     if (ka < kb || kb < ka) return ga != gb ? (ba ? ga > gb : ga < gb) : ka < kb;
@@ -545,8 +551,10 @@ void Renderer::draw_geometry(const FrameInput& in, const glm::mat4& view_proj) {
 
   std::vector<InstanceRecord> records;
   std::vector<DrawCommand> commands;
+  // A run of commands drawn by one multi-draw: one pack, geometry and material.
   struct Group {
     size_t item, first_command, command_count;
+    pack::AlphaMode mode;
   };
   std::vector<Group> groups;
   records.reserve(items.size());
@@ -554,17 +562,17 @@ void Renderer::draw_geometry(const FrameInput& in, const glm::mat4& view_proj) {
     const Item& it = items[i];
     const bool new_group = i == 0 || *items[i - 1].pack != *it.pack || items[i - 1].geometry != it.geometry ||
                            items[i - 1].material != it.material;
-    if (new_group) groups.push_back({i, commands.size(), 0});
+    if (new_group) groups.push_back({i, commands.size(), 0, it.mode});
     const bool same_batch = !new_group && items[i - 1].batch == it.batch;
     if (same_batch) {
       commands.back().instance_count++;
     } else {
-      const pack::Batch& b = packs_.at(*it.pack).batches[it.batch];
+      const pack::Batch& b = it.gpu->batches[it.batch];
       commands.push_back({b.index_count, 1, b.first_index, GLint(b.base_vertex), GLuint(records.size())});
       groups.back().command_count++;
     }
     records.push_back(it.record);
-    stats_.triangles += packs_.at(*it.pack).batches[it.batch].index_count / 3;
+    stats_.triangles += it.gpu->batches[it.batch].index_count / 3;
   }
 
   auto ensure = [](gl::Buffer& buf, GLsizeiptr& cap, GLsizeiptr need) {
@@ -581,9 +589,11 @@ void Renderer::draw_geometry(const FrameInput& in, const glm::mat4& view_proj) {
   glNamedBufferSubData(indirect_.id(), 0, GLsizeiptr(commands.size() * sizeof(DrawCommand)), commands.data());
 
   // Binds what a group's draws read: its vertices, batch table, material and texture.
-  auto bind_group = [&](const Group& g) -> const pack::Material& {
+  // Binds what a group's draws read (its vertices, batch table, material and texture) and
+  // draws it.
+  auto draw_group = [&](const Group& g) {
     const Item& it = items[g.item];
-    GpuPack& p = packs_.at(*it.pack);
+    GpuPack& p = *it.gpu;
     const pack::Material& mat = p.materials[it.material];
     const Geometry& geo = p.geometries.at(it.geometry);
     glBindVertexArray(geo.vao.id());
@@ -605,26 +615,16 @@ void Renderer::draw_geometry(const FrameInput& in, const glm::mat4& view_proj) {
     glBindTextureUnit(MEADOW_TEX_BASE, tex);
     if (mat.flags & pack::kMaterialDoubleSided) glDisable(GL_CULL_FACE);
     else glEnable(GL_CULL_FACE);
-    return mat;
-  };
-  auto draw_group = [&](const Group& g) {
-    glMultiDrawElementsIndirect(GL_TRIANGLES, packs_.at(*items[g.item].pack).geometries.at(items[g.item].geometry).index_type,
+    glMultiDrawElementsIndirect(GL_TRIANGLES, geo.index_type,
                                 reinterpret_cast<const void*>(g.first_command * sizeof(DrawCommand)),
                                 GLsizei(g.command_count), 0);
     ++stats_.draw_calls;
   };
-
-  auto mode_of = [&](const Group& g) {
-    return pack::AlphaMode(packs_.at(*items[g.item].pack).materials[items[g.item].material].alpha_mode);
-  };
   // Draws every group of one alpha mode (all of them when `only` is null) with `program`.
   auto draw_mode = [&](const pack::AlphaMode* only, GLuint program) {
     glUseProgram(program);
-    for (const Group& g : groups) {
-      if (only && mode_of(g) != *only) continue;
-      bind_group(g);
-      draw_group(g);
-    }
+    for (const Group& g : groups)
+      if (!only || g.mode == *only) draw_group(g);
   };
   const pack::AlphaMode opaque = pack::AlphaMode::Opaque, cutout = pack::AlphaMode::Cutout,
                         blend = pack::AlphaMode::Blend;
