@@ -1001,9 +1001,10 @@ void stamp(InputStamp& s, bool statted, uint64_t size_before, int64_t before) {
   int64_t after = 0;
   const int64_t now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                              std::chrono::system_clock::now().time_since_epoch()).count();
-  const bool still = statted && stat_file(s.path, size_after, after) && size_after == size_before && after == before;
-  s.size = still && now_ns - after > 2'000'000'000 ? size_before : 0;
-  s.mtime_ns = still && now_ns - after > 2'000'000'000 ? before : 0;
+  const bool trusted = statted && stat_file(s.path, size_after, after) && size_after == size_before &&
+                       after == before && now_ns - after > 2'000'000'000;
+  s.size = trusted ? size_before : 0;
+  s.mtime_ns = trusted ? before : 0;
 }
 
 std::vector<InputStamp> hash_inputs(std::vector<fs::path> files) {
@@ -1028,8 +1029,8 @@ std::vector<InputStamp> hash_inputs(std::vector<fs::path> files) {
 
 // Whether the pack recorded by `e` is on disk and was cooked with `key` from inputs that did
 // not change. An input hashed again and found unchanged gets a fresh stamp in `e` (and
-// `restamped` is set), so that the next check need not read it.
-bool up_to_date(CacheEntry& e, const std::string& key, const fs::path& pack_path, bool& restamped) {
+// `*restamped` is set), so that the next check need not read it.
+bool up_to_date(CacheEntry& e, const std::string& key, const fs::path& pack_path, bool* restamped = nullptr) {
   if (e.key != key) return false;
   std::ifstream f(pack_path, std::ios::binary);
   if (!f) return false;
@@ -1051,10 +1052,23 @@ bool up_to_date(CacheEntry& e, const std::string& key, const fs::path& pack_path
     if (exists) {
       const int64_t old = in.mtime_ns;
       stamp(in, statted, size, mtime);
-      restamped |= in.mtime_ns != old;
+      if (restamped && in.mtime_ns != old) *restamped = true;
     }
   }
   return true;
+}
+
+// The report of a pack the cache found current; its inputs go to `inputs` (for the depfile).
+PackReport current_report(const std::string& file, const CacheEntry& e, const fs::path& dir,
+                          std::vector<fs::path>& inputs) {
+  PackReport r;
+  r.file = file;
+  r.cooked = false;
+  r.content_hash = std::stoull(e.pack_hash, nullptr, 16);
+  std::error_code ec;
+  r.bytes = fs::file_size(dir / file, ec);
+  for (const auto& in : e.inputs) inputs.emplace_back(in.path);
+  return r;
 }
 
 // What besides the scene description decides the bytes of every pack.
@@ -1087,6 +1101,12 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   const bool model_mode = ext != ".json";
 
+  // Every input of the cook, once each, in order (the depfile's list).
+  auto finish_inputs = [&] {
+    if (!model_mode) result.inputs.push_back(st.input);
+    std::sort(result.inputs.begin(), result.inputs.end());
+    result.inputs.erase(std::unique(result.inputs.begin(), result.inputs.end()), result.inputs.end());
+  };
   const std::string input_id = fs::absolute(st.input).lexically_normal().string();
   Cache loaded = st.force ? Cache{} : load_cache(st.out_dir);
   std::error_code ec;
@@ -1097,22 +1117,12 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
   if (!loaded.packs.empty() && loaded.packs.count("scene.mpk") && loaded.input == input_id &&
       loaded.settings == settings_key(st)) {
     bool current = true, restamped = false;
-    for (auto& [name, e] : loaded.packs) current = current && up_to_date(e, e.key, st.out_dir / name, restamped);
+    for (auto& [name, e] : loaded.packs) current = current && up_to_date(e, e.key, st.out_dir / name, &restamped);
     if (current) {
-      for (const char* name : {"model.mpk", "static.mpk", "trees.mpk", "balloon.mpk", "scene.mpk"}) {
-        auto it = loaded.packs.find(name);
-        if (it == loaded.packs.end()) continue;
-        PackReport r;
-        r.file = name;
-        r.cooked = false;
-        r.content_hash = std::stoull(it->second.pack_hash, nullptr, 16);
-        r.bytes = fs::file_size(st.out_dir / name, ec);
-        result.packs.push_back(r);
-        for (const auto& in : it->second.inputs) result.inputs.emplace_back(in.path);
-      }
-      if (!model_mode) result.inputs.push_back(st.input);
-      std::sort(result.inputs.begin(), result.inputs.end());
-      result.inputs.erase(std::unique(result.inputs.begin(), result.inputs.end()), result.inputs.end());
+      for (const char* name : {"model.mpk", "static.mpk", "trees.mpk", "balloon.mpk", "scene.mpk"})
+        if (auto it = loaded.packs.find(name); it != loaded.packs.end())
+          result.packs.push_back(current_report(name, it->second, st.out_dir, result.inputs));
+      finish_inputs();
       if (restamped)
         if (pack::Status w = write_cache(st.out_dir, loaded, st.sync); !w)
           result.diags.warn((st.out_dir / kCacheFile).string(), 0, "cannot write the cook cache: " + w.error().message);
@@ -1160,8 +1170,7 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
   std::vector<bool> skip(jobs.size(), false);
   for (size_t i = 0; i < jobs.size(); ++i) {
     auto it = cache.find(jobs[i].file);
-    bool restamped = false;
-    skip[i] = it != cache.end() && up_to_date(it->second, jobs[i].key, st.out_dir / jobs[i].file, restamped);
+    skip[i] = it != cache.end() && up_to_date(it->second, jobs[i].key, st.out_dir / jobs[i].file);
   }
   // Packs in parallel; each pack also spreads its own work over the jobs.
   parallel_for(jobs.size(), std::max(1u, std::min<unsigned>(st.jobs, unsigned(jobs.size()))), [&](size_t i) {
@@ -1173,15 +1182,8 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
   std::vector<PackReport> geometry_reports;
   for (size_t i = 0; i < jobs.size(); ++i) {
     if (skip[i]) {
-      const CacheEntry& e = cache[jobs[i].file];
-      PackReport r;
-      r.file = jobs[i].file;
-      r.cooked = false;
-      r.content_hash = std::stoull(e.pack_hash, nullptr, 16);
-      r.bytes = fs::file_size(st.out_dir / r.file, ec);
-      next_cache[r.file] = e;
-      geometry_reports.push_back(r);
-      for (const auto& in : e.inputs) result.inputs.emplace_back(in.path);  // for the depfile
+      next_cache[jobs[i].file] = cache[jobs[i].file];
+      geometry_reports.push_back(current_report(jobs[i].file, cache[jobs[i].file], st.out_dir, result.inputs));
       continue;
     }
     result.diags.append(built[i].diags);
@@ -1199,10 +1201,8 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
   const std::string scene_key = key_of("scene", {{"desc", scene_desc}, {"packs", hashes}}, st);
   Built scene_built;
   bool scene_skip = false;
-  if (auto it = cache.find("scene.mpk"); it != cache.end()) {
-    bool restamped = false;
-    scene_skip = up_to_date(it->second, scene_key, st.out_dir / "scene.mpk", restamped);
-  }
+  if (auto it = cache.find("scene.mpk"); it != cache.end())
+    scene_skip = up_to_date(it->second, scene_key, st.out_dir / "scene.mpk");
   if (!scene_skip) {
     if (model_mode) {
       if (skip[0]) {  // the model pack on disk, whose content hash the cache just matched
@@ -1220,15 +1220,10 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
     scene_built.report.cooked = true;
     result.inputs.insert(result.inputs.end(), scene_built.inputs.begin(), scene_built.inputs.end());
   } else {
-    scene_built.report.file = "scene.mpk";
-    scene_built.report.content_hash = std::stoull(cache["scene.mpk"].pack_hash, nullptr, 16);
-    scene_built.report.bytes = fs::file_size(st.out_dir / "scene.mpk", ec);
+    scene_built.report = current_report("scene.mpk", cache["scene.mpk"], st.out_dir, result.inputs);
     next_cache["scene.mpk"] = cache["scene.mpk"];
-    for (const auto& in : cache["scene.mpk"].inputs) result.inputs.emplace_back(in.path);
   }
-  if (!model_mode) result.inputs.push_back(st.input);
-  std::sort(result.inputs.begin(), result.inputs.end());
-  result.inputs.erase(std::unique(result.inputs.begin(), result.inputs.end()), result.inputs.end());
+  finish_inputs();
 
   // Everything is built and valid: write, each pack atomically, the scene pack last so that a
   // viewer never sees a scene naming packs that are not there yet.
