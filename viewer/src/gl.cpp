@@ -52,6 +52,15 @@ Query make_query(GLenum) {
 }
 
 namespace {
+// A shader's or a program's info log (the driver's compile or link messages).
+std::string info_log(GLuint id, PFNGLGETSHADERIVPROC get_iv, PFNGLGETSHADERINFOLOGPROC get_log) {
+  GLint len = 0;
+  get_iv(id, GL_INFO_LOG_LENGTH, &len);
+  std::vector<char> log(size_t(len) + 1);
+  get_log(id, len, nullptr, log.data());
+  return log.data();
+}
+
 GLuint compile(GLenum stage, const char* src, const char* name, std::string& error) {
   GLuint s = glCreateShader(stage);
   glShaderSource(s, 1, &src, nullptr);
@@ -59,11 +68,8 @@ GLuint compile(GLenum stage, const char* src, const char* name, std::string& err
   GLint ok = 0;
   glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
   if (!ok) {
-    GLint len = 0;
-    glGetShaderiv(s, GL_INFO_LOG_LENGTH, &len);
-    std::vector<char> log(size_t(len) + 1);
-    glGetShaderInfoLog(s, len, nullptr, log.data());
-    error = std::string(name) + (stage == GL_VERTEX_SHADER ? ".vert" : ".frag") + ": " + log.data();
+    error = std::string(name) + (stage == GL_VERTEX_SHADER ? ".vert" : ".frag") + ": " +
+            info_log(s, glGetShaderiv, glGetShaderInfoLog);
     glDeleteShader(s);
     return 0;
   }
@@ -88,11 +94,7 @@ Program make_program(const char* vs, const char* fs, const char* name, std::stri
   GLint ok = 0;
   glGetProgramiv(p, GL_LINK_STATUS, &ok);
   if (!ok) {
-    GLint len = 0;
-    glGetProgramiv(p, GL_INFO_LOG_LENGTH, &len);
-    std::vector<char> log(size_t(len) + 1);
-    glGetProgramInfoLog(p, len, nullptr, log.data());
-    error = std::string(name) + ": link: " + log.data();
+    error = std::string(name) + ": link: " + info_log(p, glGetProgramiv, glGetProgramInfoLog);
     glDeleteProgram(p);
     return {};
   }
