@@ -35,8 +35,11 @@
 #define MEADOW_ALPHA_CUTOUT 1
 #define MEADOW_ALPHA_BLEND 2
 
-// The per-frame uniform block, std140; C++ mirrors it as meadow::view::FrameUniforms (whose
-// size is checked against the block's at start-up).
+// The per-frame uniform block, std140, declared once: MEADOW_FRAME_FIELDS lists its members,
+// and each side expands the list with its own field macros (GLSL below, C++ in renderer.h, as
+// meadow::view::FrameUniforms with glm types). Every member is a vec4 or a mat4, so std140 adds
+// no padding and the two layouts agree by construction; the viewer still checks the block's
+// size against the driver's at start-up.
 //   camera_pos.w   time in seconds
 //   sun_dir        direction sunlight travels; w 1 when the sun is up
 //   sun_color      linear rgb times intensity
@@ -46,19 +49,24 @@
 //   counts         x point lights on, y sky has a day cubemap, z has a night cubemap,
 //                  w 1 when the lighting and sky shaders count the fragments they shade
 //   wind           x strength
+#define MEADOW_FRAME_FIELDS(FIELD, ARRAY) \
+  FIELD(mat4, view_proj) \
+  FIELD(mat4, inv_view_proj) \
+  FIELD(vec4, camera_pos) \
+  FIELD(vec4, sun_dir) \
+  FIELD(vec4, sun_color) \
+  FIELD(vec4, ambient) \
+  FIELD(vec4, fog) \
+  ARRAY(vec4, point_pos, MEADOW_MAX_POINT_LIGHTS) \
+  ARRAY(vec4, point_color, MEADOW_MAX_POINT_LIGHTS) \
+  FIELD(ivec4, counts) \
+  FIELD(vec4, wind)
+
+#define MEADOW_GLSL_FIELD(type, name) type name;
+#define MEADOW_GLSL_ARRAY(type, name, n) type name[n];
 #define MEADOW_FRAME_UNIFORMS \
   layout(std140, binding = MEADOW_UBO_FRAME) uniform Frame { \
-    mat4 view_proj; \
-    mat4 inv_view_proj; \
-    vec4 camera_pos; \
-    vec4 sun_dir; \
-    vec4 sun_color; \
-    vec4 ambient; \
-    vec4 fog; \
-    vec4 point_pos[MEADOW_MAX_POINT_LIGHTS]; \
-    vec4 point_color[MEADOW_MAX_POINT_LIGHTS]; \
-    ivec4 counts; \
-    vec4 wind; \
+    MEADOW_FRAME_FIELDS(MEADOW_GLSL_FIELD, MEADOW_GLSL_ARRAY) \
   };
 
 // A material, std140; C++ mirrors it as MaterialUniforms in renderer.cpp.

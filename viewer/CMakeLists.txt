@@ -47,7 +47,7 @@ add_custom_command(
   COMMENT "Embedding shaders"
   VERBATIM)
 
-add_library(meadow_runtime STATIC src/runtime/runtime.cpp)
+add_library(meadow_runtime STATIC src/runtime/runtime.cpp src/runtime/frame_state.cpp src/runtime/pipeline_desc.cpp)
 target_include_directories(meadow_runtime PUBLIC src)
 target_link_libraries(meadow_runtime PUBLIC meadow_pack glm::glm PRIVATE meadow_warnings)
 
@@ -55,6 +55,7 @@ add_library(meadow_viewer STATIC
   src/gl.cpp
   src/loader.cpp
   src/platform.cpp
+  src/draw_list.cpp
   src/renderer.cpp
   src/viewer.cpp
   ${shader_cpp})

@@ -1,5 +1,6 @@
 #include "gl.h"
 
+#include <algorithm>
 #include <vector>
 
 namespace meadow::view::gl {
@@ -11,6 +12,7 @@ void delete_program(GLuint id) { glDeleteProgram(id); }
 void delete_framebuffer(GLuint id) { glDeleteFramebuffers(1, &id); }
 void delete_renderbuffer(GLuint id) { glDeleteRenderbuffers(1, &id); }
 void delete_query(GLuint id) { glDeleteQueries(1, &id); }
+void delete_sampler(GLuint id) { glDeleteSamplers(1, &id); }
 
 Buffer make_buffer(GLsizeiptr size, const void* data, GLbitfield flags) {
   GLuint id = 0;
@@ -49,6 +51,75 @@ Query make_query(GLenum) {
   GLuint id = 0;
   glGenQueries(1, &id);
   return Query(id);
+}
+
+Sampler make_sampler() {
+  GLuint id = 0;
+  glCreateSamplers(1, &id);
+  return Sampler(id);
+}
+
+void ensure_stream_buffer(Buffer& buf, GLsizeiptr& capacity, GLsizeiptr need) {
+  if (need <= capacity && buf) return;
+  capacity = std::max<GLsizeiptr>({need, capacity * 2, 256});
+  GLuint id = 0;
+  glCreateBuffers(1, &id);
+  glNamedBufferData(id, capacity, nullptr, GL_STREAM_DRAW);
+  buf = Buffer(id);
+}
+
+namespace {
+void enable(GLenum cap, bool on) {
+  if (on) glEnable(cap);
+  else glDisable(cap);
+}
+
+GLenum depth_func(DepthCompare c) {
+  switch (c) {
+    case DepthCompare::LessEqual: return GL_LEQUAL;
+    case DepthCompare::Equal: return GL_EQUAL;
+    case DepthCompare::Always: return GL_ALWAYS;
+    default: return GL_LESS;
+  }
+}
+}  // namespace
+
+void StateCache::apply(const PipelineState& s) {
+  const bool all = !known_;
+  const PipelineState& c = current_;
+  if (all || s.depth_test != c.depth_test) enable(GL_DEPTH_TEST, s.depth_test);
+  if (all || s.depth_compare != c.depth_compare) glDepthFunc(depth_func(s.depth_compare));
+  if (all || s.depth_write != c.depth_write) glDepthMask(s.depth_write ? GL_TRUE : GL_FALSE);
+  if (all || s.color_write != c.color_write) {
+    const GLboolean w = s.color_write ? GL_TRUE : GL_FALSE;
+    glColorMask(w, w, w, w);
+  }
+  if (all || s.blend != c.blend) {
+    enable(GL_BLEND, s.blend != BlendMode::Off);
+    switch (s.blend) {
+      case BlendMode::Alpha: glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA); break;
+      case BlendMode::Additive: glBlendFunc(GL_SRC_ALPHA, GL_ONE); break;
+      case BlendMode::Premultiplied: glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA); break;
+      default: break;
+    }
+  }
+  if (all || s.cull != c.cull) {
+    enable(GL_CULL_FACE, s.cull != CullMode::None);
+    if (s.cull != CullMode::None) glCullFace(s.cull == CullMode::Front ? GL_FRONT : GL_BACK);
+  }
+  if (all || s.fill != c.fill) {
+    glPolygonMode(GL_FRONT_AND_BACK, s.fill == FillMode::Lines ? GL_LINE : s.fill == FillMode::Points ? GL_POINT : GL_FILL);
+    if (s.fill == FillMode::Points) glPointSize(2.0f);
+  }
+  if (all || s.alpha_to_coverage != c.alpha_to_coverage) enable(GL_SAMPLE_ALPHA_TO_COVERAGE, s.alpha_to_coverage);
+  if (all || s.depth_clamp != c.depth_clamp) enable(GL_DEPTH_CLAMP, s.depth_clamp);
+  if (all || s.slope_bias != c.slope_bias || s.constant_bias != c.constant_bias) {
+    const bool offset = s.slope_bias != 0 || s.constant_bias != 0;
+    enable(GL_POLYGON_OFFSET_FILL, offset);
+    if (offset) glPolygonOffset(s.slope_bias, s.constant_bias);
+  }
+  current_ = s;
+  known_ = true;
 }
 
 namespace {

@@ -7,6 +7,8 @@
 #include <string>
 #include <utility>
 
+#include "runtime/pipeline_desc.h"
+
 namespace meadow::view::gl {
 
 template <void (*Delete)(GLuint)>
@@ -43,6 +45,7 @@ void delete_program(GLuint id);
 void delete_framebuffer(GLuint id);
 void delete_renderbuffer(GLuint id);
 void delete_query(GLuint id);
+void delete_sampler(GLuint id);
 
 using Buffer = Handle<delete_buffer>;
 using VertexArray = Handle<delete_vertex_array>;
@@ -51,6 +54,7 @@ using Program = Handle<delete_program>;
 using Framebuffer = Handle<delete_framebuffer>;
 using Renderbuffer = Handle<delete_renderbuffer>;
 using Query = Handle<delete_query>;
+using Sampler = Handle<delete_sampler>;
 
 Buffer make_buffer(GLsizeiptr size, const void* data, GLbitfield flags);
 VertexArray make_vertex_array();
@@ -58,6 +62,24 @@ Texture make_texture(GLenum target);
 Framebuffer make_framebuffer();
 Renderbuffer make_renderbuffer();
 Query make_query(GLenum target);
+Sampler make_sampler();
+// A buffer of at least `need` bytes for data rewritten every frame: `buf` is replaced (its
+// contents lost) when it is smaller, growing by doubling so that reallocations stay rare.
+void ensure_stream_buffer(Buffer& buf, GLsizeiptr& capacity, GLsizeiptr need);
+
+// The pipeline state of the context, as last applied. apply() sets what differs from it, so
+// passes declare the whole state they need and never undo another pass's.
+class StateCache {
+ public:
+  void apply(const PipelineState& s);
+  // Forgets what it knew: the next apply() sets everything (after GL state was changed
+  // behind its back).
+  void invalidate() { known_ = false; }
+
+ private:
+  PipelineState current_;
+  bool known_ = false;
+};
 
 // Compiles and links; on failure returns an empty Program and the driver's log in `error`.
 Program make_program(const char* vertex_src, const char* fragment_src, const char* name, std::string& error);

@@ -3,20 +3,17 @@
 #include <stb_easy_font.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <tuple>
 #include <glm/gtc/type_ptr.hpp>
 
-#include "../../shaders/interface.h"
 #include "shader_sources.h"
 
 namespace meadow::view {
 
 namespace {
-
-static_assert(sizeof(FrameUniforms) == 2 * 64 + 5 * 16 + 2 * 8 * 16 + 16 + 16, "std140 layout of Frame");
 
 struct BatchData {
   glm::vec4 quant_offset, quant_scale, uv;
@@ -24,22 +21,6 @@ struct BatchData {
 
 struct MaterialUniforms {
   glm::vec4 base_color, emissive_spec, params;
-};
-
-// One drawn thing: a batch, placed. 64 bytes, matching the instance attributes.
-struct InstanceRecord {
-  float xform[12];
-  uint32_t batch;
-  float wind_phase;
-  float wind_strength;
-  uint32_t pad;
-};
-static_assert(sizeof(InstanceRecord) == 64);
-
-struct DrawCommand {
-  GLuint count, instance_count, first_index;
-  GLint base_vertex;
-  GLuint base_instance;
 };
 
 struct OverlayVertex {
@@ -68,11 +49,6 @@ bool setup_attribute(GLuint vao, GLuint location, const pack::VertexAttribute& a
   glVertexArrayAttribBinding(vao, location, 0);
   glEnableVertexArrayAttrib(vao, location);
   return true;
-}
-
-void row_major_3x4(const glm::mat4& m, float out[12]) {
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 4; ++c) out[r * 4 + c] = m[c][r];
 }
 
 }  // namespace
@@ -131,9 +107,6 @@ bool Renderer::init(int width, int height, int samples, std::string& error) {
   frame_ubo_ = gl::make_buffer(sizeof(FrameUniforms), nullptr, GL_DYNAMIC_STORAGE_BIT);
   empty_vao_ = gl::make_vertex_array();
   overlay_vao_ = gl::make_vertex_array();
-  for (auto& t : timers_) t = gl::make_query(GL_TIME_ELAPSED);
-  if (have_pipeline_stats_)
-    for (auto& q : fragment_queries_) q = gl::make_query(GL_FRAGMENT_SHADER_INVOCATIONS_ARB);
   const GLuint zero = 0;
   shaded_counter_ = gl::make_buffer(sizeof zero, &zero, GL_DYNAMIC_STORAGE_BIT);
 
@@ -213,7 +186,7 @@ void Renderer::set_pack(const std::string& key, std::unique_ptr<LoadedPack> load
     if (e.kind != uint32_t(pack::ChunkKind::Indices)) continue;
     const pack::ChunkEntry& ve = p.chunks()[e.param0];
     const pack::VertexLayout& layout = layouts[ve.param0];
-    Geometry geo;
+    GpuGeometry geo;
     geo.vao = gl::make_vertex_array();
     geo.index_type = e.stride == 2 ? GL_UNSIGNED_SHORT : GL_UNSIGNED_INT;
     const GLuint vao = geo.vao.id();
@@ -261,7 +234,9 @@ void Renderer::set_pack(const std::string& key, std::unique_ptr<LoadedPack> load
     MaterialUniforms u;
     u.base_color = glm::make_vec4(s.base_color);
     u.emissive_spec = glm::vec4(s.emissive[0], s.emissive[1], s.emissive[2], s.specular_strength);
-    u.params = glm::vec4(s.shininess, s.alpha_cutoff, float(s.alpha_mode), 0.0f);  // w set per draw
+    // w: 1 once the base texture has a mip (upload_mip sets it), so that until then the
+    // material shows its flat colour.
+    u.params = glm::vec4(s.shininess, s.alpha_cutoff, float(s.alpha_mode), 0.0f);
     std::memcpy(md.data() + m * size_t(g.material_stride), &u, sizeof u);
   }
   g.material_data = gl::make_buffer(GLsizeiptr(md.size()), md.data(), GL_DYNAMIC_STORAGE_BIT);
@@ -297,7 +272,6 @@ void Renderer::set_pack(const std::string& key, std::unique_ptr<LoadedPack> load
   g.meshes = p.table<pack::Mesh>();
   g.materials = p.table<pack::Material>();
   g.instances = p.table<pack::Instance>();
-  g.textured.assign(g.materials.size(), 0.0f);
   g.mesh_instanced.assign(g.meshes.size(), false);
   for (const pack::Instance& in : g.instances) g.mesh_instanced[in.mesh] = true;
   g.source = std::move(loaded);
@@ -321,6 +295,13 @@ void Renderer::upload_mip(GpuPack& p, uint32_t t, uint32_t mip) {
     else glTextureSubImage2D(gt.tex.id(), GLint(mip), 0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, data.data());
     bytes_uploaded_ += data.size();
   }
+  if (gt.base_level < 0) {  // the texture's first mip: the materials that use it start sampling it
+    const float textured = 1.0f;
+    for (size_t m = 0; m < p.materials.size(); ++m)
+      if (p.materials[m].base_color_texture == t)
+        glNamedBufferSubData(p.material_data.id(), GLintptr(m) * p.material_stride + GLintptr(offsetof(MaterialUniforms, params) + 12),
+                             4, &textured);
+  }
   // Mips arrive coarse to fine: sample only from the finest one present.
   if (gt.base_level < 0 || GLint(mip) < gt.base_level) {
     gt.base_level = GLint(mip);
@@ -343,49 +324,28 @@ uint64_t Renderer::upload(uint64_t budget) {
 
 bool Renderer::uploads_pending() const { return !mip_jobs_.empty(); }
 
+// ---- The frame -------------------------------------------------------------------------------
+
 void Renderer::render(const FrameInput& in) {
   stats_ = FrameStats{};
-  const glm::mat4 view_proj = in.proj * in.view;
+  for (PassQueries& q : pass_queries_) q.ran = false;
+  write_frame_uniforms(in);
 
-  FrameUniforms u{};
-  u.view_proj = view_proj;
-  u.inv_view_proj = glm::inverse(view_proj);
-  u.camera_pos = glm::vec4(in.camera_position, in.time);
-  u.sun_dir = glm::vec4(glm::normalize(in.sun_direction), in.sun_up ? 1.0f : 0.0f);
-  u.sun_color = glm::vec4(in.sun_color, 0);
-  u.ambient = glm::vec4(in.ambient, in.night);
-  u.fog = glm::vec4(in.fog_color, in.fog_density);
-  const size_t lights = std::min<size_t>(in.point_lights.size(), MEADOW_MAX_POINT_LIGHTS);
-  for (size_t i = 0; i < lights; ++i) {
-    u.point_pos[i] = glm::vec4(in.point_lights[i].position, in.point_lights[i].range);
-    u.point_color[i] = glm::vec4(in.point_lights[i].color, 0);
-  }
-  u.counts.x = int(lights);
-  u.counts.w = measure_ ? 1 : 0;
-  u.wind = glm::vec4(in.wind_strength, 0, 0, 0);
-
-  // The sky comes from the scene pack, when it has cubemaps and they have arrived.
-  GLuint day = black_cube_.id(), night = black_cube_.id();
-  for (auto& [key, p] : packs_) {
-    if (p.kind != pack::PackKind::Scene) continue;
-    if (const pack::Sky* sky = p.source->pack.single<pack::Sky>()) {
-      if (sky->day_cubemap != pack::kNone && p.textures[sky->day_cubemap].base_level >= 0) {
-        day = p.textures[sky->day_cubemap].tex.id();
-        u.counts.y = 1;
-      }
-      if (sky->night_cubemap != pack::kNone && p.textures[sky->night_cubemap].base_level >= 0) {
-        night = p.textures[sky->night_cubemap].tex.id();
-        u.counts.z = 1;
-      }
-    }
-  }
-  glNamedBufferSubData(frame_ubo_.id(), 0, sizeof u, &u);
-  glBindBufferBase(GL_UNIFORM_BUFFER, MEADOW_UBO_FRAME, frame_ubo_.id());
+  DrawView view;
+  view.view_proj = in.proj * in.view;
+  view.eye = in.camera_position;
+  view.fov_y_radians = in.fov_y_radians;
+  view.balloon = in.balloon_transform;
+  camera_list_.gather(packs_, view);
+  const DrawCounts& counts = camera_list_.counts();
+  stats_.triangles = counts.triangles;
+  stats_.instances = counts.instances;
+  stats_.culled = counts.culled;
 
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
   glViewport(0, 0, width_, height_);
   glEnable(GL_FRAMEBUFFER_SRGB);
-  glDepthMask(GL_TRUE);
+  state_.apply(resolve({}));  // clearing obeys the depth and colour write masks
   glClearColor(0, 0, 0, 1);
   glClearDepth(1.0);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
@@ -395,312 +355,185 @@ void Renderer::render(const FrameInput& in) {
   }
   glBindBufferBase(GL_ATOMIC_COUNTER_BUFFER, MEADOW_ATOMIC_SHADED, shaded_counter_.id());
 
-  // Geometry first, so the sky is shaded only where nothing covers it.
-  draw_geometry(in, view_proj);
+  // Solid mode first decides what is visible (prepass), then shades exactly that with depth
+  // test EQUAL; wireframe and points show every primitive and skip the prepass. The sky comes
+  // after the geometry, so it is shaded only where nothing covers it.
+  if (in.mode == RenderMode::Solid) pass("prepass", true, [&] { prepass(in); });
+  pass("opaque", true, [&] { shade_opaque(in); });
+  if (in.mode == RenderMode::Solid) pass("cutout", true, [&] { shade_cutout_and_blended(in); });
+  pass("sky", true, [&] { sky(); });
+  if (!in.overlay_lines.empty()) pass("overlay", false, [&] { overlay(in.overlay_lines); });
 
-  begin_pass(kPassSky);
-  glUseProgram(sky_program_.id());
-  glBindTextureUnit(MEADOW_TEX_SKY_DAY, day);
-  glBindTextureUnit(MEADOW_TEX_SKY_NIGHT, night);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LEQUAL);
-  glDepthMask(GL_FALSE);
-  glDisable(GL_CULL_FACE);
-  glDisable(GL_BLEND);
-  glBindVertexArray(empty_vao_.id());
-  glDrawArrays(GL_TRIANGLES, 0, 3);
-  ++stats_.draw_calls;
-  glDepthMask(GL_TRUE);
-  glDepthFunc(GL_LESS);
-  end_pass();
-
-  begin_pass(kPassOverlay);
-  if (!in.overlay_lines.empty()) draw_overlay(in.overlay_lines);
-  end_pass();
   if (samples_ > 1)
     glBlitNamedFramebuffer(fbo_.id(), resolve_fbo_.id(), 0, 0, width_, height_, 0, 0, width_, height_,
                            GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  if (measure_) collect_pass_stats();
+}
 
-  if (measure_) {
-    std::array<double, kPassCount> ms{};
-    std::array<GLuint64, kPassCount> frags{};
-    for (int p = 0; p < kPassCount; ++p) {
-      GLuint64 ns = 0;
-      glGetQueryObjectui64v(timers_[p].id(), GL_QUERY_RESULT, &ns);
-      ms[p] = double(ns) / 1e6;
-      if (have_pipeline_stats_) glGetQueryObjectui64v(fragment_queries_[p].id(), GL_QUERY_RESULT, &frags[p]);
+void Renderer::write_frame_uniforms(const FrameInput& in) {
+  const FrameState& w = in.world;
+  FrameUniforms u{};
+  u.view_proj = in.proj * in.view;
+  u.inv_view_proj = glm::inverse(u.view_proj);
+  u.camera_pos = glm::vec4(in.camera_position, in.time);
+  u.sun_dir = glm::vec4(glm::normalize(w.light_direction), w.light_up ? 1.0f : 0.0f);
+  u.sun_color = glm::vec4(w.light_color, 0);
+  u.ambient = glm::vec4(w.ambient, w.night);
+  u.fog = glm::vec4(w.fog_color, w.fog_density);
+  const size_t lights = std::min<size_t>(w.point_lights.size(), MEADOW_MAX_POINT_LIGHTS);
+  for (size_t i = 0; i < lights; ++i) {
+    u.point_pos[i] = glm::vec4(w.point_lights[i].position, w.point_lights[i].range);
+    u.point_color[i] = glm::vec4(w.point_lights[i].color, 0);
+  }
+  u.counts.x = int(lights);
+  u.counts.w = measure_ ? 1 : 0;
+  u.wind = glm::vec4(w.wind_strength, 0, 0, 0);
+
+  // The sky comes from the scene pack, when it has cubemaps and they have arrived.
+  sky_day_ = sky_night_ = black_cube_.id();
+  for (auto& [key, p] : packs_) {
+    if (p.kind != pack::PackKind::Scene) continue;
+    if (const pack::Sky* sky = p.source->pack.single<pack::Sky>()) {
+      if (sky->day_cubemap != pack::kNone && p.textures[sky->day_cubemap].base_level >= 0) {
+        sky_day_ = p.textures[sky->day_cubemap].tex.id();
+        u.counts.y = 1;
+      }
+      if (sky->night_cubemap != pack::kNone && p.textures[sky->night_cubemap].base_level >= 0) {
+        sky_night_ = p.textures[sky->night_cubemap].tex.id();
+        u.counts.z = 1;
+      }
     }
-    stats_.gpu_ms_geometry = ms[kPassOpaque] + ms[kPassCutout];
-    stats_.gpu_ms_prepass = ms[kPassPrepass];
-    stats_.gpu_ms_sky = ms[kPassSky];
-    stats_.gpu_ms_overlay = ms[kPassOverlay];
-    // The overlay is not the scene's: left out of the fragment figures.
-    stats_.fs_invocations = frags[kPassOpaque] + frags[kPassPrepass] + frags[kPassCutout] + frags[kPassSky];
-    stats_.fs_invocations_prepass = frags[kPassPrepass];
-    glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
-    GLuint shaded = 0;
-    glGetNamedBufferSubData(shaded_counter_.id(), 0, sizeof shaded, &shaded);
-    stats_.fragments_shaded = shaded;
+  }
+  glNamedBufferSubData(frame_ubo_.id(), 0, sizeof u, &u);
+  glBindBufferBase(GL_UNIFORM_BUFFER, MEADOW_UBO_FRAME, frame_ubo_.id());
+}
+
+// Depth of everything that writes depth: opaque geometry near to far with an empty shader, then
+// cutout geometry (leaves, cards) with a shader that only runs the alpha test. With
+// multisampling the alpha test becomes alpha to coverage: each sample of a card's edge is
+// covered or not by its alpha, which smooths the cut. Coverage is decided here, so the shading
+// pass's EQUAL test applies it sample by sample.
+void Renderer::prepass(const FrameInput&) {
+  const PipelineDesc depth_only{.color_write = Switch::Off};
+  draw_groups(camera_list_, pack::AlphaMode::Opaque, depth_opaque_program_.id(), depth_only);
+  if (samples_ > 1) {
+    PipelineDesc coverage = depth_only;
+    coverage.alpha_to_coverage = Switch::On;
+    draw_groups(camera_list_, pack::AlphaMode::Cutout, depth_coverage_program_.id(), coverage);
+  } else {
+    draw_groups(camera_list_, pack::AlphaMode::Cutout, depth_cutout_program_.id(), depth_only);
   }
 }
 
-void Renderer::draw_geometry(const FrameInput& in, const glm::mat4& view_proj) {
-  const Frustum frustum = Frustum::from(view_proj);
-  struct Item {
-    const std::string* pack;
-    GpuPack* gpu;  // that pack's GPU side
-    uint32_t geometry;  // Indices chunk
-    uint32_t material;
-    uint32_t batch;
-    pack::AlphaMode mode;  // the material's
-    float distance;  // from the camera to the nearest point of its bounds
-    InstanceRecord record;
-  };
-  auto distance_to = [&](const glm::vec3& lo, const glm::vec3& hi) {
-    return glm::length(glm::clamp(in.camera_position, lo, hi) - in.camera_position);
-  };
-  std::vector<Item> items;
-  const float identity[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
-
-  for (auto& [key, p] : packs_) {
-    const auto batches = p.batches;
-    const auto meshes = p.meshes;
-    const bool balloon = p.kind == pack::PackKind::Balloon;
-    float place[12];
-    row_major_3x4(in.balloon_transform, place);
-    // Meshes no instance places: drawn where they are (or where the balloon is), LOD 0.
-    for (size_t m = 0; m < meshes.size(); ++m) {
-      if (p.mesh_instanced[m]) continue;
-      for (uint32_t b = meshes[m].first_batch; b < meshes[m].first_batch + meshes[m].batch_count; ++b) {
-        const pack::Batch& batch = batches[b];
-        if (batch.lod != 0) continue;
-        glm::vec3 lo = glm::make_vec3(batch.bounds.min), hi = glm::make_vec3(batch.bounds.max);
-        if (balloon) {
-          const glm::vec3 c = glm::vec3(in.balloon_transform * glm::vec4(0.5f * (lo + hi), 1.0f));
-          const glm::vec3 e = glm::vec3(glm::length(hi - lo) * 0.5f);
-          lo = c - e;
-          hi = c + e;
-        }
-        if (!frustum.intersects(lo, hi)) {
-          ++stats_.culled;
-          continue;
-        }
-        Item it{&key, &p, batch.index_chunk, batch.material, b, pack::AlphaMode(p.materials[batch.material].alpha_mode),
-                distance_to(lo, hi), {}};
-        std::memcpy(it.record.xform, balloon ? place : identity, sizeof identity);
-        it.record.batch = b;
-        items.push_back(it);
-      }
-    }
-    // Instances: culled one by one, LOD by distance.
-    for (const pack::Instance& inst : p.instances) {
-      const glm::vec3 lo = glm::make_vec3(inst.bounds.min), hi = glm::make_vec3(inst.bounds.max);
-      if (!frustum.intersects(lo, hi)) {
-        ++stats_.culled;
-        continue;
-      }
-      ++stats_.instances;
-      const pack::Mesh& mesh = meshes[inst.mesh];
-      const glm::vec3 c = 0.5f * (lo + hi);
-      const uint32_t lod = choose_lod(glm::length(c - in.camera_position), 0.5f * glm::length(hi - lo), mesh.lod_count,
-                                      in.fov_y_radians);
-      for (uint32_t b = mesh.first_batch; b < mesh.first_batch + mesh.batch_count; ++b) {
-        const pack::Batch& batch = batches[b];
-        if (batch.lod != lod) continue;
-        Item it{&key, &p, batch.index_chunk, batch.material, b, pack::AlphaMode(p.materials[batch.material].alpha_mode),
-                distance_to(lo, hi), {}};
-        std::memcpy(it.record.xform, inst.transform, sizeof inst.transform);
-        it.record.batch = b;
-        it.record.wind_phase = inst.params[0];
-        it.record.wind_strength = p.kind == pack::PackKind::Trees ? inst.params[1] : 0.0f;
-        items.push_back(it);
-      }
-    }
+// Shading with depth test EQUAL and no depth writes: the lighting shader runs once for each
+// visible fragment and never for a hidden one (it has no discard, so the test runs before it).
+// Wireframe and points draw everything here, as lines or points, with an ordinary depth test.
+void Renderer::shade_opaque(const FrameInput& in) {
+  if (in.mode == RenderMode::Solid) {
+    draw_groups(camera_list_, pack::AlphaMode::Opaque, mesh_program_.id(),
+                {.depth_compare = DepthCompare::Equal, .depth_write = Switch::Off});
+  } else {
+    draw_groups(camera_list_, std::nullopt, mesh_program_.id(),
+                {.fill = in.mode == RenderMode::Wireframe ? FillMode::Lines : FillMode::Points});
   }
+}
 
-  // Order: opaque, then cutout, then blended; groups (pack, geometry, material) nearest first;
-  // within a group, batches nearest first, each batch's instances together so that they
-  // become one instanced command. Near-to-far lets the depth test reject hidden fragments
-  // early, and opaque first lets it reject cards behind walls and hills.
-  struct GroupKey {
-    const std::string* pack;
-    uint32_t geometry, material;
-    bool operator<(const GroupKey& o) const {
-      return std::tie(*pack, geometry, material) < std::tie(*o.pack, o.geometry, o.material);
-    }
-  };
-  std::map<GroupKey, float> group_near;
-  std::map<std::pair<GroupKey, uint32_t>, float> batch_near;
-  for (const Item& it : items) {
-    const GroupKey k{it.pack, it.geometry, it.material};
-    auto [g, fresh_g] = group_near.emplace(k, it.distance);
-    if (!fresh_g) g->second = std::min(g->second, it.distance);
-    auto [b, fresh_b] = batch_near.emplace(std::pair{k, it.batch}, it.distance);
-    if (!fresh_b) b->second = std::min(b->second, it.distance);
-  }
-  std::stable_sort(items.begin(), items.end(), [&](const Item& a, const Item& b) {
-    if (a.mode != b.mode) return a.mode < b.mode;
-    const bool ba = a.mode == pack::AlphaMode::Blend;
-    const GroupKey ka{a.pack, a.geometry, a.material}, kb{b.pack, b.geometry, b.material};
-    const float ga = group_near.at(ka), gb = group_near.at(kb);
-    if (ka < kb || kb < ka) return ga != gb ? (ba ? ga > gb : ga < gb) : ka < kb;
-    const float da = batch_near.at({ka, a.batch}), db = batch_near.at({kb, b.batch});
-    if (a.batch != b.batch) return da != db ? (ba ? da > db : da < db) : a.batch < b.batch;
-    return a.distance < b.distance;
-  });
+// Cutout shading, as opaque; then blended geometry, tested against everything, writing no depth.
+void Renderer::shade_cutout_and_blended(const FrameInput&) {
+  draw_groups(camera_list_, pack::AlphaMode::Cutout, mesh_program_.id(),
+              {.depth_compare = DepthCompare::Equal, .depth_write = Switch::Off});
+  draw_groups(camera_list_, pack::AlphaMode::Blend, mesh_program_.id(),
+              {.depth_write = Switch::Off, .blend = BlendMode::Alpha});
+}
 
-  std::vector<InstanceRecord> records;
-  std::vector<DrawCommand> commands;
-  // A run of commands drawn by one multi-draw: one pack, geometry and material.
-  struct Group {
-    size_t item, first_command, command_count;
-    pack::AlphaMode mode;
-  };
-  std::vector<Group> groups;
-  records.reserve(items.size());
-  for (size_t i = 0; i < items.size(); ++i) {
-    const Item& it = items[i];
-    const bool new_group = i == 0 || *items[i - 1].pack != *it.pack || items[i - 1].geometry != it.geometry ||
-                           items[i - 1].material != it.material;
-    if (new_group) groups.push_back({i, commands.size(), 0, it.mode});
-    const bool same_batch = !new_group && items[i - 1].batch == it.batch;
-    if (same_batch) {
-      commands.back().instance_count++;
-    } else {
-      const pack::Batch& b = it.gpu->batches[it.batch];
-      commands.push_back({b.index_count, 1, b.first_index, GLint(b.base_vertex), GLuint(records.size())});
-      groups.back().command_count++;
-    }
-    records.push_back(it.record);
-    stats_.triangles += it.gpu->batches[it.batch].index_count / 3;
-  }
+// A full-screen triangle at the far plane, behind early fragment tests: shaded only where
+// nothing was drawn.
+void Renderer::sky() {
+  state_.apply(resolve({.depth_compare = DepthCompare::LessEqual, .depth_write = Switch::Off, .cull = CullMode::None}));
+  glUseProgram(sky_program_.id());
+  glBindTextureUnit(MEADOW_TEX_SKY_DAY, sky_day_);
+  glBindTextureUnit(MEADOW_TEX_SKY_NIGHT, sky_night_);
+  glBindVertexArray(empty_vao_.id());
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  ++stats_.draw_calls;
+}
 
-  auto ensure = [](gl::Buffer& buf, GLsizeiptr& cap, GLsizeiptr need) {
-    if (need <= cap && buf) return;
-    cap = std::max<GLsizeiptr>(need, cap * 2);
-    GLuint id = 0;
-    glCreateBuffers(1, &id);
-    glNamedBufferData(id, cap, nullptr, GL_STREAM_DRAW);
-    buf = gl::Buffer(id);
-  };
-  ensure(instances_, instances_cap_, GLsizeiptr(records.size() * sizeof(InstanceRecord)));
-  ensure(indirect_, indirect_cap_, GLsizeiptr(commands.size() * sizeof(DrawCommand)));
-  glNamedBufferSubData(instances_.id(), 0, GLsizeiptr(records.size() * sizeof(InstanceRecord)), records.data());
-  glNamedBufferSubData(indirect_.id(), 0, GLsizeiptr(commands.size() * sizeof(DrawCommand)), commands.data());
-
-  // Binds what a group's draws read: its vertices, batch table, material and texture.
-  // Binds what a group's draws read (its vertices, batch table, material and texture) and
-  // draws it.
-  auto draw_group = [&](const Group& g) {
-    const Item& it = items[g.item];
-    GpuPack& p = *it.gpu;
-    const pack::Material& mat = p.materials[it.material];
-    const Geometry& geo = p.geometries.at(it.geometry);
+void Renderer::draw_groups(const DrawList& list, std::optional<pack::AlphaMode> only, GLuint program,
+                           const PipelineDesc& desc) {
+  glUseProgram(program);
+  glBindBuffer(GL_DRAW_INDIRECT_BUFFER, list.indirect_buffer());
+  for (const DrawList::Group& g : list.groups()) {
+    if (only && g.mode != *only) continue;
+    const GpuPack& p = *g.pack;
+    PipelineDesc d = desc;
+    if (p.materials[g.material].flags & pack::kMaterialDoubleSided) d.cull = CullMode::None;
+    state_.apply(resolve(d));
+    const GpuGeometry& geo = p.geometries.at(g.geometry);
     glBindVertexArray(geo.vao.id());
-    glVertexArrayVertexBuffer(geo.vao.id(), 1, instances_.id(), 0, sizeof(InstanceRecord));
+    glVertexArrayVertexBuffer(geo.vao.id(), 1, list.instance_buffer(), 0, sizeof(InstanceRecord));
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, MEADOW_SSBO_BATCHES, p.batch_data.id());
-    // The texture is used once its coarsest mip has arrived.
-    GLuint tex = white_.id();
-    float textured = 0.0f;
-    if (mat.base_color_texture != pack::kNone && p.textures[mat.base_color_texture].base_level >= 0) {
-      tex = p.textures[mat.base_color_texture].tex.id();
-      textured = 1.0f;
-    }
-    const GLintptr off = GLintptr(it.material) * p.material_stride;
-    if (p.textured[it.material] != textured) {  // changes once, when the texture's first mip arrives
-      p.textured[it.material] = textured;
-      glNamedBufferSubData(p.material_data.id(), off + GLintptr(offsetof(MaterialUniforms, params) + 12), 4, &textured);
-    }
-    glBindBufferRange(GL_UNIFORM_BUFFER, MEADOW_UBO_MATERIAL, p.material_data.id(), off, sizeof(MaterialUniforms));
-    glBindTextureUnit(MEADOW_TEX_BASE, tex);
-    if (mat.flags & pack::kMaterialDoubleSided) glDisable(GL_CULL_FACE);
-    else glEnable(GL_CULL_FACE);
+    glBindBufferRange(GL_UNIFORM_BUFFER, MEADOW_UBO_MATERIAL, p.material_data.id(),
+                      GLintptr(g.material) * p.material_stride, sizeof(MaterialUniforms));
+    const GpuTexture* tex = p.base_texture(g.material);
+    glBindTextureUnit(MEADOW_TEX_BASE, tex ? tex->tex.id() : white_.id());
     glMultiDrawElementsIndirect(GL_TRIANGLES, geo.index_type,
                                 reinterpret_cast<const void*>(g.first_command * sizeof(DrawCommand)),
                                 GLsizei(g.command_count), 0);
     ++stats_.draw_calls;
-  };
-  // Draws every group of one alpha mode (all of them when `only` is null) with `program`.
-  auto draw_mode = [&](const pack::AlphaMode* only, GLuint program) {
-    glUseProgram(program);
-    for (const Group& g : groups)
-      if (!only || g.mode == *only) draw_group(g);
-  };
-  const pack::AlphaMode opaque = pack::AlphaMode::Opaque, cutout = pack::AlphaMode::Cutout,
-                        blend = pack::AlphaMode::Blend;
-  const bool solid = in.mode == RenderMode::Solid;
-
-  glEnable(GL_DEPTH_TEST);
-  glBindBuffer(GL_DRAW_INDIRECT_BUFFER, indirect_.id());
-  glDisable(GL_BLEND);
-  glDepthMask(GL_TRUE);
-  glDepthFunc(GL_LESS);
-
-  // Solid mode first decides what is visible: a depth prepass of everything that writes depth,
-  // opaque geometry near to far with an empty shader, then cutout geometry (leaves, cards)
-  // with a shader that only runs the alpha test. Wireframe and points show every primitive
-  // and skip it.
-  begin_pass(kPassPrepass);
-  if (solid) {
-    glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-    draw_mode(&opaque, depth_opaque_program_.id());
-    // With multisampling the alpha test becomes alpha to coverage: each sample of a card's
-    // edge is covered or not by its alpha, which smooths the cut. Coverage is still decided
-    // here, so the shading pass's EQUAL test applies it sample by sample.
-    if (samples_ > 1) {
-      glEnable(GL_SAMPLE_ALPHA_TO_COVERAGE);
-      draw_mode(&cutout, depth_coverage_program_.id());
-      glDisable(GL_SAMPLE_ALPHA_TO_COVERAGE);
-    } else {
-      draw_mode(&cutout, depth_cutout_program_.id());
-    }
-    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   }
-  end_pass();
-
-  // Then shading with depth test EQUAL and no depth writes: the lighting shader runs once for
-  // each visible fragment and never for a hidden one (it has no discard, so the test runs
-  // before it).
-  begin_pass(kPassOpaque);
-  if (solid) {
-    glDepthMask(GL_FALSE);
-    glDepthFunc(GL_EQUAL);
-    draw_mode(&opaque, mesh_program_.id());
-  } else {
-    glPolygonMode(GL_FRONT_AND_BACK, in.mode == RenderMode::Wireframe ? GL_LINE : GL_POINT);
-    glPointSize(2.0f);
-    draw_mode(nullptr, mesh_program_.id());
-    glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
-  }
-  end_pass();
-
-  // Cutout shading, as opaque; then blended geometry, tested against everything, writing no
-  // depth.
-  begin_pass(kPassCutout);
-  if (solid) {
-    draw_mode(&cutout, mesh_program_.id());
-    glDepthFunc(GL_LESS);
-    glEnable(GL_BLEND);
-    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-    draw_mode(&blend, mesh_program_.id());
-    glDisable(GL_BLEND);
-  }
-  glDepthMask(GL_TRUE);
-  glDepthFunc(GL_LESS);
-  end_pass();
 }
 
-void Renderer::begin_pass(Pass pass) {
-  if (measure_) glBeginQuery(GL_TIME_ELAPSED, timers_[pass].id());
-  if (measure_ && have_pipeline_stats_) glBeginQuery(GL_FRAGMENT_SHADER_INVOCATIONS_ARB, fragment_queries_[pass].id());
+// ---- Pass timing -----------------------------------------------------------------------------
+
+template <class Body>
+void Renderer::pass(const char* name, bool picture, Body&& body) {
+  if (!measure_) {
+    body();
+    return;
+  }
+  auto it = std::find_if(pass_queries_.begin(), pass_queries_.end(), [&](const PassQueries& q) { return q.name == name; });
+  if (it == pass_queries_.end()) {
+    PassQueries q;
+    q.name = name;
+    q.timer = gl::make_query(GL_TIME_ELAPSED);
+    if (have_pipeline_stats_) q.fragments = gl::make_query(GL_FRAGMENT_SHADER_INVOCATIONS_ARB);
+    pass_queries_.push_back(std::move(q));
+    it = pass_queries_.end() - 1;
+  }
+  it->picture = picture;
+  it->ran = true;
+  const auto start = std::chrono::steady_clock::now();
+  glBeginQuery(GL_TIME_ELAPSED, it->timer.id());
+  if (have_pipeline_stats_) glBeginQuery(GL_FRAGMENT_SHADER_INVOCATIONS_ARB, it->fragments.id());
+  body();
+  glEndQuery(GL_TIME_ELAPSED);
+  if (have_pipeline_stats_) glEndQuery(GL_FRAGMENT_SHADER_INVOCATIONS_ARB);
+  it->cpu_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
-void Renderer::end_pass() {
-  if (measure_) glEndQuery(GL_TIME_ELAPSED);
-  if (measure_ && have_pipeline_stats_) glEndQuery(GL_FRAGMENT_SHADER_INVOCATIONS_ARB);
+void Renderer::collect_pass_stats() {
+  for (const PassQueries& q : pass_queries_) {
+    if (!q.ran) continue;
+    PassStats s;
+    s.name = q.name;
+    s.cpu_ms = q.cpu_ms;
+    GLuint64 ns = 0;
+    glGetQueryObjectui64v(q.timer.id(), GL_QUERY_RESULT, &ns);
+    s.gpu_ms = double(ns) / 1e6;
+    if (have_pipeline_stats_) glGetQueryObjectui64v(q.fragments.id(), GL_QUERY_RESULT, &s.fs_invocations);
+    if (q.picture) stats_.fs_invocations += s.fs_invocations;
+    if (q.name == "prepass") stats_.fs_invocations_prepass = s.fs_invocations;
+    stats_.passes.push_back(std::move(s));
+  }
+  glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+  GLuint shaded = 0;
+  glGetNamedBufferSubData(shaded_counter_.id(), 0, sizeof shaded, &shaded);
+  stats_.fragments_shaded = shaded;
 }
 
-void Renderer::draw_overlay(const std::vector<std::string>& lines) {
+// ---- Overlay ---------------------------------------------------------------------------------
+
+void Renderer::overlay(const std::vector<std::string>& lines) {
   std::vector<OverlayVertex> verts;
   // A translucent panel behind the text; text scaled with the framebuffer, 1x to 2x.
   const float scale = std::clamp(float(width_) / 900.0f, 1.0f, 2.0f);
@@ -734,12 +567,9 @@ void Renderer::draw_overlay(const std::vector<std::string>& lines) {
     }
   }
   const GLsizeiptr need = GLsizeiptr(verts.size() * sizeof(OverlayVertex));
-  if (need > overlay_cap_ || !overlay_vbo_) {
-    overlay_cap_ = std::max<GLsizeiptr>(need, overlay_cap_ * 2);
-    GLuint id = 0;
-    glCreateBuffers(1, &id);
-    glNamedBufferData(id, overlay_cap_, nullptr, GL_STREAM_DRAW);
-    overlay_vbo_ = gl::Buffer(id);
+  const GLuint old_vbo = overlay_vbo_.id();
+  gl::ensure_stream_buffer(overlay_vbo_, overlay_cap_, need);
+  if (overlay_vbo_.id() != old_vbo) {
     const GLuint vao = overlay_vao_.id();
     glVertexArrayVertexBuffer(vao, 0, overlay_vbo_.id(), 0, sizeof(OverlayVertex));
     glVertexArrayAttribFormat(vao, 0, 2, GL_FLOAT, GL_FALSE, 0);
@@ -750,17 +580,12 @@ void Renderer::draw_overlay(const std::vector<std::string>& lines) {
     glEnableVertexArrayAttrib(vao, 1);
   }
   glNamedBufferSubData(overlay_vbo_.id(), 0, need, verts.data());
+  state_.apply(resolve({.depth_compare = DepthCompare::Off, .blend = BlendMode::Alpha, .cull = CullMode::None}));
   glUseProgram(overlay_program_.id());
   glUniform2f(glGetUniformLocation(overlay_program_.id(), "u_viewport"), float(width_), float(height_));
-  glDisable(GL_DEPTH_TEST);
-  glDisable(GL_CULL_FACE);
-  glEnable(GL_BLEND);
-  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
   glBindVertexArray(overlay_vao_.id());
   glDrawArrays(GL_TRIANGLES, 0, GLsizei(verts.size()));
   ++stats_.draw_calls;
-  glDisable(GL_BLEND);
-  glEnable(GL_DEPTH_TEST);
 }
 
 void Renderer::blit_to_default(int width, int height) {

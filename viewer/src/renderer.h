@@ -1,63 +1,58 @@
 // The renderer: owns every GPU object, uploads packs within a per-frame budget, and draws a
-// frame: a depth prepass of opaque and cutout geometry (alpha test only); their shading with
-// depth test EQUAL, so each visible fragment is shaded once; blended geometry; the sky, only
-// where nothing is; the overlay. Draws
-// are grouped per pack, geometry and material into multi-draw-indirect calls, so the number of
-// draw calls does not grow with the number of trees.
+// frame as a list of passes (see render()). Each pass is one short function that declares its
+// pipeline state as a PipelineDesc and draws a draw list gathered for its view; the state cache
+// applies only what differs from the pass before. Passes are timed under their names, so a new
+// pass needs no change to the stats.
 #pragma once
 
-#include <array>
 #include <glm/glm.hpp>
 #include <map>
-#include <span>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "draw_list.h"
+#include "interface.h"
 #include "gl.h"
+#include "gpu_pack.h"
 #include "loader.h"
+#include "runtime/frame_state.h"
 #include "runtime/runtime.h"
 
 namespace meadow::view {
 
-// Mirrors MEADOW_FRAME_UNIFORMS (shaders/interface.h), std140.
+// The frame uniform block of shaders/interface.h, with glm types: the member list is written
+// once, there.
+namespace glsl_types {
+using mat4 = glm::mat4;
+using vec4 = glm::vec4;
+using ivec4 = glm::ivec4;
+}  // namespace glsl_types
+#define MEADOW_CXX_FIELD(type, name) glsl_types::type name;
+#define MEADOW_CXX_ARRAY(type, name, n) glsl_types::type name[n];
 struct FrameUniforms {
-  glm::mat4 view_proj;
-  glm::mat4 inv_view_proj;
-  glm::vec4 camera_pos;
-  glm::vec4 sun_dir;
-  glm::vec4 sun_color;
-  glm::vec4 ambient;
-  glm::vec4 fog;
-  glm::vec4 point_pos[8];
-  glm::vec4 point_color[8];
-  glm::ivec4 counts;
-  glm::vec4 wind;
+  MEADOW_FRAME_FIELDS(MEADOW_CXX_FIELD, MEADOW_CXX_ARRAY)
 };
-
-struct PointLight {
-  glm::vec3 position;
-  glm::vec3 color;  // times intensity
-  float range;
-};
+#undef MEADOW_CXX_FIELD
+#undef MEADOW_CXX_ARRAY
 
 struct FrameInput {
-  glm::mat4 view, proj;
-  glm::vec3 camera_position;
+  glm::mat4 view{1.0f}, proj{1.0f};
+  glm::vec3 camera_position{0.0f};
   float fov_y_radians = 1.0f;
   float time = 0;
   RenderMode mode = RenderMode::Solid;
-  glm::vec3 sun_direction{0, -1, 0};  // the way sunlight travels
-  glm::vec3 sun_color{1.0f};
-  bool sun_up = true;
-  glm::vec3 ambient{0.3f};
-  float night = 0;  // 0 day .. 1 night, for the sky
-  glm::vec3 fog_color{0.7f};
-  float fog_density = 0;  // 0: off
-  std::vector<PointLight> point_lights;
+  FrameState world;  // light, sky, fog, weather
   glm::mat4 balloon_transform{1.0f};
-  float wind_strength = 1.0f;
   std::vector<std::string> overlay_lines;  // empty: no overlay
+};
+
+// One pass's share of a frame, when measuring.
+struct PassStats {
+  std::string name;
+  double gpu_ms = 0, cpu_ms = 0;
+  uint64_t fs_invocations = 0;  // pipeline statistic; 0 if unknown
 };
 
 struct FrameStats {
@@ -65,14 +60,15 @@ struct FrameStats {
   uint64_t triangles = 0;
   uint64_t instances = 0;
   uint64_t culled = 0;  // batches and instances outside the view
-  // Fragment shader invocations over the frame (pipeline statistics; 0 if unknown), and the
-  // part of them in the depth prepass. What a driver counts differs: a GPU counts fragments
-  // that reach the shader after the early depth test; llvmpipe counts every rasterized one.
+  // Fragment shader invocations of the passes that draw the camera's picture (pipeline
+  // statistics; 0 if unknown), and the part of them in the depth prepass. What a driver counts
+  // differs: a GPU counts fragments that reach the shader after the early depth test; llvmpipe
+  // counts every rasterized one.
   uint64_t fs_invocations = 0, fs_invocations_prepass = 0;
   // Fragments the lighting and sky shaders actually ran for (an atomic counter in them,
   // behind early fragment tests): the shading work, the same on every driver.
   uint64_t fragments_shaded = 0;
-  double gpu_ms_prepass = 0, gpu_ms_sky = 0, gpu_ms_geometry = 0, gpu_ms_overlay = 0;
+  std::vector<PassStats> passes;  // in the order they ran (when measuring)
 };
 
 class Renderer {
@@ -117,31 +113,13 @@ class Renderer {
   std::string gl_renderer() const;
 
  private:
-  struct Geometry {
-    gl::VertexArray vao;
-    GLenum index_type = GL_UNSIGNED_SHORT;
-  };
-  struct GpuTexture {
-    gl::Texture tex;
-    pack::Texture info;
-    int base_level = -1;  // finest mip uploaded so far; -1: none yet
-  };
-  struct GpuPack {
-    std::unique_ptr<LoadedPack> source;
-    pack::PackKind kind;
-    std::map<uint32_t, gl::Buffer> buffers;     // by TOC chunk
-    std::map<uint32_t, Geometry> geometries;    // by Indices chunk
-    gl::Buffer batch_data;
-    gl::Buffer material_data;
-    GLsizeiptr material_stride = 0;
-    std::vector<GpuTexture> textures;
-    std::vector<bool> mesh_instanced;  // a mesh some instance places (not drawn by itself)
-    // The pack's tables, looked up once (the frame loop reads them for every draw).
-    std::span<const pack::Batch> batches;
-    std::span<const pack::Mesh> meshes;
-    std::span<const pack::Material> materials;
-    std::span<const pack::Instance> instances;
-    std::vector<float> textured;  // per material: 1 once its base texture has a mip, as last uploaded
+  // Queries of one named pass, made the first time it runs.
+  struct PassQueries {
+    std::string name;
+    bool picture = true;  // its fragments count in the frame's figures (not the overlay's)
+    gl::Query timer, fragments;
+    double cpu_ms = 0;
+    bool ran = false;
   };
   struct MipJob {
     std::string pack;
@@ -150,13 +128,23 @@ class Renderer {
     uint64_t bytes;
   };
 
-  // The passes of a frame, each timed and its fragment shader invocations counted when
-  // measuring.
-  enum Pass { kPassOpaque, kPassPrepass, kPassCutout, kPassSky, kPassOverlay, kPassCount };
-  void begin_pass(Pass pass);
-  void end_pass();
-  void draw_geometry(const FrameInput& in, const glm::mat4& view_proj);
-  void draw_overlay(const std::vector<std::string>& lines);
+  // Runs `body` as the pass `name`: timed, its fragments counted, when measuring.
+  template <class Body>
+  void pass(const char* name, bool picture, Body&& body);
+  void collect_pass_stats();
+
+  // The passes, in the order render() runs them.
+  void prepass(const FrameInput& in);
+  void shade_opaque(const FrameInput& in);
+  void shade_cutout_and_blended(const FrameInput& in);
+  void sky();
+  void overlay(const std::vector<std::string>& lines);
+
+  // Draws the groups of `list` of one alpha mode (all when `only` is empty) with `program`,
+  // in the pass's pipeline state (double-sided materials drawn without culling).
+  void draw_groups(const DrawList& list, std::optional<pack::AlphaMode> only, GLuint program,
+                   const PipelineDesc& desc);
+  void write_frame_uniforms(const FrameInput& in);
   void upload_mip(GpuPack& p, uint32_t t, uint32_t mip);
 
   int width_ = 0, height_ = 0;
@@ -170,11 +158,14 @@ class Renderer {
   gl::Renderbuffer color_ms_, depth_ms_;
   gl::Texture color_, depth_;
   gl::Buffer frame_ubo_;
-  gl::Buffer instances_, indirect_, overlay_vbo_;
-  GLsizeiptr instances_cap_ = 0, indirect_cap_ = 0, overlay_cap_ = 0;
+  gl::Buffer overlay_vbo_;
+  GLsizeiptr overlay_cap_ = 0;
   gl::VertexArray empty_vao_, overlay_vao_;
   gl::Texture white_, black_cube_;
-  std::array<gl::Query, kPassCount> timers_, fragment_queries_;
+  GLuint sky_day_ = 0, sky_night_ = 0;  // this frame's cubemaps
+  gl::StateCache state_;
+  DrawList camera_list_;
+  std::vector<PassQueries> pass_queries_;
   gl::Buffer shaded_counter_;
   bool measure_ = false;
   bool have_pipeline_stats_ = false;

@@ -85,26 +85,142 @@ bool write_png(const fs::path& path, int w, int h, const std::vector<uint8_t>& r
   return stbi_write_png(path.c_str(), w, h, 4, rgba.data(), w * 4) != 0;
 }
 
-// What the scene pack says, kept on the render thread.
-struct SceneInfo {
-  pack::SceneSettings settings{};
-  bool have_settings = false;
-  pack::Sky sky{};
-  std::vector<pack::Light> lights;
-  std::vector<std::pair<std::string, uint64_t>> refs;  // file, content hash
+// The packs of the open scene: requested, loaded, and watched on disk. A scene pack pulls in
+// the packs it names; a pack the cooker replaces is loaded again (the cooker replaces packs
+// atomically, so a changed file is a whole new pack).
+class ScenePacks {
+ public:
+  explicit ScenePacks(fs::path scene_file) : dir_(scene_file.parent_path()) { loader_.request(scene_file); }
+
+  // Hands every finished load to the renderer, calling `on_scene` first for a scene pack.
+  // A pack that could not be loaded is reported and not retried until its file changes.
+  template <class OnScene>
+  void poll(Renderer& renderer, OnScene&& on_scene) {
+    while (auto r = loader_.poll()) {
+      const std::string name = r->path.filename().string();
+      std::erase(pending_, name);  // so that a corrected pack is requested again
+      stamps_[name] = r->stamp;
+      if (!r->pack) {
+        std::fprintf(stderr, "%s: error: %s\n", r->path.c_str(), r->error.c_str());
+        failed_ = true;
+        continue;
+      }
+      const bool reload = hashes_.count(name) != 0;
+      hashes_[name] = r->pack->pack.header().content_hash;
+      if (reload) {
+        std::printf("meadow-view: reloaded %s\n", name.c_str());
+        std::fflush(stdout);
+      }
+      const pack::Pack& p = r->pack->pack;
+      if (p.kind() == pack::PackKind::Scene) {
+        have_scene_ = true;
+        on_scene(p);
+        // Every named pack that is missing or differs from what is loaded.
+        for (const pack::PackRef& ref : p.table<pack::PackRef>()) {
+          const std::string file(p.string(ref.file));
+          auto it = hashes_.find(file);
+          if (it == hashes_.end() || it->second != ref.content_hash) request(file);
+        }
+      }
+      renderer.set_pack(name, std::move(r->pack));
+    }
+  }
+
+  // Every half second: requests the packs whose files changed.
+  void watch() {
+    if (std::chrono::steady_clock::now() - last_watch_ < std::chrono::milliseconds(500)) return;
+    last_watch_ = std::chrono::steady_clock::now();
+    for (auto& [name, stamp] : stamps_) {
+      const FileStamp now = FileStamp::of(dir_ / name);
+      if (now.exists && !(now == stamp)) {
+        stamp = now;
+        request(name);
+      }
+    }
+  }
+
+  bool have_scene() const { return have_scene_; }
+  bool failed() const { return failed_; }
+  bool busy() const { return loader_.busy(); }
+  // The scene and every pack it names have arrived (their textures may still be uploading).
+  bool settled() const { return have_scene_ && pending_.empty() && !loader_.busy(); }
+
+ private:
+  void request(const std::string& name) {  // queues a pack of the scene's folder once
+    if (std::find(pending_.begin(), pending_.end(), name) != pending_.end()) return;
+    pending_.push_back(name);
+    loader_.request(dir_ / name);
+  }
+
+  fs::path dir_;
+  Loader loader_;
+  std::map<std::string, FileStamp> stamps_;  // pack file -> what was read
+  std::map<std::string, uint64_t> hashes_;   // loaded pack file -> content hash
+  std::vector<std::string> pending_;         // requested, not arrived yet
+  std::chrono::steady_clock::time_point last_watch_ = std::chrono::steady_clock::now();
+  bool have_scene_ = false, failed_ = false;
 };
 
-SceneInfo read_scene(const pack::Pack& p) {
-  SceneInfo s;
-  if (const auto* set = p.single<pack::SceneSettings>()) {
-    s.settings = *set;
-    s.have_settings = true;
+// Figures of the counted frames, for --stats and the overlay.
+struct StatsLog {
+  std::vector<double> cpu_ms;
+  std::map<std::string, std::vector<double>> pass_gpu_ms, pass_cpu_ms;
+  uint64_t max_draws = 0, max_tris = 0, max_frags = 0, max_shaded = 0;
+  FrameStats last;
+  double first_frame_ms = -1, loaded_ms = -1;
+
+  void record(double frame_cpu_ms, const FrameStats& s) {
+    last = s;
+    cpu_ms.push_back(frame_cpu_ms);
+    for (const PassStats& p : s.passes) {
+      pass_gpu_ms[p.name].push_back(p.gpu_ms);
+      pass_cpu_ms[p.name].push_back(p.cpu_ms);
+    }
+    max_draws = std::max(max_draws, s.draw_calls);
+    max_tris = std::max(max_tris, s.triangles);
+    max_frags = std::max(max_frags, s.fs_invocations);
+    max_shaded = std::max(max_shaded, s.fragments_shaded);
   }
-  if (const auto* sky = p.single<pack::Sky>()) s.sky = *sky;
-  s.lights.assign(p.table<pack::Light>().begin(), p.table<pack::Light>().end());
-  for (const pack::PackRef& r : p.table<pack::PackRef>()) s.refs.emplace_back(std::string(p.string(r.file)), r.content_hash);
-  return s;
-}
+
+  bool write(const fs::path& path, const Renderer& renderer) const {
+    struct rusage ru {};
+    getrusage(RUSAGE_SELF, &ru);
+    nlohmann::ordered_json j;
+    j["renderer"] = renderer.gl_renderer();
+    j["size"] = {renderer.width(), renderer.height()};
+    j["samples"] = renderer.samples();
+    j["frames"] = cpu_ms.size();
+    j["time_to_first_frame_ms"] = first_frame_ms;
+    j["time_to_fully_loaded_ms"] = loaded_ms;
+    j["cpu_frame_ms"] = {{"median", percentile(cpu_ms, 0.5)}, {"p95", percentile(cpu_ms, 0.95)}};
+    // Per pass, medians over the frames it ran in: GPU time, and the CPU time spent issuing it.
+    nlohmann::ordered_json gpu = nlohmann::ordered_json::object(), cpu = nlohmann::ordered_json::object();
+    for (const PassStats& p : last.passes) {
+      gpu[p.name] = percentile(pass_gpu_ms.at(p.name), 0.5);
+      cpu[p.name] = percentile(pass_cpu_ms.at(p.name), 0.5);
+    }
+    j["gpu_ms"] = gpu;
+    j["pass_cpu_ms"] = cpu;
+    j["draw_calls"] = {{"last", last.draw_calls}, {"max", max_draws}};
+    j["triangles"] = {{"last", last.triangles}, {"max", max_tris}};
+    j["instances_drawn"] = last.instances;
+    j["culled"] = last.culled;
+    const double pixels_in_frame = double(renderer.width()) * double(renderer.height());
+    // Shaded: the lighting and sky shaders' own count (what the budget is about). Invocations:
+    // the pipeline statistic, prepass included, as the driver counts it (see FrameStats).
+    j["fragments"] = {
+        {"shaded", {{"last", last.fragments_shaded}, {"max", max_shaded},
+                    {"per_pixel", double(last.fragments_shaded) / pixels_in_frame}}},
+        {"invocations", {{"last", last.fs_invocations}, {"max", max_frags},
+                         {"prepass", last.fs_invocations_prepass},
+                         {"per_pixel", double(last.fs_invocations) / pixels_in_frame}}}};
+    j["bytes_uploaded"] = renderer.bytes_uploaded();
+    j["peak_rss_bytes"] = uint64_t(ru.ru_maxrss) * 1024;
+    std::ofstream f(path);
+    f << j.dump(2) << "\n";
+    return bool(f);
+  }
+};
 
 }  // namespace
 
@@ -230,17 +346,10 @@ int run_viewer(const ViewerSettings& st) {
   using Clock = std::chrono::steady_clock;
   const auto t_start = Clock::now();
   auto ms_since = [&](Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); };
-
   const fs::path scene_file = st.scene.extension() == ".mpk" ? st.scene : st.scene / "scene.mpk";
-  const fs::path dir = scene_file.parent_path();
 
-  PlatformSettings ps;
-  ps.headless = st.headless;
-  ps.width = st.width;
-  ps.height = st.height;
-  ps.vsync = st.vsync;
   std::string error;
-  auto platform = Platform::create(ps, error);
+  auto platform = Platform::create({st.headless, st.width, st.height, st.vsync}, error);
   if (!platform) {
     std::fprintf(stderr, "meadow-view: error: %s\n", error.c_str());
     return kNoContext;
@@ -255,20 +364,10 @@ int run_viewer(const ViewerSettings& st) {
   renderer.set_measure(!st.stats.empty());
   if (!st.capture_dir.empty()) fs::create_directories(st.capture_dir);
 
-  Loader loader;
-  loader.request(scene_file);
-  std::map<std::string, FileStamp> stamps;  // loaded pack file -> what was read
-  std::map<std::string, uint64_t> hashes;   // loaded pack file -> content hash
-  std::vector<std::string> pending_refs;    // requested from the loader, not arrived yet
-  auto request = [&](const std::string& name) {  // queues a pack of the scene's folder once
-    if (std::find(pending_refs.begin(), pending_refs.end(), name) != pending_refs.end()) return;
-    pending_refs.push_back(name);
-    loader.request(dir / name);
-  };
-  SceneInfo scene;
-  bool have_scene = false;
-  bool failed = false;
-
+  ScenePacks packs(scene_file);
+  pack::SceneSettings settings{};
+  bool have_settings = false;
+  SceneLook look;
   Camera camera(glm::vec3(27, 8, -3.5f), glm::vec3(0, 2, 0));
   bool camera_set = false;
   if (st.camera) {
@@ -276,6 +375,7 @@ int run_viewer(const ViewerSettings& st) {
     camera_set = true;
   }
   ViewState state;
+  Environment env;
   MotionSettings motion;
   TourPlayer tour;
   InputState input;
@@ -284,17 +384,35 @@ int run_viewer(const ViewerSettings& st) {
   const bool use_fixed_dt = st.fixed_dt.has_value() || st.headless;
   const float fixed_step = st.fixed_dt.value_or(1.0f / 60.0f);
   const int frame_limit = st.frames ? *st.frames : (st.headless ? 1 : 0);
-
-  std::vector<double> cpu_ms, gpu_prepass, gpu_geometry, gpu_sky, gpu_overlay;
-  double first_frame_ms = -1, loaded_ms = -1;
-  uint64_t max_draws = 0, max_tris = 0, max_frags = 0, max_shaded = 0;
-  FrameStats last_stats;
+  StatsLog log;
   int counted = 0;
   size_t press_index = 0;
-  auto last_frame = Clock::now();
-  auto last_poll = Clock::now();
   std::vector<uint8_t> pixels;
 
+  // A new scene pack: its tour, settings and look. A reload keeps the camera and the toggles.
+  auto on_scene = [&](const pack::Pack& p) {
+    const auto samples = p.table<pack::TourSample>();
+    tour = TourPlayer(std::vector<pack::TourSample>(samples.begin(), samples.end()));
+    state.touring = false;
+    look = scene_look(p);
+    const pack::SceneSettings* set = p.single<pack::SceneSettings>();
+    if (!set) return;
+    settings = *set;
+    have_settings = true;
+    if (settings.move_speed > 0) motion.move_speed = settings.move_speed;
+    if (!camera_set) {
+      camera.look_at(glm::make_vec3(settings.camera_position), glm::make_vec3(settings.camera_target));
+      camera_set = true;
+    }
+    state.fog_density = settings.fog_density;
+    state.fog_step = settings.fog_density_step;
+    if (counted == 0 && log.first_frame_ms < 0) {
+      state.fog = settings.fog_enabled;
+      state.rain = settings.rain_enabled;
+      state.night = settings.start_at_night;
+      env.snap(state);
+    }
+  };
   auto handle_key = [&](Key k) {
     const bool was_captured = state.mouse_captured;
     KeyResult r = press_key(k, state, camera);
@@ -315,74 +433,19 @@ int run_viewer(const ViewerSettings& st) {
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  auto last_frame = Clock::now();
   while (!state.quit && !platform->should_close() && !g_stop) {
     const auto frame_start = Clock::now();
     const float real_dt = std::chrono::duration<float>(frame_start - last_frame).count();
     last_frame = frame_start;
     const float dt = use_fixed_dt ? fixed_step : std::min(real_dt, 0.1f);
 
-    // Loads that finished.
-    while (auto r = loader.poll()) {
-      const std::string name = r->path.filename().string();
-      if (!r->pack) {
-        std::fprintf(stderr, "%s: error: %s\n", r->path.c_str(), r->error.c_str());
-        stamps[name] = r->stamp;  // do not retry until the file changes
-        std::erase(pending_refs, name);  // so that a corrected pack is requested again
-        failed = true;
-        continue;
-      }
-      const bool reload = hashes.count(name) != 0;
-      stamps[name] = r->stamp;
-      hashes[name] = r->pack->pack.header().content_hash;
-      if (reload) {
-        std::printf("meadow-view: reloaded %s\n", name.c_str());
-        std::fflush(stdout);
-      }
-      std::erase(pending_refs, name);
-      if (r->pack->pack.kind() == pack::PackKind::Scene) {
-        scene = read_scene(r->pack->pack);
-        have_scene = true;
-        tour = TourPlayer(std::vector<pack::TourSample>(r->pack->pack.table<pack::TourSample>().begin(),
-                                                        r->pack->pack.table<pack::TourSample>().end()));
-        state.touring = false;
-        if (scene.have_settings) {
-          motion.move_speed = scene.settings.move_speed > 0 ? scene.settings.move_speed : motion.move_speed;
-          if (!camera_set) {
-            camera.look_at(glm::make_vec3(scene.settings.camera_position), glm::make_vec3(scene.settings.camera_target));
-            camera_set = true;  // a reload keeps the camera where the user put it
-          }
-          state.fog_density = scene.settings.fog_density;
-          state.fog_step = scene.settings.fog_density_step;
-          if (counted == 0 && first_frame_ms < 0) {
-            state.fog = scene.settings.fog_enabled;
-            state.rain = scene.settings.rain_enabled;
-            state.night = scene.settings.start_at_night;
-          }
-        }
-        // Request every named pack that is missing or differs from what is loaded.
-        for (const auto& [file, hash] : scene.refs) {
-          auto it = hashes.find(file);
-          if (it == hashes.end() || it->second != hash) request(file);
-        }
-      }
-      renderer.set_pack(name, std::move(r->pack));
-    }
-
-    // Hot reload: the cooker replaces packs atomically, so a changed file is a whole new pack.
-    if (ms_since(last_poll) > 500) {
-      last_poll = Clock::now();
-      for (auto& [name, stamp] : stamps) {
-        FileStamp now = FileStamp::of(dir / name);
-        if (now.exists && !(now == stamp)) {
-          stamp = now;
-          request(name);
-        }
-      }
-    }
+    packs.poll(renderer, on_scene);
+    packs.watch();
 
     // Input: the platform's keys, then one scripted key per counted frame.
     platform->poll(input, handle_key);
-    const bool loaded = have_scene && pending_refs.empty() && !loader.busy() && !renderer.uploads_pending();
+    const bool loaded = packs.settled() && !renderer.uploads_pending();
     const bool counting = loaded || !st.headless;
     if (counting && press_index < st.presses.size()) handle_key(st.presses[press_index++]);
 
@@ -393,80 +456,28 @@ int run_viewer(const ViewerSettings& st) {
     } else {
       apply_motion(input, state, motion, dt, camera);
     }
+    if (counting) env.step(state, dt);
 
     renderer.upload(16ull << 20);
     int w = fw, h = fh;
     platform->drawable_size(w, h);
     if ((w != renderer.width() || h != renderer.height()) && w > 0 && h > 0) renderer.resize(w, h);
 
-    // Lighting for this frame.
     FrameInput fi;
     const float aspect = float(renderer.width()) / float(std::max(renderer.height(), 1));
-    const float fov = glm::radians(scene.have_settings ? scene.settings.fov_y_degrees : 60.0f);
-    const float znear = scene.have_settings ? scene.settings.near_plane : 0.1f;
-    const float zfar = scene.have_settings ? scene.settings.far_plane : 1000.0f;
+    const float fov = glm::radians(have_settings ? settings.fov_y_degrees : 60.0f);
     fi.view = camera.view();
-    fi.proj = glm::perspective(fov, aspect, znear, zfar);
+    fi.proj = glm::perspective(fov, aspect, have_settings ? settings.near_plane : 0.1f,
+                               have_settings ? settings.far_plane : 1000.0f);
     fi.camera_position = camera.position();
     fi.fov_y_radians = fov;
     fi.time = sim_time;
     fi.mode = state.mode;
-    glm::vec3 sun_dir(-0.4f, -0.8f, -0.45f), sun_color(3.0f, 2.85f, 2.6f);
-    for (const pack::Light& l : scene.lights)
-      if (l.type == uint8_t(pack::LightType::Directional)) {
-        sun_dir = glm::make_vec3(l.direction);
-        sun_color = glm::make_vec3(l.color) * l.intensity;
-        break;
-      }
-    sun_dir = glm::vec3(glm::rotate(glm::mat4(1.0f), glm::radians(state.sun_angle_degrees), glm::vec3(0, 1, 0)) *
-                        glm::vec4(sun_dir, 0.0f));
-    const glm::vec3 day_ambient = have_scene ? glm::make_vec3(scene.sky.day_ambient) : glm::vec3(0.32f, 0.36f, 0.42f);
-    const glm::vec3 night_ambient = have_scene ? glm::make_vec3(scene.sky.night_ambient) : glm::vec3(0.03f, 0.04f, 0.08f);
-    if (state.night) {
-      // The moon: dim, cool, from the other side of the sky.
-      fi.sun_direction = glm::vec3(-sun_dir.x, sun_dir.y, -sun_dir.z);
-      fi.sun_color = have_scene ? glm::make_vec3(scene.sky.night_sun_color) : glm::vec3(0.35f, 0.4f, 0.55f);
-      fi.ambient = night_ambient;
-      fi.night = 1.0f;
-    } else {
-      fi.sun_direction = sun_dir;
-      fi.sun_color = sun_color;
-      fi.ambient = day_ambient;
-    }
-    if (state.point_lights)
-      for (const pack::Light& l : scene.lights)
-        if (l.type != uint8_t(pack::LightType::Directional))
-          fi.point_lights.push_back({glm::make_vec3(l.position), glm::make_vec3(l.color) * l.intensity, l.range});
-    if (state.fog) {
-      fi.fog_density = state.fog_density;
-      const glm::vec3 fog_day = scene.have_settings ? glm::make_vec3(scene.settings.fog_color) : glm::vec3(0.7f);
-      fi.fog_color = state.night ? fog_day * 0.08f : fog_day;
-    }
-    fi.balloon_transform = glm::mat4(1.0f);
-    if (const pack::Pack* b = renderer.pack_of("balloon.mpk")) {
-      const auto paths = b->table<pack::AnimationPath>();
-      if (!paths.empty()) {
-        const auto all = b->table<pack::PathSample>();
-        const Pose pose = sample_path(all.subspan(paths[0].first_sample, paths[0].sample_count), paths[0].sample_rate,
-                                      paths[0].flags & pack::kPathLoops, sim_time);
-        fi.balloon_transform = glm::translate(glm::mat4(1.0f), pose.position) * glm::mat4_cast(pose.rotation);
-      }
-    }
-    if (state.overlay) {
-      char line[160];
-      std::snprintf(line, sizeof line, "%.2f ms cpu  %llu draws  %llu tris  %llu instances", cpu_ms.empty() ? 0.0 : cpu_ms.back(),
-                    static_cast<unsigned long long>(last_stats.draw_calls), static_cast<unsigned long long>(last_stats.triangles),
-                    static_cast<unsigned long long>(last_stats.instances));
-      fi.overlay_lines.push_back(line);
-      std::snprintf(line, sizeof line, "%s  fog %s (%.4f)  lights %s  %s  tour %s", state.night ? "night" : "day",
-                    state.fog ? "on" : "off", double(state.fog_density), state.point_lights ? "on" : "off",
-                    state.mode == RenderMode::Solid ? "solid" : state.mode == RenderMode::Wireframe ? "wireframe" : "points",
-                    state.touring ? "on" : "off");
-      fi.overlay_lines.push_back(line);
-      fi.overlay_lines.push_back("WASD move  E/R up/down  arrows turn  TAB mouse  C camera");
-      fi.overlay_lines.push_back("1/2/3 wire/points/solid  N night  F fog  7/8 density  L lights");
-      fi.overlay_lines.push_back("5/6 sun  0 tour  H this help  Esc quit");
-    }
+    fi.world = frame_state(look, env, state);
+    if (const pack::Pack* b = renderer.pack_of("balloon.mpk")) fi.balloon_transform = balloon_transform(*b, sim_time);
+    if (state.overlay)
+      fi.overlay_lines = overlay_lines(state, {log.cpu_ms.empty() ? 0.0 : log.cpu_ms.back(), log.last.draw_calls,
+                                               log.last.triangles, log.last.instances});
 
     renderer.render(fi);
     const std::string gl_error = gl::error_string();
@@ -478,14 +489,13 @@ int run_viewer(const ViewerSettings& st) {
       platform->drawable_size(w, h);
       renderer.blit_to_default(w, h);
     }
-    if (have_scene && first_frame_ms < 0) {
+    if (packs.have_scene() && log.first_frame_ms < 0) {
       glFinish();
-      first_frame_ms = ms_since(t_start);
+      log.first_frame_ms = ms_since(t_start);
     }
-    if (loaded && loaded_ms < 0) loaded_ms = ms_since(t_start);
+    if (loaded && log.loaded_ms < 0) log.loaded_ms = ms_since(t_start);
 
     if (counting) {
-      last_stats = renderer.stats();
       if (!st.capture_dir.empty() || (!st.screenshot.empty() && frame_limit > 0 && counted + 1 == frame_limit)) {
         pixels = renderer.read_pixels();
         if (!st.capture_dir.empty()) {
@@ -497,23 +507,15 @@ int run_viewer(const ViewerSettings& st) {
           }
         }
       }
-      cpu_ms.push_back(ms_since(frame_start));
-      gpu_geometry.push_back(last_stats.gpu_ms_geometry);
-      gpu_sky.push_back(last_stats.gpu_ms_sky);
-      gpu_overlay.push_back(last_stats.gpu_ms_overlay);
-      max_draws = std::max(max_draws, last_stats.draw_calls);
-      max_tris = std::max(max_tris, last_stats.triangles);
-      max_frags = std::max(max_frags, last_stats.fs_invocations);
-      max_shaded = std::max(max_shaded, last_stats.fragments_shaded);
-      gpu_prepass.push_back(last_stats.gpu_ms_prepass);
+      log.record(ms_since(frame_start), renderer.stats());
       ++counted;
       sim_time += dt;
     }
     platform->present();
-    if (st.headless && failed) return kFailed;
+    if (st.headless && packs.failed()) return kFailed;
     if (frame_limit > 0 && counted >= frame_limit) break;
     // Headless with nothing loadable: give up rather than wait forever.
-    if (st.headless && !have_scene && !loader.busy() && ms_since(t_start) > 30000) {
+    if (st.headless && !packs.have_scene() && !packs.busy() && ms_since(t_start) > 30000) {
       std::fprintf(stderr, "%s: error: no scene pack arrived\n", scene_file.c_str());
       return kFailed;
     }
@@ -526,42 +528,11 @@ int run_viewer(const ViewerSettings& st) {
       return kFailed;
     }
   }
-  if (!st.stats.empty()) {
-    struct rusage ru {};
-    getrusage(RUSAGE_SELF, &ru);
-    nlohmann::ordered_json j;
-    j["renderer"] = renderer.gl_renderer();
-    j["size"] = {renderer.width(), renderer.height()};
-    j["samples"] = renderer.samples();
-    j["frames"] = counted;
-    j["time_to_first_frame_ms"] = first_frame_ms;
-    j["time_to_fully_loaded_ms"] = loaded_ms;
-    j["cpu_frame_ms"] = {{"median", percentile(cpu_ms, 0.5)}, {"p95", percentile(cpu_ms, 0.95)}};
-    j["gpu_ms"] = {{"prepass", percentile(gpu_prepass, 0.5)}, {"geometry", percentile(gpu_geometry, 0.5)},
-                   {"sky", percentile(gpu_sky, 0.5)}, {"overlay", percentile(gpu_overlay, 0.5)}};
-    j["draw_calls"] = {{"last", last_stats.draw_calls}, {"max", max_draws}};
-    j["triangles"] = {{"last", last_stats.triangles}, {"max", max_tris}};
-    j["instances_drawn"] = last_stats.instances;
-    j["culled"] = last_stats.culled;
-    const double pixels_in_frame = double(renderer.width()) * double(renderer.height());
-    // Shaded: the lighting and sky shaders' own count (what the budget is about). Invocations:
-    // the pipeline statistic, prepass included, as the driver counts it (see FrameStats).
-    j["fragments"] = {
-        {"shaded", {{"last", last_stats.fragments_shaded}, {"max", max_shaded},
-                    {"per_pixel", double(last_stats.fragments_shaded) / pixels_in_frame}}},
-        {"invocations", {{"last", last_stats.fs_invocations}, {"max", max_frags},
-                         {"prepass", last_stats.fs_invocations_prepass},
-                         {"per_pixel", double(last_stats.fs_invocations) / pixels_in_frame}}}};
-    j["bytes_uploaded"] = renderer.bytes_uploaded();
-    j["peak_rss_bytes"] = uint64_t(ru.ru_maxrss) * 1024;
-    std::ofstream f(st.stats);
-    f << j.dump(2) << "\n";
-    if (!f) {
-      std::fprintf(stderr, "%s: error: cannot write stats\n", st.stats.c_str());
-      return kFailed;
-    }
+  if (!st.stats.empty() && !log.write(st.stats, renderer)) {
+    std::fprintf(stderr, "%s: error: cannot write stats\n", st.stats.c_str());
+    return kFailed;
   }
-  return failed && st.headless ? kFailed : kOk;
+  return packs.failed() && st.headless ? kFailed : kOk;
 }
 
 }  // namespace meadow::view

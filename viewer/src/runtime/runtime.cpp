@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
 
 namespace meadow::view {
 
@@ -170,6 +171,33 @@ Pose sample_path(std::span<const pack::PathSample> s, float rate, bool loops, fl
   p.position = glm::mix(pos(s[i]), pos(s[j]), f);
   p.rotation = glm::slerp(rot(s[i]), rot(s[j]), f);
   return p;
+}
+
+glm::mat4 balloon_transform(const pack::Pack& b, float t) {
+  const auto paths = b.table<pack::AnimationPath>();
+  if (paths.empty()) return glm::mat4(1.0f);
+  const auto all = b.table<pack::PathSample>();
+  const Pose pose = sample_path(all.subspan(paths[0].first_sample, paths[0].sample_count), paths[0].sample_rate,
+                                paths[0].flags & pack::kPathLoops, t);
+  return glm::translate(glm::mat4(1.0f), pose.position) * glm::mat4_cast(pose.rotation);
+}
+
+std::vector<std::string> overlay_lines(const ViewState& s, const OverlayFigures& f) {
+  std::vector<std::string> lines;
+  char line[160];
+  std::snprintf(line, sizeof line, "%.2f ms cpu  %llu draws  %llu tris  %llu instances", f.cpu_ms,
+                static_cast<unsigned long long>(f.draw_calls), static_cast<unsigned long long>(f.triangles),
+                static_cast<unsigned long long>(f.instances));
+  lines.push_back(line);
+  std::snprintf(line, sizeof line, "%s  fog %s (%.4f)  lights %s  %s  tour %s", s.night ? "night" : "day",
+                s.fog ? "on" : "off", double(s.fog_density), s.point_lights ? "on" : "off",
+                s.mode == RenderMode::Solid ? "solid" : s.mode == RenderMode::Wireframe ? "wireframe" : "points",
+                s.touring ? "on" : "off");
+  lines.push_back(line);
+  lines.push_back("WASD move  E/R up/down  arrows turn  TAB mouse  C camera");
+  lines.push_back("1/2/3 wire/points/solid  N night  F fog  7/8 density  L lights");
+  lines.push_back("5/6 sun  0 tour  H this help  Esc quit");
+  return lines;
 }
 
 Frustum Frustum::from(const glm::mat4& m) {

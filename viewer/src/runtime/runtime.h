@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "meadow/pack/format.h"
+#include "meadow/pack/reader.h"
 
 namespace meadow::view {
 
@@ -132,6 +133,18 @@ struct Pose {
 };
 // A sampled animation path at time t (seconds); loops when the path says so, else holds.
 Pose sample_path(std::span<const pack::PathSample> samples, float sample_rate, bool loops, float t);
+
+// Where the balloon is at time t: its pack's first path, or where it was modelled without one.
+glm::mat4 balloon_transform(const pack::Pack& balloon, float t);
+
+// ---- Overlay -------------------------------------------------------------------------------
+
+struct OverlayFigures {
+  double cpu_ms = 0;
+  uint64_t draw_calls = 0, triangles = 0, instances = 0;
+};
+// The overlay's text (H): the last frame's figures, every toggle's state, every key.
+std::vector<std::string> overlay_lines(const ViewState& state, const OverlayFigures& figures);
 
 // ---- Culling and LOD -----------------------------------------------------------------------
 

@@ -1,0 +1,159 @@
+#include "draw_list.h"
+
+#include <algorithm>
+#include <cstring>
+#include <glm/gtc/type_ptr.hpp>
+#include <tuple>
+
+namespace meadow::view {
+
+namespace {
+
+void row_major_3x4(const glm::mat4& m, float out[12]) {
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) out[r * 4 + c] = m[c][r];
+}
+
+struct Item {
+  const std::string* pack;  // its key, which orders groups deterministically
+  const GpuPack* gpu;
+  uint32_t geometry;  // Indices chunk
+  uint32_t material;
+  uint32_t batch;
+  pack::AlphaMode mode;  // the material's
+  float distance;        // from the eye to the nearest point of its bounds
+  InstanceRecord record;
+};
+
+struct GroupKey {
+  const std::string* pack;
+  uint32_t geometry, material;
+  bool operator<(const GroupKey& o) const {
+    return std::tie(*pack, geometry, material) < std::tie(*o.pack, o.geometry, o.material);
+  }
+};
+
+// Every batch the view sees, placed: the meshes no instance places (where they are, or where
+// the balloon is), at LOD 0, and the instances, culled one by one with LOD by distance.
+std::vector<Item> collect(const std::map<std::string, GpuPack>& packs, const DrawView& view, DrawCounts& counts) {
+  const Frustum frustum = Frustum::from(view.view_proj);
+  auto distance_to = [&](const glm::vec3& lo, const glm::vec3& hi) {
+    return glm::length(glm::clamp(view.eye, lo, hi) - view.eye);
+  };
+  const float identity[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
+  float place[12];
+  row_major_3x4(view.balloon, place);
+  std::vector<Item> items;
+  for (const auto& [key, p] : packs) {
+    if (!view.takes(p.kind)) continue;
+    const bool balloon = p.kind == pack::PackKind::Balloon;
+    for (size_t m = 0; m < p.meshes.size(); ++m) {
+      if (p.mesh_instanced[m]) continue;
+      for (uint32_t b = p.meshes[m].first_batch; b < p.meshes[m].first_batch + p.meshes[m].batch_count; ++b) {
+        const pack::Batch& batch = p.batches[b];
+        if (batch.lod != 0) continue;
+        glm::vec3 lo = glm::make_vec3(batch.bounds.min), hi = glm::make_vec3(batch.bounds.max);
+        if (balloon) {
+          const glm::vec3 c = glm::vec3(view.balloon * glm::vec4(0.5f * (lo + hi), 1.0f));
+          const glm::vec3 e = glm::vec3(glm::length(hi - lo) * 0.5f);
+          lo = c - e;
+          hi = c + e;
+        }
+        if (!frustum.intersects(lo, hi)) {
+          ++counts.culled;
+          continue;
+        }
+        Item it{&key, &p, batch.index_chunk, batch.material, b, pack::AlphaMode(p.materials[batch.material].alpha_mode),
+                distance_to(lo, hi), {}};
+        std::memcpy(it.record.xform, balloon ? place : identity, sizeof identity);
+        it.record.batch = b;
+        items.push_back(it);
+      }
+    }
+    for (const pack::Instance& inst : p.instances) {
+      const glm::vec3 lo = glm::make_vec3(inst.bounds.min), hi = glm::make_vec3(inst.bounds.max);
+      if (!frustum.intersects(lo, hi)) {
+        ++counts.culled;
+        continue;
+      }
+      ++counts.instances;
+      const pack::Mesh& mesh = p.meshes[inst.mesh];
+      const glm::vec3 c = 0.5f * (lo + hi);
+      const uint32_t lod =
+          choose_lod(glm::length(c - view.eye), 0.5f * glm::length(hi - lo), mesh.lod_count, view.fov_y_radians);
+      for (uint32_t b = mesh.first_batch; b < mesh.first_batch + mesh.batch_count; ++b) {
+        const pack::Batch& batch = p.batches[b];
+        if (batch.lod != lod) continue;
+        Item it{&key, &p, batch.index_chunk, batch.material, b, pack::AlphaMode(p.materials[batch.material].alpha_mode),
+                distance_to(lo, hi), {}};
+        std::memcpy(it.record.xform, inst.transform, sizeof inst.transform);
+        it.record.batch = b;
+        it.record.wind_phase = inst.params[0];
+        it.record.wind_strength = p.kind == pack::PackKind::Trees ? inst.params[1] : 0.0f;
+        items.push_back(it);
+      }
+    }
+  }
+  return items;
+}
+
+// Order: opaque, then cutout, then blended; groups nearest first (blended: farthest first);
+// within a group, batches nearest first, each batch's instances together so that they become
+// one instanced command. Near-to-far lets the depth test reject hidden fragments early, and
+// opaque first lets it reject cards behind walls and hills.
+void sort_items(std::vector<Item>& items) {
+  std::map<GroupKey, float> group_near;
+  std::map<std::pair<GroupKey, uint32_t>, float> batch_near;
+  for (const Item& it : items) {
+    const GroupKey k{it.pack, it.geometry, it.material};
+    auto [g, fresh_g] = group_near.emplace(k, it.distance);
+    if (!fresh_g) g->second = std::min(g->second, it.distance);
+    auto [b, fresh_b] = batch_near.emplace(std::pair{k, it.batch}, it.distance);
+    if (!fresh_b) b->second = std::min(b->second, it.distance);
+  }
+  std::stable_sort(items.begin(), items.end(), [&](const Item& a, const Item& b) {
+    if (a.mode != b.mode) return a.mode < b.mode;
+    const bool ba = a.mode == pack::AlphaMode::Blend;
+    const GroupKey ka{a.pack, a.geometry, a.material}, kb{b.pack, b.geometry, b.material};
+    const float ga = group_near.at(ka), gb = group_near.at(kb);
+    if (ka < kb || kb < ka) return ga != gb ? (ba ? ga > gb : ga < gb) : ka < kb;
+    const float da = batch_near.at({ka, a.batch}), db = batch_near.at({kb, b.batch});
+    if (a.batch != b.batch) return da != db ? (ba ? da > db : da < db) : a.batch < b.batch;
+    return a.distance < b.distance;
+  });
+}
+
+}  // namespace
+
+void DrawList::gather(const std::map<std::string, GpuPack>& packs, const DrawView& view) {
+  counts_ = DrawCounts{};
+  groups_.clear();
+  std::vector<Item> items = collect(packs, view, counts_);
+  sort_items(items);
+
+  std::vector<InstanceRecord> records;
+  std::vector<DrawCommand> commands;
+  records.reserve(items.size());
+  for (size_t i = 0; i < items.size(); ++i) {
+    const Item& it = items[i];
+    const bool new_group = i == 0 || *items[i - 1].pack != *it.pack || items[i - 1].geometry != it.geometry ||
+                           items[i - 1].material != it.material;
+    if (new_group) groups_.push_back({it.gpu, it.geometry, it.material, it.mode, commands.size(), 0});
+    if (!new_group && items[i - 1].batch == it.batch) {
+      commands.back().instance_count++;
+    } else {
+      const pack::Batch& b = it.gpu->batches[it.batch];
+      commands.push_back({b.index_count, 1, b.first_index, GLint(b.base_vertex), GLuint(records.size())});
+      groups_.back().command_count++;
+    }
+    records.push_back(it.record);
+    counts_.triangles += it.gpu->batches[it.batch].index_count / 3;
+  }
+
+  gl::ensure_stream_buffer(instances_, instances_cap_, GLsizeiptr(records.size() * sizeof(InstanceRecord)));
+  gl::ensure_stream_buffer(indirect_, indirect_cap_, GLsizeiptr(commands.size() * sizeof(DrawCommand)));
+  glNamedBufferSubData(instances_.id(), 0, GLsizeiptr(records.size() * sizeof(InstanceRecord)), records.data());
+  glNamedBufferSubData(indirect_.id(), 0, GLsizeiptr(commands.size() * sizeof(DrawCommand)), commands.data());
+}
+
+}  // namespace meadow::view

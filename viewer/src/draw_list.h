@@ -1,0 +1,78 @@
+// The draw list: what one view draws, gathered from the packs for a frustum and a filter, then
+// sorted into multi-draw-indirect commands, one run of commands per group (pack, geometry,
+// material). The camera's passes, each shadow cascade and the rain occluder each gather their
+// own list with the same code; the renderer binds a group's material and draws its run.
+#pragma once
+
+#include <glm/glm.hpp>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "gl.h"
+#include "gpu_pack.h"
+#include "runtime/runtime.h"
+
+namespace meadow::view {
+
+// One drawn thing: a batch, placed. 64 bytes, matching the instance attributes.
+struct InstanceRecord {
+  float xform[12];
+  uint32_t batch;
+  float wind_phase;
+  float wind_strength;
+  uint32_t pad;
+};
+static_assert(sizeof(InstanceRecord) == 64);
+
+struct DrawCommand {
+  GLuint count, instance_count, first_index;
+  GLint base_vertex;
+  GLuint base_instance;
+};
+
+// Where a list is seen from and what it takes.
+struct DrawView {
+  glm::mat4 view_proj{1.0f};  // culls against this frustum
+  glm::vec3 eye{0.0f};        // picks LODs and orders near to far (the camera's, for every list)
+  float fov_y_radians = 1.0f;
+  glm::mat4 balloon{1.0f};    // where the balloon's meshes are this frame
+  // Pack kinds the list takes, as bits (1 << PackKind); all by default.
+  uint32_t pack_kinds = ~0u;
+  bool takes(pack::PackKind k) const { return pack_kinds & (1u << unsigned(k)); }
+};
+
+struct DrawCounts {
+  uint64_t triangles = 0, instances = 0;
+  uint64_t culled = 0;  // batches and instances outside the view
+};
+
+class DrawList {
+ public:
+  // A run of commands drawn by one multi-draw: one pack, geometry and material.
+  struct Group {
+    const GpuPack* pack;
+    uint32_t geometry;  // Indices chunk
+    uint32_t material;
+    pack::AlphaMode mode;
+    size_t first_command, command_count;
+  };
+
+  // Gathers what `view` sees of `packs`: culled, LOD-chosen and sorted (opaque, then cutout,
+  // then blended; groups nearest first, blended farthest first), then uploads the commands and
+  // instance records to this list's own buffers.
+  void gather(const std::map<std::string, GpuPack>& packs, const DrawView& view);
+
+  const std::vector<Group>& groups() const { return groups_; }
+  const DrawCounts& counts() const { return counts_; }
+  GLuint instance_buffer() const { return instances_.id(); }
+  GLuint indirect_buffer() const { return indirect_.id(); }
+
+ private:
+  std::vector<Group> groups_;
+  DrawCounts counts_;
+  gl::Buffer instances_, indirect_;
+  GLsizeiptr instances_cap_ = 0, indirect_cap_ = 0;
+};
+
+}  // namespace meadow::view

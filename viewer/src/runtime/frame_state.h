@@ -1,0 +1,64 @@
+// The state of the world for one frame, as plain data: the key light (sun or moon), the sky's
+// day/night blend, ambient light, exposure, fog, wetness, wind and the point lights. It is a
+// function of the scene's look, of the environment's slow variables (time of day, wetness) and
+// of the toggles, so tests can check it without GL and the renderer only draws what it is told.
+#pragma once
+
+#include <glm/glm.hpp>
+#include <vector>
+
+#include "meadow/pack/reader.h"
+#include "runtime/runtime.h"
+
+namespace meadow::view {
+
+struct PointLight {
+  glm::vec3 position;
+  glm::vec3 color;  // times intensity
+  float range;
+};
+
+// What a scene pack says about light, sky and weather; a scene without a scene pack (or with
+// parts missing) gets these defaults.
+struct SceneLook {
+  glm::vec3 sun_direction{-0.4f, -0.8f, -0.45f};  // the way sunlight travels, by day
+  glm::vec3 sun_color{3.0f, 2.85f, 2.6f};          // linear rgb times intensity
+  glm::vec3 moon_color{0.35f, 0.4f, 0.55f};
+  glm::vec3 day_ambient{0.32f, 0.36f, 0.42f};
+  glm::vec3 night_ambient{0.03f, 0.04f, 0.08f};
+  glm::vec3 fog_color{0.7f};  // by day
+  float wind_strength = 1.0f;
+  std::vector<PointLight> point_lights;
+};
+
+// Reads the look from a scene pack's lights, sky and settings.
+SceneLook scene_look(const pack::Pack& scene);
+
+// The slow variables of the world, which follow the toggles over time instead of jumping.
+struct Environment {
+  float night = 0;    // 0 full day .. 1 full night
+  float wetness = 0;  // 0 dry .. 1 soaked
+
+  // Takes the state the toggles ask for at once (start-up, a scene that starts at night).
+  void snap(const ViewState& state);
+  // Moves towards the state the toggles ask for, by `dt` seconds.
+  void step(const ViewState& state, float dt);
+};
+
+struct FrameState {
+  glm::vec3 light_direction{0, -1, 0};  // the way the key light (sun or moon) travels
+  glm::vec3 light_color{1.0f};          // linear rgb times intensity
+  bool light_up = true;                 // false when the key light is below the horizon
+  float night = 0;                      // the sky's blend, 0 day .. 1 night
+  glm::vec3 ambient{0.3f};
+  float exposure = 1.0f;
+  glm::vec3 fog_color{0.7f};
+  float fog_density = 0;  // 0: off
+  float wetness = 0;
+  float wind_strength = 1.0f;
+  std::vector<PointLight> point_lights;  // those switched on
+};
+
+FrameState frame_state(const SceneLook& look, const Environment& env, const ViewState& state);
+
+}  // namespace meadow::view
