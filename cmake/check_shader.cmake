@@ -1,13 +1,11 @@
 # cmake -P check_shader.cmake: compiles one stage with glslangValidator exactly as the viewer
-# will hand it to GL (version line + interface header + source), so a shader error fails the
-# build with the file and line. Arguments: -DVALIDATOR -DINTERFACE -DSHADER -DSTAMP
-file(READ "${INTERFACE}" interface)
-file(READ "${SHADER}" src)
+# will hand it to GL (see shader_text.cmake), so a shader error fails the build with the file
+# and line. Arguments: -DVALIDATOR -DINTERFACE -DSHADER -DSTAMP
+include(${CMAKE_CURRENT_LIST_DIR}/shader_text.cmake)
 get_filename_component(name "${SHADER}" NAME)
-get_filename_component(ext "${SHADER}" LAST_EXT)
-string(LENGTH "${interface}" n)
 set(tmp "${STAMP}.${name}")
-file(WRITE "${tmp}" "#version 450 core\n${interface}\n#line 1\n${src}")
+meadow_shader_text(src "${INTERFACE}" "${SHADER}")
+file(WRITE "${tmp}" "${src}")
 execute_process(COMMAND "${VALIDATOR}" "${tmp}" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   string(REPLACE "${tmp}" "${SHADER}" out "${out}")

@@ -1,13 +1,13 @@
 # cmake -P embed_shaders.cmake: writes OUT (a .cpp) defining one string per shader stage file,
-# each the interface header followed by the stage's source, as the GL driver will see it.
+# each as the GL driver will see it (see shader_text.cmake).
 # Arguments: -DOUT=... -DINTERFACE=... -DSHADERS="a.vert;b.frag;..."
-file(READ "${INTERFACE}" interface)
+include(${CMAKE_CURRENT_LIST_DIR}/shader_text.cmake)
 set(body "// Generated from shaders/ by cmake/embed_shaders.cmake. Do not edit.\n#include \"shader_sources.h\"\n\nnamespace meadow::view::shaders {\n")
 foreach(path IN LISTS SHADERS)
   get_filename_component(name "${path}" NAME)
   string(REPLACE "." "_" ident "${name}")
-  file(READ "${path}" src)
-  string(APPEND body "const char* const ${ident} = R\"meadow(#version 450 core\n${interface}\n#line 1\n${src})meadow\";\n")
+  meadow_shader_text(src "${INTERFACE}" "${path}")
+  string(APPEND body "const char* const ${ident} = R\"meadow(${src})meadow\";\n")
 endforeach()
 string(APPEND body "}  // namespace meadow::view::shaders\n")
 file(WRITE "${OUT}.tmp" "${body}")

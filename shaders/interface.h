@@ -17,6 +17,7 @@
 // Buffer binding points.
 #define MEADOW_UBO_FRAME 0
 #define MEADOW_UBO_MATERIAL 1
+#define MEADOW_UBO_PASS 2
 #define MEADOW_SSBO_BATCHES 0
 
 // Atomic counter bindings.
@@ -26,7 +27,11 @@
 #define MEADOW_TEX_BASE 0
 #define MEADOW_TEX_SKY_DAY 1
 #define MEADOW_TEX_SKY_NIGHT 2
-#define MEADOW_TEX_SHADOW 3
+#define MEADOW_TEX_SHADOW 3       // the cascades, compared (sampler2DArrayShadow)
+#define MEADOW_TEX_SHADOW_VIEW 4  // the same depths, read as values (the M view)
+#define MEADOW_TEX_RAIN_OCCLUDER 5
+
+#define MEADOW_CASCADES 3
 
 #define MEADOW_MAX_POINT_LIGHTS 8
 
@@ -48,7 +53,16 @@
 //   point_pos[i]   xyz; w range.   point_color[i]: rgb times intensity
 //   counts         x point lights on, y sky has a day cubemap, z has a night cubemap,
 //                  w 1 when the lighting and sky shaders count the fragments they shade
-//   wind           x strength
+//   wind           xy direction over the ground (unit), z strength (0 calm), w gustiness
+//   camera_forward xyz the camera's view direction; w 1 when sun shadows are drawn
+//   shadow_matrix  world to each cascade's shadow map: xy texture coordinates, z depth (0..1)
+//   shadow_splits  xyz view depth where each cascade ends; w width of the blend band (m)
+//   shadow_texel   xyz world size of a texel of each cascade; w 1 / map size
+//   fog_params     x height falloff (1/m; 0 none), y height of the fog's base, z in-scattering
+//                  towards the sun, w distance the sky's fog is reckoned over (m)
+//   weather        x wetness 0..1, y exposure, z 1 when the rain occluder is drawn, w rain 0..1
+//   rain_matrix    world to the rain occluder's map (a depth map of roofs and ground from above)
+//   rain           x drops, y fall speed (m/s), z radius around the camera (m), w seed
 #define MEADOW_FRAME_FIELDS(FIELD, ARRAY) \
   FIELD(mat4, view_proj) \
   FIELD(mat4, inv_view_proj) \
@@ -60,13 +74,29 @@
   ARRAY(vec4, point_pos, MEADOW_MAX_POINT_LIGHTS) \
   ARRAY(vec4, point_color, MEADOW_MAX_POINT_LIGHTS) \
   FIELD(ivec4, counts) \
-  FIELD(vec4, wind)
+  FIELD(vec4, wind) \
+  FIELD(vec4, camera_forward) \
+  ARRAY(mat4, shadow_matrix, MEADOW_CASCADES) \
+  FIELD(vec4, shadow_splits) \
+  FIELD(vec4, shadow_texel) \
+  FIELD(vec4, fog_params) \
+  FIELD(vec4, weather) \
+  FIELD(mat4, rain_matrix) \
+  FIELD(vec4, rain)
 
 #define MEADOW_GLSL_FIELD(type, name) type name;
 #define MEADOW_GLSL_ARRAY(type, name, n) type name[n];
 #define MEADOW_FRAME_UNIFORMS \
   layout(std140, binding = MEADOW_UBO_FRAME) uniform Frame { \
     MEADOW_FRAME_FIELDS(MEADOW_GLSL_FIELD, MEADOW_GLSL_ARRAY) \
+  };
+
+// What changes between the views of one frame (the camera, each shadow cascade, the rain
+// occluder): one slot of a buffer per view, bound before its passes. mesh.vert projects with it,
+// so the depth passes of every view run the same vertex code (wind included).
+#define MEADOW_PASS_UNIFORMS \
+  layout(std140, binding = MEADOW_UBO_PASS) uniform Pass { \
+    mat4 pass_view_proj; \
   };
 
 // A material, std140; C++ mirrors it as MaterialUniforms in renderer.cpp.

@@ -1,27 +1,38 @@
-// Blinn-Phong in linear light: a sun and coloured point lights with a smooth range falloff,
-// squared-exponential fog. The framebuffer converts to sRGB.
+// Blinn-Phong in linear light: the key light (sun or moon) with cascaded shadows, coloured point
+// lights with a smooth range falloff, emission, wet surfaces, height fog. The framebuffer
+// converts to sRGB.
 // In solid mode a depth prepass (depth_opaque.frag, depth_cutout.frag) has decided what is
 // visible, alpha cutout included, and this pass runs with depth test EQUAL. There is no
 // discard here, so the test runs before the shader (early fragment tests): each visible
 // fragment is shaded once, and nothing hidden.
-// Light intensities are Blender's: a sun's strength is irradiance, so a white diffuse surface
-// facing it has radiance strength / pi; a point light's intensity is its irradiance at 1 m.
 layout(early_fragment_tests) in;
 MEADOW_FRAME_UNIFORMS
 MEADOW_MATERIAL_UNIFORMS  // emissive_spec: rgb emissive, w specular strength
 MEADOW_COUNT_SHADED
+#include "lighting.glsl"
+#include "shadows.glsl"
+#include "fog.glsl"
+layout(binding = MEADOW_TEX_RAIN_OCCLUDER) uniform sampler2D u_rain_occluder;
 
 in vec3 v_world;
 in vec3 v_normal;
 in vec2 v_uv;
 out vec4 frag;
 
-// A filmic curve (Narkowicz's fit of ACES): sunlight of a few times the display's white
-// rolls off instead of clipping. The framebuffer then encodes sRGB.
-const float kInvPi = 0.31830989;
-
-vec3 tonemap(vec3 x) {
-  return clamp((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14), 0.0, 1.0);
+// How wet the surface is: the weather's wetness where rain reaches it (nothing above it in the
+// rain occluder's map), more on faces turned to the sky.
+float surface_wetness(vec3 n) {
+  float w = weather.x;
+  if (w <= 0.0) return 0.0;
+  if (weather.z > 0.0) {
+    vec4 q = rain_matrix * vec4(v_world, 1.0);
+    vec2 uv = q.xy / q.w;
+    if (all(greaterThan(uv, vec2(0.0))) && all(lessThan(uv, vec2(1.0)))) {
+      float top = texture(u_rain_occluder, uv).r;  // depth of the first surface from above
+      if (q.z / q.w > top + 0.002) return 0.0;       // something covers this point
+    }
+  }
+  return w * mix(0.35, 1.0, clamp(n.y, 0.0, 1.0));
 }
 
 void main() {
@@ -38,22 +49,26 @@ void main() {
   float shininess = max(params.x, 1.0);
   float spec_strength = emissive_spec.w;
 
+  // Wet: darker (water fills the surface's pores) and glossier (a film of water on top).
+  float wet = surface_wetness(n);
+  base.rgb *= mix(1.0, 0.55, wet);
+  shininess = mix(shininess, max(shininess, 96.0), wet);
+  spec_strength = mix(spec_strength, max(spec_strength, 0.8), wet);
+
   vec3 color = ambient.rgb * base.rgb;
   if (sun_dir.w > 0.0) {
     vec3 l = normalize(-sun_dir.xyz);
     float ndl = max(dot(n, l), 0.0);
-    vec3 h = normalize(l + v);
-    float spec = ndl > 0.0 ? pow(max(dot(n, h), 0.0), shininess) : 0.0;
-    color += sun_color.rgb * kInvPi * (base.rgb * ndl + spec_strength * spec);
+    if (ndl > 0.0) {
+      vec3 h = normalize(l + v);
+      float spec = pow(max(dot(n, h), 0.0), shininess);
+      color += sun_color.rgb * kInvPi * sun_shadow(v_world, n, ndl) * (base.rgb * ndl + spec_strength * spec);
+    }
   }
   for (int i = 0; i < counts.x; ++i) {
     vec3 d = point_pos[i].xyz - v_world;
     float r = length(d);
-    float range = point_pos[i].w;
-    // Inverse-square, windowed so it reaches exactly zero at the light's range.
-    float x = r / range;
-    float window = clamp(1.0 - x * x * x * x, 0.0, 1.0);
-    float atten = window * window / (1.0 + r * r);
+    float atten = point_attenuation(r, point_pos[i].w);
     vec3 l = d / max(r, 1e-4);
     float ndl = max(dot(n, l), 0.0);
     vec3 h = normalize(l + v);
@@ -61,9 +76,6 @@ void main() {
     color += point_color[i].rgb * kInvPi * atten * (base.rgb * ndl + spec_strength * spec);
   }
   color += emissive_spec.rgb;
-  if (fog.w > 0.0) {
-    float f = exp(-pow(dist * fog.w, 2.0));
-    color = mix(fog.rgb, color, clamp(f, 0.0, 1.0));
-  }
-  frag = vec4(tonemap(color), mode == MEADOW_ALPHA_BLEND ? base.a : 1.0);
+  color = mix(color, fog_color_towards(-v), fog_amount(dist, v_world.y));
+  frag = vec4(tonemap(color * weather.y), mode == MEADOW_ALPHA_BLEND ? base.a : 1.0);
 }

@@ -1,6 +1,8 @@
 // Every mesh: static batches, tree instances, the balloon. Positions and UVs arrive quantized;
 // the batch table says how to expand them. Each instance brings its own transform.
 MEADOW_FRAME_UNIFORMS
+MEADOW_PASS_UNIFORMS
+#include "wind.glsl"
 
 struct BatchData {
   vec4 quant_offset;
@@ -36,18 +38,12 @@ void main() {
   BatchData b = batches[a_batch];
   vec4 p = vec4(b.quant_offset.xyz + b.quant_scale.xyz * a_position, 1.0);
   vec3 world = vec3(dot(a_xform0, p), dot(a_xform1, p), dot(a_xform2, p));
-  // Wind: the crown sways, the base stays; each tree has its own phase.
-  if (a_wind.y > 0.0) {
-    float h = max(p.y, 0.0);
-    float t = camera_pos.w;
-    vec2 sway = vec2(sin(t * 1.3 + a_wind.x), cos(t * 0.9 + a_wind.x * 1.7));
-    world.xz += sway * (0.004 * h * h * a_wind.y * wind.x);
-  }
+  if (a_wind.y > 0.0) world += wind_offset(p.xyz, a_wind.x, a_wind.y);
   mat3 m = mat3(a_xform0.xyz, a_xform1.xyz, a_xform2.xyz);  // rows, as columns: the transpose
   // Transforms are rotations with near-uniform scale: the transpose of the inverse-transpose
   // is the matrix itself, so normals use the same rows.
   v_normal = normalize(oct_decode(a_normal) * m);
   v_world = world;
   v_uv = b.uv.xy + b.uv.zw * a_uv;
-  gl_Position = view_proj * vec4(world, 1.0);
+  gl_Position = pass_view_proj * vec4(world, 1.0);
 }

@@ -1,8 +1,10 @@
-// The sky: the scene's day and night cubemaps, blended by the night factor, or a gradient
-// when the scene has none; the sun's disc on top by day.
+// The sky: the scene's day and night cubemaps, cross-faded by the night factor, or a gradient
+// when the scene has none; the sun's disc on top by day; fog at the horizon reckoned as the
+// terrain's (fog.glsl), so the two meet without a line.
 layout(early_fragment_tests) in;  // drawn last, at the far plane: only where nothing is
 MEADOW_FRAME_UNIFORMS
 MEADOW_COUNT_SHADED
+#include "fog.glsl"
 layout(binding = MEADOW_TEX_SKY_DAY) uniform samplerCube u_day;
 layout(binding = MEADOW_TEX_SKY_NIGHT) uniform samplerCube u_night;
 
@@ -25,6 +27,11 @@ void main() {
     float c = dot(dir, normalize(-sun_dir.xyz));
     color += sun_color.rgb * 0.25 * smoothstep(0.9993, 0.9998, c);
   }
-  if (fog.w > 0.0) color = mix(color, fog.rgb, clamp(fog.w * 40.0, 0.0, 0.85) * (1.0 - max(up, 0.0)));
-  frag = vec4(color, 1.0);  // sky images are display-referred already: no tone curve
+  if (fog.w > 0.0) {
+    // A ray to the sky crosses fog over fog_params.w metres, thinning with height as it climbs.
+    float reach = fog_params.w;
+    float amount = fog_amount(reach, camera_pos.y + dir.y * reach);
+    color = mix(color, fog_color_towards(dir), amount);
+  }
+  frag = vec4(color, 1.0);  // sky images are display-referred already: no tone curve or exposure
 }

@@ -23,7 +23,9 @@ set_target_properties(meadow_glad PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Shaders: each stage is compiled by glslangValidator as GL will see it, then embedded.
 set(shader_dir ${CMAKE_SOURCE_DIR}/shaders)
-set(shader_files mesh.vert mesh.frag depth_opaque.frag depth_cutout.frag depth_coverage.frag sky.vert sky.frag overlay.vert overlay.frag)
+set(shader_files mesh.vert mesh.frag depth_opaque.frag depth_cutout.frag depth_coverage.frag sky.vert sky.frag
+                 overlay.vert overlay.frag shadow_view.vert shadow_view.frag)
+file(GLOB shader_includes CONFIGURE_DEPENDS ${shader_dir}/*.glsl)
 set(shader_paths)
 set(shader_stamps)
 foreach(s IN LISTS shader_files)
@@ -33,7 +35,8 @@ foreach(s IN LISTS shader_files)
     OUTPUT ${stamp}
     COMMAND ${CMAKE_COMMAND} -DVALIDATOR=${GLSLANG_VALIDATOR} -DINTERFACE=${shader_dir}/interface.h
             -DSHADER=${shader_dir}/${s} -DSTAMP=${stamp} -P ${CMAKE_SOURCE_DIR}/cmake/check_shader.cmake
-    DEPENDS ${shader_dir}/${s} ${shader_dir}/interface.h ${CMAKE_SOURCE_DIR}/cmake/check_shader.cmake
+    DEPENDS ${shader_dir}/${s} ${shader_dir}/interface.h ${shader_includes} ${CMAKE_SOURCE_DIR}/cmake/check_shader.cmake
+            ${CMAKE_SOURCE_DIR}/cmake/shader_text.cmake
     COMMENT "Checking shader ${s}"
     VERBATIM)
   list(APPEND shader_stamps ${stamp})
@@ -43,11 +46,12 @@ add_custom_command(
   OUTPUT ${shader_cpp}
   COMMAND ${CMAKE_COMMAND} -DOUT=${shader_cpp} -DINTERFACE=${shader_dir}/interface.h
           "-DSHADERS=${shader_paths}" -P ${CMAKE_SOURCE_DIR}/cmake/embed_shaders.cmake
-  DEPENDS ${shader_paths} ${shader_stamps} ${shader_dir}/interface.h ${CMAKE_SOURCE_DIR}/cmake/embed_shaders.cmake
+  DEPENDS ${shader_paths} ${shader_stamps} ${shader_dir}/interface.h ${shader_includes} ${CMAKE_SOURCE_DIR}/cmake/embed_shaders.cmake
+          ${CMAKE_SOURCE_DIR}/cmake/shader_text.cmake
   COMMENT "Embedding shaders"
   VERBATIM)
 
-add_library(meadow_runtime STATIC src/runtime/runtime.cpp src/runtime/frame_state.cpp src/runtime/pipeline_desc.cpp)
+add_library(meadow_runtime STATIC src/runtime/runtime.cpp src/runtime/frame_state.cpp src/runtime/pipeline_desc.cpp src/runtime/cascades.cpp)
 target_include_directories(meadow_runtime PUBLIC src)
 target_link_libraries(meadow_runtime PUBLIC meadow_pack glm::glm PRIVATE meadow_warnings)
 

@@ -3,6 +3,7 @@
 // (the draw list reads them for every draw). Owned by the renderer; read by the draw list.
 #pragma once
 
+#include <glm/glm.hpp>
 #include <map>
 #include <memory>
 #include <span>
@@ -38,6 +39,9 @@ struct GpuPack {
   std::span<const pack::Mesh> meshes;
   std::span<const pack::Material> materials;
   std::span<const pack::Instance> instances;
+  // World bounds of everything the pack can draw (the balloon's over its whole flight);
+  // empty (lo > hi) for a pack that draws nothing.
+  glm::vec3 bounds_lo{1e30f}, bounds_hi{-1e30f};
 
   // The texture a material samples, once its coarsest mip has arrived; null before.
   const GpuTexture* base_texture(uint32_t material) const {

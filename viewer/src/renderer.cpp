@@ -7,9 +7,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
 #include "shader_sources.h"
+
+static_assert(meadow::view::kCascades == MEADOW_CASCADES, "runtime/cascades.h and shaders/interface.h agree");
 
 namespace meadow::view {
 
@@ -62,7 +65,7 @@ void GLAD_API_PTR debug_message(GLenum, GLenum type, GLuint, GLenum severity, GL
 }
 }  // namespace
 
-bool Renderer::init(int width, int height, int samples, std::string& error) {
+bool Renderer::init(int width, int height, const RendererSettings& settings, std::string& error) {
   // An error left by context creation or the loader is not ours to report.
   while (glGetError() != GL_NO_ERROR) {
   }
@@ -83,6 +86,7 @@ bool Renderer::init(int width, int height, int samples, std::string& error) {
       {&depth_coverage_program_, shaders::mesh_vert, shaders::depth_coverage_frag, "depth_coverage"},
       {&sky_program_, shaders::sky_vert, shaders::sky_frag, "sky"},
       {&overlay_program_, shaders::overlay_vert, shaders::overlay_frag, "overlay"},
+      {&shadow_view_program_, shaders::shadow_view_vert, shaders::shadow_view_frag, "shadow_view"},
   };
   for (const auto& p : programs) {
     *p.program = gl::make_program(p.vertex, p.fragment, p.name, error);
@@ -119,18 +123,39 @@ bool Renderer::init(int width, int height, int samples, std::string& error) {
   const uint8_t blk[4] = {0, 0, 0, 255};
   for (int f = 0; f < 6; ++f) glTextureSubImage3D(black_cube_.id(), 0, 0, 0, f, 1, 1, 1, GL_RGBA, GL_UNSIGNED_BYTE, blk);
 
-  // Multisampling: what was asked, within what the driver has. Software renderers shade every
-  // sample's coverage on the CPU, so "auto" leaves them at one sample.
-  if (samples <= 0) {
-    const char* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
-    const std::string name = r ? r : "";
-    const bool software = name.find("llvmpipe") != std::string::npos || name.find("softpipe") != std::string::npos ||
-                          name.find("swrast") != std::string::npos;
-    samples = software ? 1 : 4;
-  }
+  // Software renderers shade every sample's coverage and every shadow texel on the CPU: "auto"
+  // gives them one sample per pixel and smaller shadow maps.
+  const char* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  const std::string name = r ? r : "";
+  const bool software = name.find("llvmpipe") != std::string::npos || name.find("softpipe") != std::string::npos ||
+                        name.find("swrast") != std::string::npos;
   GLint max_samples = 1;
   glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
-  samples_ = std::clamp(samples, 1, std::max(1, int(max_samples)));
+  samples_ = std::clamp(settings.samples > 0 ? settings.samples : software ? 1 : 4, 1, std::max(1, int(max_samples)));
+
+  view_ubo_ = gl::make_buffer(GLsizeiptr(kViewCount) * view_stride(), nullptr, GL_DYNAMIC_STORAGE_BIT);
+  GLint max_texture = 1024;
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_texture);
+  shadow_size_ = std::min(settings.shadow_size >= 0 ? settings.shadow_size : software ? 1024 : 2048, int(max_texture));
+  if (shadow_size_ > 0) {
+    shadow_maps_ = gl::make_texture(GL_TEXTURE_2D_ARRAY);
+    glTextureStorage3D(shadow_maps_.id(), 1, GL_DEPTH_COMPONENT32F, shadow_size_, shadow_size_, kCascades);
+    glTextureParameteri(shadow_maps_.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTextureParameteri(shadow_maps_.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTextureParameteri(shadow_maps_.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTextureParameteri(shadow_maps_.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glTextureParameteri(shadow_maps_.id(), GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+    glTextureParameteri(shadow_maps_.id(), GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+    for (int c = 0; c < kCascades; ++c) {
+      shadow_fbos_[size_t(c)] = gl::make_framebuffer();
+      glNamedFramebufferTextureLayer(shadow_fbos_[size_t(c)].id(), GL_DEPTH_ATTACHMENT, shadow_maps_.id(), 0, c);
+      glNamedFramebufferDrawBuffer(shadow_fbos_[size_t(c)].id(), GL_NONE);
+    }
+    shadow_view_sampler_ = gl::make_sampler();
+    glSamplerParameteri(shadow_view_sampler_.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glSamplerParameteri(shadow_view_sampler_.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glSamplerParameteri(shadow_view_sampler_.id(), GL_TEXTURE_COMPARE_MODE, GL_NONE);
+  }
   resize(width, height);
   const std::string e = gl::error_string();
   if (!e.empty()) {
@@ -274,6 +299,29 @@ void Renderer::set_pack(const std::string& key, std::unique_ptr<LoadedPack> load
   g.instances = p.table<pack::Instance>();
   g.mesh_instanced.assign(g.meshes.size(), false);
   for (const pack::Instance& in : g.instances) g.mesh_instanced[in.mesh] = true;
+  auto grow = [&](const glm::vec3& lo, const glm::vec3& hi) {
+    g.bounds_lo = glm::min(g.bounds_lo, lo);
+    g.bounds_hi = glm::max(g.bounds_hi, hi);
+  };
+  for (const pack::Instance& in : g.instances) grow(glm::make_vec3(in.bounds.min), glm::make_vec3(in.bounds.max));
+  for (size_t m = 0; m < g.meshes.size(); ++m) {
+    if (g.mesh_instanced[m]) continue;
+    for (uint32_t b = g.meshes[m].first_batch; b < g.meshes[m].first_batch + g.meshes[m].batch_count; ++b)
+      grow(glm::make_vec3(g.batches[b].bounds.min), glm::make_vec3(g.batches[b].bounds.max));
+  }
+  if (g.kind == pack::PackKind::Balloon && g.bounds_lo.x <= g.bounds_hi.x) {
+    // The balloon flies: its modelled bounds' reach around every point of its path.
+    const float reach = glm::length(glm::max(glm::abs(g.bounds_lo), glm::abs(g.bounds_hi)));
+    glm::vec3 lo(1e30f), hi(-1e30f);
+    for (const pack::PathSample& ps : p.table<pack::PathSample>()) {
+      lo = glm::min(lo, glm::make_vec3(ps.position) - reach);
+      hi = glm::max(hi, glm::make_vec3(ps.position) + reach);
+    }
+    if (lo.x <= hi.x) {
+      g.bounds_lo = lo;
+      g.bounds_hi = hi;
+    }
+  }
   g.source = std::move(loaded);
   packs_.emplace(key, std::move(g));
 }
@@ -329,7 +377,6 @@ bool Renderer::uploads_pending() const { return !mip_jobs_.empty(); }
 void Renderer::render(const FrameInput& in) {
   stats_ = FrameStats{};
   for (PassQueries& q : pass_queries_) q.ran = false;
-  write_frame_uniforms(in);
 
   DrawView view;
   view.view_proj = in.proj * in.view;
@@ -341,6 +388,12 @@ void Renderer::render(const FrameInput& in) {
   stats_.triangles = counts.triangles;
   stats_.instances = counts.instances;
   stats_.culled = counts.culled;
+  shadows_on_ = fit_shadows(in);
+  write_frame_uniforms(in);
+  const glm::mat4 camera_view_proj = in.proj * in.view;
+  glNamedBufferSubData(view_ubo_.id(), GLintptr(kViewCamera) * view_stride(), sizeof(glm::mat4), &camera_view_proj);
+
+  if (shadows_on_) pass("shadow", false, [&] { shadows(); });
 
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
   glViewport(0, 0, width_, height_);
@@ -354,6 +407,8 @@ void Renderer::render(const FrameInput& in) {
     glNamedBufferSubData(shaded_counter_.id(), 0, sizeof zero, &zero);
   }
   glBindBufferBase(GL_ATOMIC_COUNTER_BUFFER, MEADOW_ATOMIC_SHADED, shaded_counter_.id());
+  bind_view(kViewCamera);
+  glBindTextureUnit(MEADOW_TEX_SHADOW, shadow_maps_.id());
 
   // Solid mode first decides what is visible (prepass), then shades exactly that with depth
   // test EQUAL; wireframe and points show every primitive and skip the prepass. The sky comes
@@ -362,6 +417,7 @@ void Renderer::render(const FrameInput& in) {
   pass("opaque", true, [&] { shade_opaque(in); });
   if (in.mode == RenderMode::Solid) pass("cutout", true, [&] { shade_cutout_and_blended(in); });
   pass("sky", true, [&] { sky(); });
+  if (in.shadow_view && shadow_size_ > 0) pass("shadow_view", false, [&] { shadow_view(); });
   if (!in.overlay_lines.empty()) pass("overlay", false, [&] { overlay(in.overlay_lines); });
 
   if (samples_ > 1)
@@ -387,7 +443,20 @@ void Renderer::write_frame_uniforms(const FrameInput& in) {
   }
   u.counts.x = int(lights);
   u.counts.w = measure_ ? 1 : 0;
-  u.wind = glm::vec4(w.wind_strength, 0, 0, 0);
+  u.wind = glm::vec4(w.wind_direction, w.wind_strength, 0);
+  u.camera_forward = glm::vec4(-in.view[0][2], -in.view[1][2], -in.view[2][2], shadows_on_ ? 1.0f : 0.0f);
+  // Shadow maps are sampled in [0, 1]: clip space scaled and shifted.
+  const glm::mat4 to_texture = glm::translate(glm::mat4(1.0f), glm::vec3(0.5f)) * glm::scale(glm::mat4(1.0f), glm::vec3(0.5f));
+  for (int c = 0; c < kCascades; ++c) {
+    const Cascade& k = cascades_.cascades[size_t(c)];
+    u.shadow_matrix[c] = to_texture * k.view_proj;
+    u.shadow_splits[c] = k.split_far;
+    u.shadow_texel[c] = k.texel_world;
+  }
+  u.shadow_splits.w = 0.12f;
+  u.shadow_texel.w = shadow_size_ > 0 ? 1.0f / float(shadow_size_) : 0.0f;
+  u.fog_params = glm::vec4(w.fog_height_falloff, w.fog_base_height, w.fog_inscatter, w.fog_sky_distance);
+  u.weather = glm::vec4(w.wetness, w.exposure, 0.0f, 0.0f);
 
   // The sky comes from the scene pack, when it has cubemaps and they have arrived.
   sky_day_ = sky_night_ = black_cube_.id();
@@ -406,6 +475,65 @@ void Renderer::write_frame_uniforms(const FrameInput& in) {
   }
   glNamedBufferSubData(frame_ubo_.id(), 0, sizeof u, &u);
   glBindBufferBase(GL_UNIFORM_BUFFER, MEADOW_UBO_FRAME, frame_ubo_.id());
+}
+
+GLsizeiptr Renderer::view_stride() const { return (GLsizeiptr(sizeof(glm::mat4)) + ubo_align_ - 1) / ubo_align_ * ubo_align_; }
+
+void Renderer::bind_view(int slot) {
+  glBindBufferRange(GL_UNIFORM_BUFFER, MEADOW_UBO_PASS, view_ubo_.id(), GLintptr(slot) * view_stride(), sizeof(glm::mat4));
+}
+
+bool Renderer::fit_shadows(const FrameInput& in) {
+  if (shadow_size_ <= 0 || !in.world.light_up) return false;
+  CascadeInput c;
+  c.eye = in.camera_position;
+  c.forward = glm::vec3(-in.view[0][2], -in.view[1][2], -in.view[2][2]);
+  c.fov_y_radians = in.fov_y_radians;
+  c.aspect = float(width_) / float(height_);
+  c.near_plane = in.near_plane;
+  c.light_direction = in.world.light_direction;
+  c.map_size = shadow_size_;
+  glm::vec3 lo(1e30f), hi(-1e30f);
+  for (const auto& [key, p] : packs_) {
+    lo = glm::min(lo, p.bounds_lo);
+    hi = glm::max(hi, p.bounds_hi);
+  }
+  if (lo.x > hi.x) return false;  // nothing to cast or receive
+  c.scene_min = lo;
+  c.scene_max = hi;
+  // Shadows over the distance the view looks at in this scene, within its bounds.
+  c.shadow_distance = std::clamp(glm::length(hi - lo) * 0.5f, 4.0f * c.near_plane + 1.0f, 150.0f);
+  cascades_ = fit_cascades(c);
+  for (int k = 0; k < kCascades; ++k) {
+    DrawView v;
+    v.view_proj = cascades_.cascades[size_t(k)].view_proj;
+    v.eye = in.camera_position;  // the camera's LODs, so shadows match what is seen
+    v.fov_y_radians = in.fov_y_radians;
+    v.balloon = in.balloon_transform;
+    shadow_lists_[size_t(k)].gather(packs_, v);
+    glNamedBufferSubData(view_ubo_.id(), GLintptr(kViewCascade0 + k) * view_stride(), sizeof(glm::mat4), &v.view_proj);
+  }
+  return true;
+}
+
+// Each cascade's depth from the light: opaque casters, then cutout ones through the alpha test
+// (leaves cast leaf-shaped shadows, cards from both sides), both through mesh.vert, so wind moves
+// shadows with the trees. Casters in front of a cascade's near plane are clamped onto it rather
+// than lost; a slope-scaled offset keeps surfaces from shadowing themselves.
+void Renderer::shadows() {
+  const PipelineDesc opaque{.depth_clamp = Switch::On, .slope_bias = 2.0f, .constant_bias = 2.0f};
+  PipelineDesc cutout = opaque;
+  cutout.cull = CullMode::None;
+  glViewport(0, 0, shadow_size_, shadow_size_);
+  for (int k = 0; k < kCascades; ++k) {
+    glBindFramebuffer(GL_FRAMEBUFFER, shadow_fbos_[size_t(k)].id());
+    state_.apply(resolve({}));
+    glClearDepth(1.0);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    bind_view(kViewCascade0 + k);
+    draw_groups(shadow_lists_[size_t(k)], pack::AlphaMode::Opaque, depth_opaque_program_.id(), opaque);
+    draw_groups(shadow_lists_[size_t(k)], pack::AlphaMode::Cutout, depth_cutout_program_.id(), cutout);
+  }
 }
 
 // Depth of everything that writes depth: opaque geometry near to far with an empty shader, then
@@ -481,6 +609,19 @@ void Renderer::draw_groups(const DrawList& list, std::optional<pack::AlphaMode> 
                                 GLsizei(g.command_count), 0);
     ++stats_.draw_calls;
   }
+}
+
+// M: the cascades' depth maps along the bottom of the frame.
+void Renderer::shadow_view() {
+  state_.apply(resolve({.depth_compare = DepthCompare::Off, .cull = CullMode::None}));
+  glUseProgram(shadow_view_program_.id());
+  glUniform1f(glGetUniformLocation(shadow_view_program_.id(), "u_aspect"), float(width_) / float(height_));
+  glBindTextureUnit(MEADOW_TEX_SHADOW_VIEW, shadow_maps_.id());
+  glBindSampler(MEADOW_TEX_SHADOW_VIEW, shadow_view_sampler_.id());
+  glBindVertexArray(empty_vao_.id());
+  glDrawArraysInstanced(GL_TRIANGLES, 0, 6, kCascades);
+  glBindSampler(MEADOW_TEX_SHADOW_VIEW, 0);
+  ++stats_.draw_calls;
 }
 
 // ---- Pass timing -----------------------------------------------------------------------------

@@ -5,6 +5,7 @@
 // pass needs no change to the stats.
 #pragma once
 
+#include <array>
 #include <glm/glm.hpp>
 #include <map>
 #include <memory>
@@ -17,6 +18,7 @@
 #include "gl.h"
 #include "gpu_pack.h"
 #include "loader.h"
+#include "runtime/cascades.h"
 #include "runtime/frame_state.h"
 #include "runtime/runtime.h"
 
@@ -37,10 +39,18 @@ struct FrameUniforms {
 #undef MEADOW_CXX_FIELD
 #undef MEADOW_CXX_ARRAY
 
+struct RendererSettings {
+  int samples = 0;       // per pixel; 0: 4 on a GPU, 1 on a software renderer
+  int shadow_size = -1;  // texels per side of each cascade; -1: 2048 on a GPU, 1024 on a
+                         // software renderer; 0: no shadows
+};
+
 struct FrameInput {
   glm::mat4 view{1.0f}, proj{1.0f};
   glm::vec3 camera_position{0.0f};
   float fov_y_radians = 1.0f;
+  float near_plane = 0.1f;
+  bool shadow_view = false;  // M: show the cascades' depth maps
   float time = 0;
   RenderMode mode = RenderMode::Solid;
   FrameState world;  // light, sky, fog, weather
@@ -76,10 +86,10 @@ class Renderer {
   Renderer() = default;
   ~Renderer();
 
-  // Compiles the programs and makes the render targets, with `samples` per pixel (0: 4 on a
-  // GPU, 1 on a software renderer). False with a message on failure.
-  bool init(int width, int height, int samples, std::string& error);
+  // Compiles the programs and makes the render targets. False with a message on failure.
+  bool init(int width, int height, const RendererSettings& settings, std::string& error);
   int samples() const { return samples_; }
+  int shadow_size() const { return shadow_size_; }
   void resize(int width, int height);
   int width() const { return width_; }
   int height() const { return height_; }
@@ -133,11 +143,21 @@ class Renderer {
   void pass(const char* name, bool picture, Body&& body);
   void collect_pass_stats();
 
+  // Slots of the per-view uniform buffer (MEADOW_PASS_UNIFORMS).
+  enum ViewSlot { kViewCamera, kViewCascade0, kViewCount = kViewCascade0 + kCascades };
+  void bind_view(int slot);
+  GLsizeiptr view_stride() const;
+  // Fits the cascades to the camera and gathers their draw lists; false when no shadows are
+  // drawn this frame.
+  bool fit_shadows(const FrameInput& in);
+
   // The passes, in the order render() runs them.
+  void shadows();
   void prepass(const FrameInput& in);
   void shade_opaque(const FrameInput& in);
   void shade_cutout_and_blended(const FrameInput& in);
   void sky();
+  void shadow_view();
   void overlay(const std::vector<std::string>& lines);
 
   // Draws the groups of `list` of one alpha mode (all when `only` is empty) with `program`,
@@ -149,7 +169,7 @@ class Renderer {
 
   int width_ = 0, height_ = 0;
   gl::Program mesh_program_, depth_opaque_program_, depth_cutout_program_, depth_coverage_program_, sky_program_,
-      overlay_program_;
+      overlay_program_, shadow_view_program_;
   // The frame is drawn into fbo_ (colour_ and depth_). With multisampling those are
   // multisampled renderbuffers and the frame is resolved into resolved_ (resolve_fbo_);
   // without, resolved_ is colour_ itself.
@@ -165,6 +185,16 @@ class Renderer {
   GLuint sky_day_ = 0, sky_night_ = 0;  // this frame's cubemaps
   gl::StateCache state_;
   DrawList camera_list_;
+  gl::Buffer view_ubo_;  // kViewCount slots of ubo_align_ bytes
+  // Sun shadows: a depth texture array of one layer per cascade, compared when sampled (and
+  // read as plain values through shadow_view_sampler_ for the M view).
+  int shadow_size_ = 0;
+  gl::Texture shadow_maps_;
+  std::array<gl::Framebuffer, kCascades> shadow_fbos_;
+  std::array<DrawList, kCascades> shadow_lists_;
+  gl::Sampler shadow_view_sampler_;
+  CascadeSet cascades_;
+  bool shadows_on_ = false;  // this frame
   std::vector<PassQueries> pass_queries_;
   gl::Buffer shaded_counter_;
   bool measure_ = false;

@@ -11,4 +11,6 @@ extern const char* const sky_vert;
 extern const char* const sky_frag;
 extern const char* const overlay_vert;
 extern const char* const overlay_frag;
+extern const char* const shadow_view_vert;
+extern const char* const shadow_view_frag;
 }  // namespace meadow::view::shaders

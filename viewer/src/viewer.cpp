@@ -38,7 +38,7 @@ const char* kUsageText =
     "usage: meadow-view [SCENE_DIR|scene.mpk] [--headless] [--size WxH] [--frames N]\n"
     "                   [--screenshot FILE.png] [--capture DIR] [--stats FILE.json]\n"
     "                   [--camera X,Y,Z:TX,TY,TZ] [--time SECONDS] [--fixed-dt S] [--seed N]\n"
-    "                   [--press KEYS] [--vsync on|off] [--msaa N|auto]\n"
+    "                   [--press KEYS] [--vsync on|off] [--msaa N|auto] [--shadow-size N|auto]\n"
     "       meadow-view --help | --version\n";
 
 const char* kHelpText =
@@ -56,6 +56,8 @@ const char* kHelpText =
     "  --msaa N|auto        samples per pixel, 1 (off), 2, 4 or 8; alpha-cut leaves use\n"
     "                       alpha to coverage when N > 1 (default auto: 4 on a GPU, 1 on\n"
     "                       a software renderer such as llvmpipe)\n"
+    "  --shadow-size N|auto texels per side of each of the 3 sun shadow cascades; 0 draws\n"
+    "                       no shadows (default auto: 2048 on a GPU, 1024 on a software renderer)\n"
     "\n"
     "keys: W/A/S/D move, E up, R down, arrows turn, mouse looks while captured (TAB),\n"
     "      C prints the camera, 1 wireframe, 2 points, 3 solid, N day/night, F fog,\n"
@@ -328,6 +330,19 @@ bool parse_arguments(int argc, char** argv, ViewerSettings& s, std::string& mess
         message = "--msaa needs 1, 2, 4, 8 or auto";
         return false;
       }
+    } else if (a == "--shadow-size") {
+      if (!value(v)) return false;
+      if (v == "auto") {
+        s.shadow_size = -1;
+      } else {
+        char* end = nullptr;
+        const long n = std::strtol(v.c_str(), &end, 10);
+        if (*end || v.empty() || !(n == 0 || (n >= 64 && n <= 8192))) {
+          message = "--shadow-size needs 0 (no shadows), auto, or a size from 64 to 8192";
+          return false;
+        }
+        s.shadow_size = int(n);
+      }
     } else if (!a.empty() && a[0] == '-') {
       message = "unknown option '" + a + "'";
       return false;
@@ -357,7 +372,7 @@ int run_viewer(const ViewerSettings& st) {
   int fw = st.width, fh = st.height;
   platform->drawable_size(fw, fh);
   Renderer renderer;
-  if (!renderer.init(fw, fh, st.msaa, error)) {
+  if (!renderer.init(fw, fh, {st.msaa, st.shadow_size}, error)) {
     std::fprintf(stderr, "meadow-view: error: %s\n", error.c_str());
     return kFailed;
   }
@@ -467,10 +482,11 @@ int run_viewer(const ViewerSettings& st) {
     const float aspect = float(renderer.width()) / float(std::max(renderer.height(), 1));
     const float fov = glm::radians(have_settings ? settings.fov_y_degrees : 60.0f);
     fi.view = camera.view();
-    fi.proj = glm::perspective(fov, aspect, have_settings ? settings.near_plane : 0.1f,
-                               have_settings ? settings.far_plane : 1000.0f);
+    fi.near_plane = have_settings ? settings.near_plane : 0.1f;
+    fi.proj = glm::perspective(fov, aspect, fi.near_plane, have_settings ? settings.far_plane : 1000.0f);
     fi.camera_position = camera.position();
     fi.fov_y_radians = fov;
+    fi.shadow_view = state.shadow_view;
     fi.time = sim_time;
     fi.mode = state.mode;
     fi.world = frame_state(look, env, state);

@@ -26,6 +26,7 @@ struct ViewerSettings {
   std::vector<Key> presses;  // one per frame from the first
   bool vsync = true;
   int msaa = 0;  // samples per pixel; 0: auto (4 on a GPU, 1 on a software renderer)
+  int shadow_size = -1;  // texels per cascade side; -1: auto (2048 on a GPU, 1024 software); 0: off
 };
 
 // Parses argv into settings. Returns false with a message on a usage error; sets `exit_now`

@@ -54,7 +54,12 @@ struct FrameState {
   float exposure = 1.0f;
   glm::vec3 fog_color{0.7f};
   float fog_density = 0;  // 0: off
+  float fog_height_falloff = 0;  // per metre above fog_base_height; 0: the same at every height
+  float fog_base_height = 0;
+  float fog_inscatter = 0;       // how much the fog brightens towards the sun
+  float fog_sky_distance = 120;  // metres of fog a ray to the sky crosses at the horizon
   float wetness = 0;
+  glm::vec2 wind_direction{1, 0};  // over the ground, unit
   float wind_strength = 1.0f;
   std::vector<PointLight> point_lights;  // those switched on
 };

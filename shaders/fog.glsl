@@ -1,0 +1,32 @@
+// Fog (frame block: fog, fog_params): the original's squared exponential of distance, made
+// denser low down (a height falloff, so it pools in the valley and over the lake) and brighter
+// towards the sun (in-scattering). The sky uses the same functions, so at the horizon it
+// matches the fogged terrain and no hard line shows where the terrain ends.
+
+// The mean of the height falloff along a ray from height y0 to y1 (relative to the fog's base).
+float fog_height_mean(float y0, float y1) {
+  float k = fog_params.x;
+  if (k <= 0.0) return 1.0;
+  float a = max(y0 - fog_params.y, 0.0), b = max(y1 - fog_params.y, 0.0);
+  float d = b - a;
+  if (abs(d) < 1e-3) return exp(-k * a);
+  return (exp(-k * a) - exp(-k * b)) / (k * d);
+}
+
+// How much fog lies over a ray of `dist` metres from the camera to a point at height `y`: 0..1.
+float fog_amount(float dist, float y) {
+  if (fog.w <= 0.0) return 0.0;
+  float density = fog.w * fog_height_mean(camera_pos.y, y);
+  return 1.0 - clamp(exp(-pow(dist * density, 2.0)), 0.0, 1.0);
+}
+
+// The fog's colour seen along `view_dir` (from the camera): light scattered towards the eye
+// brightens it around the sun.
+vec3 fog_color_towards(vec3 view_dir) {
+  vec3 c = fog.rgb;
+  if (sun_dir.w > 0.0) {
+    float towards = max(dot(view_dir, -sun_dir.xyz), 0.0);
+    c += sun_color.rgb * (fog_params.z * pow(towards, 8.0) * (1.0 - ambient.w));
+  }
+  return c;
+}

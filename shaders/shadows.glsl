@@ -1,0 +1,40 @@
+// Sun (or moon) shadows from the cascaded shadow maps (frame block: shadow_*). Needs
+// MEADOW_FRAME_UNIFORMS before it.
+layout(binding = MEADOW_TEX_SHADOW) uniform sampler2DArrayShadow u_shadow;
+
+// 1 lit .. 0 shadowed, in cascade c. The receiver is pushed off its surface along the normal by
+// about a texel of that cascade (more where the light grazes it), which keeps acne off slopes
+// without the peter-panning a large depth bias causes; the caster side has a slope-scaled
+// offset (the shadow pass). A 5x5-texel kernel from 9 bilinear compare taps, two texels apart:
+// each tap already filters 2x2 texels in hardware.
+float shadow_in_cascade(int c, vec3 world, vec3 n, float ndl) {
+  float texel = shadow_texel[c];
+  vec3 p = world + n * (texel * (1.0 + 1.5 * (1.0 - ndl)));
+  vec4 s = shadow_matrix[c] * vec4(p, 1.0);
+  vec3 q = s.xyz / s.w;
+  if (any(lessThan(q.xy, vec2(0.0))) || any(greaterThan(q.xy, vec2(1.0))) || q.z > 1.0) return 1.0;
+  vec2 step = vec2(shadow_texel.w * 2.0);
+  float sum = 0.0;
+  for (int y = -1; y <= 1; ++y)
+    for (int x = -1; x <= 1; ++x) sum += texture(u_shadow, vec4(q.xy + vec2(x, y) * step, float(c), q.z));
+  return sum / 9.0;
+}
+
+// The key light's visibility at a surface point: the cascade its view depth falls in, blended
+// with the next one over a band at the cascade's far end (shadow_splits.w of its length),
+// fading out at the last one's end.
+float sun_shadow(vec3 world, vec3 n, float ndl) {
+  if (camera_forward.w == 0.0) return 1.0;
+  float depth = dot(world - camera_pos.xyz, camera_forward.xyz);
+  int c = depth < shadow_splits.x ? 0 : depth < shadow_splits.y ? 1 : 2;
+  float end = shadow_splits[c];
+  if (depth > end) return 1.0;
+  float s = shadow_in_cascade(c, world, n, ndl);
+  float band = shadow_splits.w * end;
+  float into_band = (depth - (end - band)) / band;
+  if (into_band > 0.0) {
+    float next = c < MEADOW_CASCADES - 1 ? shadow_in_cascade(c + 1, world, n, ndl) : 1.0;
+    s = mix(s, next, clamp(into_band, 0.0, 1.0));
+  }
+  return s;
+}

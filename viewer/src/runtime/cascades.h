@@ -1,0 +1,41 @@
+// Cascaded shadow maps for the key light, fitted without GL: the camera's view split into
+// cascades by the practical split scheme, each cascade's slice enclosed by a sphere (so its size
+// does not change as the camera turns) and its light-space origin snapped to whole texels (so a
+// moving camera does not make shadow edges crawl).
+#pragma once
+
+#include <array>
+#include <glm/glm.hpp>
+
+namespace meadow::view {
+
+inline constexpr int kCascades = 3;
+
+struct CascadeInput {
+  glm::vec3 eye{0.0f}, forward{0, 0, -1}, up{0, 1, 0};
+  float fov_y_radians = 1.0f, aspect = 16.0f / 9.0f;
+  float near_plane = 0.1f;
+  float shadow_distance = 100.0f;  // the far end of the last cascade, along the view
+  float lambda = 0.6f;             // 0 uniform splits .. 1 logarithmic
+  glm::vec3 light_direction{0, -1, 0};  // the way the light travels
+  glm::vec3 scene_min{-1.0f}, scene_max{1.0f};  // everything that may cast a shadow
+  int map_size = 1024;  // texels per side of each cascade's map
+};
+
+struct Cascade {
+  glm::mat4 view_proj{1.0f};  // world to the cascade's clip space (depth 0..1 after the bias below)
+  float split_far = 0;        // view depth where the cascade ends
+  float texel_world = 0;      // world size of one texel
+  float radius = 0;           // of the slice's bounding sphere
+};
+
+struct CascadeSet {
+  std::array<Cascade, kCascades> cascades;
+};
+
+// The far ends of the cascades: lambda mixes logarithmic and uniform splits of [near, distance].
+std::array<float, kCascades> cascade_splits(float near_plane, float distance, float lambda);
+
+CascadeSet fit_cascades(const CascadeInput& in);
+
+}  // namespace meadow::view
