@@ -296,6 +296,7 @@ def main():
                   "density_step": float(scene.get("fog_density_step", 0.0025)),
                   "color": r3(scene.get("fog_color", [0.68, 0.72, 0.76]))}
     doc["rain"] = {"enabled": False, "drops": int(scene.get("rain_drops", 6000)), "speed": 14, "radius": 35}
+    doc["wind"] = {"strength": float(scene.get("wind_strength", 1.0))}
     first = wps[0]
     doc["camera"] = {"position": first["position"], "target": first["target"], "fov_y": 60, "near": 0.1,
                      "far": 600, "speed": 6}

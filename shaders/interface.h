@@ -60,9 +60,13 @@
 //   shadow_texel   xyz world size of a texel of each cascade; w 1 / map size
 //   fog_params     x height falloff (1/m; 0 none), y height of the fog's base, z in-scattering
 //                  towards the sun, w distance the sky's fog is reckoned over (m)
-//   weather        x wetness 0..1, y exposure, z 1 when the rain occluder is drawn, w rain 0..1
+//   weather        x wetness 0..1, y exposure, z 1 when the rain occluder is drawn, w the view's
+//                  angle per pixel (radians), for things drawn about a pixel wide
 //   rain_matrix    world to the rain occluder's map (a depth map of roofs and ground from above)
-//   rain           x drops, y fall speed (m/s), z radius around the camera (m), w seed
+//   rain           x drops drawn, y fall speed (m/s), z radius around the camera (m), w seed
+//   sky            x overcast 0..1 (rain greys the sky), yzw unused
+//   rain_volume    x height of the occluder's top (m), y its depth range (m), z height of the
+//                  column drops fall through around the camera (m), w streak length (s of fall)
 #define MEADOW_FRAME_FIELDS(FIELD, ARRAY) \
   FIELD(mat4, view_proj) \
   FIELD(mat4, inv_view_proj) \
@@ -82,7 +86,9 @@
   FIELD(vec4, fog_params) \
   FIELD(vec4, weather) \
   FIELD(mat4, rain_matrix) \
-  FIELD(vec4, rain)
+  FIELD(vec4, rain) \
+  FIELD(vec4, rain_volume) \
+  FIELD(vec4, sky)
 
 #define MEADOW_GLSL_FIELD(type, name) type name;
 #define MEADOW_GLSL_ARRAY(type, name, n) type name[n];

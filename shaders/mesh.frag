@@ -52,8 +52,8 @@ void main() {
   // Wet: darker (water fills the surface's pores) and glossier (a film of water on top).
   float wet = surface_wetness(n);
   base.rgb *= mix(1.0, 0.55, wet);
-  shininess = mix(shininess, max(shininess, 96.0), wet);
-  spec_strength = mix(spec_strength, max(spec_strength, 0.8), wet);
+  shininess = mix(shininess, max(shininess, 64.0), wet);
+  spec_strength = mix(spec_strength, max(spec_strength, 0.5), wet);
 
   vec3 color = ambient.rgb * base.rgb;
   if (sun_dir.w > 0.0) {

@@ -27,6 +27,14 @@ void main() {
     float c = dot(dir, normalize(-sun_dir.xyz));
     color += sun_color.rgb * 0.25 * smoothstep(0.9993, 0.9998, c);
   }
+  // Under rain clouds the sky turns a soft grey, brightest at the horizon, keeping some of its own
+  // colour, and the sun's disc is gone.
+  float overcast = sky.x;
+  if (overcast > 0.0) {
+    float grey = dot(color, vec3(0.2126, 0.7152, 0.0722));
+    vec3 cloud = vec3(grey) * mix(0.95, 0.7, max(up, 0.0)) * vec3(0.97, 1.0, 1.03);
+    color = mix(color, cloud, overcast * 0.85);
+  }
   if (fog.w > 0.0) {
     // A ray to the sky crosses fog over fog_params.w metres, thinning with height as it climbs.
     float reach = fog_params.w;

@@ -56,7 +56,7 @@ std::string sphere_obj(const std::string& name, const std::string& material, flo
   return o.str();
 }
 
-fs::path write_small_scene(const fs::path& dir, int tree_count) {
+fs::path write_small_scene(const fs::path& dir, int tree_count, bool shelter) {
   fs::remove_all(dir);
   fs::create_directories(dir / "textures");
   write_png(dir / "textures/grass.png", 64, 64, [](int x, int y) { return 0xFF000000u | uint32_t(40 + (x ^ y) % 32) << 8 | 30u; });
@@ -92,6 +92,12 @@ fs::path write_small_scene(const fs::path& dir, int tree_count) {
     t << "v " << (i & 1 ? 14 : 8) << " " << (i & 2 ? 4 : 0) << " " << (i & 4 ? 6 : 0) << "\n";
   const int faces[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1}, {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
   for (auto& f : faces) t << "f " << f[0] - 8 << " " << f[1] - 8 << " " << f[2] - 8 << " " << f[3] - 8 << "\n";
+  if (shelter) {
+    t << "o Shelter\nusemtl Plaster\n";
+    for (int i = 0; i < 8; ++i)
+      t << "v " << (i & 1 ? -18 : -22) << " " << (i & 2 ? 3.3 : 3) << " " << (i & 4 ? -16 : -20) << "\n";
+    for (auto& f : faces) t << "f " << f[0] - 8 << " " << f[1] - 8 << " " << f[2] - 8 << " " << f[3] - 8 << "\n";
+  }
   write_text(dir / "static.obj", t.str());
   write_text(dir / "static.mtl",
              "newmtl Grass\nKd 0.3 0.6 0.2\nmap_Kd textures\\grass.png\n"

@@ -28,8 +28,9 @@ std::string sphere_obj(const std::string& name, const std::string& material, flo
                        float cz, int segments, int rings, int index_base);
 
 // A small countryside: terrain (80 m square grid, two materials), a house box, two tree
-// prototypes (trunk + leaf cards with an alpha texture), a balloon, lights and a tour.
-fs::path write_small_scene(const fs::path& dir, int tree_count = 12);
+// prototypes (trunk + leaf cards with an alpha texture), a balloon, lights and a tour. With
+// `shelter`, also a roof on no walls (x -22..-18, z -20..-16, 3 m up) to stand under.
+fs::path write_small_scene(const fs::path& dir, int tree_count = 12, bool shelter = false);
 
 meadow::cook::CookResult cook_dir(const fs::path& input, const fs::path& out, unsigned jobs = 1, bool force = false);
 std::string diags_text(const meadow::cook::CookResult& r);

@@ -36,3 +36,96 @@ TEST(FrameState, PointLightsAndFogFollowTheirToggles) {
   EXPECT_TRUE(frame_state(look, env, s).point_lights.empty());
   EXPECT_EQ(frame_state(look, env, s).fog_density, 0.02f);
 }
+
+namespace {
+float luminance(glm::vec3 c) { return glm::dot(c, glm::vec3(0.2126f, 0.7152f, 0.0722f)); }
+}  // namespace
+
+TEST(FrameState, NTakesSecondsFromDayToNightNotAFrame) {
+  ViewState s;
+  Environment env;
+  s.night = true;
+  env.step(s, 1.0f / 60.0f);
+  EXPECT_GT(env.night, 0.0f);
+  EXPECT_LT(env.night, 0.01f);
+  for (int i = 0; i < 60 * 2; ++i) env.step(s, 1.0f / 60.0f);
+  EXPECT_GT(env.night, 0.3f);
+  EXPECT_LT(env.night, 0.6f) << "two seconds in, mid-way";
+  for (int i = 0; i < 60 * 4; ++i) env.step(s, 1.0f / 60.0f);
+  EXPECT_EQ(env.night, 1.0f);
+  s.night = false;
+  env.step(s, 1.0f);
+  EXPECT_LT(env.night, 1.0f) << "and back";
+}
+
+TEST(FrameState, DuskIsContinuousAndDarkensSteadily) {
+  SceneLook look;
+  ViewState s;
+  Environment env;
+  FrameState prev = frame_state(look, env, s);
+  for (int i = 1; i <= 100; ++i) {
+    env.night = float(i) / 100.0f;
+    const FrameState f = frame_state(look, env, s);
+    // The light on a level field: the key light's share plus the ambient.
+    const float field = luminance(f.light_color) * std::max(0.0f, -glm::normalize(f.light_direction).y) + luminance(f.ambient);
+    const float before = luminance(prev.light_color) * std::max(0.0f, -glm::normalize(prev.light_direction).y) +
+                         luminance(prev.ambient);
+    EXPECT_LE(field, before + 1e-4f) << "at " << env.night;
+    EXPECT_LT(std::abs(f.night - prev.night), 0.05f) << "the sky blends, no jump";
+    EXPECT_LT(glm::length(f.ambient - prev.ambient), 0.02f);
+    prev = f;
+  }
+}
+
+TEST(FrameState, TheSunSetsReddeningAndTheMoonRisesOppositeIt) {
+  SceneLook look;
+  ViewState s;
+  Environment env;
+  const FrameState day = frame_state(look, env, s);
+  env.night = 0.55f;  // the sun low in the sky
+  const FrameState low = frame_state(look, env, s);
+  EXPECT_GT(-glm::normalize(low.light_direction).y, 0.0f) << "still up";
+  EXPECT_LT(-glm::normalize(low.light_direction).y, -glm::normalize(day.light_direction).y) << "lower";
+  EXPECT_GT(low.light_color.r / low.light_color.b, day.light_color.r / day.light_color.b * 1.3f) << "redder";
+  env.night = 1.0f;
+  const FrameState night = frame_state(look, env, s);
+  const glm::vec3 sun = glm::normalize(look.sun_direction), moon = glm::normalize(night.light_direction);
+  EXPECT_NEAR(moon.y, sun.y, 1e-4f) << "as high as the sun was";
+  EXPECT_NEAR(moon.x, -sun.x, 1e-4f) << "from the other side";
+  EXPECT_NEAR(moon.z, -sun.z, 1e-4f);
+  EXPECT_EQ(night.light_color, look.moon_color);
+}
+
+TEST(FrameState, FiveAndSixTurnTheSunAndItsShadows) {
+  SceneLook look;
+  ViewState s;
+  Environment env;
+  const glm::vec3 a = frame_state(look, env, s).light_direction;
+  s.sun_angle_degrees = 90;
+  const glm::vec3 b = frame_state(look, env, s).light_direction;
+  EXPECT_NEAR(a.y, b.y, 1e-5f) << "the same height";
+  EXPECT_NEAR(glm::dot(glm::vec2(a.x, a.z), glm::vec2(b.x, b.z)), 0.0f, 1e-4f) << "a quarter turn round";
+}
+
+TEST(FrameState, RainSetsInAndTheGroundWetsOverSecondsAndDriesSlower) {
+  SceneLook look;
+  look.rain_drops = 8000;
+  ViewState s;
+  Environment env;
+  EXPECT_EQ(frame_state(look, env, s).rain_drops, 0u);
+  s.rain = true;
+  env.step(s, 0.5f);
+  const FrameState half = frame_state(look, env, s);
+  EXPECT_GT(half.rain_drops, 2000u);
+  EXPECT_LT(half.rain_drops, 6000u);
+  EXPECT_GT(half.wetness, 0.0f);
+  EXPECT_LT(half.wetness, 0.3f) << "surfaces take seconds to wet";
+  EXPECT_LT(half.light_color.r, look.sun_color.r) << "clouds dim the sun";
+  for (int i = 0; i < 10; ++i) env.step(s, 0.5f);
+  EXPECT_EQ(frame_state(look, env, s).rain_drops, 8000u);
+  EXPECT_EQ(env.wetness, 1.0f);
+  s.rain = false;
+  env.step(s, 2.0f);
+  EXPECT_EQ(frame_state(look, env, s).rain_drops, 0u) << "the rain stops within a second";
+  EXPECT_GT(env.wetness, 0.7f) << "but the ground dries over seconds";
+}

@@ -10,103 +10,10 @@
 #include <set>
 #include <sstream>
 
-#include "../cook/cook_fixture.h"
+#include "headless_util.h"
 
 using namespace meadow;
 using namespace meadow::test;
-
-namespace {
-
-struct Image {
-  int w = 0, h = 0;
-  std::vector<uint8_t> px;
-  glm::ivec3 at(int x, int y) const {
-    const uint8_t* p = &px[(size_t(y) * w + x) * 4];
-    return {p[0], p[1], p[2]};
-  }
-  // Mean colour of a rectangle given in fractions of the image.
-  glm::vec3 mean(float x0, float y0, float x1, float y1) const {
-    glm::vec3 s(0);
-    int n = 0;
-    for (int y = int(y0 * h); y < int(y1 * h); ++y)
-      for (int x = int(x0 * w); x < int(x1 * w); ++x) {
-        s += glm::vec3(at(x, y));
-        ++n;
-      }
-    return n ? s / float(n) : s;
-  }
-};
-
-Image load_png(const fs::path& p) {
-  Image img;
-  int comp = 0;
-  stbi_uc* d = stbi_load(p.c_str(), &img.w, &img.h, &comp, 4);
-  if (d) {
-    img.px.assign(d, d + size_t(img.w) * img.h * 4);
-    stbi_image_free(d);
-  }
-  return img;
-}
-
-double mean_abs_diff(const Image& a, const Image& b) {
-  if (a.px.size() != b.px.size() || a.px.empty()) return 1e9;
-  double s = 0;
-  for (size_t i = 0; i < a.px.size(); ++i) s += std::abs(int(a.px[i]) - int(b.px[i]));
-  return s / double(a.px.size());
-}
-
-struct Ran {
-  int rc;
-  std::string out, err;
-};
-
-Ran view(const std::string& args) {
-  const fs::path d = test_dir();
-  fs::create_directories(d);
-  // Under the asan preset, Mesa's EGL and llvmpipe leave a few small allocations at exit that
-  // LeakSanitizer reports without a usable stack (the driver has no frame pointers): leaks are
-  // not checked in the viewer's process; ASan's other checks stay on.
-  const char* asan = std::getenv("ASAN_OPTIONS");
-  const std::string env = std::string("ASAN_OPTIONS='") + (asan ? asan : "") + ":detect_leaks=0' ";
-  const std::string cmd = env + "timeout 300 " + std::string(MEADOW_VIEW_EXE) + " " + args + " >" + (d / "out").string() +
-                          " 2>" + (d / "err").string();
-  const int status = std::system(cmd.c_str());
-  auto slurp = [](const fs::path& p) {
-    std::ifstream f(p);
-    std::stringstream s;
-    s << f.rdbuf();
-    return s.str();
-  };
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(d / "out"), slurp(d / "err")};
-}
-
-// The small scene, cooked into the running test's own folder (ctest runs tests in parallel
-// processes, so nothing is shared between them).
-const fs::path& cooked_scene() {
-  static const fs::path out = [] {
-    const fs::path root = test_dir() / "scene";
-    fs::remove_all(root);
-    const fs::path scene = write_small_scene(root / "src", 24);
-    auto r = cook_dir(scene, root / "packs");
-    EXPECT_EQ(r.status, meadow::cook::CookResult::Status::Ok) << diags_text(r);
-    return root / "packs";
-  }();
-  return out;
-}
-
-const char* kSize = " --size 320x180 ";
-// From the grassy corner of the terrain towards the house, the trees and the dirt beyond.
-const char* kCamera = " --camera 30,6,-30:0,1,0 ";
-
-// The small scene from kCamera, two frames, after pressing `press`, written to `png`.
-Image shot_after(const std::string& press, const fs::path& png) {
-  Ran r = view(cooked_scene().string() + " --headless --frames 2" + kSize + kCamera + "--press \"" + press +
-               "\" --screenshot " + png.string());
-  EXPECT_EQ(r.rc, 0) << r.err;
-  return load_png(png);
-}
-
-}  // namespace
 
 TEST(HeadlessView, RendersTheSceneWithSkyTerrainAndTreesWhereTheCameraExpectsThem) {
   const fs::path shot = test_dir() / "shot.png", stats = test_dir() / "stats.json";
@@ -234,7 +141,9 @@ TEST(HeadlessView, NightAndFogChangeTheImage) {
   const fs::path d = test_dir();
   fs::create_directories(d);
   auto shot = [&](const std::string& press, const std::string& name) { return shot_after(press, d / name); };
-  const Image day = shot("3", "day.png"), night = shot("N", "night.png"), fog = shot("F 7 7 7", "fog.png");
+  const Image day = shot("3", "day.png"), fog = shot("F 7 7 7", "fog.png");
+  // Night falls over seconds: 2 s a frame, four frames.
+  const Image night = shot_after("N", d / "night.png", " --frames 4 --fixed-dt 2");
   EXPECT_LT(night.mean(0, 0, 1, 1).g, day.mean(0, 0, 1, 1).g * 0.5f) << "night is darker";
   // Fog pulls the far terrain towards the fog colour: less saturated.
   const glm::vec3 far_day = day.mean(0.3f, 0.5f, 0.7f, 0.6f), far_fog = fog.mean(0.3f, 0.5f, 0.7f, 0.6f);

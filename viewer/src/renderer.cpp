@@ -87,6 +87,7 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
       {&sky_program_, shaders::sky_vert, shaders::sky_frag, "sky"},
       {&overlay_program_, shaders::overlay_vert, shaders::overlay_frag, "overlay"},
       {&shadow_view_program_, shaders::shadow_view_vert, shaders::shadow_view_frag, "shadow_view"},
+      {&rain_program_, shaders::rain_vert, shaders::rain_frag, "rain"},
   };
   for (const auto& p : programs) {
     *p.program = gl::make_program(p.vertex, p.fragment, p.name, error);
@@ -133,6 +134,16 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
   glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
   samples_ = std::clamp(settings.samples > 0 ? settings.samples : software ? 1 : 4, 1, std::max(1, int(max_samples)));
 
+  seed_ = settings.seed;
+  rain_occluder_ = gl::make_texture(GL_TEXTURE_2D);
+  glTextureStorage2D(rain_occluder_.id(), 1, GL_DEPTH_COMPONENT32F, kRainOccluderSize, kRainOccluderSize);
+  glTextureParameteri(rain_occluder_.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTextureParameteri(rain_occluder_.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTextureParameteri(rain_occluder_.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTextureParameteri(rain_occluder_.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  rain_fbo_ = gl::make_framebuffer();
+  glNamedFramebufferTexture(rain_fbo_.id(), GL_DEPTH_ATTACHMENT, rain_occluder_.id(), 0);
+  glNamedFramebufferDrawBuffer(rain_fbo_.id(), GL_NONE);
   view_ubo_ = gl::make_buffer(GLsizeiptr(kViewCount) * view_stride(), nullptr, GL_DYNAMIC_STORAGE_BIT);
   GLint max_texture = 1024;
   glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_texture);
@@ -389,11 +400,13 @@ void Renderer::render(const FrameInput& in) {
   stats_.instances = counts.instances;
   stats_.culled = counts.culled;
   shadows_on_ = fit_shadows(in);
+  rain_occluder_on_ = fit_rain_occluder(in);
   write_frame_uniforms(in);
   const glm::mat4 camera_view_proj = in.proj * in.view;
   glNamedBufferSubData(view_ubo_.id(), GLintptr(kViewCamera) * view_stride(), sizeof(glm::mat4), &camera_view_proj);
 
   if (shadows_on_) pass("shadow", false, [&] { shadows(); });
+  if (rain_occluder_on_) pass("rain_occluder", false, [&] { rain_occluder(); });
 
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
   glViewport(0, 0, width_, height_);
@@ -409,6 +422,7 @@ void Renderer::render(const FrameInput& in) {
   glBindBufferBase(GL_ATOMIC_COUNTER_BUFFER, MEADOW_ATOMIC_SHADED, shaded_counter_.id());
   bind_view(kViewCamera);
   glBindTextureUnit(MEADOW_TEX_SHADOW, shadow_maps_.id());
+  glBindTextureUnit(MEADOW_TEX_RAIN_OCCLUDER, rain_occluder_.id());
 
   // Solid mode first decides what is visible (prepass), then shades exactly that with depth
   // test EQUAL; wireframe and points show every primitive and skip the prepass. The sky comes
@@ -417,6 +431,7 @@ void Renderer::render(const FrameInput& in) {
   pass("opaque", true, [&] { shade_opaque(in); });
   if (in.mode == RenderMode::Solid) pass("cutout", true, [&] { shade_cutout_and_blended(in); });
   pass("sky", true, [&] { sky(); });
+  if (in.world.rain_drops > 0 && in.mode == RenderMode::Solid) pass("rain", false, [&] { rain(in); });
   if (in.shadow_view && shadow_size_ > 0) pass("shadow_view", false, [&] { shadow_view(); });
   if (!in.overlay_lines.empty()) pass("overlay", false, [&] { overlay(in.overlay_lines); });
 
@@ -456,7 +471,11 @@ void Renderer::write_frame_uniforms(const FrameInput& in) {
   u.shadow_splits.w = 0.12f;
   u.shadow_texel.w = shadow_size_ > 0 ? 1.0f / float(shadow_size_) : 0.0f;
   u.fog_params = glm::vec4(w.fog_height_falloff, w.fog_base_height, w.fog_inscatter, w.fog_sky_distance);
-  u.weather = glm::vec4(w.wetness, w.exposure, 0.0f, 0.0f);
+  u.weather = glm::vec4(w.wetness, w.exposure, rain_occluder_on_ ? 1.0f : 0.0f, in.pixel_angle);
+  u.rain_matrix = to_texture * rain_view_proj_;
+  u.rain = glm::vec4(float(w.rain_drops), w.rain_speed, w.rain_radius, float(seed_ % 65536u));
+  u.sky = glm::vec4(w.overcast, 0, 0, 0);
+  u.rain_volume = glm::vec4(rain_top_, rain_range_, std::clamp(w.rain_radius, 12.0f, 30.0f), 1.0f / 30.0f);
 
   // The sky comes from the scene pack, when it has cubemaps and they have arrived.
   sky_day_ = sky_night_ = black_cube_.id();
@@ -514,6 +533,49 @@ bool Renderer::fit_shadows(const FrameInput& in) {
     glNamedBufferSubData(view_ubo_.id(), GLintptr(kViewCascade0 + k) * view_stride(), sizeof(glm::mat4), &v.view_proj);
   }
   return true;
+}
+
+bool Renderer::fit_rain_occluder(const FrameInput& in) {
+  if (in.world.rain_drops == 0 && in.world.wetness <= 0.0f) return false;
+  glm::vec3 lo(1e30f), hi(-1e30f);
+  for (const auto& [key, p] : packs_)
+    if (p.kind == pack::PackKind::Static || p.kind == pack::PackKind::Model) {
+      lo = glm::min(lo, p.bounds_lo);
+      hi = glm::max(hi, p.bounds_hi);
+    }
+  if (lo.x > hi.x) return false;
+  // A square of the rain's diameter over the camera, moved in whole texels (so the roofs'
+  // edges stay put as the camera moves), seen from above the highest roof.
+  const float half = in.world.rain_radius * 1.05f;
+  const float texel = 2.0f * half / float(kRainOccluderSize);
+  const glm::vec2 c = glm::floor(glm::vec2(in.camera_position.x, in.camera_position.z) / texel) * texel;
+  rain_top_ = hi.y + 1.0f;
+  rain_range_ = hi.y - lo.y + 2.0f;
+  // From above, looking down: view x is world x, view y is world -z.
+  const glm::mat4 view = glm::lookAt(glm::vec3(c.x, rain_top_, c.y), glm::vec3(c.x, rain_top_ - 1.0f, c.y), glm::vec3(0, 0, -1));
+  rain_view_proj_ = glm::ortho(-half, half, -half, half, 0.0f, rain_range_) * view;
+  DrawView v;
+  v.view_proj = rain_view_proj_;
+  v.eye = in.camera_position;
+  v.fov_y_radians = in.fov_y_radians;
+  v.pack_kinds = (1u << unsigned(pack::PackKind::Static)) | (1u << unsigned(pack::PackKind::Model));
+  rain_list_.gather(packs_, v);
+  glNamedBufferSubData(view_ubo_.id(), GLintptr(kViewRain) * view_stride(), sizeof(glm::mat4), &rain_view_proj_);
+  return true;
+}
+
+// The first surface below the sky around the camera: roofs, the ground, anything static. Rain
+// stops there (none falls inside the barn) and wet surfaces are those it reaches.
+void Renderer::rain_occluder() {
+  glViewport(0, 0, kRainOccluderSize, kRainOccluderSize);
+  glBindFramebuffer(GL_FRAMEBUFFER, rain_fbo_.id());
+  state_.apply(resolve({}));
+  glClearDepth(1.0);
+  glClear(GL_DEPTH_BUFFER_BIT);
+  bind_view(kViewRain);
+  const PipelineDesc from_above{.cull = CullMode::None, .depth_clamp = Switch::On};
+  draw_groups(rain_list_, pack::AlphaMode::Opaque, depth_opaque_program_.id(), from_above);
+  draw_groups(rain_list_, pack::AlphaMode::Cutout, depth_cutout_program_.id(), from_above);
 }
 
 // Each cascade's depth from the light: opaque casters, then cutout ones through the alpha test
@@ -609,6 +671,16 @@ void Renderer::draw_groups(const DrawList& list, std::optional<pack::AlphaMode> 
                                 GLsizei(g.command_count), 0);
     ++stats_.draw_calls;
   }
+}
+
+// Rain: one instanced draw of every drop (rain.vert), tested against the scene's depth, blended
+// over it, writing no depth.
+void Renderer::rain(const FrameInput& in) {
+  state_.apply(resolve({.depth_write = Switch::Off, .blend = BlendMode::Alpha, .cull = CullMode::None}));
+  glUseProgram(rain_program_.id());
+  glBindVertexArray(empty_vao_.id());
+  glDrawArraysInstanced(GL_TRIANGLES, 0, 6, GLsizei(in.world.rain_drops));
+  ++stats_.draw_calls;
 }
 
 // M: the cascades' depth maps along the bottom of the frame.

@@ -41,6 +41,7 @@ struct FrameUniforms {
 
 struct RendererSettings {
   int samples = 0;       // per pixel; 0: 4 on a GPU, 1 on a software renderer
+  uint32_t seed = 1;     // for random effects (rain)
   int shadow_size = -1;  // texels per side of each cascade; -1: 2048 on a GPU, 1024 on a
                          // software renderer; 0: no shadows
 };
@@ -50,7 +51,8 @@ struct FrameInput {
   glm::vec3 camera_position{0.0f};
   float fov_y_radians = 1.0f;
   float near_plane = 0.1f;
-  bool shadow_view = false;  // M: show the cascades' depth maps
+  float pixel_angle = 0.001f;  // radians per pixel, vertically
+  bool shadow_view = false;    // M: show the cascades' depth maps
   float time = 0;
   RenderMode mode = RenderMode::Solid;
   FrameState world;  // light, sky, fog, weather
@@ -144,19 +146,24 @@ class Renderer {
   void collect_pass_stats();
 
   // Slots of the per-view uniform buffer (MEADOW_PASS_UNIFORMS).
-  enum ViewSlot { kViewCamera, kViewCascade0, kViewCount = kViewCascade0 + kCascades };
+  enum ViewSlot { kViewCamera, kViewRain, kViewCascade0, kViewCount = kViewCascade0 + kCascades };
   void bind_view(int slot);
   GLsizeiptr view_stride() const;
   // Fits the cascades to the camera and gathers their draw lists; false when no shadows are
   // drawn this frame.
   bool fit_shadows(const FrameInput& in);
+  // Places the rain occluder over the camera and gathers its draw list; false when neither
+  // rain nor wetness needs it this frame.
+  bool fit_rain_occluder(const FrameInput& in);
 
   // The passes, in the order render() runs them.
   void shadows();
+  void rain_occluder();
   void prepass(const FrameInput& in);
   void shade_opaque(const FrameInput& in);
   void shade_cutout_and_blended(const FrameInput& in);
   void sky();
+  void rain(const FrameInput& in);
   void shadow_view();
   void overlay(const std::vector<std::string>& lines);
 
@@ -169,7 +176,7 @@ class Renderer {
 
   int width_ = 0, height_ = 0;
   gl::Program mesh_program_, depth_opaque_program_, depth_cutout_program_, depth_coverage_program_, sky_program_,
-      overlay_program_, shadow_view_program_;
+      overlay_program_, shadow_view_program_, rain_program_;
   // The frame is drawn into fbo_ (colour_ and depth_). With multisampling those are
   // multisampled renderbuffers and the frame is resolved into resolved_ (resolve_fbo_);
   // without, resolved_ is colour_ itself.
@@ -195,6 +202,15 @@ class Renderer {
   gl::Sampler shadow_view_sampler_;
   CascadeSet cascades_;
   bool shadows_on_ = false;  // this frame
+  // The rain occluder: depth of the static geometry seen from straight above, around the camera.
+  static constexpr int kRainOccluderSize = 512;
+  gl::Texture rain_occluder_;
+  gl::Framebuffer rain_fbo_;
+  DrawList rain_list_;
+  glm::mat4 rain_view_proj_{1.0f};
+  float rain_top_ = 0, rain_range_ = 1;
+  bool rain_occluder_on_ = false;  // this frame
+  uint32_t seed_ = 1;
   std::vector<PassQueries> pass_queries_;
   gl::Buffer shaded_counter_;
   bool measure_ = false;

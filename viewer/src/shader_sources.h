@@ -13,4 +13,6 @@ extern const char* const overlay_vert;
 extern const char* const overlay_frag;
 extern const char* const shadow_view_vert;
 extern const char* const shadow_view_frag;
+extern const char* const rain_vert;
+extern const char* const rain_frag;
 }  // namespace meadow::view::shaders

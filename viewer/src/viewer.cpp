@@ -372,7 +372,7 @@ int run_viewer(const ViewerSettings& st) {
   int fw = st.width, fh = st.height;
   platform->drawable_size(fw, fh);
   Renderer renderer;
-  if (!renderer.init(fw, fh, {st.msaa, st.shadow_size}, error)) {
+  if (!renderer.init(fw, fh, {st.msaa, st.seed, st.shadow_size}, error)) {
     std::fprintf(stderr, "meadow-view: error: %s\n", error.c_str());
     return kFailed;
   }
@@ -487,13 +487,15 @@ int run_viewer(const ViewerSettings& st) {
     fi.camera_position = camera.position();
     fi.fov_y_radians = fov;
     fi.shadow_view = state.shadow_view;
+    fi.pixel_angle = fov / float(std::max(renderer.height(), 1));
     fi.time = sim_time;
     fi.mode = state.mode;
     fi.world = frame_state(look, env, state);
     if (const pack::Pack* b = renderer.pack_of("balloon.mpk")) fi.balloon_transform = balloon_transform(*b, sim_time);
     if (state.overlay)
       fi.overlay_lines = overlay_lines(state, {log.cpu_ms.empty() ? 0.0 : log.cpu_ms.back(), log.last.draw_calls,
-                                               log.last.triangles, log.last.instances});
+                                               log.last.triangles, log.last.instances, env.night, env.wetness,
+                                               renderer.shadow_size()});
 
     renderer.render(fi);
     const std::string gl_error = gl::error_string();

@@ -677,7 +677,7 @@ Built build_trees(const SceneDesc& scene, const CookSettings& st) {
                           glm::scale(glm::mat4(1.0f), t.scale);
       pack::Instance in = place_instance(t.prototype, m, lo[t.prototype], hi[t.prototype]);
       in.params[0] = t.wind_phase ? *t.wind_phase : wind_phase_of(t.position);
-      in.params[1] = 1.0f;
+      in.params[1] = scene.wind_strength;
       rows.push_back(in);
     }
     pack.add_table<pack::Instance>(rows);

@@ -306,6 +306,11 @@ bool parse_scene(const fs::path& file, SceneDesc& out, Diagnostics& diags) {
     r.number(*rain, "/rain", "speed", out.rain_speed, false, 0.0f, 1000.0f);
     r.number(*rain, "/rain", "radius", out.rain_radius, false, 0.1f, 10000.0f);
   }
+  if (const json* wind = r.child(root, "", "wind", false)) {
+    r.number(*wind, "/wind", "strength", out.wind_strength, false, 0.0f, 10.0f);
+    // The trees sway by it, so their pack's key covers it.
+    out.trees_json["wind"] = *wind;
+  }
   if (const json* cam = r.child(root, "", "camera", false)) {
     r.vec<3>(*cam, "/camera", "position", out.camera_position);
     r.vec<3>(*cam, "/camera", "target", out.camera_target);

@@ -1,9 +1,42 @@
 #include "runtime/frame_state.h"
 
+#include <algorithm>
+#include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
 namespace meadow::view {
+
+namespace {
+
+// Seconds a full change takes: dusk, drying after rain, soaking in it.
+constexpr float kDayNightSeconds = 5.0f;
+constexpr float kWettingSeconds = 4.0f;
+constexpr float kDryingSeconds = 12.0f;
+constexpr float kRainSeconds = 1.0f;
+// How far below the horizon the sun sinks (and the moon starts), in radians.
+constexpr float kBelowHorizon = 0.35f;
+
+float move_towards(float v, float target, float step) {
+  return v < target ? std::min(v + step, target) : std::max(v - step, target);
+}
+
+float smooth(float x) {
+  x = std::clamp(x, 0.0f, 1.0f);
+  return x * x * (3.0f - 2.0f * x);
+}
+
+// A body at `elevation` radians above the horizon in the azimuth of `ground` (unit, xz): the
+// direction its light travels.
+glm::vec3 travel(glm::vec2 ground, float elevation) {
+  return -glm::vec3(ground.x * std::cos(elevation), std::sin(elevation), ground.y * std::cos(elevation));
+}
+
+// How much of a body's light reaches the ground at an elevation: none below the horizon,
+// fading in over its first few degrees.
+float above_horizon(float elevation) { return smooth((std::sin(elevation) + 0.03f) / 0.2f); }
+
+}  // namespace
 
 SceneLook scene_look(const pack::Pack& p) {
   SceneLook look;
@@ -22,38 +55,74 @@ SceneLook scene_look(const pack::Pack& p) {
     look.night_ambient = glm::make_vec3(sky->night_ambient);
     look.moon_color = glm::make_vec3(sky->night_sun_color);
   }
-  if (const auto* set = p.single<pack::SceneSettings>()) look.fog_color = glm::make_vec3(set->fog_color);
+  if (const auto* set = p.single<pack::SceneSettings>()) {
+    look.fog_color = glm::make_vec3(set->fog_color);
+    look.rain_drops = set->rain_drop_count;
+    if (set->rain_speed > 0) look.rain_speed = set->rain_speed;
+    if (set->rain_radius > 0) look.rain_radius = set->rain_radius;
+  }
   return look;
 }
 
 void Environment::snap(const ViewState& s) {
   night = s.night ? 1.0f : 0.0f;
-  wetness = s.rain ? 1.0f : 0.0f;
+  rain = wetness = s.rain ? 1.0f : 0.0f;
 }
 
-void Environment::step(const ViewState& s, float) { snap(s); }
+void Environment::step(const ViewState& s, float dt) {
+  night = move_towards(night, s.night ? 1.0f : 0.0f, dt / kDayNightSeconds);
+  rain = move_towards(rain, s.rain ? 1.0f : 0.0f, dt / kRainSeconds);
+  wetness = move_towards(wetness, s.rain ? 1.0f : 0.0f, dt / (s.rain ? kWettingSeconds : kDryingSeconds));
+}
 
 FrameState frame_state(const SceneLook& look, const Environment& env, const ViewState& s) {
   FrameState f;
-  const glm::vec3 sun = glm::vec3(glm::rotate(glm::mat4(1.0f), glm::radians(s.sun_angle_degrees), glm::vec3(0, 1, 0)) *
-                                  glm::vec4(look.sun_direction, 0.0f));
-  if (env.night >= 0.5f) {
-    // The moon: dim, cool, from the other side of the sky.
-    f.light_direction = glm::vec3(-sun.x, sun.y, -sun.z);
-    f.light_color = look.moon_color;
-    f.ambient = look.night_ambient;
-    f.night = 1.0f;
-  } else {
-    f.light_direction = sun;
-    f.light_color = look.sun_color;
-    f.ambient = look.day_ambient;
-  }
+  const float dusk = smooth(env.night);  // eased, so the change starts and ends gently
+  f.night = dusk;
+
+  // The sun sinks along its azimuth (turned by 5 and 6) and the moon rises opposite it, to the
+  // height the sun had, in the first half of the change: at full night the moon stands where
+  // the original put it.
+  const glm::vec3 sun_day = glm::normalize(glm::vec3(
+      glm::rotate(glm::mat4(1.0f), glm::radians(s.sun_angle_degrees), glm::vec3(0, 1, 0)) * glm::vec4(look.sun_direction, 0.0f)));
+  const float noon = std::asin(std::clamp(-sun_day.y, -1.0f, 1.0f));
+  glm::vec2 ground(-sun_day.x, -sun_day.z);
+  ground = glm::length(ground) > 1e-5f ? glm::normalize(ground) : glm::vec2(1, 0);
+  const float sun_elevation = noon - dusk * (noon + kBelowHorizon);
+  const float moon_elevation = -kBelowHorizon + std::min(dusk * 2.0f, 1.0f) * (noon + kBelowHorizon);
+  // Near the horizon the sun reddens (a longer path through the air).
+  const float low = 1.0f - smooth(std::sin(sun_elevation) / 0.6f);
+  const glm::vec3 sun = look.sun_color * above_horizon(sun_elevation) * glm::mix(glm::vec3(1.0f), glm::vec3(1.0f, 0.6f, 0.35f), low);
+  const glm::vec3 moon = look.moon_color * above_horizon(moon_elevation);
+  // One key light casts the shadows: whichever lights a level field more. The moon is fully up
+  // before the setting sun falls below it, so the light on the field falls steadily through the
+  // change, and the key light changes hands where both give the same.
+  auto field = [](glm::vec3 c, float elevation) {
+    return glm::dot(c, glm::vec3(0.2126f, 0.7152f, 0.0722f)) * std::max(std::sin(elevation), 0.0f);
+  };
+  const bool by_sun = field(sun, sun_elevation) >= field(moon, moon_elevation);
+  f.light_direction = by_sun ? (dusk == 0.0f ? sun_day : travel(ground, sun_elevation)) : travel(-ground, moon_elevation);
+  // Rain clouds dim the key light and grey the sky; the ambient light loses some colour.
+  f.overcast = smooth(env.rain) * 0.8f;
+  f.light_color = (by_sun ? sun : moon) * (1.0f - 0.6f * f.overcast);
+  f.light_up = glm::dot(f.light_color, glm::vec3(1.0f)) > 0.0f;
+
+  f.ambient = glm::mix(look.day_ambient, look.night_ambient, dusk);
+  f.ambient = glm::mix(f.ambient, glm::vec3(glm::dot(f.ambient, glm::vec3(1.0f / 3.0f))), 0.5f * f.overcast);
+  f.exposure = 1.0f;
   if (s.fog) {
     f.fog_density = s.fog_density;
-    f.fog_color = env.night >= 0.5f ? look.fog_color * 0.08f : look.fog_color;
+    f.fog_color = glm::mix(look.fog_color, look.fog_color * 0.08f, dusk);
   }
+  f.fog_height_falloff = 0.07f;
+  f.fog_base_height = 0.0f;
+  f.fog_inscatter = 0.12f;
   f.wetness = env.wetness;
-  f.wind_strength = look.wind_strength;
+  f.rain_drops = uint32_t(float(look.rain_drops) * env.rain + 0.5f);
+  f.rain_speed = look.rain_speed;
+  f.rain_radius = look.rain_radius;
+  f.wind_direction = glm::normalize(glm::vec2(0.8f, 0.6f));
+  f.wind_strength = 1.0f;
   if (s.point_lights) f.point_lights = look.point_lights;
   return f;
 }

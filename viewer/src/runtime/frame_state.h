@@ -27,8 +27,10 @@ struct SceneLook {
   glm::vec3 day_ambient{0.32f, 0.36f, 0.42f};
   glm::vec3 night_ambient{0.03f, 0.04f, 0.08f};
   glm::vec3 fog_color{0.7f};  // by day
-  float wind_strength = 1.0f;
   std::vector<PointLight> point_lights;
+  uint32_t rain_drops = 6000;  // at full rain
+  float rain_speed = 14.0f;    // m/s
+  float rain_radius = 35.0f;   // m around the camera
 };
 
 // Reads the look from a scene pack's lights, sky and settings.
@@ -37,7 +39,8 @@ SceneLook scene_look(const pack::Pack& scene);
 // The slow variables of the world, which follow the toggles over time instead of jumping.
 struct Environment {
   float night = 0;    // 0 full day .. 1 full night
-  float wetness = 0;  // 0 dry .. 1 soaked
+  float rain = 0;     // 0 none .. 1 full rain (it sets in and eases off over a second)
+  float wetness = 0;  // 0 dry .. 1 soaked (follows the rain over seconds)
 
   // Takes the state the toggles ask for at once (start-up, a scene that starts at night).
   void snap(const ViewState& state);
@@ -59,8 +62,11 @@ struct FrameState {
   float fog_inscatter = 0;       // how much the fog brightens towards the sun
   float fog_sky_distance = 120;  // metres of fog a ray to the sky crosses at the horizon
   float wetness = 0;
+  float overcast = 0;       // rain clouds: the sky greys, the sun dims
+  uint32_t rain_drops = 0;  // drawn this frame; 0: no rain
+  float rain_speed = 14.0f, rain_radius = 35.0f;
   glm::vec2 wind_direction{1, 0};  // over the ground, unit
-  float wind_strength = 1.0f;
+  float wind_strength = 1.0f;      // times each tree's own (the scene's wind, cooked into the trees)
   std::vector<PointLight> point_lights;  // those switched on
 };
 

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
@@ -179,24 +180,37 @@ glm::mat4 balloon_transform(const pack::Pack& b, float t) {
   const auto all = b.table<pack::PathSample>();
   const Pose pose = sample_path(all.subspan(paths[0].first_sample, paths[0].sample_count), paths[0].sample_rate,
                                 paths[0].flags & pack::kPathLoops, t);
-  return glm::translate(glm::mat4(1.0f), pose.position) * glm::mat4_cast(pose.rotation);
+  // On top of the baked flight, it bobs and sways gently, like a balloon in moving air: slow,
+  // incommensurate periods so the motion never visibly repeats.
+  const glm::vec3 bob(0.0f, 0.35f * std::sin(t * 0.71f) + 0.12f * std::sin(t * 1.93f + 1.0f), 0.0f);
+  const glm::quat sway = glm::angleAxis(glm::radians(2.2f * std::sin(t * 0.53f)), glm::vec3(1, 0, 0)) *
+                         glm::angleAxis(glm::radians(1.8f * std::sin(t * 0.67f + 2.0f)), glm::vec3(0, 0, 1));
+  return glm::translate(glm::mat4(1.0f), pose.position + bob) * glm::mat4_cast(pose.rotation * sway);
 }
 
 std::vector<std::string> overlay_lines(const ViewState& s, const OverlayFigures& f) {
   std::vector<std::string> lines;
-  char line[160];
+  char line[200];
+  auto on = [](bool b) { return b ? "on" : "off"; };
   std::snprintf(line, sizeof line, "%.2f ms cpu  %llu draws  %llu tris  %llu instances", f.cpu_ms,
                 static_cast<unsigned long long>(f.draw_calls), static_cast<unsigned long long>(f.triangles),
                 static_cast<unsigned long long>(f.instances));
   lines.push_back(line);
-  std::snprintf(line, sizeof line, "%s  fog %s (%.4f)  lights %s  %s  tour %s", s.night ? "night" : "day",
-                s.fog ? "on" : "off", double(s.fog_density), s.point_lights ? "on" : "off",
-                s.mode == RenderMode::Solid ? "solid" : s.mode == RenderMode::Wireframe ? "wireframe" : "points",
-                s.touring ? "on" : "off");
+  const char* sky = f.night <= 0.0f ? "day" : f.night >= 1.0f ? "night" : s.night ? "dusk" : "dawn";
+  std::snprintf(line, sizeof line, "%s (%.0f%% night)  sun turned %+.0f deg  shadows %s  shadow maps (M) %s", sky,
+                double(f.night) * 100.0, double(s.sun_angle_degrees),
+                f.shadow_size > 0 ? (std::to_string(f.shadow_size) + " px x 3").c_str() : "off", on(s.shadow_view));
   lines.push_back(line);
-  lines.push_back("WASD move  E/R up/down  arrows turn  TAB mouse  C camera");
-  lines.push_back("1/2/3 wire/points/solid  N night  F fog  7/8 density  L lights");
-  lines.push_back("5/6 sun  0 tour  H this help  Esc quit");
+  std::snprintf(line, sizeof line, "fog %s (density %.4f)  rain %s (wet %.0f%%)  point lights %s", on(s.fog),
+                double(s.fog_density), on(s.rain), double(f.wetness) * 100.0, on(s.point_lights));
+  lines.push_back(line);
+  std::snprintf(line, sizeof line, "view %s  tour %s",
+                s.mode == RenderMode::Solid ? "solid" : s.mode == RenderMode::Wireframe ? "wireframe" : "points",
+                on(s.touring));
+  lines.push_back(line);
+  lines.push_back("WASD move  E/R up/down  arrows turn  mouse look (TAB captures)  C print camera");
+  lines.push_back("1/2/3 wireframe/points/solid  N day/night  F fog  7/8 denser/thinner  L point lights");
+  lines.push_back("P rain  M shadow maps  5/6 turn the sun  0 tour  H this overlay  Esc quit");
   return lines;
 }
 

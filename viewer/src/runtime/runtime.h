@@ -142,8 +142,10 @@ glm::mat4 balloon_transform(const pack::Pack& balloon, float t);
 struct OverlayFigures {
   double cpu_ms = 0;
   uint64_t draw_calls = 0, triangles = 0, instances = 0;
+  float night = 0, wetness = 0;  // the environment's (0..1)
+  int shadow_size = 0;           // 0: no shadows
 };
-// The overlay's text (H): the last frame's figures, every toggle's state, every key.
+// The overlay's text (H): the last frame's figures, every effect's state, every key.
 std::vector<std::string> overlay_lines(const ViewState& state, const OverlayFigures& figures);
 
 // ---- Culling and LOD -----------------------------------------------------------------------

@@ -82,6 +82,7 @@ struct SceneDesc {
   uint32_t rain_drops = 6000;
   float rain_speed = 14.0f, rain_radius = 35.0f;
   bool start_at_night = false;
+  float wind_strength = 1.0f;  // how hard the trees sway; 0 calm
 
   glm::vec3 camera_position{27.0f, 8.0f, -3.5f}, camera_target{0.0f, 2.0f, 0.0f};
   float fov_y = 60.0f, near_plane = 0.1f, far_plane = 600.0f, move_speed = 6.0f;

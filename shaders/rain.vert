@@ -1,0 +1,97 @@
+// Rain: every drop from one instanced draw, nothing on the CPU. A drop's place comes from its
+// instance id, the time and the seed: a world-fixed position in a tile around the camera,
+// wrapped so the camera always stands in the middle of a cylinder of rain, falling and drifting
+// with the wind. Each is drawn as a thin camera-facing streak along its velocity (the motion it
+// makes while the shutter is open). Where the rain occluder (a depth map of roofs and ground
+// seen from above) says a drop has reached a surface it becomes a splash there, briefly; below
+// a surface (inside the barn) there are no drops at all.
+MEADOW_FRAME_UNIFORMS
+#include "lighting.glsl"
+layout(binding = MEADOW_TEX_RAIN_OCCLUDER) uniform sampler2D u_occluder;
+
+out vec2 v_quad;      // x across -1..1, y along 0..1 (streak) or -1..1 (splash)
+out vec3 v_color;
+out float v_alpha;
+flat out int v_splash;
+
+uint hash(uint x) {
+  x ^= x >> 16;
+  x *= 0x7feb352du;
+  x ^= x >> 15;
+  x *= 0x846ca68bu;
+  x ^= x >> 16;
+  return x;
+}
+float random01(uint drop, uint k) { return float(hash(drop * 4u + k + hash(floatBitsToUint(rain.w)))) / 4294967295.0; }
+
+// The height of the first surface below the sky at xz, and whether the occluder covers xz.
+float surface_height(vec2 xz, out bool known) {
+  vec4 q = rain_matrix * vec4(xz.x, 0.0, xz.y, 1.0);
+  vec2 uv = q.xy / q.w;
+  known = weather.z > 0.0 && all(greaterThan(uv, vec2(0.0))) && all(lessThan(uv, vec2(1.0)));
+  if (!known) return -1e9;
+  return rain_volume.x - texture(u_occluder, uv).r * rain_volume.y;
+}
+
+void main() {
+  const vec2 corners[6] = vec2[](vec2(-1, 0), vec2(1, 0), vec2(1, 1), vec2(-1, 0), vec2(1, 1), vec2(-1, 1));
+  vec2 corner = corners[gl_VertexID];
+  uint id = uint(gl_InstanceID);
+  v_quad = corner;
+  v_splash = 0;
+  gl_Position = vec4(2.0, 2.0, 2.0, 1.0);  // outside the view: a drop that is not drawn
+  if (float(id) >= rain.x) return;
+
+  float t = camera_pos.w;
+  // Most drops fill a small cylinder close around the camera, where they are seen, the rest the
+  // whole radius: rain looks dense near and goes on into the distance.
+  float radius = id % 5u < 3u ? rain.z * 0.3 : rain.z;
+  float column = rain_volume.z, speed = rain.y;
+  vec2 drift = wind.xy * (1.5 + 2.5 * wind.z);  // m/s over the ground
+  vec3 velocity = vec3(drift.x, -speed * (0.85 + 0.3 * random01(id, 3u)), drift.y);
+  // World-fixed, moving with the rain, wrapped into the tile and column around the camera.
+  vec3 start = vec3(random01(id, 0u) * 2.0 - 1.0, random01(id, 2u), random01(id, 1u) * 2.0 - 1.0) *
+               vec3(radius, column, radius);
+  vec3 p = start + velocity * t;
+  p.xz = camera_pos.xz + mod(p.xz - camera_pos.xz + radius, 2.0 * radius) - radius;
+  p.y = camera_pos.y + mod(p.y - camera_pos.y + 0.5 * column, column) - 0.5 * column;
+  if (length(p.xz - camera_pos.xz) > radius) return;
+
+  bool known;
+  float ground = surface_height(p.xz, known);
+  float below = ground - p.y;  // how far the drop has fallen through the surface
+  float splash_time = 0.12;
+  vec3 to_eye = camera_pos.xyz - p;
+  float dist = length(to_eye);
+  // A streak at least about a pixel wide at any distance, fainter as it widens.
+  float pixel = dist * weather.w;
+  float width = max(0.006, pixel);
+  float alpha = 0.35 * min(1.0, 0.006 / width * 3.0);
+  vec3 world;
+  if (below > 0.0) {
+    float age = below / -velocity.y;
+    if (!known || age > splash_time) return;
+    // A splash: a ring on the surface, spreading and fading.
+    v_splash = 1;
+    float grow = age / splash_time;
+    float size = 0.03 + 0.07 * grow;
+    vec3 right = normalize(cross(vec3(0.0, 1.0, 0.0), to_eye));
+    if (dot(right, right) < 1e-6) right = vec3(1.0, 0.0, 0.0);
+    vec3 up = normalize(cross(to_eye, right));
+    vec2 c = vec2(corner.x, corner.y * 2.0 - 1.0);
+    v_quad = c;
+    world = vec3(p.x, ground + 0.02, p.z) + (right * c.x + up * c.y * 0.5) * size;
+    alpha = 0.3 * (1.0 - grow);
+  } else {
+    vec3 axis = normalize(velocity);
+    vec3 side = normalize(cross(axis, to_eye));
+    float length_m = -velocity.y * rain_volume.w;
+    world = p - axis * (corner.y * length_m) + side * (corner.x * width);
+  }
+  // Lit by the sky, the sun or moon, and the point lights near it (the lamps at night).
+  vec3 light = ambient.rgb * 1.6 + sun_color.rgb * (0.08 * sun_dir.w);
+  for (int i = 0; i < counts.x; ++i) light += point_color[i].rgb * point_attenuation(length(point_pos[i].xyz - p), point_pos[i].w) * 0.8;
+  v_color = tonemap(light * weather.y * 0.9);
+  v_alpha = alpha * clamp(dist / 1.5, 0.0, 1.0);  // drops at the lens would be huge blurs: fade them
+  gl_Position = view_proj * vec4(world, 1.0);
+}

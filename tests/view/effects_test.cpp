@@ -1,0 +1,213 @@
+// The viewer's effects, headless on llvmpipe with fixed time, step and seed: sun shadows, rain,
+// day and night, fog, wind. Each compares real frames of the small scene.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "headless_util.h"
+
+using namespace meadow;
+using namespace meadow::test;
+
+namespace {
+
+// One frame of the small scene: `args` after the scene, fixed time and seed.
+Image frame(const std::string& args, const std::string& name) {
+  const fs::path png = test_dir() / name;
+  fs::create_directories(test_dir());
+  Ran r = view(cooked_scene().string() + " --headless --size 240x160 --seed 7 --time 2 " + args + " --screenshot " +
+               png.string());
+  EXPECT_EQ(r.rc, 0) << r.err;
+  Image img = load_png(png);
+  EXPECT_EQ(img.w, 240) << "no screenshot: " << png;
+  return img;
+}
+
+float luma(glm::vec3 c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }
+
+// Pixels of a rectangle (fractions of the image) that differ by more than `by` in any channel.
+int differing(const Image& a, const Image& b, float x0, float y0, float x1, float y1, int by) {
+  int n = 0;
+  for (int y = int(y0 * a.h); y < int(y1 * a.h); ++y)
+    for (int x = int(x0 * a.w); x < int(x1 * a.w); ++x) {
+      const glm::ivec3 d = glm::abs(a.at(x, y) - b.at(x, y));
+      n += std::max({d.x, d.y, d.z}) > by;
+    }
+  return n;
+}
+
+}  // namespace
+
+// The small scene's sun travels (-0.4, -0.8, -0.45): the house box (x 8..14, z 0..6, 4 m high)
+// throws its shadow towards -x, -z. The camera looks straight down at the ground off its west
+// wall, (7, 0, 2.5), in the house's shadow, at the middle of the frame; the ground north of
+// the house, (7, 0, 8.5), near the top of the frame, is in the open sun.
+const char* kBehindTheHouse = " --camera 7,14,2.51:7,0,2.5 ";
+
+TEST(Effects, TheHouseShadowsTheGroundBehindItAndTheSunlitGroundKeepsItsValue) {
+  const Image on = frame(kBehindTheHouse, "shadow_on.png"), off = frame(std::string(kBehindTheHouse) + "--shadow-size 0", "shadow_off.png");
+  // The middle of the frame is the ground just beyond the house's corner, in its shadow.
+  const float lit_off = luma(off.mean(0.47f, 0.47f, 0.53f, 0.53f)), lit_on = luma(on.mean(0.47f, 0.47f, 0.53f, 0.53f));
+  EXPECT_LT(lit_on, lit_off * 0.8f) << "shadowed ground is darker with shadows on";
+  const float open_off = luma(off.mean(0.47f, 0.1f, 0.53f, 0.16f)), open_on = luma(on.mean(0.47f, 0.1f, 0.53f, 0.16f));
+  EXPECT_NEAR(open_on, open_off, 2.0f) << "sunlit ground keeps its value";
+}
+
+TEST(Effects, ATreesShadowHasHolesWhereItsLeavesDo) {
+  // The first tree stands at (-30, 0, 20): an oak whose crown is a sphere of leaf cards cut out
+  // by the leaf texture. Its shadow falls towards -x, -z, seen here from that side.
+  const std::string cam = " --camera -38,5,11:-31.5,0,18 ";
+  const Image on = frame(cam, "tree_shadow_on.png"), off = frame(cam + "--shadow-size 0", "tree_shadow_off.png");
+  int dark = 0, lit = 0, total = 0;
+  for (int y = int(0.35f * on.h); y < int(0.85f * on.h); ++y)
+    for (int x = int(0.25f * on.w); x < int(0.75f * on.w); ++x) {
+      const float a = luma(glm::vec3(on.at(x, y))), b = luma(glm::vec3(off.at(x, y)));
+      ++total;
+      dark += a < b * 0.75f;
+      lit += a > b * 0.93f;
+    }
+  EXPECT_GT(dark, total / 20) << "the crown casts a shadow";
+  EXPECT_GT(lit, total / 20) << "light comes through the gaps between the leaves: not a solid blob";
+}
+
+TEST(Effects, MovingTheCameraByLessThanAShadowTexelLeavesTheShadowUnchanged) {
+  const Image a = frame(" --camera 4,9,-9:7,0,-1 ", "still_a.png"),
+              b = frame(" --camera 4.0004,9,-9.0003:7.0004,0,-0.9997 ", "still_b.png");
+  // The camera moved 0.5 mm: the picture hardly shifts, and the shadow must not crawl.
+  EXPECT_LT(mean_abs_diff(a, b), 0.25);
+  EXPECT_LT(differing(a, b, 0, 0, 1, 1, 12), a.w * a.h / 500);
+}
+
+TEST(Effects, MShowsTheCascadesDepthMaps) {
+  const Image plain = frame(kCamera, "m_off.png"), shown = frame(std::string(kCamera) + "--frames 2 --press M", "m_on.png");
+  // Three tiles along the bottom of the frame: grey depths, unlike the green ground there.
+  const glm::vec3 tile = shown.mean(0.05f, 0.8f, 0.3f, 0.95f), ground = plain.mean(0.05f, 0.8f, 0.3f, 0.95f);
+  EXPECT_LT(std::abs(tile.r - tile.g), 8.0f) << "grey";
+  EXPECT_GT(ground.g - ground.r, 20.0f) << "green without M";
+}
+
+// Pixels that differ between a and b by more than `by` but are alike (within 2) in c and d.
+int differing_only(const Image& a, const Image& b, const Image& c, const Image& d, float x0, float y0, float x1, float y1,
+                   int by) {
+  int n = 0;
+  for (int y = int(y0 * a.h); y < int(y1 * a.h); ++y)
+    for (int x = int(x0 * a.w); x < int(x1 * a.w); ++x) {
+      const glm::ivec3 ab = glm::abs(a.at(x, y) - b.at(x, y)), cd = glm::abs(c.at(x, y) - d.at(x, y));
+      n += std::max({ab.x, ab.y, ab.z}) > by && std::max({cd.x, cd.y, cd.z}) <= 2;
+    }
+  return n;
+}
+
+TEST(Effects, RainAddsStreaks) {
+  // Rain also greys the sky and dims the sun, so streaks are found as what moves: the same rain
+  // a moment apart, where the same moments without rain are alike (the balloon and the trees
+  // move too).
+  const std::string cam = " --camera 30,4,-30:0,6,0 --fixed-dt 0.1 --frames 20 ";
+  const Image a = frame(cam + "--press P", "rain_a.png"), b = frame(cam + "--press P --time 2.27", "rain_b.png");
+  const Image dry_a = frame(cam, "dry_a.png"), dry_b = frame(cam + "--time 2.27", "dry_b.png");
+  // Over the dark ground in front (over the pale sky they are fainter, as real rain is).
+  const int streaks = differing_only(a, b, dry_a, dry_b, 0, 0.65f, 1, 1, 8);
+  EXPECT_GT(streaks, 60) << "rain streaks";
+  EXPECT_LT(streaks, a.w * a.h * 35 / 100 / 4) << "streaks, not a veil";
+}
+
+// Frames of the small scene after `args`, written to `dir` (--capture).
+std::vector<Image> frames(const std::string& args, const fs::path& dir, int count) {
+  fs::remove_all(dir);
+  Ran r = view(cooked_scene().string() + " --headless --size 240x160 --seed 7 --time 2 " + args + " --capture " +
+               dir.string());
+  EXPECT_EQ(r.rc, 0) << r.err;
+  std::vector<Image> out;
+  for (int i = 0; i < count; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.png", i);
+    out.push_back(load_png(dir / name));
+    EXPECT_EQ(out.back().w, 240) << dir / name;
+  }
+  return out;
+}
+
+TEST(Effects, NoRainFallsUnderARoof) {
+  // Under the shelter (a roof on no walls over x -22..-18, z -20..-16, 3 m up), looking down at
+  // the ground below the roof, in full rain (after 5 s of it), frame after frame: nothing there
+  // moves, no drops and no splashes. In the open, the same view shows both.
+  const std::string rain = " --fixed-dt 0.2 --frames 36 --press P ";
+  const auto under = frames(" --camera -20,2.4,-18:-20,0,-17.99 " + rain, test_dir() / "under", 36);
+  const auto open = frames(" --camera -28,2.4,-26:-28,0,-25.99 " + rain, test_dir() / "open", 36);
+  int moved_under = 0, moved_open = 0;
+  for (int i = 26; i < 36; ++i) {
+    moved_under += differing(under[size_t(i)], under[size_t(i - 1)], 0.2f, 0.2f, 0.8f, 0.8f, 2);
+    moved_open += differing(open[size_t(i)], open[size_t(i - 1)], 0.2f, 0.2f, 0.8f, 0.8f, 2);
+  }
+  EXPECT_EQ(moved_under, 0) << "rain under the roof";
+  EXPECT_GT(moved_open, 30) << "rain in the open";
+  // The ground stays dry under the roof: in the roof's shadow (ambient light only, which rain
+  // hardly changes) it keeps its brightness, where wet ground in the open turns darker.
+  const Image dry = frame(" --camera -20,2.4,-18:-20,0,-17.99 ", "under_dry.png");
+  const Image open_dry = frame(" --camera -28,2.4,-26:-28,0,-25.99 ", "open_dry.png");
+  const float under_ratio = luma(under.back().mean(0.6f, 0.65f, 0.9f, 0.95f)) / luma(dry.mean(0.6f, 0.65f, 0.9f, 0.95f));
+  const float open_ratio = luma(open.back().mean(0.6f, 0.55f, 0.95f, 0.95f)) / luma(open_dry.mean(0.6f, 0.55f, 0.95f, 0.95f));
+  EXPECT_GT(under_ratio, 0.85f) << "dry under the roof";
+  EXPECT_LT(open_ratio, 0.75f) << "wet in the open";
+}
+
+TEST(Effects, NightFallsSteadilyAndTheSkyMidwayIsABlend) {
+  const fs::path dir = test_dir() / "dusk";
+  fs::remove_all(dir);
+  Ran r = view(cooked_scene().string() + " --headless --size 160x90 --seed 7 " + kCamera +
+               "--press N --fixed-dt 0.5 --frames 13 --capture " + dir.string());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  std::vector<float> mean;
+  std::vector<glm::vec3> sky;
+  for (int i = 0; i < 13; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.png", i);
+    const Image img = load_png(dir / name);
+    ASSERT_EQ(img.w, 160) << name;
+    mean.push_back(luma(img.mean(0, 0, 1, 1)));
+    sky.push_back(img.mean(0, 0, 1, 0.12f));
+  }
+  for (size_t i = 1; i < mean.size(); ++i) EXPECT_LE(mean[i], mean[i - 1] + 0.5f) << "frame " << i;
+  EXPECT_LT(mean.back(), mean.front() * 0.5f);
+  // No jump: no step between frames takes more than a third of the whole fall.
+  for (size_t i = 1; i < mean.size(); ++i) EXPECT_LT(mean[i - 1] - mean[i], (mean.front() - mean.back()) / 3) << i;
+  // Midway (2.5 s of 5) the sky lies between day's and night's, channel by channel.
+  const glm::vec3 mid = sky[5], day = sky[0], night = sky.back();
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_LT(mid[c], std::max(day[c], night[c]) - 2.0f) << "channel " << c;
+    EXPECT_GT(mid[c], std::min(day[c], night[c]) + 2.0f) << "channel " << c;
+  }
+}
+
+TEST(Effects, AtNightTheLampsLightTheGroundAndLTurnsThemOff) {
+  // Looking down at the ground below the left street lamp (6, 4, 8). The small scene's lamps are
+  // dim (intensity 5 against a moon of 0.4; the default scene's are 25 to 36), so this asks for
+  // a clear step, not the dark of the default valley.
+  const std::string cam = " --camera 6,9,15:6,0,8 --fixed-dt 2 --frames 4 ";
+  const Image lit = frame(cam + "--press N", "night_lamps.png"), dark = frame(cam + "--press \"N L\"", "night_no_lamps.png");
+  EXPECT_LT(luma(dark.mean(0.4f, 0.4f, 0.6f, 0.6f)), luma(lit.mean(0.4f, 0.4f, 0.6f, 0.6f)) * 0.85f);
+}
+
+TEST(Effects, FogIsDenserLowDown) {
+  // The same ground 30 m away, from low over it and from high above: the low ray runs through
+  // the valley's fog, the high one mostly above it. The fog colour is the scene default's.
+  const glm::vec3 fog_color = glm::vec3(0.68f, 0.72f, 0.76f);
+  const std::string fog = " --frames 4 --press \"F 7 7 7 7\" ";
+  const Image low = frame(" --camera -30,1,0.5:0,0,0.5 " + fog, "fog_low.png"),
+              high = frame(" --camera 0.5,30,0.4:0.5,0,0.5 " + fog, "fog_high.png");
+  // Where the fog colour lands in the picture: tone curve and sRGB aside, compare distances.
+  auto towards = [&](const Image& img) {
+    const glm::vec3 c = img.mean(0.45f, 0.45f, 0.55f, 0.55f) / 255.0f;
+    return glm::length(c - glm::pow(fog_color, glm::vec3(1.0f / 2.2f)));
+  };
+  EXPECT_LT(towards(low), towards(high) * 0.8f);
+}
+
+TEST(Effects, WindMovesTheTreesAndNotTheGround) {
+  // The line of trees across the valley, and the open ground in front of them.
+  const std::string cam = " --camera -6,3,22:-12,2,10 --shadow-size 0 ";
+  const Image a = frame(cam + "--time 1", "wind_a.png"), b = frame(cam + "--time 2.3", "wind_b.png");
+  EXPECT_GT(differing(a, b, 0, 0.1f, 1, 0.6f, 8), 100) << "the trees sway";
+  EXPECT_EQ(differing(a, b, 0, 0.85f, 1, 1, 0), 0) << "the ground stays";
+}
