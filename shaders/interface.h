@@ -29,7 +29,7 @@
 #define MEADOW_TEX_SKY_NIGHT 2
 #define MEADOW_TEX_SHADOW 3       // the cascades, compared (sampler2DArrayShadow)
 #define MEADOW_TEX_SHADOW_VIEW 4  // the same depths, read as values (the M view)
-#define MEADOW_TEX_RAIN_OCCLUDER 5
+#define MEADOW_TEX_SKY_OCCLUDER 5
 
 #define MEADOW_CASCADES 3
 
@@ -60,12 +60,16 @@
 //   shadow_texel   xyz world size of a texel of each cascade; w 1 / map size
 //   fog_params     x height falloff (1/m; 0 none), y height of the fog's base, z in-scattering
 //                  towards the sun, w distance the sky's fog is reckoned over (m)
-//   weather        x wetness 0..1, y exposure, z 1 when the rain occluder is drawn, w the view's
+//   weather        x wetness 0..1, y exposure, z 1 when the sky occluder is drawn, w the view's
 //                  angle per pixel (radians), for things drawn about a pixel wide
-//   rain_matrix    world to the rain occluder's map (a depth map of roofs and ground from above)
+//   sky_matrix     world to the sky occluder's map (a depth map of roofs and ground from above)
 //   rain           x drops drawn, y fall speed (m/s), z radius around the camera (m), w seed
 //   sky            x overcast 0..1 (rain greys the sky), yzw unused
-//   rain_volume    x height of the occluder's top (m), y its depth range (m), z height of the
+//   sky_sh[9]      the sky's light on a surface by its normal: spherical-harmonic coefficients
+//                  of irradiance / pi (runtime/sky_light.h), rgb
+//   ground         rgb light the ground reflects up; w 1 when sky_sh holds the sky's light
+//                  (else surfaces take ambient.rgb)
+//   rain_volume    x height of the sky occluder's top (m), y its depth range (m), z height of the
 //                  column drops fall through around the camera (m), w streak length (s of fall)
 #define MEADOW_FRAME_FIELDS(FIELD, ARRAY) \
   FIELD(mat4, view_proj) \
@@ -85,10 +89,12 @@
   FIELD(vec4, shadow_texel) \
   FIELD(vec4, fog_params) \
   FIELD(vec4, weather) \
-  FIELD(mat4, rain_matrix) \
+  FIELD(mat4, sky_matrix) \
   FIELD(vec4, rain) \
   FIELD(vec4, rain_volume) \
-  FIELD(vec4, sky)
+  FIELD(vec4, sky) \
+  ARRAY(vec4, sky_sh, 9) \
+  FIELD(vec4, ground)
 
 #define MEADOW_GLSL_FIELD(type, name) type name;
 #define MEADOW_GLSL_ARRAY(type, name, n) type name[n];

@@ -3,10 +3,15 @@
 // strength / pi; a point light's intensity is its irradiance at 1 m.
 const float kInvPi = 0.31830989;
 
-// A filmic curve (Narkowicz's fit of ACES): sunlight of a few times the display's white rolls
-// off instead of clipping. The framebuffer then encodes sRGB.
+// The tone curve: a fit of Blender's Filmic view (base contrast), the look the artist judges the
+// scene by in Blender. Per channel, in stops around middle grey: 0.18 maps to half the display
+// range, scene white (1.0) to 0.8, and highlights roll off smoothly towards 1 some six stops up
+// instead of clipping. Filmic's output is display-encoded; the framebuffer encodes sRGB, so the
+// curve's value is decoded here.
 vec3 tonemap(vec3 x) {
-  return clamp((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14), 0.0, 1.0);
+  vec3 stops = log2(max(x, vec3(1e-6)) / 0.18);
+  vec3 display = 0.5 + 0.5 * tanh(0.28 * stops);
+  return mix(display / 12.92, pow((display + 0.055) / 1.055, vec3(2.4)), step(vec3(0.04045), display));
 }
 
 // A point light's falloff at distance r: inverse-square, windowed so it reaches exactly zero at
@@ -15,4 +20,28 @@ float point_attenuation(float r, float range) {
   float x = r / range;
   float window = clamp(1.0 - x * x * x * x, 0.0, 1.0);
   return window * window / (1.0 + r * r);
+}
+
+// What a light arriving from `l` reflects towards `v`, per unit of irradiance/pi: Lambert diffuse
+// plus an energy-normalised Blinn-Phong lobe ((n + 8) / 8 keeps a rough surface's wide lobe from
+// adding light it does not reflect), weighted by Schlick's Fresnel term so that dielectrics
+// reflect a quarter of their specular strength head-on and all of it at grazing angles.
+vec3 blinn_phong(vec3 base, vec3 n, vec3 l, vec3 v, float shininess, float spec_strength) {
+  float ndl = max(dot(n, l), 0.0);
+  if (ndl <= 0.0) return vec3(0.0);
+  vec3 h = normalize(l + v);
+  float fresnel = 0.25 + 0.75 * pow(1.0 - max(dot(v, h), 0.0), 5.0);
+  float lobe = (shininess + 8.0) / 8.0 * pow(max(dot(n, h), 0.0), shininess);
+  return ndl * (base + vec3(spec_strength * fresnel * lobe));
+}
+
+// The sky's and the ground's light on a surface facing n (frame block: sky_sh, ground), or the
+// flat ambient colour for a scene without a sky.
+vec3 ambient_light(vec3 n) {
+  if (ground.w == 0.0) return ambient.rgb;
+  vec3 e = sky_sh[0].rgb * 0.282095 + sky_sh[1].rgb * (0.488603 * n.y) + sky_sh[2].rgb * (0.488603 * n.z) +
+           sky_sh[3].rgb * (0.488603 * n.x) + sky_sh[4].rgb * (1.092548 * n.x * n.y) +
+           sky_sh[5].rgb * (1.092548 * n.y * n.z) + sky_sh[6].rgb * (0.315392 * (3.0 * n.z * n.z - 1.0)) +
+           sky_sh[7].rgb * (1.092548 * n.x * n.z) + sky_sh[8].rgb * (0.546274 * (n.x * n.x - n.y * n.y));
+  return max(e, vec3(0.0)) + ground.rgb * clamp(0.5 - 0.5 * n.y, 0.0, 1.0);
 }

@@ -12,27 +12,57 @@ MEADOW_COUNT_SHADED
 #include "lighting.glsl"
 #include "shadows.glsl"
 #include "fog.glsl"
-layout(binding = MEADOW_TEX_RAIN_OCCLUDER) uniform sampler2D u_rain_occluder;
+layout(binding = MEADOW_TEX_SKY_OCCLUDER) uniform sampler2D u_sky_occluder;
+layout(binding = MEADOW_TEX_SKY_DAY) uniform samplerCube u_sky_day;
+layout(binding = MEADOW_TEX_SKY_NIGHT) uniform samplerCube u_sky_night;
+
+// What a glossy surface (water, glass, wet ground) mirrors of the sky, by Schlick's Fresnel term:
+// little head-on, much at grazing angles, as a lake seen across the valley. Rough surfaces
+// mirror nothing; their specular lobe stands for it.
+vec3 sky_reflection(vec3 n, vec3 v, float shininess, float spec_strength) {
+  float gloss = clamp((log2(shininess) - 7.0) / 3.0, 0.0, 1.0);
+  if (gloss <= 0.0 || counts.y == 0) return vec3(0.0);
+  vec3 r = reflect(-v, n);
+  r.y = abs(r.y);  // the cube's lower half is the black ground of the sky render: mirror the sky
+  float lod = (1.0 - gloss) * 6.0;
+  vec3 sky_color = mix(textureLod(u_sky_day, r, lod).rgb, textureLod(u_sky_night, r, lod).rgb, ambient.w);
+  // Low over the horizon a surface in the valley mirrors the hills around it, not the sky: the
+  // light the ground reflects stands for them.
+  sky_color = mix(ground.w > 0.0 ? ground.rgb : ambient.rgb * 0.2, sky_color, smoothstep(0.03, 0.3, r.y));
+  float fresnel = 0.04 + 0.96 * pow(1.0 - max(dot(n, v), 0.0), 5.0);
+  return sky_color * (gloss * 0.5 * min(spec_strength, 1.0) * fresnel);
+}
 
 in vec3 v_world;
 in vec3 v_normal;
 in vec2 v_uv;
 out vec4 frag;
 
-// How wet the surface is: the weather's wetness where rain reaches it (nothing above it in the
-// rain occluder's map), more on faces turned to the sky.
-float surface_wetness(vec3 n) {
-  float w = weather.x;
-  if (w <= 0.0) return 0.0;
-  if (weather.z > 0.0) {
-    vec4 q = rain_matrix * vec4(v_world, 1.0);
-    vec2 uv = q.xy / q.w;
-    if (all(greaterThan(uv, vec2(0.0))) && all(lessThan(uv, vec2(1.0)))) {
-      float top = texture(u_rain_occluder, uv).r;  // depth of the first surface from above
-      if (q.z / q.w > top + 0.002) return 0.0;       // something covers this point
+// How open to the sky this point is, 0 (under a roof) .. 1: five taps of the sky occluder (the
+// depth of the first surface seen from straight above, around the camera), here and a little
+// around, so eaves and doorways get partial sky. Beyond the occluder's square everything is open.
+float open_sky() {
+  if (weather.z == 0.0) return 1.0;
+  const vec2 taps[5] = vec2[](vec2(0.0), vec2(0.8, 0.0), vec2(-0.8, 0.0), vec2(0.0, 0.8), vec2(0.0, -0.8));
+  float open = 0.0;
+  for (int i = 0; i < 5; ++i) {
+    vec4 q = sky_matrix * vec4(v_world + vec3(taps[i].x, 0.0, taps[i].y), 1.0);
+    vec3 c = q.xyz / q.w;
+    if (any(lessThan(c.xy, vec2(0.0))) || any(greaterThan(c.xy, vec2(1.0)))) {
+      open += 1.0;
+      continue;
     }
+    // Covered when the first surface from above lies a metre or more over the point (a roof,
+    // not the slope of the ground beside it).
+    float top = texture(u_sky_occluder, c.xy).r;
+    open += (c.z - top) * rain_volume.y > 1.0 ? 0.0 : 1.0;
   }
-  return w * mix(0.35, 1.0, clamp(n.y, 0.0, 1.0));
+  return open / 5.0;
+}
+
+// How wet the surface is: the weather's wetness where rain reaches it, more on faces turned up.
+float surface_wetness(vec3 n, float open) {
+  return weather.x * open * mix(0.35, 1.0, clamp(n.y, 0.0, 1.0));
 }
 
 void main() {
@@ -50,31 +80,27 @@ void main() {
   float spec_strength = emissive_spec.w;
 
   // Wet: darker (water fills the surface's pores) and glossier (a film of water on top).
-  float wet = surface_wetness(n);
+  float open = open_sky();
+  float wet = weather.x > 0.0 ? surface_wetness(n, open) : 0.0;
   base.rgb *= mix(1.0, 0.55, wet);
   shininess = mix(shininess, max(shininess, 64.0), wet);
   spec_strength = mix(spec_strength, max(spec_strength, 0.5), wet);
 
-  vec3 color = ambient.rgb * base.rgb;
+  // Under a roof the sky's light comes in only from the sides.
+  vec3 color = ambient_light(n) * mix(0.25, 1.0, open) * base.rgb;
   if (sun_dir.w > 0.0) {
     vec3 l = normalize(-sun_dir.xyz);
-    float ndl = max(dot(n, l), 0.0);
-    if (ndl > 0.0) {
-      vec3 h = normalize(l + v);
-      float spec = pow(max(dot(n, h), 0.0), shininess);
-      color += sun_color.rgb * kInvPi * sun_shadow(v_world, n, ndl) * (base.rgb * ndl + spec_strength * spec);
-    }
+    float ndl = dot(n, l);
+    if (ndl > 0.0)
+      color += sun_color.rgb * kInvPi * sun_shadow(v_world, n, ndl) * blinn_phong(base.rgb, n, l, v, shininess, spec_strength);
   }
   for (int i = 0; i < counts.x; ++i) {
     vec3 d = point_pos[i].xyz - v_world;
     float r = length(d);
     float atten = point_attenuation(r, point_pos[i].w);
-    vec3 l = d / max(r, 1e-4);
-    float ndl = max(dot(n, l), 0.0);
-    vec3 h = normalize(l + v);
-    float spec = ndl > 0.0 ? pow(max(dot(n, h), 0.0), shininess) : 0.0;
-    color += point_color[i].rgb * kInvPi * atten * (base.rgb * ndl + spec_strength * spec);
+    if (atten > 0.0) color += point_color[i].rgb * kInvPi * atten * blinn_phong(base.rgb, n, d / max(r, 1e-4), v, shininess, spec_strength);
   }
+  color += sky_reflection(n, v, shininess, spec_strength);
   color += emissive_spec.rgb;
   color = mix(color, fog_color_towards(-v), fog_amount(dist, v_world.y));
   frag = vec4(tonemap(color * weather.y), mode == MEADOW_ALPHA_BLEND ? base.a : 1.0);

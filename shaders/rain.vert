@@ -2,12 +2,12 @@
 // instance id, the time and the seed: a world-fixed position in a tile around the camera,
 // wrapped so the camera always stands in the middle of a cylinder of rain, falling and drifting
 // with the wind. Each is drawn as a thin camera-facing streak along its velocity (the motion it
-// makes while the shutter is open). Where the rain occluder (a depth map of roofs and ground
+// makes while the shutter is open). Where the sky occluder (a depth map of roofs and ground
 // seen from above) says a drop has reached a surface it becomes a splash there, briefly; below
 // a surface (inside the barn) there are no drops at all.
 MEADOW_FRAME_UNIFORMS
 #include "lighting.glsl"
-layout(binding = MEADOW_TEX_RAIN_OCCLUDER) uniform sampler2D u_occluder;
+layout(binding = MEADOW_TEX_SKY_OCCLUDER) uniform sampler2D u_occluder;
 
 out vec2 v_quad;      // x across -1..1, y along 0..1 (streak) or -1..1 (splash)
 out vec3 v_color;
@@ -26,7 +26,7 @@ float random01(uint drop, uint k) { return float(hash(drop * 4u + k + hash(float
 
 // The height of the first surface below the sky at xz, and whether the occluder covers xz.
 float surface_height(vec2 xz, out bool known) {
-  vec4 q = rain_matrix * vec4(xz.x, 0.0, xz.y, 1.0);
+  vec4 q = sky_matrix * vec4(xz.x, 0.0, xz.y, 1.0);
   vec2 uv = q.xy / q.w;
   known = weather.z > 0.0 && all(greaterThan(uv, vec2(0.0))) && all(lessThan(uv, vec2(1.0)));
   if (!known) return -1e9;

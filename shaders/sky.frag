@@ -5,6 +5,7 @@ layout(early_fragment_tests) in;  // drawn last, at the far plane: only where no
 MEADOW_FRAME_UNIFORMS
 MEADOW_COUNT_SHADED
 #include "fog.glsl"
+#include "lighting.glsl"
 layout(binding = MEADOW_TEX_SKY_DAY) uniform samplerCube u_day;
 layout(binding = MEADOW_TEX_SKY_NIGHT) uniform samplerCube u_night;
 
@@ -41,5 +42,7 @@ void main() {
     float amount = fog_amount(reach, camera_pos.y + dir.y * reach);
     color = mix(color, fog_color_towards(dir), amount);
   }
-  frag = vec4(color, 1.0);  // sky images are display-referred already: no tone curve or exposure
+  // The cube faces hold the sky's light (rendered with Blender's Standard view: radiance, clipped
+  // at 1), so it takes the same tone curve as everything else, as in Blender's Filmic view.
+  frag = vec4(tonemap(color), 1.0);
 }

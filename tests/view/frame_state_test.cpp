@@ -129,3 +129,19 @@ TEST(FrameState, RainSetsInAndTheGroundWetsOverSecondsAndDriesSlower) {
   EXPECT_EQ(frame_state(look, env, s).rain_drops, 0u) << "the rain stops within a second";
   EXPECT_GT(env.wetness, 0.7f) << "but the ground dries over seconds";
 }
+
+TEST(SkyLight, AnEvenSkyLightsEveryFaceAlikeAndAnUpperSkyLightsFacesThatLookUp) {
+  // A constant sky of radiance L lights a white diffuse surface to L whichever way it faces.
+  const SkyLight even = sky_light_from_function([](glm::vec3) { return glm::vec3(0.5f, 0.6f, 0.7f); });
+  for (const glm::vec3 n : {glm::vec3(0, 1, 0), glm::vec3(1, 0, 0), glm::vec3(0, -1, 0), glm::normalize(glm::vec3(1, 1, -1))}) {
+    const glm::vec3 e = even.eval(n);
+    EXPECT_NEAR(e.r, 0.5f, 0.01f);
+    EXPECT_NEAR(e.b, 0.7f, 0.01f);
+  }
+  // Light from the upper hemisphere only (a sky over black ground): a face looking up gets all
+  // of it, a wall about half, a face looking down almost none.
+  const SkyLight upper = sky_light_from_function([](glm::vec3 d) { return glm::vec3(d.y > 0 ? 1.0f : 0.0f); });
+  EXPECT_NEAR(upper.eval({0, 1, 0}).r, 1.0f, 0.08f);
+  EXPECT_NEAR(upper.eval({1, 0, 0}).r, 0.5f, 0.05f);
+  EXPECT_LT(upper.eval({0, -1, 0}).r, 0.08f);
+}

@@ -135,15 +135,15 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
   samples_ = std::clamp(settings.samples > 0 ? settings.samples : software ? 1 : 4, 1, std::max(1, int(max_samples)));
 
   seed_ = settings.seed;
-  rain_occluder_ = gl::make_texture(GL_TEXTURE_2D);
-  glTextureStorage2D(rain_occluder_.id(), 1, GL_DEPTH_COMPONENT32F, kRainOccluderSize, kRainOccluderSize);
-  glTextureParameteri(rain_occluder_.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTextureParameteri(rain_occluder_.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  glTextureParameteri(rain_occluder_.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTextureParameteri(rain_occluder_.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  rain_fbo_ = gl::make_framebuffer();
-  glNamedFramebufferTexture(rain_fbo_.id(), GL_DEPTH_ATTACHMENT, rain_occluder_.id(), 0);
-  glNamedFramebufferDrawBuffer(rain_fbo_.id(), GL_NONE);
+  sky_occluder_ = gl::make_texture(GL_TEXTURE_2D);
+  glTextureStorage2D(sky_occluder_.id(), 1, GL_DEPTH_COMPONENT32F, kSkyOccluderSize, kSkyOccluderSize);
+  glTextureParameteri(sky_occluder_.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTextureParameteri(sky_occluder_.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTextureParameteri(sky_occluder_.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTextureParameteri(sky_occluder_.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  sky_fbo_ = gl::make_framebuffer();
+  glNamedFramebufferTexture(sky_fbo_.id(), GL_DEPTH_ATTACHMENT, sky_occluder_.id(), 0);
+  glNamedFramebufferDrawBuffer(sky_fbo_.id(), GL_NONE);
   view_ubo_ = gl::make_buffer(GLsizeiptr(kViewCount) * view_stride(), nullptr, GL_DYNAMIC_STORAGE_BIT);
   GLint max_texture = 1024;
   glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_texture);
@@ -400,13 +400,13 @@ void Renderer::render(const FrameInput& in) {
   stats_.instances = counts.instances;
   stats_.culled = counts.culled;
   shadows_on_ = fit_shadows(in);
-  rain_occluder_on_ = fit_rain_occluder(in);
+  sky_occluder_on_ = fit_sky_occluder(in);
   write_frame_uniforms(in);
   const glm::mat4 camera_view_proj = in.proj * in.view;
   glNamedBufferSubData(view_ubo_.id(), GLintptr(kViewCamera) * view_stride(), sizeof(glm::mat4), &camera_view_proj);
 
   if (shadows_on_) pass("shadow", false, [&] { shadows(); });
-  if (rain_occluder_on_) pass("rain_occluder", false, [&] { rain_occluder(); });
+  if (sky_occluder_on_) pass("sky_occluder", false, [&] { sky_occluder(); });
 
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
   glViewport(0, 0, width_, height_);
@@ -422,7 +422,9 @@ void Renderer::render(const FrameInput& in) {
   glBindBufferBase(GL_ATOMIC_COUNTER_BUFFER, MEADOW_ATOMIC_SHADED, shaded_counter_.id());
   bind_view(kViewCamera);
   glBindTextureUnit(MEADOW_TEX_SHADOW, shadow_maps_.id());
-  glBindTextureUnit(MEADOW_TEX_RAIN_OCCLUDER, rain_occluder_.id());
+  glBindTextureUnit(MEADOW_TEX_SKY_OCCLUDER, sky_occluder_.id());
+  glBindTextureUnit(MEADOW_TEX_SKY_DAY, sky_day_);
+  glBindTextureUnit(MEADOW_TEX_SKY_NIGHT, sky_night_);
 
   // Solid mode first decides what is visible (prepass), then shades exactly that with depth
   // test EQUAL; wireframe and points show every primitive and skip the prepass. The sky comes
@@ -471,11 +473,13 @@ void Renderer::write_frame_uniforms(const FrameInput& in) {
   u.shadow_splits.w = 0.12f;
   u.shadow_texel.w = shadow_size_ > 0 ? 1.0f / float(shadow_size_) : 0.0f;
   u.fog_params = glm::vec4(w.fog_height_falloff, w.fog_base_height, w.fog_inscatter, w.fog_sky_distance);
-  u.weather = glm::vec4(w.wetness, w.exposure, rain_occluder_on_ ? 1.0f : 0.0f, in.pixel_angle);
-  u.rain_matrix = to_texture * rain_view_proj_;
+  u.weather = glm::vec4(w.wetness, w.exposure, sky_occluder_on_ ? 1.0f : 0.0f, in.pixel_angle);
+  u.sky_matrix = to_texture * sky_view_proj_;
   u.rain = glm::vec4(float(w.rain_drops), w.rain_speed, w.rain_radius, float(seed_ % 65536u));
   u.sky = glm::vec4(w.overcast, 0, 0, 0);
-  u.rain_volume = glm::vec4(rain_top_, rain_range_, std::clamp(w.rain_radius, 12.0f, 30.0f), 1.0f / 30.0f);
+  for (size_t i = 0; i < 9; ++i) u.sky_sh[i] = glm::vec4(w.sky.sh[i], 0);
+  u.ground = glm::vec4(w.ground_bounce, w.sky.valid ? 1.0f : 0.0f);
+  u.rain_volume = glm::vec4(sky_top_, sky_range_, std::clamp(w.rain_radius, 12.0f, 30.0f), 1.0f / 30.0f);
 
   // The sky comes from the scene pack, when it has cubemaps and they have arrived.
   sky_day_ = sky_night_ = black_cube_.id();
@@ -535,8 +539,7 @@ bool Renderer::fit_shadows(const FrameInput& in) {
   return true;
 }
 
-bool Renderer::fit_rain_occluder(const FrameInput& in) {
-  if (in.world.rain_drops == 0 && in.world.wetness <= 0.0f) return false;
+bool Renderer::fit_sky_occluder(const FrameInput& in) {
   glm::vec3 lo(1e30f), hi(-1e30f);
   for (const auto& [key, p] : packs_)
     if (p.kind == pack::PackKind::Static || p.kind == pack::PackKind::Model) {
@@ -547,35 +550,36 @@ bool Renderer::fit_rain_occluder(const FrameInput& in) {
   // A square of the rain's diameter over the camera, moved in whole texels (so the roofs'
   // edges stay put as the camera moves), seen from above the highest roof.
   const float half = in.world.rain_radius * 1.05f;
-  const float texel = 2.0f * half / float(kRainOccluderSize);
+  const float texel = 2.0f * half / float(kSkyOccluderSize);
   const glm::vec2 c = glm::floor(glm::vec2(in.camera_position.x, in.camera_position.z) / texel) * texel;
-  rain_top_ = hi.y + 1.0f;
-  rain_range_ = hi.y - lo.y + 2.0f;
+  sky_top_ = hi.y + 1.0f;
+  sky_range_ = hi.y - lo.y + 2.0f;
   // From above, looking down: view x is world x, view y is world -z.
-  const glm::mat4 view = glm::lookAt(glm::vec3(c.x, rain_top_, c.y), glm::vec3(c.x, rain_top_ - 1.0f, c.y), glm::vec3(0, 0, -1));
-  rain_view_proj_ = glm::ortho(-half, half, -half, half, 0.0f, rain_range_) * view;
+  const glm::mat4 view = glm::lookAt(glm::vec3(c.x, sky_top_, c.y), glm::vec3(c.x, sky_top_ - 1.0f, c.y), glm::vec3(0, 0, -1));
+  sky_view_proj_ = glm::ortho(-half, half, -half, half, 0.0f, sky_range_) * view;
   DrawView v;
-  v.view_proj = rain_view_proj_;
+  v.view_proj = sky_view_proj_;
   v.eye = in.camera_position;
   v.fov_y_radians = in.fov_y_radians;
   v.pack_kinds = (1u << unsigned(pack::PackKind::Static)) | (1u << unsigned(pack::PackKind::Model));
-  rain_list_.gather(packs_, v);
-  glNamedBufferSubData(view_ubo_.id(), GLintptr(kViewRain) * view_stride(), sizeof(glm::mat4), &rain_view_proj_);
+  sky_list_.gather(packs_, v);
+  glNamedBufferSubData(view_ubo_.id(), GLintptr(kViewSky) * view_stride(), sizeof(glm::mat4), &sky_view_proj_);
   return true;
 }
 
 // The first surface below the sky around the camera: roofs, the ground, anything static. Rain
-// stops there (none falls inside the barn) and wet surfaces are those it reaches.
-void Renderer::rain_occluder() {
-  glViewport(0, 0, kRainOccluderSize, kRainOccluderSize);
-  glBindFramebuffer(GL_FRAMEBUFFER, rain_fbo_.id());
+// stops there (none falls inside the barn), wet surfaces are those it reaches, and what lies
+// under a roof gets little of the sky's light.
+void Renderer::sky_occluder() {
+  glViewport(0, 0, kSkyOccluderSize, kSkyOccluderSize);
+  glBindFramebuffer(GL_FRAMEBUFFER, sky_fbo_.id());
   state_.apply(resolve({}));
   glClearDepth(1.0);
   glClear(GL_DEPTH_BUFFER_BIT);
-  bind_view(kViewRain);
+  bind_view(kViewSky);
   const PipelineDesc from_above{.cull = CullMode::None, .depth_clamp = Switch::On};
-  draw_groups(rain_list_, pack::AlphaMode::Opaque, depth_opaque_program_.id(), from_above);
-  draw_groups(rain_list_, pack::AlphaMode::Cutout, depth_cutout_program_.id(), from_above);
+  draw_groups(sky_list_, pack::AlphaMode::Opaque, depth_opaque_program_.id(), from_above);
+  draw_groups(sky_list_, pack::AlphaMode::Cutout, depth_cutout_program_.id(), from_above);
 }
 
 // Each cascade's depth from the light: opaque casters, then cutout ones through the alpha test
@@ -641,8 +645,6 @@ void Renderer::shade_cutout_and_blended(const FrameInput&) {
 void Renderer::sky() {
   state_.apply(resolve({.depth_compare = DepthCompare::LessEqual, .depth_write = Switch::Off, .cull = CullMode::None}));
   glUseProgram(sky_program_.id());
-  glBindTextureUnit(MEADOW_TEX_SKY_DAY, sky_day_);
-  glBindTextureUnit(MEADOW_TEX_SKY_NIGHT, sky_night_);
   glBindVertexArray(empty_vao_.id());
   glDrawArrays(GL_TRIANGLES, 0, 3);
   ++stats_.draw_calls;

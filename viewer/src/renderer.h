@@ -146,19 +146,19 @@ class Renderer {
   void collect_pass_stats();
 
   // Slots of the per-view uniform buffer (MEADOW_PASS_UNIFORMS).
-  enum ViewSlot { kViewCamera, kViewRain, kViewCascade0, kViewCount = kViewCascade0 + kCascades };
+  enum ViewSlot { kViewCamera, kViewSky, kViewCascade0, kViewCount = kViewCascade0 + kCascades };
   void bind_view(int slot);
   GLsizeiptr view_stride() const;
   // Fits the cascades to the camera and gathers their draw lists; false when no shadows are
   // drawn this frame.
   bool fit_shadows(const FrameInput& in);
-  // Places the rain occluder over the camera and gathers its draw list; false when neither
-  // rain nor wetness needs it this frame.
-  bool fit_rain_occluder(const FrameInput& in);
+  // Places the sky occluder over the camera and gathers its draw list; false when the scene
+  // has no static geometry.
+  bool fit_sky_occluder(const FrameInput& in);
 
   // The passes, in the order render() runs them.
   void shadows();
-  void rain_occluder();
+  void sky_occluder();
   void prepass(const FrameInput& in);
   void shade_opaque(const FrameInput& in);
   void shade_cutout_and_blended(const FrameInput& in);
@@ -202,14 +202,15 @@ class Renderer {
   gl::Sampler shadow_view_sampler_;
   CascadeSet cascades_;
   bool shadows_on_ = false;  // this frame
-  // The rain occluder: depth of the static geometry seen from straight above, around the camera.
-  static constexpr int kRainOccluderSize = 512;
-  gl::Texture rain_occluder_;
-  gl::Framebuffer rain_fbo_;
-  DrawList rain_list_;
-  glm::mat4 rain_view_proj_{1.0f};
-  float rain_top_ = 0, rain_range_ = 1;
-  bool rain_occluder_on_ = false;  // this frame
+  // The sky occluder: depth of the static geometry seen from straight above, around the camera
+  // (what stops rain, and the sky's light).
+  static constexpr int kSkyOccluderSize = 512;
+  gl::Texture sky_occluder_;
+  gl::Framebuffer sky_fbo_;
+  DrawList sky_list_;
+  glm::mat4 sky_view_proj_{1.0f};
+  float sky_top_ = 0, sky_range_ = 1;
+  bool sky_occluder_on_ = false;  // this frame
   uint32_t seed_ = 1;
   std::vector<PassQueries> pass_queries_;
   gl::Buffer shaded_counter_;

@@ -54,6 +54,8 @@ SceneLook scene_look(const pack::Pack& p) {
     look.day_ambient = glm::make_vec3(sky->day_ambient);
     look.night_ambient = glm::make_vec3(sky->night_ambient);
     look.moon_color = glm::make_vec3(sky->night_sun_color);
+    if (sky->day_cubemap != pack::kNone) look.day_sky = sky_light_from_cubemap(p, sky->day_cubemap);
+    if (sky->night_cubemap != pack::kNone) look.night_sky = sky_light_from_cubemap(p, sky->night_cubemap);
   }
   if (const auto* set = p.single<pack::SceneSettings>()) {
     look.fog_color = glm::make_vec3(set->fog_color);
@@ -107,8 +109,25 @@ FrameState frame_state(const SceneLook& look, const Environment& env, const View
   f.light_color = (by_sun ? sun : moon) * (1.0f - 0.6f * f.overcast);
   f.light_up = glm::dot(f.light_color, glm::vec3(1.0f)) > 0.0f;
 
-  f.ambient = glm::mix(look.day_ambient, look.night_ambient, dusk);
-  f.ambient = glm::mix(f.ambient, glm::vec3(glm::dot(f.ambient, glm::vec3(1.0f / 3.0f))), 0.5f * f.overcast);
+  // The sky's light: the day sky's, fading into the night sky's (or, without a night sky, into
+  // the day's scaled to the night ambient); rain clouds take some of its colour.
+  auto grey = [](glm::vec3 c) { return glm::vec3(glm::dot(c, glm::vec3(1.0f / 3.0f))); };
+  if (look.day_sky.valid) {
+    f.sky.valid = true;
+    const float night_scale = glm::dot(look.night_ambient, glm::vec3(1.0f)) / std::max(glm::dot(look.day_ambient, glm::vec3(1.0f)), 1e-4f);
+    for (size_t i = 0; i < 9; ++i) {
+      const glm::vec3 night = look.night_sky.valid ? look.night_sky.sh[i] : look.day_sky.sh[i] * night_scale;
+      const glm::vec3 c = glm::mix(look.day_sky.sh[i], night, dusk);
+      f.sky.sh[i] = glm::mix(c, grey(c), 0.5f * f.overcast);
+    }
+    f.ambient = f.sky.eval(glm::vec3(0, 1, 0));
+    // The ground (taken as a mid green-grey of albedo 0.18) reflects the sky and the key light.
+    const float key_on_ground = std::max(-glm::normalize(f.light_direction).y, 0.0f);
+    f.ground_bounce = 0.18f * (f.ambient + f.light_color * key_on_ground * 0.31830989f) * glm::vec3(0.85f, 1.0f, 0.75f);
+  } else {
+    f.ambient = glm::mix(look.day_ambient, look.night_ambient, dusk);
+    f.ambient = glm::mix(f.ambient, grey(f.ambient), 0.5f * f.overcast);
+  }
   f.exposure = 1.0f;
   if (s.fog) {
     f.fog_density = s.fog_density;

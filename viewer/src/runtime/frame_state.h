@@ -9,6 +9,7 @@
 
 #include "meadow/pack/reader.h"
 #include "runtime/runtime.h"
+#include "runtime/sky_light.h"
 
 namespace meadow::view {
 
@@ -27,6 +28,9 @@ struct SceneLook {
   glm::vec3 day_ambient{0.32f, 0.36f, 0.42f};
   glm::vec3 night_ambient{0.03f, 0.04f, 0.08f};
   glm::vec3 fog_color{0.7f};  // by day
+  // The light of the sky cubemaps on surfaces; when the scene has no day sky, the ambient
+  // colours above light everything instead.
+  SkyLight day_sky, night_sky;
   std::vector<PointLight> point_lights;
   uint32_t rain_drops = 6000;  // at full rain
   float rain_speed = 14.0f;    // m/s
@@ -53,7 +57,9 @@ struct FrameState {
   glm::vec3 light_color{1.0f};          // linear rgb times intensity
   bool light_up = true;                 // false when the key light is below the horizon
   float night = 0;                      // the sky's blend, 0 day .. 1 night
-  glm::vec3 ambient{0.3f};
+  glm::vec3 ambient{0.3f};  // what lights a surface facing up, from the sky (as sky.eval(up))
+  SkyLight sky;             // the sky's light by direction, when the scene has a sky
+  glm::vec3 ground_bounce{0.0f};  // light the ground reflects up, for surfaces facing down
   float exposure = 1.0f;
   glm::vec3 fog_color{0.7f};
   float fog_density = 0;  // 0: off

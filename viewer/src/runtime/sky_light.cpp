@@ -1,0 +1,96 @@
+#include "runtime/sky_light.h"
+
+#include <cmath>
+
+namespace meadow::view {
+
+namespace {
+std::array<float, 9> basis(glm::vec3 d) {
+  return {0.282095f,
+          0.488603f * d.y,
+          0.488603f * d.z,
+          0.488603f * d.x,
+          1.092548f * d.x * d.y,
+          1.092548f * d.y * d.z,
+          0.315392f * (3.0f * d.z * d.z - 1.0f),
+          1.092548f * d.x * d.z,
+          0.546274f * (d.x * d.x - d.y * d.y)};
+}
+
+float srgb_to_linear(uint8_t v) {
+  const float c = float(v) / 255.0f;
+  return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+}
+}  // namespace
+
+namespace detail {
+
+// GL's cube face orientations (the OpenGL specification's table of major axes): face order
+// +X -X +Y -Y +Z -Z, sc and tc in -1..1 across the face with t's first row first.
+glm::vec3 cube_direction(int face, float sc, float tc) {
+  glm::vec3 d;
+  switch (face) {
+    case 0: d = {1, -tc, -sc}; break;
+    case 1: d = {-1, -tc, sc}; break;
+    case 2: d = {sc, 1, tc}; break;
+    case 3: d = {sc, -1, -tc}; break;
+    case 4: d = {sc, -tc, 1}; break;
+    default: d = {-sc, -tc, -1}; break;
+  }
+  return glm::normalize(d);
+}
+
+void add_sample(SkyLight& s, glm::vec3 dir, glm::vec3 radiance, float solid_angle) {
+  const auto y = basis(dir);
+  for (int i = 0; i < 9; ++i) s.sh[size_t(i)] += radiance * (y[size_t(i)] * solid_angle);
+}
+
+void finish(SkyLight& s) {
+  // Convolution with the clamped cosine (A0 = pi, A1 = 2pi/3, A2 = pi/4), divided by pi.
+  const float band[9] = {1.0f, 2.0f / 3, 2.0f / 3, 2.0f / 3, 0.25f, 0.25f, 0.25f, 0.25f, 0.25f};
+  for (int i = 0; i < 9; ++i) s.sh[size_t(i)] *= band[i];
+  s.valid = true;
+}
+
+}  // namespace detail
+
+glm::vec3 SkyLight::eval(glm::vec3 n) const {
+  const auto y = basis(n);
+  glm::vec3 e(0.0f);
+  for (int i = 0; i < 9; ++i) e += sh[size_t(i)] * y[size_t(i)];
+  return glm::max(e, glm::vec3(0.0f));
+}
+
+SkyLight sky_light_from_cubemap(const pack::Pack& p, uint32_t texture) {
+  const auto textures = p.table<pack::Texture>();
+  if (texture >= textures.size()) return {};
+  const pack::Texture& t = textures[texture];
+  if (!(t.flags & pack::kTextureCubemap) || t.face_count != 6 || t.format != uint8_t(pack::TextureFormat::RGBA8) ||
+      t.width != t.height)
+    return {};
+  uint32_t mip = 0;
+  while (mip + 1 < t.mip_count && pack::mip_extent(t.width, mip) > 32) ++mip;
+  const uint32_t size = pack::mip_extent(t.width, mip);
+  const bool srgb = t.flags & pack::kTextureSrgb;
+  SkyLight s;
+  for (int face = 0; face < 6; ++face) {
+    const auto chunk = p.texture_mip(texture, uint32_t(face), mip);
+    if (!chunk) return {};
+    const auto px = p.stored(*chunk);
+    if (px.size() < size_t(size) * size * 4) return {};
+    for (uint32_t y = 0; y < size; ++y)
+      for (uint32_t x = 0; x < size; ++x) {
+        const uint8_t* c = &px[(size_t(y) * size + x) * 4];
+        const glm::vec3 radiance = srgb ? glm::vec3(srgb_to_linear(c[0]), srgb_to_linear(c[1]), srgb_to_linear(c[2]))
+                                        : glm::vec3(c[0], c[1], c[2]) / 255.0f;
+        const float sc = 2.0f * (float(x) + 0.5f) / float(size) - 1.0f, tc = 2.0f * (float(y) + 0.5f) / float(size) - 1.0f;
+        const float d2 = 1.0f + sc * sc + tc * tc;
+        detail::add_sample(s, detail::cube_direction(face, sc, tc), radiance,
+                           4.0f / float(size * size) / (d2 * std::sqrt(d2)));
+      }
+  }
+  detail::finish(s);
+  return s;
+}
+
+}  // namespace meadow::view
