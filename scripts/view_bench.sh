@@ -2,17 +2,20 @@
 # Viewer benchmark, on an optimized build: renders the default scene headless from each of
 # the tour's waypoints and prints, per view, the fragments shaded per pixel (the budget: under
 # 2), the fragment shader invocations per pixel as the driver counts them, and the median CPU
-# frame time. Figures, not assertions.
-#   bash scripts/view_bench.sh [--size WxH] [--frames N] [--msaa N]
+# frame time. Then the cost of the effects: frame time with sun shadows and rain on against
+# both off, runs alternating, from the same waypoints, with the GPU time of each pass.
+# Figures, not assertions.
+#   bash scripts/view_bench.sh [--size WxH] [--frames N] [--msaa N] [--rounds N]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-size=960x540 frames=8 msaa=auto
+size=960x540 frames=8 msaa=auto rounds=3
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --size) size=$2; shift 2 ;;
     --frames) frames=$2; shift 2 ;;
     --msaa) msaa=$2; shift 2 ;;
-    *) echo "usage: view_bench.sh [--size WxH] [--frames N] [--msaa N]" >&2; exit 2 ;;
+    --rounds) rounds=$2; shift 2 ;;
+    *) echo "usage: view_bench.sh [--size WxH] [--frames N] [--msaa N] [--rounds N]" >&2; exit 2 ;;
   esac
 done
 bash scripts/setup.sh >/dev/null
@@ -20,9 +23,9 @@ cmake --preset release >/dev/null
 cmake --build --preset release --target meadow-view meadow-cook assets >/dev/null
 out=build/bench/view
 mkdir -p "$out"
-/usr/bin/python3 - "$size" "$frames" "$msaa" "$out" <<'PY'
-import json, subprocess, sys
-size, frames, msaa, out = sys.argv[1:]
+/usr/bin/python3 - "$size" "$frames" "$msaa" "$out" "$rounds" <<'PY'
+import json, statistics, subprocess, sys
+size, frames, msaa, out, rounds = sys.argv[1:]
 w, h = map(int, size.split("x"))
 tour = json.load(open("assets_src/countryside/scene.json"))["tour"]["waypoints"]
 print(f"{'waypoint':>8} {'shaded/px':>9} {'invocations/px':>14} {'of which prepass':>16} {'draws':>5} {'cpu ms':>7}")
@@ -41,4 +44,29 @@ for i, wp in enumerate(tour):
     print(f"{i + 1:>8} {s:>9.2f} {inv:>14.2f} {pre:>16.2f} {j['draw_calls']['last']:>5} {cpu[-1]:>7.1f}")
 print(f"max shaded/px {max(shaded):.2f} (budget 2.00); mean cpu frame {sum(cpu) / len(cpu):.1f} ms; "
       f"{j['renderer']}, {size}, {j['samples']} sample(s)")
+
+# The effects' cost: shadows and rain (P) on, against both off (--shadow-size 0), alternating
+# runs so that both see the same machine; frames counted after the rain has set in.
+def run(cam, on):
+    stats = f"{out}/effects.json"
+    extra = ["--press", "P", "--fixed-dt", "0.05"] if on else ["--shadow-size", "0", "--fixed-dt", "0.05"]
+    subprocess.run(["build/release/bin/meadow-view", "build_assets/countryside", "--headless", "--size", size,
+                    "--frames", str(max(int(frames), 24)), "--msaa", msaa, "--camera", cam, "--stats", stats] + extra,
+                   check=True)
+    return json.load(open(stats))
+views = [0, 3, 6]
+off_ms, on_ms, passes = [], [], {}
+for r in range(int(rounds)):
+    for i in views:
+        wp = tour[i]
+        cam = ",".join(map(str, wp["position"])) + ":" + ",".join(map(str, wp["target"]))
+        off_ms.append(run(cam, False)["cpu_frame_ms"]["median"])
+        j = run(cam, True)
+        on_ms.append(j["cpu_frame_ms"]["median"])
+        for k, v in j["gpu_ms"].items():
+            passes.setdefault(k, []).append(v)
+off, on = statistics.median(off_ms), statistics.median(on_ms)
+print(f"effects: median frame {on:.1f} ms with shadows and rain, {off:.1f} ms without: {on / off:.2f}x "
+      f"(waypoints {', '.join(str(i + 1) for i in views)}, {rounds} alternating rounds)")
+print("  gpu ms per pass with both on: " + ", ".join(f"{k} {statistics.median(v):.1f}" for k, v in passes.items()))
 PY

@@ -29,7 +29,8 @@
 #define MEADOW_TEX_SKY_NIGHT 2
 #define MEADOW_TEX_SHADOW 3       // the cascades, compared (sampler2DArrayShadow)
 #define MEADOW_TEX_SHADOW_VIEW 4  // the same depths, read as values (the M view)
-#define MEADOW_TEX_SKY_OCCLUDER 5
+#define MEADOW_TEX_SKY_OCCLUDER 5  // the sky occluder, compared (sampler2DShadow)
+#define MEADOW_TEX_SKY_HEIGHTS 6   // the same depths, read as values
 
 #define MEADOW_CASCADES 3
 

@@ -12,7 +12,7 @@ MEADOW_COUNT_SHADED
 #include "lighting.glsl"
 #include "shadows.glsl"
 #include "fog.glsl"
-layout(binding = MEADOW_TEX_SKY_OCCLUDER) uniform sampler2D u_sky_occluder;
+layout(binding = MEADOW_TEX_SKY_OCCLUDER) uniform sampler2DShadow u_sky_occluder;  // compared
 layout(binding = MEADOW_TEX_SKY_DAY) uniform samplerCube u_sky_day;
 layout(binding = MEADOW_TEX_SKY_NIGHT) uniform samplerCube u_sky_night;
 
@@ -38,26 +38,22 @@ in vec3 v_normal;
 in vec2 v_uv;
 out vec4 frag;
 
-// How open to the sky this point is, 0 (under a roof) .. 1: five taps of the sky occluder (the
-// depth of the first surface seen from straight above, around the camera), here and a little
-// around, so eaves and doorways get partial sky. Beyond the occluder's square everything is open.
+// How open to the sky this point is, 0 (under a roof) .. 1: whether the first surface seen from
+// straight above (the sky occluder, around the camera) lies a metre or more over the point (a
+// roof, not the slope of the ground beside it), compared around the point so eaves and doorways
+// get partial sky. Beyond the occluder's square everything is open.
 float open_sky() {
   if (weather.z == 0.0) return 1.0;
-  const vec2 taps[5] = vec2[](vec2(0.0), vec2(0.8, 0.0), vec2(-0.8, 0.0), vec2(0.0, 0.8), vec2(0.0, -0.8));
-  float open = 0.0;
-  for (int i = 0; i < 5; ++i) {
-    vec4 q = sky_matrix * vec4(v_world + vec3(taps[i].x, 0.0, taps[i].y), 1.0);
-    vec3 c = q.xyz / q.w;
-    if (any(lessThan(c.xy, vec2(0.0))) || any(greaterThan(c.xy, vec2(1.0)))) {
-      open += 1.0;
-      continue;
-    }
-    // Covered when the first surface from above lies a metre or more over the point (a roof,
-    // not the slope of the ground beside it).
-    float top = texture(u_sky_occluder, c.xy).r;
-    open += (c.z - top) * rain_volume.y > 1.0 ? 0.0 : 1.0;
-  }
-  return open / 5.0;
+  vec4 q = sky_matrix * vec4(v_world, 1.0);
+  vec3 c = q.xyz / q.w;
+  if (any(lessThan(c.xy, vec2(0.0))) || any(greaterThan(c.xy, vec2(1.0)))) return 1.0;
+  // Four taps half a metre around the point, each a hardware 2x2 comparison.
+  vec2 d = vec2(0.5 / (2.0 * rain.z * 1.05));  // half a metre, in the map's units
+  float ref = c.z - 1.0 / rain_volume.y;
+  return 0.25 * (texture(u_sky_occluder, vec3(c.xy + vec2(d.x, d.y), ref)) +
+                 texture(u_sky_occluder, vec3(c.xy + vec2(-d.x, d.y), ref)) +
+                 texture(u_sky_occluder, vec3(c.xy + vec2(d.x, -d.y), ref)) +
+                 texture(u_sky_occluder, vec3(c.xy + vec2(-d.x, -d.y), ref)));
 }
 
 // How wet the surface is: the weather's wetness where rain reaches it, more on faces turned up.
@@ -102,6 +98,6 @@ void main() {
   }
   color += sky_reflection(n, v, shininess, spec_strength);
   color += emissive_spec.rgb;
-  color = mix(color, fog_color_towards(-v), fog_amount(dist, v_world.y));
+  if (fog.w > 0.0) color = mix(color, fog_color_towards(-v), fog_amount(dist, v_world.y));
   frag = vec4(tonemap(color * weather.y), mode == MEADOW_ALPHA_BLEND ? base.a : 1.0);
 }

@@ -7,7 +7,7 @@
 // a surface (inside the barn) there are no drops at all.
 MEADOW_FRAME_UNIFORMS
 #include "lighting.glsl"
-layout(binding = MEADOW_TEX_SKY_OCCLUDER) uniform sampler2D u_occluder;
+layout(binding = MEADOW_TEX_SKY_HEIGHTS) uniform sampler2D u_occluder;  // the same map, as depths
 
 out vec2 v_quad;      // x across -1..1, y along 0..1 (streak) or -1..1 (splash)
 out vec3 v_color;

@@ -78,23 +78,35 @@ TEST(HeadlessView, TreesAreDrawnWhereTheyStand) {
 TEST(HeadlessView, DrawCallsDoNotGrowWithTheNumberOfTrees) {
   const fs::path root = test_dir();
   fs::remove_all(root);
-  auto draws = [&](int trees) {
-    const fs::path scene = write_small_scene(root / ("src" + std::to_string(trees)), trees);
-    EXPECT_EQ(cook_dir(scene, root / ("packs" + std::to_string(trees))).status, meadow::cook::CookResult::Status::Ok);
+  auto draws = [&](int trees, const std::string& extra, const std::string& camera = " --camera 0,120,1:0,0,0") {
+    const fs::path packs = root / ("packs" + std::to_string(trees));
+    if (!fs::exists(packs)) {
+      const fs::path scene = write_small_scene(root / ("src" + std::to_string(trees)), trees);
+      EXPECT_EQ(cook_dir(scene, packs).status, meadow::cook::CookResult::Status::Ok);
+    }
     const fs::path stats = root / ("stats" + std::to_string(trees) + ".json");
-    // From high above, every tree is in view.
-    Ran r = view((root / ("packs" + std::to_string(trees))).string() + " --headless --size 160x90 --camera 0,120,1:0,0,0 --stats " +
-                 stats.string());
+    Ran r = view(packs.string() + " --headless --size 160x90" + camera + " --stats " + stats.string() + extra);
     EXPECT_EQ(r.rc, 0) << r.err;
     std::ifstream f(stats);
     auto j = nlohmann::json::parse(f);
     return std::pair{j["draw_calls"]["last"].get<int>(), j["instances_drawn"].get<int>()};
   };
-  auto [d12, i12] = draws(12);
-  auto [d60, i60] = draws(60);
+  // The camera's passes alone, from high above where every tree is in view: the same draws for
+  // 12 trees as for 60.
+  auto [d12, i12] = draws(12, " --shadow-size 0");
+  auto [d60, i60] = draws(60, " --shadow-size 0");
   EXPECT_EQ(i12, 12);
   EXPECT_EQ(i60, 60);
   EXPECT_EQ(d12, d60);
+  // With shadows (from lower down, where the shadowed ground is in view) each cascade and the
+  // sky occluder gather their own list of what falls in their box: at most the camera's groups
+  // again per view, however many trees.
+  const std::string lower = " --camera 0,30,-35:0,0,0";
+  auto [c60, ci60] = draws(60, " --shadow-size 0", lower);
+  auto [s60, si60] = draws(60, "", lower);
+  EXPECT_GT(s60, c60) << "the cascades draw";
+  EXPECT_LE(s60, c60 * 5);
+  EXPECT_EQ(si60, ci60);
 }
 
 TEST(HeadlessView, RenderModesChangeTheImageAndSolidRestoresIt) {

@@ -95,6 +95,8 @@ TEST(Keys, TogglesFollowTheOriginal) {
   EXPECT_LT(s.fog_density, d);
   for (int i = 0; i < 100; ++i) press_key(Key::Num8, s, c);
   EXPECT_EQ(s.fog_density, 0.0f);
+  for (int i = 0; i < 1000; ++i) press_key(Key::Num7, s, c);
+  EXPECT_EQ(s.fog_density, kMaxFogDensity) << "7 stops at a fog one can still see through";
   press_key(Key::L, s, c);
   EXPECT_FALSE(s.point_lights);
   press_key(Key::H, s, c);

@@ -135,10 +135,20 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
   samples_ = std::clamp(settings.samples > 0 ? settings.samples : software ? 1 : 4, 1, std::max(1, int(max_samples)));
 
   seed_ = settings.seed;
+  // Depth textures are compared when sampled; this sampler reads their depths as values (the M
+  // view, the rain's heights).
+  depth_value_sampler_ = gl::make_sampler();
+  glSamplerParameteri(depth_value_sampler_.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glSamplerParameteri(depth_value_sampler_.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glSamplerParameteri(depth_value_sampler_.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glSamplerParameteri(depth_value_sampler_.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glSamplerParameteri(depth_value_sampler_.id(), GL_TEXTURE_COMPARE_MODE, GL_NONE);
   sky_occluder_ = gl::make_texture(GL_TEXTURE_2D);
   glTextureStorage2D(sky_occluder_.id(), 1, GL_DEPTH_COMPONENT32F, kSkyOccluderSize, kSkyOccluderSize);
-  glTextureParameteri(sky_occluder_.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTextureParameteri(sky_occluder_.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTextureParameteri(sky_occluder_.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTextureParameteri(sky_occluder_.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTextureParameteri(sky_occluder_.id(), GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+  glTextureParameteri(sky_occluder_.id(), GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
   glTextureParameteri(sky_occluder_.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTextureParameteri(sky_occluder_.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   sky_fbo_ = gl::make_framebuffer();
@@ -162,10 +172,6 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
       glNamedFramebufferTextureLayer(shadow_fbos_[size_t(c)].id(), GL_DEPTH_ATTACHMENT, shadow_maps_.id(), 0, c);
       glNamedFramebufferDrawBuffer(shadow_fbos_[size_t(c)].id(), GL_NONE);
     }
-    shadow_view_sampler_ = gl::make_sampler();
-    glSamplerParameteri(shadow_view_sampler_.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glSamplerParameteri(shadow_view_sampler_.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glSamplerParameteri(shadow_view_sampler_.id(), GL_TEXTURE_COMPARE_MODE, GL_NONE);
   }
   resize(width, height);
   const std::string e = gl::error_string();
@@ -338,6 +344,7 @@ void Renderer::set_pack(const std::string& key, std::unique_ptr<LoadedPack> load
 }
 
 void Renderer::remove_pack(const std::string& key) {
+  shadow_maps_valid_ = false;  // what casts shadows changed
   packs_.erase(key);
   std::erase_if(mip_jobs_, [&](const MipJob& j) { return j.pack == key; });
 }
@@ -423,6 +430,8 @@ void Renderer::render(const FrameInput& in) {
   bind_view(kViewCamera);
   glBindTextureUnit(MEADOW_TEX_SHADOW, shadow_maps_.id());
   glBindTextureUnit(MEADOW_TEX_SKY_OCCLUDER, sky_occluder_.id());
+  glBindTextureUnit(MEADOW_TEX_SKY_HEIGHTS, sky_occluder_.id());
+  glBindSampler(MEADOW_TEX_SKY_HEIGHTS, depth_value_sampler_.id());
   glBindTextureUnit(MEADOW_TEX_SKY_DAY, sky_day_);
   glBindTextureUnit(MEADOW_TEX_SKY_NIGHT, sky_night_);
 
@@ -441,6 +450,7 @@ void Renderer::render(const FrameInput& in) {
     glBlitNamedFramebuffer(fbo_.id(), resolve_fbo_.id(), 0, 0, width_, height_, 0, 0, width_, height_,
                            GL_COLOR_BUFFER_BIT, GL_NEAREST);
   if (measure_) collect_pass_stats();
+  ++frame_;
 }
 
 void Renderer::write_frame_uniforms(const FrameInput& in) {
@@ -507,7 +517,10 @@ void Renderer::bind_view(int slot) {
 }
 
 bool Renderer::fit_shadows(const FrameInput& in) {
-  if (shadow_size_ <= 0 || !in.world.light_up) return false;
+  if (shadow_size_ <= 0 || !in.world.light_up) {
+    shadow_maps_valid_ = false;
+    return false;
+  }
   CascadeInput c;
   c.eye = in.camera_position;
   c.forward = glm::vec3(-in.view[0][2], -in.view[1][2], -in.view[2][2]);
@@ -526,8 +539,16 @@ bool Renderer::fit_shadows(const FrameInput& in) {
   c.scene_max = hi;
   // Shadows over the distance the view looks at in this scene, within its bounds.
   c.shadow_distance = std::clamp(glm::length(hi - lo) * 0.5f, 4.0f * c.near_plane + 1.0f, 150.0f);
-  cascades_ = fit_cascades(c);
+  // The nearest cascade is drawn every frame; the two far ones, whose texels are large and whose
+  // casters move little on screen, take turns. A cascade not drawn this frame keeps the matrix
+  // it was drawn with, so what it holds is sampled where it was drawn; its sphere has a margin
+  // for the frame the camera moves meanwhile.
+  c.margin = 1.08f;
+  const CascadeSet fresh = fit_cascades(c);
   for (int k = 0; k < kCascades; ++k) {
+    cascade_due_[size_t(k)] = !shadow_maps_valid_ || k == 0 || int(frame_ % 2) == k - 1;
+    if (!cascade_due_[size_t(k)]) continue;
+    cascades_.cascades[size_t(k)] = fresh.cascades[size_t(k)];
     DrawView v;
     v.view_proj = cascades_.cascades[size_t(k)].view_proj;
     v.eye = in.camera_position;  // the camera's LODs, so shadows match what is seen
@@ -536,6 +557,7 @@ bool Renderer::fit_shadows(const FrameInput& in) {
     shadow_lists_[size_t(k)].gather(packs_, v);
     glNamedBufferSubData(view_ubo_.id(), GLintptr(kViewCascade0 + k) * view_stride(), sizeof(glm::mat4), &v.view_proj);
   }
+  shadow_maps_valid_ = true;
   return true;
 }
 
@@ -592,6 +614,7 @@ void Renderer::shadows() {
   cutout.cull = CullMode::None;
   glViewport(0, 0, shadow_size_, shadow_size_);
   for (int k = 0; k < kCascades; ++k) {
+    if (!cascade_due_[size_t(k)]) continue;
     glBindFramebuffer(GL_FRAMEBUFFER, shadow_fbos_[size_t(k)].id());
     state_.apply(resolve({}));
     glClearDepth(1.0);
@@ -691,7 +714,7 @@ void Renderer::shadow_view() {
   glUseProgram(shadow_view_program_.id());
   glUniform1f(glGetUniformLocation(shadow_view_program_.id(), "u_aspect"), float(width_) / float(height_));
   glBindTextureUnit(MEADOW_TEX_SHADOW_VIEW, shadow_maps_.id());
-  glBindSampler(MEADOW_TEX_SHADOW_VIEW, shadow_view_sampler_.id());
+  glBindSampler(MEADOW_TEX_SHADOW_VIEW, depth_value_sampler_.id());
   glBindVertexArray(empty_vao_.id());
   glDrawArraysInstanced(GL_TRIANGLES, 0, 6, kCascades);
   glBindSampler(MEADOW_TEX_SHADOW_VIEW, 0);

@@ -190,18 +190,21 @@ class Renderer {
   gl::VertexArray empty_vao_, overlay_vao_;
   gl::Texture white_, black_cube_;
   GLuint sky_day_ = 0, sky_night_ = 0;  // this frame's cubemaps
+  gl::Sampler depth_value_sampler_;
   gl::StateCache state_;
   DrawList camera_list_;
   gl::Buffer view_ubo_;  // kViewCount slots of ubo_align_ bytes
   // Sun shadows: a depth texture array of one layer per cascade, compared when sampled (and
-  // read as plain values through shadow_view_sampler_ for the M view).
+  // read as plain values through depth_value_sampler_ for the M view).
   int shadow_size_ = 0;
   gl::Texture shadow_maps_;
   std::array<gl::Framebuffer, kCascades> shadow_fbos_;
   std::array<DrawList, kCascades> shadow_lists_;
-  gl::Sampler shadow_view_sampler_;
-  CascadeSet cascades_;
-  bool shadows_on_ = false;  // this frame
+  CascadeSet cascades_;  // as each cascade was last drawn
+  std::array<bool, kCascades> cascade_due_{};  // drawn this frame
+  bool shadow_maps_valid_ = false;  // every cascade holds a drawing of the current scene
+  bool shadows_on_ = false;         // this frame
+  uint64_t frame_ = 0;
   // The sky occluder: depth of the static geometry seen from straight above, around the camera
   // (what stops rain, and the sky's light).
   static constexpr int kSkyOccluderSize = 512;

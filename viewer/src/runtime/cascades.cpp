@@ -52,7 +52,7 @@ CascadeSet fit_cascades(const CascadeInput& in) {
     }
     float radius = 0;
     for (const glm::vec3& c : corners) radius = std::max(radius, glm::length(c - centre));
-    radius = std::ceil(radius * 16.0f) / 16.0f;
+    radius = std::ceil(radius * in.margin * 16.0f) / 16.0f;
     const glm::vec3 world_centre = in.eye + centre;
 
     // Light space: x, y across the light; the centre snapped to whole texels.

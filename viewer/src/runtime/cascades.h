@@ -20,6 +20,8 @@ struct CascadeInput {
   glm::vec3 light_direction{0, -1, 0};  // the way the light travels
   glm::vec3 scene_min{-1.0f}, scene_max{1.0f};  // everything that may cast a shadow
   int map_size = 1024;  // texels per side of each cascade's map
+  float margin = 1.0f;  // the bounding spheres' radius times this (room for a camera that moves
+                        // while a cascade is not redrawn)
 };
 
 struct Cascade {

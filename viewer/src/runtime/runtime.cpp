@@ -75,7 +75,7 @@ KeyResult press_key(Key key, ViewState& s, const Camera& camera) {
     case Key::Num3: s.mode = RenderMode::Solid; break;
     case Key::N: s.night = !s.night; break;
     case Key::F: s.fog = !s.fog; break;
-    case Key::Num7: s.fog_density = std::min(s.fog_density + s.fog_step, 0.5f); break;
+    case Key::Num7: s.fog_density = std::min(s.fog_density + s.fog_step, kMaxFogDensity); break;
     case Key::Num8: s.fog_density = std::max(s.fog_density - s.fog_step, 0.0f); break;
     case Key::L: s.point_lights = !s.point_lights; break;
     case Key::P: s.rain = !s.rain; break;

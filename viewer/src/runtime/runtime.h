@@ -82,6 +82,10 @@ struct ViewState {
 };
 
 
+// The densest fog 7 makes: at 0.12 per metre, a thing 10 m away is three-quarters hidden; more
+// would hide the valley from the camera.
+inline constexpr float kMaxFogDensity = 0.12f;
+
 // What a key press did, for the viewer to print or act on.
 struct KeyResult {
   bool handled = false;
