@@ -23,15 +23,16 @@ float point_attenuation(float r, float range) {
 }
 
 // What a light arriving from `l` reflects towards `v`, per unit of irradiance/pi: Lambert diffuse
-// plus an energy-normalised Blinn-Phong lobe ((n + 8) / 8 keeps a rough surface's wide lobe from
-// adding light it does not reflect), weighted by Schlick's Fresnel term so that dielectrics
-// reflect a quarter of their specular strength head-on and all of it at grazing angles.
+// plus a Blinn-Phong lobe normalised for energy ((n + 8) / 8 keeps a rough surface's wide lobe
+// from adding light it does not reflect; capped, since these materials' exponents stand for
+// bumpy leaves and plaster, not polished ones), weighted by Schlick's Fresnel term: a quarter
+// of the specular strength head-on, up to three quarters at grazing angles.
 vec3 blinn_phong(vec3 base, vec3 n, vec3 l, vec3 v, float shininess, float spec_strength) {
   float ndl = max(dot(n, l), 0.0);
   if (ndl <= 0.0) return vec3(0.0);
   vec3 h = normalize(l + v);
-  float fresnel = 0.25 + 0.75 * pow(1.0 - max(dot(v, h), 0.0), 5.0);
-  float lobe = (shininess + 8.0) / 8.0 * pow(max(dot(n, h), 0.0), shininess);
+  float fresnel = 0.25 + 0.5 * pow(1.0 - max(dot(v, h), 0.0), 5.0);
+  float lobe = min((shininess + 8.0) / 8.0, 4.0) * pow(max(dot(n, h), 0.0), shininess);
   return ndl * (base + vec3(spec_strength * fresnel * lobe));
 }
 

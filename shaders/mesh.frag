@@ -74,6 +74,9 @@ void main() {
   vec3 v = to_eye / max(dist, 1e-4);
   float shininess = max(params.x, 1.0);
   float spec_strength = emissive_spec.w;
+  // A cutout card's flat normal stands for many leaves facing every way: a narrow lobe would
+  // light whole cards at once. They get a broad sheen instead.
+  if (mode == MEADOW_ALPHA_CUTOUT) shininess = min(shininess, 12.0);
 
   // Wet: darker (water fills the surface's pores) and glossier (a film of water on top).
   float open = open_sky();

@@ -23,7 +23,8 @@ void main() {
   vec3 night_col = counts.z != 0 ? texture(u_night, dir).rgb
                                  : mix(vec3(0.02, 0.025, 0.05), vec3(0.004, 0.006, 0.02), max(up, 0.0));
   if (up < 0.0 && counts.y == 0) day_col = mix(day_col, vec3(0.35, 0.38, 0.36), min(-up * 4.0, 1.0));
-  vec3 color = mix(day_col, night_col, night);
+  // The night sky's stars come out late in the change, once the day sky has dimmed.
+  vec3 color = mix(day_col, night_col, night * night);
   if (sun_dir.w > 0.0 && counts.y == 0) {
     float c = dot(dir, normalize(-sun_dir.xyz));
     color += sun_color.rgb * 0.25 * smoothstep(0.9993, 0.9998, c);

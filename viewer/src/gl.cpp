@@ -59,6 +59,19 @@ Sampler make_sampler() {
   return Sampler(id);
 }
 
+Texture make_compared_depth_texture(int size, int layers) {
+  Texture t = make_texture(layers > 0 ? GL_TEXTURE_2D_ARRAY : GL_TEXTURE_2D);
+  if (layers > 0) glTextureStorage3D(t.id(), 1, GL_DEPTH_COMPONENT32F, size, size, layers);
+  else glTextureStorage2D(t.id(), 1, GL_DEPTH_COMPONENT32F, size, size);
+  glTextureParameteri(t.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTextureParameteri(t.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTextureParameteri(t.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTextureParameteri(t.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glTextureParameteri(t.id(), GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+  glTextureParameteri(t.id(), GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+  return t;
+}
+
 void ensure_stream_buffer(Buffer& buf, GLsizeiptr& capacity, GLsizeiptr need) {
   if (need <= capacity && buf) return;
   capacity = std::max<GLsizeiptr>({need, capacity * 2, 256});

@@ -63,6 +63,10 @@ Framebuffer make_framebuffer();
 Renderbuffer make_renderbuffer();
 Query make_query(GLenum target);
 Sampler make_sampler();
+// A 32-bit float depth texture (2D, or a 2D array of `layers`) that shaders sample compared
+// (sampler2DShadow, sampler2DArrayShadow: LEQUAL, bilinear, so one tap filters 2x2 texels),
+// clamped at its edges: a shadow map or the like.
+Texture make_compared_depth_texture(int size, int layers);
 // A buffer of at least `need` bytes for data rewritten every frame: `buf` is replaced (its
 // contents lost) when it is smaller, growing by doubling so that reallocations stay rare.
 void ensure_stream_buffer(Buffer& buf, GLsizeiptr& capacity, GLsizeiptr need);

@@ -143,14 +143,7 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
   glSamplerParameteri(depth_value_sampler_.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glSamplerParameteri(depth_value_sampler_.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   glSamplerParameteri(depth_value_sampler_.id(), GL_TEXTURE_COMPARE_MODE, GL_NONE);
-  sky_occluder_ = gl::make_texture(GL_TEXTURE_2D);
-  glTextureStorage2D(sky_occluder_.id(), 1, GL_DEPTH_COMPONENT32F, kSkyOccluderSize, kSkyOccluderSize);
-  glTextureParameteri(sky_occluder_.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  glTextureParameteri(sky_occluder_.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glTextureParameteri(sky_occluder_.id(), GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
-  glTextureParameteri(sky_occluder_.id(), GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
-  glTextureParameteri(sky_occluder_.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTextureParameteri(sky_occluder_.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  sky_occluder_ = gl::make_compared_depth_texture(kSkyOccluderSize, 0);
   sky_fbo_ = gl::make_framebuffer();
   glNamedFramebufferTexture(sky_fbo_.id(), GL_DEPTH_ATTACHMENT, sky_occluder_.id(), 0);
   glNamedFramebufferDrawBuffer(sky_fbo_.id(), GL_NONE);
@@ -159,14 +152,7 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
   glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_texture);
   shadow_size_ = std::min(settings.shadow_size >= 0 ? settings.shadow_size : software ? 1024 : 2048, int(max_texture));
   if (shadow_size_ > 0) {
-    shadow_maps_ = gl::make_texture(GL_TEXTURE_2D_ARRAY);
-    glTextureStorage3D(shadow_maps_.id(), 1, GL_DEPTH_COMPONENT32F, shadow_size_, shadow_size_, kCascades);
-    glTextureParameteri(shadow_maps_.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    glTextureParameteri(shadow_maps_.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    glTextureParameteri(shadow_maps_.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTextureParameteri(shadow_maps_.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    glTextureParameteri(shadow_maps_.id(), GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
-    glTextureParameteri(shadow_maps_.id(), GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+    shadow_maps_ = gl::make_compared_depth_texture(shadow_size_, kCascades);
     for (int c = 0; c < kCascades; ++c) {
       shadow_fbos_[size_t(c)] = gl::make_framebuffer();
       glNamedFramebufferTextureLayer(shadow_fbos_[size_t(c)].id(), GL_DEPTH_ATTACHMENT, shadow_maps_.id(), 0, c);
