@@ -3,14 +3,17 @@
 // towards the sun (in-scattering). The sky uses the same functions, so at the horizon it
 // matches the fogged terrain and no hard line shows where the terrain ends.
 
-// The mean of the height falloff along a ray from height y0 to y1 (relative to the fog's base).
+// The mean of the height falloff along a ray from height y0 to y1: 1 below the fog's base,
+// exp(-k h) at h above it, integrated over the part of the ray on each side.
 float fog_height_mean(float y0, float y1) {
   float k = fog_params.x;
   if (k <= 0.0) return 1.0;
-  float a = max(y0 - fog_params.y, 0.0), b = max(y1 - fog_params.y, 0.0);
-  float d = b - a;
-  if (abs(d) < 1e-3) return exp(-k * a);
-  return (exp(-k * a) - exp(-k * b)) / (k * d);
+  float lo = min(y0, y1) - fog_params.y, hi = max(y0, y1) - fog_params.y;
+  float span = hi - lo;
+  if (span < 1e-3) return exp(-k * max(lo, 0.0));
+  float below = clamp(-lo, 0.0, span);  // the length under the base, at full density
+  float a = max(lo, 0.0), b = max(hi, 0.0);
+  return (below + (exp(-k * a) - exp(-k * b)) / k) / span;
 }
 
 // How much fog lies over a ray of `dist` metres from the camera to a point at height `y`: 0..1.

@@ -54,10 +54,11 @@
 //   point_pos[i]   xyz; w range.   point_color[i]: rgb times intensity
 //   counts         x point lights on, y sky has a day cubemap, z has a night cubemap,
 //                  w 1 when the lighting and sky shaders count the fragments they shade
-//   wind           xy direction over the ground (unit), z strength (0 calm), w gustiness
+//   wind           xy direction over the ground (unit), z strength (0 calm), w unused
 //   camera_forward xyz the camera's view direction; w 1 when sun shadows are drawn
 //   shadow_matrix  world to each cascade's shadow map: xy texture coordinates, z depth (0..1)
-//   shadow_splits  xyz view depth where each cascade ends; w width of the blend band (m)
+//   shadow_splits  xyz view depth where each cascade ends; w the blend band, as a fraction of
+//                  the cascade's far end
 //   shadow_texel   xyz world size of a texel of each cascade; w 1 / map size
 //   fog_params     x height falloff (1/m; 0 none), y height of the fog's base, z in-scattering
 //                  towards the sun, w distance the sky's fog is reckoned over (m)
@@ -65,7 +66,8 @@
 //                  angle per pixel (radians), for things drawn about a pixel wide
 //   sky_matrix     world to the sky occluder's map (a depth map of roofs and ground from above)
 //   rain           x drops drawn, y fall speed (m/s), z radius around the camera (m), w seed
-//   sky            x overcast 0..1 (rain greys the sky), yzw unused
+//   sky            x overcast 0..1 (rain greys the sky), y half the side of the sky occluder's
+//                  square (m), zw unused
 //   sky_sh[9]      the sky's light on a surface by its normal: spherical-harmonic coefficients
 //                  of irradiance / pi (runtime/sky_light.h), rgb
 //   ground         rgb light the ground reflects up; w 1 when sky_sh holds the sky's light

@@ -48,7 +48,7 @@ float open_sky() {
   vec3 c = q.xyz / q.w;
   if (any(lessThan(c.xy, vec2(0.0))) || any(greaterThan(c.xy, vec2(1.0)))) return 1.0;
   // Four taps half a metre around the point, each a hardware 2x2 comparison.
-  vec2 d = vec2(0.5 / (2.0 * rain.z * 1.05));  // half a metre, in the map's units
+  vec2 d = vec2(0.5 / (2.0 * sky.y));  // half a metre, in the map's units
   float ref = c.z - 1.0 / rain_volume.y;
   return 0.25 * (texture(u_sky_occluder, vec3(c.xy + vec2(d.x, d.y), ref)) +
                  texture(u_sky_occluder, vec3(c.xy + vec2(-d.x, d.y), ref)) +

@@ -45,5 +45,5 @@ void main() {
   }
   // The cube faces hold the sky's light (rendered with Blender's Standard view: radiance, clipped
   // at 1), so it takes the same tone curve as everything else, as in Blender's Filmic view.
-  frag = vec4(tonemap(color), 1.0);
+  frag = vec4(tonemap(color * weather.y), 1.0);
 }

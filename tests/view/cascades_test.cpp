@@ -84,3 +84,20 @@ TEST(Cascades, AMoveOfLessThanATexelLeavesTheTexelGridWhereItWas) {
     }
   }
 }
+
+TEST(Cascades, AKeptCascadeServesASmallMoveButNotAJumpOrATurnedSun) {
+  CascadeInput a = valley_camera();
+  a.margin = 1.08f;
+  const CascadeSet kept = fit_cascades(a);
+  CascadeInput step = a;
+  step.eye += glm::vec3(0.05f, 0, 0.05f);
+  CascadeInput jump = a;
+  jump.eye += glm::vec3(30, 0, 0);
+  CascadeInput turned = a;
+  turned.light_direction = glm::normalize(glm::vec3(-0.45f, -0.8f, -0.35f));
+  for (int i = 0; i < kCascades; ++i) {
+    EXPECT_TRUE(cascade_covers(kept.cascades[size_t(i)], fit_cascades(step).cascades[size_t(i)])) << i;
+    EXPECT_FALSE(cascade_covers(kept.cascades[size_t(i)], fit_cascades(jump).cascades[size_t(i)])) << i;
+    EXPECT_FALSE(cascade_covers(kept.cascades[size_t(i)], fit_cascades(turned).cascades[size_t(i)])) << i;
+  }
+}

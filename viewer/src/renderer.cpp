@@ -330,7 +330,7 @@ void Renderer::set_pack(const std::string& key, std::unique_ptr<LoadedPack> load
 }
 
 void Renderer::remove_pack(const std::string& key) {
-  shadow_maps_valid_ = false;  // what casts shadows changed
+  shadow_maps_valid_ = sky_occluder_valid_ = false;  // what casts shadows and covers changed
   packs_.erase(key);
   std::erase_if(mip_jobs_, [&](const MipJob& j) { return j.pack == key; });
 }
@@ -380,7 +380,7 @@ bool Renderer::uploads_pending() const { return !mip_jobs_.empty(); }
 
 void Renderer::render(const FrameInput& in) {
   stats_ = FrameStats{};
-  for (PassQueries& q : pass_queries_) q.ran = false;
+  ran_order_.clear();
 
   DrawView view;
   view.view_proj = in.proj * in.view;
@@ -399,7 +399,7 @@ void Renderer::render(const FrameInput& in) {
   glNamedBufferSubData(view_ubo_.id(), GLintptr(kViewCamera) * view_stride(), sizeof(glm::mat4), &camera_view_proj);
 
   if (shadows_on_) pass("shadow", false, [&] { shadows(); });
-  if (sky_occluder_on_) pass("sky_occluder", false, [&] { sky_occluder(); });
+  if (sky_occluder_on_ && sky_occluder_redraw_) pass("sky_occluder", false, [&] { sky_occluder(); });
 
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
   glViewport(0, 0, width_, height_);
@@ -472,7 +472,7 @@ void Renderer::write_frame_uniforms(const FrameInput& in) {
   u.weather = glm::vec4(w.wetness, w.exposure, sky_occluder_on_ ? 1.0f : 0.0f, in.pixel_angle);
   u.sky_matrix = to_texture * sky_view_proj_;
   u.rain = glm::vec4(float(w.rain_drops), w.rain_speed, w.rain_radius, float(seed_ % 65536u));
-  u.sky = glm::vec4(w.overcast, 0, 0, 0);
+  u.sky = glm::vec4(w.overcast, sky_half_, 0, 0);
   for (size_t i = 0; i < 9; ++i) u.sky_sh[i] = glm::vec4(w.sky.sh[i], 0);
   u.ground = glm::vec4(w.ground_bounce, w.sky.valid ? 1.0f : 0.0f);
   u.rain_volume = glm::vec4(sky_top_, sky_range_, std::clamp(w.rain_radius, 12.0f, 30.0f), 1.0f / 30.0f);
@@ -528,11 +528,14 @@ bool Renderer::fit_shadows(const FrameInput& in) {
   // The nearest cascade is drawn every frame; the two far ones, whose texels are large and whose
   // casters move little on screen, take turns. A cascade not drawn this frame keeps the matrix
   // it was drawn with, so what it holds is sampled where it was drawn; its sphere has a margin
-  // for the frame the camera moves meanwhile.
+  // for the frame the camera moves meanwhile, and it is drawn anyway when the view left it or
+  // the light turned (a jump, a flick, 5 or 6, the moon taking over).
   c.margin = 1.08f;
   const CascadeSet fresh = fit_cascades(c);
   for (int k = 0; k < kCascades; ++k) {
-    cascade_due_[size_t(k)] = !shadow_maps_valid_ || k == 0 || int(frame_ % 2) == k - 1;
+    const Cascade& kept = cascades_.cascades[size_t(k)];
+    cascade_due_[size_t(k)] = !shadow_maps_valid_ || k == 0 || int(frame_ % 2) == k - 1 ||
+                              !cascade_covers(kept, fresh.cascades[size_t(k)]);
     if (!cascade_due_[size_t(k)]) continue;
     cascades_.cascades[size_t(k)] = fresh.cascades[size_t(k)];
     DrawView v;
@@ -560,6 +563,12 @@ bool Renderer::fit_sky_occluder(const FrameInput& in) {
   const float half = in.world.rain_radius * 1.05f;
   const float texel = 2.0f * half / float(kSkyOccluderSize);
   const glm::vec2 c = glm::floor(glm::vec2(in.camera_position.x, in.camera_position.z) / texel) * texel;
+  // Static geometry does not move: the map is redrawn only when it moved or the packs changed.
+  sky_occluder_redraw_ = !sky_occluder_valid_ || c != sky_centre_ || half != sky_half_;
+  sky_half_ = half;
+  if (!sky_occluder_redraw_) return true;
+  sky_centre_ = c;
+  sky_occluder_valid_ = true;
   sky_top_ = hi.y + 1.0f;
   sky_range_ = hi.y - lo.y + 2.0f;
   // From above, looking down: view x is world x, view y is world -z.
@@ -592,8 +601,9 @@ void Renderer::sky_occluder() {
 
 // Each cascade's depth from the light: opaque casters, then cutout ones through the alpha test
 // (leaves cast leaf-shaped shadows, cards from both sides), both through mesh.vert, so wind moves
-// shadows with the trees. Casters in front of a cascade's near plane are clamped onto it rather
-// than lost; a slope-scaled offset keeps surfaces from shadowing themselves.
+// shadows with the trees. Each cascade's depth range reaches back to the scene's farthest caster
+// towards the light (depth clamp is a guard, not a need); a slope-scaled offset keeps surfaces
+// from shadowing themselves.
 void Renderer::shadows() {
   const PipelineDesc opaque{.depth_clamp = Switch::On, .slope_bias = 2.0f, .constant_bias = 2.0f};
   PipelineDesc cutout = opaque;
@@ -725,7 +735,7 @@ void Renderer::pass(const char* name, bool picture, Body&& body) {
     it = pass_queries_.end() - 1;
   }
   it->picture = picture;
-  it->ran = true;
+  ran_order_.push_back(size_t(it - pass_queries_.begin()));
   const auto start = std::chrono::steady_clock::now();
   glBeginQuery(GL_TIME_ELAPSED, it->timer.id());
   if (have_pipeline_stats_) glBeginQuery(GL_FRAGMENT_SHADER_INVOCATIONS_ARB, it->fragments.id());
@@ -736,8 +746,8 @@ void Renderer::pass(const char* name, bool picture, Body&& body) {
 }
 
 void Renderer::collect_pass_stats() {
-  for (const PassQueries& q : pass_queries_) {
-    if (!q.ran) continue;
+  for (size_t index : ran_order_) {
+    const PassQueries& q = pass_queries_[index];
     PassStats s;
     s.name = q.name;
     s.cpu_ms = q.cpu_ms;

@@ -131,7 +131,6 @@ class Renderer {
     bool picture = true;  // its fragments count in the frame's figures (not the overlay's)
     gl::Query timer, fragments;
     double cpu_ms = 0;
-    bool ran = false;
   };
   struct MipJob {
     std::string pack;
@@ -212,10 +211,14 @@ class Renderer {
   gl::Framebuffer sky_fbo_;
   DrawList sky_list_;
   glm::mat4 sky_view_proj_{1.0f};
-  float sky_top_ = 0, sky_range_ = 1;
-  bool sky_occluder_on_ = false;  // this frame
+  float sky_top_ = 0, sky_range_ = 1, sky_half_ = 1;
+  bool sky_occluder_on_ = false;      // this frame
+  bool sky_occluder_redraw_ = false;  // this frame: it moved, or the static geometry changed
+  bool sky_occluder_valid_ = false;   // holds the static geometry as it is
+  glm::vec2 sky_centre_{0.0f};
   uint32_t seed_ = 1;
   std::vector<PassQueries> pass_queries_;
+  std::vector<size_t> ran_order_;  // this frame's passes, as indices into pass_queries_
   gl::Buffer shaded_counter_;
   bool measure_ = false;
   bool have_pipeline_stats_ = false;

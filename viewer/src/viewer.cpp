@@ -166,6 +166,7 @@ class ScenePacks {
 // Figures of the counted frames, for --stats and the overlay.
 struct StatsLog {
   std::vector<double> cpu_ms;
+  std::vector<std::string> pass_names;  // every pass that ran in a counted frame, first seen first
   std::map<std::string, std::vector<double>> pass_gpu_ms, pass_cpu_ms;
   uint64_t max_draws = 0, max_tris = 0, max_frags = 0, max_shaded = 0;
   FrameStats last;
@@ -175,6 +176,7 @@ struct StatsLog {
     last = s;
     cpu_ms.push_back(frame_cpu_ms);
     for (const PassStats& p : s.passes) {
+      if (!pass_gpu_ms.count(p.name)) pass_names.push_back(p.name);
       pass_gpu_ms[p.name].push_back(p.gpu_ms);
       pass_cpu_ms[p.name].push_back(p.cpu_ms);
     }
@@ -197,9 +199,9 @@ struct StatsLog {
     j["cpu_frame_ms"] = {{"median", percentile(cpu_ms, 0.5)}, {"p95", percentile(cpu_ms, 0.95)}};
     // Per pass, medians over the frames it ran in: GPU time, and the CPU time spent issuing it.
     nlohmann::ordered_json gpu = nlohmann::ordered_json::object(), cpu = nlohmann::ordered_json::object();
-    for (const PassStats& p : last.passes) {
-      gpu[p.name] = percentile(pass_gpu_ms.at(p.name), 0.5);
-      cpu[p.name] = percentile(pass_cpu_ms.at(p.name), 0.5);
+    for (const std::string& name : pass_names) {
+      gpu[name] = percentile(pass_gpu_ms.at(name), 0.5);
+      cpu[name] = percentile(pass_cpu_ms.at(name), 0.5);
     }
     j["gpu_ms"] = gpu;
     j["pass_cpu_ms"] = cpu;

@@ -18,6 +18,11 @@ std::array<float, kCascades> cascade_splits(float n, float f, float lambda) {
   return s;
 }
 
+bool cascade_covers(const Cascade& kept, const Cascade& fresh) {
+  return glm::dot(kept.light_direction, fresh.light_direction) > 0.99999f &&
+         glm::length(fresh.centre - kept.centre) + fresh.slice_radius <= kept.radius;
+}
+
 CascadeSet fit_cascades(const CascadeInput& in) {
   CascadeSet out;
   const glm::vec3 fwd = glm::normalize(in.forward);
@@ -52,6 +57,7 @@ CascadeSet fit_cascades(const CascadeInput& in) {
     }
     float radius = 0;
     for (const glm::vec3& c : corners) radius = std::max(radius, glm::length(c - centre));
+    const float slice_radius = radius;
     radius = std::ceil(radius * in.margin * 16.0f) / 16.0f;
     const glm::vec3 world_centre = in.eye + centre;
 
@@ -69,6 +75,9 @@ CascadeSet fit_cascades(const CascadeInput& in) {
     k.split_far = slice_far;
     k.texel_world = texel;
     k.radius = radius;
+    k.slice_radius = slice_radius;
+    k.centre = world_centre;
+    k.light_direction = L;
     slice_near = slice_far;
   }
   return out;

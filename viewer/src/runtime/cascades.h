@@ -28,8 +28,15 @@ struct Cascade {
   glm::mat4 view_proj{1.0f};  // world to the cascade's clip space (depth 0..1 after the bias below)
   float split_far = 0;        // view depth where the cascade ends
   float texel_world = 0;      // world size of one texel
-  float radius = 0;           // of the slice's bounding sphere
+  float radius = 0;           // of the slice's bounding sphere, margin included
+  float slice_radius = 0;     // of the slice's bounding sphere alone
+  glm::vec3 centre{0.0f};     // of the sphere, in the world
+  glm::vec3 light_direction{0.0f, -1.0f, 0.0f};
 };
+
+// Whether `kept`, drawn earlier, still serves where `fresh` is needed: same light, and the
+// slice `fresh` bounds inside `kept`'s sphere.
+bool cascade_covers(const Cascade& kept, const Cascade& fresh);
 
 struct CascadeSet {
   std::array<Cascade, kCascades> cascades;
