@@ -395,8 +395,7 @@ void Renderer::render(const FrameInput& in) {
   shadows_on_ = fit_shadows(in);
   sky_occluder_on_ = fit_sky_occluder(in);
   write_frame_uniforms(in);
-  const glm::mat4 camera_view_proj = in.proj * in.view;
-  glNamedBufferSubData(view_ubo_.id(), GLintptr(kViewCamera) * view_stride(), sizeof(glm::mat4), &camera_view_proj);
+  glNamedBufferSubData(view_ubo_.id(), GLintptr(kViewCamera) * view_stride(), sizeof(glm::mat4), &view.view_proj);
 
   if (shadows_on_) pass("shadow", false, [&] { shadows(); });
   if (sky_occluder_on_ && sky_occluder_redraw_) pass("sky_occluder", false, [&] { sky_occluder(); });
@@ -424,9 +423,9 @@ void Renderer::render(const FrameInput& in) {
   // Solid mode first decides what is visible (prepass), then shades exactly that with depth
   // test EQUAL; wireframe and points show every primitive and skip the prepass. The sky comes
   // after the geometry, so it is shaded only where nothing covers it.
-  if (in.mode == RenderMode::Solid) pass("prepass", true, [&] { prepass(in); });
+  if (in.mode == RenderMode::Solid) pass("prepass", true, [&] { prepass(); });
   pass("opaque", true, [&] { shade_opaque(in); });
-  if (in.mode == RenderMode::Solid) pass("cutout", true, [&] { shade_cutout_and_blended(in); });
+  if (in.mode == RenderMode::Solid) pass("cutout", true, [&] { shade_cutout_and_blended(); });
   pass("sky", true, [&] { sky(); });
   if (in.world.rain_drops > 0 && in.mode == RenderMode::Solid) pass("rain", false, [&] { rain(in); });
   if (in.shadow_view && shadow_size_ > 0) pass("shadow_view", false, [&] { shadow_view(); });
@@ -626,7 +625,7 @@ void Renderer::shadows() {
 // multisampling the alpha test becomes alpha to coverage: each sample of a card's edge is
 // covered or not by its alpha, which smooths the cut. Coverage is decided here, so the shading
 // pass's EQUAL test applies it sample by sample.
-void Renderer::prepass(const FrameInput&) {
+void Renderer::prepass() {
   const PipelineDesc depth_only{.color_write = Switch::Off};
   draw_groups(camera_list_, pack::AlphaMode::Opaque, depth_opaque_program_.id(), depth_only);
   if (samples_ > 1) {
@@ -652,7 +651,7 @@ void Renderer::shade_opaque(const FrameInput& in) {
 }
 
 // Cutout shading, as opaque; then blended geometry, tested against everything, writing no depth.
-void Renderer::shade_cutout_and_blended(const FrameInput&) {
+void Renderer::shade_cutout_and_blended() {
   draw_groups(camera_list_, pack::AlphaMode::Cutout, mesh_program_.id(),
               {.depth_compare = DepthCompare::Equal, .depth_write = Switch::Off});
   draw_groups(camera_list_, pack::AlphaMode::Blend, mesh_program_.id(),

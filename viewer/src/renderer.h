@@ -158,9 +158,9 @@ class Renderer {
   // The passes, in the order render() runs them.
   void shadows();
   void sky_occluder();
-  void prepass(const FrameInput& in);
+  void prepass();
   void shade_opaque(const FrameInput& in);
-  void shade_cutout_and_blended(const FrameInput& in);
+  void shade_cutout_and_blended();
   void sky();
   void rain(const FrameInput& in);
   void shadow_view();
