@@ -14,6 +14,13 @@ vec3 tonemap(vec3 x) {
   return mix(display / 12.92, pow((display + 0.055) / 1.055, vec3(2.4)), step(vec3(0.04045), display));
 }
 
+// The light that tonemap() turns into `shown` (linear, as the framebuffer takes it): for colours
+// chosen as they should look on screen (the fallback sky gradient), so that they look so.
+vec3 untonemap(vec3 shown) {
+  vec3 display = mix(shown * 12.92, 1.055 * pow(shown, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), shown));
+  return 0.18 * exp2(atanh(clamp(2.0 * display - 1.0, -0.999, 0.999)) / 0.28);
+}
+
 // A point light's falloff at distance r: inverse-square, windowed so it reaches exactly zero at
 // the light's range.
 float point_attenuation(float r, float range) {

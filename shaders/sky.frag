@@ -23,6 +23,9 @@ void main() {
   vec3 night_col = counts.z != 0 ? texture(u_night, dir).rgb
                                  : mix(vec3(0.02, 0.025, 0.05), vec3(0.004, 0.006, 0.02), max(up, 0.0));
   if (up < 0.0 && counts.y == 0) day_col = mix(day_col, vec3(0.35, 0.38, 0.36), min(-up * 4.0, 1.0));
+  // The gradients are colours as they should look: the light that shows them so.
+  if (counts.y == 0) day_col = untonemap(day_col);
+  if (counts.z == 0) night_col = untonemap(night_col);
   // The night sky's stars come out late in the change, once the day sky has dimmed.
   vec3 color = mix(day_col, night_col, night * night);
   if (sun_dir.w > 0.0 && counts.y == 0) {
