@@ -8,6 +8,7 @@
 #include <thread>
 
 #include <set>
+#include <tuple>
 #include <sstream>
 
 #include "headless_util.h"
@@ -91,22 +92,35 @@ TEST(HeadlessView, DrawCallsDoNotGrowWithTheNumberOfTrees) {
     auto j = nlohmann::json::parse(f);
     return std::pair{j["draw_calls"]["last"].get<int>(), j["instances_drawn"].get<int>()};
   };
+  // The last frame's draws of the passes that draw the camera's picture, and of the shadow pass.
+  auto pass_draws = [&](int trees, const std::string& extra, const std::string& camera) {
+    const auto [all, instances] = draws(trees, extra, camera);
+    std::ifstream f(root / ("stats" + std::to_string(trees) + ".json"));
+    auto j = nlohmann::json::parse(f);
+    int picture = 0;
+    for (const char* pass : {"prepass", "opaque", "cutout", "sky"}) picture += j["pass_draw_calls"].value(pass, 0);
+    EXPECT_LE(picture, all);
+    return std::tuple{picture, j["pass_draw_calls"].value("shadow", 0), instances};
+  };
   // The camera's passes alone, from high above where every tree is in view: the same draws for
-  // 12 trees as for 60.
-  auto [d12, i12] = draws(12, " --shadow-size 0");
-  auto [d60, i60] = draws(60, " --shadow-size 0");
+  // 12 trees as for 60. (The sky occluder redraws in whichever frame the static pack arrives,
+  // so the frame's total is not compared.)
+  const std::string above = " --camera 0,120,1:0,0,0";
+  auto [d12, s12, i12] = pass_draws(12, " --shadow-size 0", above);
+  auto [d60, s60_none, i60] = pass_draws(60, " --shadow-size 0", above);
   EXPECT_EQ(i12, 12);
   EXPECT_EQ(i60, 60);
   EXPECT_EQ(d12, d60);
-  // With shadows (from lower down, where the shadowed ground is in view) each cascade and the
-  // sky occluder gather their own list of what falls in their box: at most the camera's groups
-  // again per view, however many trees.
+  EXPECT_EQ(s60_none, 0) << "no shadow pass without shadows";
+  // With shadows (from lower down, where the shadowed ground is in view) each cascade gathers
+  // its own list of what falls in its box: at most the camera's groups again per cascade,
+  // however many trees.
   const std::string lower = " --camera 0,30,-35:0,0,0";
-  auto [c60, ci60] = draws(60, " --shadow-size 0", lower);
-  auto [s60, si60] = draws(60, "", lower);
-  EXPECT_GT(s60, c60) << "the cascades draw";
-  EXPECT_LE(s60, c60 * 5);
-  EXPECT_EQ(si60, ci60);
+  auto [c12, sh12, ci12] = pass_draws(12, "", lower);
+  auto [c60, sh60, ci60] = pass_draws(60, "", lower);
+  EXPECT_GT(sh60, 0) << "the cascades draw";
+  EXPECT_LE(sh60, c60 * 3);
+  EXPECT_EQ(c12, c60);
 }
 
 TEST(HeadlessView, RenderModesChangeTheImageAndSolidRestoresIt) {

@@ -330,7 +330,11 @@ void Renderer::set_pack(const std::string& key, std::unique_ptr<LoadedPack> load
 }
 
 void Renderer::remove_pack(const std::string& key) {
-  shadow_maps_valid_ = sky_occluder_valid_ = false;  // what casts shadows and covers changed
+  // What casts shadows changed, and what covers the ground if the pack is static.
+  shadow_maps_valid_ = false;
+  if (auto it = packs_.find(key); it != packs_.end() && (it->second.kind == pack::PackKind::Static ||
+                                                         it->second.kind == pack::PackKind::Model))
+    sky_occluder_valid_ = false;
   packs_.erase(key);
   std::erase_if(mip_jobs_, [&](const MipJob& j) { return j.pack == key; });
 }
@@ -736,12 +740,14 @@ void Renderer::pass(const char* name, bool picture, Body&& body) {
   it->picture = picture;
   ran_order_.push_back(size_t(it - pass_queries_.begin()));
   const auto start = std::chrono::steady_clock::now();
+  const uint64_t draws_before = stats_.draw_calls;
   glBeginQuery(GL_TIME_ELAPSED, it->timer.id());
   if (have_pipeline_stats_) glBeginQuery(GL_FRAGMENT_SHADER_INVOCATIONS_ARB, it->fragments.id());
   body();
   glEndQuery(GL_TIME_ELAPSED);
   if (have_pipeline_stats_) glEndQuery(GL_FRAGMENT_SHADER_INVOCATIONS_ARB);
   it->cpu_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  it->draw_calls = stats_.draw_calls - draws_before;
 }
 
 void Renderer::collect_pass_stats() {
@@ -750,6 +756,7 @@ void Renderer::collect_pass_stats() {
     PassStats s;
     s.name = q.name;
     s.cpu_ms = q.cpu_ms;
+    s.draw_calls = q.draw_calls;
     GLuint64 ns = 0;
     glGetQueryObjectui64v(q.timer.id(), GL_QUERY_RESULT, &ns);
     s.gpu_ms = double(ns) / 1e6;

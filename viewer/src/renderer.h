@@ -65,6 +65,7 @@ struct PassStats {
   std::string name;
   double gpu_ms = 0, cpu_ms = 0;
   uint64_t fs_invocations = 0;  // pipeline statistic; 0 if unknown
+  uint64_t draw_calls = 0;
 };
 
 struct FrameStats {
@@ -131,6 +132,7 @@ class Renderer {
     bool picture = true;  // its fragments count in the frame's figures (not the overlay's)
     gl::Query timer, fragments;
     double cpu_ms = 0;
+    uint64_t draw_calls = 0;
   };
   struct MipJob {
     std::string pack;

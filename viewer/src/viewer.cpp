@@ -206,6 +206,9 @@ struct StatsLog {
     j["gpu_ms"] = gpu;
     j["pass_cpu_ms"] = cpu;
     j["draw_calls"] = {{"last", last.draw_calls}, {"max", max_draws}};
+    nlohmann::ordered_json per_pass = nlohmann::ordered_json::object();
+    for (const PassStats& p : last.passes) per_pass[p.name] = p.draw_calls;
+    j["pass_draw_calls"] = per_pass;  // the last frame's, by pass
     j["triangles"] = {{"last", last.triangles}, {"max", max_tris}};
     j["instances_drawn"] = last.instances;
     j["culled"] = last.culled;
