@@ -375,6 +375,8 @@ uint64_t Renderer::upload(uint64_t budget) {
     ++done;
   }
   mip_jobs_.erase(mip_jobs_.begin(), mip_jobs_.begin() + long(done));
+  // Cutout casters test their texture's alpha: maps drawn before a finer mip arrived are stale.
+  if (done > 0) shadow_maps_valid_ = sky_occluder_valid_ = false;
   return spent;
 }
 
