@@ -15,22 +15,17 @@ void row_major_3x4(const glm::mat4& m, float out[12]) {
 }
 
 struct Item {
-  const std::string* pack;  // its key, which orders groups deterministically
+  uint32_t pack;  // its place among the packs, by key: orders groups deterministically
   const GpuPack* gpu;
   uint32_t geometry;  // Indices chunk
   uint32_t material;
   uint32_t batch;
   pack::AlphaMode mode;  // the material's
   float distance;        // from the eye to the nearest point of its bounds
+  float group_near = 0;  // the nearest distance of its group (pack, geometry, material)
+  float batch_near = 0;  // the nearest distance of its batch within the group
   InstanceRecord record;
-};
-
-struct GroupKey {
-  const std::string* pack;
-  uint32_t geometry, material;
-  bool operator<(const GroupKey& o) const {
-    return std::tie(*pack, geometry, material) < std::tie(*o.pack, o.geometry, o.material);
-  }
+  auto group() const { return std::tuple{pack, geometry, material}; }
 };
 
 // Every batch the view sees, placed: the meshes no instance places (where they are, or where
@@ -44,7 +39,9 @@ std::vector<Item> collect(const std::map<std::string, GpuPack>& packs, const Dra
   float place[12];
   row_major_3x4(view.balloon, place);
   std::vector<Item> items;
+  uint32_t pack_index = 0;
   for (const auto& [key, p] : packs) {
+    const uint32_t index = pack_index++;
     if (!view.takes(p.kind)) continue;
     const bool balloon = p.kind == pack::PackKind::Balloon;
     for (size_t m = 0; m < p.meshes.size(); ++m) {
@@ -63,8 +60,8 @@ std::vector<Item> collect(const std::map<std::string, GpuPack>& packs, const Dra
           ++counts.culled;
           continue;
         }
-        Item it{&key, &p, batch.index_chunk, batch.material, b, pack::AlphaMode(p.materials[batch.material].alpha_mode),
-                distance_to(lo, hi), {}};
+        Item it{index, &p, batch.index_chunk, batch.material, b, pack::AlphaMode(p.materials[batch.material].alpha_mode),
+                distance_to(lo, hi), 0, 0, {}};
         std::memcpy(it.record.xform, balloon ? place : identity, sizeof identity);
         it.record.batch = b;
         items.push_back(it);
@@ -84,8 +81,8 @@ std::vector<Item> collect(const std::map<std::string, GpuPack>& packs, const Dra
       for (uint32_t b = mesh.first_batch; b < mesh.first_batch + mesh.batch_count; ++b) {
         const pack::Batch& batch = p.batches[b];
         if (batch.lod != lod) continue;
-        Item it{&key, &p, batch.index_chunk, batch.material, b, pack::AlphaMode(p.materials[batch.material].alpha_mode),
-                distance_to(lo, hi), {}};
+        Item it{index, &p, batch.index_chunk, batch.material, b, pack::AlphaMode(p.materials[batch.material].alpha_mode),
+                distance_to(lo, hi), 0, 0, {}};
         std::memcpy(it.record.xform, inst.transform, sizeof inst.transform);
         it.record.batch = b;
         it.record.wind_phase = inst.params[0];
@@ -102,23 +99,26 @@ std::vector<Item> collect(const std::map<std::string, GpuPack>& packs, const Dra
 // one instanced command. Near-to-far lets the depth test reject hidden fragments early, and
 // opaque first lets it reject cards behind walls and hills.
 void sort_items(std::vector<Item>& items) {
-  std::map<GroupKey, float> group_near;
-  std::map<std::pair<GroupKey, uint32_t>, float> batch_near;
+  // The nearest distances of each group and batch, found once, so the comparison is plain.
+  std::map<std::tuple<uint32_t, uint32_t, uint32_t>, float> group_near;
+  std::map<std::tuple<uint32_t, uint32_t, uint32_t, uint32_t>, float> batch_near;
   for (const Item& it : items) {
-    const GroupKey k{it.pack, it.geometry, it.material};
-    auto [g, fresh_g] = group_near.emplace(k, it.distance);
+    auto [g, fresh_g] = group_near.emplace(it.group(), it.distance);
     if (!fresh_g) g->second = std::min(g->second, it.distance);
-    auto [b, fresh_b] = batch_near.emplace(std::pair{k, it.batch}, it.distance);
+    auto [b, fresh_b] = batch_near.emplace(std::tuple_cat(it.group(), std::tuple{it.batch}), it.distance);
     if (!fresh_b) b->second = std::min(b->second, it.distance);
   }
-  std::stable_sort(items.begin(), items.end(), [&](const Item& a, const Item& b) {
+  for (Item& it : items) {
+    it.group_near = group_near.at(it.group());
+    it.batch_near = batch_near.at(std::tuple_cat(it.group(), std::tuple{it.batch}));
+  }
+  std::stable_sort(items.begin(), items.end(), [](const Item& a, const Item& b) {
     if (a.mode != b.mode) return a.mode < b.mode;
     const bool ba = a.mode == pack::AlphaMode::Blend;
-    const GroupKey ka{a.pack, a.geometry, a.material}, kb{b.pack, b.geometry, b.material};
-    const float ga = group_near.at(ka), gb = group_near.at(kb);
-    if (ka < kb || kb < ka) return ga != gb ? (ba ? ga > gb : ga < gb) : ka < kb;
-    const float da = batch_near.at({ka, a.batch}), db = batch_near.at({kb, b.batch});
-    if (a.batch != b.batch) return da != db ? (ba ? da > db : da < db) : a.batch < b.batch;
+    const auto ka = a.group(), kb = b.group();
+    if (ka != kb) return a.group_near != b.group_near ? (ba ? a.group_near > b.group_near : a.group_near < b.group_near) : ka < kb;
+    if (a.batch != b.batch)
+      return a.batch_near != b.batch_near ? (ba ? a.batch_near > b.batch_near : a.batch_near < b.batch_near) : a.batch < b.batch;
     return a.distance < b.distance;
   });
 }
@@ -136,8 +136,7 @@ void DrawList::gather(const std::map<std::string, GpuPack>& packs, const DrawVie
   records.reserve(items.size());
   for (size_t i = 0; i < items.size(); ++i) {
     const Item& it = items[i];
-    const bool new_group = i == 0 || *items[i - 1].pack != *it.pack || items[i - 1].geometry != it.geometry ||
-                           items[i - 1].material != it.material;
+    const bool new_group = i == 0 || items[i - 1].group() != it.group();
     if (new_group) groups_.push_back({it.gpu, it.geometry, it.material, it.mode, commands.size(), 0});
     if (!new_group && items[i - 1].batch == it.batch) {
       commands.back().instance_count++;
