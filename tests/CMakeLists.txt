@@ -9,7 +9,8 @@ add_executable(pack_tests
   pack/golden_test.cpp
   pack/reader_test.cpp
   pack/writer_test.cpp
-  pack/tool_test.cpp)
+  pack/tool_test.cpp
+  pack/texels_test.cpp)
 target_link_libraries(pack_tests PRIVATE meadow_pack GTest::gtest_main
                       nlohmann_json::nlohmann_json meadow_warnings)
 target_compile_definitions(pack_tests PRIVATE
@@ -24,7 +25,7 @@ add_executable(cook_tests
   cook/import_test.cpp
   cook/cook_test.cpp
   cook/cli_test.cpp)
-target_link_libraries(cook_tests PRIVATE meadow_cook GTest::gtest_main nlohmann_json::nlohmann_json meadow_warnings)
+target_link_libraries(cook_tests PRIVATE meadow_cook meadow_squish GTest::gtest_main nlohmann_json::nlohmann_json meadow_warnings)
 target_include_directories(cook_tests PRIVATE /usr/include/stb)
 target_link_libraries(cook_tests PRIVATE stb)
 target_compile_definitions(cook_tests PRIVATE

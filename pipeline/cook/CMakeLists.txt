@@ -6,6 +6,15 @@ find_package(nlohmann_json REQUIRED)
 find_package(meshoptimizer REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+# libsquish (BC1/BC3/BC4/BC5 block compression of textures). libnvtt-dev 2.0.8 was measured
+# too: its quality modes crash in Debian's build, and its fastest mode is 1-3 dB below squish.
+# Debian's libsquish.pc has an empty prefix (its include path reads "/include"), so the library
+# is found directly.
+find_path(SQUISH_INCLUDE_DIR squish.h REQUIRED)
+find_library(SQUISH_LIBRARY squish REQUIRED)
+add_library(meadow_squish INTERFACE)
+target_include_directories(meadow_squish SYSTEM INTERFACE ${SQUISH_INCLUDE_DIR})
+target_link_libraries(meadow_squish INTERFACE ${SQUISH_LIBRARY})
 
 add_library(meadow_cook STATIC
   src/cook.cpp
@@ -25,7 +34,7 @@ target_include_directories(meadow_cook PRIVATE /usr/include/nlohmann /usr/includ
 set_source_files_properties(src/tinygltf_impl.cpp PROPERTIES COMPILE_OPTIONS "-w")
 target_link_libraries(meadow_cook
   PUBLIC meadow_pack glm::glm nlohmann_json::nlohmann_json
-  PRIVATE meshoptimizer::meshoptimizer PkgConfig::STB meadow_warnings meadow_version ${CMAKE_DL_LIBS})
+  PRIVATE meshoptimizer::meshoptimizer PkgConfig::STB meadow_squish meadow_warnings meadow_version ${CMAKE_DL_LIBS})
 
 # The OBJ importer, the only user of assimp, as a module the cooker loads on its first OBJ
 # (see src/obj_module.h): a cook that reads no OBJ never pays for loading assimp. It sits

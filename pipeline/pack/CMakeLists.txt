@@ -7,6 +7,7 @@ add_library(meadow_pack STATIC
   src/names.cpp
   src/reader.cpp
   src/summary.cpp
+  src/texels.cpp
   src/writer.cpp)
 target_include_directories(meadow_pack PUBLIC include)
 target_link_libraries(meadow_pack

@@ -2,6 +2,7 @@
 // prints its diagnostics and progress, and maps the outcome to an exit code.
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -38,6 +39,8 @@ const char* kHelpText =
     "      --stamp FILE     touch FILE after a successful cook; the depfile's target\n"
     "      --force          cook every pack even when its inputs did not change\n"
     "      --no-compress    store vertices and indices raw instead of meshopt-encoded\n"
+    "      --raw-textures   store textures as RGBA8 instead of block-compressed (BC1, BC3,\n"
+    "                       BC5): four to eight times the bytes, no encoding loss\n"
     "      --sync           flush each pack to the disk (fsync) before it replaces the old\n"
     "                       one, so it survives a power cut (every write is atomic anyway)\n"
     "      --overdraw-threshold T\n"
@@ -110,6 +113,8 @@ int main(int argc, char** argv) {
       st.sync = true;
     } else if (a == "--no-compress") {
       st.compress = false;
+    } else if (a == "--raw-textures") {
+      st.compress_textures = false;
     } else if (a == "-q" || a == "--quiet") {
       quiet = true;
     } else if (a == "-v" || a == "--verbose") {
@@ -148,6 +153,13 @@ int main(int argc, char** argv) {
       if (r.geometry.triangles)
         std::fprintf(stderr, "            ACMR %.3f -> %.3f (stored), overdraw %.3f -> %.3f\n", r.mesh.acmr_before,
                      r.geometry.acmr, r.mesh.overdraw_before, r.mesh.overdraw_after);
+      for (const auto& t : r.texture_details) {
+        char quality[32] = "lossless";
+        if (std::isfinite(t.psnr_db)) std::snprintf(quality, sizeof quality, "%.1f dB", t.psnr_db);
+        std::fprintf(stderr, "            texture %-22s %-5s %8llu bytes (%.1fx smaller)  %-8s  %-7s %6.1f ms\n",
+                     t.name.c_str(), t.format.c_str(), static_cast<unsigned long long>(t.bytes),
+                     t.bytes ? double(t.rgba8_bytes) / double(t.bytes) : 0.0, quality, t.fit.c_str(), t.encode_ms);
+      }
     }
   };
   meadow::cook::CookResult result = meadow::cook::cook(st, on_pack);

@@ -118,6 +118,15 @@ int cmd_info(const std::vector<std::string_view>& args) {
                         {"param1", e.param1},
                         {"checksum", hex(e.checksum)}});
     }
+    auto& textures = j["textures"] = nlohmann::ordered_json::array();
+    for (const Texture& t : pack->table<Texture>())
+      textures.push_back({{"name", pack->string(t.name)},
+                          {"width", t.width},
+                          {"height", t.height},
+                          {"faces", t.face_count},
+                          {"mips", t.mip_count},
+                          {"format", texture_format_name(t.format)},
+                          {"srgb", bool(t.flags & kTextureSrgb)}});
     j["totals"] = totals_json(s);
     std::printf("%s\n", j.dump(2).c_str());
     return kOk;
@@ -136,6 +145,15 @@ int cmd_info(const std::vector<std::string_view>& args) {
                 static_cast<unsigned long long>(e.count), e.stride, hex(e.checksum).c_str());
   }
   auto u = [](uint64_t v) { return static_cast<unsigned long long>(v); };
+  const auto textures = pack->table<Texture>();
+  if (!textures.empty()) std::printf("\n%4s  %-24s %11s %5s %4s  %s\n", "tex", "name", "size", "faces", "mips", "format");
+  for (size_t t = 0; t < textures.size(); ++t) {
+    const Texture& x = textures[t];
+    const std::string size = std::to_string(x.width) + "x" + std::to_string(x.height);
+    std::printf("%4zu  %-24s %11s %5u %4u  %s%s\n", t, std::string(pack->string(x.name)).c_str(), size.c_str(),
+                unsigned(x.face_count), unsigned(x.mip_count), texture_format_name(x.format),
+                (x.flags & kTextureSrgb) ? " sRGB" : "");
+  }
   std::printf(
       "\ntotals: %llu vertices, %llu triangles, %llu batches, %llu meshes, %llu materials, "
       "%llu instances, %llu textures (%llu bytes), %llu lights, %llu tour points, %llu paths\n",

@@ -6,6 +6,11 @@
 #include "cook_fixture.h"
 #include "meadow/cook/geometry.h"
 #include "meadow/cook/texture.h"
+#include "meadow/pack/texels.h"
+
+#include <squish.h>
+
+#include <cmath>
 
 using namespace meadow;
 using namespace meadow::test;
@@ -125,11 +130,15 @@ TEST_F(SmallScene, TexturesAreMipmappedAndCutoutIsInferredFromAlpha) {
     EXPECT_EQ(t.mip_count, 6);  // 32, 16, 8, 4, 2, 1
     EXPECT_TRUE(t.flags & pack::kTextureSrgb);
     EXPECT_TRUE(t.flags & pack::kTextureCutoutCoverage);
-    // Coverage is kept: the disc covers 44% of the card at level 0, and about as much at level 2.
-    auto mip3 = trees.stored(*trees.texture_mip(m.base_color_texture, 0, 2));
+    // Block-compressed with alpha, and coverage is kept: the disc covers 44% of the card at
+    // level 0, and about as much at level 2 once its blocks are decoded.
+    EXPECT_EQ(t.format, uint8_t(pack::TextureFormat::BC3));
+    std::vector<uint8_t> mip2;
+    ASSERT_TRUE(pack::decode_texels(pack::TextureFormat(t.format), 8, 8,
+                                    trees.stored(*trees.texture_mip(m.base_color_texture, 0, 2)), mip2));
     int pass = 0;
-    for (size_t i = 3; i < mip3.size(); i += 4) pass += mip3[i] >= 128;
-    EXPECT_NEAR(double(pass) / double(mip3.size() / 4), 0.44, 0.08);
+    for (size_t i = 3; i < mip2.size(); i += 4) pass += mip2[i] >= 128;
+    EXPECT_NEAR(double(pass) / double(mip2.size() / 4), 0.44, 0.08);
   }
   EXPECT_TRUE(found_leaves);
   bool noted = false;
@@ -479,4 +488,130 @@ TEST(ModelCook, AModelIsOneTileEvenAcrossTheOrigin) {
   EXPECT_EQ(r.packs[0].geometry.vertices, 4u);
   EXPECT_EQ(r.packs[0].geometry.batches, 1u);
   EXPECT_DOUBLE_EQ(r.packs[0].geometry.acmr, 2.0);
+}
+
+namespace {
+// A smooth colour texture with some fine detail, as painted or baked textures are.
+std::vector<uint8_t> painted(uint32_t n) {
+  std::vector<uint8_t> rgba(size_t(n) * n * 4);
+  for (uint32_t y = 0; y < n; ++y)
+    for (uint32_t x = 0; x < n; ++x) {
+      uint8_t* p = &rgba[(size_t(y) * n + x) * 4];
+      p[0] = uint8_t(60 + 120 * x / n);
+      p[1] = uint8_t(140 + 60 * y / n + ((x * 7 + y * 3) % 5));
+      p[2] = uint8_t(40 + ((x ^ y) & 7));
+      p[3] = 255;
+    }
+  return rgba;
+}
+}  // namespace
+
+TEST(TextureEncode, OpaqueColourBecomesBc1EightTimesSmallerAndKeepsItsLook) {
+  cook::CookedTexture t = cook::cook_texture("painted", painted(64), 64, 64, cook::TextureUsage::Color, {});
+  const uint64_t rgba8 = t.bytes();
+  const std::vector<uint8_t> top = t.mips[0];
+  cook::encode_texture(t, {});
+  EXPECT_EQ(t.format, uint8_t(pack::TextureFormat::BC1));
+  EXPECT_EQ(t.quality.rgba8_bytes, rgba8);
+  EXPECT_GE(double(rgba8) / double(t.bytes()), 7.5);  // 1x1 and 2x2 mips still take a block
+  EXPECT_GE(t.quality.psnr_db, 36.0);
+  ASSERT_EQ(t.mips.size(), 7u);
+  EXPECT_EQ(t.mips[0].size(), 16u * 16u * 8u);
+  EXPECT_EQ(t.mips[6].size(), 8u) << "the 1x1 mip is one block";
+  // The figure is the decoded mip's, which is what the GPU shows.
+  std::vector<uint8_t> shown;
+  ASSERT_TRUE(pack::decode_texels(pack::TextureFormat::BC1, 64, 64, t.mips[0], shown));
+  double se = 0;
+  for (size_t i = 0; i < shown.size(); i += 4)
+    for (int c = 0; c < 3; ++c) se += std::pow(double(shown[i + size_t(c)]) - double(top[i + size_t(c)]), 2);
+  EXPECT_NEAR(10 * std::log10(255.0 * 255.0 / (se / double(64 * 64 * 3))), t.quality.psnr_db, 1e-6);
+}
+
+TEST(TextureEncode, OurDecoderReadsSquishBlocksAsSquishDoes) {
+  std::vector<uint8_t> rgba = painted(16);
+  for (size_t i = 3; i < rgba.size(); i += 4) rgba[i] = uint8_t(i * 13);  // varied alpha for BC3
+  for (pack::TextureFormat f : {pack::TextureFormat::BC1, pack::TextureFormat::BC3}) {
+    const std::vector<uint8_t> blocks = cook::encode_blocks(rgba, 16, 16, f);
+    std::vector<uint8_t> ours, theirs(rgba.size());
+    ASSERT_TRUE(pack::decode_texels(f, 16, 16, blocks, ours));
+    squish::DecompressImage(theirs.data(), 16, 16, blocks.data(), f == pack::TextureFormat::BC1 ? squish::kDxt1 : squish::kDxt5);
+    const int channels = f == pack::TextureFormat::BC1 ? 3 : 4;
+    int worst = 0;
+    for (size_t i = 0; i < ours.size(); i += 4)
+      for (int c = 0; c < channels; ++c) worst = std::max(worst, std::abs(int(ours[i + size_t(c)]) - int(theirs[i + size_t(c)])));
+    // squish rounds its interpolated palette entries slightly differently (as GPUs may).
+    EXPECT_LE(worst, 1) << pack::texture_format_name(uint8_t(f));
+  }
+  // libsquish 1.15 encodes BC4 and BC5 but its decoder reads them as BC1: check against the
+  // source instead. Red and green are smooth ramps here, which eight levels a block follow.
+  for (pack::TextureFormat f : {pack::TextureFormat::BC4, pack::TextureFormat::BC5}) {
+    std::vector<uint8_t> ours;
+    ASSERT_TRUE(pack::decode_texels(f, 16, 16, cook::encode_blocks(rgba, 16, 16, f), ours));
+    const int channels = f == pack::TextureFormat::BC4 ? 1 : 2;
+    int worst = 0;
+    for (size_t i = 0; i < ours.size(); i += 4) {
+      for (int c = 0; c < channels; ++c) worst = std::max(worst, std::abs(int(ours[i + size_t(c)]) - int(rgba[i + size_t(c)])));
+      EXPECT_EQ(ours[i + 2], 0);
+      EXPECT_EQ(ours[i + 3], 255);
+    }
+    EXPECT_LE(worst, 3) << pack::texture_format_name(uint8_t(f));
+  }
+}
+
+TEST(TextureEncode, CutoutMipsKeepExactlyTheirAlphaTestCoverage) {
+  // Soft-edged leaves on a card: many texels sit near the cutoff, where a general alpha fit
+  // would move them across it.
+  const uint32_t n = 64;
+  std::vector<uint8_t> rgba(size_t(n) * n * 4);
+  for (uint32_t y = 0; y < n; ++y)
+    for (uint32_t x = 0; x < n; ++x) {
+      uint8_t* p = &rgba[(size_t(y) * n + x) * 4];
+      const float d = std::hypot(float(x % 16) - 7.5f, float(y % 16) - 7.5f);
+      p[0] = 50, p[1] = 150, p[2] = 40;
+      p[3] = uint8_t(std::clamp(255.0f - 30.0f * (d - 3.0f), 0.0f, 255.0f));
+    }
+  cook::TextureOptions opt;
+  opt.cutout = true;
+  cook::CookedTexture t = cook::cook_texture("leaves", rgba, n, n, cook::TextureUsage::Color, opt);
+  const std::vector<std::vector<uint8_t>> plain = t.mips;
+  cook::encode_texture(t, {});
+  ASSERT_EQ(t.format, uint8_t(pack::TextureFormat::BC3));
+  ASSERT_EQ(t.mips.size(), plain.size());
+  for (uint32_t level = 0; level < t.mip_count; ++level) {
+    const uint32_t s = pack::mip_extent(n, level);
+    std::vector<uint8_t> shown;
+    ASSERT_TRUE(pack::decode_texels(pack::TextureFormat::BC3, s, s, t.mips[level], shown));
+    EXPECT_EQ(cook::alpha_coverage(shown, 0.5f), cook::alpha_coverage(plain[level], 0.5f)) << "mip " << level;
+  }
+  EXPECT_EQ(t.quality.max_coverage_error, 0.0);
+}
+
+TEST(TextureEncode, NormalMapsBecomeBc5AndNoiseBelowTheFloorStaysRgba8) {
+  std::vector<uint8_t> flat(32 * 32 * 4);
+  for (size_t i = 0; i < flat.size(); i += 4) flat[i] = 128, flat[i + 1] = 128, flat[i + 2] = 255, flat[i + 3] = 255;
+  cook::CookedTexture normal = cook::cook_texture("n", flat, 32, 32, cook::TextureUsage::Normal, {});
+  cook::encode_texture(normal, {});
+  EXPECT_EQ(normal.format, uint8_t(pack::TextureFormat::BC5));
+
+  // White noise: no 4x4 block has two colours that explain it, so BC1 loses more than the floor.
+  std::vector<uint8_t> noise(64 * 64 * 4);
+  uint32_t state = 12345;
+  for (size_t i = 0; i < noise.size(); ++i) {
+    state = state * 1664525u + 1013904223u;
+    noise[i] = i % 4 == 3 ? 255 : uint8_t(state >> 24);
+  }
+  cook::CookedTexture t = cook::cook_texture("noise", noise, 64, 64, cook::TextureUsage::Color, {});
+  const std::vector<uint8_t> top = t.mips[0];
+  cook::encode_texture(t, {});
+  EXPECT_EQ(t.format, uint8_t(pack::TextureFormat::RGBA8));
+  EXPECT_EQ(t.quality.fit, "cluster") << "the thorough fit was tried before giving up";
+  EXPECT_LT(t.quality.psnr_db, 36.0);
+  EXPECT_NE(t.quality.kept_rgba8.find("under the 36.0 dB floor"), std::string::npos) << t.quality.kept_rgba8;
+  EXPECT_EQ(t.mips[0], top) << "kept as it was";
+
+  cook::CookedTexture raw = cook::cook_texture("painted", painted(32), 32, 32, cook::TextureUsage::Color, {});
+  cook::EncodeOptions off;
+  off.compress = false;
+  cook::encode_texture(raw, off);
+  EXPECT_EQ(raw.format, uint8_t(pack::TextureFormat::RGBA8));
 }

@@ -81,9 +81,10 @@ TEST(PackRoundTrip, EveryChunkKindReadsBackAsWritten) {
   for (uint32_t mip = 0; mip < 3; ++mip) {
     auto c = p.texture_mip(0, 0, mip);
     ASSERT_TRUE(c);
-    uint32_t s = mip_extent(4, mip);
     auto data = p.stored(*c);
-    ASSERT_EQ(data.size(), s * s * 4);
+    ASSERT_EQ(data.size(), 16u) << "one BC3 block, however small the mip";
+    EXPECT_EQ(p.chunks()[*c].count, 1u);
+    EXPECT_EQ(p.chunks()[*c].stride, 16u);
     EXPECT_EQ(data[1], uint8_t(37 + mip * 11));
   }
   for (uint32_t face = 0; face < 6; ++face)
@@ -128,7 +129,7 @@ TEST(PackRoundTrip, SummaryCountsWhatThePackHolds) {
   EXPECT_EQ(s.batches, 2u);
   EXPECT_EQ(s.instances, 3u);
   EXPECT_EQ(s.textures, 2u);
-  EXPECT_EQ(s.texture_bytes, (16 + 4 + 1) * 4u + 6 * (4 + 1) * 4u);
+  EXPECT_EQ(s.texture_bytes, 3 * 16u + 6 * 2 * 8u);  // BC3 blocks of 3 mips, BC1 of 6 faces x 2
   EXPECT_EQ(s.lights, 5u);
   EXPECT_EQ(s.tour_points, 10u);
 }
@@ -501,6 +502,48 @@ TEST(PackReader, RejectsAMipOfTheWrongSize) {
   std::vector<uint8_t> m0(60);
   b.add_texture_mip(0, 0, 0, m0, 4);
   expect_rejected(b.serialize(), ErrorKind::BadStride);
+}
+
+TEST(PackReader, RejectsACompressedMipCountedInTexelsInsteadOfBlocks) {
+  PackBuilder b(PackKind::Model);
+  Texture t{{}, 8, 8, 1, 1, uint8_t(TextureFormat::BC1), kTextureSrgb, 0};
+  b.add_row(t);
+  std::vector<uint8_t> m0(32);  // four 8-byte blocks...
+  b.add_texture_mip(0, 0, 0, m0, 4);  // ...written as 4-byte texels
+  Error e = expect_rejected(b.serialize(), ErrorKind::BadStride);
+  EXPECT_NE(e.message.find("expected 4 of 8"), std::string::npos) << e.message;
+}
+
+TEST(PackReader, ASmallCompressedMipIsOneBlock) {
+  PackBuilder b(PackKind::Model);
+  Texture t{{}, 8, 2, 4, 1, uint8_t(TextureFormat::BC3), 0, 0};  // 8x2, 4x1, 2x1, 1x1
+  b.add_row(t);
+  std::vector<uint8_t> two(32), one(16);
+  b.add_texture_mip(0, 0, 0, two, 16);
+  for (uint32_t mip = 1; mip < 4; ++mip) b.add_texture_mip(0, 0, mip, one, 16);
+  auto r = Pack::from_bytes(b.serialize());
+  EXPECT_TRUE(r.ok()) << r.error().describe();
+}
+
+TEST(PackReader, RejectsSrgbOnAFormatWithoutAnSrgbForm) {
+  PackBuilder b(PackKind::Model);
+  Texture t{{}, 4, 4, 1, 1, uint8_t(TextureFormat::BC5), kTextureSrgb | kTextureNormalMap, 0};
+  b.add_row(t);
+  std::vector<uint8_t> m0(16);
+  b.add_texture_mip(0, 0, 0, m0, 16);
+  Error e = expect_rejected(b.serialize(), ErrorKind::BadValue);
+  EXPECT_NE(e.message.find("BC5 has no sRGB form"), std::string::npos) << e.message;
+}
+
+TEST(PackReader, RejectsAPackOfTheOldFormatVersionAndSaysToCookAgain) {
+  auto b = make_sample_pack();
+  FileHeader h = read_at<FileHeader>(b, 0);
+  h.version = 1;
+  write_at(b, 0, h);
+  reseal(b);
+  Error e = expect_rejected(b, ErrorKind::UnsupportedVersion);
+  EXPECT_NE(e.message.find("version 1 is not supported"), std::string::npos) << e.message;
+  EXPECT_NE(e.message.find("cook it again"), std::string::npos) << e.message;
 }
 
 TEST(PackReader, RejectsNonFiniteValues) {

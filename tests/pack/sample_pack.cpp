@@ -90,23 +90,22 @@ PackBuilder make_sample_builder(PackKind kind) {
   const Material materials[] = {leaf, plain};
   b.add_table<Material>(materials);
 
-  Texture tex{b.add_string("leaves.png"), 4, 4, 3, 1, uint8_t(TextureFormat::RGBA8),
+  // Block-compressed, as the cooker writes them: mips under 4x4 texels still take one block.
+  Texture tex{b.add_string("leaves.png"), 4, 4, 3, 1, uint8_t(TextureFormat::BC3),
               kTextureSrgb | kTextureCutoutCoverage, 0};
-  Texture cube{b.add_string("sky_day"), 2, 2, 2, 6, uint8_t(TextureFormat::RGBA8),
+  Texture cube{b.add_string("sky_day"), 2, 2, 2, 6, uint8_t(TextureFormat::BC1),
                kTextureSrgb | kTextureCubemap, 0};
   const Texture textures[] = {tex, cube};
   b.add_table<Texture>(textures);
   for (uint32_t mip = 0; mip < 3; ++mip) {
-    uint32_t s = mip_extent(4, mip);
-    std::vector<uint8_t> texels(s * s * 4);
-    for (size_t i = 0; i < texels.size(); ++i) texels[i] = uint8_t(i * 37 + mip * 11);
-    b.add_texture_mip(0, 0, mip, texels, 4);
+    std::vector<uint8_t> block(16);
+    for (size_t i = 0; i < block.size(); ++i) block[i] = uint8_t(i * 37 + mip * 11);
+    b.add_texture_mip(0, 0, mip, block, 16);
   }
   for (uint32_t face = 0; face < 6; ++face)
     for (uint32_t mip = 0; mip < 2; ++mip) {
-      uint32_t s = mip_extent(2, mip);
-      std::vector<uint8_t> texels(s * s * 4, uint8_t(40 * face + mip));
-      b.add_texture_mip(1, face, mip, texels, 4);
+      std::vector<uint8_t> block(8, uint8_t(40 * face + mip));
+      b.add_texture_mip(1, face, mip, block, 8);
     }
 
   std::vector<Instance> instances;

@@ -116,7 +116,7 @@ TEST_F(MeadowPackTool, HelpAndVersionExit0) {
   EXPECT_NE(h.out.find("validate"), std::string::npos);
   ToolRun v = run("--version");
   EXPECT_EQ(v.rc, 0);
-  EXPECT_NE(v.out.find("pack format 1"), std::string::npos);
+  EXPECT_NE(v.out.find("pack format " + std::to_string(meadow::pack::kFormatVersion)), std::string::npos);
 }
 
 TEST_F(MeadowPackTool, InfoJsonDescribesThePack) {
@@ -124,7 +124,10 @@ TEST_F(MeadowPackTool, InfoJsonDescribesThePack) {
   ASSERT_EQ(r.rc, 0) << r.err;
   auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["kind"], "model");
-  EXPECT_EQ(j["version"], 1);
+  EXPECT_EQ(j["version"], meadow::pack::kFormatVersion);
+  ASSERT_EQ(j["textures"].size(), 2u);
+  EXPECT_EQ(j["textures"][0]["format"], "BC3");
+  EXPECT_EQ(j["textures"][1]["faces"], 6);
   EXPECT_EQ(j["chunks"].size(), 32u);
   EXPECT_EQ(j["chunks"][kSampleVertices]["kind"], "Vertices");
   EXPECT_EQ(j["chunks"][kSampleVertices]["codec"], "meshopt-vertex");

@@ -27,6 +27,29 @@ VertexArray make_vertex_array() {
   return VertexArray(id);
 }
 
+TextureFormat texture_format(pack::TextureFormat f, bool srgb) {
+  switch (f) {
+    case pack::TextureFormat::RGBA8: return {GLenum(srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8), GL_RGBA, false};
+    case pack::TextureFormat::RG8: return {GL_RG8, GL_RG, false};
+    case pack::TextureFormat::R8: return {GL_R8, GL_RED, false};
+    case pack::TextureFormat::BC1:
+      return {GLenum(srgb ? GL_COMPRESSED_SRGB_S3TC_DXT1_EXT : GL_COMPRESSED_RGB_S3TC_DXT1_EXT), GL_RGB, true};
+    case pack::TextureFormat::BC3:
+      return {GLenum(srgb ? GL_COMPRESSED_SRGB_ALPHA_S3TC_DXT5_EXT : GL_COMPRESSED_RGBA_S3TC_DXT5_EXT), GL_RGBA, true};
+    case pack::TextureFormat::BC4: return {GL_COMPRESSED_RED_RGTC1, GL_RED, true};
+    case pack::TextureFormat::BC5: return {GL_COMPRESSED_RG_RGTC2, GL_RG, true};
+  }
+  return {};
+}
+
+std::string missing_texture_formats() {
+  // RGTC is core since 3.0; S3TC and its sRGB forms are extensions every desktop driver has.
+  std::string missing;
+  if (!GLAD_GL_EXT_texture_compression_s3tc) missing += " GL_EXT_texture_compression_s3tc";
+  if (!GLAD_GL_EXT_texture_sRGB) missing += " GL_EXT_texture_sRGB";
+  return missing;
+}
+
 Texture make_texture(GLenum target) {
   GLuint id = 0;
   glCreateTextures(target, 1, &id);

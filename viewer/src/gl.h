@@ -7,6 +7,7 @@
 #include <string>
 #include <utility>
 
+#include "meadow/pack/format.h"
 #include "runtime/pipeline_desc.h"
 
 namespace meadow::view::gl {
@@ -59,6 +60,19 @@ using Sampler = Handle<delete_sampler>;
 Buffer make_buffer(GLsizeiptr size, const void* data, GLbitfield flags);
 VertexArray make_vertex_array();
 Texture make_texture(GLenum target);
+
+// How a pack's texture format is stored and uploaded: `internal` for glTextureStorage2D (and
+// the compressed uploads), `format` for plain texel uploads (type GL_UNSIGNED_BYTE).
+struct TextureFormat {
+  GLenum internal = GL_RGBA8;
+  GLenum format = GL_RGBA;
+  bool compressed = false;
+};
+TextureFormat texture_format(pack::TextureFormat f, bool srgb);
+
+// An empty string when the context samples every format packs hold (S3TC with sRGB, RGTC);
+// otherwise what it lacks.
+std::string missing_texture_formats();
 Framebuffer make_framebuffer();
 Renderbuffer make_renderbuffer();
 Query make_query(GLenum target);

@@ -22,6 +22,7 @@ struct GpuGeometry {
 struct GpuTexture {
   gl::Texture tex;
   pack::Texture info;
+  gl::TextureFormat gl_format;
   int base_level = -1;  // finest mip uploaded so far; -1: none yet
 };
 

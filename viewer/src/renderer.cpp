@@ -108,6 +108,10 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
     anisotropy_ = std::min(anisotropy_, 8.0f);
   }
   have_pipeline_stats_ = GLAD_GL_ARB_pipeline_statistics_query;
+  if (const std::string missing = gl::missing_texture_formats(); !missing.empty()) {
+    error = "the GL context cannot sample the packs' block-compressed textures; it lacks" + missing;
+    return false;
+  }
 
   frame_ubo_ = gl::make_buffer(sizeof(FrameUniforms), nullptr, GL_DYNAMIC_STORAGE_BIT);
   empty_vao_ = gl::make_vertex_array();
@@ -274,8 +278,8 @@ void Renderer::set_pack(const std::string& key, std::unique_ptr<LoadedPack> load
     gt.info = t;
     const bool cube = t.flags & pack::kTextureCubemap;
     gt.tex = gl::make_texture(cube ? GL_TEXTURE_CUBE_MAP : GL_TEXTURE_2D);
-    glTextureStorage2D(gt.tex.id(), t.mip_count, (t.flags & pack::kTextureSrgb) ? GL_SRGB8_ALPHA8 : GL_RGBA8,
-                       GLsizei(t.width), GLsizei(t.height));
+    gt.gl_format = gl::texture_format(pack::TextureFormat(t.format), t.flags & pack::kTextureSrgb);
+    glTextureStorage2D(gt.tex.id(), t.mip_count, gt.gl_format.internal, GLsizei(t.width), GLsizei(t.height));
     glTextureParameteri(gt.tex.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
     glTextureParameteri(gt.tex.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     const GLint wrap = cube ? GL_CLAMP_TO_EDGE : GL_REPEAT;
@@ -288,8 +292,9 @@ void Renderer::set_pack(const std::string& key, std::unique_ptr<LoadedPack> load
   for (uint32_t t = 0; t < g.textures.size(); ++t) {
     const pack::Texture& info = g.textures[t].info;
     for (uint32_t mip = 0; mip < info.mip_count; ++mip) {
-      const uint64_t bytes = uint64_t(pack::mip_extent(info.width, mip)) * pack::mip_extent(info.height, mip) * 4 *
-                             info.face_count;
+      const pack::TextureFormat f = pack::TextureFormat(info.format);
+      const uint64_t bytes =
+          pack::mip_blocks(f, info.width, info.height, mip) * pack::texture_block_bytes(f) * info.face_count;
       mip_jobs_.push_back({key, t, mip, bytes});
     }
   }
@@ -347,8 +352,17 @@ void Renderer::upload_mip(GpuPack& p, uint32_t t, uint32_t mip) {
   for (uint32_t face = 0; face < info.face_count; ++face) {
     const auto chunk = p.source->pack.texture_mip(t, face, mip);
     const auto data = p.source->pack.stored(*chunk);
-    if (cube) glTextureSubImage3D(gt.tex.id(), GLint(mip), 0, 0, GLint(face), w, h, 1, GL_RGBA, GL_UNSIGNED_BYTE, data.data());
-    else glTextureSubImage2D(gt.tex.id(), GLint(mip), 0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, data.data());
+    // Straight from the mapped pack: block-compressed mips as stored, plain ones as texels.
+    const gl::TextureFormat& f = gt.gl_format;
+    if (f.compressed && cube)
+      glCompressedTextureSubImage3D(gt.tex.id(), GLint(mip), 0, 0, GLint(face), w, h, 1, f.internal, GLsizei(data.size()),
+                                    data.data());
+    else if (f.compressed)
+      glCompressedTextureSubImage2D(gt.tex.id(), GLint(mip), 0, 0, w, h, f.internal, GLsizei(data.size()), data.data());
+    else if (cube)
+      glTextureSubImage3D(gt.tex.id(), GLint(mip), 0, 0, GLint(face), w, h, 1, f.format, GL_UNSIGNED_BYTE, data.data());
+    else
+      glTextureSubImage2D(gt.tex.id(), GLint(mip), 0, 0, w, h, f.format, GL_UNSIGNED_BYTE, data.data());
     bytes_uploaded_ += data.size();
   }
   if (gt.base_level < 0) {  // the texture's first mip: the materials that use it start sampling it

@@ -108,10 +108,37 @@ class Stage {
   Clock::time_point t_;
 };
 
+EncodeOptions encode_options(const CookSettings& st) {
+  EncodeOptions o;
+  o.compress = st.compress_textures;
+  return o;
+}
+
+// The report's texture figures, and a note for each texture the quality floor kept RGBA8.
+void report_textures(PackReport& report, const std::vector<CookedTexture>& textures) {
+  report.textures = uint32_t(textures.size());
+  for (const CookedTexture& t : textures) {
+    report.texture_bytes += t.bytes();
+    TextureReport r;
+    r.name = t.name;
+    r.format = pack::texture_format_name(t.format);
+    r.bytes = t.bytes();
+    r.rgba8_bytes = t.quality.rgba8_bytes;
+    r.psnr_db = t.format == uint8_t(pack::TextureFormat::RGBA8) ? std::numeric_limits<double>::infinity() : t.quality.psnr_db;
+    r.encode_ms = t.quality.encode_ms;
+    if (t.format != uint8_t(pack::TextureFormat::RGBA8)) r.fit = t.quality.fit;
+    r.max_coverage_error = t.quality.max_coverage_error;
+    r.cutout = t.flags & pack::kTextureCutoutCoverage;
+    r.kept_rgba8 = t.quality.kept_rgba8;
+    if (!r.kept_rgba8.empty()) report.notes.push_back("texture '" + t.name + "' kept RGBA8: " + r.kept_rgba8);
+    report.texture_details.push_back(std::move(r));
+  }
+}
+
 // Materials and their textures for one pack.
 class MaterialTable {
  public:
-  MaterialTable(Built& b, unsigned jobs) : b_(b), jobs_(jobs) {}
+  MaterialTable(Built& b, unsigned jobs, const EncodeOptions& encode) : b_(b), jobs_(jobs), encode_(encode) {}
 
   uint32_t add(const SourceMaterial& m) {
     materials_.push_back(m);
@@ -137,6 +164,7 @@ class MaterialTable {
       if (tex_jobs_[k].role == 1) {
         if (m.normal_texture.missing || !decode_image(m.normal_texture, rgba, w, h, channels, tex_diags_[k])) return;
         cooked_tex_[k] = cook_texture(m.name + ".normal", std::move(rgba), w, h, TextureUsage::Normal, {});
+        encode_texture(cooked_tex_[k], encode_);
         tex_status_[k] = 1;
         return;
       }
@@ -180,6 +208,7 @@ class MaterialTable {
                          : !m.alpha_texture.path.empty()   ? m.alpha_texture.path.filename().string()
                                                            : m.name + ".base";
       cooked_tex_[k] = cook_texture(name, std::move(rgba), w, h, TextureUsage::Color, opt);
+      encode_texture(cooked_tex_[k], encode_);
       tex_status_[k] = 1;
     });
     textures_cooked_ = true;
@@ -222,6 +251,7 @@ class MaterialTable {
         if (checker < 0) {
           checker = int(textures.size());
           textures.push_back(checker_texture());
+          encode_texture(textures.back(), encode_);
         }
         index = uint32_t(checker);
         row.flags |= pack::kMaterialMissingTexture;
@@ -244,8 +274,7 @@ class MaterialTable {
       if (row.alpha_mode == uint8_t(pack::AlphaMode::Cutout)) row.flags |= pack::kMaterialDoubleSided;
     pack.add_table<pack::Material>(rows);
     if (!textures.empty()) write_textures(pack, textures);
-    b_.report.textures = uint32_t(textures.size());
-    for (const auto& t : textures) b_.report.texture_bytes += t.bytes();
+    report_textures(b_.report, textures);
   }
 
  private:
@@ -261,6 +290,7 @@ class MaterialTable {
   bool textures_cooked_ = false;
   Built& b_;
   unsigned jobs_;
+  EncodeOptions encode_;
   std::vector<SourceMaterial> materials_;
 };
 
@@ -337,7 +367,7 @@ void build_merged(const std::vector<SourceModel>& models, float tile, const Cook
                   pack::PackBuilder& pack, Built& b) {
   const bool compress = st.compress;
   const unsigned jobs = st.jobs;
-  MaterialTable materials(b, jobs);
+  MaterialTable materials(b, jobs, encode_options(st));
   std::map<std::string, uint32_t> material_index;
   std::map<std::tuple<int, int, uint32_t>, Triangles> buckets;  // (tile x, tile z, material)
   struct Shared {
@@ -558,7 +588,7 @@ Built build_trees(const SceneDesc& scene, const CookSettings& st) {
   Built b;
   b.report.file = "trees.mpk";
   pack::PackBuilder pack(pack::PackKind::Trees);
-  MaterialTable materials(b, st.jobs);
+  MaterialTable materials(b, st.jobs, encode_options(st));
   std::map<std::string, uint32_t> material_index;
   std::vector<BatchGroup> groups;
   std::vector<std::string> names;
@@ -845,10 +875,14 @@ Built build_scene_pack(const SceneDesc& scene, const std::vector<PackReport>& ot
       sky.night_ambient[c] = scene.night_ambient[c];
       sky.night_sun_color[c] = scene.moon_color[c];
     }
+    // Both cubemaps' twelve faces at once: encoding is most of the sky's cost.
+    std::vector<CookedTexture> faces;
+    for (CookedTexture& cube : textures) faces.push_back(std::move(cube));
+    parallel_for(faces.size(), st.jobs, [&](size_t i) { encode_texture(faces[i], encode_options(st)); });
+    textures = std::move(faces);
     if (!textures.empty()) write_textures(pack, textures);
     pack.add_row(sky);
-    b.report.textures = uint32_t(textures.size());
-    for (const auto& t : textures) b.report.texture_bytes += t.bytes();
+    report_textures(b.report, textures);
   }
   pack::SceneSettings set{};
   for (int c = 0; c < 3; ++c) {
@@ -1074,14 +1108,15 @@ PackReport current_report(const std::string& file, const CacheEntry& e, const fs
 // What besides the scene description decides the bytes of every pack.
 std::string settings_key(const CookSettings& st) {
   json k = {{"cooker", cooker_version()}, {"format", pack::kFormatVersion}, {"compress", st.compress},
-            {"tile", st.static_tile_size}, {"overdraw", st.overdraw_threshold}};
+            {"textures", st.compress_textures ? kTextureEncoder : "rgba8"}, {"tile", st.static_tile_size}, {"overdraw", st.overdraw_threshold}};
   const std::string text = k.dump();
   return hex(pack::hash_bytes({reinterpret_cast<const uint8_t*>(text.data()), text.size()}));
 }
 
 std::string key_of(const std::string& what, const json& desc, const CookSettings& st) {
   json k = {{"cooker", cooker_version()}, {"format", pack::kFormatVersion}, {"pack", what}, {"desc", desc},
-            {"compress", st.compress}, {"tile", st.static_tile_size}, {"overdraw", st.overdraw_threshold}};
+            {"compress", st.compress}, {"textures", st.compress_textures ? kTextureEncoder : "rgba8"},
+            {"tile", st.static_tile_size}, {"overdraw", st.overdraw_threshold}};
   const std::string s = k.dump();
   return hex(pack::hash_bytes({reinterpret_cast<const uint8_t*>(s.data()), s.size()}));
 }
@@ -1290,6 +1325,19 @@ std::string report_json(const CookSettings& st, const CookResult& r) {
       pj["welded"] = {{"corners", p.mesh.corners}, {"vertices", p.mesh.vertices}};
       pj["textures"] = p.textures;
       pj["texture_bytes"] = p.texture_bytes;
+      json tex = json::array();
+      for (const TextureReport& t : p.texture_details) {
+        json tj = {{"name", t.name}, {"format", t.format}, {"bytes", t.bytes}, {"rgba8_bytes", t.rgba8_bytes},
+                   {"encode_ms", t.encode_ms}};
+        if (!t.fit.empty()) tj["fit"] = t.fit;
+        // JSON has no infinity: a texture stored as it came has no PSNR to give.
+        if (std::isfinite(t.psnr_db)) tj["psnr_db"] = t.psnr_db;
+        else tj["psnr_db"] = nullptr;
+        if (t.cutout) tj["max_coverage_error"] = t.max_coverage_error;
+        if (!t.kept_rgba8.empty()) tj["kept_rgba8"] = t.kept_rgba8;
+        tex.push_back(tj);
+      }
+      if (!tex.empty()) pj["texture_details"] = tex;
       pj["instances"] = p.instances;
       pj["lights"] = p.lights;
       pj["tour_samples"] = p.tour_samples;

@@ -1,14 +1,18 @@
 #include "meadow/cook/texture.h"
 
 #include "meadow/cook/file_io.h"
+#include "meadow/pack/texels.h"
 
+#include <squish.h>
 #include <stb_image.h>
 #include <stb_image_resize.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <limits>
 
 namespace meadow::cook {
 
@@ -221,6 +225,7 @@ CookedTexture cook_texture(std::string name, std::vector<uint8_t> rgba, uint32_t
   const double target = options.cutout ? coverage(rgba, options.cutoff, 1.0f) : 1.0;
   t.alpha_coverage = float(options.cutout ? target : coverage(rgba, 0.5f, 1.0f));
   if (options.cutout) t.flags |= pack::kTextureCutoutCoverage;
+  t.cutoff = options.cutoff;
   if (t.has_alpha && usage == TextureUsage::Color) {
     // Unseen: below the alpha test for a cutout texture, fully transparent otherwise.
     const int visible = options.cutout ? int(std::ceil(options.cutoff * 255.0f)) : 1;
@@ -289,6 +294,160 @@ CookedTexture checker_texture() {
   return cook_texture("missing-texture-checker", std::move(rgba), n, n, TextureUsage::Color, {});
 }
 
+double alpha_coverage(const std::vector<uint8_t>& rgba, float cutoff) { return coverage(rgba, cutoff, 1.0f); }
+
+std::vector<uint8_t> encode_blocks(const std::vector<uint8_t>& rgba, uint32_t w, uint32_t h, pack::TextureFormat format,
+                                   ColourFit fit) {
+  using pack::TextureFormat;
+  const int colour = fit == ColourFit::Cluster ? squish::kColourClusterFit : squish::kColourRangeFit;
+  int flags = 0;
+  switch (format) {
+    case TextureFormat::BC1: flags = squish::kDxt1 | colour; break;
+    case TextureFormat::BC3: flags = squish::kDxt5 | colour; break;
+    case TextureFormat::BC4: flags = squish::kBc4; break;
+    case TextureFormat::BC5: flags = squish::kBc5; break;
+    default: return {};
+  }
+  const uint32_t block_bytes = pack::texture_block_bytes(format);
+  const uint32_t bw = (w + 3) / 4, bh = (h + 3) / 4;
+  std::vector<uint8_t> out(size_t(bw) * bh * block_bytes);
+  for (uint32_t by = 0; by < bh; ++by)
+    for (uint32_t bx = 0; bx < bw; ++bx) {
+      // Texels outside a small mip are masked out: the encoder fits only the real ones.
+      uint8_t block[16 * 4] = {};
+      int mask = 0;
+      for (uint32_t y = 0; y < 4; ++y)
+        for (uint32_t x = 0; x < 4; ++x) {
+          const uint32_t sx = bx * 4 + x, sy = by * 4 + y;
+          if (sx >= w || sy >= h) continue;
+          std::memcpy(&block[(y * 4 + x) * 4], &rgba[(size_t(sy) * w + sx) * 4], 4);
+          mask |= 1 << (y * 4 + x);
+        }
+      squish::CompressMasked(block, mask, &out[(size_t(by) * bw + bx) * block_bytes], flags);
+    }
+  return out;
+}
+
+namespace {
+
+// Rewrites the alpha half of each BC3 block of a cutout mip so that every texel decodes on the
+// same side of the alpha test as its RGBA8 source: the mip keeps its coverage exactly, and
+// leaves do not thin out or thicken in the distance. A general alpha fit (squish's) trades
+// that for a smaller mean error, which moves the texels nearest the cutoff across it. The
+// endpoints are the block's extremes, so each side of the cutoff has an exact palette entry;
+// an interpolated entry is used only where rounding it by one step (as hardware may) keeps it
+// on its side.
+void keep_cutout_alpha(const std::vector<uint8_t>& rgba, uint32_t w, uint32_t h, float cutoff, std::vector<uint8_t>& blocks) {
+  auto passes = [cutoff](int v) { return float(std::clamp(v, 0, 255)) / 255.0f >= cutoff; };
+  const uint32_t bw = (w + 3) / 4, bh = (h + 3) / 4;
+  for (uint32_t by = 0; by < bh; ++by)
+    for (uint32_t bx = 0; bx < bw; ++bx) {
+      int alpha[16];
+      bool valid[16] = {};
+      int lo = 255, hi = 0;
+      for (uint32_t i = 0; i < 16; ++i) {
+        const uint32_t sx = bx * 4 + i % 4, sy = by * 4 + i / 4;
+        if (sx >= w || sy >= h) continue;
+        valid[i] = true;
+        alpha[i] = rgba[(size_t(sy) * w + sx) * 4 + 3];
+        lo = std::min(lo, alpha[i]);
+        hi = std::max(hi, alpha[i]);
+      }
+      int palette[8];
+      palette[0] = hi;
+      palette[1] = lo;
+      // hi > lo: the eight-entry mode; hi == lo: every texel takes entry 0.
+      for (int j = 1; j < 7; ++j) palette[j + 1] = ((7 - j) * hi + j * lo) / 7;
+      uint64_t bits = 0;
+      for (uint32_t i = 0; i < 16; ++i) {
+        if (!valid[i] || hi == lo) continue;
+        const bool pass = passes(alpha[i]);
+        int best = pass ? 0 : 1, best_error = std::abs(palette[best] - alpha[i]);
+        for (int j = 2; j < 8; ++j) {
+          const int v = palette[j];
+          if (passes(v - 1) != pass || passes(v + 1) != pass) continue;
+          if (std::abs(v - alpha[i]) < best_error) best = j, best_error = std::abs(v - alpha[i]);
+        }
+        bits |= uint64_t(best) << (3 * i);
+      }
+      uint8_t* block = &blocks[(size_t(by) * bw + bx) * 16];
+      block[0] = uint8_t(hi);
+      block[1] = uint8_t(lo);
+      for (int k = 0; k < 6; ++k) block[2 + k] = uint8_t(bits >> (8 * k));
+    }
+}
+
+}  // namespace
+
+namespace {
+
+// Every mip of `t` in `format` with one colour fit; returns the blocks and the PSNR of mip 0.
+std::pair<std::vector<std::vector<uint8_t>>, double> encode_mips(CookedTexture& t, pack::TextureFormat format,
+                                                                 ColourFit fit) {
+  const bool normal = t.flags & pack::kTextureNormalMap;
+  const bool cutout = t.flags & pack::kTextureCutoutCoverage;
+  const int channels = normal ? 2 : 3;  // what the PSNR measures: x and y of a normal map
+  std::vector<std::vector<uint8_t>> encoded(t.mips.size());
+  double squared_error = 0;
+  uint64_t samples = 0;
+  t.quality.max_coverage_error = 0;
+  for (uint32_t face = 0; face < t.faces; ++face)
+    for (uint32_t level = 0; level < t.mip_count; ++level) {
+      const size_t i = size_t(face) * t.mip_count + level;
+      const uint32_t w = pack::mip_extent(t.width, level), h = pack::mip_extent(t.height, level);
+      encoded[i] = encode_blocks(t.mips[i], w, h, format, fit);
+      std::vector<uint8_t> decoded;
+      if (cutout) {
+        if (format == pack::TextureFormat::BC3) keep_cutout_alpha(t.mips[i], w, h, t.cutoff, encoded[i]);
+        pack::decode_texels(format, w, h, encoded[i], decoded);
+        const double error = std::abs(coverage(decoded, t.cutoff, 1.0f) - coverage(t.mips[i], t.cutoff, 1.0f));
+        t.quality.max_coverage_error = std::max(t.quality.max_coverage_error, error);
+      }
+      if (level != 0) continue;
+      if (decoded.empty()) pack::decode_texels(format, w, h, encoded[i], decoded);
+      for (size_t p = 0; p < decoded.size(); p += 4)
+        for (int c = 0; c < channels; ++c) {
+          const double d = double(decoded[p + size_t(c)]) - double(t.mips[i][p + size_t(c)]);
+          squared_error += d * d;
+          ++samples;
+        }
+    }
+  const double mse = samples ? squared_error / double(samples) : 0;
+  return {std::move(encoded), mse > 0 ? 10.0 * std::log10(255.0 * 255.0 / mse) : std::numeric_limits<double>::infinity()};
+}
+
+}  // namespace
+
+void encode_texture(CookedTexture& t, const EncodeOptions& options) {
+  using pack::TextureFormat;
+  t.quality = TextureQuality{};
+  t.quality.rgba8_bytes = t.bytes();
+  if (!options.compress || t.format != uint8_t(TextureFormat::RGBA8) || t.mips.empty()) return;
+  const auto start = std::chrono::steady_clock::now();
+  const bool normal = t.flags & pack::kTextureNormalMap;
+  const TextureFormat format = normal ? TextureFormat::BC5 : t.has_alpha ? TextureFormat::BC3 : TextureFormat::BC1;
+  // The fast fit first; the thorough one (ten to twenty times the time) only where the fast
+  // one misses the target, as photographs and fine noise do.
+  auto [encoded, psnr] = encode_mips(t, format, ColourFit::Range);
+  t.quality.fit = "range";
+  if (!normal && psnr < options.target_psnr_db) {
+    std::tie(encoded, psnr) = encode_mips(t, format, ColourFit::Cluster);
+    t.quality.fit = "cluster";
+  }
+  t.quality.psnr_db = psnr;
+  t.quality.encode_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  if (!normal && psnr < options.min_psnr_db) {
+    char why[96];
+    std::snprintf(why, sizeof why, "%s would give %.1f dB, under the %.1f dB floor", pack::texture_format_name(uint8_t(format)),
+                  psnr, options.min_psnr_db);
+    t.quality.kept_rgba8 = why;
+    t.quality.max_coverage_error = 0;
+    return;
+  }
+  t.mips = std::move(encoded);
+  t.format = uint8_t(format);
+}
+
 void write_textures(pack::PackBuilder& pack, const std::vector<CookedTexture>& textures) {
   using namespace meadow::pack;
   std::vector<Texture> rows;
@@ -299,7 +458,7 @@ void write_textures(pack::PackBuilder& pack, const std::vector<CookedTexture>& t
     row.height = t.height;
     row.mip_count = uint16_t(t.mip_count);
     row.face_count = uint8_t(t.faces);
-    row.format = uint8_t(TextureFormat::RGBA8);
+    row.format = t.format;
     row.flags = t.flags;
     rows.push_back(row);
   }
@@ -307,7 +466,8 @@ void write_textures(pack::PackBuilder& pack, const std::vector<CookedTexture>& t
   for (uint32_t i = 0; i < textures.size(); ++i)
     for (uint32_t f = 0; f < textures[i].faces; ++f)
       for (uint32_t m = 0; m < textures[i].mip_count; ++m)
-        pack.add_texture_mip(i, f, m, textures[i].mips[f * textures[i].mip_count + m], 4);
+        pack.add_texture_mip(i, f, m, textures[i].mips[f * textures[i].mip_count + m],
+                             texture_block_bytes(TextureFormat(textures[i].format)));
 }
 
 }  // namespace meadow::cook

@@ -37,6 +37,19 @@ const char* codec_name(uint16_t codec) {
   return "unknown";
 }
 
+const char* texture_format_name(uint8_t format) {
+  switch (TextureFormat(format)) {
+    case TextureFormat::RGBA8: return "RGBA8";
+    case TextureFormat::RG8: return "RG8";
+    case TextureFormat::R8: return "R8";
+    case TextureFormat::BC1: return "BC1";
+    case TextureFormat::BC3: return "BC3";
+    case TextureFormat::BC4: return "BC4";
+    case TextureFormat::BC5: return "BC5";
+  }
+  return nullptr;
+}
+
 const char* pack_kind_name(uint16_t kind) {
   switch (PackKind(kind)) {
     case PackKind::Static: return "static";

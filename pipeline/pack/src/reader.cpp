@@ -462,6 +462,10 @@ class Validator {
                    "cubemap faces are not square");
       MEADOW_CHECK(t.mip_count >= 1 && t.mip_count <= max_mips(t.width, t.height), BadValue,
                    Texture, K, r, mip_count, std::to_string(t.mip_count) + " mips");
+      const TextureFormat tf = TextureFormat(t.format);
+      MEADOW_CHECK(!(t.flags & kTextureSrgb) || tf == TextureFormat::RGBA8 || tf == TextureFormat::BC1 ||
+                       tf == TextureFormat::BC3,
+                   BadValue, Texture, K, r, flags, std::string(texture_format_name(t.format)) + " has no sRGB form");
       MEADOW_CHECK(t.reserved == 0, BadValue, Texture, K, r, reserved,
                    "reserved field is not zero");
       mips_[r].assign(size_t(t.face_count) * t.mip_count, kNone);
@@ -483,14 +487,16 @@ class Validator {
                         std::to_string(t.face_count) + " faces and " +
                         std::to_string(t.mip_count) + " mips",
                     i, entry_offset(i, offsetof(ChunkEntry, param1)));
-      const uint32_t bpp = texture_format_bytes(TextureFormat(t.format));
-      const uint64_t texels = uint64_t(mip_extent(t.width, mip)) * mip_extent(t.height, mip);
-      if (e.stride != bpp || e.count != texels)
+      const TextureFormat format = TextureFormat(t.format);
+      const uint32_t block = texture_block_bytes(format);
+      const uint64_t blocks = mip_blocks(format, t.width, t.height, mip);
+      const char* unit = texture_format_compressed(format) ? " blocks" : " texels";
+      if (e.stride != block || e.count != blocks)
         return fail(ErrorKind::BadStride,
                     "TextureData for texture " + std::to_string(e.param0) + " mip " +
-                        std::to_string(mip) + " holds " + std::to_string(e.count) + " texels of " +
-                        std::to_string(e.stride) + " bytes, expected " + std::to_string(texels) +
-                        " of " + std::to_string(bpp),
+                        std::to_string(mip) + " holds " + std::to_string(e.count) + unit + " of " +
+                        std::to_string(e.stride) + " bytes, expected " + std::to_string(blocks) +
+                        " of " + std::to_string(block),
                     i, entry_offset(i, offsetof(ChunkEntry, count)));
       uint32_t& slot = mips_[e.param0][size_t(face) * t.mip_count + mip];
       if (slot != kNone)
@@ -649,11 +655,11 @@ Status check_header(std::span<const uint8_t> bytes, FileHeader& h) {
   if (h.version != kFormatVersion)
     return Error{ErrorKind::UnsupportedVersion,
                  "format version " + std::to_string(h.version) + " is not supported (this reader " +
-                     "reads version " + std::to_string(kFormatVersion) + ")",
+                     "reads version " + std::to_string(kFormatVersion) + "): cook it again",
                  Error::kNoChunk, offsetof(FileHeader, version)};
   if (h.header_size != sizeof(FileHeader) || h.toc_entry_size != sizeof(ChunkEntry) ||
       h.toc_offset != sizeof(FileHeader))
-    return Error{ErrorKind::BadHeader, "header, TOC entry size or TOC offset is not version 1's",
+    return Error{ErrorKind::BadHeader, "header, TOC entry size or TOC offset is not this version's",
                  Error::kNoChunk, offsetof(FileHeader, header_size)};
   if (h.kind < kPackKindMin || h.kind > kPackKindMax)
     return Error{ErrorKind::BadEnum, "unknown pack kind " + std::to_string(h.kind),

@@ -149,10 +149,10 @@ Result<uint32_t> PackBuilder::add_indices(std::span<const uint32_t> indices, uin
 }
 
 uint32_t PackBuilder::add_texture_mip(uint32_t texture, uint32_t face, uint32_t mip,
-                                      std::span<const uint8_t> texels, uint32_t bytes_per_texel) {
+                                      std::span<const uint8_t> blocks, uint32_t block_bytes) {
   return add_chunk(uint32_t(ChunkKind::TextureData), Codec::Raw, kChunkRequired,
-                   std::vector<uint8_t>(texels.begin(), texels.end()), texels.size(),
-                   bytes_per_texel ? texels.size() / bytes_per_texel : 0, bytes_per_texel,
+                   std::vector<uint8_t>(blocks.begin(), blocks.end()), blocks.size(),
+                   block_bytes ? blocks.size() / block_bytes : 0, block_bytes,
                    texture, face << 16 | mip);
 }
 

@@ -1,5 +1,7 @@
 #include "runtime/sky_light.h"
 
+#include "meadow/pack/texels.h"
+
 #include <cmath>
 
 namespace meadow::view {
@@ -65,9 +67,7 @@ SkyLight sky_light_from_cubemap(const pack::Pack& p, uint32_t texture) {
   const auto textures = p.table<pack::Texture>();
   if (texture >= textures.size()) return {};
   const pack::Texture& t = textures[texture];
-  if (!(t.flags & pack::kTextureCubemap) || t.face_count != 6 || t.format != uint8_t(pack::TextureFormat::RGBA8) ||
-      t.width != t.height)
-    return {};
+  if (!(t.flags & pack::kTextureCubemap) || t.face_count != 6 || t.width != t.height) return {};
   uint32_t mip = 0;
   while (mip + 1 < t.mip_count && pack::mip_extent(t.width, mip) > 32) ++mip;
   const uint32_t size = pack::mip_extent(t.width, mip);
@@ -76,8 +76,8 @@ SkyLight sky_light_from_cubemap(const pack::Pack& p, uint32_t texture) {
   for (int face = 0; face < 6; ++face) {
     const auto chunk = p.texture_mip(texture, uint32_t(face), mip);
     if (!chunk) return {};
-    const auto px = p.stored(*chunk);
-    if (px.size() < size_t(size) * size * 4) return {};
+    std::vector<uint8_t> px;
+    if (!pack::decode_texels(pack::TextureFormat(t.format), size, size, p.stored(*chunk), px)) return {};
     for (uint32_t y = 0; y < size; ++y)
       for (uint32_t x = 0; x < size; ++x) {
         const uint8_t* c = &px[(size_t(y) * size + x) * 4];

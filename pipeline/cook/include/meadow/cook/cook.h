@@ -22,6 +22,7 @@ struct CookSettings {
   unsigned jobs = 1;
   bool force = false;     // ignore the cache
   bool compress = true;   // meshopt codecs for vertices and indices
+  bool compress_textures = true;  // BCn block compression for textures (else RGBA8)
   float static_tile_size = 32.0f;  // metres; static geometry is split into tiles this size
   // How much ACMR the overdraw optimizer may trade away on cutout and blended geometry; opaque
   // geometry keeps its vertex cache order (see process_options in cook.cpp).
@@ -40,6 +41,19 @@ struct LodReport {
   bool sloppy = false;
 };
 
+struct TextureReport {
+  std::string name;
+  std::string format;   // as stored: BC1, BC3, BC5, RGBA8
+  uint64_t bytes = 0;   // every face and mip, as stored
+  uint64_t rgba8_bytes = 0;
+  double psnr_db = 0;   // mip 0 against RGBA8; inf when stored RGBA8
+  double encode_ms = 0;
+  std::string fit;  // squish's colour fit: "range" or "cluster" (empty when stored RGBA8)
+  double max_coverage_error = 0;  // cutout textures: worst over the mips
+  bool cutout = false;
+  std::string kept_rgba8;  // why compression was refused, or empty
+};
+
 struct PackReport {
   std::string file;  // e.g. "static.mpk"
   bool cooked = false;  // false: up to date, skipped
@@ -50,6 +64,7 @@ struct PackReport {
   std::map<std::string, std::vector<LodReport>> lods;  // per tree prototype
   uint64_t texture_bytes = 0;
   uint32_t textures = 0;
+  std::vector<TextureReport> texture_details;
   uint64_t instances = 0, lights = 0, tour_samples = 0, path_samples = 0;
   std::vector<std::string> notes;  // what the cooker decided, e.g. inferred cutout
   std::vector<std::pair<std::string, double>> stage_seconds;

@@ -25,7 +25,9 @@ static_assert(std::endian::native == std::endian::little,
               "packs are little-endian and mapped in place; a big-endian host needs byte swapping");
 
 inline constexpr char kMagic[8] = {'M', 'E', 'A', 'D', 'O', 'W', 'P', 'K'};
-inline constexpr uint32_t kFormatVersion = 1;
+// Version 2: textures may be block-compressed (BC1, BC3, BC4, BC5); a TextureData chunk counts
+// blocks of `stride` bytes. Version 1 packs (RGBA8 only) are refused: cook them again.
+inline constexpr uint32_t kFormatVersion = 2;
 
 inline constexpr uint32_t kPayloadAlignment = 64;
 inline constexpr uint32_t kLargePayloadAlignment = 4096;
@@ -56,7 +58,7 @@ inline constexpr uint16_t kPackKindMax = 5;
 
 // Header flags. A reader refuses a pack with a required flag it does not know; it ignores
 // unknown optional flags.
-inline constexpr uint32_t kKnownRequiredFlags = 0;         // none defined in version 1
+inline constexpr uint32_t kKnownRequiredFlags = 0;         // none defined yet
 inline constexpr uint32_t kOptionalCompressed = 1u << 0;  // a chunk uses a meshopt codec
 
 struct FileHeader {
@@ -66,7 +68,7 @@ struct FileHeader {
   uint16_t header_size;  // sizeof(FileHeader)
   uint32_t required_flags;
   uint32_t optional_flags;
-  uint64_t toc_offset;  // == header_size in version 1
+  uint64_t toc_offset;  // == header_size
   uint32_t toc_count;
   uint32_t toc_entry_size;  // sizeof(ChunkEntry)
   uint64_t file_size;
@@ -90,7 +92,9 @@ enum class ChunkKind : uint32_t {
   Meshes = fourcc('M', 'E', 'S', 'H'),         // Mesh[]
   Materials = fourcc('M', 'A', 'T', 'L'),      // Material[]
   Textures = fourcc('T', 'E', 'X', 'R'),       // Texture[]
-  TextureData = fourcc('T', 'E', 'X', 'D'),    // one mip of one face; param0 = texture,
+  TextureData = fourcc('T', 'E', 'X', 'D'),    // one mip of one face, in blocks of the
+                                               // texture's format (a texel for RGBA8, RG8,
+                                               // R8; 4x4 texels for BCn); param0 = texture,
                                                // param1 = face << 16 | mip
   Instances = fourcc('I', 'N', 'S', 'T'),      // Instance[]
   Lights = fourcc('L', 'G', 'H', 'T'),         // Light[]
@@ -121,7 +125,7 @@ struct ChunkEntry {
   uint64_t offset;
   uint64_t stored_size;  // bytes in the file
   uint64_t raw_size;     // bytes after decoding (== stored_size for Raw)
-  uint64_t count;        // elements (vertices, indices, table rows, texels for mips)
+  uint64_t count;        // elements (vertices, indices, table rows, blocks for mips)
   uint32_t stride;       // bytes per element; count * stride == raw_size
   uint32_t param0;
   uint32_t param1;
@@ -249,14 +253,35 @@ struct Material {
 };
 static_assert(sizeof(Material) == 64);
 
-enum class TextureFormat : uint8_t { RGBA8 = 0, RG8 = 1, R8 = 2 };
-inline constexpr uint8_t kTextureFormatMax = 2;
+// Texture formats. The BCn formats are GPU block compression, uploaded as stored: 4x4 texels a
+// block, partial blocks at the edges of mips smaller than 4 texels (a 2x1 mip is one block).
+// kTextureSrgb selects the sRGB variant where one exists (RGBA8, BC1, BC3).
+enum class TextureFormat : uint8_t {
+  RGBA8 = 0,
+  RG8 = 1,
+  R8 = 2,
+  BC1 = 3,  // RGB, 4 bits a texel (S3TC DXT1; the 1-bit alpha mode is not used)
+  BC3 = 4,  // RGBA, 8 bits a texel (S3TC DXT5): BC1 colour plus interpolated alpha
+  BC4 = 5,  // one channel, 4 bits a texel (RGTC1, unsigned)
+  BC5 = 6,  // two channels, 8 bits a texel (RGTC2, unsigned): normal maps' x and y
+};
+inline constexpr uint8_t kTextureFormatMax = 6;
 
-constexpr uint32_t texture_format_bytes(TextureFormat f) {
+constexpr bool texture_format_compressed(TextureFormat f) { return uint8_t(f) >= uint8_t(TextureFormat::BC1); }
+
+// Texels along each side of a block: 1 for plain formats, 4 for the BCn formats.
+constexpr uint32_t texture_block_extent(TextureFormat f) { return texture_format_compressed(f) ? 4 : 1; }
+
+// Bytes of one block (one texel for plain formats); 0 for an unknown format.
+constexpr uint32_t texture_block_bytes(TextureFormat f) {
   switch (f) {
     case TextureFormat::RGBA8: return 4;
     case TextureFormat::RG8: return 2;
     case TextureFormat::R8: return 1;
+    case TextureFormat::BC1: return 8;
+    case TextureFormat::BC3: return 16;
+    case TextureFormat::BC4: return 8;
+    case TextureFormat::BC5: return 16;
   }
   return 0;
 }
@@ -283,6 +308,12 @@ static_assert(sizeof(Texture) == 24);
 constexpr uint32_t mip_extent(uint32_t size, uint32_t level) {
   uint32_t s = level < 32 ? size >> level : 0;
   return s ? s : 1;
+}
+
+// Blocks that one face of mip `level` holds in format `f` (texels for plain formats).
+constexpr uint64_t mip_blocks(TextureFormat f, uint32_t width, uint32_t height, uint32_t level) {
+  const uint32_t b = texture_block_extent(f);
+  return uint64_t((mip_extent(width, level) + b - 1) / b) * ((mip_extent(height, level) + b - 1) / b);
 }
 
 // ---- Instances, lights, tour, paths -------------------------------------------------------
@@ -410,5 +441,6 @@ concept TableRow = std::is_trivially_copyable_v<T> && std::is_standard_layout_v<
 const char* chunk_kind_name(uint32_t kind);
 const char* codec_name(uint16_t codec);
 const char* pack_kind_name(uint16_t kind);
+const char* texture_format_name(uint8_t format);
 
 }  // namespace meadow::pack

@@ -50,9 +50,10 @@ class PackBuilder {
   Result<uint32_t> add_indices(std::span<const uint32_t> indices, uint32_t index_size,
                                uint32_t vertex_chunk, Codec codec);
 
-  // One mip level of one face of texture `texture` (an index into the Textures table).
+  // One mip level of one face of texture `texture` (an index into the Textures table), as
+  // blocks of `block_bytes` (texture_block_bytes of the texture's format).
   uint32_t add_texture_mip(uint32_t texture, uint32_t face, uint32_t mip,
-                           std::span<const uint8_t> texels, uint32_t bytes_per_texel);
+                           std::span<const uint8_t> blocks, uint32_t block_bytes);
 
   // The general form, for kinds without a helper and for tests that need a malformed chunk.
   uint32_t add_chunk(uint32_t kind, Codec codec, uint16_t flags, std::vector<uint8_t> stored,
