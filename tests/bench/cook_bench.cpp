@@ -5,7 +5,6 @@
 //
 //   cook_bench [--runs N] [--jobs N] [--overdraw-threshold T] [--gltfpack PATH] [--meadow-cook PATH] MODEL...
 #include <sys/wait.h>
-#include <tiny_gltf.h>
 
 #include <algorithm>
 #include <chrono>
@@ -61,36 +60,57 @@ uint64_t glb_geometry_bytes(const fs::path& p) {
   return total;
 }
 
-// Triangle-weighted ACMR over every primitive of an (uncompressed) glTF.
-double gltf_acmr(const fs::path& p) {
-  tinygltf::TinyGLTF loader;
-  tinygltf::Model m;
-  std::string err, warn;
-  if (!loader.LoadBinaryFromFile(&m, &err, &warn, p.string())) return -1;
+// Triangle-weighted ACMR over every primitive of an uncompressed GLB, read straight from its
+// JSON and binary chunks (only index data is needed: images, which gltfpack may leave without
+// data when it cannot read a source texture, are never touched). A negative value, with `why`
+// set, when it cannot be measured.
+double gltf_acmr(const fs::path& p, std::string& why) {
+  std::ifstream f(p, std::ios::binary);
+  std::vector<uint8_t> b((std::istreambuf_iterator<char>(f)), {});
+  uint32_t json_len = 0, bin_len = 0;
+  if (b.size() >= 20) std::memcpy(&json_len, &b[12], 4);
+  const size_t bin_at = 20 + size_t(json_len) + 8;
+  if (b.size() < 20 || bin_at > b.size()) {
+    why = p.string() + " is not a GLB with a binary chunk";
+    return -1;
+  }
+  std::memcpy(&bin_len, &b[bin_at - 8], 4);
+  if (bin_at + bin_len > b.size()) {
+    why = p.string() + ": binary chunk runs past the end of the file";
+    return -1;
+  }
+  const auto j = nlohmann::json::parse(b.begin() + 20, b.begin() + 20 + json_len, nullptr, false);
+  if (j.is_discarded()) {
+    why = p.string() + ": JSON chunk does not parse";
+    return -1;
+  }
+  const auto& accessors = j.value("accessors", nlohmann::json::array());
+  const auto& views = j.value("bufferViews", nlohmann::json::array());
   double sum = 0, tris = 0;
-  for (const auto& mesh : m.meshes)
-    for (const auto& prim : mesh.primitives) {
-      if (prim.indices < 0) continue;
-      const auto& a = m.accessors[prim.indices];
-      const auto& v = m.bufferViews[a.bufferView];
-      const uint8_t* base = m.buffers[v.buffer].data.data() + v.byteOffset + a.byteOffset;
-      std::vector<uint32_t> idx(a.count);
-      for (size_t i = 0; i < a.count; ++i) {
-        if (a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) {
-          uint16_t x;
-          std::memcpy(&x, base + 2 * i, 2);
-          idx[i] = x;
-        } else if (a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) {
-          std::memcpy(&idx[i], base + 4 * i, 4);
-        } else {
-          idx[i] = base[i];
-        }
+  for (const auto& mesh : j.value("meshes", nlohmann::json::array()))
+    for (const auto& prim : mesh.value("primitives", nlohmann::json::array())) {
+      if (!prim.contains("indices") || prim.value("mode", 4) != 4) continue;
+      const auto& a = accessors.at(prim["indices"].get<size_t>());
+      const auto& v = views.at(a["bufferView"].get<size_t>());
+      const int type = a["componentType"].get<int>();
+      const size_t size = type == 5125 ? 4 : type == 5123 ? 2 : 1, count = a["count"].get<size_t>();
+      const size_t at = v.value("byteOffset", size_t(0)) + a.value("byteOffset", size_t(0));
+      if (at + count * size > bin_len) {
+        why = p.string() + ": an index accessor runs past the binary chunk";
+        return -1;
       }
-      const size_t vcount = m.accessors[prim.attributes.at("POSITION")].count;
+      std::vector<uint32_t> idx(count);
+      for (size_t i = 0; i < count; ++i) {
+        uint32_t x = 0;
+        std::memcpy(&x, &b[bin_at + at + i * size], size);
+        idx[i] = x;
+      }
+      const size_t vcount = accessors.at(prim["attributes"]["POSITION"].get<size_t>())["count"].get<size_t>();
       auto s = meshopt_analyzeVertexCache(idx.data(), idx.size(), vcount, 16, 0, 0);
       sum += s.acmr * double(idx.size() / 3);
       tris += double(idx.size() / 3);
     }
+  if (tris == 0) why = p.string() + " has no indexed triangles";
   return tris > 0 ? sum / tris : -1;
 }
 
@@ -182,18 +202,26 @@ int main(int argc, char** argv) {
     // gltfpack's ACMR, read from its uncompressed output (same optimization, readable).
     const std::string plain = gltfpack + " -i '" + model.string() + "' -o '" + (work / "gp_plain.glb").string() + "' >/dev/null 2>&1";
     if (std::system(plain.c_str()) != 0) return 1;
-    const double their_acmr = gltf_acmr(work / "gp_plain.glb");
+    std::string acmr_why;
+    const double their_acmr = gltf_acmr(work / "gp_plain.glb", acmr_why);
     const uint64_t their_bytes = glb_geometry_bytes(work / "gp.glb");
     const auto& p = last["packs"][0];
     const uint64_t our_bytes = p["vertex_bytes"].get<uint64_t>() + p["index_bytes"].get<uint64_t>();
     const double our_acmr = p["acmr"]["stored"].get<double>();
     const double t_ours = median(ours), t_theirs = median(theirs), t_huge = median(theirs_huge);
-    std::printf("%-20s %6.3f %8.3f %8.3f %8.3f %6.2f %6.2f %6.3f %8.3f %6.3f %10llu %10llu %6.3f %7.4f\n",
+    // A figure that could not be measured is printed as "n/a", with the reason below the row.
+    char their_acmr_s[16] = "n/a", acmr_ratio_s[16] = "n/a";
+    if (their_acmr > 0) {
+      std::snprintf(their_acmr_s, sizeof their_acmr_s, "%.3f", their_acmr);
+      std::snprintf(acmr_ratio_s, sizeof acmr_ratio_s, "%.3f", our_acmr / their_acmr);
+    }
+    std::printf("%-20s %6.3f %8.3f %8.3f %8.3f %6.2f %6.2f %6.3f %8s %6s %10llu %10llu %6.3f %7.4f\n",
                 model.filename().string().substr(0, 20).c_str(), t_ours, median(ours_geometry), t_theirs, t_huge,
                 median(ours_geometry) / t_theirs, median(ours_geometry) / t_huge,
-                our_acmr, their_acmr, our_acmr / their_acmr,
+                our_acmr, their_acmr_s, acmr_ratio_s,
                 static_cast<unsigned long long>(our_bytes), static_cast<unsigned long long>(their_bytes),
                 double(our_bytes) / double(their_bytes), median(recooks) / t_ours);
+    if (their_acmr <= 0) std::printf("%-20s   (gltfpack's ACMR not measured: %s)\n", "", acmr_why.c_str());
   }
   std::printf("(meadow-cook with --jobs %u, overdraw threshold %.2f)\n", jobs, double(threshold));
   std::printf("(medians of %d runs; ratios are meadow-cook / gltfpack; time ratio uses the time without the\n"
