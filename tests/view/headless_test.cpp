@@ -43,6 +43,8 @@ TEST(HeadlessView, RendersTheSceneWithSkyTerrainAndTreesWhereTheCameraExpectsThe
   std::ifstream f(stats);
   auto j = nlohmann::json::parse(f);
   EXPECT_EQ(j["frames"], 3);
+  // Headless draws nothing while packs stream in: every frame drawn is a counted one.
+  EXPECT_EQ(j["frames_drawn"], 3);
   EXPECT_NE(j["renderer"].get<std::string>().find("llvmpipe"), std::string::npos);
   EXPECT_GT(j["triangles"]["last"].get<int>(), 100);
   EXPECT_GT(j["instances_drawn"].get<int>(), 0) << "trees should be in view";

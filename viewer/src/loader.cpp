@@ -76,6 +76,11 @@ bool Loader::busy() const {
   return !queue_.empty() || in_flight_ > 0 || !done_.empty();
 }
 
+void Loader::wait(std::chrono::milliseconds timeout) const {
+  std::unique_lock lock(mutex_);
+  finished_.wait_for(lock, timeout, [&] { return stop_ || !done_.empty(); });
+}
+
 void Loader::run() {
   for (;;) {
     std::filesystem::path next;
@@ -88,9 +93,12 @@ void Loader::run() {
       ++in_flight_;
     }
     Result r = load_pack(next);
-    std::lock_guard lock(mutex_);
-    done_.push_back(std::move(r));
-    --in_flight_;
+    {
+      std::lock_guard lock(mutex_);
+      done_.push_back(std::move(r));
+      --in_flight_;
+    }
+    finished_.notify_all();
   }
 }
 

@@ -2,6 +2,7 @@
 // then hands it to the render thread, which uploads it within a per-frame budget.
 #pragma once
 
+#include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <filesystem>
@@ -59,11 +60,14 @@ class Loader {
   std::optional<Result> poll();
   // True while requests are queued or being read.
   bool busy() const;
+  // Blocks until a load has finished (poll() has a result) or `timeout` has passed.
+  void wait(std::chrono::milliseconds timeout) const;
 
  private:
   void run();
   mutable std::mutex mutex_;
   std::condition_variable wake_;
+  mutable std::condition_variable finished_;
   std::deque<std::filesystem::path> queue_;
   std::deque<Result> done_;
   int in_flight_ = 0;

@@ -141,6 +141,14 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
   seed_ = settings.seed;
   // Depth textures are compared when sampled; this sampler reads their depths as values (the M
   // view, the rain's heights).
+  // Casters seen from the light (shadow maps, the sky occluder) test their texture's alpha at
+  // the map's resolution: trilinear is enough, and anisotropic filtering there multiplies
+  // texel fetches (block decodes, on a software rasterizer) for an edge nobody sees.
+  caster_sampler_ = gl::make_sampler();
+  glSamplerParameteri(caster_sampler_.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glSamplerParameteri(caster_sampler_.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glSamplerParameteri(caster_sampler_.id(), GL_TEXTURE_WRAP_S, GL_REPEAT);
+  glSamplerParameteri(caster_sampler_.id(), GL_TEXTURE_WRAP_T, GL_REPEAT);
   depth_value_sampler_ = gl::make_sampler();
   glSamplerParameteri(depth_value_sampler_.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   glSamplerParameteri(depth_value_sampler_.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
@@ -213,6 +221,9 @@ void Renderer::set_pack(const std::string& key, std::unique_ptr<LoadedPack> load
     g.buffers.emplace(i, gl::make_buffer(GLsizeiptr(bytes->size()), bytes->data(), 0));
     bytes_uploaded_ += bytes->size();
   }
+  // The GL has its copy: the decoded geometry is not needed again (a reload decodes anew).
+  loaded->decoded.clear();
+  loaded->decoded.shrink_to_fit();
   for (uint32_t i = 0; i < p.chunks().size(); ++i) {
     const pack::ChunkEntry& e = p.chunks()[i];
     if (e.kind != uint32_t(pack::ChunkKind::Indices)) continue;
@@ -417,8 +428,10 @@ void Renderer::render(const FrameInput& in) {
   write_frame_uniforms(in);
   glNamedBufferSubData(view_ubo_.id(), GLintptr(kViewCamera) * view_stride(), sizeof(glm::mat4), &view.view_proj);
 
+  glBindSampler(MEADOW_TEX_BASE, caster_sampler_.id());
   if (shadows_on_) pass("shadow", false, [&] { shadows(); });
   if (sky_occluder_on_ && sky_occluder_redraw_) pass("sky_occluder", false, [&] { sky_occluder(); });
+  glBindSampler(MEADOW_TEX_BASE, 0);
 
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
   glViewport(0, 0, width_, height_);
@@ -737,6 +750,21 @@ void Renderer::shadow_view() {
 }
 
 // ---- Pass timing -----------------------------------------------------------------------------
+
+void Renderer::set_measure(bool on) {
+  measure_ = on;
+  if (!on) return;
+  // llvmpipe reports the context's first time-elapsed query from a start of zero (the time
+  // since boot). One query around a clear takes that first place, so the first frame's
+  // shadow pass (often the only frame, headless) is timed like any other.
+  gl::Query warm = gl::make_query(GL_TIME_ELAPSED);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
+  glBeginQuery(GL_TIME_ELAPSED, warm.id());
+  glClear(GL_COLOR_BUFFER_BIT);
+  glEndQuery(GL_TIME_ELAPSED);
+  GLuint64 ns = 0;
+  glGetQueryObjectui64v(warm.id(), GL_QUERY_RESULT, &ns);
+}
 
 template <class Body>
 void Renderer::pass(const char* name, bool picture, Body&& body) {

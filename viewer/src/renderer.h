@@ -113,7 +113,7 @@ class Renderer {
   }
 
   // Measure GPU time per pass and fragment counts (stalls the pipeline at the end of a frame).
-  void set_measure(bool on) { measure_ = on; }
+  void set_measure(bool on);
 
   void render(const FrameInput& in);
   const FrameStats& stats() const { return stats_; }
@@ -192,6 +192,7 @@ class Renderer {
   gl::Texture white_, black_cube_;
   GLuint sky_day_ = 0, sky_night_ = 0;  // this frame's cubemaps
   gl::Sampler depth_value_sampler_;
+  gl::Sampler caster_sampler_;  // base textures as seen from the light: no anisotropy
   gl::StateCache state_;
   DrawList camera_list_;
   gl::Buffer view_ubo_;  // kViewCount slots of ubo_align_ bytes

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 #include <map>
@@ -144,6 +145,8 @@ class ScenePacks {
   bool have_scene() const { return have_scene_; }
   bool failed() const { return failed_; }
   bool busy() const { return loader_.busy(); }
+  // Blocks until a requested pack has been read (or `timeout` has passed).
+  void wait(std::chrono::milliseconds timeout) const { loader_.wait(timeout); }
   // The scene and every pack it names have arrived (their textures may still be uploading).
   bool settled() const { return have_scene_ && pending_.empty() && !loader_.busy(); }
 
@@ -171,6 +174,7 @@ struct StatsLog {
   uint64_t max_draws = 0, max_tris = 0, max_frags = 0, max_shaded = 0;
   FrameStats last;
   double first_frame_ms = -1, loaded_ms = -1;
+  uint64_t drawn = 0;  // every frame rendered, counted or not (a window draws while loading)
 
   void record(double frame_cpu_ms, const FrameStats& s) {
     last = s;
@@ -194,9 +198,10 @@ struct StatsLog {
     j["size"] = {renderer.width(), renderer.height()};
     j["samples"] = renderer.samples();
     j["frames"] = cpu_ms.size();
+    j["frames_drawn"] = drawn;
     j["time_to_first_frame_ms"] = first_frame_ms;
     j["time_to_fully_loaded_ms"] = loaded_ms;
-    j["cpu_frame_ms"] = {{"median", percentile(cpu_ms, 0.5)}, {"p95", percentile(cpu_ms, 0.95)}};
+    j["cpu_frame_ms"] = {{"median", percentile(cpu_ms, 0.5)}, {"p95", percentile(cpu_ms, 0.95)}, {"max", percentile(cpu_ms, 1.0)}};
     // Per pass, medians over the frames it ran in: GPU time, and the CPU time spent issuing it.
     nlohmann::ordered_json gpu = nlohmann::ordered_json::object(), cpu = nlohmann::ordered_json::object();
     for (const std::string& name : pass_names) {
@@ -462,6 +467,21 @@ int run_viewer(const ViewerSettings& st) {
 
     packs.poll(renderer, on_scene);
     packs.watch();
+    if (st.headless) {
+      // Headless, a frame is drawn only once everything it shows is in: frames drawn while
+      // packs stream in would be thrown away, and each costs as much as a counted one.
+      renderer.upload(std::numeric_limits<uint64_t>::max());
+      if (!packs.settled() || renderer.uploads_pending()) {
+        if (packs.failed()) return kFailed;
+        if (!packs.have_scene() && !packs.busy() && ms_since(t_start) > 30000) {
+          std::fprintf(stderr, "%s: error: no scene pack arrived\n", scene_file.c_str());
+          return kFailed;
+        }
+        packs.wait(std::chrono::milliseconds(100));
+        last_frame = Clock::now();
+        continue;
+      }
+    }
 
     // Input: the platform's keys, then one scripted key per counted frame.
     platform->poll(input, handle_key);
@@ -503,6 +523,7 @@ int run_viewer(const ViewerSettings& st) {
                                                renderer.shadow_size()});
 
     renderer.render(fi);
+    ++log.drawn;
     const std::string gl_error = gl::error_string();
     if (!gl_error.empty()) {
       std::fprintf(stderr, "meadow-view: error: %s in frame %d\n", gl_error.c_str(), counted);
