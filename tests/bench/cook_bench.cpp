@@ -163,17 +163,18 @@ int main(int argc, char** argv) {
         return 1;
       }
       recooks.push_back(seconds_of([&] { return std::system(base.c_str()) == 0; }, ok));
-      // The texture stage's share, from a report of the same cook (a report also measures
-      // overdraw, so that run is not the timed one). gltfpack copies images as they are;
-      // meadow-cook decodes and mipmaps them: the time without that stage is like for like.
-      if (std::system((base + " --force --report '" + report + "'").c_str()) != 0) return 1;
+      // The time without the texture stage: gltfpack copies images as they are; meadow-cook
+      // decodes, mipmaps and block-compresses them. Both figures come from one run, a cook with
+      // a report (which also measures overdraw, so this is, if anything, slower than ours).
+      double with_report = seconds_of([&] { return std::system((base + " --force --report '" + report + "'").c_str()) == 0; }, ok);
+      if (!ok) return 1;
       std::ifstream rf(report);
       last = nlohmann::json::parse(rf);
       double tex = 0;
       for (const auto& p : last["packs"])
         for (const auto& [stage, sec] : p["stage_seconds"].items())
           if (stage == "textures" || stage == "sky") tex += sec.get<double>();
-      ours_geometry.push_back(ours.back() - tex);
+      ours_geometry.push_back(with_report - tex);
       if (scene_json) continue;  // a whole scene: gltfpack has no equivalent
       // gltfpack as shipped (glibc's default heap), and with the huge-page heap meadow-cook uses.
       const std::string cmd = gltfpack + " -i '" + model.string() + "' -o '" + (work / "gp.glb").string() + "' -c >/dev/null 2>&1";
@@ -225,7 +226,7 @@ int main(int argc, char** argv) {
   }
   std::printf("(meadow-cook with --jobs %u, overdraw threshold %.2f)\n", jobs, double(threshold));
   std::printf("(medians of %d runs; ratios are meadow-cook / gltfpack; time ratio uses the time without the\n"
-              " texture stage; /THP compares with gltfpack given the huge-page heap meadow-cook asks for\n"
+              " texture stage, both from one cook with --report, whose overdraw analysis it includes; /THP compares with gltfpack given the huge-page heap meadow-cook asks for\n"
               " (gltfpack copies images unprocessed); geometry bytes are vertex + index\n"
               " streams, gltfpack's its non-image buffer views as compressed; recook is a cook with nothing\n"
               " changed, over the full cook)\n", runs);
