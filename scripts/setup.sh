@@ -8,7 +8,7 @@ set -euo pipefail
 build=(build-essential cmake ninja-build pkg-config git ca-certificates)
 pack=(libxxhash-dev libmeshoptimizer-dev)
 cook=(libassimp-dev libtinygltf-dev nlohmann-json3-dev libstb-dev libsquish-dev)
-viewer=(libglfw3-dev libglm-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
+viewer=(libglfw3-dev libglm-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libpng-dev
         python3-glad glslang-tools)
 tests=(libgtest-dev libgmock-dev libbenchmark-dev assimp-testmodels gltfpack assimp-utils
        xvfb xauth)

@@ -38,6 +38,12 @@ gtest_discover_tests(cook_tests TEST_FILTER "AssimpTestModels.*" TEST_SUFFIX ".c
 
 # Benchmarks: built with the tests, run by scripts/bench.sh (figures, not pass/fail).
 add_executable(cook_bench bench/cook_bench.cpp)
+# The load benchmark's baseline: the original program's start-up (assimp, stb_image, glTexImage2D).
+find_package(assimp REQUIRED)
+add_executable(source_load bench/source_load.cpp)
+target_link_libraries(source_load PRIVATE meadow_viewer assimp::assimp meadow_warnings)
+target_include_directories(source_load PRIVATE /usr/include/stb)
+target_link_libraries(source_load PRIVATE stb)
 target_link_libraries(cook_bench PRIVATE meadow_cook meshoptimizer::meshoptimizer meadow_warnings)
 target_include_directories(cook_bench PRIVATE /usr/include/nlohmann /usr/include/stb)
 

@@ -7,6 +7,7 @@ find_package(glm REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB_VIEW REQUIRED IMPORTED_TARGET stb)
+find_package(PNG REQUIRED)  # screenshots and captured frames
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 # glad 2 generates offline only with Debian's own python3 (see DESIGN.md).
 find_program(MEADOW_GLAD_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
@@ -66,7 +67,7 @@ add_library(meadow_viewer STATIC
 target_include_directories(meadow_viewer PUBLIC src PRIVATE ${CMAKE_SOURCE_DIR}/shaders /usr/include/stb)
 target_link_libraries(meadow_viewer
   PUBLIC meadow_runtime meadow_glad
-  PRIVATE glfw OpenGL::EGL OpenGL::GL nlohmann_json::nlohmann_json PkgConfig::STB_VIEW meadow_version meadow_warnings)
+  PRIVATE glfw OpenGL::EGL OpenGL::GL nlohmann_json::nlohmann_json PkgConfig::STB_VIEW PNG::PNG meadow_version meadow_warnings)
 
 add_executable(meadow-view src/main.cpp)
 target_link_libraries(meadow-view PRIVATE meadow_viewer meadow_warnings)

@@ -142,6 +142,29 @@ TEST(PackRoundTrip, OpensFromAFileByMapping) {
   EXPECT_EQ(r->table<Light>().size(), 5u);
 }
 
+TEST(PackRoundTrip, AReleasedChunkOfAMappedPackReadsBackTheSame) {
+  // A mip large enough for whole pages of its own (large payloads start on a page).
+  PackBuilder b(PackKind::Model);
+  Texture t{b.add_string("big"), 256, 256, 1, 1, uint8_t(TextureFormat::RGBA8), 0, 0};
+  b.add_row(t);
+  std::vector<uint8_t> texels(256 * 256 * 4);
+  for (size_t i = 0; i < texels.size(); ++i) texels[i] = uint8_t(i * 7);
+  b.add_texture_mip(0, 0, 0, texels, 4);
+  auto path = std::filesystem::path(::testing::TempDir()) / "meadow_reader_release.mpk";
+  ASSERT_TRUE(write_pack(b, path));
+  auto r = Pack::open(path);
+  ASSERT_TRUE(r.ok()) << r.error().describe();
+  const uint32_t chunk = *r->texture_mip(0, 0, 0);
+  r->release(chunk);
+  const auto again = r->stored(chunk);
+  EXPECT_TRUE(std::equal(again.begin(), again.end(), texels.begin(), texels.end()));
+  // In memory there is nothing to release, and nothing changes.
+  auto m = Pack::from_bytes(b.serialize());
+  ASSERT_TRUE(m.ok());
+  m->release(chunk);
+  EXPECT_EQ(m->stored(chunk)[7], texels[7]);
+}
+
 TEST(PackRoundTrip, AMissingFileIsAnIoError) {
   auto r = Pack::open("/nonexistent/meadow.mpk");
   ASSERT_FALSE(r.ok());

@@ -375,6 +375,8 @@ void Renderer::upload_mip(GpuPack& p, uint32_t t, uint32_t mip) {
     else
       glTextureSubImage2D(gt.tex.id(), GLint(mip), 0, 0, w, h, f.format, GL_UNSIGNED_BYTE, data.data());
     bytes_uploaded_ += data.size();
+    // The GL copied the texels before returning: the pack's pages of them can go.
+    p.source->pack.release(*chunk);
   }
   if (gt.base_level < 0) {  // the texture's first mip: the materials that use it start sampling it
     const float textured = 1.0f;

@@ -1,10 +1,11 @@
 #include "viewer.h"
 
 #include <glad/gl.h>
-#include <stb_image_write.h>
+#include <png.h>
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <csetjmp>
 #include <csignal>
 #include <chrono>
 #include <cstdio>
@@ -84,8 +85,28 @@ double percentile(std::vector<double> v, double p) {
   return v[std::min(v.size() - 1, size_t(p * double(v.size() - 1) + 0.5))];
 }
 
+// libpng at zlib's fastest level with the Sub filter: a 960x540 frame in about 25 ms and
+// 730 kB (stb_image_write took 175 ms for 910 kB, as long as drawing a frame on llvmpipe).
 bool write_png(const fs::path& path, int w, int h, const std::vector<uint8_t>& rgba) {
-  return stbi_write_png(path.c_str(), w, h, 4, rgba.data(), w * 4) != 0;
+  FILE* file = std::fopen(path.c_str(), "wb");
+  if (!file) return false;
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  bool ok = png && info;
+  if (ok && setjmp(png_jmpbuf(png)) == 0) {  // libpng reports errors by longjmp to here
+    png_init_io(png, file);
+    png_set_compression_level(png, 1);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+    png_set_IHDR(png, info, png_uint_32(w), png_uint_32(h), 8, PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE,
+                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_write_info(png, info);
+    for (int y = 0; y < h; ++y) png_write_row(png, rgba.data() + size_t(y) * size_t(w) * 4);
+    png_write_end(png, nullptr);
+  } else {
+    ok = false;
+  }
+  png_destroy_write_struct(png ? &png : nullptr, info ? &info : nullptr);
+  return std::fclose(file) == 0 && ok;
 }
 
 // The packs of the open scene: requested, loaded, and watched on disk. A scene pack pulls in
@@ -95,11 +116,14 @@ class ScenePacks {
  public:
   explicit ScenePacks(fs::path scene_file) : dir_(scene_file.parent_path()) { loader_.request(scene_file); }
 
-  // Hands every finished load to the renderer, calling `on_scene` first for a scene pack.
-  // A pack that could not be loaded is reported and not retried until its file changes.
+  // Hands finished loads to the renderer, at most `max_packs` of them, calling `on_scene`
+  // first for a scene pack. A pack that could not be loaded is reported and not retried until
+  // its file changes.
   template <class OnScene>
-  void poll(Renderer& renderer, OnScene&& on_scene) {
-    while (auto r = loader_.poll()) {
+  void poll(Renderer& renderer, OnScene&& on_scene, size_t max_packs = std::numeric_limits<size_t>::max()) {
+    for (size_t handed = 0; handed < max_packs;) {
+      auto r = loader_.poll();
+      if (!r) break;
       const std::string name = r->path.filename().string();
       std::erase(pending_, name);  // so that a corrected pack is requested again
       stamps_[name] = r->stamp;
@@ -126,6 +150,7 @@ class ScenePacks {
         }
       }
       renderer.set_pack(name, std::move(r->pack));
+      ++handed;
     }
   }
 
@@ -465,7 +490,10 @@ int run_viewer(const ViewerSettings& st) {
     last_frame = frame_start;
     const float dt = use_fixed_dt ? fixed_step : std::min(real_dt, 0.1f);
 
-    packs.poll(renderer, on_scene);
+    // In a window, one pack joins the scene a frame: the scene pack (sky, camera) shows at
+    // once, and each other pack's uploads and first draw (which a software rasterizer
+    // spends compiling shader variants on) get a frame of their own.
+    packs.poll(renderer, on_scene, st.headless ? std::numeric_limits<size_t>::max() : 1);
     packs.watch();
     if (st.headless) {
       // Headless, a frame is drawn only once everything it shows is in: frames drawn while

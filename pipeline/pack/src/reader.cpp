@@ -775,6 +775,17 @@ std::span<const uint8_t> Pack::stored(uint32_t chunk) const {
   return bytes_.subspan(e.offset, e.stored_size);
 }
 
+void Pack::release(uint32_t chunk) const {
+  if (!mapping_ || !mapping_->addr || chunk >= toc_.size()) return;
+  const uintptr_t page = uintptr_t(::sysconf(_SC_PAGESIZE));
+  const uintptr_t begin = uintptr_t(bytes_.data() + toc_[chunk].offset);
+  const uintptr_t end = begin + toc_[chunk].stored_size;
+  const uintptr_t first = (begin + page - 1) / page * page, last = end / page * page;
+  // Pages shared with a neighbouring chunk stay; a read-only private mapping refills from the
+  // file, so dropping its pages loses nothing.
+  if (last > first) ::madvise(reinterpret_cast<void*>(first), last - first, MADV_DONTNEED);
+}
+
 std::optional<uint32_t> Pack::find(ChunkKind kind) const {
   for (uint32_t i = 0; i < toc_.size(); ++i)
     if (toc_[i].kind == uint32_t(kind)) return i;

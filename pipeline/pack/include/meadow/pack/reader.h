@@ -73,6 +73,12 @@ class Pack {
   // The TOC index of the TextureData chunk holding (texture, face, mip); validated to exist.
   std::optional<uint32_t> texture_mip(uint32_t texture, uint32_t face, uint32_t mip) const;
 
+  // Tells the system that `chunk`'s bytes are not needed for now: the whole pages of a mapped
+  // pack that lie inside it leave resident memory (they read back from the file if touched
+  // again). For a chunk that has been copied elsewhere, a texture mip once uploaded. Does
+  // nothing for a pack held in memory.
+  void release(uint32_t chunk) const;
+
  private:
   struct Mapping;
   Pack() = default;
