@@ -1,30 +1,63 @@
 #!/usr/bin/env bash
 # Benchmarks, on an optimized build. Prints figures as ratios against baselines measured in the
-# same run (gltfpack for cooking). Pass model files to measure others (the default scene's GLB
-# export once it exists, for instance).
+# same run, never as pass or fail (the machine is shared and noisy).
+#
+#   scripts/bench.sh [cook|view] [--rounds N] [MODEL...]
+#
+# cook: meadow-cook against Debian's gltfpack on the same models (time, ACMR, bytes, re-cook).
+#       Pass model files to measure others.
+# view: the packs' load, the headless and window start, memory, 1x/4x/16x the trees, and an
+#       incremental cook, as JSON (also written to build/bench/view.json); the baselines are
+#       the original program's way (tests/bench/source_load.cpp) and a tiny model.
+# With neither, both run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+what=both
+rounds=5
+models=()
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    cook | view) what=$1 ;;
+    --rounds) rounds=$2; shift ;;
+    *) models+=("$1") ;;
+  esac
+  shift
+done
 bash scripts/setup.sh >/dev/null
 cmake --preset release >/dev/null
-cmake --build --preset release --target cook_bench meadow-cook >/dev/null
-models=("$@")
-if [[ ${#models[@]} -eq 0 ]]; then
-  models=(/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb
-          /usr/share/assimp/models/OBJ/spider.obj
-          /usr/share/assimp/models/OBJ/WusonOBJ.obj)
-  # The default scene: its GLB export (the same geometry gltfpack can read), and the whole
-  # scene.json for the full-cook / re-cook ratio.
-  if command -v blender >/dev/null && [[ -f assets_src/countryside.blend ]]; then
-    glb=build/bench/countryside_glb
-    rm -rf "$glb"
-    blender -b assets_src/countryside.blend --python blender/export.py -- --out "$glb" --format glb >/dev/null 2>&1
-    models+=("$glb/static.glb" "$glb/trees.glb")
-  fi
-  [[ -f assets_src/countryside/scene.json ]] && models+=(assets_src/countryside/scene.json)
+cmake --build --preset release --target cook_bench meadow-cook meadow-view source_load >/dev/null
+mkdir -p build/bench
+
+glb=build/bench/countryside_glb
+if [[ ! -f $glb/static.glb ]] && command -v blender >/dev/null && [[ -f assets_src/countryside.blend ]]; then
+  rm -rf "$glb"
+  blender -b assets_src/countryside.blend --python blender/export.py -- --out "$glb" --format glb >/dev/null 2>&1 || true
 fi
-echo "== meadow-cook --jobs 1 (as gltfpack: one thread)"
-build/release/bin/cook_bench --runs 5 --jobs 1 "${models[@]}"
-echo "== meadow-cook --jobs $(nproc) (its default: one per core)"
-build/release/bin/cook_bench --runs 5 --jobs "$(nproc)" "${models[@]}"
-echo "== meadow-cook --jobs 1 --overdraw-threshold 1 (cache order kept)"
-build/release/bin/cook_bench --runs 5 --jobs 1 --overdraw-threshold 1 "${models[@]}"
+
+if [[ $what != view ]]; then
+  if [[ ${#models[@]} -eq 0 ]]; then
+    models=(/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb
+            /usr/share/assimp/models/OBJ/spider.obj
+            /usr/share/assimp/models/OBJ/WusonOBJ.obj)
+    # The default scene: its GLB export (the same geometry gltfpack can read), and the whole
+    # scene.json for the full-cook / re-cook ratio.
+    [[ -f $glb/static.glb ]] && models+=("$glb/static.glb" "$glb/trees.glb")
+    [[ -f assets_src/countryside/scene.json ]] && models+=(assets_src/countryside/scene.json)
+  fi
+  echo "== meadow-cook --jobs 1 (as gltfpack: one thread)"
+  build/release/bin/cook_bench --runs "$rounds" --jobs 1 "${models[@]}"
+  echo "== meadow-cook --jobs $(nproc) (its default: one per core)"
+  build/release/bin/cook_bench --runs "$rounds" --jobs "$(nproc)" "${models[@]}"
+  echo "== meadow-cook --jobs 1 --overdraw-threshold 1 (cache order kept)"
+  build/release/bin/cook_bench --runs "$rounds" --jobs 1 --overdraw-threshold 1 "${models[@]}"
+fi
+
+if [[ $what != cook ]]; then
+  echo "== meadow-view: load, start, memory, scale; meadow-cook: incremental (JSON)"
+  glb_arg=()
+  [[ -f $glb/static.glb ]] && glb_arg=(--glb "$glb/static.glb")
+  # Debian's python: the script uses nothing outside the standard library.
+  /usr/bin/python3 tests/bench/view_load_bench.py --bin build/release/bin --scene assets_src/countryside \
+    --tiny /usr/share/assimp/models/OBJ/box.obj --work build/bench/view --rounds "$rounds" "${glb_arg[@]}" \
+    | tee build/bench/view.json
+fi
