@@ -143,8 +143,9 @@ int main(int argc, char** argv) {
     }
     double secs = 0;
     for (const auto& [name, s] : r.stage_seconds) secs += s;
-    std::fprintf(stderr, "cooked      %-12s %10llu bytes  %8llu tris  %5llu batches  %3u textures  %.2f s\n",
-                 r.file.c_str(), static_cast<unsigned long long>(r.bytes),
+    // Cooked, but to the bytes already there: the file was left alone (an open viewer keeps it).
+    std::fprintf(stderr, "%-11s %-12s %10llu bytes  %8llu tris  %5llu batches  %3u textures  %.2f s\n",
+                 r.rewritten ? "cooked" : "unchanged", r.file.c_str(), static_cast<unsigned long long>(r.bytes),
                  static_cast<unsigned long long>(r.geometry.triangles), static_cast<unsigned long long>(r.geometry.batches),
                  r.textures, secs);
     if (verbose) {

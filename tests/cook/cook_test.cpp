@@ -1,7 +1,12 @@
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
+#include <fstream>
+#include <map>
 #include <set>
+
+#include <nlohmann/json.hpp>
 
 #include "cook_fixture.h"
 #include "meadow/cook/geometry.h"
@@ -284,6 +289,79 @@ TEST_F(SmallScene, AnUnchangedSceneIsNotCookedAgainAndAChangeRecooksWhatItTouche
   CookResult forced = cook_dir(scene_, out_, 1, true);
   ASSERT_EQ(forced.status, CookResult::Status::Ok) << diags_text(forced);
   for (const auto& p : forced.packs) EXPECT_TRUE(p.cooked) << p.file;
+}
+
+namespace {
+nlohmann::json read_json(const fs::path& p) {
+  std::ifstream f(p);
+  return nlohmann::json::parse(f);
+}
+void write_json(const fs::path& p, const nlohmann::json& j) { std::ofstream(p) << j.dump(2); }
+std::map<std::string, bool> cooked_of(const CookResult& r) {
+  std::map<std::string, bool> cooked;
+  for (const auto& p : r.packs) cooked[p.file] = p.cooked;
+  return cooked;
+}
+struct Identity {
+  ino_t inode;
+  int64_t mtime_ns;
+  bool operator==(const Identity&) const = default;
+};
+Identity identity(const fs::path& p) {
+  struct stat st {};
+  EXPECT_EQ(::stat(p.c_str(), &st), 0) << p;
+  return {st.st_ino, int64_t(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec};
+}
+}  // namespace
+
+TEST_F(SmallScene, EachPackIsKeyedOnThePartOfTheSceneItReads) {
+  ASSERT_EQ(cook_dir(scene_, out_).status, CookResult::Status::Ok);
+  const Identity static_before = identity(out_ / "static.mpk");
+
+  // A moved tree: the trees, and the scene pack that names them by hash.
+  nlohmann::json j = read_json(scene_);
+  j["groups"]["trees"]["instances"][0]["position"][0] = j["groups"]["trees"]["instances"][0]["position"][0].get<double>() + 1.5;
+  write_json(scene_, j);
+  CookResult moved = cook_dir(scene_, out_);
+  ASSERT_EQ(moved.status, CookResult::Status::Ok) << diags_text(moved);
+  auto cooked = cooked_of(moved);
+  ASSERT_EQ(cooked.size(), 4u);
+  EXPECT_FALSE(cooked["static.mpk"]);
+  EXPECT_TRUE(cooked["trees.mpk"]);
+  EXPECT_FALSE(cooked["balloon.mpk"]);
+  EXPECT_TRUE(cooked["scene.mpk"]);
+  EXPECT_EQ(identity(out_ / "static.mpk"), static_before) << "static.mpk was not touched";
+
+  // A changed light: the scene pack alone.
+  j["lights"][0]["intensity"] = j["lights"][0]["intensity"].get<double>() * 2 + 1;
+  write_json(scene_, j);
+  CookResult lit = cook_dir(scene_, out_);
+  ASSERT_EQ(lit.status, CookResult::Status::Ok) << diags_text(lit);
+  cooked = cooked_of(lit);
+  ASSERT_EQ(cooked.size(), 4u);
+  EXPECT_FALSE(cooked["static.mpk"]);
+  EXPECT_FALSE(cooked["trees.mpk"]);
+  EXPECT_FALSE(cooked["balloon.mpk"]);
+  EXPECT_TRUE(cooked["scene.mpk"]);
+
+  // And the description as it was, untouched since: nothing to do.
+  CookResult again = cook_dir(scene_, out_);
+  ASSERT_EQ(again.status, CookResult::Status::Ok);
+  for (const auto& p : again.packs) EXPECT_FALSE(p.cooked) << p.file;
+}
+
+TEST_F(SmallScene, APackCookedToTheBytesItHadIsNotRewritten) {
+  ASSERT_EQ(cook_dir(scene_, out_).status, CookResult::Status::Ok);
+  std::map<std::string, Identity> before;
+  for (const char* f : {"static.mpk", "trees.mpk", "balloon.mpk", "scene.mpk"}) before[f] = identity(out_ / f);
+  CookResult forced = cook_dir(scene_, out_, 1, true);
+  ASSERT_EQ(forced.status, CookResult::Status::Ok) << diags_text(forced);
+  ASSERT_EQ(forced.packs.size(), 4u);
+  for (const auto& p : forced.packs) {
+    EXPECT_TRUE(p.cooked) << p.file;
+    EXPECT_FALSE(p.rewritten) << p.file << " had these bytes already";
+    EXPECT_EQ(identity(out_ / p.file), before[p.file]) << p.file << " keeps its identity: an open viewer does not reload it";
+  }
 }
 
 TEST_F(SmallScene, InputsAreReadAgainOnlyWhenTheirSizeOrTimeChanged) {

@@ -985,6 +985,10 @@ struct Cache {
   std::map<std::string, CacheEntry> packs;
   std::string input;     // the scene description or model, absolute
   std::string settings;  // settings_key() of that cook
+  // The scene description's own stamp. It is no pack's input: each pack's key covers the part
+  // of it that the pack reads, so a moved tree leaves static.mpk up to date. An unchanged
+  // description lets a cook with nothing to do finish without parsing it.
+  std::vector<InputStamp> description;
 };
 
 Cache load_cache(const fs::path& dir) {
@@ -996,6 +1000,12 @@ Cache load_cache(const fs::path& dir) {
     if (j.value("cooker", "") != cooker_version()) return out;
     out.input = j.value("input", "");
     out.settings = j.value("settings", "");
+    for (auto& in : j.value("description", json::array())) {
+      InputStamp s{in.at(0).get<std::string>(), in.at(1).get<std::string>()};
+      s.size = in.at(2).get<uint64_t>();
+      s.mtime_ns = in.at(3).get<int64_t>();
+      out.description.push_back(std::move(s));
+    }
     for (auto& [name, e] : j.at("packs").items()) {
       CacheEntry c;
       c.key = e.at("key").get<std::string>();
@@ -1015,8 +1025,10 @@ Cache load_cache(const fs::path& dir) {
 }
 
 pack::Status write_cache(const fs::path& dir, const Cache& cache, bool sync) {
+  json description = json::array();
+  for (const InputStamp& s : cache.description) description.push_back({s.path, s.hash, s.size, s.mtime_ns});
   json cj = {{"cooker", cooker_version()}, {"input", cache.input}, {"settings", cache.settings},
-             {"packs", json::object()}};
+             {"description", description}, {"packs", json::object()}};
   for (const auto& [name, e] : cache.packs) {
     json in = json::array();
     for (const InputStamp& s : e.inputs) in.push_back({s.path, s.hash, s.size, s.mtime_ns});
@@ -1064,17 +1076,10 @@ std::vector<InputStamp> hash_inputs(std::vector<fs::path> files) {
 // Whether the pack recorded by `e` is on disk and was cooked with `key` from inputs that did
 // not change. An input hashed again and found unchanged gets a fresh stamp in `e` (and
 // `*restamped` is set), so that the next check need not read it.
-bool up_to_date(CacheEntry& e, const std::string& key, const fs::path& pack_path, bool* restamped = nullptr) {
-  if (e.key != key) return false;
-  std::ifstream f(pack_path, std::ios::binary);
-  if (!f) return false;
-  pack::FileHeader h{};
-  if (!f.read(reinterpret_cast<char*>(&h), sizeof h)) return false;
-  if (hex(h.content_hash) != e.pack_hash) return false;
-  // A pack cut short (a crash before an unsynced write reached the disk) is cooked again.
-  std::error_code ec;
-  if (fs::file_size(pack_path, ec) != h.file_size || ec) return false;
-  for (InputStamp& in : e.inputs) {
+// Whether every recorded input still has the content it was hashed with. An input hashed
+// again and found unchanged gets a fresh stamp (and `*restamped` is set).
+bool inputs_unchanged(std::vector<InputStamp>& inputs, bool* restamped) {
+  for (InputStamp& in : inputs) {
     uint64_t size = 0;
     int64_t mtime = 0;
     const bool statted = stat_file(in.path, size, mtime);
@@ -1090,6 +1095,29 @@ bool up_to_date(CacheEntry& e, const std::string& key, const fs::path& pack_path
     }
   }
   return true;
+}
+
+bool up_to_date(CacheEntry& e, const std::string& key, const fs::path& pack_path, bool* restamped = nullptr) {
+  if (e.key != key) return false;
+  std::ifstream f(pack_path, std::ios::binary);
+  if (!f) return false;
+  pack::FileHeader h{};
+  if (!f.read(reinterpret_cast<char*>(&h), sizeof h)) return false;
+  if (hex(h.content_hash) != e.pack_hash) return false;
+  // A pack cut short (a crash before an unsynced write reached the disk) is cooked again.
+  std::error_code ec;
+  if (fs::file_size(pack_path, ec) != h.file_size || ec) return false;
+  return inputs_unchanged(e.inputs, restamped);
+}
+
+// Whether `path` already holds exactly `bytes`, so that writing them would change nothing
+// but the file's identity (and make an open viewer reload it).
+bool holds(const fs::path& path, const std::vector<uint8_t>& bytes) {
+  std::error_code ec;
+  if (fs::file_size(path, ec) != bytes.size() || ec) return false;
+  std::vector<uint8_t> now;
+  std::string why;
+  return read_file(path, now, why) && now == bytes;
 }
 
 // The report of a pack the cache found current; its inputs go to `inputs` (for the depfile).
@@ -1146,12 +1174,13 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
   Cache loaded = st.force ? Cache{} : load_cache(st.out_dir);
   std::error_code ec;
 
-  // Nothing to do? When the cache is of this input with these settings and every pack it
-  // records is current (every pack's inputs include the scene description, so it too is
-  // unchanged, and with it the keys), the cook is over before the description is parsed.
+  // Nothing to do? When the cache is of this input with these settings, the description is
+  // unchanged (and with it every key) and every pack it records is current, the cook is over
+  // before the description is parsed.
   if (!loaded.packs.empty() && loaded.packs.count("scene.mpk") && loaded.input == input_id &&
-      loaded.settings == settings_key(st)) {
-    bool current = true, restamped = false;
+      loaded.settings == settings_key(st) && (model_mode || !loaded.description.empty())) {
+    bool restamped = false;
+    bool current = inputs_unchanged(loaded.description, &restamped);
     for (auto& [name, e] : loaded.packs) current = current && up_to_date(e, e.key, st.out_dir / name, &restamped);
     if (current) {
       for (const char* name : {"model.mpk", "static.mpk", "trees.mpk", "balloon.mpk", "scene.mpk"})
@@ -1179,6 +1208,7 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
   Cache next;
   next.input = input_id;
   next.settings = settings_key(st);
+  if (!model_mode) next.description = hash_inputs({st.input});
   auto& next_cache = next.packs;
 
   // The geometry packs, described so that they can be keyed and built independently.
@@ -1262,14 +1292,16 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
 
   // Everything is built and valid: write, each pack atomically, the scene pack last so that a
   // viewer never sees a scene naming packs that are not there yet.
-  auto write_one = [&](const Built& b, const std::string& key, const std::vector<fs::path>& inputs) {
-    if (pack::Status s = pack::write_file_atomic(st.out_dir / b.report.file, b.bytes, {.sync = st.sync}); !s) {
-      result.diags.error((st.out_dir / b.report.file).string(), 0, s.error().message);
-      return false;
-    }
-    std::vector<fs::path> in = inputs;
-    if (!model_mode) in.push_back(st.input);
-    next_cache[b.report.file] = CacheEntry{key, hex(b.report.content_hash), hash_inputs(in)};
+  // A pack whose bytes are already on disk is left as it is: same file, same identity.
+  auto write_one = [&](Built& b, const std::string& key, const std::vector<fs::path>& inputs) {
+    const fs::path path = st.out_dir / b.report.file;
+    b.report.rewritten = !holds(path, b.bytes);
+    if (b.report.rewritten)
+      if (pack::Status s = pack::write_file_atomic(path, b.bytes, {.sync = st.sync}); !s) {
+        result.diags.error(path.string(), 0, s.error().message);
+        return false;
+      }
+    next_cache[b.report.file] = CacheEntry{key, hex(b.report.content_hash), hash_inputs(inputs)};
     return true;
   };
   for (size_t i = 0; i < jobs.size(); ++i) {
@@ -1282,6 +1314,8 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
   if (pack::Status s = write_cache(st.out_dir, next, st.sync); !s)
     result.diags.warn((st.out_dir / kCacheFile).string(), 0, "cannot write the cook cache: " + s.error().message);
 
+  for (size_t i = 0; i < jobs.size(); ++i)
+    if (!skip[i]) geometry_reports[i].rewritten = built[i].report.rewritten;
   for (const PackReport& r : geometry_reports) result.packs.push_back(r);
   result.packs.push_back(scene_built.report);
   if (on_pack)
@@ -1304,6 +1338,7 @@ std::string report_json(const CookSettings& st, const CookResult& r) {
     json pj;
     pj["file"] = p.file;
     pj["cooked"] = p.cooked;
+    if (p.cooked) pj["rewritten"] = p.rewritten;
     pj["bytes"] = p.bytes;
     pj["content_hash"] = hex(p.content_hash);
     if (p.cooked) {

@@ -57,6 +57,7 @@ struct TextureReport {
 struct PackReport {
   std::string file;  // e.g. "static.mpk"
   bool cooked = false;  // false: up to date, skipped
+  bool rewritten = false;  // cooked and written; false when the file already held these bytes
   uint64_t bytes = 0;
   uint64_t content_hash = 0;
   GeometryStats geometry;
