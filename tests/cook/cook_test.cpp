@@ -2,6 +2,7 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 
+#include <array>
 #include <fstream>
 #include <map>
 #include <set>
@@ -499,6 +500,73 @@ TEST(TourBake, PassesThroughWaypointsAtConstantSpeed) {
     EXPECT_LE(step, 0.25f + 1e-3f);
     EXPECT_NEAR(s[i].time - s[i - 1].time, (s[i].arc_length - s[i - 1].arc_length) / 2.0f, 1e-4f);
   }
+}
+
+namespace {
+// A curved grid as Blender writes OBJ: v, vt and vn lists, faces v/vt/vn, with the vt and vn
+// lists in the order given (a permutation of their natural order) and the faces renumbered
+// to match.
+std::string grid_obj(const std::vector<size_t>& vt_order, const std::vector<size_t>& vn_order) {
+  const int n = 6;
+  std::vector<size_t> vt_at(vt_order.size()), vn_at(vn_order.size());
+  for (size_t k = 0; k < vt_order.size(); ++k) vt_at[vt_order[k]] = k;
+  for (size_t k = 0; k < vn_order.size(); ++k) vn_at[vn_order[k]] = k;
+  std::string o = "o Grid\n";
+  char line[128];
+  auto at = [&](int i, int j) { return size_t(j * (n + 1) + i); };
+  auto pos = [&](size_t k) {
+    const float x = float(k % (n + 1)) / n * 4, z = float(k / (n + 1)) / n * 4;
+    return glm::vec3(x, 0.3f * std::sin(x) * std::cos(z), z);
+  };
+  for (size_t k = 0; k < vt_order.size(); ++k) {
+    const glm::vec3 p = pos(k);
+    std::snprintf(line, sizeof line, "v %.6f %.6f %.6f\n", p.x, p.y, p.z);
+    o += line;
+  }
+  for (size_t k : vt_order) {
+    std::snprintf(line, sizeof line, "vt %.6f %.6f\n", double(k % (n + 1)) / n, double(k / (n + 1)) / n);
+    o += line;
+  }
+  for (size_t k : vn_order) {
+    const glm::vec3 p = pos(k);
+    const glm::vec3 nrm = glm::normalize(glm::vec3(-0.3f * std::cos(p.x) * std::cos(p.z), 1.0f, 0.3f * std::sin(p.x) * std::sin(p.z)));
+    std::snprintf(line, sizeof line, "vn %.4f %.4f %.4f\n", nrm.x, nrm.y, nrm.z);
+    o += line;
+  }
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i)
+      for (const auto& tri : {std::array<size_t, 3>{at(i, j), at(i, j + 1), at(i + 1, j + 1)},
+                              std::array<size_t, 3>{at(i, j), at(i + 1, j + 1), at(i + 1, j)}}) {
+        o += "f";
+        for (size_t v : tri) o += " " + std::to_string(v + 1) + "/" + std::to_string(vt_at[v] + 1) + "/" + std::to_string(vn_at[v] + 1);
+        o += "\n";
+      }
+  return o;
+}
+}  // namespace
+
+TEST(ModelCook, TheOrderOfAnObjsAttributeListsDoesNotChangeThePack) {
+  fs::path d = test_dir();
+  fs::remove_all(d);
+  std::vector<size_t> natural(49), vt_shuffled, vn_shuffled;
+  for (size_t k = 0; k < natural.size(); ++k) natural[k] = k;
+  vt_shuffled = vn_shuffled = natural;
+  // Fixed permutations (as another run of an exporter might list them).
+  for (size_t k = 0; k < natural.size(); ++k) {
+    std::swap(vt_shuffled[k], vt_shuffled[(k * 17 + 5) % natural.size()]);
+    std::swap(vn_shuffled[k], vn_shuffled[(k * 29 + 11) % natural.size()]);
+  }
+  ASSERT_NE(vt_shuffled, natural);
+  ASSERT_NE(vn_shuffled, natural);
+  write_text(d / "a" / "grid.obj", grid_obj(natural, natural));
+  write_text(d / "b" / "grid.obj", grid_obj(vt_shuffled, vn_shuffled));
+  ASSERT_NE(read_bytes(d / "a" / "grid.obj"), read_bytes(d / "b" / "grid.obj"));
+  CookResult a = cook_dir(d / "a" / "grid.obj", d / "a" / "out");
+  CookResult b = cook_dir(d / "b" / "grid.obj", d / "b" / "out");
+  ASSERT_EQ(a.status, CookResult::Status::Ok) << diags_text(a);
+  ASSERT_EQ(b.status, CookResult::Status::Ok) << diags_text(b);
+  EXPECT_EQ(lod0_triangles(open_pack(d / "a" / "out/model.mpk")), 72u);
+  EXPECT_EQ(read_bytes(d / "a" / "out/model.mpk"), read_bytes(d / "b" / "out/model.mpk"));
 }
 
 TEST(ModelCook, AModelGetsAModelPackAndAFramingScene) {
