@@ -6,6 +6,7 @@ TEST: export_reproduces_committed | broken_conventions | moved_tree | author_det
 
 import json
 import os
+import re
 import struct
 import subprocess
 import sys
@@ -48,11 +49,19 @@ def close(a, b, tol=1e-3):
     return abs(a - b) <= tol
 
 
+def format_version():
+    """kFormatVersion, read from format.h, so that a format change needs no edit here."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    header = open(os.path.join(here, "..", "..", "pipeline", "pack", "include", "meadow", "pack", "format.h")).read()
+    return int(re.search(r"kFormatVersion = (\d+);", header).group(1))
+
+
 def pack_instances(path):
-    """Instances of a Meadow pack (format 1), read with the layout of format.h."""
+    """Instances of a Meadow pack, read with the layout of format.h (the Instance table has
+    not changed since format 1)."""
     data = open(path, "rb").read()
     magic, version, kind, hsize, req, opt, toc_off, toc_count = struct.unpack_from("<8sIHHIIQI", data, 0)
-    assert magic == b"MEADOWPK" and version == 1
+    assert magic == b"MEADOWPK" and version == format_version(), (path, version)
     for i in range(toc_count):
         e = toc_off + 64 * i
         ckind, codec, flags, off, stored, raw, count, stride = struct.unpack_from("<IHHQQQQI", data, e)
