@@ -11,22 +11,24 @@ import json
 import os
 import shutil
 import statistics
-import struct
 import subprocess
 import sys
+import tempfile
 import time
-import zlib
 
 
 def run(cmd, env=None):
     """Runs a command; returns (wall seconds, peak RSS bytes). Raises on failure."""
     start = time.perf_counter()
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env)
-    _, status, usage = os.wait4(proc.pid, 0)
-    wall = time.perf_counter() - start
-    err = proc.stderr.read().decode(errors="replace")
-    proc.stderr.close()
-    if os.waitstatus_to_exitcode(status) != 0:
+    # stderr goes to a file, not a pipe: a chatty child (f3d's VTK) cannot fill a pipe and stall.
+    with tempfile.TemporaryFile() as err_file:
+        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err_file, env=env)
+        _, status, usage = os.wait4(proc.pid, 0)
+        wall = time.perf_counter() - start
+        err_file.seek(0)
+        err = err_file.read().decode(errors="replace")
+    proc.returncode = os.waitstatus_to_exitcode(status)
+    if proc.returncode != 0:
         raise RuntimeError(f"{' '.join(cmd)} failed: {err.strip()}")
     return wall, usage.ru_maxrss * 1024
 
@@ -53,15 +55,6 @@ def stats_of(view, scene, size, frames, extra=()):
     run([view, scene, "--headless", "--size", size, "--frames", str(frames), "--stats", out, *extra])
     with open(out) as f:
         return json.load(f)
-
-
-def write_png(path, w, h, rgb):
-    raw = b"".join(b"\x00" + bytes(rgb) * w for _ in range(h))
-    def chunk(kind, data):
-        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
-    with open(path, "wb") as f:
-        f.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0))
-                + chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
 
 
 def mirror(src, dst, except_names=()):
@@ -136,7 +129,11 @@ def main():
 
     # ---- In a window (under Xvfb): time to the first frame, and frames while the rest streams.
     if shutil.which("xvfb-run"):
+        # In a window only the scene pack joins in the first frame (sky and camera), for the
+        # scene and the tiny model alike: the first frame says how soon the window shows the
+        # scene, and "loaded" how soon all of it is there.
         firsts = {"scene": [], "tiny": []}
+        loaded = {"scene": [], "tiny": []}
         worst = []
         stats_file = os.path.join(a.work, "window_stats.json")
         for _ in range(a.rounds):
@@ -146,11 +143,14 @@ def main():
                 with open(stats_file) as f:
                     s = json.load(f)
                 firsts[name].append(s["time_to_first_frame_ms"])
+                loaded[name].append(s["time_to_fully_loaded_ms"])
                 if name == "scene":
                     worst.append(s["cpu_frame_ms"]["max"])
         f_scene, f_tiny = statistics.median(firsts["scene"]), statistics.median(firsts["tiny"])
         out["window"] = {"first_frame_ms_scene": round(f_scene, 1), "first_frame_ms_tiny": round(f_tiny, 1),
                          "scene_over_tiny": round(f_scene / f_tiny, 3),
+                         "loaded_ms_scene": round(statistics.median(loaded["scene"]), 1),
+                         "loaded_ms_tiny": round(statistics.median(loaded["tiny"]), 1),
                          "worst_frame_ms_while_streaming": round(statistics.median(worst), 1),
                          "steady_frame_ms": round(frame, 1)}
     else:
@@ -167,12 +167,18 @@ def main():
     else:
         glb_packs = os.path.join(a.work, "glb")
         run([cook, a.glb, "-o", glb_packs, "-q"])
+        # f3d needs an X server (Xvfb); meadow-view runs headless through EGL. The X server's
+        # start, timed alone in the same rounds, is taken off f3d's time.
+        xvfb = ["xvfb-run", "-a", "-s", "-screen 0 1280x720x24"]
         wall, _ = alternate({
-            "f3d": ["xvfb-run", "-a", "-s", "-screen 0 1280x720x24", "f3d", a.glb, "--output", shot, "--resolution", "960,540"],
+            "f3d": [*xvfb, "f3d", a.glb, "--output", shot, "--resolution", "960,540"],
+            "xvfb_alone": [*xvfb, "true"],
             "meadow_view": [view, glb_packs, "--headless", "--size", large, "--screenshot", shot],
         }, a.rounds)
+        f3d_alone = wall["f3d"] - wall["xvfb_alone"]
         out["f3d"] = {"seconds": {k: round(v, 4) for k, v in wall.items()},
-                      "meadow_over_f3d": round(wall["meadow_view"] / wall["f3d"], 3)}
+                      "f3d_without_xvfb_s": round(f3d_alone, 4),
+                      "meadow_over_f3d": round(wall["meadow_view"] / f3d_alone, 3)}
 
     # ---- Scale: 1x, 4x and 16x the trees.
     with open(os.path.join(a.scene, "scene.json")) as f:
@@ -204,7 +210,7 @@ def main():
         run([cook, os.path.join(d, "scene.json"), "-o", p, "-q"])
         frames = []
         rss_k = []
-        for _ in range(max(1, a.rounds // 2)):
+        for _ in range(a.rounds):
             s = stats_of(view, p, large, 10)
             frames.append(s["cpu_frame_ms"]["median"])
             rss_k.append(s["peak_rss_bytes"])
@@ -224,11 +230,15 @@ def main():
         os.symlink(os.path.abspath(os.path.join(tex_dir, name)), os.path.join(inc, "textures", name))
     inc_packs = os.path.join(a.work, "incremental_packs")
     full, one, none = [], [], []
+    target = os.path.join(inc, "textures", "bark.png")
     for r in range(a.rounds):
-        full.append(run([cook, os.path.join(inc, "scene.json"), "-o", inc_packs, "-q", "--force"])[0])
-        target = os.path.join(inc, "textures", "bark.png")
+        # The real texture for the full cook; then another real one of the same size in its
+        # place (as an artist's repaint would be), alternating so that each round changes it.
         os.remove(target)
-        write_png(target, 512, 512, (90 + r, 60, 40))
+        os.symlink(os.path.abspath(os.path.join(tex_dir, "bark.png")), target)
+        full.append(run([cook, os.path.join(inc, "scene.json"), "-o", inc_packs, "-q", "--force"])[0])
+        os.remove(target)
+        shutil.copyfile(os.path.join(tex_dir, "birch_bark.png" if r % 2 == 0 else "wood.png"), target)
         one.append(run([cook, os.path.join(inc, "scene.json"), "-o", inc_packs, "-q"])[0])
         none.append(run([cook, os.path.join(inc, "scene.json"), "-o", inc_packs, "-q"])[0])
     out["incremental"] = {"full_cook_s": round(statistics.median(full), 4),

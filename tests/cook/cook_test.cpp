@@ -685,8 +685,7 @@ TEST(TextureEncode, OurDecoderReadsSquishBlocksAsSquishDoes) {
     int worst = 0;
     for (size_t i = 0; i < ours.size(); i += 4)
       for (int c = 0; c < channels; ++c) worst = std::max(worst, std::abs(int(ours[i + size_t(c)]) - int(theirs[i + size_t(c)])));
-    // squish rounds its interpolated palette entries slightly differently (as GPUs may).
-    EXPECT_LE(worst, 1) << pack::texture_format_name(uint8_t(f));
+    EXPECT_EQ(worst, 0) << pack::texture_format_name(uint8_t(f));
   }
   // libsquish 1.15 encodes BC4 and BC5 but its decoder reads them as BC1: check against the
   // source instead. Red and green are smooth ramps here, which eight levels a block follow.

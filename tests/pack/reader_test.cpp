@@ -1,4 +1,7 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <fstream>
 
 #include <cstddef>
 #include <random>
@@ -145,9 +148,9 @@ TEST(PackRoundTrip, OpensFromAFileByMapping) {
 TEST(PackRoundTrip, AReleasedChunkOfAMappedPackReadsBackTheSame) {
   // A mip large enough for whole pages of its own (large payloads start on a page).
   PackBuilder b(PackKind::Model);
-  Texture t{b.add_string("big"), 256, 256, 1, 1, uint8_t(TextureFormat::RGBA8), 0, 0};
+  Texture t{b.add_string("big"), 512, 512, 1, 1, uint8_t(TextureFormat::RGBA8), 0, 0};
   b.add_row(t);
-  std::vector<uint8_t> texels(256 * 256 * 4);
+  std::vector<uint8_t> texels(512 * 512 * 4);
   for (size_t i = 0; i < texels.size(); ++i) texels[i] = uint8_t(i * 7);
   b.add_texture_mip(0, 0, 0, texels, 4);
   auto path = std::filesystem::path(::testing::TempDir()) / "meadow_reader_release.mpk";
@@ -155,7 +158,24 @@ TEST(PackRoundTrip, AReleasedChunkOfAMappedPackReadsBackTheSame) {
   auto r = Pack::open(path);
   ASSERT_TRUE(r.ok()) << r.error().describe();
   const uint32_t chunk = *r->texture_mip(0, 0, 0);
+  // Touched, the chunk's pages count in this process's resident memory (file-backed pages:
+  // statm's "shared"); released, they do not (the page cache may keep them: mincore would
+  // still see them, so it is not the measure).
+  auto file_pages = [] {
+    std::ifstream f("/proc/self/statm");
+    long size = 0, resident = 0, shared = 0;
+    f >> size >> resident >> shared;
+    return shared;
+  };
+  volatile uint8_t sum = 0;
+  for (uint8_t v : r->stored(chunk)) sum = uint8_t(sum + v);
+  const long touched = file_pages();
   r->release(chunk);
+  const long released = file_pages();
+  const long chunk_pages = long(texels.size()) / ::sysconf(_SC_PAGESIZE);
+  // The kernel counts resident pages in per-thread batches of up to 64 page events, so the
+  // figure is near, not exact: half of the chunk's pages is far from "nothing left".
+  EXPECT_GE(touched - released, chunk_pages / 2) << "touched " << touched << ", released " << released;
   const auto again = r->stored(chunk);
   EXPECT_TRUE(std::equal(again.begin(), again.end(), texels.begin(), texels.end()));
   // In memory there is nothing to release, and nothing changes.
@@ -567,6 +587,16 @@ TEST(PackReader, RejectsAPackOfTheOldFormatVersionAndSaysToCookAgain) {
   Error e = expect_rejected(b, ErrorKind::UnsupportedVersion);
   EXPECT_NE(e.message.find("version 1 is not supported"), std::string::npos) << e.message;
   EXPECT_NE(e.message.find("cook it again"), std::string::npos) << e.message;
+}
+
+TEST(PackReader, RejectsAPackReferenceThatIsNotAPlainFileName) {
+  for (const char* name : {"sub/static.mpk", "../static.mpk", "/etc/passwd", ".."}) {
+    PackBuilder b(PackKind::Scene);
+    PackRef ref{b.add_string(name), uint16_t(PackKind::Static), 0, 1, 64};
+    b.add_row(ref);
+    Error e = expect_rejected(b.serialize(), ErrorKind::BadString);
+    EXPECT_NE(e.message.find("is not a plain file name"), std::string::npos) << name << ": " << e.message;
+  }
 }
 
 TEST(PackReader, RejectsNonFiniteValues) {

@@ -61,12 +61,27 @@ TEST(Texels, Bc3AlphaUsesEightOrSixLevelsByEndpointOrder) {
 }
 
 TEST(Texels, Bc4AndBc5FillRedAndGreenOnly) {
-  const std::vector<uint8_t> red = {200, 100, 0, 0, 0, 0, 0, 0};
+  // Red 200 > 100: eight levels. Texel 0 takes index 0, texel 1 index 1, texel 2 index 3 and
+  // the last texel (15) index 7; the indices are three bits a texel, from the block's byte 2.
+  std::vector<uint8_t> red = {200, 100, 0, 0, 0, 0, 0, 0};
+  const uint64_t bits = 0u | 1u << 3 | 3u << 6 | uint64_t(7) << 45;
+  for (int i = 0; i < 6; ++i) red[2 + size_t(i)] = uint8_t(bits >> (8 * i));
   std::vector<uint8_t> rgba;
   ASSERT_TRUE(decode_texels(TextureFormat::BC4, 4, 4, red, rgba));
+  EXPECT_EQ(texel(rgba, 4, 0, 0), (T{200, 0, 0, 255}));
+  EXPECT_EQ(texel(rgba, 4, 1, 0), (T{100, 0, 0, 255}));
+  EXPECT_EQ(texel(rgba, 4, 2, 0), (T{171, 0, 0, 255}));  // (5 * 200 + 2 * 100) / 7
+  EXPECT_EQ(texel(rgba, 4, 3, 3), (T{114, 0, 0, 255}));  // (1 * 200 + 6 * 100) / 7
   EXPECT_EQ(texel(rgba, 4, 1, 1), (T{200, 0, 0, 255}));
-  std::vector<uint8_t> rg = {200, 100, 0, 0, 0, 0, 0, 0, 30, 60, 0, 0, 0, 0, 0, 0};
+  // Green 30 <= 60: six levels, then 0 and 255. Texel 0: index 2 (a fifth of the way), texel 1
+  // index 7 (255); red as above.
+  std::vector<uint8_t> rg = red;
+  rg.insert(rg.end(), {30, 60, 0, 0, 0, 0, 0, 0});
+  const uint64_t gbits = 2u | 7u << 3;
+  for (int i = 0; i < 6; ++i) rg[10 + size_t(i)] = uint8_t(gbits >> (8 * i));
   ASSERT_TRUE(decode_texels(TextureFormat::BC5, 4, 4, rg, rgba));
+  EXPECT_EQ(texel(rgba, 4, 0, 0), (T{200, 36, 0, 255}));  // (4 * 30 + 1 * 60) / 5
+  EXPECT_EQ(texel(rgba, 4, 1, 0), (T{100, 255, 0, 255}));
   EXPECT_EQ(texel(rgba, 4, 2, 3), (T{200, 30, 0, 255}));
 }
 

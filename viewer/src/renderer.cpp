@@ -108,6 +108,8 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
     anisotropy_ = std::min(anisotropy_, 8.0f);
   }
   have_pipeline_stats_ = GLAD_GL_ARB_pipeline_statistics_query;
+  // Texel rows in packs are tightly packed: an R8 mip 2 texels wide has 2-byte rows.
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   if (const std::string missing = gl::missing_texture_formats(); !missing.empty()) {
     error = "the GL context cannot sample the packs' block-compressed textures; it lacks" + missing;
     return false;
@@ -353,6 +355,12 @@ void Renderer::remove_pack(const std::string& key) {
     sky_occluder_valid_ = false;
   packs_.erase(key);
   std::erase_if(mip_jobs_, [&](const MipJob& j) { return j.pack == key; });
+}
+
+void Renderer::clear_packs() {
+  std::vector<std::string> keys;
+  for (const auto& [key, p] : packs_) keys.push_back(key);
+  for (const std::string& key : keys) remove_pack(key);
 }
 
 void Renderer::upload_mip(GpuPack& p, uint32_t t, uint32_t mip) {

@@ -101,6 +101,7 @@ class Renderer {
   // and tables are uploaded when this is called; texture mips are queued, small mips first.
   void set_pack(const std::string& key, std::unique_ptr<LoadedPack> pack);
   void remove_pack(const std::string& key);
+  void clear_packs();  // every pack (another scene is opened)
   // Uploads queued texture mips until `budget` bytes are spent; returns the bytes uploaded.
   uint64_t upload(uint64_t budget);
   bool uploads_pending() const;

@@ -875,7 +875,7 @@ Built build_scene_pack(const SceneDesc& scene, const std::vector<PackReport>& ot
       sky.night_ambient[c] = scene.night_ambient[c];
       sky.night_sun_color[c] = scene.moon_color[c];
     }
-    // Both cubemaps' twelve faces at once: encoding is most of the sky's cost.
+    // The day and night cubemaps side by side (two jobs): encoding is most of the sky's cost.
     std::vector<CookedTexture> faces;
     for (CookedTexture& cube : textures) faces.push_back(std::move(cube));
     parallel_for(faces.size(), st.jobs, [&](size_t i) { encode_texture(faces[i], encode_options(st)); });

@@ -618,6 +618,10 @@ class Validator {
       constexpr auto K = ChunkKind::PackRefs;
       MEADOW_CHECK(string_ok(p.file) && p.file.offset != 0, BadString, PackRef, K, r, file,
                    "file name is missing");
+      // A file beside the scene pack, by its plain name: no folder, no way out of the folder.
+      const std::string_view name(strings_.data() + p.file.offset);
+      MEADOW_CHECK(name.find('/') == std::string_view::npos && name != "." && name != "..", BadString,
+                   PackRef, K, r, file, "file name '" + std::string(name) + "' is not a plain file name");
       MEADOW_CHECK(p.kind >= kPackKindMin && p.kind <= kPackKindMax, BadEnum, PackRef, K, r,
                    kind, "unknown pack kind " + std::to_string(p.kind));
       MEADOW_CHECK(p.reserved0 == 0, BadValue, PackRef, K, r, reserved0,

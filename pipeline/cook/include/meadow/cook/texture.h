@@ -2,7 +2,8 @@
 // textures are filtered in linear light and flagged sRGB; normal maps stay linear and are
 // renormalized per mip; cutout textures keep their alpha-test coverage across mips. Then every
 // mip is block-compressed for the GPU (libsquish): BC1 for opaque colour, BC3 for colour with
-// alpha, BC5 for normal maps (x and y; the shader rebuilds z).
+// alpha, BC5 for normal maps (x and y; a shader that samples one rebuilds z from them: none
+// of today's shaders samples normal maps).
 #pragma once
 
 #include <array>
