@@ -293,3 +293,34 @@ TEST(HeadlessView, AReplacedPackIsReloadedWithoutARestart) {
   const glm::vec3 c = img.mean(0.2f, 0.6f, 0.8f, 1.0f);
   EXPECT_GT(c.r, c.g * 2) << "the grass should be red now: " << c.r << "," << c.g << "," << c.b;
 }
+
+TEST(HeadlessView, OpensAnObjAndAGlbByCookingThemAndASecondOpenCooksNothing) {
+  const fs::path d = test_dir() / "sources";
+  fs::remove_all(d);
+  fs::create_directories(d);
+  // The viewer's cache of cooked sources, kept inside this test's folder.
+  ::setenv("XDG_CACHE_HOME", (d / "cache").c_str(), 1);
+  write_text(d / "ball.obj", sphere_obj("Ball", "None", 2, 0, 0, 0, 16, 8, 1));
+  for (const std::string& source : {(d / "ball.obj").string(),
+                                   std::string("/usr/share/assimp/models/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb")}) {
+    const std::string args = source + " --headless" + kSize + "--screenshot " + (d / "shot.png").string();
+    Ran first = view(args);
+    ASSERT_EQ(first.rc, 0) << source << ": " << first.err;
+    EXPECT_NE(first.err.find("cooked      model.mpk"), std::string::npos) << first.err;
+    const Image img = load_png(d / "shot.png");
+    ASSERT_EQ(img.w, 320);
+    // The model fills part of the picture: not one flat colour.
+    const glm::vec3 centre = img.mean(0.4f, 0.4f, 0.6f, 0.6f), corner = img.mean(0.0f, 0.0f, 0.1f, 0.1f);
+    EXPECT_GT(glm::length(centre - corner), 10.0f) << source;
+    Ran second = view(args);
+    ASSERT_EQ(second.rc, 0) << second.err;
+    EXPECT_EQ(second.err.find("cooked "), std::string::npos) << "cooked again: " << second.err;
+    EXPECT_NE(second.err.find("up to date  model.mpk"), std::string::npos) << second.err;
+  }
+  // A source that does not cook: the cooker's message, and exit 1.
+  write_text(d / "broken.obj", "v 0 0 0\nf 1 2 3 4 5\n");
+  Ran broken = view((d / "broken.obj").string() + " --headless" + kSize);
+  EXPECT_EQ(broken.rc, 1) << broken.err;
+  EXPECT_NE(broken.err.find("cannot cook"), std::string::npos) << broken.err;
+  ::unsetenv("XDG_CACHE_HOME");
+}

@@ -182,3 +182,66 @@ TEST(Lod, CoarserWithDistanceAndNeverPastTheLast) {
     last = l;
   }
 }
+
+// ---- Opening sources (no GL) ------------------------------------------------------------
+
+#include <fstream>
+
+#include "runtime/sources.h"
+
+namespace {
+std::filesystem::path sources_dir() {
+  const auto d = std::filesystem::path(::testing::TempDir()) / "meadow_sources_test";
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d / "packs");
+  std::filesystem::create_directories(d / "export");
+  std::ofstream(d / "packs" / "scene.mpk") << "x";
+  std::ofstream(d / "export" / "scene.json") << "{}";
+  std::ofstream(d / "model.GLB") << "x";
+  std::ofstream(d / "notes.txt") << "x";
+  return d;
+}
+}  // namespace
+
+TEST(Sources, PacksOpenAsTheyAreAndSourcesAreCookedIntoTheCache) {
+  const auto d = sources_dir();
+  const auto cache = d / "cache";
+  auto packs = open_target(d / "packs", cache);
+  ASSERT_TRUE(packs);
+  EXPECT_FALSE(packs->cook);
+  EXPECT_EQ(packs->packs, d / "packs");
+  auto mpk = open_target(d / "packs" / "scene.mpk", cache);
+  ASSERT_TRUE(mpk);
+  EXPECT_FALSE(mpk->cook);
+  auto glb = open_target(d / "model.GLB", cache);
+  ASSERT_TRUE(glb) << "extensions in any case";
+  EXPECT_TRUE(glb->cook);
+  EXPECT_EQ(glb->packs.parent_path(), cache);
+  EXPECT_EQ(glb->packs.filename().string().rfind("model-", 0), 0u) << glb->packs;
+  // An export folder (scene.json, no packs yet) cooks its description.
+  auto exported = open_target(d / "export", cache);
+  ASSERT_TRUE(exported);
+  EXPECT_TRUE(exported->cook);
+  EXPECT_EQ(exported->path, d / "export" / "scene.json");
+  EXPECT_EQ(exported->packs.filename().string().rfind("export-", 0), 0u) << exported->packs;
+  EXPECT_FALSE(open_target(d / "notes.txt", cache));
+  EXPECT_FALSE(open_target(d / "missing.obj", cache));
+}
+
+TEST(Sources, TwoSourcesOfOneNameGetFoldersOfTheirOwnAndOneSourceAlwaysTheSame) {
+  const std::filesystem::path cache = "/cache";
+  EXPECT_EQ(cache_folder("/a/tree.obj", cache), cache_folder("/a/tree.obj", cache));
+  EXPECT_NE(cache_folder("/a/tree.obj", cache), cache_folder("/b/tree.obj", cache));
+}
+
+TEST(Sources, TheDropHandlerOpensTheFirstDroppedPathItCan) {
+  const auto d = sources_dir();
+  auto t = dropped_target({(d / "notes.txt").string(), (d / "missing.obj").string(), (d / "model.GLB").string(),
+                           (d / "packs").string()},
+                          d / "cache");
+  ASSERT_TRUE(t);
+  EXPECT_EQ(t->path, d / "model.GLB");
+  EXPECT_TRUE(t->cook);
+  EXPECT_FALSE(dropped_target({(d / "notes.txt").string()}, d / "cache"));
+  EXPECT_FALSE(dropped_target({}, d / "cache"));
+}

@@ -7,6 +7,7 @@
 #include <GLFW/glfw3.h>
 
 #include <cstring>
+#include <utility>
 
 namespace meadow::view {
 
@@ -145,6 +146,10 @@ class WindowPlatform final : public Platform {
         self->held_[int(k)] = false;
       }
     });
+    glfwSetDropCallback(window_, [](GLFWwindow* w, int count, const char** paths) {
+      auto* self = static_cast<WindowPlatform*>(glfwGetWindowUserPointer(w));
+      for (int i = 0; i < count; ++i) self->dropped_.emplace_back(paths[i]);
+    });
     glfwGetCursorPos(window_, &last_mouse_.x, &last_mouse_.y);
     return true;
   }
@@ -167,9 +172,11 @@ class WindowPlatform final : public Platform {
   }
   void drawable_size(int& w, int& h) const override { glfwGetFramebufferSize(window_, &w, &h); }
   void present() override { glfwSwapBuffers(window_); }
+  std::vector<std::string> take_dropped() override { return std::exchange(dropped_, {}); }
 
  private:
   GLFWwindow* window_ = nullptr;
+  std::vector<std::string> dropped_;
   bool held_[32] = {};
   glm::dvec2 last_mouse_{0.0};
   std::function<void(Key)> on_key_;

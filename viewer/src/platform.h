@@ -6,6 +6,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "runtime/runtime.h"
 
@@ -33,6 +34,8 @@ class Platform {
   virtual void drawable_size(int& w, int& h) const = 0;
   // Shows the frame (window) or does nothing (headless).
   virtual void present() = 0;
+  // Paths dropped on the window since the last call (none headless).
+  virtual std::vector<std::string> take_dropped() { return {}; }
 };
 
 }  // namespace meadow::view

@@ -15,6 +15,8 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 #include <map>
+#include <optional>
+#include <future>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -22,6 +24,7 @@
 #include "meadow/version.h"
 #include "platform.h"
 #include "renderer.h"
+#include "runtime/sources.h"
 
 namespace fs = std::filesystem;
 
@@ -37,14 +40,17 @@ volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
 
 const char* kUsageText =
-    "usage: meadow-view [SCENE_DIR|scene.mpk] [--headless] [--size WxH] [--frames N]\n"
+    "usage: meadow-view [SCENE_DIR|scene.mpk|SOURCE] [--headless] [--size WxH] [--frames N]\n"
     "                   [--screenshot FILE.png] [--capture DIR] [--stats FILE.json]\n"
     "                   [--camera X,Y,Z:TX,TY,TZ] [--time SECONDS] [--fixed-dt S] [--seed N]\n"
     "                   [--press KEYS] [--vsync on|off] [--msaa N|auto] [--shadow-size N|auto]\n"
     "       meadow-view --help | --version\n";
 
 const char* kHelpText =
-    "Shows a cooked Meadow scene (default: build_assets/countryside).\n"
+    "Shows a cooked Meadow scene (default: build_assets/countryside). A SOURCE (.obj, .gltf,\n"
+    "   .glb, scene.json, or an export folder) is cooked first by meadow-cook into the\n"
+    "   viewer's cache ($XDG_CACHE_HOME/meadow); an unchanged source is not cooked again.\n"
+    "   A scene folder, pack or source dropped on the window opens the same way.\n"
     "\n"
     "  --headless           render through EGL without a window or X (frames and stats only)\n"
     "  --size WxH           framebuffer size (default 1280x720)\n"
@@ -93,7 +99,11 @@ bool write_png(const fs::path& path, int w, int h, const std::vector<uint8_t>& r
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   bool ok = png && info;
-  if (ok && setjmp(png_jmpbuf(png)) == 0) {  // libpng reports errors by longjmp to here
+  if (!ok) {
+    // nothing written
+  } else if (setjmp(png_jmpbuf(png))) {  // libpng reports an error by a longjmp to here
+    ok = false;
+  } else {
     png_init_io(png, file);
     png_set_compression_level(png, 1);
     png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
@@ -102,11 +112,14 @@ bool write_png(const fs::path& path, int w, int h, const std::vector<uint8_t>& r
     png_write_info(png, info);
     for (int y = 0; y < h; ++y) png_write_row(png, rgba.data() + size_t(y) * size_t(w) * 4);
     png_write_end(png, nullptr);
-  } else {
-    ok = false;
   }
   png_destroy_write_struct(png ? &png : nullptr, info ? &info : nullptr);
-  return std::fclose(file) == 0 && ok;
+  ok = std::fclose(file) == 0 && ok;
+  if (!ok) {
+    std::error_code ec;
+    fs::remove(path, ec);  // no half-written picture left behind
+  }
+  return ok;
 }
 
 // The packs of the open scene: requested, loaded, and watched on disk. A scene pack pulls in
@@ -392,11 +405,38 @@ bool parse_arguments(int argc, char** argv, ViewerSettings& s, std::string& mess
   return true;
 }
 
+namespace {
+
+// Runs meadow-cook on a source into its cache folder, passing on what the cooker printed
+// (its messages name the file and line). False when the cook failed.
+bool cook_source(const OpenTarget& t) {
+  std::error_code ec;
+  fs::create_directories(t.packs, ec);
+  const CookRun r = run_cooker(find_cooker(), t.path, t.packs);
+  if (!r.output.empty()) std::fputs(r.output.c_str(), stderr);
+  if (r.exit_code != 0) {
+    std::fprintf(stderr, "meadow-view: error: cannot cook %s (%s)\n", t.path.c_str(),
+                 r.exit_code < 0 ? "meadow-cook did not start" : ("meadow-cook exit " + std::to_string(r.exit_code)).c_str());
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 int run_viewer(const ViewerSettings& st) {
   using Clock = std::chrono::steady_clock;
   const auto t_start = Clock::now();
   auto ms_since = [&](Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); };
-  const fs::path scene_file = st.scene.extension() == ".mpk" ? st.scene : st.scene / "scene.mpk";
+  // A source (a model, or a scene description) is cooked into the viewer's cache first.
+  fs::path scene_dir = st.scene;
+  const fs::path cache_root = default_cache_root();
+  if (auto target = open_target(st.scene, cache_root); target && target->cook) {
+    if (!cook_source(*target)) return kFailed;
+    scene_dir = target->packs;
+  }
+  auto scene_file_of = [](const fs::path& d) { return d.extension() == ".mpk" ? d : d / "scene.mpk"; };
+  fs::path scene_file = scene_file_of(scene_dir);
 
   std::string error;
   auto platform = Platform::create({st.headless, st.width, st.height, st.vsync}, error);
@@ -414,7 +454,12 @@ int run_viewer(const ViewerSettings& st) {
   renderer.set_measure(!st.stats.empty());
   if (!st.capture_dir.empty()) fs::create_directories(st.capture_dir);
 
-  ScenePacks packs(scene_file);
+  auto scene_packs = std::make_unique<ScenePacks>(scene_file);
+  ScenePacks* packs_ptr = scene_packs.get();
+  // A file dropped on the window: cooked on a thread of its own while the scene stays live.
+  std::future<std::pair<OpenTarget, bool>> dropped_cook;
+  std::string notice;  // shown on the overlay for a few seconds (a cook's failure)
+  Clock::time_point notice_until{};
   pack::SceneSettings settings{};
   bool have_settings = false;
   SceneLook look;
@@ -463,6 +508,18 @@ int run_viewer(const ViewerSettings& st) {
       env.snap(state);
     }
   };
+  // Another scene replaces this one: its packs, camera and settings (the toggles stay).
+  std::optional<fs::path> open_next;
+  auto open_scene = [&](const fs::path& dir) {
+    renderer.clear_packs();
+    scene_file = scene_file_of(dir);
+    scene_packs = std::make_unique<ScenePacks>(scene_file);
+    packs_ptr = scene_packs.get();
+    camera_set = st.camera.has_value();
+    have_settings = false;
+    std::printf("meadow-view: opened %s\n", scene_file.c_str());
+    std::fflush(stdout);
+  };
   auto handle_key = [&](Key k) {
     const bool was_captured = state.mouse_captured;
     KeyResult r = press_key(k, state, camera);
@@ -493,6 +550,11 @@ int run_viewer(const ViewerSettings& st) {
     // In a window, one pack joins the scene a frame: the scene pack (sky, camera) shows at
     // once, and each other pack's uploads and first draw (which a software rasterizer
     // spends compiling shader variants on) get a frame of their own.
+    if (open_next) {  // between frames, so that no reference to the old scene's packs is live
+      open_scene(*open_next);
+      open_next.reset();
+    }
+    ScenePacks& packs = *packs_ptr;
     packs.poll(renderer, on_scene, st.headless ? std::numeric_limits<size_t>::max() : 1);
     packs.watch();
     if (st.headless) {
@@ -513,6 +575,23 @@ int run_viewer(const ViewerSettings& st) {
 
     // Input: the platform's keys, then one scripted key per counted frame.
     platform->poll(input, handle_key);
+    if (auto target = dropped_target(platform->take_dropped(), cache_root)) {
+      if (!target->cook) {
+        open_next = target->packs;
+      } else if (!dropped_cook.valid()) {
+        std::fprintf(stderr, "meadow-view: cooking %s\n", target->path.c_str());
+        dropped_cook = std::async(std::launch::async, [t = *target] { return std::pair{t, cook_source(t)}; });
+      }
+    }
+    if (dropped_cook.valid() && dropped_cook.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+      auto [target, ok] = dropped_cook.get();
+      if (ok) {
+        open_next = target.packs;
+      } else {
+        notice = "cannot cook " + target.path.filename().string() + " (see the terminal); kept the scene";
+        notice_until = Clock::now() + std::chrono::seconds(6);
+      }
+    }
     const bool loaded = packs.settled() && !renderer.uploads_pending();
     const bool counting = loaded || !st.headless;
     if (counting && press_index < st.presses.size()) handle_key(st.presses[press_index++]);
@@ -549,6 +628,7 @@ int run_viewer(const ViewerSettings& st) {
       fi.overlay_lines = overlay_lines(state, {log.cpu_ms.empty() ? 0.0 : log.cpu_ms.back(), log.last.draw_calls,
                                                log.last.triangles, log.last.instances, env.night, env.wetness,
                                                renderer.shadow_size()});
+    if (!notice.empty() && Clock::now() < notice_until) fi.overlay_lines.insert(fi.overlay_lines.begin(), notice);
 
     renderer.render(fi);
     ++log.drawn;
@@ -593,6 +673,11 @@ int run_viewer(const ViewerSettings& st) {
     }
   }
 
+  if (st.headless && log.drawn == 0) {
+    // Stopped (SIGINT, SIGTERM) before the scene was in: there is no picture to write.
+    std::fprintf(stderr, "%s: error: stopped before the scene had loaded; nothing was drawn\n", scene_file.c_str());
+    return kFailed;
+  }
   if (!st.screenshot.empty()) {
     if (pixels.empty()) pixels = renderer.read_pixels();
     if (!write_png(st.screenshot, renderer.width(), renderer.height(), pixels)) {
@@ -604,7 +689,7 @@ int run_viewer(const ViewerSettings& st) {
     std::fprintf(stderr, "%s: error: cannot write stats\n", st.stats.c_str());
     return kFailed;
   }
-  return packs.failed() && st.headless ? kFailed : kOk;
+  return packs_ptr->failed() && st.headless ? kFailed : kOk;
 }
 
 }  // namespace meadow::view
