@@ -29,22 +29,40 @@ if(MEADOW_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-# `assets`: cook the default scene with real dependencies. The cooker lists every file it read
-# in a depfile, so Ninja re-runs it only when one of them changed (and the cooker itself skips
-# packs whose inputs did not change).
+# `assets`: cook the default scene with real dependencies, one build step per pack
+# (`meadow-cook --only`), so Ninja cooks the packs side by side and re-runs a step only when
+# a file it read changed (each step's depfile lists them). The scene pack's step comes last:
+# it records the other packs' content hashes. Which packs there are is read from scene.json
+# when CMake configures; a group added later needs CMake to run again.
 set(MEADOW_ASSETS_SOURCE "${CMAKE_SOURCE_DIR}/assets_src/countryside" CACHE PATH "Scene folder to cook")
 set(MEADOW_ASSETS_OUTPUT "${CMAKE_SOURCE_DIR}/build_assets/countryside" CACHE PATH "Where the packs go")
 if(EXISTS "${MEADOW_ASSETS_SOURCE}/scene.json")
-  set(_stamp "${CMAKE_BINARY_DIR}/assets.stamp")
-  add_custom_command(
-    OUTPUT "${_stamp}"
-    COMMAND meadow-cook "${MEADOW_ASSETS_SOURCE}/scene.json" -o "${MEADOW_ASSETS_OUTPUT}"
-            --depfile "${CMAKE_BINARY_DIR}/assets.d" --stamp "${_stamp}"
-    DEPENDS meadow-cook "${MEADOW_ASSETS_SOURCE}/scene.json"
-    DEPFILE "${CMAKE_BINARY_DIR}/assets.d"
-    COMMENT "Cooking ${MEADOW_ASSETS_SOURCE}"
-    VERBATIM)
-  add_custom_target(assets DEPENDS "${_stamp}")
+  file(READ "${MEADOW_ASSETS_SOURCE}/scene.json" _scene_text)
+  set(_packs static)
+  foreach(_group trees balloon)
+    string(JSON _value ERROR_VARIABLE _missing GET "${_scene_text}" groups ${_group})
+    if(NOT _missing)
+      list(APPEND _packs ${_group})
+    endif()
+  endforeach()
+  set(_pack_stamps)
+  foreach(_pack IN LISTS _packs ITEMS scene)
+    set(_stamp "${CMAKE_BINARY_DIR}/assets_${_pack}.stamp")
+    set(_after)
+    if(_pack STREQUAL "scene")
+      set(_after ${_pack_stamps})
+    endif()
+    add_custom_command(
+      OUTPUT "${_stamp}"
+      COMMAND meadow-cook "${MEADOW_ASSETS_SOURCE}/scene.json" -o "${MEADOW_ASSETS_OUTPUT}" --only ${_pack} -q
+              --depfile "${CMAKE_BINARY_DIR}/assets_${_pack}.d" --stamp "${_stamp}"
+      DEPENDS meadow-cook "${MEADOW_ASSETS_SOURCE}/scene.json" ${_after}
+      DEPFILE "${CMAKE_BINARY_DIR}/assets_${_pack}.d"
+      COMMENT "Cooking ${_pack}.mpk"
+      VERBATIM)
+    list(APPEND _pack_stamps "${_stamp}")
+  endforeach()
+  add_custom_target(assets DEPENDS ${_pack_stamps})
 else()
   add_custom_target(assets
     COMMAND ${CMAKE_COMMAND} -E echo "${MEADOW_ASSETS_SOURCE}/scene.json does not exist: nothing to cook"

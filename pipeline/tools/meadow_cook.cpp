@@ -37,6 +37,9 @@ const char* kHelpText =
     "                       LOD triangle counts and errors, texture bytes, time per stage\n"
     "      --depfile FILE   write a Makefile-style list of every input (for build systems)\n"
     "      --stamp FILE     touch FILE after a successful cook; the depfile's target\n"
+    "      --only PACK      cook one pack of a scene: static, trees, balloon or scene (the\n"
+    "                       scene pack last: it records the others' content hashes); with\n"
+    "                       --depfile and --stamp, one build step per pack\n"
     "      --force          cook every pack even when its inputs did not change\n"
     "      --no-compress    store vertices and indices raw instead of meshopt-encoded\n"
     "      --raw-textures   store textures as RGBA8 instead of block-compressed (BC1, BC3,\n"
@@ -107,6 +110,12 @@ int main(int argc, char** argv) {
       const char* v = value("FILE");
       if (!v) return usage_error("--stamp needs a file");
       stamp = v;
+    } else if (a == "--only") {
+      const char* v = value("PACK");
+      const std::string_view w = v ? v : "";
+      if (w != "static" && w != "trees" && w != "balloon" && w != "scene")
+        return usage_error("--only needs one of static, trees, balloon, scene");
+      st.only = std::string(w);
     } else if (a == "--force") {
       st.force = true;
     } else if (a == "--sync") {
@@ -128,6 +137,8 @@ int main(int argc, char** argv) {
     }
   }
   if (st.input.empty()) return usage_error("no input");
+  if (!st.only.empty() && st.input.extension() != ".json")
+    return usage_error("--only cooks one pack of a scene description (scene.json), not of a model");
   if (!jobs_given) st.jobs = std::max(1u, std::thread::hardware_concurrency());
   // Overdraw is measured by rasterizing every mesh: only worth it when someone reads it.
   st.analyze_overdraw = !report.empty() || verbose;

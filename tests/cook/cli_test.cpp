@@ -47,6 +47,12 @@ TEST(MeadowCookCli, ExitCodes) {
   EXPECT_EQ(run_cook("").rc, 2);
   EXPECT_EQ(run_cook("--bogus").rc, 2);
   EXPECT_EQ(run_cook((d / "x.obj").string()).rc, 2) << "no -o";
+  Ran only_bad = run_cook((d / "scene.json").string() + " -o " + (d / "out").string() + " --only sky");
+  EXPECT_EQ(only_bad.rc, 2);
+  EXPECT_NE(only_bad.err.find("--only needs one of static, trees, balloon, scene"), std::string::npos) << only_bad.err;
+  Ran only_model = run_cook((d / "x.obj").string() + " -o " + (d / "out").string() + " --only static");
+  EXPECT_EQ(only_model.rc, 2);
+  EXPECT_NE(only_model.err.find("not of a model"), std::string::npos) << only_model.err;
   EXPECT_EQ(run_cook("--help").rc, 0);
   EXPECT_EQ(run_cook("--version").rc, 0);
   Ran missing = run_cook((d / "missing.obj").string() + " -o " + (d / "out").string());

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -363,6 +364,46 @@ TEST_F(SmallScene, APackCookedToTheBytesItHadIsNotRewritten) {
     EXPECT_FALSE(p.rewritten) << p.file << " had these bytes already";
     EXPECT_EQ(identity(out_ / p.file), before[p.file]) << p.file << " keeps its identity: an open viewer does not reload it";
   }
+}
+
+TEST_F(SmallScene, EachPackIsABuildStepOfItsOwnAndTheStepsMayRunSideBySide) {
+  auto only = [&](const std::string& pack, const fs::path& out) {
+    cook::CookSettings st;
+    st.input = scene_;
+    st.out_dir = out;
+    st.only = pack;
+    return cook::cook(st);
+  };
+  // The scene pack's step needs the others' files: before them it says which to cook first.
+  CookResult early = only("scene", out_);
+  EXPECT_EQ(early.status, CookResult::Status::BadInput);
+  EXPECT_NE(diags_text(early).find("static.mpk: error: not cooked yet"), std::string::npos) << diags_text(early);
+  EXPECT_NE(diags_text(early).find("--only static"), std::string::npos) << diags_text(early);
+
+  // The three geometry steps at once (as Ninja runs them), then the scene's.
+  std::vector<CookResult> results(3);
+  std::vector<std::thread> steps;
+  const char* packs[] = {"static", "trees", "balloon"};
+  for (int i = 0; i < 3; ++i) steps.emplace_back([&, i] { results[size_t(i)] = only(packs[i], out_); });
+  for (auto& t : steps) t.join();
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_EQ(results[size_t(i)].status, CookResult::Status::Ok) << packs[i] << ": " << diags_text(results[size_t(i)]);
+    ASSERT_EQ(results[size_t(i)].packs.size(), 1u) << "one step, one pack";
+    EXPECT_EQ(results[size_t(i)].packs[0].file, std::string(packs[i]) + ".mpk");
+  }
+  CookResult last = only("scene", out_);
+  ASSERT_EQ(last.status, CookResult::Status::Ok) << diags_text(last);
+  ASSERT_EQ(last.packs.size(), 1u);
+
+  // The same bytes as one cook of everything, and the cache knows every step's pack: a whole
+  // cook afterwards has nothing to do.
+  ASSERT_EQ(cook_dir(scene_, dir_ / "whole").status, CookResult::Status::Ok);
+  for (const char* f : {"static.mpk", "trees.mpk", "balloon.mpk", "scene.mpk"})
+    EXPECT_EQ(read_bytes(out_ / f), read_bytes(dir_ / "whole" / f)) << f;
+  CookResult after = cook_dir(scene_, out_);
+  ASSERT_EQ(after.status, CookResult::Status::Ok);
+  ASSERT_EQ(after.packs.size(), 4u);
+  for (const auto& p : after.packs) EXPECT_FALSE(p.cooked) << p.file;
 }
 
 TEST_F(SmallScene, InputsAreReadAgainOnlyWhenTheirSizeOrTimeChanged) {

@@ -1,10 +1,14 @@
 #include "meadow/cook/cook.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstring>
 #include <cmath>
 #include <fstream>
 #include <glm/gtc/matrix_transform.hpp>
@@ -1039,6 +1043,28 @@ pack::Status write_cache(const fs::path& dir, const Cache& cache, bool sync) {
                                  {.sync = sync});
 }
 
+// Writes the cache merged with the one on disk now, under an exclusive lock: the entries of
+// the packs this cook `owns` are replaced (or dropped, when it has none for them), the others'
+// are kept. So cooks of different packs of one folder side by side (`--only`, as Ninja runs
+// them) do not undo each other. A cache of another input or settings is replaced whole.
+pack::Status update_cache(const fs::path& dir, const Cache& mine, const std::set<std::string>& owns, bool sync) {
+  const fs::path lock_path = dir / ".meadow-cook-cache.lock";
+  const int fd = ::open(lock_path.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+  if (fd >= 0) ::flock(fd, LOCK_EX);  // without a lock file the merge is still right when alone
+  Cache merged = load_cache(dir);
+  if (merged.input != mine.input || merged.settings != mine.settings) merged = Cache{};
+  merged.input = mine.input;
+  merged.settings = mine.settings;
+  merged.description = mine.description;
+  for (const std::string& name : owns) {
+    if (auto it = mine.packs.find(name); it != mine.packs.end()) merged.packs[name] = it->second;
+    else merged.packs.erase(name);
+  }
+  pack::Status status = write_cache(dir, merged, sync);
+  if (fd >= 0) ::close(fd);  // closing releases the lock
+  return status;
+}
+
 // The size and time to record for a file just hashed, if they can be trusted: the file held
 // still while it was hashed (`before` is its stat from just before), and its time is well in
 // the past (two seconds covers filesystems that keep whole or even seconds).
@@ -1177,7 +1203,7 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
   // Nothing to do? When the cache is of this input with these settings, the description is
   // unchanged (and with it every key) and every pack it records is current, the cook is over
   // before the description is parsed.
-  if (!loaded.packs.empty() && loaded.packs.count("scene.mpk") && loaded.input == input_id &&
+  if (st.only.empty() && !loaded.packs.empty() && loaded.packs.count("scene.mpk") && loaded.input == input_id &&
       loaded.settings == settings_key(st) && (model_mode || !loaded.description.empty())) {
     bool restamped = false;
     bool current = inputs_unchanged(loaded.description, &restamped);
@@ -1231,6 +1257,42 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
       jobs.push_back({"balloon.mpk", key_of("balloon", scene.balloon_json, st), [&] { return build_balloon(scene, st); }});
   }
 
+  // --only: one pack. A geometry pack is cooked alone; the scene pack takes the others'
+  // content hashes from their files, which must be there already (a build system orders the
+  // steps: scene.mpk's depends on the others').
+  const bool scene_step = st.only.empty() || st.only == "scene";
+  std::vector<PackReport> on_disk;
+  if (!st.only.empty()) {
+    std::vector<Job> kept;
+    for (Job& j : jobs) {
+      if (j.file == st.only + ".mpk") {
+        kept.push_back(std::move(j));
+      } else if (st.only == "scene") {
+        const fs::path path = st.out_dir / j.file;
+        std::ifstream f(path, std::ios::binary);
+        pack::FileHeader h{};
+        std::error_code size_ec;
+        if (!f || !f.read(reinterpret_cast<char*>(&h), sizeof h) || std::memcmp(h.magic, pack::kMagic, 8) != 0 ||
+            h.version != pack::kFormatVersion || fs::file_size(path, size_ec) != h.file_size || size_ec) {
+          result.diags.error(path.string(), 0, "not cooked yet (or not whole): scene.mpk records its content hash; cook it first with --only " +
+                                                   j.file.substr(0, j.file.size() - 4));
+          continue;
+        }
+        PackReport r;
+        r.file = j.file;
+        r.content_hash = h.content_hash;
+        r.bytes = h.file_size;
+        on_disk.push_back(r);
+      }
+    }
+    if (result.diags.has_errors()) return finish_with(CookResult::Status::BadInput);
+    if (kept.empty() && st.only != "scene") {
+      result.diags.error(st.input.string(), 0, "the scene has no " + st.only + " group: nothing to cook for --only " + st.only);
+      return finish_with(CookResult::Status::BadInput);
+    }
+    jobs = std::move(kept);
+  }
+
   std::vector<Built> built(jobs.size());
   std::vector<bool> skip(jobs.size(), false);
   for (size_t i = 0; i < jobs.size(); ++i) {
@@ -1260,15 +1322,18 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
   if (!ok) return finish_with(CookResult::Status::BadInput);
 
   // The scene pack names the others by content hash, so it is keyed on them too.
+  const std::vector<PackReport>& named = st.only == "scene" ? on_disk : geometry_reports;
   json scene_desc = model_mode ? json{{"model", "orbit"}} : scene.scene_json;
   json hashes = json::array();
-  for (const PackReport& r : geometry_reports) hashes.push_back({r.file, hex(r.content_hash)});
+  for (const PackReport& r : named) hashes.push_back({r.file, hex(r.content_hash)});
   const std::string scene_key = key_of("scene", {{"desc", scene_desc}, {"packs", hashes}}, st);
   Built scene_built;
-  bool scene_skip = false;
-  if (auto it = cache.find("scene.mpk"); it != cache.end())
+  bool scene_skip = !scene_step;
+  if (auto it = cache.find("scene.mpk"); scene_step && it != cache.end())
     scene_skip = up_to_date(it->second, scene_key, st.out_dir / "scene.mpk");
-  if (!scene_skip) {
+  if (!scene_step) {
+    // Another step cooks the scene pack.
+  } else if (!scene_skip) {
     if (model_mode) {
       if (skip[0]) {  // the model pack on disk, whose content hash the cache just matched
         pack::ReadOptions hashed;
@@ -1279,7 +1344,7 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
       scene = scene_for_model(built[0].bounds_lo, built[0].bounds_hi);
       scene.file = st.input;
     }
-    scene_built = build_scene_pack(scene, geometry_reports, st);
+    scene_built = build_scene_pack(scene, named, st);
     result.diags.append(scene_built.diags);
     if (!scene_built.ok || scene_built.diags.has_errors()) return finish_with(CookResult::Status::BadInput);
     scene_built.report.cooked = true;
@@ -1308,16 +1373,20 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
     if (skip[i]) continue;
     if (!write_one(built[i], jobs[i].key, built[i].inputs)) return finish_with(CookResult::Status::OutputError);
   }
-  if (!scene_skip && !write_one(scene_built, scene_key, scene_built.inputs))
+  if (scene_step && !scene_skip && !write_one(scene_built, scene_key, scene_built.inputs))
     return finish_with(CookResult::Status::OutputError);
 
-  if (pack::Status s = write_cache(st.out_dir, next, st.sync); !s)
+  std::set<std::string> owns;
+  for (const Job& j : jobs) owns.insert(j.file);
+  if (scene_step) owns.insert("scene.mpk");
+  if (st.only.empty()) owns.insert({"model.mpk", "static.mpk", "trees.mpk", "balloon.mpk"});  // a group removed
+  if (pack::Status s = update_cache(st.out_dir, next, owns, st.sync); !s)
     result.diags.warn((st.out_dir / kCacheFile).string(), 0, "cannot write the cook cache: " + s.error().message);
 
   for (size_t i = 0; i < jobs.size(); ++i)
     if (!skip[i]) geometry_reports[i].rewritten = built[i].report.rewritten;
   for (const PackReport& r : geometry_reports) result.packs.push_back(r);
-  result.packs.push_back(scene_built.report);
+  if (scene_step) result.packs.push_back(scene_built.report);
   if (on_pack)
     for (const PackReport& r : result.packs) on_pack(r);
   return finish_with(CookResult::Status::Ok);

@@ -21,6 +21,9 @@ struct CookSettings {
   std::filesystem::path out_dir;  // created when missing
   unsigned jobs = 1;
   bool force = false;     // ignore the cache
+  // Cook one pack of a scene: "static", "trees", "balloon" or "scene" (empty: every pack). The
+  // scene pack's step reads the others' content hashes from their files, so it runs after them.
+  std::string only;
   bool compress = true;   // meshopt codecs for vertices and indices
   bool compress_textures = true;  // BCn block compression for textures (else RGBA8)
   float static_tile_size = 32.0f;  // metres; static geometry is split into tiles this size
