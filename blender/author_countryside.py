@@ -19,7 +19,7 @@ from mathutils import Matrix, Vector
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import textures  # noqa: E402
-from meadow_blender import BALLOON_RIG, PROTOTYPES, SKY_FACES, script_args, to_blender  # noqa: E402
+from meadow_addon.conventions import BALLOON_RIG, PROTOTYPES, SKY_FACES, script_args, to_blender  # noqa: E402
 
 # The original program's tour (report, "Scene tour"): position, look target.
 TOUR = [

@@ -1,33 +1,22 @@
-"""Exports a scene that follows Meadow's collection conventions:
+"""The headless entry point of the exporter (the add-on's Export runs the same code):
 blender -b FILE.blend --python blender/export.py -- --out DIR [--format obj|glb]
 
-Collections:
-  Static   meshes baked and merged by the cooker (terrain, buildings, paths, props)
-  Trees    a child collection Prototypes holding one collection per tree kind (its meshes at
-           the origin), and empties that instance those collections (the trees)
-  Balloon  an empty named BalloonRig, animated, with the balloon's meshes parented to it
-  Lights   one sun and point (or spot) lights; a light's custom property "range" (metres)
-  Tour     empties Tour.NN (waypoint positions, in order) and Tour.NN.target (look targets)
-  Sky      an empty Sky whose custom properties day_px ... night_nz name the cube faces
-           (relative to the .blend) and give day_ambient, night_ambient, moon_color
-
-Writes one OBJ+MTL (or GLB) per group, the textures and sky faces, and scene.json
-(docs/scene-format.md). Stops with a message that names the object when a convention is
-broken.
+The conventions are described in blender/meadow_addon/exporter.py and the README. A broken
+convention ends Blender with exit 1 and a message that names the object.
 """
 
-import json
-import math
 import os
-import shutil
 import sys
 
-import bpy
-from mathutils import Matrix, Vector
-
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from meadow_blender import (BALLOON_RIG, COLLECTIONS, PROTOTYPES, SCHEMA_VERSION, SKY_FACES,  # noqa: E402
-                            fail, script_args, to_viewer)
+from meadow_addon.conventions import ConventionError, script_args  # noqa: E402
+from meadow_addon.exporter import export_scene  # noqa: E402
+
+
+def error(message):
+    print("export.py: error: " + message, file=sys.stderr)
+    sys.stderr.flush()
+    os._exit(1)
 
 
 def parse():
@@ -42,268 +31,22 @@ def parse():
             fmt = args[i + 1]
             i += 1
         else:
-            fail("unknown argument '%s' (usage: -- --out DIR [--format obj|glb])" % args[i])
+            error("unknown argument '%s' (usage: -- --out DIR [--format obj|glb])" % args[i])
         i += 1
     if not out:
-        fail("--out DIR is required")
+        error("--out DIR is required")
     if fmt not in ("obj", "glb"):
-        fail("--format must be obj or glb, not '%s'" % fmt)
+        error("--format must be obj or glb, not '%s'" % fmt)
     return os.path.abspath(out), fmt
-
-
-def meshes_of(collection, recursive=True):
-    objs = [o for o in collection.objects if o.type == "MESH"]
-    if recursive:
-        for c in collection.children:
-            if c.name != PROTOTYPES:
-                objs += meshes_of(c)
-    return objs
-
-
-def select_only(objects):
-    for o in bpy.context.view_layer.objects:
-        o.select_set(False)
-    for o in objects:
-        o.hide_set(False)
-        o.select_set(True)
-    if objects:
-        bpy.context.view_layer.objects.active = objects[0]
-
-
-def export_group(objects, path, fmt):
-    select_only(objects)
-    if fmt == "obj":
-        bpy.ops.wm.obj_export(filepath=path, export_selected_objects=True, export_triangulated_mesh=True,
-                              forward_axis="NEGATIVE_Z", up_axis="Y", export_materials=True, path_mode="RELATIVE",
-                              export_uv=True, export_normals=True, apply_modifiers=True, export_colors=False,
-                              export_animation=False)
-    else:
-        bpy.ops.export_scene.gltf(filepath=path, export_format="GLB", use_selection=True, export_yup=True,
-                                  export_extras=True, export_apply=True, export_animations=False,
-                                  export_lights=False, export_cameras=False)
-
-
-def copy_textures(objects, out_dir):
-    """Copies every image the objects' materials use into out/textures, and points them there."""
-    tex_dir = os.path.join(out_dir, "textures")
-    os.makedirs(tex_dir, exist_ok=True)
-    for o in objects:
-        for slot in o.material_slots:
-            m = slot.material
-            if not m or not m.use_nodes:
-                continue
-            for n in m.node_tree.nodes:
-                if n.type == "TEX_IMAGE" and n.image:
-                    src = bpy.path.abspath(n.image.filepath, library=n.image.library)
-                    if not os.path.isfile(src):
-                        fail("material '%s' of object '%s': texture file %s does not exist" % (m.name, o.name, src))
-                    dst = os.path.join(tex_dir, os.path.basename(src))
-                    if os.path.abspath(src) != os.path.abspath(dst):
-                        shutil.copyfile(src, dst)
-                    n.image.filepath = dst
-
-
-def r3(v):
-    return [round(float(x), 5) for x in v]
 
 
 def main():
     out, fmt = parse()
-    os.makedirs(out, exist_ok=True)
-    for name in COLLECTIONS:
-        if name not in bpy.data.collections:
-            fail("the scene has no collection '%s' (expected: %s)" % (name, ", ".join(COLLECTIONS)))
-    scene = bpy.context.scene
-    C = bpy.data.collections
-    ext = ".obj" if fmt == "obj" else ".glb"
-    doc = {"format": "meadow-scene", "version": SCHEMA_VERSION, "name": os.path.basename(out.rstrip("/")),
-           "generator": "blender/export.py (Blender %s)" % bpy.app.version_string, "groups": {}}
-
-    # Make every collection visible and selectable for the exporters.
-    def include(layer_coll):
-        layer_coll.exclude = False
-        layer_coll.hide_viewport = False
-        for c in layer_coll.children:
-            include(c)
-    include(bpy.context.view_layer.layer_collection)
-
-    # ---- Static
-    static = meshes_of(C["Static"])
-    if not static:
-        fail("collection 'Static' has no meshes")
-    copy_textures(static, out)
-    export_group(static, os.path.join(out, "static" + ext), fmt)
-    doc["groups"]["static"] = {"sources": ["static" + ext]}
-    print("export.py: Static: %d objects" % len(static))
-
-    # ---- Trees
-    trees = C["Trees"]
-    if PROTOTYPES not in [c.name for c in trees.children]:
-        fail("collection 'Trees' has no child collection '%s'" % PROTOTYPES)
-    protos = {c.name: c for c in C[PROTOTYPES].children}
-    proto_objs = []
-    proto_desc = []
-    for name, c in sorted(protos.items()):
-        objs = [o for o in c.all_objects if o.type == "MESH"]
-        if not objs:
-            fail("tree prototype '%s' has no meshes" % name)
-        proto_objs += objs
-        proto_desc.append({"name": name, "source": "trees" + ext, "objects": sorted(o.name for o in objs)})
-    instances = []
-    for o in sorted(trees.objects, key=lambda o: o.name):
-        if o.type == "MESH":
-            fail("object '%s' in 'Trees' is a mesh: tree meshes belong in a prototype collection under '%s', "
-                 "trees are empties instancing them" % (o.name, PROTOTYPES))
-        if o.instance_type != "COLLECTION" or o.instance_collection is None:
-            fail("tree '%s' instances no collection" % o.name)
-        proto = o.instance_collection.name
-        if proto not in protos:
-            fail("tree '%s' instances collection '%s', which is not a prototype under '%s'" % (o.name, proto, PROTOTYPES))
-        loc, rot, scale = o.matrix_world.decompose()
-        # Blender Z-up to viewer Y-up: rotate the frame by -90 degrees about X.
-        q = rot
-        conv = Matrix.Rotation(-math.pi / 2, 4, "X").to_quaternion()
-        vq = conv @ q @ conv.inverted()
-        inst = {"prototype": proto, "position": r3(to_viewer(loc)), "rotation": r3([vq.x, vq.y, vq.z, vq.w]),
-                "scale": r3([scale.x, scale.z, scale.y])}
-        if "wind_phase" in o:
-            inst["wind_phase"] = float(o["wind_phase"])
-        instances.append(inst)
-    if protos:
-        copy_textures(proto_objs, out)
-        # Prototypes are exported in their own space: at the origin, unrotated.
-        saved = {o.name: o.matrix_world.copy() for o in proto_objs}
-        export_group(proto_objs, os.path.join(out, "trees" + ext), fmt)
-        doc["groups"]["trees"] = {"prototypes": proto_desc, "instances": instances}
-        for o in proto_objs:
-            o.matrix_world = saved[o.name]
-    print("export.py: Trees: %d prototypes, %d instances" % (len(protos), len(instances)))
-
-    # ---- Balloon
-    balloon = C["Balloon"]
-    balloon_meshes = meshes_of(balloon)
-    if balloon_meshes:
-        rig = bpy.data.objects.get(BALLOON_RIG)
-        if rig is None or rig.name not in balloon.objects:
-            fail("collection 'Balloon' has meshes but no empty named '%s' to animate them" % BALLOON_RIG)
-        for o in balloon_meshes:
-            if o.parent != rig:
-                fail("balloon mesh '%s' is not parented to '%s'" % (o.name, BALLOON_RIG))
-        fps = scene.render.fps / scene.render.fps_base
-        rate = 12.0
-        samples = []
-        step = fps / rate
-        f = float(scene.frame_start)
-        while f < scene.frame_end - 1e-6:
-            scene.frame_set(int(math.floor(f)), subframe=f - math.floor(f))
-            loc, rot, _ = rig.matrix_world.decompose()
-            conv = Matrix.Rotation(-math.pi / 2, 4, "X").to_quaternion()
-            vq = conv @ rot @ conv.inverted()
-            samples.append({"position": r3(to_viewer(loc)), "rotation": r3([vq.x, vq.y, vq.z, vq.w])})
-            f += step
-        scene.frame_set(scene.frame_start)
-        # The meshes in the rig's own space: move the rig to the origin while exporting.
-        anim = rig.animation_data.action if rig.animation_data else None
-        if anim:
-            rig.animation_data.action = None
-        saved = rig.matrix_world.copy()
-        rig.matrix_world = Matrix.Identity(4)
-        bpy.context.view_layer.update()
-        copy_textures(balloon_meshes, out)
-        export_group(balloon_meshes, os.path.join(out, "balloon" + ext), fmt)
-        rig.matrix_world = saved
-        if anim:
-            rig.animation_data.action = anim
-        doc["groups"]["balloon"] = {"sources": ["balloon" + ext],
-                                    "path": {"sample_rate": rate, "loop": True, "samples": samples}}
-        print("export.py: Balloon: %d meshes, %d path samples" % (len(balloon_meshes), len(samples)))
-
-    # ---- Lights
-    lights = []
-    for o in sorted(C["Lights"].all_objects, key=lambda o: o.name):
-        if o.type != "LIGHT":
-            fail("object '%s' in 'Lights' is not a light" % o.name)
-        l = o.data
-        d = to_viewer(o.matrix_world.to_quaternion() @ Vector((0, 0, -1)))
-        entry = {"name": o.name, "color": r3(l.color)}
-        if l.type == "SUN":
-            entry.update(type="sun", intensity=round(l.energy, 4), direction=r3(d))
-        elif l.type == "POINT":
-            rng = float(o.get("range", l.cutoff_distance if l.use_custom_distance else 10.0))
-            # Blender's point power (W) to intensity: irradiance at 1 m, P / (4 pi).
-            entry.update(type="point", intensity=round(l.energy / (4 * math.pi), 4),
-                         position=r3(to_viewer(o.matrix_world.translation)), range=round(rng, 3))
-        elif l.type == "SPOT":
-            rng = float(o.get("range", 10.0))
-            entry.update(type="spot", intensity=round(l.energy / (4 * math.pi), 4),
-                         position=r3(to_viewer(o.matrix_world.translation)), direction=r3(d), range=round(rng, 3),
-                         outer_cone=round(math.degrees(l.spot_size / 2), 3),
-                         inner_cone=round(math.degrees(l.spot_size / 2 * (1 - l.spot_blend)), 3))
-        else:
-            fail("light '%s' is of type %s; Meadow supports sun, point and spot lights" % (o.name, l.type))
-        lights.append(entry)
-    suns = [l for l in lights if l["type"] == "sun"]
-    if len(suns) != 1:
-        fail("collection 'Lights' must hold exactly one sun, it holds %d" % len(suns))
-    doc["lights"] = lights
-    print("export.py: Lights: %d" % len(lights))
-
-    # ---- Tour
-    tour = C["Tour"]
-    waypoints = sorted((o for o in tour.objects if not o.name.endswith(".target")), key=lambda o: o.name)
-    if not waypoints:
-        fail("collection 'Tour' has no waypoints (empties named Tour.00, Tour.01, ...)")
-    wps = []
-    for o in waypoints:
-        t = bpy.data.objects.get(o.name + ".target")
-        if t is None or t.name not in tour.objects:
-            fail("tour waypoint '%s' has no look target '%s.target'" % (o.name, o.name))
-        wps.append({"position": r3(to_viewer(o.matrix_world.translation)),
-                    "target": r3(to_viewer(t.matrix_world.translation))})
-    if len(wps) < 2:
-        fail("the tour needs at least two waypoints; '%s' is alone" % waypoints[0].name)
-    doc["tour"] = {"speed": float(scene.get("tour_speed", 3.5)), "waypoints": wps}
-    print("export.py: Tour: %d waypoints" % len(wps))
-
-    # ---- Sky
-    sky = bpy.data.objects.get("Sky")
-    if sky is not None and sky.name in C["Sky"].objects:
-        sky_doc = {}
-        os.makedirs(os.path.join(out, "sky"), exist_ok=True)
-        for which in ("day", "night"):
-            if ("%s_px" % which) not in sky:
-                continue
-            faces = {}
-            for f in SKY_FACES:
-                key = "%s_%s" % (which, f)
-                if key not in sky:
-                    fail("sky '%s' names %s faces but not '%s'" % (sky.name, which, key))
-                src = os.path.join(os.path.dirname(bpy.data.filepath), os.path.splitext(os.path.basename(bpy.data.filepath))[0] + "_sky",
-                                   os.path.basename(sky[key]))
-                if not os.path.isfile(src):
-                    src = bpy.path.abspath("//" + sky[key])
-                if not os.path.isfile(src):
-                    fail("sky '%s': face %s file %s does not exist" % (sky.name, key, src))
-                shutil.copyfile(src, os.path.join(out, "sky", os.path.basename(src)))
-                faces[f] = "sky/" + os.path.basename(src)
-            sky_doc[which] = faces
-        for k in ("day_ambient", "night_ambient", "moon_color"):
-            if k in sky:
-                sky_doc[k] = r3(sky[k])
-        doc["sky"] = sky_doc
-
-    doc["fog"] = {"enabled": False, "density": float(scene.get("fog_density", 0.015)),
-                  "density_step": float(scene.get("fog_density_step", 0.0025)),
-                  "color": r3(scene.get("fog_color", [0.68, 0.72, 0.76]))}
-    doc["rain"] = {"enabled": False, "drops": int(scene.get("rain_drops", 6000)), "speed": 14, "radius": 35}
-    doc["wind"] = {"strength": float(scene.get("wind_strength", 1.0))}
-    first = wps[0]
-    doc["camera"] = {"position": first["position"], "target": first["target"], "fov_y": 60, "near": 0.1,
-                     "far": 600, "speed": 6}
-    with open(os.path.join(out, "scene.json"), "w") as f:
-        json.dump(doc, f, indent=1, sort_keys=False)
-        f.write("\n")
-    print("export.py: wrote %s" % os.path.join(out, "scene.json"))
+    try:
+        for line in export_scene(out, fmt):
+            print("export.py: " + line)
+    except ConventionError as e:
+        error(str(e))
 
 
 main()

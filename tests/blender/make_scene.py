@@ -11,7 +11,7 @@ import sys
 import bpy
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "blender"))
-from meadow_blender import BALLOON_RIG, PROTOTYPES, script_args, to_blender  # noqa: E402
+from meadow_addon.conventions import BALLOON_RIG, PROTOTYPES, script_args, to_blender  # noqa: E402
 
 case, out = script_args()[:2]
 bpy.ops.wm.read_factory_settings(use_empty=True)

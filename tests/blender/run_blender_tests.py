@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The Blender side, with real Blender: run by ctest as
   run_blender_tests.py SOURCE_DIR BUILD_BIN_DIR TEST
-TEST: export_reproduces_committed | broken_conventions | moved_tree | author_deterministic
+TEST: export_reproduces_committed | broken_conventions | moved_tree | author_deterministic | addon
 """
 
 import json
@@ -162,6 +162,73 @@ def author_deterministic():
         check(stats[0] == stats[1], "two runs give the same %d objects, triangle counts and bounds" % len(stats[0]))
         trees = [o for o in stats[0] if o.get("instances")]
         check(len(trees) >= 150 and len({o["instances"] for o in trees}) >= 3, "at least 150 trees of three kinds")
+
+
+# Drives the installed add-on inside Blender: settings in the .blend, Export & Cook, its report.
+ADDON_DRIVER = """
+import bpy, json, os, sys
+addon = bpy.context.preferences.addons.get("meadow_addon")
+s = bpy.context.scene.meadow if addon else None
+result = {"enabled": addon is not None}
+if s:
+    d = os.environ["MEADOW_TEST_OUT"]
+    if os.environ.get("MEADOW_TEST_SET"):
+        s.out_dir, s.packs_dir, s.cooker = os.path.join(d, "export"), os.path.join(d, "packs"), os.environ["MEADOW_COOK"]
+    images = {i.name: i.filepath for i in bpy.data.images}
+    try:
+        result["ran"] = list(bpy.ops.meadow.export_cook())
+    except RuntimeError as e:  # an operator that reports an error raises when called from Python
+        result["ran"] = ["ERROR", str(e)]
+    result["ok"], result["report"] = s.last_ok, s.last_report
+    result["images_kept"] = images == {i.name: i.filepath for i in bpy.data.images}
+    result["settings"] = [s.out_dir, s.packs_dir]
+    if os.environ.get("MEADOW_TEST_SAVE"):
+        bpy.ops.wm.save_mainfile()
+print("ADDON " + json.dumps(result))
+"""
+
+
+def addon():
+    with tempfile.TemporaryDirectory() as tmp:
+        # A Blender of its own: the documented install command, into a user folder in tmp.
+        env = dict(os.environ, BLENDER_USER_CONFIG=os.path.join(tmp, "config"), BLENDER_USER_SCRIPTS=os.path.join(tmp, "scripts"),
+                   PATH=os.path.dirname(BLENDER) + os.pathsep + os.environ["PATH"])
+        r = subprocess.run(["bash", os.path.join(SRC, "scripts", "install_blender_addon.sh")], env=env, text=True,
+                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=600)
+        check(r.returncode == 0 and "installed and enabled" in r.stdout, "install_blender_addon.sh (%s)" % r.stdout.strip()[-300:])
+
+        def drive(blend, out, set_paths=False, save=False):
+            e = dict(env, MEADOW_TEST_OUT=out, MEADOW_COOK=os.path.join(BIN, "meadow-cook"))
+            if set_paths:
+                e["MEADOW_TEST_SET"] = "1"
+            if save:
+                e["MEADOW_TEST_SAVE"] = "1"
+            r = subprocess.run([BLENDER, "-b", blend, "--python-expr", ADDON_DRIVER], env=e, text=True,
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=900)
+            lines = [l for l in r.stdout.splitlines() if l.startswith("ADDON ")]
+            check(lines, "the add-on driver ran (%s)" % r.stderr.strip()[-500:])
+            return json.loads(lines[0][6:])
+
+        valid, broken = os.path.join(tmp, "valid.blend"), os.path.join(tmp, "broken.blend")
+        blender("--factory-startup", "--python", os.path.join(SRC, "tests", "blender", "make_scene.py"), "--", "valid", valid)
+        blender("--factory-startup", "--python", os.path.join(SRC, "tests", "blender", "make_scene.py"), "--",
+                "tree_without_prototype", broken)
+        out = os.path.join(tmp, "valid_out")
+        first = drive(valid, out, set_paths=True, save=True)
+        check(first["enabled"], "the add-on is enabled after the install")
+        check(first["ran"] == ["FINISHED"] and first["ok"], "Export & Cook finished (%s)" % first["report"])
+        check("cooked static.mpk, trees.mpk, balloon.mpk, scene.mpk" in first["report"], "the report lists the cooked packs")
+        check(all(os.path.isfile(os.path.join(out, "packs", f)) for f in ("static.mpk", "trees.mpk", "balloon.mpk", "scene.mpk")),
+              "the four packs are in the packs folder")
+        check(first["images_kept"], "the .blend's image paths are as they were")
+        # The settings were saved in the .blend: a second run uses them, and cooks nothing.
+        second = drive(valid, out)
+        check(second["settings"] == first["settings"], "the folders were kept in the .blend")
+        check(second["ok"] and "up to date static.mpk, trees.mpk, balloon.mpk, scene.mpk" in second["report"],
+              "nothing changed, nothing cooked (%s)" % second["report"])
+        bad = drive(broken, os.path.join(tmp, "broken_out"), set_paths=True)
+        check(not bad["ok"] and bad["ran"][0] == "ERROR" and "Tree.bad" in bad["report"],
+              "a broken convention is reported with the object's name (%s)" % bad["report"])
 
 
 globals()[TEST]()

@@ -1,10 +1,10 @@
-"""Shared by Meadow's Blender scripts: the collection conventions and the axis conversion.
+"""Shared by Meadow's Blender scripts and add-on: the collection conventions and the axis
+conversion.
 
 Blender is Z-up; the viewer is Y-up (metres). The exporters convert with forward -Z, up Y, so a
 viewer point (x, y, z) is Blender's (x, -z, y).
 """
 
-import os
 import sys
 
 COLLECTIONS = ("Static", "Trees", "Balloon", "Lights", "Tour", "Sky")
@@ -35,6 +35,5 @@ class ConventionError(Exception):
 
 
 def fail(message):
-    print("export.py: error: " + message, file=sys.stderr)
-    sys.stderr.flush()
-    os._exit(1)
+    """Stops the export: the caller (export.py's main, or the add-on) says why and where."""
+    raise ConventionError(message)
