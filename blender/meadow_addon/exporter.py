@@ -17,6 +17,8 @@ names the object. The .blend is left as it was: the exporter changes visibility,
 image paths only for the time of the export.
 """
 
+import filecmp
+import hashlib
 import json
 import math
 import os
@@ -25,6 +27,10 @@ import bpy
 from mathutils import Matrix, Vector
 
 from .conventions import BALLOON_RIG, COLLECTIONS, PROTOTYPES, SCHEMA_VERSION, SKY_FACES, fail, to_viewer
+
+# The record of what each group was exported from (.meadow-export.json in the export folder);
+# a new version here exports every group again.
+EXPORT_RECORD_VERSION = 1
 
 
 def meshes_of(collection, recursive=True):
@@ -46,8 +52,93 @@ def select_only(objects):
         bpy.context.view_layer.objects.active = objects[0]
 
 
-def export_group(objects, path, fmt):
+def keep_if_same(paths, export):
+    """Runs `export`, which writes `paths`; a file whose bytes came out as they were gets its
+    old time back, so the cooker sees it unchanged without reading it (and a group whose
+    objects did not change is not cooked again)."""
+    before = {}
+    for p in paths:
+        if os.path.isfile(p):
+            with open(p, "rb") as f:
+                before[p] = (f.read(), os.stat(p))
+    export()
+    for p, (data, st) in before.items():
+        if os.path.isfile(p):
+            with open(p, "rb") as f:
+                if f.read() == data:
+                    os.utime(p, ns=(st.st_atime_ns, st.st_mtime_ns))
+
+
+def copy_if_changed(src, dst):
+    if not (os.path.isfile(dst) and filecmp.cmp(src, dst, shallow=False)):
+        shutil.copyfile(src, dst)
+
+
+def _material_signature(m):
+    """What of a material reaches the export: its colour, and each node's type, image and
+    input values."""
+    parts = [m.name, tuple(round(c, 6) for c in m.diffuse_color)]
+    if m.use_nodes and m.node_tree:
+        for n in sorted(m.node_tree.nodes, key=lambda n: n.name):
+            parts.append((n.name, n.bl_idname, n.image.filepath if getattr(n, "image", None) else ""))
+            for i in n.inputs:
+                v = getattr(i, "default_value", None)
+                if v is not None:
+                    try:
+                        parts.append((i.identifier, tuple(round(float(x), 6) for x in v)))
+                    except TypeError:
+                        parts.append((i.identifier, round(float(v), 6)))
+    return repr(parts).encode()
+
+
+def group_fingerprint(objects):
+    """A hash of what an export of `objects` is made of: names, placements, the evaluated
+    meshes (positions, corners, UVs, smoothing; modifiers applied) and the materials. Normals
+    are left out: they follow from these, and Blender's OBJ writer prints some of them one digit
+    differently from run to run, which must not count as a change."""
+    import numpy as np
+
+    h = hashlib.sha1()
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    for o in sorted(objects, key=lambda o: o.name):
+        h.update(o.name.encode())
+        h.update(np.array(o.matrix_world, dtype=np.float64).round(6).tobytes())
+        evaluated = o.evaluated_get(depsgraph)
+        me = evaluated.to_mesh()
+        try:
+            for items, attr, width, kind in ((me.vertices, "co", 3, np.float32), (me.loops, "vertex_index", 1, np.int32),
+                                             (me.polygons, "loop_total", 1, np.int32), (me.polygons, "use_smooth", 1, bool),
+                                             (me.polygons, "material_index", 1, np.int32)):
+                a = np.empty(len(items) * width, dtype=kind)
+                items.foreach_get(attr, a)
+                h.update(a.tobytes())
+            for uv in me.uv_layers:
+                a = np.empty(len(me.loops) * 2, dtype=np.float32)
+                uv.data.foreach_get("uv", a)
+                h.update(uv.name.encode() + a.tobytes())
+            h.update(repr((me.use_auto_smooth, round(me.auto_smooth_angle, 6), me.has_custom_normals)).encode())
+        finally:
+            evaluated.to_mesh_clear()
+        for slot in o.material_slots:
+            h.update(_material_signature(slot.material) if slot.material else b"-")
+    return h.hexdigest()
+
+
+def export_group(objects, path, fmt, fingerprints):
+    """Exports one group, unless its objects are as they were at the last export into this
+    folder (`fingerprints`, kept in .meadow-export.json) and its files are still there."""
+    written = [path, os.path.splitext(path)[0] + ".mtl"] if fmt == "obj" else [path]
+    key = os.path.basename(path)
+    fingerprint = group_fingerprint(objects)
+    if fingerprints.get(key) == fingerprint and all(os.path.isfile(p) for p in written):
+        return False
     select_only(objects)
+    keep_if_same(written, lambda: _export_group(path, fmt))
+    fingerprints[key] = fingerprint
+    return True
+
+
+def _export_group(path, fmt):
     if fmt == "obj":
         bpy.ops.wm.obj_export(filepath=path, export_selected_objects=True, export_triangulated_mesh=True,
                               forward_axis="NEGATIVE_Z", up_axis="Y", export_materials=True, path_mode="RELATIVE",
@@ -76,7 +167,7 @@ def copy_textures(objects, out_dir, restore):
                         fail("material '%s' of object '%s': texture file %s does not exist" % (m.name, o.name, src))
                     dst = os.path.join(tex_dir, os.path.basename(src))
                     if os.path.abspath(src) != os.path.abspath(dst):
-                        shutil.copyfile(src, dst)
+                        copy_if_changed(src, dst)
                     restore.append((n.image, n.image.filepath))
                     n.image.filepath = dst
 
@@ -87,6 +178,15 @@ def r3(v):
 
 def _export(out, fmt, restore, summary):
     os.makedirs(out, exist_ok=True)
+    record = os.path.join(out, ".meadow-export.json")
+    fingerprints = {}
+    try:
+        with open(record) as f:
+            saved = json.load(f)
+        if saved.get("version") == EXPORT_RECORD_VERSION and saved.get("format") == fmt:
+            fingerprints = saved.get("groups", {})
+    except (OSError, ValueError):
+        pass
     for name in COLLECTIONS:
         if name not in bpy.data.collections:
             fail("the scene has no collection '%s' (expected: %s)" % (name, ", ".join(COLLECTIONS)))
@@ -109,7 +209,7 @@ def _export(out, fmt, restore, summary):
     if not static:
         fail("collection 'Static' has no meshes")
     copy_textures(static, out, restore)
-    export_group(static, os.path.join(out, "static" + ext), fmt)
+    export_group(static, os.path.join(out, "static" + ext), fmt, fingerprints)
     doc["groups"]["static"] = {"sources": ["static" + ext]}
     summary.append("Static: %d objects" % len(static))
 
@@ -150,7 +250,7 @@ def _export(out, fmt, restore, summary):
         copy_textures(proto_objs, out, restore)
         # Prototypes are exported in their own space: at the origin, unrotated.
         saved = {o.name: o.matrix_world.copy() for o in proto_objs}
-        export_group(proto_objs, os.path.join(out, "trees" + ext), fmt)
+        export_group(proto_objs, os.path.join(out, "trees" + ext), fmt, fingerprints)
         doc["groups"]["trees"] = {"prototypes": proto_desc, "instances": instances}
         for o in proto_objs:
             o.matrix_world = saved[o.name]
@@ -187,7 +287,7 @@ def _export(out, fmt, restore, summary):
         rig.matrix_world = Matrix.Identity(4)
         bpy.context.view_layer.update()
         copy_textures(balloon_meshes, out, restore)
-        export_group(balloon_meshes, os.path.join(out, "balloon" + ext), fmt)
+        export_group(balloon_meshes, os.path.join(out, "balloon" + ext), fmt, fingerprints)
         rig.matrix_world = saved
         if anim:
             rig.animation_data.action = anim
@@ -261,7 +361,7 @@ def _export(out, fmt, restore, summary):
                     src = bpy.path.abspath("//" + sky[key])
                 if not os.path.isfile(src):
                     fail("sky '%s': face %s file %s does not exist" % (sky.name, key, src))
-                shutil.copyfile(src, os.path.join(out, "sky", os.path.basename(src)))
+                copy_if_changed(src, os.path.join(out, "sky", os.path.basename(src)))
                 faces[f] = "sky/" + os.path.basename(src)
             sky_doc[which] = faces
         for k in ("day_ambient", "night_ambient", "moon_color"):
@@ -277,6 +377,8 @@ def _export(out, fmt, restore, summary):
     first = wps[0]
     doc["camera"] = {"position": first["position"], "target": first["target"], "fov_y": 60, "near": 0.1,
                      "far": 600, "speed": 6}
+    with open(record, "w") as f:
+        json.dump({"version": EXPORT_RECORD_VERSION, "format": fmt, "groups": fingerprints}, f, indent=1)
     with open(os.path.join(out, "scene.json"), "w") as f:
         json.dump(doc, f, indent=1, sort_keys=False)
         f.write("\n")

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """The Blender side, with real Blender: run by ctest as
   run_blender_tests.py SOURCE_DIR BUILD_BIN_DIR TEST
-TEST: export_reproduces_committed | broken_conventions | moved_tree | author_deterministic | addon
+TEST: export_reproduces_committed | broken_conventions | moved_tree | author_deterministic | addon |
+      export_only_what_changed
 """
 
 import json
@@ -229,6 +230,50 @@ def addon():
         bad = drive(broken, os.path.join(tmp, "broken_out"), set_paths=True)
         check(not bad["ok"] and bad["ran"][0] == "ERROR" and "Tree.bad" in bad["report"],
               "a broken convention is reported with the object's name (%s)" % bad["report"])
+
+
+SELECTIVE_DRIVER = """
+import bpy, json, os, sys
+sys.path.insert(0, os.path.join(os.environ["MEADOW_SRC"], "blender"))
+from meadow_addon.exporter import export_scene
+out = os.environ["MEADOW_TEST_OUT"]
+files = ("static.obj", "trees.obj", "balloon.obj", "scene.json")
+def stamps():
+    return {f: os.stat(os.path.join(out, f)).st_mtime_ns for f in files}
+export_scene(out)
+first = stamps()
+export_scene(out)
+again = stamps()
+tree = [o for o in bpy.data.collections["Trees"].objects if o.type == "EMPTY"][0]
+tree.location.x += 1.0
+export_scene(out)
+moved = stamps()
+mesh = [o for o in bpy.data.collections["Static"].all_objects if o.type == "MESH"][0]
+mesh.data.vertices[0].co.z += 0.25
+mesh.data.update()
+export_scene(out)
+edited = stamps()
+print("SELECTIVE " + json.dumps({"first": first, "again": again, "moved": moved, "edited": edited}))
+"""
+
+
+def export_only_what_changed():
+    with tempfile.TemporaryDirectory() as tmp:
+        blend = os.path.join(tmp, "valid.blend")
+        blender("--factory-startup", "--python", os.path.join(SRC, "tests", "blender", "make_scene.py"), "--", "valid", blend)
+        env = dict(os.environ, MEADOW_SRC=SRC, MEADOW_TEST_OUT=os.path.join(tmp, "out"))
+        r = subprocess.run([BLENDER, "-b", blend, "--python-expr", SELECTIVE_DRIVER], env=env, text=True,
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=900)
+        lines = [l for l in r.stdout.splitlines() if l.startswith("SELECTIVE ")]
+        check(lines, "the export driver ran (%s)" % r.stderr.strip()[-500:])
+        t = json.loads(lines[0][10:])
+        same = lambda a, b, f: t[a][f] == t[b][f]
+        check(all(same("first", "again", f) for f in ("static.obj", "trees.obj", "balloon.obj")),
+              "an export with nothing changed leaves every group's file as it was")
+        check(same("again", "moved", "static.obj") and same("again", "moved", "trees.obj") and same("again", "moved", "balloon.obj")
+              and not same("again", "moved", "scene.json"), "a moved tree changes scene.json alone")
+        check(not same("moved", "edited", "static.obj") and same("moved", "edited", "trees.obj"),
+              "an edited static mesh exports the static group again, and only it")
 
 
 globals()[TEST]()

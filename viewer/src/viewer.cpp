@@ -167,9 +167,9 @@ class ScenePacks {
     }
   }
 
-  // Every half second: requests the packs whose files changed.
+  // Ten times a second (a stat of each pack): requests the packs whose files changed.
   void watch() {
-    if (std::chrono::steady_clock::now() - last_watch_ < std::chrono::milliseconds(500)) return;
+    if (std::chrono::steady_clock::now() - last_watch_ < std::chrono::milliseconds(100)) return;
     last_watch_ = std::chrono::steady_clock::now();
     for (auto& [name, stamp] : stamps_) {
       const FileStamp now = FileStamp::of(dir_ / name);
