@@ -44,7 +44,7 @@ def main():
     out, fmt = parse()
     try:
         for line in export_scene(out, fmt):
-            print("export.py: " + line)
+            print("export.py: " + line, file=sys.stderr if line.startswith("warning: ") else sys.stdout)
     except ConventionError as e:
         error(str(e))
 

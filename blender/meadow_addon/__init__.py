@@ -101,7 +101,9 @@ def run(operator, context, directory=None, also_cook=True):
             operator.report({"ERROR"}, "Meadow: " + "; ".join(cook_lines))
             return {"CANCELLED"}
     s.last_ok, s.last_report = True, "\n".join(lines)
-    operator.report({"INFO"}, "Meadow: " + "; ".join(lines[-3:]))
+    warnings = [l for l in lines if "warning: " in l]
+    operator.report({"WARNING"} if warnings else {"INFO"},
+                    "Meadow: " + "; ".join([l for l in lines if "warning: " not in l][-3:] + warnings))
     return {"FINISHED"}
 
 

@@ -150,14 +150,20 @@ def _export_group(path, fmt):
                                   export_lights=False, export_cameras=False)
 
 
-def copy_textures(objects, out_dir, restore):
+def copy_textures(objects, out_dir, restore, warnings):
     """Copies every image the objects' materials use into out/textures, and points them there
-    for the exporters (`restore` collects what to put back)."""
+    for the exporters (`restore` collects what to put back). A material with no image is
+    reported in `warnings` (once)."""
     tex_dir = os.path.join(out_dir, "textures")
     os.makedirs(tex_dir, exist_ok=True)
     for o in objects:
         for slot in o.material_slots:
             m = slot.material
+            images = [n for n in m.node_tree.nodes if n.type == "TEX_IMAGE" and n.image] if m and m.use_nodes else []
+            if m and not images:
+                w = "material '%s' (object '%s') has no image texture: it shows its flat colour" % (m.name, o.name)
+                if not any(x.startswith("material '%s' " % m.name) for x in warnings):
+                    warnings.append(w)
             if not m or not m.use_nodes:
                 continue
             for n in m.node_tree.nodes:
@@ -192,6 +198,14 @@ def _export(out, fmt, restore, summary):
             fail("the scene has no collection '%s' (expected: %s)" % (name, ", ".join(COLLECTIONS)))
     scene = bpy.context.scene
     C = bpy.data.collections
+    warnings = []
+    inside = set()
+    for name in COLLECTIONS:
+        inside.update(o.name for o in C[name].all_objects)
+    for o in sorted(scene.objects, key=lambda o: o.name):
+        # Cameras are never exported (the tour and the camera settings are), so they may be anywhere.
+        if o.name not in inside and o.type != "CAMERA":
+            warnings.append("object '%s' is in none of the collections %s: it is not exported" % (o.name, ", ".join(COLLECTIONS)))
     ext = ".obj" if fmt == "obj" else ".glb"
     doc = {"format": "meadow-scene", "version": SCHEMA_VERSION, "name": os.path.basename(out.rstrip("/")),
            "generator": "blender/export.py (Blender %s)" % bpy.app.version_string, "groups": {}}
@@ -208,7 +222,7 @@ def _export(out, fmt, restore, summary):
     static = meshes_of(C["Static"])
     if not static:
         fail("collection 'Static' has no meshes")
-    copy_textures(static, out, restore)
+    copy_textures(static, out, restore, warnings)
     export_group(static, os.path.join(out, "static" + ext), fmt, fingerprints)
     doc["groups"]["static"] = {"sources": ["static" + ext]}
     summary.append("Static: %d objects" % len(static))
@@ -226,6 +240,13 @@ def _export(out, fmt, restore, summary):
             fail("tree prototype '%s' has no meshes" % name)
         proto_objs += objs
         proto_desc.append({"name": name, "source": "trees" + ext, "objects": sorted(o.name for o in objs)})
+        # A prototype's foot belongs at the origin: each tree stands where its empty is.
+        corners = [o.matrix_world @ Vector(c) for o in objs for c in o.bound_box]
+        cx = (min(v.x for v in corners) + max(v.x for v in corners)) / 2
+        cy = (min(v.y for v in corners) + max(v.y for v in corners)) / 2
+        if math.hypot(cx, cy) > 0.5:
+            warnings.append("tree prototype '%s' is centred %.1f m from the origin: its trees stand that far from "
+                            "their empties (move its meshes to the origin)" % (name, math.hypot(cx, cy)))
     instances = []
     for o in sorted(trees.objects, key=lambda o: o.name):
         if o.type == "MESH":
@@ -247,7 +268,7 @@ def _export(out, fmt, restore, summary):
             inst["wind_phase"] = float(o["wind_phase"])
         instances.append(inst)
     if protos:
-        copy_textures(proto_objs, out, restore)
+        copy_textures(proto_objs, out, restore, warnings)
         # Prototypes are exported in their own space: at the origin, unrotated.
         saved = {o.name: o.matrix_world.copy() for o in proto_objs}
         export_group(proto_objs, os.path.join(out, "trees" + ext), fmt, fingerprints)
@@ -286,7 +307,7 @@ def _export(out, fmt, restore, summary):
         saved = rig.matrix_world.copy()
         rig.matrix_world = Matrix.Identity(4)
         bpy.context.view_layer.update()
-        copy_textures(balloon_meshes, out, restore)
+        copy_textures(balloon_meshes, out, restore, warnings)
         export_group(balloon_meshes, os.path.join(out, "balloon" + ext), fmt, fingerprints)
         rig.matrix_world = saved
         if anim:
@@ -377,6 +398,7 @@ def _export(out, fmt, restore, summary):
     first = wps[0]
     doc["camera"] = {"position": first["position"], "target": first["target"], "fov_y": 60, "near": 0.1,
                      "far": 600, "speed": 6}
+    summary.extend("warning: " + w for w in warnings)
     with open(record, "w") as f:
         json.dump({"version": EXPORT_RECORD_VERSION, "format": fmt, "groups": fingerprints}, f, indent=1)
     with open(os.path.join(out, "scene.json"), "w") as f:

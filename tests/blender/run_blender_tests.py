@@ -2,7 +2,7 @@
 """The Blender side, with real Blender: run by ctest as
   run_blender_tests.py SOURCE_DIR BUILD_BIN_DIR TEST
 TEST: export_reproduces_committed | broken_conventions | moved_tree | author_deterministic | addon |
-      export_only_what_changed
+      export_only_what_changed | export_warnings
 """
 
 import json
@@ -274,6 +274,36 @@ def export_only_what_changed():
               and not same("again", "moved", "scene.json"), "a moved tree changes scene.json alone")
         check(not same("moved", "edited", "static.obj") and same("moved", "edited", "trees.obj"),
               "an edited static mesh exports the static group again, and only it")
+
+
+WARNINGS_DRIVER = """
+import bpy, json, os, sys
+sys.path.insert(0, os.path.join(os.environ["MEADOW_SRC"], "blender"))
+from meadow_addon.exporter import export_scene
+out = os.environ["MEADOW_TEST_OUT"]
+stray = bpy.data.objects.new("StrayEmpty", None)
+bpy.context.scene.collection.objects.link(stray)  # in the scene, in no Meadow collection
+proto = bpy.data.collections["Prototypes"].children[0]
+for o in proto.all_objects:
+    o.location.x += 3.0
+print("WARNINGS " + json.dumps([l for l in export_scene(out) if l.startswith("warning: ")]))
+"""
+
+
+def export_warnings():
+    with tempfile.TemporaryDirectory() as tmp:
+        blend = os.path.join(tmp, "valid.blend")
+        blender("--factory-startup", "--python", os.path.join(SRC, "tests", "blender", "make_scene.py"), "--", "valid", blend)
+        env = dict(os.environ, MEADOW_SRC=SRC, MEADOW_TEST_OUT=os.path.join(tmp, "out"))
+        r = subprocess.run([BLENDER, "-b", blend, "--python-expr", WARNINGS_DRIVER], env=env, text=True,
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=900)
+        lines = [l for l in r.stdout.splitlines() if l.startswith("WARNINGS ")]
+        check(lines, "the export driver ran (%s)" % r.stderr.strip()[-500:])
+        warnings = json.loads(lines[0][9:])
+        check(any("object 'StrayEmpty' is in none of the collections" in w for w in warnings),
+              "an object outside every collection is a warning that names it (%s)" % warnings)
+        check(any("tree prototype '" in w and "from the origin" in w for w in warnings),
+              "a tree prototype away from the origin is a warning (%s)" % warnings)
 
 
 globals()[TEST]()

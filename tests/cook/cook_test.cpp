@@ -693,6 +693,27 @@ std::vector<uint8_t> painted(uint32_t n) {
 }
 }  // namespace
 
+TEST(TextureCook, ATextureLargerThan4096PixelsIsAWarningThatNamesIt) {
+  const fs::path d = test_dir();
+  fs::create_directories(d);
+  write_png(d / "huge.png", 4100, 2, [](int, int) { return 0xFF336699u; });
+  write_png(d / "fine.png", 4096, 2, [](int, int) { return 0xFF336699u; });
+  cook::Diagnostics diags;
+  std::vector<uint8_t> rgba;
+  uint32_t w = 0, h = 0;
+  int channels = 0;
+  cook::TextureRef fine;
+  fine.path = d / "fine.png";
+  ASSERT_TRUE(cook::decode_image(fine, rgba, w, h, channels, diags));
+  EXPECT_TRUE(diags.items().empty());
+  cook::TextureRef huge;
+  huge.path = d / "huge.png";
+  ASSERT_TRUE(cook::decode_image(huge, rgba, w, h, channels, diags)) << "a warning, not an error";
+  ASSERT_EQ(diags.items().size(), 1u);
+  EXPECT_NE(diags.items()[0].format().find("huge.png: warning: texture is 4100x2, larger than 4096 px"), std::string::npos)
+      << diags.items()[0].format();
+}
+
 TEST(TextureEncode, OpaqueColourBecomesBc1EightTimesSmallerAndKeepsItsLook) {
   cook::CookedTexture t = cook::cook_texture("painted", painted(64), 64, 64, cook::TextureUsage::Color, {});
   const uint64_t rgba8 = t.bytes();

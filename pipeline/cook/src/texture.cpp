@@ -196,6 +196,10 @@ bool decode_image(const TextureRef& ref, std::vector<uint8_t>& rgba, uint32_t& w
   w = uint32_t(iw);
   h = uint32_t(ih);
   channels = comp;
+  if (w > 4096 || h > 4096)
+    diags.warn(name, 0, "texture is " + std::to_string(w) + "x" + std::to_string(h) +
+                            ", larger than 4096 px: it is cooked at most 2048 px a side, so a smaller image "
+                            "would read and cook faster and look the same");
   rgba.assign(px, px + size_t(w) * h * 4);
   stbi_image_free(px);
   return true;
