@@ -85,6 +85,12 @@ class MeadowSettings(bpy.types.PropertyGroup):
 
 def run(operator, context, directory=None, also_cook=True):
     s = context.scene.meadow
+    folders = [directory or s.out_dir] + ([s.packs_dir] if also_cook else [])
+    if not bpy.data.filepath and any(f.startswith("//") for f in folders):
+        # "//" is relative to the .blend, which has no folder until it is saved.
+        s.last_ok, s.last_report = False, "Save the .blend first, or choose absolute folders"
+        operator.report({"ERROR"}, "Meadow: save the .blend first: the folders are relative to it")
+        return {"CANCELLED"}
     out = bpy.path.abspath(directory or s.out_dir)
     lines = []
     try:
