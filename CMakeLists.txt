@@ -33,11 +33,12 @@ endif()
 # (`meadow-cook --only`), so Ninja cooks the packs side by side and re-runs a step only when
 # a file it read changed (each step's depfile lists them). The scene pack's step comes last:
 # it records the other packs' content hashes. Which packs there are is read from scene.json
-# when CMake configures; a group added later needs CMake to run again.
+# when CMake configures, and CMake configures again when scene.json changes.
 set(MEADOW_ASSETS_SOURCE "${CMAKE_SOURCE_DIR}/assets_src/countryside" CACHE PATH "Scene folder to cook")
 set(MEADOW_ASSETS_OUTPUT "${CMAKE_SOURCE_DIR}/build_assets/countryside" CACHE PATH "Where the packs go")
 if(EXISTS "${MEADOW_ASSETS_SOURCE}/scene.json")
   file(READ "${MEADOW_ASSETS_SOURCE}/scene.json" _scene_text)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${MEADOW_ASSETS_SOURCE}/scene.json")
   set(_packs static)
   foreach(_group trees balloon)
     string(JSON _value ERROR_VARIABLE _missing GET "${_scene_text}" groups ${_group})

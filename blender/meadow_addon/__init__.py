@@ -99,6 +99,10 @@ def run(operator, context, directory=None, also_cook=True):
         s.last_ok, s.last_report = False, "Export failed: " + str(e)
         operator.report({"ERROR"}, "Meadow: " + str(e))
         return {"CANCELLED"}
+    except Exception as e:  # an exporter's or the file system's failure: say it, keep Blender up
+        s.last_ok, s.last_report = False, "Export failed: %s: %s" % (type(e).__name__, e)
+        operator.report({"ERROR"}, "Meadow: export failed: %s: %s" % (type(e).__name__, e))
+        return {"CANCELLED"}
     if also_cook:
         ok, cook_lines = cook(find_cooker(s), os.path.join(out, "scene.json"), bpy.path.abspath(s.packs_dir))
         lines += cook_lines
@@ -131,7 +135,7 @@ class MEADOW_OT_export(bpy.types.Operator):
 
 
 class MEADOW_OT_export_cook(bpy.types.Operator):
-    """Export the scene and cook it into the packs folder (an open meadow-view reloads what changed)"""
+    """Export the scene and cook it into the packs folder (a meadow-view open on that folder reloads what changed)"""
     bl_idname = "meadow.export_cook"
     bl_label = "Export & Cook"
 

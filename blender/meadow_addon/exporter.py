@@ -78,7 +78,11 @@ def _material_signature(m):
     """What of a material reaches the export: its colour, and each node's type, image and
     input values."""
     parts = [m.name, tuple(round(c, 6) for c in m.diffuse_color)]
+    for attr in ("blend_method", "alpha_threshold", "use_backface_culling", "use_nodes"):
+        parts.append((attr, getattr(m, attr, None)))
     if m.use_nodes and m.node_tree:
+        parts.append(sorted((l.from_node.name, l.from_socket.identifier, l.to_node.name, l.to_socket.identifier)
+                            for l in m.node_tree.links))
         for n in sorted(m.node_tree.nodes, key=lambda n: n.name):
             parts.append((n.name, n.bl_idname, n.image.filepath if getattr(n, "image", None) else ""))
             for i in n.inputs:
@@ -92,17 +96,20 @@ def _material_signature(m):
 
 
 def group_fingerprint(objects):
-    """A hash of what an export of `objects` is made of: names, placements, the evaluated
-    meshes (positions, corners, UVs, smoothing; modifiers applied) and the materials. Normals
-    are left out: they follow from these, and Blender's OBJ writer prints some of them one digit
-    differently from run to run, which must not count as a change."""
+    """A hash of what an export of `objects` is made of: names, placements, custom properties,
+    the evaluated meshes (positions, corners, UVs and the active one, smoothing, sharp edges,
+    custom normals; modifiers applied) and the materials (settings, nodes, links). Derived
+    normals are left out: they follow from these, and Blender's OBJ writer prints some of them
+    one digit differently from run to run, which must not count as a change."""
     import numpy as np
 
     h = hashlib.sha1()
     depsgraph = bpy.context.evaluated_depsgraph_get()
     for o in sorted(objects, key=lambda o: o.name):
-        h.update(o.name.encode())
+        h.update(o.name.encode() + b"/" + o.data.name.encode())
         h.update(np.array(o.matrix_world, dtype=np.float64).round(6).tobytes())
+        # Custom properties travel in a GLB's extras.
+        h.update(repr(sorted((k, repr(o[k])) for k in o.keys() if not k.startswith("_"))).encode())
         evaluated = o.evaluated_get(depsgraph)
         me = evaluated.to_mesh()
         try:
@@ -116,7 +123,18 @@ def group_fingerprint(objects):
                 a = np.empty(len(me.loops) * 2, dtype=np.float32)
                 uv.data.foreach_get("uv", a)
                 h.update(uv.name.encode() + a.tobytes())
-            h.update(repr((me.use_auto_smooth, round(me.auto_smooth_angle, 6), me.has_custom_normals)).encode())
+            a = np.empty(len(me.edges), dtype=bool)
+            me.edges.foreach_get("use_edge_sharp", a)
+            h.update(a.tobytes())
+            # Smoothing settings by name where this Blender has them (4.1 replaced auto smooth).
+            h.update(repr((getattr(me, "use_auto_smooth", None), round(getattr(me, "auto_smooth_angle", 0.0), 6),
+                           me.has_custom_normals, me.uv_layers.active_index)).encode())
+            if me.has_custom_normals:  # the normals are the artist's here, not derived
+                if hasattr(me, "calc_normals_split"):
+                    me.calc_normals_split()
+                a = np.empty(len(me.loops) * 3, dtype=np.float32)
+                me.loops.foreach_get("normal", a)
+                h.update(a.round(3).tobytes())
         finally:
             evaluated.to_mesh_clear()
         for slot in o.material_slots:
@@ -152,8 +170,8 @@ def _export_group(path, fmt):
 
 def copy_textures(objects, out_dir, restore, warnings):
     """Copies every image the objects' materials use into out/textures, and points them there
-    for the exporters (`restore` collects what to put back). A material with no image is
-    reported in `warnings` (once)."""
+    for the exporters (`restore` maps each image to its own path, to put back). A material with
+    no image is reported in `warnings` (once)."""
     tex_dir = os.path.join(out_dir, "textures")
     os.makedirs(tex_dir, exist_ok=True)
     for o in objects:
@@ -174,8 +192,10 @@ def copy_textures(objects, out_dir, restore, warnings):
                     dst = os.path.join(tex_dir, os.path.basename(src))
                     if os.path.abspath(src) != os.path.abspath(dst):
                         copy_if_changed(src, dst)
-                    restore.append((n.image, n.image.filepath))
-                    n.image.filepath = dst
+                    # An image several materials share: its original path is the first one seen.
+                    restore.setdefault(n.image, n.image.filepath)
+                    if n.image.filepath != dst:
+                        n.image.filepath = dst
 
 
 def r3(v):
@@ -223,9 +243,9 @@ def _export(out, fmt, restore, summary):
     if not static:
         fail("collection 'Static' has no meshes")
     copy_textures(static, out, restore, warnings)
-    export_group(static, os.path.join(out, "static" + ext), fmt, fingerprints)
+    exported = export_group(static, os.path.join(out, "static" + ext), fmt, fingerprints)
     doc["groups"]["static"] = {"sources": ["static" + ext]}
-    summary.append("Static: %d objects" % len(static))
+    summary.append("Static: %d objects%s" % (len(static), "" if exported else " (unchanged: not exported again)"))
 
     # ---- Trees
     trees = C["Trees"]
@@ -270,12 +290,10 @@ def _export(out, fmt, restore, summary):
     if protos:
         copy_textures(proto_objs, out, restore, warnings)
         # Prototypes are exported in their own space: at the origin, unrotated.
-        saved = {o.name: o.matrix_world.copy() for o in proto_objs}
-        export_group(proto_objs, os.path.join(out, "trees" + ext), fmt, fingerprints)
+        exported = export_group(proto_objs, os.path.join(out, "trees" + ext), fmt, fingerprints)
         doc["groups"]["trees"] = {"prototypes": proto_desc, "instances": instances}
-        for o in proto_objs:
-            o.matrix_world = saved[o.name]
-    summary.append("Trees: %d prototypes, %d instances" % (len(protos), len(instances)))
+    summary.append("Trees: %d prototypes, %d instances%s" % (len(protos), len(instances),
+                                                             "" if not protos or exported else " (prototypes unchanged: not exported again)"))
 
     # ---- Balloon
     balloon = C["Balloon"]
@@ -302,19 +320,23 @@ def _export(out, fmt, restore, summary):
         scene.frame_set(scene.frame_start)
         # The meshes in the rig's own space: move the rig to the origin while exporting.
         anim = rig.animation_data.action if rig.animation_data else None
-        if anim:
-            rig.animation_data.action = None
-        saved = rig.matrix_world.copy()
-        rig.matrix_world = Matrix.Identity(4)
-        bpy.context.view_layer.update()
-        copy_textures(balloon_meshes, out, restore, warnings)
-        export_group(balloon_meshes, os.path.join(out, "balloon" + ext), fmt, fingerprints)
-        rig.matrix_world = saved
-        if anim:
-            rig.animation_data.action = anim
+        saved = rig.matrix_basis.copy()
+        try:
+            if anim:
+                rig.animation_data.action = None
+            rig.matrix_world = Matrix.Identity(4)
+            bpy.context.view_layer.update()
+            copy_textures(balloon_meshes, out, restore, warnings)
+            exported = export_group(balloon_meshes, os.path.join(out, "balloon" + ext), fmt, fingerprints)
+        finally:  # the rig keeps its animation and place whatever happened
+            if anim:
+                rig.animation_data.action = anim
+            rig.matrix_basis = saved
+            bpy.context.view_layer.update()
         doc["groups"]["balloon"] = {"sources": ["balloon" + ext],
                                     "path": {"sample_rate": rate, "loop": True, "samples": samples}}
-        summary.append("Balloon: %d meshes, %d path samples" % (len(balloon_meshes), len(samples)))
+        summary.append("Balloon: %d meshes, %d path samples%s" % (len(balloon_meshes), len(samples),
+                                                                  "" if exported else " (unchanged: not exported again)"))
 
     # ---- Lights
     lights = []
@@ -418,11 +440,13 @@ def _visibility_state():
             walk(c)
     walk(bpy.context.view_layer.layer_collection)
     objects = [(o, o.select_get(), o.hide_get()) for o in bpy.context.view_layer.objects]
-    return layers, objects, bpy.context.view_layer.objects.active
+    scene = bpy.context.scene
+    return layers, objects, bpy.context.view_layer.objects.active, (scene.frame_current, scene.frame_subframe)
 
 
 def _restore_visibility(state):
-    layers, objects, active = state
+    layers, objects, active, (frame, subframe) = state
+    bpy.context.scene.frame_set(frame, subframe=subframe)
     for lc, exclude, hide in layers:
         lc.exclude = exclude
         lc.hide_viewport = hide
@@ -443,12 +467,13 @@ def export_scene(out, fmt="obj"):
         fail("the format must be obj or glb, not '%s'" % fmt)
     out = os.path.abspath(out)
     state = _visibility_state()
-    restore, summary = [], []
+    restore, summary = {}, []
     try:
         _export(out, fmt, restore, summary)
     finally:
-        for image, path in restore:
-            image.filepath = path
+        for image, path in restore.items():
+            if image.filepath != path:
+                image.filepath = path
         _restore_visibility(state)
     return summary
 

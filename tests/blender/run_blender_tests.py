@@ -175,6 +175,21 @@ if s:
     d = os.environ["MEADOW_TEST_OUT"]
     if os.environ.get("MEADOW_TEST_SET"):
         s.out_dir, s.packs_dir, s.cooker = os.path.join(d, "export"), os.path.join(d, "packs"), os.environ["MEADOW_COOK"]
+        # One image that two static meshes' material shares, to see that its path is put back.
+        os.makedirs(d, exist_ok=True)
+        img = bpy.data.images.new("Shared", 8, 8)
+        img.filepath_raw = os.path.join(d, "shared.png")
+        img.file_format = "PNG"
+        img.save()
+        mat = bpy.data.materials.new("SharedMat")
+        mat.use_nodes = True
+        tex = mat.node_tree.nodes.new("ShaderNodeTexImage")
+        tex.image = img
+        mat.node_tree.links.new(tex.outputs["Color"], mat.node_tree.nodes["Principled BSDF"].inputs["Base Color"])
+        for o in [o for o in bpy.data.collections["Static"].all_objects if o.type == "MESH"][:2]:
+            o.data.materials.clear()
+            o.data.materials.append(mat)
+    bpy.context.scene.frame_set(7)
     images = {i.name: i.filepath for i in bpy.data.images}
     try:
         result["ran"] = list(bpy.ops.meadow.export_cook())
@@ -182,6 +197,8 @@ if s:
         result["ran"] = ["ERROR", str(e)]
     result["ok"], result["report"] = s.last_ok, s.last_report
     result["images_kept"] = images == {i.name: i.filepath for i in bpy.data.images}
+    result["images"] = len(images)
+    result["frame_kept"] = bpy.context.scene.frame_current == 7
     result["settings"] = [s.out_dir, s.packs_dir]
     if os.environ.get("MEADOW_TEST_SAVE"):
         bpy.ops.wm.save_mainfile()
@@ -221,7 +238,8 @@ def addon():
         check("cooked static.mpk, trees.mpk, balloon.mpk, scene.mpk" in first["report"], "the report lists the cooked packs")
         check(all(os.path.isfile(os.path.join(out, "packs", f)) for f in ("static.mpk", "trees.mpk", "balloon.mpk", "scene.mpk")),
               "the four packs are in the packs folder")
-        check(first["images_kept"], "the .blend's image paths are as they were")
+        check(first["images"] >= 1 and first["images_kept"], "the .blend's image paths are as they were (a shared one too)")
+        check(first["frame_kept"], "the current frame is as it was")
         # The settings were saved in the .blend: a second run uses them, and cooks nothing.
         second = drive(valid, out)
         check(second["settings"] == first["settings"], "the folders were kept in the .blend")
@@ -240,20 +258,21 @@ out = os.environ["MEADOW_TEST_OUT"]
 files = ("static.obj", "trees.obj", "balloon.obj", "scene.json")
 def stamps():
     return {f: os.stat(os.path.join(out, f)).st_mtime_ns for f in files}
-export_scene(out)
+lines = {}
+lines["first"] = export_scene(out)
 first = stamps()
-export_scene(out)
+lines["again"] = export_scene(out)
 again = stamps()
 tree = [o for o in bpy.data.collections["Trees"].objects if o.type == "EMPTY"][0]
 tree.location.x += 1.0
-export_scene(out)
+lines["moved"] = export_scene(out)
 moved = stamps()
 mesh = [o for o in bpy.data.collections["Static"].all_objects if o.type == "MESH"][0]
 mesh.data.vertices[0].co.z += 0.25
 mesh.data.update()
-export_scene(out)
+lines["edited"] = export_scene(out)
 edited = stamps()
-print("SELECTIVE " + json.dumps({"first": first, "again": again, "moved": moved, "edited": edited}))
+print("SELECTIVE " + json.dumps({"first": first, "again": again, "moved": moved, "edited": edited, "lines": lines}))
 """
 
 
@@ -270,6 +289,10 @@ def export_only_what_changed():
         same = lambda a, b, f: t[a][f] == t[b][f]
         check(all(same("first", "again", f) for f in ("static.obj", "trees.obj", "balloon.obj")),
               "an export with nothing changed leaves every group's file as it was")
+        skipped = lambda step, group: any(l.startswith(group + ":") and "not exported again" in l for l in t["lines"][step])
+        check(not skipped("first", "Static") and all(skipped("again", g) for g in ("Static", "Trees", "Balloon")),
+              "the second export does not export the unchanged groups at all (%s)" % t["lines"]["again"])
+        check(skipped("edited", "Trees") and not skipped("edited", "Static"), "an edit exports its group alone")
         check(same("again", "moved", "static.obj") and same("again", "moved", "trees.obj") and same("again", "moved", "balloon.obj")
               and not same("again", "moved", "scene.json"), "a moved tree changes scene.json alone")
         check(not same("moved", "edited", "static.obj") and same("moved", "edited", "trees.obj"),

@@ -350,6 +350,22 @@ TEST_F(SmallScene, EachPackIsKeyedOnThePartOfTheSceneItReads) {
   CookResult again = cook_dir(scene_, out_);
   ASSERT_EQ(again.status, CookResult::Status::Ok);
   for (const auto& p : again.packs) EXPECT_FALSE(p.cooked) << p.file;
+
+  // A tree moved, then a cook of the static pack alone: it must not vouch for the trees, so
+  // the next whole cook still cooks them (and the scene that names them).
+  j["groups"]["trees"]["instances"][0]["position"][2] = j["groups"]["trees"]["instances"][0]["position"][2].get<double>() + 2.0;
+  write_json(scene_, j);
+  cook::CookSettings only_static;
+  only_static.input = scene_;
+  only_static.out_dir = out_;
+  only_static.only = "static";
+  ASSERT_EQ(cook::cook(only_static).status, CookResult::Status::Ok);
+  CookResult whole = cook_dir(scene_, out_);
+  ASSERT_EQ(whole.status, CookResult::Status::Ok) << diags_text(whole);
+  cooked = cooked_of(whole);
+  EXPECT_FALSE(cooked["static.mpk"]);
+  EXPECT_TRUE(cooked["trees.mpk"]) << "the moved tree reaches trees.mpk";
+  EXPECT_TRUE(cooked["scene.mpk"]);
 }
 
 TEST_F(SmallScene, APackCookedToTheBytesItHadIsNotRewritten) {

@@ -298,8 +298,12 @@ TEST(HeadlessView, OpensAnObjAndAGlbByCookingThemAndASecondOpenCooksNothing) {
   const fs::path d = test_dir() / "sources";
   fs::remove_all(d);
   fs::create_directories(d);
-  // The viewer's cache of cooked sources, kept inside this test's folder.
+  // The viewer's cache of cooked sources, kept inside this test's folder (and unset however
+  // the test ends).
   ::setenv("XDG_CACHE_HOME", (d / "cache").c_str(), 1);
+  struct Unset {
+    ~Unset() { ::unsetenv("XDG_CACHE_HOME"); }
+  } unset;
   write_text(d / "ball.obj", sphere_obj("Ball", "None", 2, 0, 0, 0, 16, 8, 1));
   for (const std::string& source : {(d / "ball.obj").string(),
                                    std::string("/usr/share/assimp/models/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb")}) {
@@ -322,5 +326,4 @@ TEST(HeadlessView, OpensAnObjAndAGlbByCookingThemAndASecondOpenCooksNothing) {
   Ran broken = view((d / "broken.obj").string() + " --headless" + kSize);
   EXPECT_EQ(broken.rc, 1) << broken.err;
   EXPECT_NE(broken.err.find("cannot cook"), std::string::npos) << broken.err;
-  ::unsetenv("XDG_CACHE_HOME");
 }

@@ -15,8 +15,10 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 #include <map>
+#include <memory>
+#include <thread>
+#include <atomic>
 #include <optional>
-#include <future>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -457,7 +459,13 @@ int run_viewer(const ViewerSettings& st) {
   auto scene_packs = std::make_unique<ScenePacks>(scene_file);
   ScenePacks* packs_ptr = scene_packs.get();
   // A file dropped on the window: cooked on a thread of its own while the scene stays live.
-  std::future<std::pair<OpenTarget, bool>> dropped_cook;
+  // The thread is detached, so closing the viewer never waits for a cook.
+  struct DroppedCook {
+    OpenTarget target;
+    std::atomic<bool> done{false};
+    bool ok = false;
+  };
+  std::shared_ptr<DroppedCook> dropped_cook;
   std::string notice;  // shown on the overlay for a few seconds (a cook's failure)
   Clock::time_point notice_until{};
   pack::SceneSettings settings{};
@@ -517,6 +525,10 @@ int run_viewer(const ViewerSettings& st) {
     packs_ptr = scene_packs.get();
     camera_set = st.camera.has_value();
     have_settings = false;
+    state.touring = false;  // the old scene's tour and look end with it
+    tour = TourPlayer();
+    look = SceneLook{};
+    motion = MotionSettings{};
     std::printf("meadow-view: opened %s\n", scene_file.c_str());
     std::fflush(stdout);
   };
@@ -578,19 +590,27 @@ int run_viewer(const ViewerSettings& st) {
     if (auto target = dropped_target(platform->take_dropped(), cache_root)) {
       if (!target->cook) {
         open_next = target->packs;
-      } else if (!dropped_cook.valid()) {
+      } else if (!dropped_cook) {
         std::fprintf(stderr, "meadow-view: cooking %s\n", target->path.c_str());
-        dropped_cook = std::async(std::launch::async, [t = *target] { return std::pair{t, cook_source(t)}; });
+        dropped_cook = std::make_shared<DroppedCook>();
+        dropped_cook->target = *target;
+        std::thread([job = dropped_cook] {
+          job->ok = cook_source(job->target);
+          job->done.store(true, std::memory_order_release);
+        }).detach();
+      } else {
+        notice = "still cooking " + dropped_cook->target.path.filename().string() + "; drop again when it is open";
+        notice_until = Clock::now() + std::chrono::seconds(4);
       }
     }
-    if (dropped_cook.valid() && dropped_cook.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
-      auto [target, ok] = dropped_cook.get();
-      if (ok) {
-        open_next = target.packs;
+    if (dropped_cook && dropped_cook->done.load(std::memory_order_acquire)) {
+      if (dropped_cook->ok) {
+        open_next = dropped_cook->target.packs;
       } else {
-        notice = "cannot cook " + target.path.filename().string() + " (see the terminal); kept the scene";
+        notice = "cannot cook " + dropped_cook->target.path.filename().string() + " (see the terminal); kept the scene";
         notice_until = Clock::now() + std::chrono::seconds(6);
       }
+      dropped_cook.reset();
     }
     const bool loaded = packs.settled() && !renderer.uploads_pending();
     const bool counting = loaded || !st.headless;

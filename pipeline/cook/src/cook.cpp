@@ -1213,8 +1213,10 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
         if (auto it = loaded.packs.find(name); it != loaded.packs.end())
           result.packs.push_back(current_report(name, it->second, st.out_dir, result.inputs));
       finish_inputs();
+      std::set<std::string> all;
+      for (const auto& [name, e] : loaded.packs) all.insert(name);
       if (restamped)
-        if (pack::Status w = write_cache(st.out_dir, loaded, st.sync); !w)
+        if (pack::Status w = update_cache(st.out_dir, loaded, all, st.sync); !w)
           result.diags.warn((st.out_dir / kCacheFile).string(), 0, "cannot write the cook cache: " + w.error().message);
       if (on_pack)
         for (const PackReport& r : result.packs) on_pack(r);
@@ -1222,6 +1224,13 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
     }
   }
 
+  if (model_mode && !st.only.empty()) {
+    result.diags.error(st.input.string(), 0, "--only cooks one pack of a scene description, not of a model");
+    return finish_with(CookResult::Status::BadInput);
+  }
+  // The description's stamp, taken before it is parsed: should it change in between, the
+  // stamp is of the older bytes and the next cook parses it again.
+  const std::vector<InputStamp> description = model_mode ? std::vector<InputStamp>{} : hash_inputs({st.input});
   SceneDesc scene;
   if (!model_mode && !parse_scene(st.input, scene, result.diags)) return finish_with(CookResult::Status::BadInput);
 
@@ -1234,7 +1243,9 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
   Cache next;
   next.input = input_id;
   next.settings = settings_key(st);
-  if (!model_mode) next.description = hash_inputs({st.input});
+  // Only a cook of every pack vouches for the whole description: after a cook of one pack
+  // (--only) the others' keys are unchecked, so the next whole cook parses and checks them.
+  if (st.only.empty()) next.description = description;
   auto& next_cache = next.packs;
 
   // The geometry packs, described so that they can be keyed and built independently.
@@ -1379,6 +1390,10 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
   std::set<std::string> owns;
   for (const Job& j : jobs) owns.insert(j.file);
   if (scene_step) owns.insert("scene.mpk");
+  if (st.only == "scene")  // the groups the scene no longer has: their entries go
+    for (const char* group : {"static.mpk", "trees.mpk", "balloon.mpk"})
+      if (std::none_of(on_disk.begin(), on_disk.end(), [&](const PackReport& r) { return r.file == group; }))
+        owns.insert(group);
   if (st.only.empty()) owns.insert({"model.mpk", "static.mpk", "trees.mpk", "balloon.mpk"});  // a group removed
   if (pack::Status s = update_cache(st.out_dir, next, owns, st.sync); !s)
     result.diags.warn((st.out_dir / kCacheFile).string(), 0, "cannot write the cook cache: " + s.error().message);

@@ -1,5 +1,6 @@
 #include "runtime/sources.h"
 
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -64,12 +65,14 @@ fs::path default_cache_root() {
 }
 
 fs::path cache_folder(const fs::path& source, const fs::path& cache_root) {
-  const std::string abs = fs::absolute(source).lexically_normal().string();
+  const fs::path absolute = fs::absolute(source).lexically_normal();
+  const std::string abs = absolute.string();
   const uint64_t h = pack::hash_bytes({reinterpret_cast<const uint8_t*>(abs.data()), abs.size()});
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
-  const std::string stem = source.filename() == "scene.json" ? source.parent_path().filename().string()
-                                                              : source.stem().string();
+  // A scene description is named after its folder (every one is called scene.json).
+  const std::string stem = lower_extension(absolute) == ".json" ? absolute.parent_path().filename().string()
+                                                                 : absolute.stem().string();
   return cache_root / (stem + "-" + std::string(hex, 12));
 }
 
@@ -86,7 +89,8 @@ fs::path find_cooker() {
 CookRun run_cooker(const fs::path& cooker, const fs::path& source, const fs::path& out_dir) {
   CookRun run;
   int pipe_fds[2];
-  if (::pipe(pipe_fds) != 0) {
+  // Close-on-exec: no other child inherits the write end (the dup2 onto 1 and 2 clears it).
+  if (::pipe2(pipe_fds, O_CLOEXEC) != 0) {
     run.output = std::string("cannot start meadow-cook: ") + std::strerror(errno);
     return run;
   }
