@@ -276,16 +276,22 @@ print("SELECTIVE " + json.dumps({"first": first, "again": again, "moved": moved,
 """
 
 
+def run_export_driver(tmp, driver, tag):
+    """Runs `driver` (Python for Blender) on the valid small scene, exporting into tmp/out, and
+    returns the JSON it printed after `tag`."""
+    blend = os.path.join(tmp, "valid.blend")
+    blender("--factory-startup", "--python", os.path.join(SRC, "tests", "blender", "make_scene.py"), "--", "valid", blend)
+    env = dict(os.environ, MEADOW_SRC=SRC, MEADOW_TEST_OUT=os.path.join(tmp, "out"))
+    r = subprocess.run([BLENDER, "-b", blend, "--python-expr", driver], env=env, text=True,
+                       stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=900)
+    lines = [l for l in r.stdout.splitlines() if l.startswith(tag + " ")]
+    check(lines, "the export driver ran (%s)" % r.stderr.strip()[-500:])
+    return json.loads(lines[0][len(tag) + 1:])
+
+
 def export_only_what_changed():
     with tempfile.TemporaryDirectory() as tmp:
-        blend = os.path.join(tmp, "valid.blend")
-        blender("--factory-startup", "--python", os.path.join(SRC, "tests", "blender", "make_scene.py"), "--", "valid", blend)
-        env = dict(os.environ, MEADOW_SRC=SRC, MEADOW_TEST_OUT=os.path.join(tmp, "out"))
-        r = subprocess.run([BLENDER, "-b", blend, "--python-expr", SELECTIVE_DRIVER], env=env, text=True,
-                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=900)
-        lines = [l for l in r.stdout.splitlines() if l.startswith("SELECTIVE ")]
-        check(lines, "the export driver ran (%s)" % r.stderr.strip()[-500:])
-        t = json.loads(lines[0][10:])
+        t = run_export_driver(tmp, SELECTIVE_DRIVER, "SELECTIVE")
         same = lambda a, b, f: t[a][f] == t[b][f]
         check(all(same("first", "again", f) for f in ("static.obj", "trees.obj", "balloon.obj")),
               "an export with nothing changed leaves every group's file as it was")
@@ -315,14 +321,7 @@ print("WARNINGS " + json.dumps([l for l in export_scene(out) if l.startswith("wa
 
 def export_warnings():
     with tempfile.TemporaryDirectory() as tmp:
-        blend = os.path.join(tmp, "valid.blend")
-        blender("--factory-startup", "--python", os.path.join(SRC, "tests", "blender", "make_scene.py"), "--", "valid", blend)
-        env = dict(os.environ, MEADOW_SRC=SRC, MEADOW_TEST_OUT=os.path.join(tmp, "out"))
-        r = subprocess.run([BLENDER, "-b", blend, "--python-expr", WARNINGS_DRIVER], env=env, text=True,
-                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=900)
-        lines = [l for l in r.stdout.splitlines() if l.startswith("WARNINGS ")]
-        check(lines, "the export driver ran (%s)" % r.stderr.strip()[-500:])
-        warnings = json.loads(lines[0][9:])
+        warnings = run_export_driver(tmp, WARNINGS_DRIVER, "WARNINGS")
         check(any("object 'StrayEmpty' is in none of the collections" in w for w in warnings),
               "an object outside every collection is a warning that names it (%s)" % warnings)
         check(any("tree prototype '" in w and "from the origin" in w for w in warnings),

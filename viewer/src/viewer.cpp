@@ -575,6 +575,7 @@ int run_viewer(const ViewerSettings& st) {
       renderer.upload(std::numeric_limits<uint64_t>::max());
       if (!packs.settled() || renderer.uploads_pending()) {
         if (packs.failed()) return kFailed;
+        // Nothing loadable: give up rather than wait forever.
         if (!packs.have_scene() && !packs.busy() && ms_since(t_start) > 30000) {
           std::fprintf(stderr, "%s: error: no scene pack arrived\n", scene_file.c_str());
           return kFailed;
@@ -686,11 +687,6 @@ int run_viewer(const ViewerSettings& st) {
     platform->present();
     if (st.headless && packs.failed()) return kFailed;
     if (frame_limit > 0 && counted >= frame_limit) break;
-    // Headless with nothing loadable: give up rather than wait forever.
-    if (st.headless && !packs.have_scene() && !packs.busy() && ms_since(t_start) > 30000) {
-      std::fprintf(stderr, "%s: error: no scene pack arrived\n", scene_file.c_str());
-      return kFailed;
-    }
   }
 
   if (st.headless && log.drawn == 0) {

@@ -1123,16 +1123,21 @@ bool inputs_unchanged(std::vector<InputStamp>& inputs, bool* restamped) {
   return true;
 }
 
+// The header of a pack on disk that is whole: a pack of this format whose file is as long as
+// its header says (one cut short by a crash before an unsynced write reached the disk is not).
+bool whole_pack_header(const fs::path& pack_path, pack::FileHeader& h) {
+  std::ifstream f(pack_path, std::ios::binary);
+  h = pack::FileHeader{};
+  if (!f || !f.read(reinterpret_cast<char*>(&h), sizeof h)) return false;
+  if (std::memcmp(h.magic, pack::kMagic, sizeof pack::kMagic) != 0 || h.version != pack::kFormatVersion) return false;
+  std::error_code ec;
+  return fs::file_size(pack_path, ec) == h.file_size && !ec;
+}
+
 bool up_to_date(CacheEntry& e, const std::string& key, const fs::path& pack_path, bool* restamped = nullptr) {
   if (e.key != key) return false;
-  std::ifstream f(pack_path, std::ios::binary);
-  if (!f) return false;
-  pack::FileHeader h{};
-  if (!f.read(reinterpret_cast<char*>(&h), sizeof h)) return false;
-  if (hex(h.content_hash) != e.pack_hash) return false;
-  // A pack cut short (a crash before an unsynced write reached the disk) is cooked again.
-  std::error_code ec;
-  if (fs::file_size(pack_path, ec) != h.file_size || ec) return false;
+  pack::FileHeader h;
+  if (!whole_pack_header(pack_path, h) || hex(h.content_hash) != e.pack_hash) return false;
   return inputs_unchanged(e.inputs, restamped);
 }
 
@@ -1280,11 +1285,8 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
         kept.push_back(std::move(j));
       } else if (st.only == "scene") {
         const fs::path path = st.out_dir / j.file;
-        std::ifstream f(path, std::ios::binary);
-        pack::FileHeader h{};
-        std::error_code size_ec;
-        if (!f || !f.read(reinterpret_cast<char*>(&h), sizeof h) || std::memcmp(h.magic, pack::kMagic, 8) != 0 ||
-            h.version != pack::kFormatVersion || fs::file_size(path, size_ec) != h.file_size || size_ec) {
+        pack::FileHeader h;
+        if (!whole_pack_header(path, h)) {
           result.diags.error(path.string(), 0, "not cooked yet (or not whole): scene.mpk records its content hash; cook it first with --only " +
                                                    j.file.substr(0, j.file.size() - 4));
           continue;
