@@ -26,6 +26,7 @@ add_library(meadow_cook STATIC
   src/import_gltf.cpp
   src/scene.cpp
   src/texture.cpp
+  src/texture_cache.cpp
   src/tinygltf_impl.cpp)
 target_include_directories(meadow_cook PUBLIC include)
 # tiny_gltf.h includes "json.hpp" and "stb_image.h" by their bare names.

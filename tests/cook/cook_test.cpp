@@ -13,6 +13,7 @@
 #include "cook_fixture.h"
 #include "meadow/cook/geometry.h"
 #include "meadow/cook/texture.h"
+#include "meadow/cook/texture_cache.h"
 #include "meadow/pack/texels.h"
 
 #include <squish.h>
@@ -422,6 +423,102 @@ TEST_F(SmallScene, EachPackIsABuildStepOfItsOwnAndTheStepsMayRunSideBySide) {
   for (const auto& p : after.packs) EXPECT_FALSE(p.cooked) << p.file;
 }
 
+namespace {
+const cook::PackReport& pack_report(const CookResult& r, const std::string& file) {
+  auto it = std::find_if(r.packs.begin(), r.packs.end(), [&](const cook::PackReport& p) { return p.file == file; });
+  if (it == r.packs.end()) throw std::runtime_error("the report has no " + file);
+  return *it;
+}
+std::vector<fs::path> cache_entries(const fs::path& out, const std::string& pack) {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(cook::texture_cache_dir(out, pack))) files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+void move_first_tree(const fs::path& scene, double dx) {
+  nlohmann::json j = read_json(scene);
+  j["groups"]["trees"]["instances"][0]["position"][0] = j["groups"]["trees"]["instances"][0]["position"][0].get<double>() + dx;
+  write_json(scene, j);
+}
+// Six small faces of a day sky, named in the scene.
+void add_sky(const fs::path& scene) {
+  nlohmann::json j = read_json(scene);
+  const char* faces[] = {"px", "nx", "py", "ny", "pz", "nz"};
+  for (int f = 0; f < 6; ++f) {
+    write_png(scene.parent_path() / "sky" / (std::string("day_") + faces[f] + ".png"), 32, 32,
+              [f](int x, int y) { return 0xFF000000u | uint32_t(120 + 20 * f) << 16 | uint32_t(150 + x) << 8 | uint32_t(200 + y); });
+    j["sky"]["day"][faces[f]] = std::string("sky/day_") + faces[f] + ".png";
+  }
+  write_json(scene, j);
+}
+}  // namespace
+
+TEST_F(SmallScene, ARecookReadsUnchangedTexturesBackAndMakesTheSamePack) {
+  add_sky(scene_);
+  ASSERT_EQ(cook_dir(scene_, out_).status, CookResult::Status::Ok);
+  const size_t tree_textures = cache_entries(out_, "trees.mpk").size();
+  ASSERT_GE(tree_textures, 2u) << "bark and leaves are kept";
+  ASSERT_EQ(cache_entries(out_, "scene.mpk").size(), 1u) << "the day sky is kept";
+
+  // A moved tree re-cooks trees.mpk and scene.mpk: their textures come from the cache.
+  move_first_tree(scene_, 1.5);
+  CookResult moved = cook_dir(scene_, out_);
+  ASSERT_EQ(moved.status, CookResult::Status::Ok) << diags_text(moved);
+  for (const char* file : {"trees.mpk", "scene.mpk"}) {
+    const cook::PackReport& p = pack_report(moved, file);
+    ASSERT_TRUE(p.cooked) << file;
+    ASSERT_FALSE(p.texture_details.empty()) << file;
+    for (const cook::TextureReport& t : p.texture_details) EXPECT_TRUE(t.cached) << file << ": " << t.name;
+  }
+  // ... and make exactly the packs a cook from scratch (--force: every texture encoded) makes.
+  const std::vector<uint8_t> trees = read_bytes(out_ / "trees.mpk"), scene = read_bytes(out_ / "scene.mpk");
+  CookResult forced = cook_dir(scene_, dir_ / "fresh", 1, true);
+  ASSERT_EQ(forced.status, CookResult::Status::Ok) << diags_text(forced);
+  for (const cook::TextureReport& t : pack_report(forced, "trees.mpk").texture_details) EXPECT_FALSE(t.cached) << t.name;
+  EXPECT_EQ(read_bytes(dir_ / "fresh" / "trees.mpk"), trees);
+  EXPECT_EQ(read_bytes(dir_ / "fresh" / "scene.mpk"), scene);
+
+  // A repainted leaf texture is encoded again, the unchanged bark is not, and the folder
+  // keeps only what the last cook used.
+  const std::vector<fs::path> before = cache_entries(out_, "trees.mpk");
+  write_png(dir_ / "src/textures/leaves.png", 32, 32, [](int x, int y) { return ((x + y) % 4 ? 0xFF20A040u : 0x00000000u); });
+  CookResult repainted = cook_dir(scene_, out_);
+  ASSERT_EQ(repainted.status, CookResult::Status::Ok) << diags_text(repainted);
+  std::map<std::string, bool> cached;
+  for (const cook::TextureReport& t : pack_report(repainted, "trees.mpk").texture_details) cached[t.name] = t.cached;
+  ASSERT_EQ(cached.count("leaves.png"), 1u);
+  ASSERT_EQ(cached.count("bark.png"), 1u);
+  EXPECT_FALSE(cached["leaves.png"]);
+  EXPECT_TRUE(cached["bark.png"]);
+  const std::vector<fs::path> after = cache_entries(out_, "trees.mpk");
+  EXPECT_EQ(after.size(), tree_textures) << "the old leaves entry is gone";
+  EXPECT_NE(after, before);
+}
+
+TEST_F(SmallScene, ADamagedTextureCacheEntryIsEncodedAgainNotTrusted) {
+  ASSERT_EQ(cook_dir(scene_, out_).status, CookResult::Status::Ok);
+  const std::vector<uint8_t> trees = read_bytes(out_ / "trees.mpk");
+  const std::vector<fs::path> entries = cache_entries(out_, "trees.mpk");
+  ASSERT_FALSE(entries.empty());
+  // One entry with a flipped byte in its blocks, one cut short, the rest left alone.
+  std::vector<uint8_t> bytes = read_bytes(entries[0]);
+  ASSERT_GT(bytes.size(), 200u);
+  bytes[bytes.size() - 100] ^= 0x40;
+  std::ofstream(entries[0], std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+  if (entries.size() > 1) fs::resize_file(entries[1], fs::file_size(entries[1]) / 2);
+
+  move_first_tree(scene_, 1.5);
+  CookResult moved = cook_dir(scene_, out_);
+  ASSERT_EQ(moved.status, CookResult::Status::Ok) << diags_text(moved);
+  size_t encoded = 0;
+  for (const cook::TextureReport& t : pack_report(moved, "trees.mpk").texture_details) encoded += !t.cached;
+  EXPECT_EQ(encoded, std::min<size_t>(entries.size(), 2)) << "each damaged entry is a miss";
+  move_first_tree(scene_, -1.5);  // back where it was: the same pack as the first cook
+  ASSERT_EQ(cook_dir(scene_, out_).status, CookResult::Status::Ok);
+  EXPECT_EQ(read_bytes(out_ / "trees.mpk"), trees);
+  for (const fs::path& e : cache_entries(out_, "trees.mpk")) EXPECT_GT(fs::file_size(e), 200u) << e << " was rewritten whole";
+}
+
 TEST_F(SmallScene, InputsAreReadAgainOnlyWhenTheirSizeOrTimeChanged) {
   // Sources an hour old: their size and time are trusted (a file written in the last seconds
   // is always hashed, since a write in the same clock tick would not change its time).
@@ -497,7 +594,9 @@ TEST_F(SmallScene, ADeletedPackIsCookedAgain) {
 TEST_F(SmallScene, ABadInputLeavesThePreviousPacksWhole) {
   ASSERT_EQ(cook_dir(scene_, out_).status, CookResult::Status::Ok);
   std::map<std::string, std::vector<uint8_t>> before;
-  for (const auto& e : fs::directory_iterator(out_)) before[e.path().filename().string()] = read_bytes(e.path());
+  for (const auto& e : fs::recursive_directory_iterator(out_))
+    if (e.is_regular_file()) before[e.path().lexically_relative(out_).string()] = read_bytes(e.path());
+  ASSERT_GT(before.size(), 4u) << "the packs, the cook cache and the texture cache";
   // Break the trees' OBJ and the static OBJ: nothing may be written.
   write_text(dir_ / "src/trees.obj", "v 0 0 0\nf 1 2 3\n");
   std::ofstream(dir_ / "src/static.obj", std::ios::app) << "f 1 2 99999\n";
@@ -505,7 +604,8 @@ TEST_F(SmallScene, ABadInputLeavesThePreviousPacksWhole) {
   EXPECT_EQ(r.status, CookResult::Status::BadInput);
   EXPECT_NE(diags_text(r).find("trees.obj:2: error"), std::string::npos) << diags_text(r);
   std::map<std::string, std::vector<uint8_t>> after;
-  for (const auto& e : fs::directory_iterator(out_)) after[e.path().filename().string()] = read_bytes(e.path());
+  for (const auto& e : fs::recursive_directory_iterator(out_))
+    if (e.is_regular_file()) after[e.path().lexically_relative(out_).string()] = read_bytes(e.path());
   EXPECT_EQ(before, after);
 }
 

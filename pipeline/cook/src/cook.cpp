@@ -23,6 +23,7 @@
 #include "meadow/cook/scene.h"
 #include "meadow/cook/source.h"
 #include "meadow/cook/texture.h"
+#include "meadow/cook/texture_cache.h"
 #include "meadow/pack/reader.h"
 #include "meadow/pack/writer.h"
 #include "meadow/version.h"
@@ -112,6 +113,11 @@ class Stage {
   Clock::time_point t_;
 };
 
+// The texture cache folder of a pack, or none when the cache is off.
+fs::path texture_cache_of(const CookSettings& st, const std::string& file) {
+  return st.texture_cache ? texture_cache_dir(st.out_dir, file) : fs::path();
+}
+
 EncodeOptions encode_options(const CookSettings& st) {
   EncodeOptions o;
   o.compress = st.compress_textures;
@@ -134,6 +140,7 @@ void report_textures(PackReport& report, const std::vector<CookedTexture>& textu
     r.max_coverage_error = t.quality.max_coverage_error;
     r.cutout = t.flags & pack::kTextureCutoutCoverage;
     r.kept_rgba8 = t.quality.kept_rgba8;
+    r.cached = t.cached;
     if (!r.kept_rgba8.empty()) report.notes.push_back("texture '" + t.name + "' kept RGBA8: " + r.kept_rgba8);
     report.texture_details.push_back(std::move(r));
   }
@@ -142,7 +149,8 @@ void report_textures(PackReport& report, const std::vector<CookedTexture>& textu
 // Materials and their textures for one pack.
 class MaterialTable {
  public:
-  MaterialTable(Built& b, unsigned jobs, const EncodeOptions& encode) : b_(b), jobs_(jobs), encode_(encode) {}
+  MaterialTable(Built& b, const CookSettings& st)
+      : b_(b), jobs_(st.jobs), encode_(encode_options(st)), cache_(texture_cache_of(st, b.report.file), !st.force) {}
 
   uint32_t add(const SourceMaterial& m) {
     materials_.push_back(m);
@@ -161,59 +169,19 @@ class MaterialTable {
     tex_status_.assign(tex_jobs_.size(), 0);
     tex_inferred_.assign(tex_jobs_.size(), false);
     parallel_for(tex_jobs_.size(), jobs_, [&](size_t k) {
-      const SourceMaterial& m = materials_[tex_jobs_[k].material];
-      std::vector<uint8_t> rgba;
-      uint32_t w = 0, h = 0;
-      int channels = 0;
-      if (tex_jobs_[k].role == 1) {
-        if (m.normal_texture.missing || !decode_image(m.normal_texture, rgba, w, h, channels, tex_diags_[k])) return;
-        cooked_tex_[k] = cook_texture(m.name + ".normal", std::move(rgba), w, h, TextureUsage::Normal, {});
-        encode_texture(cooked_tex_[k], encode_);
+      TextureKey key;
+      const bool keyed = cache_.enabled() && key_of(tex_jobs_[k], key);
+      CachedTexture hit;
+      if (keyed && cache_.find(key.value(), hit)) {
+        cooked_tex_[k] = std::move(hit.texture);
+        cooked_tex_[k].cached = true;
+        tex_inferred_[k] = hit.inferred_cutout;
+        for (const Diagnostic& d : hit.warnings) tex_diags_[k].warn(d.file, d.line, d.message);
         tex_status_[k] = 1;
         return;
       }
-      bool have_base = m.base_color_texture && !m.base_color_texture.missing &&
-                       decode_image(m.base_color_texture, rgba, w, h, channels, tex_diags_[k]);
-      if (m.base_color_texture && !have_base) return;  // missing: checker
-      // map_d: the mask's luminance (or alpha) becomes the base texture's alpha.
-      if (m.alpha_texture) {
-        std::vector<uint8_t> mask;
-        uint32_t mw = 0, mh = 0;
-        int mc = 0;
-        if (m.alpha_texture.missing || !decode_image(m.alpha_texture, mask, mw, mh, mc, tex_diags_[k])) {
-          if (!have_base) return;
-        } else {
-          if (!have_base) {
-            rgba.assign(size_t(mw) * mh * 4, 255);
-            w = mw;
-            h = mh;
-          }
-          for (uint32_t y = 0; y < h; ++y)
-            for (uint32_t x = 0; x < w; ++x) {
-              const uint8_t* p = &mask[((size_t(y) * mh / h) * mw + size_t(x) * mw / w) * 4];
-              rgba[(size_t(y) * w + x) * 4 + 3] = (mc == 2 || mc == 4) ? p[3] : uint8_t((p[0] + p[1] + p[2]) / 3);
-            }
-        }
-      }
-      TextureOptions opt;
-      bool cutout = m.alpha_mode == pack::AlphaMode::Cutout;
-      if (!cutout && m.alpha_mode == pack::AlphaMode::Opaque && (channels == 2 || channels == 4)) {
-        // Texture alpha on an opaque material: alpha-cut foliage exported without a flag.
-        size_t holes = 0;
-        for (size_t i = 3; i < rgba.size(); i += 4) holes += rgba[i] < 128;
-        if (holes * 100 > rgba.size() / 4) {
-          cutout = true;
-          tex_inferred_[k] = true;
-        }
-      }
-      opt.cutout = cutout;
-      opt.cutoff = m.alpha_cutoff;
-      std::string name = !m.base_color_texture.path.empty() ? m.base_color_texture.path.filename().string()
-                         : !m.alpha_texture.path.empty()   ? m.alpha_texture.path.filename().string()
-                                                           : m.name + ".base";
-      cooked_tex_[k] = cook_texture(name, std::move(rgba), w, h, TextureUsage::Color, opt);
-      encode_texture(cooked_tex_[k], encode_);
-      tex_status_[k] = 1;
+      cook_one(k);
+      if (keyed && tex_status_[k]) cache_.store(key.value(), cooked_tex_[k], tex_inferred_[k], tex_diags_[k].items());
     });
     textures_cooked_ = true;
   }
@@ -228,6 +196,87 @@ class MaterialTable {
   // Writes Materials and Textures (cooking the textures first if cook() was not called).
   void write(pack::PackBuilder& pack) {
     if (!textures_cooked_) cook();
+    cache_.prune();
+    write_rows(pack);
+  }
+
+ private:
+  struct Job {
+    size_t material;
+    int role;  // 0 base colour (+ alpha mask), 1 normal
+  };
+
+  // Everything that decides job's cooked texture; false when an image cannot be read (that
+  // texture is cooked, or falls back, every time).
+  bool key_of(const Job& job, TextureKey& key) const {
+    const SourceMaterial& m = materials_[job.material];
+    key.add("material texture").add(cooker_version()).add(kTextureEncoder).add(m.name).add(double(job.role));
+    key.add(double(encode_.compress)).add(encode_.target_psnr_db).add(encode_.min_psnr_db);
+    if (job.role == 1) return key.add_image(m.normal_texture);
+    key.add(double(m.alpha_mode)).add(double(m.alpha_cutoff));
+    key.add(double(bool(m.base_color_texture))).add(double(bool(m.alpha_texture)));
+    return (!m.base_color_texture || key.add_image(m.base_color_texture)) &&
+           (!m.alpha_texture || key.add_image(m.alpha_texture));
+  }
+
+  // Decodes, filters and encodes job k's texture (tex_status_[k] 1 on success).
+  void cook_one(size_t k) {
+    const SourceMaterial& m = materials_[tex_jobs_[k].material];
+    std::vector<uint8_t> rgba;
+    uint32_t w = 0, h = 0;
+    int channels = 0;
+    if (tex_jobs_[k].role == 1) {
+      if (m.normal_texture.missing || !decode_image(m.normal_texture, rgba, w, h, channels, tex_diags_[k])) return;
+      cooked_tex_[k] = cook_texture(m.name + ".normal", std::move(rgba), w, h, TextureUsage::Normal, {});
+      encode_texture(cooked_tex_[k], encode_);
+      tex_status_[k] = 1;
+      return;
+    }
+    bool have_base = m.base_color_texture && !m.base_color_texture.missing &&
+                     decode_image(m.base_color_texture, rgba, w, h, channels, tex_diags_[k]);
+    if (m.base_color_texture && !have_base) return;  // missing: checker
+    // map_d: the mask's luminance (or alpha) becomes the base texture's alpha.
+    if (m.alpha_texture) {
+      std::vector<uint8_t> mask;
+      uint32_t mw = 0, mh = 0;
+      int mc = 0;
+      if (m.alpha_texture.missing || !decode_image(m.alpha_texture, mask, mw, mh, mc, tex_diags_[k])) {
+        if (!have_base) return;
+      } else {
+        if (!have_base) {
+          rgba.assign(size_t(mw) * mh * 4, 255);
+          w = mw;
+          h = mh;
+        }
+        for (uint32_t y = 0; y < h; ++y)
+          for (uint32_t x = 0; x < w; ++x) {
+            const uint8_t* p = &mask[((size_t(y) * mh / h) * mw + size_t(x) * mw / w) * 4];
+            rgba[(size_t(y) * w + x) * 4 + 3] = (mc == 2 || mc == 4) ? p[3] : uint8_t((p[0] + p[1] + p[2]) / 3);
+          }
+      }
+    }
+    TextureOptions opt;
+    bool cutout = m.alpha_mode == pack::AlphaMode::Cutout;
+    if (!cutout && m.alpha_mode == pack::AlphaMode::Opaque && (channels == 2 || channels == 4)) {
+      // Texture alpha on an opaque material: alpha-cut foliage exported without a flag.
+      size_t holes = 0;
+      for (size_t i = 3; i < rgba.size(); i += 4) holes += rgba[i] < 128;
+      if (holes * 100 > rgba.size() / 4) {
+        cutout = true;
+        tex_inferred_[k] = true;
+      }
+    }
+    opt.cutout = cutout;
+    opt.cutoff = m.alpha_cutoff;
+    std::string name = !m.base_color_texture.path.empty() ? m.base_color_texture.path.filename().string()
+                       : !m.alpha_texture.path.empty()   ? m.alpha_texture.path.filename().string()
+                                                         : m.name + ".base";
+    cooked_tex_[k] = cook_texture(name, std::move(rgba), w, h, TextureUsage::Color, opt);
+    encode_texture(cooked_tex_[k], encode_);
+    tex_status_[k] = 1;
+  }
+
+  void write_rows(pack::PackBuilder& pack) {
     std::vector<CookedTexture> textures;
     int checker = -1;
     std::vector<pack::Material> rows(materials_.size());
@@ -281,11 +330,6 @@ class MaterialTable {
     report_textures(b_.report, textures);
   }
 
- private:
-  struct Job {
-    size_t material;
-    int role;  // 0 base colour (+ alpha mask), 1 normal
-  };
   std::vector<Job> tex_jobs_;
   std::vector<CookedTexture> cooked_tex_;
   std::vector<Diagnostics> tex_diags_;
@@ -295,6 +339,7 @@ class MaterialTable {
   Built& b_;
   unsigned jobs_;
   EncodeOptions encode_;
+  TextureCache cache_;
   std::vector<SourceMaterial> materials_;
 };
 
@@ -371,7 +416,7 @@ void build_merged(const std::vector<SourceModel>& models, float tile, const Cook
                   pack::PackBuilder& pack, Built& b) {
   const bool compress = st.compress;
   const unsigned jobs = st.jobs;
-  MaterialTable materials(b, jobs, encode_options(st));
+  MaterialTable materials(b, st);
   std::map<std::string, uint32_t> material_index;
   std::map<std::tuple<int, int, uint32_t>, Triangles> buckets;  // (tile x, tile z, material)
   struct Shared {
@@ -592,7 +637,7 @@ Built build_trees(const SceneDesc& scene, const CookSettings& st) {
   Built b;
   b.report.file = "trees.mpk";
   pack::PackBuilder pack(pack::PackKind::Trees);
-  MaterialTable materials(b, st.jobs, encode_options(st));
+  MaterialTable materials(b, st);
   std::map<std::string, uint32_t> material_index;
   std::vector<BatchGroup> groups;
   std::vector<std::string> names;
@@ -856,21 +901,57 @@ Built build_scene_pack(const SceneDesc& scene, const std::vector<PackReport>& ot
   sky.day_cubemap = sky.night_cubemap = pack::kNone;
   {
     Stage s(b.report, "sky");
+    TextureCache cache(texture_cache_of(st, b.report.file), !st.force);
+    const EncodeOptions encode = encode_options(st);
+    // The day and night cubemaps side by side (two jobs): encoding is most of the sky's cost.
+    struct Cube {
+      const char* name;
+      std::array<TextureRef, 6> refs;
+      CookedTexture texture;
+      Diagnostics diags;
+      bool ok = false;
+    };
+    std::vector<Cube> cubes;
     for (int which = 0; which < 2; ++which) {
       const auto& faces = which == 0 ? scene.sky_day : scene.sky_night;
       if (!faces) continue;
-      std::array<TextureRef, 6> refs;
+      Cube& c = cubes.emplace_back();
+      c.name = which == 0 ? "sky_day" : "sky_night";
       for (int f = 0; f < 6; ++f) {
-        refs[f].path = (*faces)[f];
-        refs[f].named_in = scene.file.string();
+        c.refs[f].path = (*faces)[f];
+        c.refs[f].named_in = scene.file.string();
         b.inputs.push_back((*faces)[f]);
       }
-      CookedTexture cube;
-      if (cook_cubemap(which == 0 ? "sky_day" : "sky_night", refs, 1024, cube, b.diags)) {
-        (which == 0 ? sky.day_cubemap : sky.night_cubemap) = uint32_t(textures.size());
-        textures.push_back(std::move(cube));
+    }
+    constexpr uint32_t kSkySize = 1024;
+    parallel_for(cubes.size(), st.jobs, [&](size_t i) {
+      Cube& c = cubes[i];
+      TextureKey key;
+      key.add("cubemap").add(cooker_version()).add(kTextureEncoder).add(c.name).add(double(kSkySize));
+      key.add(double(encode.compress)).add(encode.target_psnr_db).add(encode.min_psnr_db);
+      bool keyed = cache.enabled();
+      for (const TextureRef& r : c.refs) keyed = keyed && key.add_image(r);
+      CachedTexture hit;
+      if (keyed && cache.find(key.value(), hit)) {
+        c.texture = std::move(hit.texture);
+        c.texture.cached = true;
+        for (const Diagnostic& d : hit.warnings) c.diags.warn(d.file, d.line, d.message);
+        c.ok = true;
+        return;
+      }
+      c.ok = cook_cubemap(c.name, c.refs, kSkySize, c.texture, c.diags);
+      if (!c.ok) return;
+      encode_texture(c.texture, encode);
+      if (keyed) cache.store(key.value(), c.texture, false, c.diags.items());
+    });
+    cache.prune();
+    for (Cube& c : cubes) {
+      b.diags.append(c.diags);
+      if (c.ok) {
+        (c.name == std::string("sky_day") ? sky.day_cubemap : sky.night_cubemap) = uint32_t(textures.size());
+        textures.push_back(std::move(c.texture));
       } else {
-        b.diags.warn(scene.file.string(), 0, std::string(which == 0 ? "day" : "night") +
+        b.diags.warn(scene.file.string(), 0, std::string(c.name == std::string("sky_day") ? "day" : "night") +
                                                   " sky could not be cooked; the viewer draws a plain gradient");
       }
     }
@@ -879,11 +960,6 @@ Built build_scene_pack(const SceneDesc& scene, const std::vector<PackReport>& ot
       sky.night_ambient[c] = scene.night_ambient[c];
       sky.night_sun_color[c] = scene.moon_color[c];
     }
-    // The day and night cubemaps side by side (two jobs): encoding is most of the sky's cost.
-    std::vector<CookedTexture> faces;
-    for (CookedTexture& cube : textures) faces.push_back(std::move(cube));
-    parallel_for(faces.size(), st.jobs, [&](size_t i) { encode_texture(faces[i], encode_options(st)); });
-    textures = std::move(faces);
     if (!textures.empty()) write_textures(pack, textures);
     pack.add_row(sky);
     report_textures(b.report, textures);
@@ -1456,6 +1532,7 @@ std::string report_json(const CookSettings& st, const CookResult& r) {
         else tj["psnr_db"] = nullptr;
         if (t.cutout) tj["max_coverage_error"] = t.max_coverage_error;
         if (!t.kept_rgba8.empty()) tj["kept_rgba8"] = t.kept_rgba8;
+        if (t.cached) tj["cached"] = true;
         tex.push_back(tj);
       }
       if (!tex.empty()) pj["texture_details"] = tex;

@@ -20,7 +20,10 @@ struct CookSettings {
   std::filesystem::path input;    // scene.json, or a .obj/.gltf/.glb model
   std::filesystem::path out_dir;  // created when missing
   unsigned jobs = 1;
-  bool force = false;     // ignore the cache
+  bool force = false;     // ignore the cache (and re-encode every texture)
+  // Keep encoded textures in OUT/.meadow-cook-cache.d, so that a pack cooked again for another
+  // reason reads its unchanged textures back (see texture_cache.h).
+  bool texture_cache = true;
   // Cook one pack of a scene: "static", "trees", "balloon" or "scene" (empty: every pack). The
   // scene pack's step reads the others' content hashes from their files, so it runs after them.
   std::string only;
@@ -55,6 +58,7 @@ struct TextureReport {
   double max_coverage_error = 0;  // cutout textures: worst over the mips
   bool cutout = false;
   std::string kept_rgba8;  // why compression was refused, or empty
+  bool cached = false;  // read back from the texture cache (encode_ms is the first cook's)
 };
 
 struct PackReport {

@@ -41,6 +41,7 @@ struct CookedTexture {
   float alpha_coverage = 1;  // fraction of texels that pass the cutoff at level 0
   float cutoff = 0.5f;       // the alpha test that kTextureCutoutCoverage keeps
   bool has_alpha = false;    // some texel is not fully opaque
+  bool cached = false;       // read back from the texture cache: `quality` is the first cook's
   TextureQuality quality;
   uint64_t bytes() const;
 };
