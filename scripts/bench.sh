@@ -2,14 +2,18 @@
 # Benchmarks, on an optimized build. Prints figures as ratios against baselines measured in the
 # same run, never as pass or fail (the machine is shared and noisy).
 #
-#   scripts/bench.sh [cook|view] [--rounds N] [MODEL...]
+#   scripts/bench.sh [cook|view|loop] [--rounds N] [MODEL...]
 #
 # cook: meadow-cook against Debian's gltfpack on the same models (time, ACMR, bytes, re-cook).
 #       Pass model files to measure others.
 # view: the packs' load, the headless and window start, memory, 1x/4x/16x the trees, and an
 #       incremental cook, as JSON (also written to build/bench/view.json); the baselines are
 #       the original program's way (tests/bench/source_load.cpp) and a tiny model.
-# With neither, both run.
+# loop: the artist's loop (tests/bench/artist_loop_bench.py): a tree moved in Blender and Export
+#       & Cook clicked, until an open headless viewer (320x180 and 960x540) shows it, against
+#       the loop by hand (headless export.py, then meadow-cook). Needs Blender; JSON, also
+#       written to build/bench/loop.json.
+# With none of them, cook and view run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 what=both
@@ -17,7 +21,7 @@ rounds=5
 models=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
-    cook | view) what=$1 ;;
+    cook | view | loop) what=$1 ;;
     --rounds) rounds=$2; shift ;;
     *) models+=("$1") ;;
   esac
@@ -34,7 +38,7 @@ if [[ ! -f $glb/static.glb ]] && command -v blender >/dev/null && [[ -f assets_s
   blender -b assets_src/countryside.blend --python blender/export.py -- --out "$glb" --format glb >/dev/null 2>&1 || true
 fi
 
-if [[ $what != view ]]; then
+if [[ $what == cook || $what == both ]]; then
   if [[ ${#models[@]} -eq 0 ]]; then
     models=(/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb
             /usr/share/assimp/models/OBJ/spider.obj
@@ -52,7 +56,7 @@ if [[ $what != view ]]; then
   build/release/bin/cook_bench --runs "$rounds" --jobs 1 --overdraw-threshold 1 "${models[@]}"
 fi
 
-if [[ $what != cook ]]; then
+if [[ $what == view || $what == both ]]; then
   echo "== meadow-view: load, start, memory, scale; meadow-cook: incremental (JSON)"
   glb_arg=()
   [[ -f $glb/static.glb ]] && glb_arg=(--glb "$glb/static.glb")
@@ -60,4 +64,11 @@ if [[ $what != cook ]]; then
   /usr/bin/python3 tests/bench/view_load_bench.py --bin build/release/bin --scene assets_src/countryside \
     --tiny /usr/share/assimp/models/OBJ/box.obj --work build/bench/view --rounds "$rounds" "${glb_arg[@]}" \
     | tee build/bench/view.json
+fi
+
+if [[ $what == loop ]]; then
+  echo "== the artist's loop: Export & Cook of a moved tree, until an open viewer shows it (JSON)"
+  /usr/bin/python3 tests/bench/artist_loop_bench.py --bin build/release/bin --blend assets_src/countryside.blend \
+    --rounds "$rounds" --work build/bench/loop | tee build/bench/loop.json.tmp
+  mv build/bench/loop.json.tmp build/bench/loop.json
 fi

@@ -53,6 +53,11 @@ add_executable(view_runtime_tests view/runtime_test.cpp view/pipeline_desc_test.
 target_link_libraries(view_runtime_tests PRIVATE meadow_runtime GTest::gtest_main meadow_warnings)
 gtest_discover_tests(view_runtime_tests PROPERTIES LABELS quick DISCOVERY_TIMEOUT 30)
 
+# The viewer's loader (its thread, watching packs), without GL (quick).
+add_executable(view_loader_tests view/loader_test.cpp pack/sample_pack.cpp)
+target_link_libraries(view_loader_tests PRIVATE meadow_viewer GTest::gtest_main meadow_warnings)
+gtest_discover_tests(view_loader_tests PROPERTIES LABELS quick DISCOVERY_TIMEOUT 30)
+
 # The viewer itself, headless on llvmpipe, on scenes cooked by the tests.
 add_executable(view_headless_tests view/headless_test.cpp view/effects_test.cpp view/headless_util.cpp cook/cook_fixture.cpp)
 target_link_libraries(view_headless_tests PRIVATE meadow_cook GTest::gtest_main nlohmann_json::nlohmann_json stb meadow_warnings)

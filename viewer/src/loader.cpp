@@ -2,6 +2,8 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
+
 namespace meadow::view {
 
 FileStamp FileStamp::of(const std::filesystem::path& p) {
@@ -58,9 +60,38 @@ Loader::~Loader() {
 void Loader::request(const std::filesystem::path& path) {
   {
     std::lock_guard lock(mutex_);
+    if (std::find(queue_.begin(), queue_.end(), path) != queue_.end()) return;
     queue_.push_back(path);
   }
   wake_.notify_one();
+}
+
+void Loader::watch(const std::filesystem::path& path, const FileStamp& read) {
+  std::lock_guard lock(mutex_);
+  for (auto& [p, stamp] : watched_)
+    if (p == path) {
+      stamp = read;
+      return;
+    }
+  watched_.emplace_back(path, read);
+}
+
+// Stats every watched file (outside the lock: a stat can be slow on a busy disk) and queues
+// those that changed.
+void Loader::check_watched() {
+  std::vector<std::pair<std::filesystem::path, FileStamp>> watched;
+  {
+    std::lock_guard lock(mutex_);
+    watched = watched_;
+  }
+  for (const auto& [path, stamp] : watched) {
+    const FileStamp now = FileStamp::of(path);
+    if (!now.exists || now == stamp) continue;
+    std::lock_guard lock(mutex_);
+    for (auto& [p, s] : watched_)
+      if (p == path) s = now;  // queued once per change
+    if (std::find(queue_.begin(), queue_.end(), path) == queue_.end()) queue_.push_back(path);
+  }
 }
 
 std::optional<Loader::Result> Loader::poll() {
@@ -86,7 +117,12 @@ void Loader::run() {
     std::filesystem::path next;
     {
       std::unique_lock lock(mutex_);
-      wake_.wait(lock, [&] { return stop_ || !queue_.empty(); });
+      while (!stop_ && queue_.empty()) {
+        if (wake_.wait_for(lock, std::chrono::milliseconds(50), [&] { return stop_ || !queue_.empty(); })) break;
+        lock.unlock();
+        check_watched();
+        lock.lock();
+      }
       if (stop_) return;
       next = queue_.front();
       queue_.pop_front();

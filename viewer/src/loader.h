@@ -54,8 +54,12 @@ class Loader {
   Loader(const Loader&) = delete;
   Loader& operator=(const Loader&) = delete;
 
-  // Queues a pack; requests are served in order.
+  // Queues a pack; requests are served in order, and a pack already queued is not queued twice.
   void request(const std::filesystem::path& path);
+  // Watches `path` from the loader's thread, twenty times a second: when its file is no longer
+  // the one `read` describes (the cooker replaced it), it is loaded again, with no help from
+  // the render thread, so a frame in progress does not delay the load.
+  void watch(const std::filesystem::path& path, const FileStamp& read);
   // A finished load, if any. Never blocks.
   std::optional<Result> poll();
   // True while requests are queued or being read.
@@ -65,7 +69,9 @@ class Loader {
 
  private:
   void run();
+  void check_watched();
   mutable std::mutex mutex_;
+  std::vector<std::pair<std::filesystem::path, FileStamp>> watched_;
   std::condition_variable wake_;
   mutable std::condition_variable finished_;
   std::deque<std::filesystem::path> queue_;

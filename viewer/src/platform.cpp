@@ -64,7 +64,10 @@ class HeadlessPlatform final : public Platform {
     w = width_;
     h = height_;
   }
-  void present() override {}
+  // A frame is finished when it is presented, as a window's swap finishes it. Without this the
+  // CPU queues frames ahead of a software rasterizer, and a reloaded pack shows several frames
+  // (a second at 960x540 on llvmpipe) after it was handed over.
+  void present() override { glFinish(); }
 
  private:
   static bool fail(std::string& error, const char* what) {

@@ -126,14 +126,15 @@ bool write_png(const fs::path& path, int w, int h, const std::vector<uint8_t>& r
 
 // The packs of the open scene: requested, loaded, and watched on disk. A scene pack pulls in
 // the packs it names; a pack the cooker replaces is loaded again (the cooker replaces packs
-// atomically, so a changed file is a whole new pack).
+// atomically, so a changed file is a whole new pack). Watching and loading run on the loader's
+// thread, so a replaced pack is read while the render thread is still drawing a frame.
 class ScenePacks {
  public:
-  explicit ScenePacks(fs::path scene_file) : dir_(scene_file.parent_path()) { loader_.request(scene_file); }
+  explicit ScenePacks(fs::path scene_file) : dir_(scene_file.parent_path()) { request(scene_file.filename().string()); }
 
   // Hands finished loads to the renderer, at most `max_packs` of them, calling `on_scene`
   // first for a scene pack. A pack that could not be loaded is reported and not retried until
-  // its file changes.
+  // its file changes; one whose content is what the renderer already has is dropped.
   template <class OnScene>
   void poll(Renderer& renderer, OnScene&& on_scene, size_t max_packs = std::numeric_limits<size_t>::max()) {
     for (size_t handed = 0; handed < max_packs;) {
@@ -141,18 +142,17 @@ class ScenePacks {
       if (!r) break;
       const std::string name = r->path.filename().string();
       std::erase(pending_, name);  // so that a corrected pack is requested again
-      stamps_[name] = r->stamp;
+      loader_.watch(r->path, r->stamp);
       if (!r->pack) {
         std::fprintf(stderr, "%s: error: %s\n", r->path.c_str(), r->error.c_str());
         failed_ = true;
         continue;
       }
-      const bool reload = hashes_.count(name) != 0;
-      hashes_[name] = r->pack->pack.header().content_hash;
-      if (reload) {
-        std::printf("meadow-view: reloaded %s\n", name.c_str());
-        std::fflush(stdout);
-      }
+      const uint64_t hash = r->pack->pack.header().content_hash;
+      auto known = hashes_.find(name);
+      if (known != hashes_.end() && known->second == hash) continue;  // e.g. asked for twice
+      if (known != hashes_.end()) reloaded_.push_back(name);
+      hashes_[name] = hash;
       const pack::Pack& p = r->pack->pack;
       if (p.kind() == pack::PackKind::Scene) {
         have_scene_ = true;
@@ -169,18 +169,8 @@ class ScenePacks {
     }
   }
 
-  // Ten times a second (a stat of each pack): requests the packs whose files changed.
-  void watch() {
-    if (std::chrono::steady_clock::now() - last_watch_ < std::chrono::milliseconds(100)) return;
-    last_watch_ = std::chrono::steady_clock::now();
-    for (auto& [name, stamp] : stamps_) {
-      const FileStamp now = FileStamp::of(dir_ / name);
-      if (now.exists && !(now == stamp)) {
-        stamp = now;
-        request(name);
-      }
-    }
-  }
+  // The packs loaded again since the last call: the caller says so once a frame has shown them.
+  std::vector<std::string> take_reloaded() { return std::exchange(reloaded_, {}); }
 
   bool have_scene() const { return have_scene_; }
   bool failed() const { return failed_; }
@@ -199,10 +189,9 @@ class ScenePacks {
 
   fs::path dir_;
   Loader loader_;
-  std::map<std::string, FileStamp> stamps_;  // pack file -> what was read
   std::map<std::string, uint64_t> hashes_;   // loaded pack file -> content hash
   std::vector<std::string> pending_;         // requested, not arrived yet
-  std::chrono::steady_clock::time_point last_watch_ = std::chrono::steady_clock::now();
+  std::vector<std::string> reloaded_;
   bool have_scene_ = false, failed_ = false;
 };
 
@@ -568,7 +557,6 @@ int run_viewer(const ViewerSettings& st) {
     }
     ScenePacks& packs = *packs_ptr;
     packs.poll(renderer, on_scene, st.headless ? std::numeric_limits<size_t>::max() : 1);
-    packs.watch();
     if (st.headless) {
       // Headless, a frame is drawn only once everything it shows is in: frames drawn while
       // packs stream in would be thrown away, and each costs as much as a counted one.
@@ -685,6 +673,11 @@ int run_viewer(const ViewerSettings& st) {
       sim_time += dt;
     }
     platform->present();
+    if (auto reloaded = packs.take_reloaded(); !reloaded.empty()) {
+      glFinish();  // "reloaded" once a finished frame shows it (a test, or a person, may time it)
+      for (const std::string& name : reloaded) std::printf("meadow-view: reloaded %s\n", name.c_str());
+      std::fflush(stdout);
+    }
     if (st.headless && packs.failed()) return kFailed;
     if (frame_limit > 0 && counted >= frame_limit) break;
   }
