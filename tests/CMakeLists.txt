@@ -59,7 +59,8 @@ target_link_libraries(view_loader_tests PRIVATE meadow_viewer GTest::gtest_main 
 gtest_discover_tests(view_loader_tests PROPERTIES LABELS quick DISCOVERY_TIMEOUT 30)
 
 # The viewer itself, headless on llvmpipe, on scenes cooked by the tests.
-add_executable(view_headless_tests view/headless_test.cpp view/effects_test.cpp view/headless_util.cpp cook/cook_fixture.cpp)
+add_executable(view_headless_tests view/headless_test.cpp view/effects_test.cpp view/reload_test.cpp view/headless_util.cpp
+               cook/cook_fixture.cpp)
 target_link_libraries(view_headless_tests PRIVATE meadow_cook GTest::gtest_main nlohmann_json::nlohmann_json stb meadow_warnings)
 target_include_directories(view_headless_tests PRIVATE /usr/include/stb)
 target_compile_definitions(view_headless_tests PRIVATE MEADOW_VIEW_EXE="$<TARGET_FILE:meadow-view>")

@@ -431,7 +431,8 @@ const cook::PackReport& pack_report(const CookResult& r, const std::string& file
 }
 std::vector<fs::path> cache_entries(const fs::path& out, const std::string& pack) {
   std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(cook::texture_cache_dir(out, pack))) files.push_back(e.path());
+  for (const auto& e : fs::directory_iterator(cook::texture_cache_dir(out, pack)))
+    if (e.path().extension() == ".tex") files.push_back(e.path());
   std::sort(files.begin(), files.end());
   return files;
 }
@@ -514,9 +515,42 @@ TEST_F(SmallScene, ADamagedTextureCacheEntryIsEncodedAgainNotTrusted) {
   for (const cook::TextureReport& t : pack_report(moved, "trees.mpk").texture_details) encoded += !t.cached;
   EXPECT_EQ(encoded, std::min<size_t>(entries.size(), 2)) << "each damaged entry is a miss";
   move_first_tree(scene_, -1.5);  // back where it was: the same pack as the first cook
-  ASSERT_EQ(cook_dir(scene_, out_).status, CookResult::Status::Ok);
+  CookResult back = cook_dir(scene_, out_);
+  ASSERT_EQ(back.status, CookResult::Status::Ok) << diags_text(back);
   EXPECT_EQ(read_bytes(out_ / "trees.mpk"), trees);
-  for (const fs::path& e : cache_entries(out_, "trees.mpk")) EXPECT_GT(fs::file_size(e), 200u) << e << " was rewritten whole";
+  const cook::PackReport& p = pack_report(back, "trees.mpk");
+  ASSERT_FALSE(p.texture_details.empty());
+  for (const cook::TextureReport& t : p.texture_details) EXPECT_TRUE(t.cached) << t.name << ": the damaged entries were rewritten whole";
+}
+
+TEST_F(SmallScene, TexturesFromTheCacheMakeTheSamePackWhateverTheJobsAndFollowARenamedImage) {
+  ASSERT_EQ(cook_dir(scene_, out_, 4).status, CookResult::Status::Ok);
+  move_first_tree(scene_, 1.5);
+  CookResult moved = cook_dir(scene_, out_, 4);
+  ASSERT_EQ(moved.status, CookResult::Status::Ok) << diags_text(moved);
+  for (const cook::TextureReport& t : pack_report(moved, "trees.mpk").texture_details) EXPECT_TRUE(t.cached) << t.name;
+  ASSERT_EQ(cook_dir(scene_, dir_ / "fresh", 1, true).status, CookResult::Status::Ok);
+  EXPECT_EQ(read_bytes(out_ / "trees.mpk"), read_bytes(dir_ / "fresh" / "trees.mpk")) << "4 jobs from the cache, 1 from scratch";
+
+  // The same leaves under another file name: the pack names the new file, as a fresh cook does.
+  fs::rename(dir_ / "src/textures/leaves.png", dir_ / "src/textures/foliage.png");
+  std::string mtl;
+  {
+    std::ifstream f(dir_ / "src/trees.mtl");
+    mtl.assign(std::istreambuf_iterator<char>(f), {});
+  }
+  const size_t at = mtl.find("textures/leaves.png");
+  ASSERT_NE(at, std::string::npos) << mtl;
+  mtl.replace(at, std::string("textures/leaves.png").size(), "textures/foliage.png");
+  write_text(dir_ / "src/trees.mtl", mtl);
+  CookResult renamed = cook_dir(scene_, out_, 4);
+  ASSERT_EQ(renamed.status, CookResult::Status::Ok) << diags_text(renamed);
+  std::set<std::string> names;
+  for (const cook::TextureReport& t : pack_report(renamed, "trees.mpk").texture_details) names.insert(t.name);
+  EXPECT_EQ(names.count("foliage.png"), 1u);
+  EXPECT_EQ(names.count("leaves.png"), 0u);
+  ASSERT_EQ(cook_dir(scene_, dir_ / "fresh2", 1, true).status, CookResult::Status::Ok);
+  EXPECT_EQ(read_bytes(out_ / "trees.mpk"), read_bytes(dir_ / "fresh2" / "trees.mpk"));
 }
 
 TEST_F(SmallScene, InputsAreReadAgainOnlyWhenTheirSizeOrTimeChanged) {

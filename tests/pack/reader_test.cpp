@@ -145,44 +145,66 @@ TEST(PackRoundTrip, OpensFromAFileByMapping) {
   EXPECT_EQ(r->table<Light>().size(), 5u);
 }
 
-TEST(PackRoundTrip, AReleasedChunkOfAMappedPackReadsBackTheSame) {
-  // A mip large enough for whole pages of its own (large payloads start on a page).
+namespace {
+// A pack with one 1 MiB mip, large enough for whole pages of its own (large payloads start on
+// a page), written to `path`.
+PackBuilder big_mip_pack(std::vector<uint8_t>& texels) {
   PackBuilder b(PackKind::Model);
   Texture t{b.add_string("big"), 512, 512, 1, 1, uint8_t(TextureFormat::RGBA8), 0, 0};
   b.add_row(t);
-  std::vector<uint8_t> texels(512 * 512 * 4);
+  texels.resize(512 * 512 * 4);
   for (size_t i = 0; i < texels.size(); ++i) texels[i] = uint8_t(i * 7);
   b.add_texture_mip(0, 0, 0, texels, 4);
+  return b;
+}
+long resident_pages() {
+  std::ifstream f("/proc/self/statm");
+  long size = 0, resident = 0;
+  f >> size >> resident;
+  return resident;
+}
+}  // namespace
+
+TEST(PackRoundTrip, AReleasedChunkOfAnOpenedPackLeavesResidentMemory) {
+  std::vector<uint8_t> texels;
+  PackBuilder b = big_mip_pack(texels);
   auto path = std::filesystem::path(::testing::TempDir()) / "meadow_reader_release.mpk";
   ASSERT_TRUE(write_pack(b, path));
   auto r = Pack::open(path);
   ASSERT_TRUE(r.ok()) << r.error().describe();
   const uint32_t chunk = *r->texture_mip(0, 0, 0);
-  // Touched, the chunk's pages count in this process's resident memory (file-backed pages:
-  // statm's "shared"); released, they do not (the page cache may keep them: mincore would
-  // still see them, so it is not the measure).
-  auto file_pages = [] {
-    std::ifstream f("/proc/self/statm");
-    long size = 0, resident = 0, shared = 0;
-    f >> size >> resident >> shared;
-    return shared;
-  };
-  volatile uint8_t sum = 0;
-  for (uint8_t v : r->stored(chunk)) sum = uint8_t(sum + v);
-  const long touched = file_pages();
+  const auto stored = r->stored(chunk);
+  ASSERT_TRUE(std::equal(stored.begin(), stored.end(), texels.begin(), texels.end()));
+  const long before = resident_pages();
   r->release(chunk);
-  const long released = file_pages();
+  const long after = resident_pages();
   const long chunk_pages = long(texels.size()) / ::sysconf(_SC_PAGESIZE);
   // The kernel counts resident pages in per-thread batches of up to 64 page events, so the
   // figure is near, not exact: half of the chunk's pages is far from "nothing left".
-  EXPECT_GE(touched - released, chunk_pages / 2) << "touched " << touched << ", released " << released;
-  const auto again = r->stored(chunk);
-  EXPECT_TRUE(std::equal(again.begin(), again.end(), texels.begin(), texels.end()));
+  EXPECT_GE(before - after, chunk_pages / 2) << "resident before " << before << ", after " << after;
   // In memory there is nothing to release, and nothing changes.
   auto m = Pack::from_bytes(b.serialize());
   ASSERT_TRUE(m.ok());
   m->release(chunk);
   EXPECT_EQ(m->stored(chunk)[7], texels[7]);
+}
+
+TEST(PackRoundTrip, AnOpenedPackStaysWholeWhenItsFileIsCutShortInPlace) {
+  // What `cp` over an open pack does: the file is truncated, then written again. A reader that
+  // mapped the file would fault (SIGBUS) on the next touch of the lost pages.
+  std::vector<uint8_t> texels;
+  PackBuilder b = big_mip_pack(texels);
+  auto path = std::filesystem::path(::testing::TempDir()) / "meadow_reader_cut.mpk";
+  ASSERT_TRUE(write_pack(b, path));
+  auto r = Pack::open(path);
+  ASSERT_TRUE(r.ok()) << r.error().describe();
+  std::filesystem::resize_file(path, 100);
+  const auto stored = r->stored(*r->texture_mip(0, 0, 0));
+  EXPECT_TRUE(std::equal(stored.begin(), stored.end(), texels.begin(), texels.end()));
+  // And the file as it is now is refused, with why.
+  auto cut = Pack::open(path);
+  ASSERT_FALSE(cut.ok());
+  EXPECT_EQ(cut.error().kind, ErrorKind::Truncated) << cut.error().describe();
 }
 
 TEST(PackRoundTrip, AMissingFileIsAnIoError) {

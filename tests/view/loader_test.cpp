@@ -43,7 +43,6 @@ TEST(Loader, AWatchedPackThatIsReplacedIsLoadedAgainWithoutBeingAsked) {
   auto first = next_result(loader, std::chrono::seconds(10));
   ASSERT_TRUE(first.has_value());
   ASSERT_TRUE(first->pack) << first->error;
-  loader.watch(p, first->stamp);
 
   // Untouched: nothing comes, however long the loader watches.
   std::this_thread::sleep_for(std::chrono::milliseconds(300));

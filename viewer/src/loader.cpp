@@ -66,16 +66,6 @@ void Loader::request(const std::filesystem::path& path) {
   wake_.notify_one();
 }
 
-void Loader::watch(const std::filesystem::path& path, const FileStamp& read) {
-  std::lock_guard lock(mutex_);
-  for (auto& [p, stamp] : watched_)
-    if (p == path) {
-      stamp = read;
-      return;
-    }
-  watched_.emplace_back(path, read);
-}
-
 // Stats every watched file (outside the lock: a stat can be slow on a busy disk) and queues
 // those that changed.
 void Loader::check_watched() {
@@ -131,6 +121,12 @@ void Loader::run() {
     Result r = load_pack(next);
     {
       std::lock_guard lock(mutex_);
+      // Watched as read: a change after this stamp, even one made while it was read, is seen.
+      auto w = std::find_if(watched_.begin(), watched_.end(), [&](const auto& e) { return e.first == next; });
+      if (w != watched_.end())
+        w->second = r.stamp;
+      else
+        watched_.emplace_back(next, r.stamp);
       done_.push_back(std::move(r));
       --in_flight_;
     }

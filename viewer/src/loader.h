@@ -1,4 +1,4 @@
-// Loads packs off the render thread: maps, validates and decodes each into staging memory,
+// Loads packs off the render thread: reads, validates and decodes each into staging memory,
 // then hands it to the render thread, which uploads it within a per-frame budget.
 #pragma once
 
@@ -18,7 +18,7 @@
 namespace meadow::view {
 
 // A pack, validated, with its coded chunks decoded. Raw chunks (texture mips) stay in the
-// mapping and are uploaded from there.
+// pack's memory and are uploaded from there.
 struct LoadedPack {
   std::filesystem::path path;
   pack::Pack pack;
@@ -55,11 +55,10 @@ class Loader {
   Loader& operator=(const Loader&) = delete;
 
   // Queues a pack; requests are served in order, and a pack already queued is not queued twice.
+  // Every pack read (or tried) is then watched from the loader's thread, twenty times a second:
+  // when its file is no longer the one last read (the cooker replaced it), it is read again,
+  // with no help from the render thread, so a frame in progress does not delay the load.
   void request(const std::filesystem::path& path);
-  // Watches `path` from the loader's thread, twenty times a second: when its file is no longer
-  // the one `read` describes (the cooker replaced it), it is loaded again, with no help from
-  // the render thread, so a frame in progress does not delay the load.
-  void watch(const std::filesystem::path& path, const FileStamp& read);
   // A finished load, if any. Never blocks.
   std::optional<Result> poll();
   // True while requests are queued or being read.

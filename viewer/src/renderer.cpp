@@ -371,7 +371,7 @@ void Renderer::upload_mip(GpuPack& p, uint32_t t, uint32_t mip) {
   for (uint32_t face = 0; face < info.face_count; ++face) {
     const auto chunk = p.source->pack.texture_mip(t, face, mip);
     const auto data = p.source->pack.stored(*chunk);
-    // Straight from the mapped pack: block-compressed mips as stored, plain ones as texels.
+    // Straight from the pack as read: block-compressed mips as stored, plain ones as texels.
     const gl::TextureFormat& f = gt.gl_format;
     if (f.compressed && cube)
       glCompressedTextureSubImage3D(gt.tex.id(), GLint(mip), 0, 0, GLint(face), w, h, 1, f.internal, GLsizei(data.size()),

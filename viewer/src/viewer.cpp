@@ -134,7 +134,8 @@ class ScenePacks {
 
   // Hands finished loads to the renderer, at most `max_packs` of them, calling `on_scene`
   // first for a scene pack. A pack that could not be loaded is reported and not retried until
-  // its file changes; one whose content is what the renderer already has is dropped.
+  // its file changes (one that loaded before stays as it was); one whose content is what the
+  // renderer already has is dropped.
   template <class OnScene>
   void poll(Renderer& renderer, OnScene&& on_scene, size_t max_packs = std::numeric_limits<size_t>::max()) {
     for (size_t handed = 0; handed < max_packs;) {
@@ -142,10 +143,17 @@ class ScenePacks {
       if (!r) break;
       const std::string name = r->path.filename().string();
       std::erase(pending_, name);  // so that a corrected pack is requested again
-      loader_.watch(r->path, r->stamp);
       if (!r->pack) {
-        std::fprintf(stderr, "%s: error: %s\n", r->path.c_str(), r->error.c_str());
-        failed_ = true;
+        if (hashes_.count(name)) {
+          // A pack that went bad under us (cut short, or being copied over): the renderer keeps
+          // the whole one it has, and the loader reads the file again when it changes.
+          std::fprintf(stderr, "%s: error: %s; keeping the pack loaded before until the file is whole again\n",
+                       r->path.c_str(), r->error.c_str());
+        } else {
+          std::fprintf(stderr, "%s: error: %s\n", r->path.c_str(), r->error.c_str());
+          failed_ = true;
+        }
+        std::fflush(stderr);
         continue;
       }
       const uint64_t hash = r->pack->pack.header().content_hash;
@@ -169,10 +177,19 @@ class ScenePacks {
     }
   }
 
-  // The packs loaded again since the last call: the caller says so once a frame has shown them.
+  // The packs loaded again since the last call: the caller says so once a frame has shown them
+  // whole (their uploads done).
   std::vector<std::string> take_reloaded() { return std::exchange(reloaded_, {}); }
 
+  // True once, on the first call after the scene and every pack it names are in.
+  bool first_time_whole() {
+    if (announced_ || !settled()) return false;
+    announced_ = true;
+    return true;
+  }
+
   bool have_scene() const { return have_scene_; }
+  // A pack could not be loaded and there is no earlier version of it to show.
   bool failed() const { return failed_; }
   bool busy() const { return loader_.busy(); }
   // Blocks until a requested pack has been read (or `timeout` has passed).
@@ -192,7 +209,7 @@ class ScenePacks {
   std::map<std::string, uint64_t> hashes_;   // loaded pack file -> content hash
   std::vector<std::string> pending_;         // requested, not arrived yet
   std::vector<std::string> reloaded_;
-  bool have_scene_ = false, failed_ = false;
+  bool have_scene_ = false, failed_ = false, announced_ = false;
 };
 
 // Figures of the counted frames, for --stats and the overlay.
@@ -673,7 +690,11 @@ int run_viewer(const ViewerSettings& st) {
       sim_time += dt;
     }
     platform->present();
-    if (auto reloaded = packs.take_reloaded(); !reloaded.empty()) {
+    if (!renderer.uploads_pending() && packs.first_time_whole()) {
+      std::printf("meadow-view: loaded %s\n", scene_file.parent_path().c_str());  // a finished frame shows it all
+      std::fflush(stdout);
+    }
+    if (auto reloaded = renderer.uploads_pending() ? std::vector<std::string>{} : packs.take_reloaded(); !reloaded.empty()) {
       glFinish();  // "reloaded" once a finished frame shows it (a test, or a person, may time it)
       for (const std::string& name : reloaded) std::printf("meadow-view: reloaded %s\n", name.c_str());
       std::fflush(stdout);

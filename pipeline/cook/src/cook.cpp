@@ -167,10 +167,13 @@ class MaterialTable {
     cooked_tex_.assign(tex_jobs_.size(), {});
     tex_diags_.assign(tex_jobs_.size(), {});
     tex_status_.assign(tex_jobs_.size(), 0);
-    tex_inferred_.assign(tex_jobs_.size(), false);
+    tex_inferred_.assign(tex_jobs_.size(), 0);
     parallel_for(tex_jobs_.size(), jobs_, [&](size_t k) {
+      // Each image is read once: the bytes that are hashed for the cache are the bytes decoded.
+      const SourceMaterial& m = materials_[tex_jobs_[k].material];
+      Images images{read_image(m.base_color_texture), read_image(m.alpha_texture), read_image(m.normal_texture)};
       TextureKey key;
-      const bool keyed = cache_.enabled() && key_of(tex_jobs_[k], key);
+      const bool keyed = cache_.enabled() && key_of(tex_jobs_[k], images, key);
       CachedTexture hit;
       if (keyed && cache_.find(key.value(), hit)) {
         cooked_tex_[k] = std::move(hit.texture);
@@ -180,7 +183,7 @@ class MaterialTable {
         tex_status_[k] = 1;
         return;
       }
-      cook_one(k);
+      cook_one(k, images);
       if (keyed && tex_status_[k]) cache_.store(key.value(), cooked_tex_[k], tex_inferred_[k], tex_diags_[k].items());
     });
     textures_cooked_ = true;
@@ -206,41 +209,54 @@ class MaterialTable {
     int role;  // 0 base colour (+ alpha mask), 1 normal
   };
 
-  // Everything that decides job's cooked texture; false when an image cannot be read (that
-  // texture is cooked, or falls back, every time).
-  bool key_of(const Job& job, TextureKey& key) const {
+  // A job's images, their bytes read (see read_image).
+  struct Images {
+    TextureRef base, alpha, normal;
+  };
+
+  // The name the cooked texture carries in the pack.
+  static std::string texture_name(const SourceMaterial& m, int role) {
+    if (role == 1) return m.name + ".normal";
+    return !m.base_color_texture.path.empty() ? m.base_color_texture.path.filename().string()
+           : !m.alpha_texture.path.empty()   ? m.alpha_texture.path.filename().string()
+                                             : m.name + ".base";
+  }
+
+  // Everything that decides job's cooked texture (the bytes of its images, the names it and
+  // its messages carry, the material's alpha settings, the encoder and the cooker); false when
+  // an image cannot be read (that texture is cooked, or falls back, every time).
+  bool key_of(const Job& job, const Images& images, TextureKey& key) const {
     const SourceMaterial& m = materials_[job.material];
-    key.add("material texture").add(cooker_version()).add(kTextureEncoder).add(m.name).add(double(job.role));
+    key.add("material texture").add(cooker_version()).add(double(pack::kFormatVersion)).add(kTextureEncoder);
+    key.add(texture_name(m, job.role)).add(double(job.role));
     key.add(double(encode_.compress)).add(encode_.target_psnr_db).add(encode_.min_psnr_db);
-    if (job.role == 1) return key.add_image(m.normal_texture);
+    if (job.role == 1) return key.add_image(images.normal);
     key.add(double(m.alpha_mode)).add(double(m.alpha_cutoff));
-    key.add(double(bool(m.base_color_texture))).add(double(bool(m.alpha_texture)));
-    return (!m.base_color_texture || key.add_image(m.base_color_texture)) &&
-           (!m.alpha_texture || key.add_image(m.alpha_texture));
+    key.add(double(bool(images.base))).add(double(bool(images.alpha)));
+    return (!images.base || key.add_image(images.base)) && (!images.alpha || key.add_image(images.alpha));
   }
 
   // Decodes, filters and encodes job k's texture (tex_status_[k] 1 on success).
-  void cook_one(size_t k) {
+  void cook_one(size_t k, const Images& images) {
     const SourceMaterial& m = materials_[tex_jobs_[k].material];
     std::vector<uint8_t> rgba;
     uint32_t w = 0, h = 0;
     int channels = 0;
     if (tex_jobs_[k].role == 1) {
-      if (m.normal_texture.missing || !decode_image(m.normal_texture, rgba, w, h, channels, tex_diags_[k])) return;
-      cooked_tex_[k] = cook_texture(m.name + ".normal", std::move(rgba), w, h, TextureUsage::Normal, {});
+      if (images.normal.missing || !decode_image(images.normal, rgba, w, h, channels, tex_diags_[k])) return;
+      cooked_tex_[k] = cook_texture(texture_name(m, 1), std::move(rgba), w, h, TextureUsage::Normal, {});
       encode_texture(cooked_tex_[k], encode_);
       tex_status_[k] = 1;
       return;
     }
-    bool have_base = m.base_color_texture && !m.base_color_texture.missing &&
-                     decode_image(m.base_color_texture, rgba, w, h, channels, tex_diags_[k]);
-    if (m.base_color_texture && !have_base) return;  // missing: checker
+    bool have_base = images.base && !images.base.missing && decode_image(images.base, rgba, w, h, channels, tex_diags_[k]);
+    if (images.base && !have_base) return;  // missing: checker
     // map_d: the mask's luminance (or alpha) becomes the base texture's alpha.
-    if (m.alpha_texture) {
+    if (images.alpha) {
       std::vector<uint8_t> mask;
       uint32_t mw = 0, mh = 0;
       int mc = 0;
-      if (m.alpha_texture.missing || !decode_image(m.alpha_texture, mask, mw, mh, mc, tex_diags_[k])) {
+      if (images.alpha.missing || !decode_image(images.alpha, mask, mw, mh, mc, tex_diags_[k])) {
         if (!have_base) return;
       } else {
         if (!have_base) {
@@ -268,10 +284,7 @@ class MaterialTable {
     }
     opt.cutout = cutout;
     opt.cutoff = m.alpha_cutoff;
-    std::string name = !m.base_color_texture.path.empty() ? m.base_color_texture.path.filename().string()
-                       : !m.alpha_texture.path.empty()   ? m.alpha_texture.path.filename().string()
-                                                         : m.name + ".base";
-    cooked_tex_[k] = cook_texture(name, std::move(rgba), w, h, TextureUsage::Color, opt);
+    cooked_tex_[k] = cook_texture(texture_name(m, 0), std::move(rgba), w, h, TextureUsage::Color, opt);
     encode_texture(cooked_tex_[k], encode_);
     tex_status_[k] = 1;
   }
@@ -334,7 +347,7 @@ class MaterialTable {
   std::vector<CookedTexture> cooked_tex_;
   std::vector<Diagnostics> tex_diags_;
   std::vector<int> tex_status_;  // 1 ok, 0 fallback
-  std::vector<bool> tex_inferred_;
+  std::vector<uint8_t> tex_inferred_;  // not vector<bool>: jobs write neighbouring entries at once
   bool textures_cooked_ = false;
   Built& b_;
   unsigned jobs_;
@@ -926,8 +939,10 @@ Built build_scene_pack(const SceneDesc& scene, const std::vector<PackReport>& ot
     constexpr uint32_t kSkySize = 1024;
     parallel_for(cubes.size(), st.jobs, [&](size_t i) {
       Cube& c = cubes[i];
+      for (TextureRef& r : c.refs) r = read_image(r);  // hashed and decoded from the same bytes
       TextureKey key;
-      key.add("cubemap").add(cooker_version()).add(kTextureEncoder).add(c.name).add(double(kSkySize));
+      key.add("cubemap").add(cooker_version()).add(double(pack::kFormatVersion)).add(kTextureEncoder);
+      key.add(c.name).add(double(kSkySize));
       key.add(double(encode.compress)).add(encode.target_psnr_db).add(encode.min_psnr_db);
       bool keyed = cache.enabled();
       for (const TextureRef& r : c.refs) keyed = keyed && key.add_image(r);

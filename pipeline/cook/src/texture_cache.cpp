@@ -1,5 +1,11 @@
 #include "meadow/cook/texture_cache.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <cstring>
 #include <system_error>
 
@@ -109,10 +115,23 @@ bool deserialize(const std::vector<uint8_t>& bytes, CachedTexture& e) {
     d.line = line;
     d.severity = Diagnostic::Severity::Warning;
   }
-  if (!in.pod(mips) || mips != uint64_t(t.faces) * t.mip_count || mips > 6 * 32) return false;
+  // The shape a cooked texture has: what a checksum cannot vouch for (an entry written by a
+  // cooker whose encoding differed without a new version) must still make a valid pack.
+  if (t.format > pack::kTextureFormatMax || (t.faces != 1 && t.faces != 6) || t.width == 0 || t.height == 0 ||
+      t.width > 16384 || t.height > 16384 || (t.flags & ~pack::kKnownTextureFlags) != 0)
+    return false;
+  uint32_t full_chain = 1;
+  while ((std::max(t.width, t.height) >> full_chain) != 0) ++full_chain;
+  if (t.mip_count != full_chain) return false;
+  if (!in.pod(mips) || mips != uint64_t(t.faces) * t.mip_count) return false;
+  const auto format = pack::TextureFormat(t.format);
   t.mips.resize(size_t(mips));
-  for (auto& mip : t.mips)
-    if (!in.blob(mip)) return false;
+  for (size_t i = 0; i < t.mips.size(); ++i) {
+    if (!in.blob(t.mips[i])) return false;
+    const uint32_t level = uint32_t(i % t.mip_count);
+    if (t.mips[i].size() != pack::mip_blocks(format, t.width, t.height, level) * pack::texture_block_bytes(format))
+      return false;
+  }
   return in.at_end();
 }
 
@@ -133,25 +152,41 @@ TextureKey& TextureKey::add(double value) {
 }
 
 bool TextureKey::add_image(const TextureRef& ref) {
-  if (!ref.embedded.empty()) {
-    const uint64_t h = pack::hash_bytes(ref.embedded);
-    add(double(ref.embedded.size())).add(std::string_view(reinterpret_cast<const char*>(&h), sizeof h));
-    return true;
-  }
-  if (ref.path.empty() || ref.missing) return false;
-  std::vector<uint8_t> bytes;
-  std::string error;
-  if (!read_file(ref.path, bytes, error)) return false;
-  const uint64_t h = pack::hash_bytes(bytes);
-  add(double(bytes.size())).add(std::string_view(reinterpret_cast<const char*>(&h), sizeof h));
-  // Decode warnings name the file: the same bytes under another name are another entry.
-  add(ref.path.string());
+  if (ref.embedded.empty()) return false;  // missing or unreadable: cooked (or replaced) each time
+  const uint64_t h = pack::hash_bytes(ref.embedded);
+  add(double(ref.embedded.size())).add(std::string_view(reinterpret_cast<const char*>(&h), sizeof h));
+  // Decode warnings name the image: the same bytes under another name are another entry.
+  add(ref.path.empty() ? ref.named_in + " (" + ref.embedded_name + ")" : ref.path.string());
   return true;
+}
+
+TextureRef read_image(const TextureRef& ref) {
+  TextureRef r = ref;
+  if (r.embedded.empty() && !r.path.empty() && !r.missing) {
+    std::string error;
+    if (!read_file(r.path, r.embedded, error)) r.embedded.clear();  // decode_image says why
+  }
+  return r;
 }
 
 uint64_t TextureKey::value() const { return pack::hash_bytes(bytes_); }
 
-TextureCache::TextureCache(fs::path dir, bool read) : dir_(std::move(dir)), read_(read) {}
+TextureCache::TextureCache(fs::path dir, bool read) : dir_(std::move(dir)), read_(read) {
+  if (dir_.empty()) return;
+  // Two cooks of one pack at once (the add-on's and a build's) would prune each other's new
+  // entries: the folder is held for the whole cook of the pack. Cooks of other packs, which the
+  // per-pack build steps run side by side, use other folders.
+  std::error_code ec;
+  fs::create_directories(dir_, ec);
+  lock_fd_ = ::open((dir_ / ".lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  while (lock_fd_ >= 0 && ::flock(lock_fd_, LOCK_EX) != 0 && errno == EINTR) {
+  }
+  if (lock_fd_ < 0) dir_.clear();  // no cache rather than a shared one: only slower
+}
+
+TextureCache::~TextureCache() {
+  if (lock_fd_ >= 0) ::close(lock_fd_);  // releases the lock
+}
 
 fs::path TextureCache::path_of(uint64_t key) const {
   char name[32];
@@ -195,8 +230,8 @@ void TextureCache::prune() {
   std::lock_guard lock(mutex_);
   for (fs::directory_iterator it(dir_, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string name = it->path().filename().string();
-    std::error_code ignored;  // gone already, or not ours to remove: harmless either way
-    if (!used_.count(name)) fs::remove(it->path(), ignored);
+    std::error_code ignored;  // gone already: harmless
+    if (name != ".lock" && !used_.count(name)) fs::remove(it->path(), ignored);
   }
 }
 

@@ -745,16 +745,38 @@ Result<Pack> Pack::open(const std::filesystem::path& path, const ReadOptions& op
   }
   Pack pack;
   pack.mapping_ = std::make_unique<Mapping>();
-  if (st.st_size > 0) {
-    void* addr = ::mmap(nullptr, size_t(st.st_size), PROT_READ, MAP_PRIVATE, fd, 0);
+  // Read into memory of our own rather than mapped from the file: a mapping outlives the
+  // file's bytes, so a pack cut short in place (a `cp` over it) would fault whoever touches it
+  // next (SIGBUS), a GL driver's thread included. A file that shrinks while it is read is an
+  // error here instead.
+  const size_t size = size_t(st.st_size);
+  if (size > 0) {
+    void* addr = ::mmap(nullptr, size, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
     if (addr == MAP_FAILED) {
       int err = errno;
       ::close(fd);
-      return Error{ErrorKind::Io, std::string("cannot map: ") + std::strerror(err)};
+      return Error{ErrorKind::Io, std::string("cannot allocate ") + std::to_string(size) + " bytes: " + std::strerror(err)};
     }
     pack.mapping_->addr = addr;
-    pack.mapping_->length = size_t(st.st_size);
-    pack.bytes_ = {static_cast<const uint8_t*>(addr), size_t(st.st_size)};
+    pack.mapping_->length = size;
+    size_t done = 0;
+    while (done < size) {
+      const ssize_t n = ::pread(fd, static_cast<uint8_t*>(addr) + done, size - done, off_t(done));
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) {
+        int err = errno;
+        ::close(fd);
+        return Error{ErrorKind::Io, std::string("cannot read: ") + std::strerror(err)};
+      }
+      if (n == 0) {
+        ::close(fd);
+        return Error{ErrorKind::Truncated, "the file was cut short while it was read (" + std::to_string(done) + " of " +
+                                               std::to_string(size) + " bytes)"};
+      }
+      done += size_t(n);
+    }
+    ::mprotect(addr, size, PROT_READ);  // the pack is read-only from here on
+    pack.bytes_ = {static_cast<const uint8_t*>(addr), size};
   }
   ::close(fd);
   return validate(std::move(pack), options);
@@ -785,8 +807,8 @@ void Pack::release(uint32_t chunk) const {
   const uintptr_t begin = uintptr_t(bytes_.data() + toc_[chunk].offset);
   const uintptr_t end = begin + toc_[chunk].stored_size;
   const uintptr_t first = (begin + page - 1) / page * page, last = end / page * page;
-  // Pages shared with a neighbouring chunk stay; a read-only private mapping refills from the
-  // file, so dropping its pages loses nothing.
+  // Pages shared with a neighbouring chunk stay; the chunk's own pages go back to the system
+  // (and read as zeros if touched again).
   if (last > first) ::madvise(reinterpret_cast<void*>(first), last - first, MADV_DONTNEED);
 }
 

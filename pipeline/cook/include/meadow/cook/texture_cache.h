@@ -5,7 +5,8 @@
 // which is most of those packs' cook time.
 //
 // One folder per pack (OUT/.meadow-cook-cache.d/<pack>), owned by that pack's cook, so the
-// per-pack build steps that run side by side never touch each other's entries. Entries are
+// per-pack build steps that run side by side never touch each other's entries (two cooks of the
+// same pack take turns: see the constructor). Entries are
 // written atomically and carry a checksum: an entry that does not read back whole is a miss,
 // never a wrong texture.
 #pragma once
@@ -27,14 +28,19 @@ class TextureKey {
  public:
   TextureKey& add(std::string_view text);
   TextureKey& add(double value);
-  // The bytes of an image (its file, or the bytes embedded in a model). False when the file
-  // cannot be read: such a texture is not cached.
+  // An image: its bytes (read_image's, or those embedded in a model) and its name. False when
+  // it has no bytes (missing, or unreadable): such a texture is not cached.
   bool add_image(const TextureRef& ref);
   uint64_t value() const;
 
  private:
   std::vector<uint8_t> bytes_;
 };
+
+// `ref` with its file's bytes read into `embedded` (its path kept for names and messages), so
+// that the bytes a key hashes are the bytes then decoded, even if the file changes meanwhile.
+// Unreadable: returned as it was, and decode_image reports why.
+TextureRef read_image(const TextureRef& ref);
 
 // What a cached texture brings back besides its blocks.
 struct CachedTexture {
@@ -47,7 +53,11 @@ class TextureCache {
  public:
   TextureCache() = default;  // disabled: finds nothing, keeps nothing
   // `read` false (meadow-cook --force): every texture is cooked again, and kept for next time.
+  // Holds an exclusive lock on the folder until destroyed (another cook of the same pack waits).
   TextureCache(std::filesystem::path dir, bool read);
+  ~TextureCache();
+  TextureCache(const TextureCache&) = delete;
+  TextureCache& operator=(const TextureCache&) = delete;
 
   bool enabled() const { return !dir_.empty(); }
 
@@ -65,6 +75,7 @@ class TextureCache {
 
   std::filesystem::path dir_;
   bool read_ = true;
+  int lock_fd_ = -1;
   std::mutex mutex_;
   std::set<std::string> used_;
 };

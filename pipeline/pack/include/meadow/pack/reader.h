@@ -25,7 +25,8 @@ struct ReadOptions {
 
 class Pack {
  public:
-  // Maps the file read-only and validates it.
+  // Reads the file into memory the Pack owns (never a mapping of the file, which a file cut
+  // short under it would turn into a fault) and validates it.
   static Result<Pack> open(const std::filesystem::path& path, const ReadOptions& options = {});
   // Validates a pack held in memory; the Pack keeps the bytes.
   static Result<Pack> from_bytes(std::vector<uint8_t> bytes, const ReadOptions& options = {});
@@ -73,10 +74,10 @@ class Pack {
   // The TOC index of the TextureData chunk holding (texture, face, mip); validated to exist.
   std::optional<uint32_t> texture_mip(uint32_t texture, uint32_t face, uint32_t mip) const;
 
-  // Tells the system that `chunk`'s bytes are not needed for now: the whole pages of a mapped
-  // pack that lie inside it leave resident memory (they read back from the file if touched
-  // again). For a chunk that has been copied elsewhere, a texture mip once uploaded. Does
-  // nothing for a pack held in memory.
+  // Tells the system that `chunk`'s bytes are not needed any more: the whole pages of an opened
+  // pack that lie inside it leave resident memory, and read as zeros if touched again. For a
+  // chunk that has been copied elsewhere, a texture mip once uploaded. Does nothing for a pack
+  // made from_bytes or view.
   void release(uint32_t chunk) const;
 
  private:
