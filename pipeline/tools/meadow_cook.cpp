@@ -168,13 +168,17 @@ int main(int argc, char** argv) {
       for (const auto& t : r.texture_details) {
         char quality[32] = "lossless";
         if (std::isfinite(t.psnr_db)) std::snprintf(quality, sizeof quality, "%.1f dB", t.psnr_db);
-        std::fprintf(stderr, "            texture %-22s %-5s %8llu bytes (%.1fx smaller)  %-8s  %-7s %6.1f ms\n",
+        std::fprintf(stderr, "            texture %-22s %-5s %8llu bytes (%.1fx smaller)  %-8s  %-7s %6.1f ms%s\n",
                      t.name.c_str(), t.format.c_str(), static_cast<unsigned long long>(t.bytes),
-                     t.bytes ? double(t.rgba8_bytes) / double(t.bytes) : 0.0, quality, t.fit.c_str(), t.encode_ms);
+                     t.bytes ? double(t.rgba8_bytes) / double(t.bytes) : 0.0, quality, t.fit.c_str(), t.encode_ms,
+                     t.cached ? " (cached)" : "");
       }
     }
   };
   meadow::cook::CookResult result = meadow::cook::cook(st, on_pack);
+  if (!quiet && result.stale_temporaries_removed > 0)
+    std::fprintf(stderr, "removed %zu temporary file%s that an interrupted cook left in %s\n",
+                 result.stale_temporaries_removed, result.stale_temporaries_removed == 1 ? "" : "s", st.out_dir.c_str());
   for (const auto& d : result.diags.items()) {
     if (quiet && d.severity != meadow::cook::Diagnostic::Severity::Error) continue;
     std::fprintf(stderr, "%s\n", d.format().c_str());

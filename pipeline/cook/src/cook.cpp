@@ -1293,6 +1293,12 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
     result.inputs.erase(std::unique(result.inputs.begin(), result.inputs.end()), result.inputs.end());
   };
   const std::string input_id = fs::absolute(st.input).lexically_normal().string();
+  // What a killed cook left behind (its temporary packs, up to the size of a pack each, and
+  // texture cache entries); those of a cook running now into the same folder stay.
+  std::error_code ec_clean;
+  result.stale_temporaries_removed = pack::remove_stale_temporaries(st.out_dir);
+  for (fs::directory_iterator it(texture_cache_root(st.out_dir), ec_clean), end; !ec_clean && it != end; it.increment(ec_clean))
+    if (it->is_directory()) result.stale_temporaries_removed += pack::remove_stale_temporaries(it->path());
   Cache loaded = st.force ? Cache{} : load_cache(st.out_dir);
   std::error_code ec;
 

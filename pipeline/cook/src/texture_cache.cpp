@@ -235,8 +235,10 @@ void TextureCache::prune() {
   }
 }
 
+fs::path texture_cache_root(const fs::path& out_dir) { return out_dir / ".meadow-cook-cache.d"; }
+
 fs::path texture_cache_dir(const fs::path& out_dir, const std::string& pack) {
-  return out_dir / ".meadow-cook-cache.d" / fs::path(pack).stem();
+  return texture_cache_root(out_dir) / fs::path(pack).stem();
 }
 
 }  // namespace meadow::cook

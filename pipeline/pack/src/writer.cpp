@@ -1,6 +1,7 @@
 #include "meadow/pack/writer.h"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -213,21 +214,47 @@ std::vector<uint8_t> PackBuilder::serialize() const {
   return out;
 }
 
+namespace {
+
+// A temporary file's name: ".NAME.tmp-XXXXXX" beside NAME.
+bool is_temporary_name(const std::string& name) {
+  const size_t at = name.rfind(".tmp-");
+  return name.size() > 1 && name[0] == '.' && at != std::string::npos && at > 1 && name.size() - at == 11;
+}
+
+// The inode `fd` has is still the one `path` names.
+bool still_named(int fd, const char* path) {
+  struct stat a {}, b {};
+  return ::fstat(fd, &a) == 0 && ::lstat(path, &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino;
+}
+
+}  // namespace
+
 Status write_file_atomic(const std::filesystem::path& path, std::span<const uint8_t> bytes,
                          const WriteOptions& options) {
   const std::filesystem::path dir =
       path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-  std::string tmpl = dir.string();
-  tmpl += "/.";
-  tmpl += path.filename().string();
-  tmpl += ".tmp-XXXXXX";
-  int fd = ::mkstemp(tmpl.data());
-  if (fd < 0) return io_error(path, "cannot create a temporary file for", errno);
+  // The temporary file is locked (flock) from its creation until it has been renamed: a lock
+  // that dies with its process is how remove_stale_temporaries tells a killed writer's file
+  // from a live one's. A cleaner that took the new file in the instant before it was locked
+  // has removed it: then it is made again.
+  std::string tmpl;
+  int fd = -1;
+  for (int attempt = 0; attempt < 8 && fd < 0; ++attempt) {
+    tmpl = dir.string() + "/." + path.filename().string() + ".tmp-XXXXXX";
+    fd = ::mkstemp(tmpl.data());
+    if (fd < 0) return io_error(path, "cannot create a temporary file for", errno);
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0 || !still_named(fd, tmpl.c_str())) {
+      ::close(fd);
+      fd = -1;
+    }
+  }
+  if (fd < 0) return io_error(path, "cannot lock a temporary file for", EAGAIN);
 
   auto fail = [&](const char* what) {
     int err = errno;
-    ::close(fd);
     ::unlink(tmpl.c_str());
+    ::close(fd);
     return Status(io_error(path, what, err));
   };
 
@@ -244,16 +271,9 @@ Status write_file_atomic(const std::filesystem::path& path, std::span<const uint
   // mkstemp creates 0600; a pack is an ordinary build product.
   if (::fchmod(fd, 0644) != 0) return fail("cannot set permissions of");
   if (options.sync && ::fsync(fd) != 0) return fail("cannot flush");
-  if (::close(fd) != 0) {
-    int err = errno;
-    ::unlink(tmpl.c_str());
-    return Status(io_error(path, "cannot close", err));
-  }
-  if (::rename(tmpl.c_str(), path.c_str()) != 0) {
-    int err = errno;
-    ::unlink(tmpl.c_str());
-    return Status(io_error(path, "cannot rename the temporary file onto", err));
-  }
+  // Renamed while still open and locked, so no cleaner can take it in between.
+  if (::rename(tmpl.c_str(), path.c_str()) != 0) return fail("cannot rename the temporary file onto");
+  if (::close(fd) != 0) return Status(io_error(path, "cannot close", errno));
   // Make the rename itself durable; a failure here cannot undo it, so it is not an error.
   if (!options.sync) return {};
   if (int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY); dfd >= 0) {
@@ -261,6 +281,25 @@ Status write_file_atomic(const std::filesystem::path& path, std::span<const uint
     ::close(dfd);
   }
   return {};
+}
+
+size_t remove_stale_temporaries(const std::filesystem::path& dir) {
+  size_t removed = 0;
+  std::error_code ec;
+  for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (!is_temporary_name(name)) continue;
+    const int fd = ::open(it->path().c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK);
+    if (fd < 0) continue;
+    struct stat st {};
+    // Unlocked means its writer is gone (killed, or the machine went down); and it is still
+    // the file of that name (not a writer's new one that took the name since).
+    if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && ::flock(fd, LOCK_EX | LOCK_NB) == 0 &&
+        still_named(fd, it->path().c_str()) && ::unlink(it->path().c_str()) == 0)
+      ++removed;
+    ::close(fd);
+  }
+  return removed;
 }
 
 }  // namespace meadow::pack

@@ -84,6 +84,7 @@ struct CookResult {
   std::vector<PackReport> packs;
   double seconds = 0;
   std::vector<std::filesystem::path> inputs;  // every file the cook read
+  size_t stale_temporaries_removed = 0;  // left in the output folder by a killed cook
 };
 
 // Called once per pack as it is finished (from the calling thread, in pack order).

@@ -80,7 +80,9 @@ class TextureCache {
   std::set<std::string> used_;
 };
 
-// The folder that holds `pack`'s cached textures ("trees.mpk" -> OUT/.meadow-cook-cache.d/trees).
+// The folder that holds every pack's cached textures (OUT/.meadow-cook-cache.d), and the one of
+// `pack` ("trees.mpk" -> OUT/.meadow-cook-cache.d/trees).
+std::filesystem::path texture_cache_root(const std::filesystem::path& out_dir);
 std::filesystem::path texture_cache_dir(const std::filesystem::path& out_dir, const std::string& pack);
 
 }  // namespace meadow::cook

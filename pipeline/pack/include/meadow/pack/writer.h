@@ -92,6 +92,11 @@ struct WriteOptions {
 Status write_file_atomic(const std::filesystem::path& path, std::span<const uint8_t> bytes,
                          const WriteOptions& options = {});
 
+// Removes the temporary files that killed writers left in `dir` (".NAME.tmp-XXXXXX", which
+// write_file_atomic keeps locked while it lives), leaving those of live writers, in this process
+// or another, alone. Returns how many it removed.
+size_t remove_stale_temporaries(const std::filesystem::path& dir);
+
 inline Status write_pack(const PackBuilder& builder, const std::filesystem::path& path) {
   return write_file_atomic(path, builder.serialize());
 }
