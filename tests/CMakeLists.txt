@@ -62,6 +62,15 @@ gtest_discover_tests(view_loader_tests PROPERTIES LABELS quick DISCOVERY_TIMEOUT
 # The viewer itself, headless on llvmpipe, on scenes cooked by the tests.
 add_executable(view_headless_tests view/headless_test.cpp view/effects_test.cpp view/reload_test.cpp view/headless_util.cpp
                cook/cook_fixture.cpp)
+
+# Golden images of the default scene (see view/golden_test.cpp; scripts/bless_goldens.sh).
+add_executable(view_golden_tests view/golden_test.cpp cook/cook_fixture.cpp)
+target_link_libraries(view_golden_tests PRIVATE meadow_cook GTest::gtest_main nlohmann_json::nlohmann_json stb meadow_warnings)
+target_include_directories(view_golden_tests PRIVATE /usr/include/stb)
+target_compile_definitions(view_golden_tests PRIVATE MEADOW_VIEW_EXE="$<TARGET_FILE:meadow-view>"
+                           MEADOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}" MEADOW_GOLDEN_OUT="${CMAKE_BINARY_DIR}/golden")
+add_dependencies(view_golden_tests meadow-view)
+gtest_discover_tests(view_golden_tests PROPERTIES LABELS golden TIMEOUT 600 DISCOVERY_TIMEOUT 30)
 target_link_libraries(view_headless_tests PRIVATE meadow_cook GTest::gtest_main nlohmann_json::nlohmann_json stb meadow_warnings)
 target_include_directories(view_headless_tests PRIVATE /usr/include/stb)
 target_compile_definitions(view_headless_tests PRIVATE MEADOW_VIEW_EXE="$<TARGET_FILE:meadow-view>")
