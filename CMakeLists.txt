@@ -12,6 +12,8 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(MEADOW_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(MEADOW_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(MEADOW_BUILD_VIEWER "Build meadow-view (the fuzz preset builds the pipeline alone)" ON)
+option(MEADOW_FUZZ "Build the libFuzzer targets (clang; the fuzz preset)" OFF)
 
 add_library(meadow_warnings INTERFACE)
 target_compile_options(meadow_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
@@ -22,11 +24,15 @@ add_library(meadow_version INTERFACE)
 target_include_directories(meadow_version INTERFACE ${CMAKE_BINARY_DIR}/generated)
 
 add_subdirectory(pipeline)
-add_subdirectory(viewer)
+if(MEADOW_BUILD_VIEWER)
+  add_subdirectory(viewer)
+endif()
 
 if(MEADOW_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+elseif(MEADOW_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # `assets`: cook the default scene with real dependencies, one build step per pack

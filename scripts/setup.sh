@@ -13,8 +13,9 @@ viewer=(libglfw3-dev libglm-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dr
 tests=(libgtest-dev libgmock-dev libbenchmark-dev assimp-testmodels gltfpack assimp-utils
        xvfb xauth)
 blender=(blender python3-numpy)
+fuzz=(clang-14 libclang-rt-14-dev)  # libFuzzer (scripts/fuzz.sh)
 
-want=("${build[@]}" "${pack[@]}" "${cook[@]}" "${viewer[@]}" "${tests[@]}" "${blender[@]}")
+want=("${build[@]}" "${pack[@]}" "${cook[@]}" "${viewer[@]}" "${tests[@]}" "${blender[@]}" "${fuzz[@]}")
 
 missing=()
 for p in "${want[@]}"; do

@@ -88,3 +88,6 @@ if(MEADOW_BLENDER)
     set_tests_properties(blender.${t} PROPERTIES LABELS blender TIMEOUT 1200 ENVIRONMENT "BLENDER=${MEADOW_BLENDER}")
   endforeach()
 endif()
+
+# Fuzz targets' replays of their seeds and regressions (and, with MEADOW_FUZZ, the fuzzers).
+add_subdirectory(fuzz)
