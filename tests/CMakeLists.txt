@@ -37,6 +37,20 @@ gtest_discover_tests(cook_tests TEST_FILTER "-AssimpTestModels.*" PROPERTIES LAB
 gtest_discover_tests(cook_tests TEST_FILTER "AssimpTestModels.*" TEST_SUFFIX ".corpus"
                      PROPERTIES LABELS corpus TIMEOUT 1800 DISCOVERY_TIMEOUT 30)
 
+# Bad input end to end (#12): the real meadow-cook, meadow-pack and meadow-view on broken
+# inputs, one case a test; the viewer's cases run headless on llvmpipe.
+add_executable(bad_input_tests cook/bad_input_test.cpp cook/cook_fixture.cpp)
+target_link_libraries(bad_input_tests PRIVATE meadow_cook GTest::gtest_main stb meadow_warnings)
+target_include_directories(bad_input_tests PRIVATE /usr/include/stb)
+target_compile_definitions(bad_input_tests PRIVATE
+  MEADOW_COOK_EXE="$<TARGET_FILE:meadow-cook>"
+  MEADOW_PACK_EXE="$<TARGET_FILE:meadow-pack>"
+  MEADOW_VIEW_EXE="$<TARGET_FILE:meadow-view>")
+add_dependencies(bad_input_tests meadow-cook meadow-pack meadow-view)
+gtest_discover_tests(bad_input_tests TEST_FILTER "-*BadInputView.*" PROPERTIES LABELS quick DISCOVERY_TIMEOUT 30)
+gtest_discover_tests(bad_input_tests TEST_FILTER "*BadInputView.*" PROPERTIES LABELS headless TIMEOUT 300
+                     DISCOVERY_TIMEOUT 30)
+
 # Benchmarks: built with the tests, run by scripts/bench.sh (figures, not pass/fail).
 add_executable(cook_bench bench/cook_bench.cpp)
 # The load benchmark's baseline: the original program's start-up (assimp, stb_image, glTexImage2D).
