@@ -200,6 +200,12 @@ const std::vector<Case>& cook_cases() {
          return Setup{cook_args(s, d), replace_in(s, "[-30, 0, 20]", "[-30, NaN, 20]")};
        },
        1, {"{d}/in/scene.json:{line}: error: syntax error while parsing value - invalid literal"}},
+      {"SceneNumberTooLargeForADouble", Program::Cook,  // 1e999 is JSON, but no double holds it
+       [](const fs::path& d) {
+         const fs::path s = scene_in(d);
+         return Setup{cook_args(s, d), replace_in(s, "[-30, 0, 20]", "[-30, 1e999, 20]")};
+       },
+       1, {"{d}/in/scene.json:{line}: error: number overflow parsing '1e999'"}},
       {"SceneUnknownPrototype", Program::Cook,
        [](const fs::path& d) {
          const fs::path s = scene_in(d);

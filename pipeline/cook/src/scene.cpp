@@ -113,6 +113,29 @@ class Reader {
   bool ok_ = true;
 };
 
+// Where and why a document fails to parse: a SAX handler that builds nothing.
+struct ParseError : nlohmann::json_sax<json> {
+  size_t byte = 0;
+  std::string message = "cannot parse";
+  bool null() override { return true; }
+  bool boolean(bool) override { return true; }
+  bool number_integer(number_integer_t) override { return true; }
+  bool number_unsigned(number_unsigned_t) override { return true; }
+  bool number_float(number_float_t, const string_t&) override { return true; }
+  bool string(string_t&) override { return true; }
+  bool binary(binary_t&) override { return true; }
+  bool start_object(std::size_t) override { return true; }
+  bool key(string_t&) override { return true; }
+  bool end_object() override { return true; }
+  bool start_array(std::size_t) override { return true; }
+  bool end_array() override { return true; }
+  bool parse_error(std::size_t position, const std::string&, const json::exception& e) override {
+    byte = position;
+    message = e.what();
+    return false;
+  }
+};
+
 }  // namespace
 
 bool parse_scene(const fs::path& file, SceneDesc& out, Diagnostics& diags) {
@@ -125,12 +148,16 @@ bool parse_scene(const fs::path& file, SceneDesc& out, Diagnostics& diags) {
   json root;
   try {
     root = json::parse(text);
-  } catch (const json::parse_error& e) {
-    // nlohmann reports a byte position; artists want the line.
+  } catch (const json::exception&) {
+    // A syntax error, or a number too large for a double (1e999). nlohmann reports a byte
+    // position (and for the latter not even that); artists want the line.
+    ParseError e;
+    json::sax_parse(text, &e);
     const size_t pos = std::min<size_t>(e.byte, text.size());
     const int line = 1 + int(std::count(text.begin(), text.begin() + long(pos > 0 ? pos - 1 : 0), '\n'));
-    std::string msg = e.what();
+    std::string msg = e.message;
     if (auto k = msg.find("syntax error"); k != std::string::npos) msg = msg.substr(k);
+    else if (auto b = msg.find("] "); b != std::string::npos) msg = msg.substr(b + 2);  // "[json.exception...] "
     diags.error(name, line, msg);
     return false;
   }
