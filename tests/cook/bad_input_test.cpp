@@ -206,6 +206,13 @@ const std::vector<Case>& cook_cases() {
          return Setup{cook_args(s, d), replace_in(s, "[-30, 0, 20]", "[-30, 1e999, 20]")};
        },
        1, {"{d}/in/scene.json:{line}: error: number overflow parsing '1e999'"}},
+      {"SceneNumberTooLargeForAFloat", Program::Cook,  // a double, but infinity as a float
+       [](const fs::path& d) {
+         const fs::path s = scene_in(d);
+         replace_in(s, "[-30, 0, 20]", "[-30, 1e39, 20]");
+         return Setup{cook_args(s, d)};
+       },
+       1, {"{d}/in/scene.json: error: at /groups/trees/instances/0/position/1: value 1e+39 is outside [-1e+30, 1e+30]"}},
       {"SceneUnknownPrototype", Program::Cook,
        [](const fs::path& d) {
          const fs::path s = scene_in(d);

@@ -37,15 +37,25 @@ class Reader {
     return &*it;
   }
 
+  // A number within [lo, hi], checked before it becomes a float: one too large for a float
+  // (1e39) would become infinity.
+  bool to_float(const json& c, const std::string& where, float& v, float lo = -1e30f, float hi = 1e30f) {
+    if (!c.is_number()) {
+      fail(where, "expected a number");
+      return false;
+    }
+    const double x = c.get<double>();
+    if (!(x >= double(lo) && x <= double(hi))) {
+      fail(where, "value " + c.dump() + " is outside [" + fmt(lo) + ", " + fmt(hi) + "]");
+      return false;
+    }
+    v = float(x);
+    return true;
+  }
   void number(const json& j, const std::string& where, const char* key, float& v, bool required = false,
               float lo = -1e30f, float hi = 1e30f) {
     const json* c = child(j, where, key, required);
-    if (!c) return;
-    if (!c->is_number()) return fail(where + "/" + key, "expected a number");
-    float x = c->get<float>();
-    if (!(x >= lo && x <= hi))
-      return fail(where + "/" + key, "value " + c->dump() + " is outside [" + fmt(lo) + ", " + fmt(hi) + "]");
-    v = x;
+    if (c) to_float(*c, where + "/" + key, v, lo, hi);
   }
   void boolean(const json& j, const std::string& where, const char* key, bool& v) {
     const json* c = child(j, where, key, false);
@@ -64,10 +74,8 @@ class Reader {
     const json* c = child(j, where, key, required);
     if (!c) return;
     if (!c->is_array() || c->size() != N) return fail(where + "/" + key, "expected " + std::to_string(N) + " numbers");
-    for (int i = 0; i < N; ++i) {
-      if (!(*c)[i].is_number()) return fail(where + "/" + key + "/" + std::to_string(i), "expected a number");
-      v[i] = (*c)[i].get<float>();
-    }
+    for (int i = 0; i < N; ++i)
+      if (!to_float((*c)[i], where + "/" + key + "/" + std::to_string(i), v[i])) return;
   }
   void quat(const json& j, const std::string& where, const char* key, glm::quat& q) {
     glm::vec4 v(q.x, q.y, q.z, q.w);
@@ -173,7 +181,7 @@ bool parse_scene(const fs::path& file, SceneDesc& out, Diagnostics& diags) {
   r.string(root, "", "format", format, true);
   if (!format.empty() && format != "meadow-scene") r.fail("/format", "expected \"meadow-scene\", got \"" + format + "\"");
   float version = 0;
-  r.number(root, "", "version", version, true);
+  r.number(root, "", "version", version, true, 0.0f, 1e6f);
   if (r.ok() && int(version) != kSceneSchemaVersion)
     r.fail("/version", "schema version " + std::to_string(int(version)) + " is not supported (this cooker reads " +
                            std::to_string(kSceneSchemaVersion) + ")");
@@ -228,8 +236,9 @@ bool parse_scene(const fs::path& file, SceneDesc& out, Diagnostics& diags) {
           r.vec<3>(j, w, "position", d.position, true);
           r.quat(j, w, "rotation", d.rotation);
           if (const json* sc = r.child(j, w, "scale", false)) {
-            if (sc->is_number()) d.scale = glm::vec3(sc->get<float>());
-            else r.vec<3>(j, w, "scale", d.scale);
+            float s = 1;
+            if (!sc->is_number()) r.vec<3>(j, w, "scale", d.scale);
+            else if (r.to_float(*sc, w + "/scale", s)) d.scale = glm::vec3(s);
           }
           if (j.is_object() && j.contains("wind_phase")) {
             float p = 0;
