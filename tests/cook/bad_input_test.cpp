@@ -232,6 +232,26 @@ const std::vector<Case>& cook_cases() {
          return Setup{cook_args(d / "in/scene.json", d)};
        },
        1, {"{d}/in/scene.json: error: cannot open scene description: is a folder"}},
+      {"SceneSourceIsAFolder", Program::Cook,
+       [](const fs::path& d) {
+         const fs::path s = scene_in(d);
+         fs::remove(d / "in/static.obj");
+         fs::create_directories(d / "in/static.obj");
+         return Setup{cook_args(s, d)};
+       },
+       1, {"{d}/in/scene.json: error: at /groups/static/sources/0: 'static.obj' is a folder, not a file"}},
+      {"ModelIsAFolder", Program::Cook,
+       [](const fs::path& d) {
+         fs::create_directories(d / "in/model.obj");
+         return Setup{cook_args(d / "in/model.obj", d)};
+       },
+       1, {"{d}/in/model.obj: error: is a folder, not a file"}},
+      {"GlbModelIsAFolder", Program::Cook,
+       [](const fs::path& d) {
+         fs::create_directories(d / "in/model.glb");
+         return Setup{cook_args(d / "in/model.glb", d)};
+       },
+       1, {"{d}/in/model.glb: error: is a folder, not a file"}},
 
       // Output that cannot be written.
       {"OutputUnderARegularFile", Program::Cook,

@@ -270,7 +270,7 @@ bool import_obj_with_assimp(const fs::path& path, SourceModel& out, Diagnostics&
   const std::string file = path.string();
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) {
-    diags.error(file, 0, "no such file");
+    diags.error(file, 0, fs::is_directory(path, ec) ? "is a folder, not a file" : "no such file");
     return false;
   }
   out.path = path;

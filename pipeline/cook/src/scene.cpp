@@ -95,7 +95,8 @@ class Reader {
       if (c == '\\') c = '/';
     fs::path p = fs::path(s).is_absolute() ? fs::path(s) : dir / s;
     std::error_code ec;
-    if (!fs::is_regular_file(p, ec)) fail(where, "file '" + s + "' not found");
+    if (fs::is_directory(p, ec)) fail(where, "'" + s + "' is a folder, not a file");
+    else if (!fs::is_regular_file(p, ec)) fail(where, "file '" + s + "' not found");
     return p.lexically_normal();
   }
   std::vector<fs::path> sources(const json& group, const std::string& where, const fs::path& dir) {
