@@ -95,6 +95,19 @@ int replace_in(const fs::path& file, const std::string& from, const std::string&
   return 1 + int(std::count(text.begin(), text.begin() + long(at), '\n'));
 }
 
+// Cuts `file` after the first `marker`, plus `keep` more bytes: a file cut short.
+int cut_after(const fs::path& file, const std::string& marker, size_t keep) {
+  std::string text = read_text(file);
+  const size_t at = text.find(marker);
+  if (at == std::string::npos) {
+    ADD_FAILURE() << "'" << marker << "' is not in " << file;
+    return 0;
+  }
+  text.resize(at + marker.size() + keep);
+  write_text(file, text);
+  return 1 + int(std::count(text.begin(), text.end(), '\n'));
+}
+
 // A one-triangle model cooked by the real cooker into `d/packs` (model.mpk and scene.mpk).
 fs::path cooked_packs(const fs::path& d) {
   write_text(d / "model/tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
@@ -148,7 +161,43 @@ std::ostream& operator<<(std::ostream& o, const Case& c) { return o << c.name; }
 
 const std::vector<Case>& cook_cases() {
   static const std::vector<Case> cases = {
-      // OBJ and MTL.
+      // OBJ and MTL. A file cut short at a line's end cannot be told from a whole one; one cut
+      // in a line, or before any face, can.
+      {"ObjCutInAFace", Program::Cook,
+       [](const fs::path& d) {
+         const fs::path s = scene_in(d);
+         return Setup{cook_args(s, d), cut_after(d / "in/static.obj", "\nf 1/1 22/22", 0)};
+       },
+       1, {"{d}/in/static.obj:{line}: error: a face needs at least 3 corners, this one has 2 (the file ends in the "
+           "middle of this line: is it cut short?)"}},
+      {"ObjCutInTheVertices", Program::Cook,
+       [](const fs::path& d) {
+         const fs::path s = scene_in(d);
+         return Setup{cook_args(s, d), cut_after(d / "in/static.obj", "\nvt 1", 0)};
+       },
+       1, {"{d}/in/static.obj:{line}: error: a texture coordinate (vt) needs 2 numbers, this one has 1 (the file "
+           "ends in the middle of this line: is it cut short?)"}},
+      {"ObjCutBeforeItsFaces", Program::Cook,
+       [](const fs::path& d) {
+         const fs::path s = scene_in(d);
+         cut_after(d / "in/static.obj", "\nusemtl Grass\n", 0);
+         return Setup{cook_args(s, d)};
+       },
+       1, {"{d}/in/static.obj: error: no faces (f lines), so nothing to cook"}},
+      {"ObjInUtf16", Program::Cook,
+       [](const fs::path& d) {
+         std::string text = "\xFE\xFF";
+         for (char c : std::string("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")) text += {'\0', c};
+         write_text(d / "in/model.obj", text);
+         return Setup{cook_args(d / "in/model.obj", d)};
+       },
+       1, {"{d}/in/model.obj: error: the file is UTF-16 text; save it as UTF-8"}},
+      {"ObjEmpty", Program::Cook,
+       [](const fs::path& d) {
+         write_text(d / "in/model.obj", "");
+         return Setup{cook_args(d / "in/model.obj", d)};
+       },
+       1, {"{d}/in/model.obj: error: the file is empty"}},
       {"MissingMtl", Program::Cook,
        [](const fs::path& d) {
          const fs::path s = scene_in(d);
@@ -369,6 +418,12 @@ const std::vector<Case>& view_cases() {
          return Setup{view_args(d / "in/scene.json")};
        },
        1, {"{d}/in/scene.json:1: error: syntax error", "meadow-view: error: cannot cook {d}/in/scene.json (meadow-cook exit 1)"}},
+      {"EmptyObjSource", Program::View,
+       [](const fs::path& d) {
+         write_text(d / "in/model.obj", "");
+         return Setup{view_args(d / "in/model.obj")};
+       },
+       1, {"{d}/in/model.obj: error: the file is empty", "meadow-view: error: cannot cook {d}/in/model.obj"}},
   };
   return cases;
 }

@@ -187,7 +187,9 @@ struct ObjScan {
   std::vector<fs::path> mtl_files;
 };
 
-// Checks every face index against the vertices defined before it, and finds mtllib lines.
+// Checks every face index against the vertices defined before it and that every vertex and
+// face line is whole (assimp reads a face of two corners as a line and drops it, and refuses a
+// short vertex line without saying where), and finds mtllib lines.
 bool scan_obj(const fs::path& path, ObjScan& scan, std::vector<fs::path>& inputs,
               Diagnostics& diags) {
   std::ifstream in(path, std::ios::binary);
@@ -196,14 +198,40 @@ bool scan_obj(const fs::path& path, ObjScan& scan, std::vector<fs::path>& inputs
   std::string line;
   int lineno = 0;
   bool ok = true;
-  int errors = int(diags.items().size()), bad_indices = 0;
+  int errors = int(diags.items().size()), bad_indices = 0, bad_lines = 0, primitives = 0;
+  bool ended = true;  // the last line read ended with a newline
+  // False when there are too many to go on. A bad last line with no newline after it is most
+  // likely a file cut short, and is called that.
+  auto malformed = [&](const char* what, const char* need, size_t has) {
+    diags.error(file, lineno,
+                std::string(what) + " needs " + need + ", this one has " + std::to_string(has) +
+                    (ended ? "" : " (the file ends in the middle of this line: is it cut short?)"));
+    ok = false;
+    errors = int(diags.items().size());
+    if (++bad_lines < 20) return true;
+    diags.error(file, lineno, "too many malformed lines; giving up");
+    return false;
+  };
   while (std::getline(in, line)) {
     ++lineno;
+    ended = !in.eof();
+    if (const std::string_view bom = std::string_view(line).substr(0, 2);
+        lineno == 1 && (bom == "\xFE\xFF" || bom == "\xFF\xFE")) {  // a UTF-16 byte order mark
+      diags.error(file, 0, "the file is UTF-16 text; save it as UTF-8");
+      return false;
+    }
     auto [key, rest] = split_keyword(line);
-    if (key == "v") ++counts[0];
-    else if (key == "vt") ++counts[1];
-    else if (key == "vn") ++counts[2];
-    else if (key == "f" || key == "l" || key == "p") {
+    if (key == "v" || key == "vt" || key == "vn") {
+      const int slot = key == "v" ? 0 : key == "vt" ? 1 : 2;
+      static const char* kWhat[3] = {"a vertex (v)", "a texture coordinate (vt)", "a normal (vn)"};
+      const size_t has = tokens(rest).size();
+      if (has < (slot == 1 ? 2u : 3u) && !malformed(kWhat[slot], slot == 1 ? "2 numbers" : "3 numbers", has))
+        return false;
+      ++counts[slot];
+    } else if (key == "f" || key == "l" || key == "p") {
+      ++primitives;
+      if (const size_t has = tokens(rest).size(); key == "f" && has < 3 && !malformed("a face", "at least 3 corners", has))
+        return false;
       for (std::string_view corner : tokens(rest)) {
         for (int slot = 0; slot < 3 && !corner.empty(); ++slot) {
           size_t slash = corner.find('/');
@@ -258,6 +286,15 @@ bool scan_obj(const fs::path& path, ObjScan& scan, std::vector<fs::path>& inputs
   }
   if (lineno == 0 && !in.eof()) {
     diags.error(file, 0, "cannot read file");
+    return false;
+  }
+  if (lineno == 0) {
+    diags.error(file, 0, "the file is empty");
+    return false;
+  }
+  if (ok && primitives == 0) {
+    diags.error(file, 0, std::string("no faces (f lines), so nothing to cook") +
+                             (ended ? "" : " (the file ends in the middle of a line: is it cut short?)"));
     return false;
   }
   inputs.insert(inputs.end(), scan.mtl_files.begin(), scan.mtl_files.end());
