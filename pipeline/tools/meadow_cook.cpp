@@ -204,6 +204,11 @@ int main(int argc, char** argv) {
       f << " \\\n  " << esc;
     }
     f << "\n";
+    f.close();
+    if (!f) {
+      std::fprintf(stderr, "%s: error: cannot write the depfile\n", depfile.c_str());
+      return kOutput;
+    }
   }
   if (!stamp.empty() && result.status == meadow::cook::CookResult::Status::Ok) {
     std::ofstream f(stamp, std::ios::trunc);

@@ -337,6 +337,22 @@ const std::vector<Case>& cook_cases() {
          return s;
        },
        3, {"{d}/file/report.json: error: cannot write the report"}},
+      {"DepfileUnderARegularFile", Program::Cook,
+       [](const fs::path& d) {
+         Setup s{cook_args(scene_in(d), d)};
+         write_text(d / "file", "x");
+         s.args.insert(s.args.end(), {"--depfile", (d / "file/scene.d").string()});
+         return s;
+       },
+       3, {"{d}/file/scene.d: error: cannot write the depfile"}},
+      {"StampUnderARegularFile", Program::Cook,
+       [](const fs::path& d) {
+         Setup s{cook_args(scene_in(d), d)};
+         write_text(d / "file", "x");
+         s.args.insert(s.args.end(), {"--stamp", (d / "file/stamp").string()});
+         return s;
+       },
+       3, {"{d}/file/stamp: error: cannot write the stamp file"}},
   };
   return cases;
 }
