@@ -226,7 +226,14 @@ const std::vector<Case>& cook_cases() {
          write_png(d / "in/textures/grass.png", 100000, 1, [](int x, int) { return 0xFF000000u | uint32_t(x & 0xFF); });
          return Setup{cook_args(s, d)};
        },
-       0, {"{d}/in/textures/grass.png: warning: texture size 100000x1 is out of range"}},
+       0, {"{d}/in/textures/grass.png: warning: texture size 100000x1 is out of range (1 to 16384 px a side)"}},
+      {"TextureEmptyFile", Program::Cook,
+       [](const fs::path& d) {
+         const fs::path s = scene_in(d);
+         write_text(d / "in/textures/grass.png", "");
+         return Setup{cook_args(s, d)};
+       },
+       0, {"{d}/in/textures/grass.png: warning: cannot decode texture: the file is empty"}},
 
       // scene.json.
       {"SceneWrongType", Program::Cook,

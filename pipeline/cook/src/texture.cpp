@@ -182,15 +182,20 @@ bool decode_image(const TextureRef& ref, std::vector<uint8_t>& rgba, uint32_t& w
     }
   }
   const std::vector<uint8_t>& encoded = ref.embedded.empty() ? from_file : ref.embedded;
+  if (encoded.empty()) {
+    diags.warn(name, 0, "cannot decode texture: the file is empty");
+    return false;
+  }
   int iw = 0, ih = 0, comp = 0;
   stbi_uc* px = stbi_load_from_memory(encoded.data(), int(encoded.size()), &iw, &ih, &comp, 4);
   if (!px) {
     diags.warn(name, 0, std::string("cannot decode texture: ") + stbi_failure_reason());
     return false;
   }
-  if (iw <= 0 || ih <= 0 || iw > 16384 || ih > 16384) {
+  if (iw <= 0 || ih <= 0 || iw > int(pack::kMaxTextureSize) || ih > int(pack::kMaxTextureSize)) {
     stbi_image_free(px);
-    diags.warn(name, 0, "texture size " + std::to_string(iw) + "x" + std::to_string(ih) + " is out of range");
+    diags.warn(name, 0, "texture size " + std::to_string(iw) + "x" + std::to_string(ih) + " is out of range (1 to " +
+                            std::to_string(pack::kMaxTextureSize) + " px a side)");
     return false;
   }
   w = uint32_t(iw);
