@@ -12,22 +12,28 @@ using namespace meadow::test;
 
 namespace {
 
-// One frame of the small scene: `args` after the scene, fixed time and seed.
+// One frame of the small scene: `args` after the scene, fixed time and seed, 240x160 (the
+// caller asserts is_shot on it).
+constexpr int kW = 240, kH = 160;
 Image frame(const std::string& args, const std::string& name) {
   const fs::path png = test_dir() / name;
   fs::create_directories(test_dir());
+  fs::remove(png);  // a picture left by an earlier run is not this one
   Ran r = view(cooked_scene().string() + " --headless --size 240x160 --seed 7 --time 2 " + args + " --screenshot " +
                png.string());
   EXPECT_EQ(r.rc, 0) << r.err;
-  Image img = load_png(png);
-  EXPECT_EQ(img.w, 240) << "no screenshot: " << png;
-  return img;
+  return load_png(png);
 }
 
 float luma(glm::vec3 c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }
 
 // Pixels of a rectangle (fractions of the image) that differ by more than `by` in any channel.
+// Of images that are not comparable: a test failure, and -1.
 int differing(const Image& a, const Image& b, float x0, float y0, float x1, float y1, int by) {
+  if (auto ok = comparable(a, b); !ok) {
+    ADD_FAILURE() << ok.message();
+    return -1;
+  }
   int n = 0;
   for (int y = int(y0 * a.h); y < int(y1 * a.h); ++y)
     for (int x = int(x0 * a.w); x < int(x1 * a.w); ++x) {
@@ -47,6 +53,8 @@ const char* kBehindTheHouse = " --camera 7,14,2.51:7,0,2.5 ";
 
 TEST(Effects, TheHouseShadowsTheGroundBehindItAndTheSunlitGroundKeepsItsValue) {
   const Image on = frame(kBehindTheHouse, "shadow_on.png"), off = frame(std::string(kBehindTheHouse) + "--shadow-size 0", "shadow_off.png");
+  ASSERT_TRUE(is_shot(on, kW, kH));
+  ASSERT_TRUE(is_shot(off, kW, kH));
   // The middle of the frame is the ground just beyond the house's corner, in its shadow.
   const float lit_off = luma(off.mean(0.47f, 0.47f, 0.53f, 0.53f)), lit_on = luma(on.mean(0.47f, 0.47f, 0.53f, 0.53f));
   EXPECT_LT(lit_on, lit_off * 0.8f) << "shadowed ground is darker with shadows on";
@@ -59,6 +67,8 @@ TEST(Effects, ATreesShadowHasHolesWhereItsLeavesDo) {
   // by the leaf texture. Its shadow falls towards -x, -z, seen here from that side.
   const std::string cam = " --camera -38,5,11:-31.5,0,18 ";
   const Image on = frame(cam, "tree_shadow_on.png"), off = frame(cam + "--shadow-size 0", "tree_shadow_off.png");
+  ASSERT_TRUE(is_shot(on, kW, kH));
+  ASSERT_TRUE(is_shot(off, kW, kH));
   int dark = 0, lit = 0, total = 0;
   for (int y = int(0.35f * on.h); y < int(0.85f * on.h); ++y)
     for (int x = int(0.25f * on.w); x < int(0.75f * on.w); ++x) {
@@ -74,6 +84,8 @@ TEST(Effects, ATreesShadowHasHolesWhereItsLeavesDo) {
 TEST(Effects, MovingTheCameraByLessThanAShadowTexelLeavesTheShadowUnchanged) {
   const Image a = frame(" --camera 4,9,-9:7,0,-1 ", "still_a.png"),
               b = frame(" --camera 4.0004,9,-9.0003:7.0004,0,-0.9997 ", "still_b.png");
+  ASSERT_TRUE(is_shot(a, kW, kH));
+  ASSERT_TRUE(is_shot(b, kW, kH));
   // The camera moved 0.5 mm: the picture hardly shifts, and the shadow must not crawl.
   EXPECT_LT(mean_abs_diff(a, b), 0.25);
   EXPECT_LT(differing(a, b, 0, 0, 1, 1, 12), a.w * a.h / 500);
@@ -81,6 +93,8 @@ TEST(Effects, MovingTheCameraByLessThanAShadowTexelLeavesTheShadowUnchanged) {
 
 TEST(Effects, MShowsTheCascadesDepthMaps) {
   const Image plain = frame(kCamera, "m_off.png"), shown = frame(std::string(kCamera) + "--frames 2 --press M", "m_on.png");
+  ASSERT_TRUE(is_shot(plain, kW, kH));
+  ASSERT_TRUE(is_shot(shown, kW, kH));
   // Three tiles along the bottom of the frame: grey depths, unlike the green ground there.
   const glm::vec3 tile = shown.mean(0.05f, 0.8f, 0.3f, 0.95f), ground = plain.mean(0.05f, 0.8f, 0.3f, 0.95f);
   EXPECT_LT(std::abs(tile.r - tile.g), 8.0f) << "grey";
@@ -90,6 +104,11 @@ TEST(Effects, MShowsTheCascadesDepthMaps) {
 // Pixels that differ between a and b by more than `by` but are alike (within 2) in c and d.
 int differing_only(const Image& a, const Image& b, const Image& c, const Image& d, float x0, float y0, float x1, float y1,
                    int by) {
+  for (const Image* other : {&b, &c, &d})
+    if (auto ok = comparable(a, *other); !ok) {
+      ADD_FAILURE() << ok.message();
+      return -1;
+    }
   int n = 0;
   for (int y = int(y0 * a.h); y < int(y1 * a.h); ++y)
     for (int x = int(x0 * a.w); x < int(x1 * a.w); ++x) {
@@ -106,13 +125,15 @@ TEST(Effects, RainAddsStreaks) {
   const std::string cam = " --camera 30,4,-30:0,6,0 --fixed-dt 0.1 --frames 20 ";
   const Image a = frame(cam + "--press P", "rain_a.png"), b = frame(cam + "--press P --time 2.27", "rain_b.png");
   const Image dry_a = frame(cam, "dry_a.png"), dry_b = frame(cam + "--time 2.27", "dry_b.png");
+  for (const Image* img : {&a, &b, &dry_a, &dry_b}) ASSERT_TRUE(is_shot(*img, kW, kH));
   // Over the dark ground in front (over the pale sky they are fainter, as real rain is).
   const int streaks = differing_only(a, b, dry_a, dry_b, 0, 0.65f, 1, 1, 8);
   EXPECT_GT(streaks, 60) << "rain streaks";
   EXPECT_LT(streaks, a.w * a.h * 35 / 100 / 4) << "streaks, not a veil";
 }
 
-// Frames of the small scene after `args`, written to `dir` (--capture).
+// Frames of the small scene after `args`, written to `dir` (--capture); the caller asserts
+// is_shot on each.
 std::vector<Image> frames(const std::string& args, const fs::path& dir, int count) {
   fs::remove_all(dir);
   Ran r = view(cooked_scene().string() + " --headless --size 240x160 --seed 7 --time 2 " + args + " --capture " +
@@ -123,7 +144,6 @@ std::vector<Image> frames(const std::string& args, const fs::path& dir, int coun
     char name[32];
     std::snprintf(name, sizeof name, "frame_%05d.png", i);
     out.push_back(load_png(dir / name));
-    EXPECT_EQ(out.back().w, 240) << dir / name;
   }
   return out;
 }
@@ -135,6 +155,10 @@ TEST(Effects, NoRainFallsUnderARoof) {
   const std::string rain = " --fixed-dt 0.2 --frames 36 --press P ";
   const auto under = frames(" --camera -20,2.4,-18:-20,0,-17.99 " + rain, test_dir() / "under", 36);
   const auto open = frames(" --camera -28,2.4,-26:-28,0,-25.99 " + rain, test_dir() / "open", 36);
+  ASSERT_EQ(under.size(), 36u);
+  ASSERT_EQ(open.size(), 36u);
+  for (const auto* shots : {&under, &open})
+    for (const Image& img : *shots) ASSERT_TRUE(is_shot(img, kW, kH));
   int moved_under = 0, moved_open = 0;
   for (int i = 26; i < 36; ++i) {
     moved_under += differing(under[size_t(i)], under[size_t(i - 1)], 0.2f, 0.2f, 0.8f, 0.8f, 2);
@@ -146,6 +170,8 @@ TEST(Effects, NoRainFallsUnderARoof) {
   // hardly changes) it keeps its brightness, where wet ground in the open turns darker.
   const Image dry = frame(" --camera -20,2.4,-18:-20,0,-17.99 ", "under_dry.png");
   const Image open_dry = frame(" --camera -28,2.4,-26:-28,0,-25.99 ", "open_dry.png");
+  ASSERT_TRUE(is_shot(dry, kW, kH));
+  ASSERT_TRUE(is_shot(open_dry, kW, kH));
   const float under_ratio = luma(under.back().mean(0.6f, 0.65f, 0.9f, 0.95f)) / luma(dry.mean(0.6f, 0.65f, 0.9f, 0.95f));
   const float open_ratio = luma(open.back().mean(0.6f, 0.55f, 0.95f, 0.95f)) / luma(open_dry.mean(0.6f, 0.55f, 0.95f, 0.95f));
   EXPECT_GT(under_ratio, 0.85f) << "dry under the roof";
@@ -164,7 +190,7 @@ TEST(Effects, NightFallsSteadilyAndTheSkyMidwayIsABlend) {
     char name[32];
     std::snprintf(name, sizeof name, "frame_%05d.png", i);
     const Image img = load_png(dir / name);
-    ASSERT_EQ(img.w, 160) << name;
+    ASSERT_TRUE(is_shot(img, 160, 90)) << name;
     mean.push_back(luma(img.mean(0, 0, 1, 1)));
     sky.push_back(img.mean(0, 0, 1, 0.12f));
   }
@@ -186,6 +212,8 @@ TEST(Effects, AtNightTheLampsLightTheGroundAndLTurnsThemOff) {
   // a clear step, not the dark of the default valley.
   const std::string cam = " --camera 6,9,15:6,0,8 --fixed-dt 2 --frames 4 ";
   const Image lit = frame(cam + "--press N", "night_lamps.png"), dark = frame(cam + "--press \"N L\"", "night_no_lamps.png");
+  ASSERT_TRUE(is_shot(lit, kW, kH));
+  ASSERT_TRUE(is_shot(dark, kW, kH));
   EXPECT_LT(luma(dark.mean(0.4f, 0.4f, 0.6f, 0.6f)), luma(lit.mean(0.4f, 0.4f, 0.6f, 0.6f)) * 0.85f);
 }
 
@@ -196,6 +224,8 @@ TEST(Effects, FogIsDenserLowDown) {
   const std::string fog = " --frames 4 --press \"F 7 7 7 7\" ";
   const Image low = frame(" --camera -30,1,0.5:0,0,0.5 " + fog, "fog_low.png"),
               high = frame(" --camera 0.5,30,0.4:0.5,0,0.5 " + fog, "fog_high.png");
+  ASSERT_TRUE(is_shot(low, kW, kH));
+  ASSERT_TRUE(is_shot(high, kW, kH));
   // Where the fog colour lands in the picture: tone curve and sRGB aside, compare distances.
   auto towards = [&](const Image& img) {
     const glm::vec3 c = img.mean(0.45f, 0.45f, 0.55f, 0.55f) / 255.0f;
@@ -208,6 +238,8 @@ TEST(Effects, WindMovesTheTreesAndNotTheGround) {
   // The line of trees across the valley, and the open ground in front of them.
   const std::string cam = " --camera -6,3,22:-12,2,10 --shadow-size 0 ";
   const Image a = frame(cam + "--time 1", "wind_a.png"), b = frame(cam + "--time 2.3", "wind_b.png");
+  ASSERT_TRUE(is_shot(a, kW, kH));
+  ASSERT_TRUE(is_shot(b, kW, kH));
   EXPECT_GT(differing(a, b, 0, 0.1f, 1, 0.6f, 8), 100) << "the trees sway";
   EXPECT_EQ(differing(a, b, 0, 0.85f, 1, 1, 0), 0) << "the ground stays";
 }

@@ -19,12 +19,13 @@ using namespace meadow::test;
 TEST(HeadlessView, RendersTheSceneWithSkyTerrainAndTreesWhereTheCameraExpectsThem) {
   const fs::path shot = test_dir() / "shot.png", stats = test_dir() / "stats.json";
   fs::create_directories(test_dir());
+  fs::remove(shot);
+  fs::remove(stats);
   Ran r = view(cooked_scene().string() + " --headless --frames 3" + kSize + kCamera + "--screenshot " + shot.string() +
                " --stats " + stats.string());
   ASSERT_EQ(r.rc, 0) << r.err;
   Image img = load_png(shot);
-  ASSERT_EQ(img.w, 320);
-  ASSERT_EQ(img.h, 180);
+  ASSERT_TRUE(is_shot(img, 320, 180));
   // Sky: the top rows are light and blue-ish.
   const glm::vec3 sky = img.mean(0.0f, 0.0f, 1.0f, 0.12f);
   EXPECT_GT(sky.b, sky.r) << "sky " << sky.r << "," << sky.g << "," << sky.b;
@@ -66,9 +67,11 @@ TEST(HeadlessView, TreesAreDrawnWhereTheyStand) {
   // The first tree (an oak) stands at (-30, 0, 20); look at its crown from 12 m.
   const fs::path shot = test_dir() / "tree.png";
   fs::create_directories(test_dir());
+  fs::remove(shot);
   Ran r = view(cooked_scene().string() + " --headless" + kSize + "--camera -30,4,32:-30,4,20 --screenshot " + shot.string());
   ASSERT_EQ(r.rc, 0) << r.err;
   Image img = load_png(shot);
+  ASSERT_TRUE(is_shot(img, 320, 180));
   int leafy = 0, n = 0;
   for (int y = int(img.h * 0.25); y < int(img.h * 0.6); ++y)
     for (int x = int(img.w * 0.4); x < int(img.w * 0.6); ++x, ++n) {
@@ -131,6 +134,7 @@ TEST(HeadlessView, RenderModesChangeTheImageAndSolidRestoresIt) {
   auto shot = [&](const std::string& press, const std::string& name) { return shot_after(press, d / name); };
   const Image solid = shot("3", "solid.png"), wire = shot("1", "wire.png"), points = shot("2", "points.png"),
               back = shot("1 3", "back.png");
+  for (const Image* img : {&solid, &wire, &points, &back}) ASSERT_TRUE(is_shot(*img, 320, 180));
   EXPECT_GT(mean_abs_diff(solid, wire), 5.0);
   EXPECT_GT(mean_abs_diff(solid, points), 5.0);
   EXPECT_GT(mean_abs_diff(wire, points), 1.0);
@@ -141,6 +145,8 @@ TEST(HeadlessView, MultisamplingSmoothsEdgesAndCardsUseAlphaToCoverage) {
   const fs::path d = test_dir();
   fs::create_directories(d);
   auto shot = [&](const std::string& msaa, const std::string& name) {
+    fs::remove(d / (name + ".png"));
+    fs::remove(d / (name + ".json"));
     Ran r = view(cooked_scene().string() + " --headless --frames 2" + kSize + kCamera + "--msaa " + msaa +
                  " --screenshot " + (d / (name + ".png")).string() + " --stats " + (d / (name + ".json")).string());
     EXPECT_EQ(r.rc, 0) << r.err;
@@ -149,6 +155,8 @@ TEST(HeadlessView, MultisamplingSmoothsEdgesAndCardsUseAlphaToCoverage) {
   };
   auto [one, one_stats] = shot("auto", "msaa1");
   auto [four, four_stats] = shot("4", "msaa4");
+  ASSERT_TRUE(is_shot(one, 320, 180));
+  ASSERT_TRUE(is_shot(four, 320, 180));
   EXPECT_EQ(one_stats["samples"], 1) << "auto is one sample on llvmpipe";
   EXPECT_EQ(four_stats["samples"], 4);
   // The same picture, but edges (trees against the sky, roofs) take in-between colours.
@@ -172,6 +180,7 @@ TEST(HeadlessView, NightAndFogChangeTheImage) {
   const Image day = shot("3", "day.png"), fog = shot("F 7 7 7", "fog.png");
   // Night falls over seconds: 2 s a frame, four frames.
   const Image night = shot_after("N", d / "night.png", " --frames 4 --fixed-dt 2");
+  for (const Image* img : {&day, &fog, &night}) ASSERT_TRUE(is_shot(*img, 320, 180));
   EXPECT_LT(night.mean(0, 0, 1, 1).g, day.mean(0, 0, 1, 1).g * 0.5f) << "night is darker";
   // Fog pulls the far terrain towards the fog colour: less saturated.
   const glm::vec3 far_day = day.mean(0.3f, 0.5f, 0.7f, 0.6f), far_fog = fog.mean(0.3f, 0.5f, 0.7f, 0.6f);
@@ -193,8 +202,9 @@ TEST(HeadlessView, CaptureWritesEveryFrame) {
   for (int i = 0; i < 4; ++i) {
     char name[32];
     std::snprintf(name, sizeof name, "frame_%05d.png", i);
-    EXPECT_TRUE(fs::exists(d / name)) << name;
+    EXPECT_TRUE(is_shot(load_png(d / name), 64, 36)) << name;
   }
+  EXPECT_FALSE(fs::exists(d / "frame_00004.png")) << "four frames asked for, four written";
 }
 
 TEST(HeadlessView, ACorruptPackIsRefusedWithItsName) {
@@ -228,6 +238,7 @@ TEST(HeadlessView, AMissingTextureFallsBackToAVisibleChecker) {
   Ran r = view((d / "packs").string() + " --headless" + kSize + "--camera 0,5,8:0,5,0 --screenshot " + shot.string());
   ASSERT_EQ(r.rc, 0) << r.err;
   Image img = load_png(shot);
+  ASSERT_TRUE(is_shot(img, 320, 180));
   int magenta = 0;
   for (int y = 0; y < img.h; ++y)
     for (int x = 0; x < img.w; ++x) {
@@ -289,7 +300,7 @@ TEST(HeadlessView, AReplacedPackIsReloadedWithoutARestart) {
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ASSERT_TRUE(reloaded) << read_out();
   Image img = load_png(shot);
-  ASSERT_FALSE(img.px.empty()) << read_out();
+  ASSERT_TRUE(is_shot(img, 96, 54)) << read_out();
   const glm::vec3 c = img.mean(0.2f, 0.6f, 0.8f, 1.0f);
   EXPECT_GT(c.r, c.g * 2) << "the grass should be red now: " << c.r << "," << c.g << "," << c.b;
 }
@@ -308,11 +319,12 @@ TEST(HeadlessView, OpensAnObjAndAGlbByCookingThemAndASecondOpenCooksNothing) {
   for (const std::string& source : {(d / "ball.obj").string(),
                                    std::string("/usr/share/assimp/models/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb")}) {
     const std::string args = source + " --headless" + kSize + "--screenshot " + (d / "shot.png").string();
+    fs::remove(d / "shot.png");  // the last source's picture is not this one's
     Ran first = view(args);
     ASSERT_EQ(first.rc, 0) << source << ": " << first.err;
     EXPECT_NE(first.err.find("cooked      model.mpk"), std::string::npos) << first.err;
     const Image img = load_png(d / "shot.png");
-    ASSERT_EQ(img.w, 320);
+    ASSERT_TRUE(is_shot(img, 320, 180)) << source;
     // The model fills part of the picture: not one flat colour.
     const glm::vec3 centre = img.mean(0.4f, 0.4f, 0.6f, 0.6f), corner = img.mean(0.0f, 0.0f, 0.1f, 0.1f);
     EXPECT_GT(glm::length(centre - corner), 10.0f) << source;

@@ -5,39 +5,91 @@
 #include <sys/wait.h>
 
 #include <fstream>
+#include <limits>
+#include <stdexcept>
 #include <sstream>
 
 namespace meadow::test {
 
+namespace {
+const float kNaN = std::numeric_limits<float>::quiet_NaN();
+std::string name_of(const Image& img) { return img.path.empty() ? std::string("an image") : img.path.string(); }
+}  // namespace
+
+glm::ivec3 Image::at(int x, int y) const {
+  if (x < 0 || y < 0 || x >= w || y >= h || px.size() != size_t(w) * size_t(h) * 4)
+    throw std::out_of_range("pixel (" + std::to_string(x) + ", " + std::to_string(y) + ") outside " + name_of(*this) +
+                            " (" + std::to_string(w) + "x" + std::to_string(h) + ")");
+  const uint8_t* p = &px[(size_t(y) * w + x) * 4];
+  return {p[0], p[1], p[2]};
+}
+
 glm::vec3 Image::mean(float x0, float y0, float x1, float y1) const {
-    glm::vec3 s(0);
-    int n = 0;
-    for (int y = int(y0 * h); y < int(y1 * h); ++y)
-      for (int x = int(x0 * w); x < int(x1 * w); ++x) {
-        s += glm::vec3(at(x, y));
-        ++n;
-      }
-    return n ? s / float(n) : s;
+  if (px.empty()) {
+    ADD_FAILURE() << "the mean of " << name_of(*this) << ", which is empty (missing or unreadable)";
+    return glm::vec3(kNaN);
+  }
+  glm::vec3 s(0);
+  int n = 0;
+  for (int y = int(y0 * h); y < int(y1 * h); ++y)
+    for (int x = int(x0 * w); x < int(x1 * w); ++x) {
+      s += glm::vec3(at(x, y));
+      ++n;
+    }
+  if (n == 0) {
+    ADD_FAILURE() << "the mean of an empty rectangle (" << x0 << ", " << y0 << ")-(" << x1 << ", " << y1 << ") of "
+                  << name_of(*this);
+    return glm::vec3(kNaN);
+  }
+  return s / float(n);
 }
 
 Image load_png(const fs::path& p) {
   Image img;
-  int comp = 0;
-  stbi_uc* d = stbi_load(p.c_str(), &img.w, &img.h, &comp, 4);
-  if (d) {
-    img.px.assign(d, d + size_t(img.w) * img.h * 4);
-    stbi_image_free(d);
+  img.path = p;
+  int comp = 0, w = 0, h = 0;
+  stbi_uc* d = stbi_load(p.c_str(), &w, &h, &comp, 4);
+  if (!d) {
+    ADD_FAILURE() << "no screenshot " << p << ": " << (fs::exists(p) ? stbi_failure_reason() : "no such file");
+    return img;
   }
+  if (w > 0 && h > 0) {
+    img.w = w;
+    img.h = h;
+    img.px.assign(d, d + size_t(w) * size_t(h) * 4);
+  } else {
+    ADD_FAILURE() << "the screenshot " << p << " holds no pixels";
+  }
+  stbi_image_free(d);
   return img;
 }
 
+::testing::AssertionResult is_shot(const Image& img, int w, int h) {
+  if (img.px.empty()) return ::testing::AssertionFailure() << "no screenshot: " << name_of(img) << " is missing or empty";
+  if (img.w != w || img.h != h || img.px.size() != size_t(w) * size_t(h) * 4)
+    return ::testing::AssertionFailure() << name_of(img) << " is " << img.w << "x" << img.h << ", not " << w << "x" << h;
+  return ::testing::AssertionSuccess();
+}
+
+::testing::AssertionResult comparable(const Image& a, const Image& b) {
+  if (a.px.empty() || b.px.empty())
+    return ::testing::AssertionFailure() << "comparing " << name_of(a) << " with " << name_of(b) << ": "
+                                         << name_of(a.px.empty() ? a : b) << " is missing or empty";
+  if (a.w != b.w || a.h != b.h || a.px.size() != b.px.size())
+    return ::testing::AssertionFailure() << name_of(a) << " is " << a.w << "x" << a.h << " and " << name_of(b) << " "
+                                         << b.w << "x" << b.h << ": not comparable";
+  return ::testing::AssertionSuccess();
+}
+
 double mean_abs_diff(const Image& a, const Image& b) {
-  if (a.px.size() != b.px.size() || a.px.empty()) return 1e9;
+  if (auto ok = comparable(a, b); !ok) {
+    ADD_FAILURE() << ok.message();
+    return std::numeric_limits<double>::quiet_NaN();
+  }
   double s = 0;
   for (size_t i = 0; i < a.px.size(); ++i) s += std::abs(int(a.px[i]) - int(b.px[i]));
   return s / double(a.px.size());
 }
-
 
 Ran view(const std::string& args) {
   const fs::path d = test_dir();
@@ -73,6 +125,7 @@ const fs::path& cooked_scene() {
 
 
 Image shot_after(const std::string& press, const fs::path& png, const std::string& extra) {
+  fs::remove(png);  // a picture left by an earlier run is not this one
   Ran r = view(cooked_scene().string() + " --headless --frames 2" + kSize + kCamera + extra + " --press \"" + press +
                "\" --screenshot " + png.string());
   EXPECT_EQ(r.rc, 0) << r.err;

@@ -10,18 +10,29 @@
 
 namespace meadow::test {
 
+// A screenshot. An image that is missing or empty is never a quiet zero: load_png, mean and
+// mean_abs_diff report it as a test failure naming the file, and a test asserts
+// is_shot(img, w, h) before it compares pixels.
 struct Image {
   int w = 0, h = 0;
   std::vector<uint8_t> px;
-  glm::ivec3 at(int x, int y) const {
-    const uint8_t* p = &px[(size_t(y) * w + x) * 4];
-    return {p[0], p[1], p[2]};
-  }
-  // Mean colour of a rectangle given in fractions of the image.
+  fs::path path;  // the file it was read from, for messages
+  // The pixel at (x, y); outside the image (or in an empty one) it throws, which fails the test.
+  glm::ivec3 at(int x, int y) const;
+  // Mean colour of a rectangle given in fractions of the image. Of an empty image or an empty
+  // rectangle: a test failure, and NaN (which no comparison passes).
   glm::vec3 mean(float x0, float y0, float x1, float y1) const;
 };
 
+// Reads a PNG as RGBA. A file that is missing, unreadable or holds no pixels is a test failure
+// naming it (and the Image returned is empty).
 Image load_png(const fs::path& p);
+// Passes when `img` was read and is w x h: ASSERT_TRUE(is_shot(img, w, h)) before comparing.
+::testing::AssertionResult is_shot(const Image& img, int w, int h);
+// Passes when a and b were both read and are of one size (the precondition of every comparison).
+::testing::AssertionResult comparable(const Image& a, const Image& b);
+// Mean absolute difference of the channels. Of images that are not comparable: a test failure,
+// and NaN (so that neither "changes" nor "stays the same" can pass).
 double mean_abs_diff(const Image& a, const Image& b);
 
 struct Ran {
@@ -40,7 +51,7 @@ inline const char* kSize = " --size 320x180 ";
 inline const char* kCamera = " --camera 30,6,-30:0,1,0 ";
 
 // The small scene from kCamera, two frames, after pressing `press`, written to `png`; `extra`
-// adds options.
+// adds options. The caller asserts is_shot on the result.
 Image shot_after(const std::string& press, const fs::path& png, const std::string& extra = "");
 
 }  // namespace meadow::test
