@@ -21,6 +21,8 @@ void write_text(const fs::path& p, const std::string& text) {
 
 std::vector<uint8_t> read_bytes(const fs::path& p) {
   std::ifstream f(p, std::ios::binary);
+  // Two missing files would compare equal: a file that cannot be read is a failure.
+  if (!f) ADD_FAILURE() << "cannot read " << p << (fs::exists(p) ? "" : ": no such file");
   return {std::istreambuf_iterator<char>(f), {}};
 }
 

@@ -19,6 +19,7 @@ namespace fs = std::filesystem;
 fs::path test_dir();
 
 void write_text(const fs::path& p, const std::string& text);
+// The bytes of a file; a file that cannot be read is a test failure naming it.
 std::vector<uint8_t> read_bytes(const fs::path& p);
 // An RGBA PNG, w x h, from a per-texel function.
 void write_png(const fs::path& p, int w, int h, const std::function<uint32_t(int, int)>& rgba);

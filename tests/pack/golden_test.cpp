@@ -17,6 +17,7 @@ const char* kFixture = MEADOW_FIXTURE_DIR "/sample_v2.mpk";
 
 std::vector<uint8_t> slurp(const char* p) {
   std::ifstream f(p, std::ios::binary);
+  if (!f) ADD_FAILURE() << "cannot read " << p;
   return {std::istreambuf_iterator<char>(f), {}};
 }
 }  // namespace

@@ -22,8 +22,10 @@ fs::path fresh_dir(const std::string& name) {
   return d;
 }
 
+// A file that cannot be read is a failure (two missing files would compare equal).
 std::vector<uint8_t> slurp(const fs::path& p) {
   std::ifstream f(p, std::ios::binary);
+  if (!f) ADD_FAILURE() << "cannot read " << p;
   return {std::istreambuf_iterator<char>(f), {}};
 }
 
