@@ -44,6 +44,13 @@ uint64_t lod0_triangles(const pack::Pack& p) {
   return t;
 }
 
+// The report of one pack; a report without it throws, which fails the test.
+const cook::PackReport& pack_report(const CookResult& r, const std::string& file) {
+  auto it = std::find_if(r.packs.begin(), r.packs.end(), [&](const cook::PackReport& p) { return p.file == file; });
+  if (it == r.packs.end()) throw std::runtime_error("the report has no " + file);
+  return *it;
+}
+
 }  // namespace
 
 TEST_F(SmallScene, CooksEveryPackAndTheyValidate) {
@@ -85,6 +92,7 @@ TEST_F(SmallScene, TreeInstancesCarryTransformsBoundsAndWindPhases) {
   ASSERT_EQ(cook_dir(scene_, out_).status, CookResult::Status::Ok);
   pack::Pack trees = open_pack(out_ / "trees.mpk");
   auto inst = trees.table<pack::Instance>();
+  ASSERT_EQ(inst.size(), 12u);
   std::set<float> phases;
   for (size_t i = 0; i < inst.size(); ++i) {
     EXPECT_EQ(inst[i].mesh, i % 3 ? 0u : 1u);
@@ -227,24 +235,28 @@ TEST_F(SmallScene, ScenePackHoldsLightsTourSettingsAndPackHashes) {
   ASSERT_NE(set, nullptr);
   EXPECT_EQ(set->rain_drop_count, 3000u);
   EXPECT_FLOAT_EQ(set->fog_density, 0.02f);
+  ASSERT_EQ(sc.table<pack::PackRef>().size(), 3u);
   for (const pack::PackRef& ref : sc.table<pack::PackRef>()) {
     pack::Pack other = open_pack(out_ / std::string(sc.string(ref.file)));
     EXPECT_EQ(ref.content_hash, other.header().content_hash) << sc.string(ref.file);
     EXPECT_EQ(ref.kind, uint16_t(other.kind()));
   }
-  EXPECT_EQ(sc.table<pack::PackRef>().size(), 3u);
 }
 
 TEST_F(SmallScene, OptimizationImprovesTheVertexCacheAndLodsSimplifyWithinTheirBound) {
   CookResult r = cook_dir(scene_, out_);
   ASSERT_EQ(r.status, CookResult::Status::Ok) << diags_text(r);
+  std::set<std::string> with_geometry;
   for (const auto& p : r.packs) {
     if (!p.geometry.triangles) continue;
+    with_geometry.insert(p.file);
     EXPECT_LE(p.mesh.acmr_after, p.mesh.acmr_before + 1e-9) << p.file;
     EXPECT_LE(p.geometry.acmr, p.mesh.acmr_before + 1e-9) << p.file << " (as stored)";
     EXPECT_LE(p.mesh.overdraw_after, p.mesh.overdraw_before * 1.05 + 1e-9) << p.file;
   }
-  const auto& trees = *std::find_if(r.packs.begin(), r.packs.end(), [](auto& p) { return p.file == "trees.mpk"; });
+  EXPECT_EQ(with_geometry, (std::set<std::string>{"static.mpk", "trees.mpk", "balloon.mpk"}));
+  const cook::PackReport& trees = pack_report(r, "trees.mpk");
+  ASSERT_EQ(trees.lods.size(), 2u) << "a pine and an oak";
   for (const auto& [name, lods] : trees.lods) {
     ASSERT_EQ(lods.size(), 3u) << name;
     EXPECT_EQ(lods[0].error, 0.0f);
@@ -270,10 +282,12 @@ TEST_F(SmallScene, CookingIsDeterministicAcrossRunsAndJobCounts) {
 TEST_F(SmallScene, AnUnchangedSceneIsNotCookedAgainAndAChangeRecooksWhatItTouches) {
   CookResult first = cook_dir(scene_, out_);
   ASSERT_EQ(first.status, CookResult::Status::Ok);
+  ASSERT_EQ(first.packs.size(), 4u);
   for (const auto& p : first.packs) EXPECT_TRUE(p.cooked) << p.file;
 
   CookResult again = cook_dir(scene_, out_);
   ASSERT_EQ(again.status, CookResult::Status::Ok);
+  ASSERT_EQ(again.packs.size(), 4u);
   for (const auto& p : again.packs) EXPECT_FALSE(p.cooked) << p.file << " was cooked again";
 
   // A new leaf texture changes the trees, and so the scene pack that names them.
@@ -283,6 +297,7 @@ TEST_F(SmallScene, AnUnchangedSceneIsNotCookedAgainAndAChangeRecooksWhatItTouche
   ASSERT_EQ(third.status, CookResult::Status::Ok) << diags_text(third);
   std::map<std::string, bool> cooked;
   for (const auto& p : third.packs) cooked[p.file] = p.cooked;
+  ASSERT_EQ(cooked.size(), 4u);
   EXPECT_FALSE(cooked["static.mpk"]);
   EXPECT_TRUE(cooked["trees.mpk"]);
   EXPECT_FALSE(cooked["balloon.mpk"]);
@@ -291,6 +306,7 @@ TEST_F(SmallScene, AnUnchangedSceneIsNotCookedAgainAndAChangeRecooksWhatItTouche
 
   CookResult forced = cook_dir(scene_, out_, 1, true);
   ASSERT_EQ(forced.status, CookResult::Status::Ok) << diags_text(forced);
+  ASSERT_EQ(forced.packs.size(), 4u);
   for (const auto& p : forced.packs) EXPECT_TRUE(p.cooked) << p.file;
 }
 
@@ -350,6 +366,7 @@ TEST_F(SmallScene, EachPackIsKeyedOnThePartOfTheSceneItReads) {
   // And the description as it was, untouched since: nothing to do.
   CookResult again = cook_dir(scene_, out_);
   ASSERT_EQ(again.status, CookResult::Status::Ok);
+  ASSERT_EQ(again.packs.size(), 4u);
   for (const auto& p : again.packs) EXPECT_FALSE(p.cooked) << p.file;
 
   // A tree moved, then a cook of the static pack alone: it must not vouch for the trees, so
@@ -364,6 +381,7 @@ TEST_F(SmallScene, EachPackIsKeyedOnThePartOfTheSceneItReads) {
   CookResult whole = cook_dir(scene_, out_);
   ASSERT_EQ(whole.status, CookResult::Status::Ok) << diags_text(whole);
   cooked = cooked_of(whole);
+  ASSERT_EQ(cooked.size(), 4u);
   EXPECT_FALSE(cooked["static.mpk"]);
   EXPECT_TRUE(cooked["trees.mpk"]) << "the moved tree reaches trees.mpk";
   EXPECT_TRUE(cooked["scene.mpk"]);
@@ -424,11 +442,6 @@ TEST_F(SmallScene, EachPackIsABuildStepOfItsOwnAndTheStepsMayRunSideBySide) {
 }
 
 namespace {
-const cook::PackReport& pack_report(const CookResult& r, const std::string& file) {
-  auto it = std::find_if(r.packs.begin(), r.packs.end(), [&](const cook::PackReport& p) { return p.file == file; });
-  if (it == r.packs.end()) throw std::runtime_error("the report has no " + file);
-  return *it;
-}
 std::vector<fs::path> cache_entries(const fs::path& out, const std::string& pack) {
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(cook::texture_cache_dir(out, pack)))
@@ -475,6 +488,7 @@ TEST_F(SmallScene, ARecookReadsUnchangedTexturesBackAndMakesTheSamePack) {
   const std::vector<uint8_t> trees = read_bytes(out_ / "trees.mpk"), scene = read_bytes(out_ / "scene.mpk");
   CookResult forced = cook_dir(scene_, dir_ / "fresh", 1, true);
   ASSERT_EQ(forced.status, CookResult::Status::Ok) << diags_text(forced);
+  ASSERT_FALSE(pack_report(forced, "trees.mpk").texture_details.empty());
   for (const cook::TextureReport& t : pack_report(forced, "trees.mpk").texture_details) EXPECT_FALSE(t.cached) << t.name;
   EXPECT_EQ(read_bytes(dir_ / "fresh" / "trees.mpk"), trees);
   EXPECT_EQ(read_bytes(dir_ / "fresh" / "scene.mpk"), scene);
@@ -565,6 +579,7 @@ TEST_F(SmallScene, InputsAreReadAgainOnlyWhenTheirSizeOrTimeChanged) {
   fs::last_write_time(leaves, hour_ago + std::chrono::minutes(5));
   CookResult touched = cook_dir(scene_, out_);
   ASSERT_EQ(touched.status, CookResult::Status::Ok);
+  ASSERT_EQ(touched.packs.size(), 4u);
   for (const auto& p : touched.packs) EXPECT_FALSE(p.cooked) << p.file;
   // Other bytes of the same size, with another time: the trees are cooked again.
   auto bytes = read_bytes(leaves);
@@ -578,6 +593,7 @@ TEST_F(SmallScene, InputsAreReadAgainOnlyWhenTheirSizeOrTimeChanged) {
   ASSERT_EQ(changed.status, CookResult::Status::Ok) << diags_text(changed);
   std::map<std::string, bool> cooked;
   for (const auto& p : changed.packs) cooked[p.file] = p.cooked;
+  ASSERT_EQ(cooked.size(), 4u);
   EXPECT_TRUE(cooked["trees.mpk"]);
   EXPECT_FALSE(cooked["static.mpk"]);
   // And the stamp is what is trusted, as make trusts it: other bytes with the recorded size and
@@ -587,6 +603,7 @@ TEST_F(SmallScene, InputsAreReadAgainOnlyWhenTheirSizeOrTimeChanged) {
   fs::last_write_time(leaves, hour_ago + std::chrono::minutes(10));
   CookResult stamped = cook_dir(scene_, out_);
   ASSERT_EQ(stamped.status, CookResult::Status::Ok);
+  ASSERT_EQ(stamped.packs.size(), 4u);
   for (const auto& p : stamped.packs) EXPECT_FALSE(p.cooked) << p.file;
 }
 
@@ -595,11 +612,8 @@ TEST_F(SmallScene, APackCutShortIsCookedAgain) {
   ASSERT_EQ(cook_dir(scene_, out_).status, CookResult::Status::Ok);
   fs::resize_file(out_ / "static.mpk", fs::file_size(out_ / "static.mpk") / 2);
   CookResult r = cook_dir(scene_, out_);
-  ASSERT_EQ(r.status, CookResult::Status::Ok);
-  for (const auto& p : r.packs)
-    if (p.file == "static.mpk") {
-      EXPECT_TRUE(p.cooked);
-    }
+  ASSERT_EQ(r.status, CookResult::Status::Ok) << diags_text(r);
+  EXPECT_TRUE(pack_report(r, "static.mpk").cooked) << "the pack cut short was trusted";
   EXPECT_TRUE(pack::Pack::open(out_ / "static.mpk").ok());
 }
 
@@ -621,8 +635,9 @@ TEST_F(SmallScene, ADeletedPackIsCookedAgain) {
   ASSERT_EQ(cook_dir(scene_, out_).status, CookResult::Status::Ok);
   fs::remove(out_ / "balloon.mpk");
   CookResult r = cook_dir(scene_, out_);
-  ASSERT_EQ(r.status, CookResult::Status::Ok);
-  EXPECT_TRUE(fs::exists(out_ / "balloon.mpk"));
+  ASSERT_EQ(r.status, CookResult::Status::Ok) << diags_text(r);
+  EXPECT_TRUE(pack_report(r, "balloon.mpk").cooked);
+  EXPECT_TRUE(pack::Pack::open(out_ / "balloon.mpk").ok());
 }
 
 TEST_F(SmallScene, ABadInputLeavesThePreviousPacksWhole) {
@@ -786,9 +801,12 @@ TEST(ModelCook, AnotherModelOrOtherSettingsIntoTheSameFolderAreCooked) {
   write_text(d / "small.obj", sphere_obj("Small", "None", 1, 0, 0, 0, 8, 4, 1));
   ASSERT_EQ(cook_dir(d / "ball.obj", d / "out").status, CookResult::Status::Ok);
   CookResult same = cook_dir(d / "ball.obj", d / "out");
+  ASSERT_EQ(same.status, CookResult::Status::Ok) << diags_text(same);
+  ASSERT_EQ(same.packs.size(), 2u) << "model.mpk and scene.mpk";
   for (const auto& p : same.packs) EXPECT_FALSE(p.cooked) << p.file;
   CookResult other = cook_dir(d / "small.obj", d / "out");
   ASSERT_EQ(other.status, CookResult::Status::Ok) << diags_text(other);
+  ASSERT_EQ(other.packs.size(), 2u);
   for (const auto& p : other.packs) EXPECT_TRUE(p.cooked) << p.file;
   EXPECT_EQ(lod0_triangles(open_pack(d / "out/model.mpk")), 8u * 4u * 2u);
   cook::CookSettings st;
@@ -797,6 +815,7 @@ TEST(ModelCook, AnotherModelOrOtherSettingsIntoTheSameFolderAreCooked) {
   st.compress = false;
   CookResult raw = cook::cook(st);
   ASSERT_EQ(raw.status, CookResult::Status::Ok);
+  ASSERT_EQ(raw.packs.size(), 2u);
   for (const auto& p : raw.packs) EXPECT_TRUE(p.cooked) << p.file << ": other settings, other packs";
 }
 
@@ -810,6 +829,7 @@ TEST(ModelCook, NoCompressStoresRawChunks) {
   st.compress = false;
   ASSERT_EQ(cook::cook(st).status, CookResult::Status::Ok);
   pack::Pack model = open_pack(d / "out/model.mpk");
+  ASSERT_FALSE(model.chunks().empty());
   for (const auto& e : model.chunks()) EXPECT_EQ(e.codec, uint16_t(pack::Codec::Raw));
 }
 
@@ -822,9 +842,10 @@ TEST(ModelCook, AModelIsOneTileEvenAcrossTheOrigin) {
              "f 1/1/1 3/3/1 2/2/1\nf 1/1/1 4/4/1 3/3/1\n");
   CookResult r = cook_dir(d / "quad.obj", d / "out");
   ASSERT_EQ(r.status, CookResult::Status::Ok) << diags_text(r);
-  EXPECT_EQ(r.packs[0].geometry.vertices, 4u);
-  EXPECT_EQ(r.packs[0].geometry.batches, 1u);
-  EXPECT_DOUBLE_EQ(r.packs[0].geometry.acmr, 2.0);
+  const cook::PackReport& model = pack_report(r, "model.mpk");
+  EXPECT_EQ(model.geometry.vertices, 4u);
+  EXPECT_EQ(model.geometry.batches, 1u);
+  EXPECT_DOUBLE_EQ(model.geometry.acmr, 2.0);
 }
 
 namespace {
@@ -934,6 +955,8 @@ TEST(TextureEncode, CutoutMipsKeepExactlyTheirAlphaTestCoverage) {
   cook::encode_texture(t, {});
   ASSERT_EQ(t.format, uint8_t(pack::TextureFormat::BC3));
   ASSERT_EQ(t.mips.size(), plain.size());
+  ASSERT_EQ(size_t(t.mip_count), t.mips.size());
+  ASSERT_EQ(t.mip_count, 7u) << "64 down to 1";
   for (uint32_t level = 0; level < t.mip_count; ++level) {
     const uint32_t s = pack::mip_extent(n, level);
     std::vector<uint8_t> shown;
