@@ -38,6 +38,7 @@ TEST(ObjImport, ReadsNegativeIndicesAndMaterials) {
   ASSERT_TRUE(r.ok) << r.text();
   ASSERT_EQ(r.model.meshes.size(), 1u);
   EXPECT_EQ(r.model.meshes[0].indices.size(), 6u);
+  ASSERT_LT(r.model.meshes[0].material, r.model.materials.size());
   const auto& m = r.model.materials[r.model.meshes[0].material];
   EXPECT_EQ(m.name, "Red");
   EXPECT_FLOAT_EQ(m.base_color.r, 0.8f);
@@ -78,6 +79,8 @@ TEST(ObjImport, AMissingMtlIsAWarningWithAFlatFallback) {
   EXPECT_EQ(r.diags.items()[0].severity, Diagnostic::Severity::Warning);
   EXPECT_EQ(r.diags.items()[0].line, 1);
   EXPECT_NE(r.diags.items()[0].message.find("nowhere.mtl"), std::string::npos);
+  ASSERT_EQ(r.model.meshes.size(), 1u);
+  ASSERT_LT(r.model.meshes[0].material, r.model.materials.size());
   EXPECT_FALSE(r.model.materials[r.model.meshes[0].material].base_color_texture);
 }
 
@@ -91,6 +94,8 @@ TEST(ObjImport, AMissingTextureIsAWarningNamingTheMtlLine) {
   ASSERT_EQ(r.diags.items().size(), 1u) << r.text();
   EXPECT_EQ(r.diags.items()[0].format().rfind((d / "t.mtl").string() + ":4: warning: texture 'planks.png' not found", 0), 0u)
       << r.text();
+  ASSERT_EQ(r.model.meshes.size(), 1u);
+  ASSERT_LT(r.model.meshes[0].material, r.model.materials.size());
   EXPECT_TRUE(r.model.materials[r.model.meshes[0].material].base_color_texture.missing);
 }
 
@@ -105,6 +110,8 @@ TEST(ObjImport, TexturePathsWithBackslashesSpacesAndOptionsResolve) {
   Imported r = import(d / "p.obj");
   ASSERT_TRUE(r.ok) << r.text();
   EXPECT_TRUE(r.diags.items().empty()) << r.text();
+  ASSERT_EQ(r.model.meshes.size(), 1u);
+  ASSERT_LT(r.model.meshes[0].material, r.model.materials.size());
   const auto& m = r.model.materials[r.model.meshes[0].material];
   EXPECT_EQ(m.base_color_texture.path, (d / "tex dir/my bark.png").lexically_normal());
   EXPECT_EQ(m.alpha_texture.path, (d / "mask.png").lexically_normal());  // found beside the MTL
@@ -118,6 +125,8 @@ TEST(ObjImport, TransparencyFromDAndTr) {
   write_text(d / "g.obj", "mtllib g.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl Glass\nf 1 2 3\n");
   Imported r = import(d / "g.obj");
   ASSERT_TRUE(r.ok) << r.text();
+  ASSERT_EQ(r.model.meshes.size(), 1u);
+  ASSERT_LT(r.model.meshes[0].material, r.model.materials.size());
   const auto& m = r.model.materials[r.model.meshes[0].material];
   EXPECT_FLOAT_EQ(m.base_color.a, 0.25f);
   EXPECT_EQ(m.alpha_mode, pack::AlphaMode::Blend);
@@ -151,6 +160,8 @@ TEST(GltfImport, AMeshSharedByNodesIsPlacedByEachAndFactorsAreRead) {
   EXPECT_FLOAT_EQ(r.model.nodes[0].transform[3][0], 5.0f);
   EXPECT_FLOAT_EQ(r.model.nodes[1].transform[3][0], -5.0f);
   EXPECT_NE(r.model.nodes[1].extras.find("trees"), std::string::npos);
+  ASSERT_EQ(r.model.materials.size(), 1u);
+  EXPECT_EQ(r.model.meshes[0].material, 0u);
   const auto& m = r.model.materials[0];
   EXPECT_EQ(m.alpha_mode, pack::AlphaMode::Cutout);
   EXPECT_FLOAT_EQ(m.alpha_cutoff, 0.3f);

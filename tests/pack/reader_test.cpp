@@ -90,8 +90,12 @@ TEST(PackRoundTrip, EveryChunkKindReadsBackAsWritten) {
     EXPECT_EQ(p.chunks()[*c].stride, 16u);
     EXPECT_EQ(data[1], uint8_t(37 + mip * 11));
   }
-  for (uint32_t face = 0; face < 6; ++face)
-    EXPECT_EQ(p.stored(*p.texture_mip(1, face, 1))[0], uint8_t(40 * face + 1));
+  for (uint32_t face = 0; face < 6; ++face) {
+    auto c = p.texture_mip(1, face, 1);
+    ASSERT_TRUE(c) << "face " << face;
+    ASSERT_FALSE(p.stored(*c).empty()) << "face " << face;
+    EXPECT_EQ(p.stored(*c)[0], uint8_t(40 * face + 1));
+  }
   EXPECT_FALSE(p.texture_mip(1, 6, 0));
 
   auto inst = p.table<Instance>();
@@ -172,6 +176,7 @@ TEST(PackRoundTrip, AReleasedChunkOfAnOpenedPackLeavesResidentMemory) {
   ASSERT_TRUE(write_pack(b, path));
   auto r = Pack::open(path);
   ASSERT_TRUE(r.ok()) << r.error().describe();
+  ASSERT_TRUE(r->texture_mip(0, 0, 0));
   const uint32_t chunk = *r->texture_mip(0, 0, 0);
   const auto stored = r->stored(chunk);
   ASSERT_TRUE(std::equal(stored.begin(), stored.end(), texels.begin(), texels.end()));
@@ -234,6 +239,7 @@ TEST(PackRoundTrip, DecodeRefusesAnOutputOfTheWrongSize) {
 
 TEST(PackReader, RejectsEveryTruncatedPrefix) {
   const auto full = make_sample_pack();
+  ASSERT_FALSE(full.empty());
   for (size_t n = 0; n < full.size(); ++n) {
     auto r = open_bytes(std::vector<uint8_t>(full.begin(), full.begin() + n));
     ASSERT_FALSE(r.ok()) << "prefix of " << n << " bytes was accepted";
@@ -260,19 +266,23 @@ TEST(PackReader, RejectsBytesAfterTheLastPayloadEvenWhenTheHeaderCountsThem) {
 TEST(PackReader, RejectsAFlippedByteInEachChunkWithThatChunksChecksum) {
   const auto good = make_sample_pack();
   const uint32_t n = header_of(good).toc_count;
+  uint32_t flipped = 0;
   for (uint32_t i = 0; i < n; ++i) {
     ChunkEntry e = entry(good, i);
     if (e.stored_size == 0) continue;
+    ++flipped;
     auto b = good;
     b[e.offset + e.stored_size / 2] ^= 0x10;
     Error err = expect_rejected(b, ErrorKind::ChecksumMismatch);
     EXPECT_EQ(err.chunk, int64_t(i));
     EXPECT_EQ(err.offset, e.offset);
   }
+  EXPECT_GE(flipped, 20u) << "of " << n << " chunks";
 }
 
 TEST(PackReader, RejectsAFlippedBitAnywhere) {
   const auto good = make_sample_pack();
+  ASSERT_FALSE(good.empty());
   for (size_t i = 0; i < good.size(); ++i) {
     auto b = good;
     b[i] ^= uint8_t(1u << (i % 8));

@@ -7,9 +7,10 @@
 using namespace meadow::pack;
 
 namespace {
+// A texel of a decoded image; past its end (a decode of the wrong size) it throws, failing the test.
 std::vector<uint8_t> texel(const std::vector<uint8_t>& rgba, uint32_t width, uint32_t x, uint32_t y) {
   const size_t i = (size_t(y) * width + x) * 4;
-  return {rgba[i], rgba[i + 1], rgba[i + 2], rgba[i + 3]};
+  return {rgba.at(i), rgba.at(i + 1), rgba.at(i + 2), rgba.at(i + 3)};
 }
 using T = std::vector<uint8_t>;
 }  // namespace
