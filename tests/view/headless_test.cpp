@@ -2,10 +2,8 @@
 #include <gtest/gtest.h>
 #include <stb_image.h>
 #include <sys/wait.h>
-#include <signal.h>
 
 #include <chrono>
-#include <thread>
 
 #include <set>
 #include <tuple>
@@ -257,50 +255,43 @@ TEST(HeadlessView, UsageErrorsExitWith2) {
 }
 
 // An artist re-exports, the cooker replaces a pack atomically, and the running viewer shows
-// the new pack without a restart.
+// the new pack without a restart. Every wait is on an event, with a deadline generous enough
+// for a loaded machine: the scene loaded, the reload shown, the viewer's exit.
 TEST(HeadlessView, AReplacedPackIsReloadedWithoutARestart) {
   const fs::path d = test_dir();
   fs::remove_all(d);
   const fs::path scene = write_small_scene(d / "src", 6);
   ASSERT_EQ(cook_dir(scene, d / "packs").status, meadow::cook::CookResult::Status::Ok);
-  const fs::path out = d / "viewer.out", shot = d / "after.png";
-  // Runs until told to stop; the camera looks down at grass.
-  const std::string cmd = std::string("ASAN_OPTIONS='") + (std::getenv("ASAN_OPTIONS") ? std::getenv("ASAN_OPTIONS") : "") +
-                          ":detect_leaks=0' timeout 120 " + MEADOW_VIEW_EXE + " " + (d / "packs").string() +
-                          " --headless --size 96x54 --frames 1000000 --camera 0,10,-20:0,0,-21 --screenshot " +
-                          shot.string() + " >" + out.string() + " 2>&1 & echo $! > " + (d / "pid").string();
-  ASSERT_EQ(std::system(cmd.c_str()), 0);
-  std::this_thread::sleep_for(std::chrono::seconds(2));
+  const fs::path shot = d / "after.png";
+  // Runs until told to stop; the camera looks down at grass. C prints the camera on the first
+  // counted frame, which headless is the first with every pack in: the sign that the packs the
+  // test replaces have been read (and are watched).
+  Running viewer((d / "packs").string() + " --headless --size 96x54 --frames 1000000 --camera 0,10,-20:0,0,-21 --press C" +
+                     " --screenshot " + shot.string(),
+                 d / "viewer.out");
+  ASSERT_TRUE(viewer.started());
+  ASSERT_TRUE(viewer.wait_for_output("camera 0.000,10.000,-20.000", std::chrono::seconds(120))) << viewer.output();
+  ASSERT_EQ(viewer.output().find("reloaded"), std::string::npos) << viewer.output();
   // The grass turns red.
   std::string mtl;
   {
     std::ifstream f(d / "src/static.mtl");
     mtl.assign(std::istreambuf_iterator<char>(f), {});
   }
-  mtl.replace(mtl.find("map_Kd textures\\grass.png"), std::string("map_Kd textures\\grass.png").size(), "");
-  mtl.replace(mtl.find("Kd 0.3 0.6 0.2"), std::string("Kd 0.3 0.6 0.2").size(), "Kd 0.9 0.05 0.05");
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"map_Kd textures\\grass.png", ""},
+                                 std::pair<std::string, std::string>{"Kd 0.3 0.6 0.2", "Kd 0.9 0.05 0.05"}}) {
+    const size_t at = mtl.find(from);
+    ASSERT_NE(at, std::string::npos) << "static.mtl has no '" << from << "': " << mtl;
+    mtl.replace(at, from.size(), to);
+  }
   write_text(d / "src/static.mtl", mtl);
   ASSERT_EQ(cook_dir(scene, d / "packs").status, meadow::cook::CookResult::Status::Ok);
-  auto read_out = [&] {
-    std::ifstream f(out);
-    return std::string((std::istreambuf_iterator<char>(f)), {});
-  };
-  bool reloaded = false;
-  for (int i = 0; i < 200 && !reloaded; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    reloaded = read_out().find("reloaded static.mpk") != std::string::npos;
-  }
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // a few frames with the new pack
-  std::ifstream pidf(d / "pid");
-  int pid = 0;
-  pidf >> pid;
-  ASSERT_GT(pid, 0);
-  ::kill(pid, SIGTERM);
-  for (int i = 0; i < 100 && !fs::exists(shot); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  ASSERT_TRUE(reloaded) << read_out();
+  // Printed once a finished frame shows the new pack; the screenshot is of the last frame.
+  EXPECT_TRUE(viewer.wait_for_output("meadow-view: reloaded static.mpk", std::chrono::seconds(120))) << viewer.output();
+  // Stopped, it writes the screenshot and exits: once it has exited the file is whole.
+  ASSERT_EQ(viewer.stop(std::chrono::seconds(120)), 0) << viewer.output();
   Image img = load_png(shot);
-  ASSERT_TRUE(is_shot(img, 96, 54)) << read_out();
+  ASSERT_TRUE(is_shot(img, 96, 54)) << viewer.output();
   const glm::vec3 c = img.mean(0.2f, 0.6f, 0.8f, 1.0f);
   EXPECT_GT(c.r, c.g * 2) << "the grass should be red now: " << c.r << "," << c.g << "," << c.b;
 }

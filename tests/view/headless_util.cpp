@@ -2,11 +2,16 @@
 
 #include <gtest/gtest.h>
 #include <stb_image.h>
+#include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <stdexcept>
+#include <thread>
 #include <sstream>
 
 namespace meadow::test {
@@ -91,24 +96,95 @@ double mean_abs_diff(const Image& a, const Image& b) {
   return s / double(a.px.size());
 }
 
-Ran view(const std::string& args) {
-  const fs::path d = test_dir();
-  fs::create_directories(d);
+namespace {
+// The shell command that runs meadow-view with `args`, under timeout(1) as a last resort.
+std::string view_command(const std::string& args) {
   // Under the asan preset, Mesa's EGL and llvmpipe leave a few small allocations at exit that
   // LeakSanitizer reports without a usable stack (the driver has no frame pointers): leaks are
   // not checked in the viewer's process; ASan's other checks stay on.
   const char* asan = std::getenv("ASAN_OPTIONS");
-  const std::string env = std::string("ASAN_OPTIONS='") + (asan ? asan : "") + ":detect_leaks=0' ";
-  const std::string cmd = env + "timeout 300 " + std::string(MEADOW_VIEW_EXE) + " " + args + " >" + (d / "out").string() +
-                          " 2>" + (d / "err").string();
+  return std::string("env ASAN_OPTIONS='") + (asan ? asan : "") + ":detect_leaks=0' timeout 300 " +
+         std::string(MEADOW_VIEW_EXE) + " " + args;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+}  // namespace
+
+Ran view(const std::string& args) {
+  const fs::path d = test_dir();
+  fs::create_directories(d);
+  const std::string cmd = view_command(args) + " >" + (d / "out").string() + " 2>" + (d / "err").string();
   const int status = std::system(cmd.c_str());
-  auto slurp = [](const fs::path& p) {
-    std::ifstream f(p);
-    std::stringstream s;
-    s << f.rdbuf();
-    return s.str();
-  };
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(d / "out"), slurp(d / "err")};
+}
+
+Running::Running(const std::string& args, const fs::path& log) : log_(log) {
+  fs::create_directories(log.parent_path());
+  const std::string cmd = "exec " + view_command(args) + " >" + log.string() + " 2>&1";
+  const char* argv[] = {"/bin/sh", "-c", cmd.c_str(), nullptr};
+  // A process group of its own (timeout's and the viewer's), so that the destructor can kill
+  // both.
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attr, 0);
+  pid_t pid = -1;
+  const int e = posix_spawn(&pid, "/bin/sh", nullptr, &attr, const_cast<char* const*>(argv), environ);
+  posix_spawnattr_destroy(&attr);
+  if (e != 0) {
+    ADD_FAILURE() << "cannot start meadow-view: " << std::strerror(e);
+    return;
+  }
+  pid_ = pid;
+}
+
+Running::~Running() {
+  if (pid_ <= 0 || exited()) return;
+  ::kill(-pid_, SIGKILL);
+  ::kill(pid_, SIGKILL);
+  ::waitpid(pid_, &status_, 0);
+}
+
+bool Running::exited() {
+  if (reaped_) return true;
+  if (pid_ <= 0) return true;
+  if (::waitpid(pid_, &status_, WNOHANG) == pid_) reaped_ = true;
+  return reaped_;
+}
+
+std::string Running::output() const { return slurp(log_); }
+
+bool Running::wait_for_output(const std::string& text, std::chrono::seconds deadline) {
+  const auto until = std::chrono::steady_clock::now() + deadline;
+  for (;;) {
+    // Once more after an exit: the line may have come just before it.
+    const bool gone = exited();
+    if (output().find(text) != std::string::npos) return true;
+    if (gone || std::chrono::steady_clock::now() > until) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));  // a poll, not a wait for time to pass
+  }
+}
+
+int Running::stop(std::chrono::seconds deadline) {
+  if (pid_ <= 0) return -1;
+  if (!exited()) ::kill(pid_, SIGTERM);  // timeout(1) passes it on to the viewer
+  const auto until = std::chrono::steady_clock::now() + deadline;
+  while (!exited()) {
+    if (std::chrono::steady_clock::now() > until) {
+      ::kill(-pid_, SIGKILL);
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, &status_, 0);
+      reaped_ = true;
+      return -1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return WIFEXITED(status_) ? WEXITSTATUS(status_) : -1;
 }
 
 const fs::path& cooked_scene() {

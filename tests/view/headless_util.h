@@ -2,6 +2,9 @@
 // cooked once per test process.
 #pragma once
 
+#include <sys/types.h>
+
+#include <chrono>
 #include <glm/glm.hpp>
 #include <string>
 #include <vector>
@@ -41,6 +44,34 @@ struct Ran {
 };
 // Runs meadow-view with `args`, capturing its output.
 Ran view(const std::string& args);
+
+// meadow-view running in the background while the test goes on (to replace its packs, say),
+// its stdout and stderr in `log`. Waits are on events (a line of output, the process's exit),
+// each with a deadline; a viewer still running when this goes away is killed.
+class Running {
+ public:
+  Running(const std::string& args, const fs::path& log);
+  ~Running();
+  Running(const Running&) = delete;
+  Running& operator=(const Running&) = delete;
+
+  bool started() const { return pid_ > 0; }
+  std::string output() const;
+  // Waits until the output holds `text`; false when the deadline passes or the viewer exits
+  // first.
+  bool wait_for_output(const std::string& text, std::chrono::seconds deadline);
+  // Asks the viewer to stop (SIGTERM: it finishes the frame, writes its screenshot and exits)
+  // and waits for it to exit: its exit status, or -1 if it had not exited by the deadline (it
+  // is killed then) or was killed by a signal.
+  int stop(std::chrono::seconds deadline);
+
+ private:
+  bool exited();  // reaps the process if it has exited
+  pid_t pid_ = -1;
+  int status_ = -1;
+  bool reaped_ = false;
+  fs::path log_;
+};
 
 // The small scene (24 trees and the shelter), cooked into the running test's own folder
 // (ctest runs tests in parallel processes, so nothing is shared between them).
