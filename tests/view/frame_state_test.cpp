@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "runtime/frame_state.h"
+#include "runtime/runtime.h"
 
 using namespace meadow::view;
 
@@ -96,15 +97,24 @@ TEST(FrameState, TheSunSetsReddeningAndTheMoonRisesOppositeIt) {
   EXPECT_EQ(night.light_color, look.moon_color);
 }
 
-TEST(FrameState, FiveAndSixTurnTheSunAndItsShadows) {
+TEST(FrameState, FiveAndSixTurnTheSunRoundAtTheSameHeight) {
   SceneLook look;
   ViewState s;
   Environment env;
+  Camera c({0, 1, 0}, {0, 1, -1});
+  auto xz = [](glm::vec3 v) { return glm::vec2(v.x, v.z); };
   const glm::vec3 a = frame_state(look, env, s).light_direction;
-  s.sun_angle_degrees = 90;
+  for (int i = 0; i < 18; ++i) ASSERT_TRUE(press_key(Key::Num6, s, c).handled);  // 5 degrees a press
   const glm::vec3 b = frame_state(look, env, s).light_direction;
   EXPECT_NEAR(a.y, b.y, 1e-5f) << "the same height";
-  EXPECT_NEAR(glm::dot(glm::vec2(a.x, a.z), glm::vec2(b.x, b.z)), 0.0f, 1e-4f) << "a quarter turn round";
+  EXPECT_NEAR(glm::dot(xz(a), xz(b)), 0.0f, 1e-4f) << "a quarter turn round";
+  for (int i = 0; i < 36; ++i) ASSERT_TRUE(press_key(Key::Num5, s, c).handled);
+  const glm::vec3 other_way = frame_state(look, env, s).light_direction;
+  EXPECT_NEAR(other_way.y, a.y, 1e-5f);
+  EXPECT_NEAR(glm::dot(xz(a), xz(other_way)), 0.0f, 1e-4f) << "a quarter turn the other way";
+  EXPECT_NEAR(glm::dot(xz(b), xz(other_way)), -glm::dot(xz(a), xz(a)), 1e-4f) << "5 turns back the way 6 turned";
+  for (int i = 0; i < 18; ++i) press_key(Key::Num6, s, c);
+  EXPECT_LT(glm::length(frame_state(look, env, s).light_direction - a), 1e-5f) << "and back where it was";
 }
 
 TEST(FrameState, RainSetsInAndTheGroundWetsOverSecondsAndDriesSlower) {

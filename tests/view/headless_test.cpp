@@ -139,7 +139,10 @@ TEST(HeadlessView, RenderModesChangeTheImageAndSolidRestoresIt) {
   EXPECT_LT(mean_abs_diff(solid, back), 0.5);
 }
 
-TEST(HeadlessView, MultisamplingSmoothsEdgesAndCardsUseAlphaToCoverage) {
+// (Alpha to coverage on the leaf cards is not told apart here: in this small scene at this size
+// a crown close-up differs between 1 and 4 samples in about 2% of its pixels with it and 1.5%
+// with the plain alpha test, too close for a check that cannot pass by accident.)
+TEST(HeadlessView, MultisamplingSmoothsEdgesAndStillShadesEachPixelAboutOnce) {
   const fs::path d = test_dir();
   fs::create_directories(d);
   auto shot = [&](const std::string& msaa, const std::string& name) {
@@ -186,7 +189,9 @@ TEST(HeadlessView, NightAndFogChangeTheImage) {
   EXPECT_LT(sat(far_fog), sat(far_day));
 }
 
-TEST(HeadlessView, CPrintsTheCameraAndTabAndMouseAreHarmless) {
+// The headless viewer has no mouse to move: what is checked is that Tab (which captures the
+// mouse) leaves the camera where it was, and that C prints it.
+TEST(HeadlessView, CPrintsTheCameraAndTabLeavesItWhereItWas) {
   Ran r = view(cooked_scene().string() + " --headless --frames 3" + kSize + "--camera 1,2,3:1,2,0 --press \"TAB C TAB\"");
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_NE(r.out.find("camera 1.000,2.000,3.000:1.000,2.000,2.000"), std::string::npos) << r.out;
