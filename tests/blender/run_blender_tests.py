@@ -93,10 +93,12 @@ def export_reproduces_committed():
               "same prototypes")
         check([(l["name"], l["type"]) for l in a["lights"]] == [(l["name"], l["type"]) for l in b["lights"]]
               and len(a["lights"]) == 5, "same lights: a sun and four points")
-        check(all(close(x["position"], y["position"]) and close(x["target"], y["target"])
-                  for x, y in zip(a["tour"]["waypoints"], b["tour"]["waypoints"])) and len(b["tour"]["waypoints"]) == 10,
+        # zip() stops at the shorter list: the lengths are checked first.
+        check(len(a["tour"]["waypoints"]) == len(b["tour"]["waypoints"]) == 10
+              and all(close(x["position"], y["position"]) and close(x["target"], y["target"])
+                      for x, y in zip(a["tour"]["waypoints"], b["tour"]["waypoints"])),
               "the ten waypoints")
-        check(len(a["groups"]["balloon"]["path"]["samples"]) == len(b["groups"]["balloon"]["path"]["samples"]),
+        check(len(a["groups"]["balloon"]["path"]["samples"]) == len(b["groups"]["balloon"]["path"]["samples"]) > 0,
               "same balloon path samples")
         for name in ("static.obj", "trees.obj", "balloon.obj"):
             ta, loa, hia = obj_stats(os.path.join(committed, name))
@@ -147,7 +149,8 @@ def moved_tree():
         # Both routes cook the same scene.
         po = pack_instances(os.path.join(tmp, "valid_obj_packs", "trees.mpk"))
         pg = pack_instances(os.path.join(tmp, "valid_glb_packs", "trees.mpk"))
-        check(all(close(x[2:14], y[2:14]) for x, y in zip(po, pg)), "OBJ and GLB routes give the same instances")
+        check(len(po) == len(pg) == 3 and all(close(x[2:14], y[2:14]) for x, y in zip(po, pg)),
+              "OBJ and GLB routes give the same instances")
 
 
 def author_deterministic():
@@ -158,7 +161,9 @@ def author_deterministic():
             blender("--factory-startup", "--python", os.path.join(SRC, "blender", "author_countryside.py"), "--",
                     "--out", blend, "--no-render")
             r = blender(blend, "--python", os.path.join(SRC, "tests", "blender", "scene_stats.py"))
-            line = [l for l in r.stdout.splitlines() if l.startswith("STATS ")][0]
+            lines = [l for l in r.stdout.splitlines() if l.startswith("STATS ")]
+            check(len(lines) == 1, "scene_stats.py printed its STATS line (%s)" % r.stderr.strip()[-500:])
+            line = lines[0]
             stats.append(json.loads(line[6:]))
         check(stats[0] == stats[1], "two runs give the same %d objects, triangle counts and bounds" % len(stats[0]))
         trees = [o for o in stats[0] if o.get("instances")]
@@ -295,10 +300,13 @@ def export_only_what_changed():
         same = lambda a, b, f: t[a][f] == t[b][f]
         check(all(same("first", "again", f) for f in ("static.obj", "trees.obj", "balloon.obj")),
               "an export with nothing changed leaves every group's file as it was")
+        # A group's summary line says whether it was exported; "exported" needs the line to be there.
         skipped = lambda step, group: any(l.startswith(group + ":") and "not exported again" in l for l in t["lines"][step])
-        check(not skipped("first", "Static") and all(skipped("again", g) for g in ("Static", "Trees", "Balloon")),
+        exported = lambda step, group: any(l.startswith(group + ":") and "not exported again" not in l
+                                           for l in t["lines"][step])
+        check(exported("first", "Static") and all(skipped("again", g) for g in ("Static", "Trees", "Balloon")),
               "the second export does not export the unchanged groups at all (%s)" % t["lines"]["again"])
-        check(skipped("edited", "Trees") and not skipped("edited", "Static"), "an edit exports its group alone")
+        check(skipped("edited", "Trees") and exported("edited", "Static"), "an edit exports its group alone (%s)" % t["lines"]["edited"])
         check(same("again", "moved", "static.obj") and same("again", "moved", "trees.obj") and same("again", "moved", "balloon.obj")
               and not same("again", "moved", "scene.json"), "a moved tree changes scene.json alone")
         check(not same("moved", "edited", "static.obj") and same("moved", "edited", "trees.obj"),
