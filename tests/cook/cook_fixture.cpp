@@ -9,9 +9,19 @@
 namespace meadow::test {
 
 fs::path test_dir() {
+  // Named after the build too (the test program's folder), so two checkouts, or the dev and
+  // asan builds, running their tests at once never share a folder.
+  static const std::string build = [] {
+    std::error_code ec;
+    const std::string exe = fs::read_symlink("/proc/self/exe", ec).parent_path().string();
+    return std::to_string(std::hash<std::string>{}(exe) % 1000000007u);
+  }();
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  fs::path d = fs::path(::testing::TempDir()) / (std::string("meadow_cook_") + info->test_suite_name() + "_" + info->name());
-  return d;
+  // Parameterized names hold '/': one folder each, not a tree.
+  std::string name = std::string(info->test_suite_name()) + "_" + info->name();
+  for (char& c : name)
+    if (c == '/') c = '_';
+  return fs::path(::testing::TempDir()) / ("meadow_" + build) / ("cook_" + name);
 }
 
 void write_text(const fs::path& p, const std::string& text) {

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <thread>
 
+#include <unistd.h>
+
 #include "../pack/sample_pack.h"
 #include "loader.h"
 #include "meadow/pack/writer.h"
@@ -17,7 +19,7 @@ namespace {
 
 fs::path fresh_dir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  fs::path d = fs::temp_directory_path() / (std::string("meadow_loader_") + info->name());
+  fs::path d = fs::temp_directory_path() / (std::string("meadow_loader_") + std::to_string(::getpid()) + "_" + info->name());
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
