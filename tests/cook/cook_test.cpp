@@ -567,6 +567,27 @@ TEST_F(SmallScene, TexturesFromTheCacheMakeTheSamePackWhateverTheJobsAndFollowAR
   EXPECT_EQ(read_bytes(out_ / "trees.mpk"), read_bytes(dir_ / "fresh2" / "trees.mpk"));
 }
 
+TEST_F(SmallScene, AMissingTextureThatAppearsLaterIsCookedIn) {
+  const fs::path bark = dir_ / "src/textures/bark.png";
+  const std::vector<uint8_t> png = read_bytes(bark);
+  ASSERT_FALSE(png.empty());
+  fs::remove(bark);
+  CookResult without = cook_dir(scene_, out_);
+  ASSERT_EQ(without.status, CookResult::Status::Ok) << diags_text(without);
+  ASSERT_NE(diags_text(without).find("texture 'textures/bark.png' not found"), std::string::npos) << diags_text(without);
+  // Still missing: nothing to do.
+  CookResult still = cook_dir(scene_, out_);
+  EXPECT_FALSE(pack_report(still, "trees.mpk").cooked);
+  // Back: the trees are cooked again, with their bark.
+  std::ofstream(bark, std::ios::binary).write(reinterpret_cast<const char*>(png.data()), std::streamsize(png.size()));
+  CookResult with = cook_dir(scene_, out_);
+  ASSERT_EQ(with.status, CookResult::Status::Ok) << diags_text(with);
+  EXPECT_TRUE(pack_report(with, "trees.mpk").cooked) << "the texture that appeared was not noticed";
+  EXPECT_EQ(diags_text(with).find("not found"), std::string::npos) << diags_text(with);
+  ASSERT_EQ(cook_dir(scene_, dir_ / "fresh", 1, true).status, CookResult::Status::Ok);
+  EXPECT_EQ(read_bytes(out_ / "trees.mpk"), read_bytes(dir_ / "fresh" / "trees.mpk"));
+}
+
 TEST_F(SmallScene, InputsAreReadAgainOnlyWhenTheirSizeOrTimeChanged) {
   // Sources an hour old: their size and time are trusted (a file written in the last seconds
   // is always hashed, since a write in the same clock tick would not change its time).

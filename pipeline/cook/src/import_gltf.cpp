@@ -224,9 +224,8 @@ bool import_gltf(const fs::path& path, SourceModel& out, Diagnostics& diags) {
       if (!fs::is_regular_file(ref.path, ec)) {
         diags.warn(file, 0, "texture '" + img.uri + "' not found; a checker fallback is used");
         ref.missing = true;
-      } else {
-        out.inputs.push_back(ref.path);
       }
+      out.inputs.push_back(ref.path);  // missing too: the cache then notices when it appears
       ref.embedded = img.image;  // tinygltf already read it; saves a second read
     } else {
       ref.embedded = img.image;

@@ -171,9 +171,8 @@ void read_mtl(const fs::path& mtl, std::map<std::string, SourceMaterial>& out,
                    "texture '" + std::string(name) + "' not found; material '" + cur->name +
                        "' gets a checker fallback");
         ref.missing = true;
-      } else {
-        inputs.push_back(ref.path);
       }
+      inputs.push_back(ref.path);  // missing too: the cache then notices when it appears
       if (key == "map_Kd") cur->base_color_texture = ref;
       else if (key == "map_d") {
         cur->alpha_texture = ref;
@@ -276,11 +275,14 @@ bool scan_obj(const fs::path& path, ObjScan& scan, std::vector<fs::path>& inputs
       }
       for (std::string_view name : tokens(rest)) {
         fs::path p = resolve_path(name, path.parent_path(), found);
-        if (found) scan.mtl_files.push_back(p);
-        else
+        if (found) {
+          scan.mtl_files.push_back(p);
+        } else {
           diags.warn(file, lineno,
                      "material library '" + std::string(name) +
                          "' not found; its materials become flat grey");
+          inputs.push_back(p);  // an input all the same: the cache notices when it appears
+        }
       }
     }
   }
