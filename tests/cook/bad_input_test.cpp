@@ -384,7 +384,7 @@ const std::vector<Case>& pack_cases() {
          patch_version(packs / "model.mpk", meadow::pack::kFormatVersion + 1);
          return Setup{{"validate", (packs / "model.mpk").string(), (packs / "scene.mpk").string()}};
        },
-       1, {"{d}/packs/model.mpk: error: format version 3 is not supported (this reader reads version 2)"}},
+       1, {"{d}/packs/model.mpk: error: format version 3 is not supported (this reader reads version 2): it is newer"}},
       {"PackOfAnotherVersionInfo", Program::Pack,
        [](const fs::path& d) {
          const fs::path packs = cooked_packs(d);

@@ -659,7 +659,9 @@ Status check_header(std::span<const uint8_t> bytes, FileHeader& h) {
   if (h.version != kFormatVersion)
     return Error{ErrorKind::UnsupportedVersion,
                  "format version " + std::to_string(h.version) + " is not supported (this reader " +
-                     "reads version " + std::to_string(kFormatVersion) + "): cook it again",
+                     "reads version " + std::to_string(kFormatVersion) + "): " +
+                     (h.version < kFormatVersion ? "cook it again with this meadow-cook"
+                                                 : "it is newer: use the meadow-cook and meadow-view that made it"),
                  Error::kNoChunk, offsetof(FileHeader, version)};
   if (h.header_size != sizeof(FileHeader) || h.toc_entry_size != sizeof(ChunkEntry) ||
       h.toc_offset != sizeof(FileHeader))
