@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <fstream>
 
 #include "headless_util.h"
@@ -34,7 +35,9 @@ class Viewer {
       std::vector<std::string> copy = args;
       for (std::string& a : copy) argv.push_back(a.data());
       argv.push_back(nullptr);
-      ::setenv("ASAN_OPTIONS", "detect_leaks=0", 0);
+      // Mesa's own allocations look like leaks to LeakSanitizer (as in every headless test).
+      const char* asan = std::getenv("ASAN_OPTIONS");
+      ::setenv("ASAN_OPTIONS", (std::string(asan ? asan : "") + ":detect_leaks=0").c_str(), 1);
       ::execv(exe.c_str(), argv.data());
       ::_exit(127);
     }
