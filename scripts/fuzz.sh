@@ -12,6 +12,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
 shift || true
+# CI (the default minute) runs with a fixed seed, so that what it explores is the same each time
+# and a finding shows up again; longer runs pick a fresh seed each (MEADOW_FUZZ_SEED overrides).
+seed=${MEADOW_FUZZ_SEED:-$([[ $seconds -le 60 ]] && echo 1 || echo 0)}
 bash scripts/setup.sh >/dev/null
 cmake --preset fuzz >/dev/null
 targets=("$@")
@@ -37,7 +40,7 @@ for t in "${targets[@]}"; do
   [[ -d tests/fuzz/regressions/$t ]] && cp -n tests/fuzz/regressions/$t/* "$corpus/" 2>/dev/null || true
   echo "== fuzz_$t for ${seconds} s (corpus: $(ls "$corpus" | wc -l) inputs)"
   if ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 UBSAN_OPTIONS=print_stacktrace=1 \
-      "build/fuzz/bin/fuzz_$t" "$corpus" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=3072 \
+      "build/fuzz/bin/fuzz_$t" "$corpus" -seed="$seed" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=3072 \
       -max_len=262144 -print_final_stats=1 -artifact_prefix="$crashes/$t-" > "build/fuzz/$t.log" 2>&1; then
     grep -E "^stat::number_of_executed_units|^stat::peak_rss_mb" "build/fuzz/$t.log" | tr '\n' ' '
     echo

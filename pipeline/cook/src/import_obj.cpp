@@ -219,13 +219,34 @@ bool scan_obj(const fs::path& path, ObjScan& scan, std::vector<fs::path>& inputs
       diags.error(file, 0, "the file is UTF-16 text; save it as UTF-8");
       return false;
     }
+    if (line.find('\0') != std::string::npos) {
+      // assimp reads such a line only up to the NUL (and leaks the mesh it then refuses).
+      diags.error(file, lineno, "a NUL byte in a text file: the file is binary or damaged");
+      return false;
+    }
     auto [key, rest] = split_keyword(line);
     if (key == "v" || key == "vt" || key == "vn") {
       const int slot = key == "v" ? 0 : key == "vt" ? 1 : 2;
       static const char* kWhat[3] = {"a vertex (v)", "a texture coordinate (vt)", "a normal (vn)"};
-      const size_t has = tokens(rest).size();
+      const auto numbers = tokens(rest);
+      const size_t has = numbers.size();
       if (has < (slot == 1 ? 2u : 3u) && !malformed(kWhat[slot], slot == 1 ? "2 numbers" : "3 numbers", has))
         return false;
+      // assimp skips what it cannot read as a number, so the vertices after it are numbered
+      // differently from the file and faces point at the wrong ones (or past the end).
+      for (size_t i = 0; i < std::min<size_t>(has, slot == 1 ? 2 : 3); ++i) {
+        std::string_view t = numbers[i];
+        if (!t.empty() && t[0] == '+') t.remove_prefix(1);
+        float value = 0;
+        // Only the start must be a number: assimp, and the files it reads ("3.1+e2"), ignore
+        // what follows one.
+        const auto [end, err] = std::from_chars(t.data(), t.data() + t.size(), value);
+        if (err == std::errc::invalid_argument || end == t.data()) {
+          diags.error(file, lineno, std::string(kWhat[slot]) + " has '" + std::string(numbers[i]) + "' where a number should be");
+          ok = false;
+          if (++bad_lines >= 20) return false;
+        }
+      }
       ++counts[slot];
     } else if (key == "f" || key == "l" || key == "p") {
       ++primitives;
