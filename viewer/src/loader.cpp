@@ -57,11 +57,14 @@ Loader::~Loader() {
   thread_.join();
 }
 
+void Loader::enqueue_locked(const std::filesystem::path& path) {
+  if (std::find(queue_.begin(), queue_.end(), path) == queue_.end()) queue_.push_back(path);
+}
+
 void Loader::request(const std::filesystem::path& path) {
   {
     std::lock_guard lock(mutex_);
-    if (std::find(queue_.begin(), queue_.end(), path) != queue_.end()) return;
-    queue_.push_back(path);
+    enqueue_locked(path);
   }
   wake_.notify_one();
 }
@@ -69,7 +72,7 @@ void Loader::request(const std::filesystem::path& path) {
 // Stats every watched file (outside the lock: a stat can be slow on a busy disk) and queues
 // those that changed.
 void Loader::check_watched() {
-  std::vector<std::pair<std::filesystem::path, FileStamp>> watched;
+  std::map<std::filesystem::path, FileStamp> watched;
   {
     std::lock_guard lock(mutex_);
     watched = watched_;
@@ -78,9 +81,8 @@ void Loader::check_watched() {
     const FileStamp now = FileStamp::of(path);
     if (!now.exists || now == stamp) continue;
     std::lock_guard lock(mutex_);
-    for (auto& [p, s] : watched_)
-      if (p == path) s = now;  // queued once per change
-    if (std::find(queue_.begin(), queue_.end(), path) == queue_.end()) queue_.push_back(path);
+    watched_[path] = now;  // queued once per change
+    enqueue_locked(path);
   }
 }
 
@@ -122,11 +124,7 @@ void Loader::run() {
     {
       std::lock_guard lock(mutex_);
       // Watched as read: a change after this stamp, even one made while it was read, is seen.
-      auto w = std::find_if(watched_.begin(), watched_.end(), [&](const auto& e) { return e.first == next; });
-      if (w != watched_.end())
-        w->second = r.stamp;
-      else
-        watched_.emplace_back(next, r.stamp);
+      watched_[next] = r.stamp;
       done_.push_back(std::move(r));
       --in_flight_;
     }

@@ -6,6 +6,7 @@
 #include <condition_variable>
 #include <deque>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -70,7 +71,8 @@ class Loader {
   void run();
   void check_watched();
   mutable std::mutex mutex_;
-  std::vector<std::pair<std::filesystem::path, FileStamp>> watched_;
+  void enqueue_locked(const std::filesystem::path& path);  // once; mutex_ held
+  std::map<std::filesystem::path, FileStamp> watched_;  // pack -> the file last read
   std::condition_variable wake_;
   mutable std::condition_variable finished_;
   std::deque<std::filesystem::path> queue_;

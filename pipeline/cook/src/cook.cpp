@@ -113,6 +113,15 @@ class Stage {
   Clock::time_point t_;
 };
 
+// A texture cache key begun with what every cached texture depends on: what it is, the
+// cooker, the pack format, the encoder and its settings.
+TextureKey texture_key(const char* what, const EncodeOptions& encode) {
+  TextureKey key;
+  key.add(what).add(cooker_version()).add(double(pack::kFormatVersion)).add(kTextureEncoder);
+  key.add(double(encode.compress)).add(encode.target_psnr_db).add(encode.min_psnr_db);
+  return key;
+}
+
 // The texture cache folder of a pack, or none when the cache is off.
 fs::path texture_cache_of(const CookSettings& st, const std::string& file) {
   return st.texture_cache ? texture_cache_dir(st.out_dir, file) : fs::path();
@@ -172,7 +181,7 @@ class MaterialTable {
       // Each image is read once: the bytes that are hashed for the cache are the bytes decoded.
       const SourceMaterial& m = materials_[tex_jobs_[k].material];
       Images images{read_image(m.base_color_texture), read_image(m.alpha_texture), read_image(m.normal_texture)};
-      TextureKey key;
+      TextureKey key = texture_key("material texture", encode_);
       const bool keyed = cache_.enabled() && key_of(tex_jobs_[k], images, key);
       CachedTexture hit;
       if (keyed && cache_.find(key.value(), hit)) {
@@ -222,14 +231,12 @@ class MaterialTable {
                                              : m.name + ".base";
   }
 
-  // Everything that decides job's cooked texture (the bytes of its images, the names it and
-  // its messages carry, the material's alpha settings, the encoder and the cooker); false when
+  // Adds to `key` (begun by texture_key) the rest of what decides job's cooked texture: the
+  // bytes of its images, the names it and its messages carry, the material's alpha settings; false when
   // an image cannot be read (that texture is cooked, or falls back, every time).
   bool key_of(const Job& job, const Images& images, TextureKey& key) const {
     const SourceMaterial& m = materials_[job.material];
-    key.add("material texture").add(cooker_version()).add(double(pack::kFormatVersion)).add(kTextureEncoder);
     key.add(texture_name(m, job.role)).add(double(job.role));
-    key.add(double(encode_.compress)).add(encode_.target_psnr_db).add(encode_.min_psnr_db);
     if (job.role == 1) return key.add_image(images.normal);
     key.add(double(m.alpha_mode)).add(double(m.alpha_cutoff));
     key.add(double(bool(images.base))).add(double(bool(images.alpha)));
@@ -940,10 +947,8 @@ Built build_scene_pack(const SceneDesc& scene, const std::vector<PackReport>& ot
     parallel_for(cubes.size(), st.jobs, [&](size_t i) {
       Cube& c = cubes[i];
       for (TextureRef& r : c.refs) r = read_image(r);  // hashed and decoded from the same bytes
-      TextureKey key;
-      key.add("cubemap").add(cooker_version()).add(double(pack::kFormatVersion)).add(kTextureEncoder);
+      TextureKey key = texture_key("cubemap", encode);
       key.add(c.name).add(double(kSkySize));
-      key.add(double(encode.compress)).add(encode.target_psnr_db).add(encode.min_psnr_db);
       bool keyed = cache.enabled();
       for (const TextureRef& r : c.refs) keyed = keyed && key.add_image(r);
       CachedTexture hit;
