@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <random>
 #include <thread>
@@ -87,15 +88,22 @@ TEST(CrashSafeCook, ACookKilledAtAnyMomentLeavesEachPackOldOrNewAndTheNextCookCl
     ASSERT_NE(new_packs[f], old_packs[f]) << f << " must change for the test to mean anything";
   }
 
-  // How long a cook from the old packs to the new takes, to spread the kills over it.
-  const auto t0 = std::chrono::steady_clock::now();
-  fs::copy(d / "old", d / "timed", fs::copy_options::recursive);
+  // How long a cook from the old packs to the new takes, to spread the kills over it: the
+  // fastest of three (a slow one, on a loaded machine, would put kills after the cook's end),
+  // timed from the start of the process alone.
   int status = 0;
-  const pid_t timed = start_cook(scene, d / "timed");
-  ASSERT_GT(timed, 0);
-  ASSERT_EQ(::waitpid(timed, &status, 0), timed);
-  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
-  const auto cook_us = std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - t0).count();
+  long cook_us = std::numeric_limits<long>::max();
+  for (int i = 0; i < 3; ++i) {
+    const fs::path timed_out = d / ("timed" + std::to_string(i));
+    fs::copy(d / "old", timed_out, fs::copy_options::recursive);
+    const auto t0 = std::chrono::steady_clock::now();
+    const pid_t timed = start_cook(scene, timed_out);
+    ASSERT_GT(timed, 0);
+    ASSERT_EQ(::waitpid(timed, &status, 0), timed);
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    cook_us = std::min<long>(cook_us, long(std::chrono::duration_cast<std::chrono::microseconds>(
+                                                std::chrono::steady_clock::now() - t0).count()));
+  }
 
   std::mt19937 rng(1234);  // fixed: a failure can be run again as it was
   std::uniform_int_distribution<long> when(0, long(cook_us));
