@@ -39,7 +39,12 @@ for t in "${targets[@]}"; do
   fi
   [[ -d tests/fuzz/regressions/$t ]] && cp -n tests/fuzz/regressions/$t/* "$corpus/" 2>/dev/null || true
   echo "== fuzz_$t for ${seconds} s (corpus: $(ls "$corpus" | wc -l) inputs)"
-  if ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  # assimp leaks the meshes of an OBJ it refuses ("vertex index out of range"), in its own code:
+  # fuzzing found three such inputs (tests/fuzz/regressions/obj_import/; the OBJ scan now refuses
+  # two of the shapes itself). Leaks are looked for in every other target; memory errors in all.
+  leaks=1
+  [[ $t == obj_import ]] && leaks=0
+  if ASAN_OPTIONS=detect_leaks=$leaks:allocator_may_return_null=1 UBSAN_OPTIONS=print_stacktrace=1 \
       "build/fuzz/bin/fuzz_$t" "$corpus" -seed="$seed" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=3072 \
       -max_len=262144 -print_final_stats=1 -artifact_prefix="$crashes/$t-" > "build/fuzz/$t.log" 2>&1; then
     grep -E "^stat::number_of_executed_units|^stat::peak_rss_mb" "build/fuzz/$t.log" | tr '\n' ' '

@@ -56,6 +56,10 @@ foreach(t IN LISTS MEADOW_FUZZ_TARGETS)
     endif()
     add_test(NAME fuzz_replay.${t} COMMAND replay_${t} ${_inputs})
     set_tests_properties(fuzz_replay.${t} PROPERTIES LABELS quick)
+    if(t STREQUAL "obj_import")
+      # assimp leaks the meshes of OBJs it refuses (see scripts/fuzz.sh); ASan still checks the rest.
+      set_tests_properties(fuzz_replay.${t} PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+    endif()
   endif()
   # For scripts/fuzz.sh: the seeds, one per line.
   string(REPLACE ";" "\n" _lines "${seeds_${t}}")
