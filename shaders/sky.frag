@@ -14,7 +14,10 @@ out vec4 frag;
 
 void main() {
   if (counts.w != 0) atomicCounterIncrement(shaded_fragments);
-  vec4 far = inv_view_proj * vec4(v_ndc, 1.0, 1.0);
+  // The point on the far plane (depth 0) under this pixel, kilometres out: the ray towards it
+  // from a camera kilometres from the origin keeps its direction in float, where one to the
+  // near plane (depth 1, 0.1 m away) would not.
+  vec4 far = inv_view_proj * vec4(v_ndc, 0.0, 1.0);
   vec3 dir = normalize(far.xyz / far.w - camera_pos.xyz);
   float night = ambient.w;
   float up = clamp(dir.y, -1.0, 1.0);

@@ -58,7 +58,8 @@ TEST(Cascades, EachSliceOfTheViewLiesInsideItsCascade) {
           const glm::vec3 q = clip_of(c, p);
           EXPECT_LE(std::abs(q.x), 1.0f);
           EXPECT_LE(std::abs(q.y), 1.0f);
-          EXPECT_LE(std::abs(q.z), 1.0f);
+          EXPECT_GE(q.z, 0.0f);  // clip z runs 0..1 (the renderer's clip control)
+          EXPECT_LE(q.z, 1.0f);
         }
     EXPECT_NEAR(c.texel_world, 2 * c.radius / float(in.map_size), 1e-6f);
     near_d = c.split_far;

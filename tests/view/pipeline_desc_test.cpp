@@ -9,7 +9,7 @@ using namespace meadow::view;
 TEST(PipelineDesc, TheZeroDescriptionIsTheDefaultState) {
   const PipelineState s = resolve({});
   EXPECT_TRUE(s.depth_test);
-  EXPECT_EQ(s.depth_compare, DepthCompare::Less);
+  EXPECT_EQ(s.depth_func, DepthFunc::Greater);  // nearer passes, in the camera's reversed depth
   EXPECT_TRUE(s.depth_write);
   EXPECT_TRUE(s.color_write);
   EXPECT_EQ(s.blend, BlendMode::Off);
@@ -24,7 +24,7 @@ TEST(PipelineDesc, TheZeroDescriptionIsTheDefaultState) {
 TEST(PipelineDesc, ADescriptionChangesOnlyWhatItNames) {
   const PipelineState s = resolve({.depth_compare = DepthCompare::Equal, .depth_write = Switch::Off});
   PipelineState want;
-  want.depth_compare = DepthCompare::Equal;
+  want.depth_func = DepthFunc::Equal;
   want.depth_write = false;
   EXPECT_EQ(s, want);
   EXPECT_EQ(resolve({.blend = BlendMode::Alpha}).blend, BlendMode::Alpha);
@@ -41,7 +41,26 @@ TEST(PipelineDesc, NoDepthTestMeansNoDepthWrites) {
   const PipelineState s = resolve({.depth_compare = DepthCompare::Off, .depth_write = Switch::On});
   EXPECT_FALSE(s.depth_test);
   EXPECT_FALSE(s.depth_write);
-  EXPECT_EQ(s.depth_compare, DepthCompare::Less);
+  EXPECT_EQ(s.depth_func, DepthFunc::Greater);
+}
+
+TEST(PipelineDesc, NearerMeansGreaterOnReversedDepthAndLessOnStandard) {
+  // The camera's depth runs 1 (near) to 0 (far); the shadow maps' and the sky occluder's 0 to 1.
+  EXPECT_EQ(resolve({.depth_compare = DepthCompare::Nearer}).depth_func, DepthFunc::Greater);
+  EXPECT_EQ(resolve({.depth_compare = DepthCompare::NearerOrEqual}).depth_func, DepthFunc::GreaterEqual);
+  EXPECT_EQ(resolve({.depth_order = DepthOrder::Reversed}).depth_func, DepthFunc::Greater);
+  EXPECT_EQ(resolve({.depth_order = DepthOrder::Standard}).depth_func, DepthFunc::Less);
+  EXPECT_EQ(resolve({.depth_compare = DepthCompare::NearerOrEqual, .depth_order = DepthOrder::Standard}).depth_func,
+            DepthFunc::LessEqual);
+  // Equal and Always do not depend on the order.
+  for (DepthOrder o : {DepthOrder::Reversed, DepthOrder::Standard}) {
+    EXPECT_EQ(resolve({.depth_compare = DepthCompare::Equal, .depth_order = o}).depth_func, DepthFunc::Equal);
+    EXPECT_EQ(resolve({.depth_compare = DepthCompare::Always, .depth_order = o}).depth_func, DepthFunc::Always);
+  }
+  // Each buffer is cleared to its far end.
+  EXPECT_EQ(far_depth(DepthOrder::Reversed), 0.0f);
+  EXPECT_EQ(far_depth(DepthOrder::Default), 0.0f);
+  EXPECT_EQ(far_depth(DepthOrder::Standard), 1.0f);
 }
 
 TEST(PipelineDesc, SwitchesSpelledOutOverrideTheirDefaults) {

@@ -159,13 +159,65 @@ TEST(Paths, LoopingPathsWrapAndOthersHold) {
 
 TEST(Culling, FrustumKeepsWhatIsInFrontAndDropsWhatIsBehind) {
   Camera c({0, 0, 0}, {0, 0, -1});
-  const glm::mat4 vp = glm::perspective(glm::radians(60.0f), 16.0f / 9.0f, 0.1f, 100.0f) * c.view();
+  const glm::mat4 vp = camera_projection(glm::radians(60.0f), 16.0f / 9.0f, 0.1f, 100.0f) * c.view();
   const Frustum f = Frustum::from(vp);
   EXPECT_TRUE(f.intersects({-1, -1, -11}, {1, 1, -9}));
   EXPECT_FALSE(f.intersects({-1, -1, 9}, {1, 1, 11}));
   EXPECT_FALSE(f.intersects({-1, -1, -211}, {1, 1, -209}));  // past the far plane
+  EXPECT_TRUE(f.intersects({-1, -1, -101}, {1, 1, -99}));    // across it
   EXPECT_FALSE(f.intersects({40, -1, -11}, {42, 1, -9}));    // far to the right
   EXPECT_TRUE(f.intersects({-50, -50, -20}, {50, 50, 5}));   // around the camera
+  // Between the eye and the near plane, in the middle of the view: not drawn, so not kept.
+  EXPECT_FALSE(f.intersects({-0.001f, -0.001f, -0.08f}, {0.001f, 0.001f, -0.02f}));
+  EXPECT_TRUE(f.intersects({-0.001f, -0.001f, -0.12f}, {0.001f, 0.001f, -0.02f}));
+}
+
+TEST(Culling, AnOrthographicFrustumEndsAtItsDepthRange) {
+  // The shadow cascades' kind of projection, clip z 0..1 as the renderer's clip control has it.
+  const glm::mat4 vp = glm::orthoRH_ZO(-10.0f, 10.0f, -10.0f, 10.0f, 5.0f, 50.0f);
+  const Frustum f = Frustum::from(vp);
+  EXPECT_TRUE(f.intersects({-1, -1, -6}, {1, 1, -4}));
+  EXPECT_FALSE(f.intersects({-1, -1, -4.5f}, {1, 1, -1}));  // nearer than its near end
+  EXPECT_FALSE(f.intersects({-1, -1, -60}, {1, 1, -51}));   // past its far end
+}
+
+// Depth as the GL pipeline makes it from a world point: the float view-projection matrix times
+// the point, then z / w (clip control ZERO_TO_ONE: that is the depth written).
+static float depth_of(const glm::mat4& view_proj, const glm::vec3& world) {
+  const glm::vec4 c = view_proj * glm::vec4(world, 1.0f);
+  return c.z / c.w;
+}
+
+TEST(CameraProjection, DepthRunsFromOneAtTheNearPlaneToZeroAtTheFarPlane) {
+  const glm::mat4 p = camera_projection(glm::radians(60.0f), 16.0f / 9.0f, 0.1f, 3000.0f);
+  EXPECT_NEAR(depth_of(p, {0, 0, -0.1f}), 1.0f, 1e-6f);
+  EXPECT_NEAR(depth_of(p, {0, 0, -3000.0f}), 0.0f, 1e-9f);
+  EXPECT_GT(depth_of(p, {0, 0, -0.09f}), 1.0f);  // nearer than near: clipped
+  EXPECT_LT(depth_of(p, {0, 0, -3100.0f}), 0.0f);  // past far: clipped
+  // x and y as glm::perspective has them.
+  const glm::mat4 g = glm::perspective(glm::radians(60.0f), 16.0f / 9.0f, 0.1f, 3000.0f);
+  EXPECT_FLOAT_EQ(p[0][0], g[0][0]);
+  EXPECT_FLOAT_EQ(p[1][1], g[1][1]);
+  EXPECT_EQ(p[2][3], -1.0f);
+}
+
+TEST(CameraProjection, SurfacesAFifthOfAMetreApartStayApartInFloatDepthOutToTheFarPlane) {
+  // A camera far from the origin, as in a 2-3 km world, looking along a diagonal: the depths
+  // come from world positions through the float view-projection, as the vertex shader makes
+  // them, and are stored as 32-bit floats. The nearer of two surfaces 0.2 m apart must have
+  // the greater depth everywhere from the near plane to the far one (a standard projection
+  // gives both the same float from a few hundred metres on).
+  const glm::vec3 eye(1400.0f, 60.0f, -900.0f);
+  const glm::vec3 dir = glm::normalize(glm::vec3(-0.6f, -0.05f, 0.8f));
+  Camera cam(eye, eye + dir);
+  const glm::mat4 vp = camera_projection(glm::radians(60.0f), 16.0f / 9.0f, 0.1f, 3000.0f) * cam.view();
+  int checked = 0;
+  for (float d = 0.2f; d < 2999.0f; d = d < 10.0f ? d + 0.1f : d * 1.01f) {
+    const float nearer = depth_of(vp, eye + dir * d), farther = depth_of(vp, eye + dir * (d + 0.2f));
+    ASSERT_GT(nearer, farther) << "at " << d << " m";
+    ++checked;
+  }
+  EXPECT_GT(checked, 500);
 }
 
 TEST(Lod, CoarserWithDistanceAndNeverPastTheLast) {

@@ -110,13 +110,16 @@ void enable(GLenum cap, bool on) {
   else glDisable(cap);
 }
 
-GLenum depth_func(DepthCompare c) {
-  switch (c) {
-    case DepthCompare::LessEqual: return GL_LEQUAL;
-    case DepthCompare::Equal: return GL_EQUAL;
-    case DepthCompare::Always: return GL_ALWAYS;
-    default: return GL_LESS;
+GLenum gl_depth_func(DepthFunc f) {
+  switch (f) {
+    case DepthFunc::Less: return GL_LESS;
+    case DepthFunc::LessEqual: return GL_LEQUAL;
+    case DepthFunc::Greater: return GL_GREATER;
+    case DepthFunc::GreaterEqual: return GL_GEQUAL;
+    case DepthFunc::Equal: return GL_EQUAL;
+    case DepthFunc::Always: return GL_ALWAYS;
   }
+  return GL_GREATER;
 }
 }  // namespace
 
@@ -124,7 +127,7 @@ void StateCache::apply(const PipelineState& s) {
   const bool all = !known_;
   const PipelineState& c = current_;
   if (all || s.depth_test != c.depth_test) enable(GL_DEPTH_TEST, s.depth_test);
-  if (all || s.depth_compare != c.depth_compare) glDepthFunc(depth_func(s.depth_compare));
+  if (all || s.depth_func != c.depth_func) glDepthFunc(gl_depth_func(s.depth_func));
   if (all || s.depth_write != c.depth_write) glDepthMask(s.depth_write ? GL_TRUE : GL_FALSE);
   if (all || s.color_write != c.color_write) {
     const GLboolean w = s.color_write ? GL_TRUE : GL_FALSE;

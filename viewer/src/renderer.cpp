@@ -75,6 +75,11 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
     glEnable(GL_DEBUG_OUTPUT_SYNCHRONOUS);
     glDebugMessageCallback(debug_message, nullptr);
   }
+  // Clip space z runs 0..w and becomes depth as it is, not 0.5 z + 0.5: with the camera's
+  // reversed projection (near 1, far 0) the float depth buffer's precision, densest near 0,
+  // then lands on the far distances, where a standard projection runs out of it, and no
+  // 1 - small loses it on the way. Every projection here is built for this (the "ZO" ones).
+  glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
   // The depth-only programs share the lighting program's vertex shader (see mesh.vert).
   const struct {
     gl::Program* program;
@@ -448,7 +453,7 @@ void Renderer::render(const FrameInput& in) {
   glEnable(GL_FRAMEBUFFER_SRGB);
   state_.apply(resolve({}));  // clearing obeys the depth and colour write masks
   glClearColor(0, 0, 0, 1);
-  glClearDepth(1.0);
+  glClearDepth(far_depth(DepthOrder::Reversed));
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   if (measure_) {
     const GLuint zero = 0;
@@ -500,8 +505,10 @@ void Renderer::write_frame_uniforms(const FrameInput& in) {
   u.counts.w = measure_ ? 1 : 0;
   u.wind = glm::vec4(w.wind_direction, w.wind_strength, 0);
   u.camera_forward = glm::vec4(-in.view[0][2], -in.view[1][2], -in.view[2][2], shadows_on_ ? 1.0f : 0.0f);
-  // Shadow maps are sampled in [0, 1]: clip space scaled and shifted.
-  const glm::mat4 to_texture = glm::translate(glm::mat4(1.0f), glm::vec3(0.5f)) * glm::scale(glm::mat4(1.0f), glm::vec3(0.5f));
+  // Shadow maps are sampled in [0, 1]: clip space x and y scaled and shifted; z is already the
+  // depth the map holds (clip z runs 0..1, glClipControl in init()).
+  const glm::mat4 to_texture =
+      glm::translate(glm::mat4(1.0f), glm::vec3(0.5f, 0.5f, 0.0f)) * glm::scale(glm::mat4(1.0f), glm::vec3(0.5f, 0.5f, 1.0f));
   for (int c = 0; c < kCascades; ++c) {
     const Cascade& k = cascades_.cascades[size_t(c)];
     u.shadow_matrix[c] = to_texture * k.view_proj;
@@ -615,7 +622,7 @@ bool Renderer::fit_sky_occluder(const FrameInput& in) {
   sky_range_ = hi.y - lo.y + 2.0f;
   // From above, looking down: view x is world x, view y is world -z.
   const glm::mat4 view = glm::lookAt(glm::vec3(c.x, sky_top_, c.y), glm::vec3(c.x, sky_top_ - 1.0f, c.y), glm::vec3(0, 0, -1));
-  sky_view_proj_ = glm::ortho(-half, half, -half, half, 0.0f, sky_range_) * view;
+  sky_view_proj_ = glm::orthoRH_ZO(-half, half, -half, half, 0.0f, sky_range_) * view;
   DrawView v;
   v.view_proj = sky_view_proj_;
   v.eye = in.camera_position;
@@ -633,10 +640,11 @@ void Renderer::sky_occluder() {
   glViewport(0, 0, kSkyOccluderSize, kSkyOccluderSize);
   glBindFramebuffer(GL_FRAMEBUFFER, sky_fbo_.id());
   state_.apply(resolve({}));
-  glClearDepth(1.0);
+  glClearDepth(far_depth(DepthOrder::Standard));
   glClear(GL_DEPTH_BUFFER_BIT);
   bind_view(kViewSky);
-  const PipelineDesc from_above{.cull = CullMode::None, .depth_clamp = Switch::On};
+  // Standard depth, 0 at the top: the rain reads it as a height (rain.vert).
+  const PipelineDesc from_above{.depth_order = DepthOrder::Standard, .cull = CullMode::None, .depth_clamp = Switch::On};
   draw_groups(sky_list_, pack::AlphaMode::Opaque, depth_opaque_program_.id(), from_above);
   draw_groups(sky_list_, pack::AlphaMode::Cutout, depth_cutout_program_.id(), from_above);
 }
@@ -647,7 +655,8 @@ void Renderer::sky_occluder() {
 // towards the light (depth clamp is a guard, not a need); a slope-scaled offset keeps surfaces
 // from shadowing themselves.
 void Renderer::shadows() {
-  const PipelineDesc opaque{.depth_clamp = Switch::On, .slope_bias = 2.0f, .constant_bias = 2.0f};
+  const PipelineDesc opaque{
+      .depth_order = DepthOrder::Standard, .depth_clamp = Switch::On, .slope_bias = 2.0f, .constant_bias = 2.0f};
   PipelineDesc cutout = opaque;
   cutout.cull = CullMode::None;
   glViewport(0, 0, shadow_size_, shadow_size_);
@@ -655,7 +664,7 @@ void Renderer::shadows() {
     if (!cascade_due_[size_t(k)]) continue;
     glBindFramebuffer(GL_FRAMEBUFFER, shadow_fbos_[size_t(k)].id());
     state_.apply(resolve({}));
-    glClearDepth(1.0);
+    glClearDepth(far_depth(DepthOrder::Standard));
     glClear(GL_DEPTH_BUFFER_BIT);
     bind_view(kViewCascade0 + k);
     draw_groups(shadow_lists_[size_t(k)], pack::AlphaMode::Opaque, depth_opaque_program_.id(), opaque);
@@ -701,10 +710,11 @@ void Renderer::shade_cutout_and_blended() {
               {.depth_write = Switch::Off, .blend = BlendMode::Alpha});
 }
 
-// A full-screen triangle at the far plane, behind early fragment tests: shaded only where
-// nothing was drawn.
+// A full-screen triangle at the far plane (depth 0, the cleared value), behind early fragment
+// tests: shaded only where nothing was drawn.
 void Renderer::sky() {
-  state_.apply(resolve({.depth_compare = DepthCompare::LessEqual, .depth_write = Switch::Off, .cull = CullMode::None}));
+  state_.apply(
+      resolve({.depth_compare = DepthCompare::NearerOrEqual, .depth_write = Switch::Off, .cull = CullMode::None}));
   glUseProgram(sky_program_.id());
   glBindVertexArray(empty_vao_.id());
   glDrawArrays(GL_TRIANGLES, 0, 3);

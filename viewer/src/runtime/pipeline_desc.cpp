@@ -4,14 +4,22 @@ namespace meadow::view {
 
 namespace {
 bool on(Switch s, bool fallback) { return s == Switch::Default ? fallback : s == Switch::On; }
+
+DepthFunc depth_func(DepthCompare c, DepthOrder order) {
+  const bool reversed = order != DepthOrder::Standard;
+  switch (c) {
+    case DepthCompare::NearerOrEqual: return reversed ? DepthFunc::GreaterEqual : DepthFunc::LessEqual;
+    case DepthCompare::Equal: return DepthFunc::Equal;
+    case DepthCompare::Always: return DepthFunc::Always;
+    default: return reversed ? DepthFunc::Greater : DepthFunc::Less;  // Default, Nearer, Off
+  }
+}
 }  // namespace
 
 PipelineState resolve(const PipelineDesc& d) {
   PipelineState s;
   s.depth_test = d.depth_compare != DepthCompare::Off;
-  s.depth_compare = d.depth_compare == DepthCompare::Default || d.depth_compare == DepthCompare::Off
-                        ? DepthCompare::Less
-                        : d.depth_compare;
+  s.depth_func = depth_func(d.depth_compare, d.depth_order);
   s.depth_write = s.depth_test && on(d.depth_write, true);
   s.color_write = on(d.color_write, true);
   s.blend = d.blend == BlendMode::Default ? BlendMode::Off : d.blend;

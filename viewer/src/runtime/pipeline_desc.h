@@ -8,8 +8,18 @@
 
 namespace meadow::view {
 
-// Default means: depth test on, LESS.  Off: no depth test at all (and so no depth writes).
-enum class DepthCompare : uint8_t { Default, Less, LessEqual, Equal, Always, Off };
+// Which way a depth buffer runs. The camera's is reversed, near 1 and far 0 (runtime.h,
+// camera_projection): a float depth buffer then keeps its precision out to the far plane, where
+// a standard one, near 0 and far 1, has none left a kilometre out. The shadow maps and the sky
+// occluder are orthographic, their depth linear, and stay standard (their compare samplers and
+// biases are written for that). Default means Reversed, the camera's passes being most of them.
+enum class DepthOrder : uint8_t { Default, Reversed, Standard };
+// What passes the depth test, said the same way for either order: Nearer, and NearerOrEqual,
+// become LESS and LEQUAL on a standard buffer, GREATER and GEQUAL on a reversed one.
+// Default means Nearer.  Off: no depth test at all (and so no depth writes).
+enum class DepthCompare : uint8_t { Default, Nearer, NearerOrEqual, Equal, Always, Off };
+// The GL depth function itself, in the resolved state.
+enum class DepthFunc : uint8_t { Less, LessEqual, Greater, GreaterEqual, Equal, Always };
 // Default means Off. Alpha: src*a + dst*(1-a). Additive: src*a + dst. Premultiplied: src + dst*(1-a).
 enum class BlendMode : uint8_t { Default, Off, Alpha, Additive, Premultiplied };
 // Default means Back.
@@ -21,6 +31,7 @@ enum class Switch : uint8_t { Default, On, Off };
 
 struct PipelineDesc {
   DepthCompare depth_compare = DepthCompare::Default;
+  DepthOrder depth_order = DepthOrder::Default;  // the bound depth buffer's
   Switch depth_write = Switch::Default;        // default on
   Switch color_write = Switch::Default;        // default on
   BlendMode blend = BlendMode::Default;
@@ -34,7 +45,7 @@ struct PipelineDesc {
 // Every piece of state made concrete. Two equal states need no GL call between them.
 struct PipelineState {
   bool depth_test = true;
-  DepthCompare depth_compare = DepthCompare::Less;  // never Default or Off
+  DepthFunc depth_func = DepthFunc::Greater;  // without a depth test: what Nearer would be
   bool depth_write = true;
   bool color_write = true;
   BlendMode blend = BlendMode::Off;  // never Default
@@ -49,5 +60,9 @@ struct PipelineState {
 // The concrete state a description asks for. Without a depth test GL writes no depth, and the
 // resolved state says so.
 PipelineState resolve(const PipelineDesc& desc);
+
+// The depth a buffer of that order is cleared to: its far end, which everything drawn is nearer
+// than.
+constexpr float far_depth(DepthOrder order) { return order == DepthOrder::Standard ? 1.0f : 0.0f; }
 
 }  // namespace meadow::view

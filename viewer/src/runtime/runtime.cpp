@@ -66,6 +66,20 @@ glm::vec3 Camera::right() const { return glm::normalize(glm::cross(front(), glm:
 
 glm::mat4 Camera::view() const { return glm::lookAt(position_, position_ + front(), glm::vec3(0, 1, 0)); }
 
+glm::mat4 camera_projection(float fov_y_radians, float aspect, float near_plane, float far_plane) {
+  // For distance d = -z: clip z = a z + b, clip w = d, so depth = b / d - a, which is 1 at the
+  // near plane and 0 at the far one when a = n / (f - n) and b = n f / (f - n). The two are
+  // worked out in double, so that each is rounded to float once.
+  const double n = near_plane, f = far_plane, t = std::tan(double(fov_y_radians) * 0.5);
+  glm::mat4 m(0.0f);
+  m[0][0] = float(1.0 / (t * double(aspect)));
+  m[1][1] = float(1.0 / t);
+  m[2][2] = float(n / (f - n));
+  m[2][3] = -1.0f;
+  m[3][2] = float(n * f / (f - n));
+  return m;
+}
+
 KeyResult press_key(Key key, ViewState& s, const Camera& camera) {
   KeyResult r;
   r.handled = true;
@@ -222,7 +236,9 @@ Frustum Frustum::from(const glm::mat4& m) {
   f.planes[1] = r3 - r0;
   f.planes[2] = r3 + r1;
   f.planes[3] = r3 - r1;
-  f.planes[4] = r3 + r2;
+  // Clip z runs 0..w: z >= 0 and w - z >= 0 (not -w <= z, which would reach behind the
+  // camera's near plane, or past its far one when depth is reversed).
+  f.planes[4] = r2;
   f.planes[5] = r3 - r2;
   for (auto& p : f.planes) p /= glm::length(glm::vec3(p));
   return f;

@@ -61,6 +61,16 @@ class Camera {
   float pitch_ = 0.0f;  // degrees, kept within (-89, 89)
 };
 
+// The camera's projection: right-handed, looking down -Z, clip z in 0..w (the renderer sets
+// glClipControl's ZERO_TO_ONE) and reversed: depth 1 at `near_plane`, 0 at `far_plane`. Depth is
+// then near / distance, scaled a little, which a float depth buffer holds with about the same
+// relative precision at every distance: surfaces 0.2 m apart stay apart 3 km away with a 0.1 m
+// near plane (a standard projection, 1 - near / distance, rounds both to the same float beyond
+// a few hundred metres). The far plane stays finite, though reversed float depth would allow it
+// at infinity, because it is the scene's own setting: culling and clipping end there, the sky
+// (drawn at depth 0) lies beyond it, and nothing beyond it is drawn over the sky.
+glm::mat4 camera_projection(float fov_y_radians, float aspect, float near_plane, float far_plane);
+
 // ---- Toggles and their keys ----------------------------------------------------------------
 
 enum class RenderMode { Solid, Wireframe, Points };
@@ -156,6 +166,8 @@ std::vector<std::string> overlay_lines(const ViewState& state, const OverlayFigu
 
 struct Frustum {
   glm::vec4 planes[6];  // inside: dot(plane.xyz, p) + plane.w >= 0
+  // The planes of a clip space whose z runs 0..w (every projection of the viewer's; see
+  // camera_projection), whichever way its depth runs.
   static Frustum from(const glm::mat4& view_proj);
   bool intersects(const glm::vec3& lo, const glm::vec3& hi) const;
 };
