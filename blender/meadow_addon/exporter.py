@@ -419,7 +419,7 @@ def _export(out, fmt, restore, summary):
     doc["wind"] = {"strength": float(scene.get("wind_strength", 1.0))}
     first = wps[0]
     doc["camera"] = {"position": first["position"], "target": first["target"], "fov_y": 60, "near": 0.1,
-                     "far": 600, "speed": 6}
+                     "far": 3000, "speed": 6}
     summary.extend("warning: " + w for w in warnings)
     with open(record, "w") as f:
         json.dump({"version": EXPORT_RECORD_VERSION, "format": fmt, "groups": fingerprints}, f, indent=1)

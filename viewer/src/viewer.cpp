@@ -641,7 +641,7 @@ int run_viewer(const ViewerSettings& st) {
     const float fov = glm::radians(have_settings ? settings.fov_y_degrees : 60.0f);
     fi.view = camera.view();
     fi.near_plane = have_settings ? settings.near_plane : 0.1f;
-    fi.proj = camera_projection(fov, aspect, fi.near_plane, have_settings ? settings.far_plane : 1000.0f);
+    fi.proj = camera_projection(fov, aspect, fi.near_plane, have_settings ? settings.far_plane : 3000.0f);
     fi.camera_position = camera.position();
     fi.fov_y_radians = fov;
     fi.shadow_view = state.shadow_view;

@@ -85,7 +85,7 @@ struct SceneDesc {
   float wind_strength = 1.0f;  // how hard the trees sway; 0 calm
 
   glm::vec3 camera_position{27.0f, 8.0f, -3.5f}, camera_target{0.0f, 2.0f, 0.0f};
-  float fov_y = 60.0f, near_plane = 0.1f, far_plane = 600.0f, move_speed = 6.0f;
+  float fov_y = 60.0f, near_plane = 0.1f, far_plane = 3000.0f, move_speed = 6.0f;
 
   // The JSON each pack is cooked from, for the incremental cache's keys.
   nlohmann::json static_json, trees_json, balloon_json, scene_json;
