@@ -335,3 +335,52 @@ TEST(HeadlessView, OpensAnObjAndAGlbByCookingThemAndASecondOpenCooksNothing) {
   EXPECT_EQ(broken.rc, 1) << broken.err;
   EXPECT_NE(broken.err.find("cannot cook"), std::string::npos) << broken.err;
 }
+
+TEST(HeadlessView, TheNearerOfTwoWallsAQuarterMetreApartTwoKilometresOutWinsEveryPixel) {
+  // Two parallel walls 2 km from the camera, 0.25 m apart, the nearer red and smaller, the
+  // farther blue and larger, with the near and far planes of a 3 km world (0.1 m, 3000 m). A
+  // standard depth buffer gives both walls the same depth there and shows a mix of the two; the
+  // camera's reversed float depth keeps them apart, so the red wall covers every pixel it
+  // overlaps. The farther wall is written first, so that a tie goes its way.
+  const fs::path d = test_dir() / "walls";
+  fs::remove_all(d);
+  fs::create_directories(d / "src");
+  std::ostringstream obj;
+  obj << "mtllib walls.mtl\nvn 0 0 1\n";  // both face the camera
+  auto wall = [&](const char* name, const char* material, float half_w, float half_h, float z, int base) {
+    obj << "o " << name << "\nusemtl " << material << "\n";
+    for (int i = 0; i < 4; ++i)
+      obj << "v " << (i == 1 || i == 2 ? half_w : -half_w) << " " << (i >= 2 ? half_h : -half_h) << " " << z << "\n";
+    obj << "f " << base << "//1 " << base + 1 << "//1 " << base + 2 << "//1 " << base + 3 << "//1\n";
+  };
+  wall("Far", "Blue", 300.0f, 170.0f, -2000.25f, 1);
+  wall("Near", "Red", 150.0f, 90.0f, -2000.0f, 5);
+  const std::string text = obj.str();
+  write_text(d / "src" / "walls.obj", text);
+  write_text(d / "src" / "walls.mtl", "newmtl Blue\nKd 0.05 0.1 0.9\nnewmtl Red\nKd 0.9 0.08 0.05\n");
+  write_text(d / "src" / "scene.json", R"({
+  "format": "meadow-scene", "version": 1,
+  "groups": {"static": {"sources": ["walls.obj"]}},
+  "lights": [{"name": "Sun", "type": "sun", "color": [1, 1, 1], "intensity": 3, "direction": [0, -0.3, -1]}],
+  "camera": {"position": [0, 0, 0], "target": [0, 0, -1], "fov_y": 10, "near": 0.1, "far": 3000}
+})");
+  auto r = cook_dir(d / "src" / "scene.json", d / "packs");
+  ASSERT_EQ(r.status, meadow::cook::CookResult::Status::Ok) << diags_text(r);
+  const fs::path shot = d / "walls.png";
+  Ran v = view((d / "packs").string() + " --headless" + kSize + "--camera 0,0,0:0,0,-1 --screenshot " + shot.string());
+  ASSERT_EQ(v.rc, 0) << v.err;
+  const Image img = load_png(shot);
+  ASSERT_TRUE(is_shot(img, 320, 180));
+  // With a 10 degree view the red wall spans x within 150 / (2000 tan 5 deg) / (16/9) = 0.43 of
+  // the half-width and y within 0.51 of the half-height around the centre; look inside that.
+  int red = 0, n = 0;
+  for (int y = int(img.h * 0.28); y < int(img.h * 0.72); ++y)
+    for (int x = int(img.w * 0.30); x < int(img.w * 0.70); ++x, ++n) {
+      const glm::ivec3 c = img.at(x, y);
+      red += c.r > c.b + 40;
+    }
+  EXPECT_EQ(red, n) << "pixels of the blue wall show through the red one in front of it";
+  // And the blue wall is there, around it (the test would prove nothing without it).
+  const glm::vec3 left = img.mean(0.05f, 0.3f, 0.15f, 0.7f);
+  EXPECT_GT(left.b, left.r + 40) << left.r << "," << left.g << "," << left.b;
+}
