@@ -68,6 +68,13 @@ nlohmann::ordered_json totals_json(const PackSummary& s) {
           {"raw_bytes", s.raw_bytes},   {"unknown_chunks", s.unknown_chunks}};
 }
 
+// Samples of the ground heightfield that have ground under them.
+uint64_t ground_samples(const Pack& pack) {
+  uint64_t n = 0;
+  for (float h : pack.ground_heights()) n += h != kNoGround;
+  return n;
+}
+
 int cmd_info(const std::vector<std::string_view>& args) {
   bool json = false;
   std::string path;
@@ -127,6 +134,20 @@ int cmd_info(const std::vector<std::string_view>& args) {
                           {"mips", t.mip_count},
                           {"format", texture_format_name(t.format)},
                           {"srgb", bool(t.flags & kTextureSrgb)}});
+    if (const CameraBounds* c = pack->single<CameraBounds>()) {
+      auto& cj = j["camera_bounds"] = nlohmann::ordered_json::object();
+      if (c->flags & kCameraBox) {
+        cj["min"] = {c->min[0], c->min[1], c->min[2]};
+        cj["max"] = {c->max[0], c->max[1], c->max[2]};
+      } else {
+        cj["min"] = cj["max"] = nullptr;
+      }
+      cj["clearance"] = c->clearance;
+    }
+    if (const GroundGrid* g = pack->single<GroundGrid>())
+      j["ground"] = {{"origin", {g->origin[0], g->origin[1]}}, {"cell_size", g->cell_size}, {"columns", g->columns},
+                     {"rows", g->rows}, {"min_height", g->min_height}, {"max_height", g->max_height},
+                     {"samples_with_ground", ground_samples(*pack)}};
     j["totals"] = totals_json(s);
     std::printf("%s\n", j.dump(2).c_str());
     return kOk;
@@ -154,6 +175,19 @@ int cmd_info(const std::vector<std::string_view>& args) {
                 unsigned(x.face_count), unsigned(x.mip_count), texture_format_name(x.format),
                 (x.flags & kTextureSrgb) ? " sRGB" : "");
   }
+  if (const CameraBounds* c = pack->single<CameraBounds>()) {
+    if (c->flags & kCameraBox)
+      std::printf("\ncamera: within [%g, %g, %g] .. [%g, %g, %g] (ceiling %g m), %g m above the ground\n",
+                  double(c->min[0]), double(c->min[1]), double(c->min[2]), double(c->max[0]), double(c->max[1]),
+                  double(c->max[2]), double(c->max[1]), double(c->clearance));
+    else
+      std::printf("\ncamera: no box, %g m above the ground\n", double(c->clearance));
+  }
+  if (const GroundGrid* g = pack->single<GroundGrid>())
+    std::printf("\nground: %ux%u samples every %g m from x %g, z %g; heights %g .. %g m; %llu of %llu samples on ground\n",
+                g->columns, g->rows, double(g->cell_size), double(g->origin[0]), double(g->origin[1]),
+                double(g->min_height), double(g->max_height), u(ground_samples(*pack)),
+                u(uint64_t(g->columns) * g->rows));
   std::printf(
       "\ntotals: %llu vertices, %llu triangles, %llu batches, %llu meshes, %llu materials, "
       "%llu instances, %llu textures (%llu bytes), %llu lights, %llu tour points, %llu paths\n",

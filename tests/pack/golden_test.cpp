@@ -13,7 +13,7 @@ using namespace meadow::pack;
 using namespace meadow::test;
 
 namespace {
-const char* kFixture = MEADOW_FIXTURE_DIR "/sample_v2.mpk";
+const char* kFixture = MEADOW_FIXTURE_DIR "/sample_v3.mpk";
 
 std::vector<uint8_t> slurp(const char* p) {
   std::ifstream f(p, std::ios::binary);
@@ -41,14 +41,19 @@ TEST(PackGolden, CommittedFixtureReadsBackWithKnownLayout) {
   ASSERT_TRUE(r.ok()) << r.error().describe();
   const FileHeader& h = r->header();
   EXPECT_EQ(std::string(h.magic, 8), "MEADOWPK");
-  EXPECT_EQ(h.version, 2u);
+  EXPECT_EQ(h.version, 3u);
   EXPECT_EQ(h.kind, uint16_t(PackKind::Model));
   EXPECT_EQ(h.toc_offset, 64u);
-  EXPECT_EQ(h.toc_count, 32u);
+  EXPECT_EQ(h.toc_count, 35u);
   EXPECT_EQ(h.optional_flags, uint32_t(kOptionalCompressed));
   const ChunkEntry& first = r->chunks()[0];
   EXPECT_EQ(first.kind, fourcc('V', 'L', 'A', 'Y'));
-  EXPECT_EQ(first.offset, 64u + 32u * 64u);
+  EXPECT_EQ(first.offset, 64u + 35u * 64u);
   EXPECT_EQ(r->chunks().back().kind, fourcc('S', 'T', 'R', 'S'));
   EXPECT_EQ(r->chunks()[kSampleIndices].codec, uint16_t(Codec::MeshoptIndex));
+  EXPECT_EQ(r->chunks()[kSampleCameraBounds].kind, fourcc('C', 'A', 'M', 'B'));
+  EXPECT_EQ(r->chunks()[kSampleGroundGrid].kind, fourcc('G', 'R', 'N', 'D'));
+  EXPECT_EQ(r->chunks()[kSampleGroundHeights].kind, fourcc('G', 'H', 'G', 'T'));
+  ASSERT_EQ(r->ground_heights().size(), 12u);
+  EXPECT_EQ(r->ground_heights()[11], kNoGround);
 }

@@ -125,6 +125,20 @@ TEST(PackRoundTrip, EveryChunkKindReadsBackAsWritten) {
   ASSERT_EQ(refs.size(), 1u);
   EXPECT_EQ(p.string(refs[0].file), "static.mpk");
   EXPECT_EQ(refs[0].content_hash, 0x1234abcdULL);
+
+  const CameraBounds* cam = p.single<CameraBounds>();
+  ASSERT_NE(cam, nullptr);
+  EXPECT_EQ(cam->flags, kCameraBox);
+  EXPECT_FLOAT_EQ(cam->max[1], 95.0f);
+  EXPECT_FLOAT_EQ(cam->clearance, 1.5f);
+  const GroundGrid* grid = p.single<GroundGrid>();
+  ASSERT_NE(grid, nullptr);
+  EXPECT_EQ(grid->columns, 4u);
+  EXPECT_EQ(grid->rows, 3u);
+  const auto heights = p.ground_heights();
+  ASSERT_EQ(heights.size(), 12u);
+  EXPECT_FLOAT_EQ(heights[5], 1.0f);  // row 1, column 1
+  EXPECT_EQ(heights[11], kNoGround);
 }
 
 TEST(PackRoundTrip, SummaryCountsWhatThePackHolds) {
@@ -639,6 +653,86 @@ TEST(PackReader, RejectsNonFiniteValues) {
   write_at(b, e.offset, l);
   reseal(b);
   expect_rejected(b, ErrorKind::BadValue);
+}
+
+// ---- Camera bounds and the ground --------------------------------------------------------
+
+namespace {
+// A static pack holding only a ground grid (and a scene pack only camera bounds), to break.
+std::vector<uint8_t> ground_pack(GroundGrid grid, std::vector<float> heights) {
+  PackBuilder b(PackKind::Static);
+  b.add_ground(grid, heights);
+  return b.serialize();
+}
+const GroundGrid kGrid{{0, 0}, 1, 2, 2, 0, 1, 0};
+std::vector<uint8_t> camera_pack(CameraBounds c) {
+  PackBuilder b(PackKind::Scene);
+  b.add_row(c);
+  return b.serialize();
+}
+}  // namespace
+
+TEST(PackReader, AcceptsAGroundWithNoGroundSamplesAndCameraBoundsWithoutABox) {
+  auto g = open_bytes(ground_pack(kGrid, {0, kNoGround, 1, 0.5f}));
+  EXPECT_TRUE(g.ok()) << g.error().describe();
+  auto c = open_bytes(camera_pack({{0, 0, 0}, {0, 0, 0}, 2, 0}));
+  EXPECT_TRUE(c.ok()) << c.error().describe();
+}
+
+TEST(PackReader, RejectsGroundSamplesThatAreNaNInfiniteOrOutOfRange) {
+  for (float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(), 1.5f, -0.5f}) {
+    Error e = expect_rejected(ground_pack(kGrid, {0, bad, 1, 0.5f}), ErrorKind::BadValue);
+    EXPECT_NE(e.message.find("GroundHeights sample 1"), std::string::npos) << bad << ": " << e.message;
+  }
+}
+
+TEST(PackReader, RejectsGroundHeightsOfAnotherCountThanTheGrid) {
+  Error e = expect_rejected(ground_pack(kGrid, {0, 1, 1}), ErrorKind::BadStride);
+  EXPECT_NE(e.message.find("GroundHeights holds 3 samples, its grid 4"), std::string::npos) << e.message;
+}
+
+TEST(PackReader, RejectsAGroundGridOfBadSizeOrPlacement) {
+  auto with = [](auto change) {
+    GroundGrid g = kGrid;
+    change(g);
+    return g;
+  };
+  const GroundGrid bad[] = {
+      with([](GroundGrid& g) { g.columns = 1; }),
+      with([](GroundGrid& g) { g.rows = kMaxGroundSamples + 1; }),
+      with([](GroundGrid& g) { g.cell_size = 0; }),
+      with([](GroundGrid& g) { g.cell_size = std::numeric_limits<float>::quiet_NaN(); }),
+      with([](GroundGrid& g) { g.cell_size = 3e38f; g.columns = 3; }),  // the far edge is infinite
+      with([](GroundGrid& g) { g.origin[1] = std::numeric_limits<float>::infinity(); }),
+      with([](GroundGrid& g) { g.min_height = 2; }),
+      with([](GroundGrid& g) { g.reserved = 1; }),
+  };
+  for (const GroundGrid& g : bad) {
+    std::vector<float> heights(size_t(g.columns) * g.rows, 0.5f);
+    expect_rejected(ground_pack(g, heights), ErrorKind::BadValue);
+  }
+}
+
+TEST(PackReader, RejectsAGroundGridWithoutHeightsAndHeightsWithoutAGrid) {
+  PackBuilder a(PackKind::Static);
+  a.add_row(kGrid);
+  expect_rejected(a.serialize(), ErrorKind::MissingData);
+  PackBuilder b(PackKind::Static);
+  const float h[4] = {};
+  b.add_chunk(uint32_t(ChunkKind::GroundHeights), Codec::Raw, kChunkRequired,
+              std::vector<uint8_t>(reinterpret_cast<const uint8_t*>(h), reinterpret_cast<const uint8_t*>(h) + 16), 16, 4,
+              4, 0, 0);
+  expect_rejected(b.serialize(), ErrorKind::MissingData);
+}
+
+TEST(PackReader, RejectsCameraBoundsThatAreInvertedNonFiniteOrNegative) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  expect_rejected(camera_pack({{0, 5, 0}, {1, 4, 1}, 1, kCameraBox}), ErrorKind::BadValue);     // min y > max y
+  expect_rejected(camera_pack({{0, nan, 0}, {1, 4, 1}, 1, kCameraBox}), ErrorKind::BadValue);   // NaN
+  expect_rejected(camera_pack({{0, 0, 0}, {1, 4, 1}, -1, kCameraBox}), ErrorKind::BadValue);    // below the ground
+  expect_rejected(camera_pack({{0, 0, 0}, {1, 4, 1}, nan, kCameraBox}), ErrorKind::BadValue);
+  expect_rejected(camera_pack({{0, 0, 0}, {1, 4, 1}, 1, 0}), ErrorKind::BadValue);             // a box, unflagged
+  expect_rejected(camera_pack({{0, 0, 0}, {1, 4, 1}, 1, kCameraBox | 4}), ErrorKind::BadEnum);
 }
 
 // Random multi-byte damage, resealed so that it reaches the content checks. Under the asan

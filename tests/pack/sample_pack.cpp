@@ -184,6 +184,16 @@ PackBuilder make_sample_builder(PackKind kind) {
 
   PackRef ref{b.add_string("static.mpk"), uint16_t(PackKind::Static), 0, 0x1234abcdULL, 4096};
   b.add_row(ref);
+
+  CameraBounds cam{{-48, -5, -48}, {48, 95, 48}, 1.5f, kCameraBox};
+  b.add_row(cam);
+  // A 4x3 ground sloping along x, with no ground under its last sample.
+  GroundGrid grid{{-6, -4}, 4, 4, 3, 0.5f, 2.0f, 0};
+  std::vector<float> heights;
+  for (uint32_t r = 0; r < grid.rows; ++r)
+    for (uint32_t c = 0; c < grid.columns; ++c) heights.push_back(0.5f + 0.5f * float(c));
+  heights.back() = kNoGround;
+  b.add_ground(grid, heights);
   return b;
 }
 

@@ -37,6 +37,10 @@ enum SampleChunk : uint32_t {
   kSampleFirstMip = 8,   // 3 mips of texture 0, then 6 faces x 2 mips of the cubemap
   kSampleInstances = 23,
   kSampleLights = 24,
+  // ... tour, paths, sky, settings, pack references, then:
+  kSampleCameraBounds = 31,
+  kSampleGroundGrid = 32,
+  kSampleGroundHeights = 33,
 };
 pack::PackBuilder make_sample_builder(pack::PackKind kind = pack::PackKind::Model);
 std::vector<uint8_t> make_sample_pack();

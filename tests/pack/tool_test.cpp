@@ -128,7 +128,13 @@ TEST_F(MeadowPackTool, InfoJsonDescribesThePack) {
   ASSERT_EQ(j["textures"].size(), 2u);
   EXPECT_EQ(j["textures"][0]["format"], "BC3");
   EXPECT_EQ(j["textures"][1]["faces"], 6);
-  EXPECT_EQ(j["chunks"].size(), 32u);
+  EXPECT_EQ(j["chunks"].size(), 35u);
+  EXPECT_EQ(j["chunks"][kSampleGroundHeights]["kind"], "GroundHeights");
+  EXPECT_EQ(j["camera_bounds"]["max"], nlohmann::json({48.0, 95.0, 48.0}));
+  EXPECT_EQ(j["camera_bounds"]["clearance"], 1.5);
+  EXPECT_EQ(j["ground"]["columns"], 4);
+  EXPECT_EQ(j["ground"]["rows"], 3);
+  EXPECT_EQ(j["ground"]["samples_with_ground"], 11);
   EXPECT_EQ(j["chunks"][kSampleVertices]["kind"], "Vertices");
   EXPECT_EQ(j["chunks"][kSampleVertices]["codec"], "meshopt-vertex");
   EXPECT_EQ(j["totals"]["vertices"], 36);
@@ -146,6 +152,13 @@ TEST_F(MeadowPackTool, InfoTextListsChunksAndTotals) {
   EXPECT_NE(r.out.find("model pack"), std::string::npos);
   EXPECT_NE(r.out.find("TextureData"), std::string::npos);
   EXPECT_NE(r.out.find("36 vertices, 52 triangles"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("CameraBounds"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("camera: within [-48, -5, -48] .. [48, 95, 48] (ceiling 95 m), 1.5 m above the ground"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("ground: 4x3 samples every 4 m from x -6, z -4; heights 0.5 .. 2 m; 11 of 12 samples on ground"),
+            std::string::npos)
+      << r.out;
 }
 
 TEST_F(MeadowPackTool, DiffOfIdenticalPacksExits0) {

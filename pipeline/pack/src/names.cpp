@@ -24,6 +24,9 @@ const char* chunk_kind_name(uint32_t kind) {
     case ChunkKind::Sky: return "Sky";
     case ChunkKind::Settings: return "Settings";
     case ChunkKind::PackRefs: return "PackRefs";
+    case ChunkKind::CameraBounds: return "CameraBounds";
+    case ChunkKind::GroundGrid: return "GroundGrid";
+    case ChunkKind::GroundHeights: return "GroundHeights";
   }
   return nullptr;
 }

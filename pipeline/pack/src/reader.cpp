@@ -70,6 +70,9 @@ uint32_t table_stride(uint32_t kind) {
     case ChunkKind::Sky: return sizeof(Sky);
     case ChunkKind::Settings: return sizeof(SceneSettings);
     case ChunkKind::PackRefs: return sizeof(PackRef);
+    case ChunkKind::CameraBounds: return sizeof(CameraBounds);
+    case ChunkKind::GroundGrid: return sizeof(GroundGrid);
+    case ChunkKind::GroundHeights: return sizeof(float);
     default: return 0;
   }
 }
@@ -253,7 +256,9 @@ class Validator {
                       what + " has stride " + std::to_string(e.stride) + ", expected " +
                           std::to_string(want),
                       i, entry_offset(i, offsetof(ChunkEntry, stride)));
-        if ((k == ChunkKind::Sky || k == ChunkKind::Settings) && e.count != 1)
+        if ((k == ChunkKind::Sky || k == ChunkKind::Settings || k == ChunkKind::CameraBounds ||
+             k == ChunkKind::GroundGrid) &&
+            e.count != 1)
           return fail(ErrorKind::BadValue, what + " must hold exactly one row", i,
                       entry_offset(i, offsetof(ChunkEntry, count)));
       }
@@ -612,6 +617,70 @@ class Validator {
       MEADOW_CHECK(zero, BadValue, SceneSettings, K, 0, reserved, "reserved field is not zero");
     }
 
+    if (auto cam = rows<CameraBounds>(ChunkKind::CameraBounds); !cam.empty()) {
+      const CameraBounds& c = cam[0];
+      constexpr auto K = ChunkKind::CameraBounds;
+      MEADOW_CHECK(!(c.flags & ~kKnownCameraFlags), BadEnum, CameraBounds, K, 0, flags,
+                   "unknown flags " + hex(c.flags));
+      MEADOW_CHECK(finite(c.min, 3) && finite(c.max, 3), BadValue, CameraBounds, K, 0, min,
+                   "a bound is not finite");
+      const bool box = c.flags & kCameraBox;
+      MEADOW_CHECK(!box || (c.min[0] <= c.max[0] && c.min[1] <= c.max[1] && c.min[2] <= c.max[2]),
+                   BadValue, CameraBounds, K, 0, min, "the box's min is above its max");
+      MEADOW_CHECK(box || (c.min[0] == 0 && c.min[1] == 0 && c.min[2] == 0 && c.max[0] == 0 &&
+                           c.max[1] == 0 && c.max[2] == 0),
+                   BadValue, CameraBounds, K, 0, min, "a box without the box flag");
+      MEADOW_CHECK(std::isfinite(c.clearance) && c.clearance >= 0, BadValue, CameraBounds, K, 0,
+                   clearance, "clearance is negative or not finite");
+    }
+
+    {
+      const auto grid = rows<GroundGrid>(ChunkKind::GroundGrid);
+      const int64_t hc = chunk_of(ChunkKind::GroundHeights);
+      if (grid.empty() != (hc == Error::kNoChunk))
+        return fail(ErrorKind::MissingData,
+                    grid.empty() ? "GroundHeights chunk without a GroundGrid"
+                                 : "GroundGrid without its GroundHeights chunk",
+                    grid.empty() ? hc : chunk_of(ChunkKind::GroundGrid),
+                    grid.empty() ? toc_[hc].offset : toc_[chunk_of(ChunkKind::GroundGrid)].offset);
+      if (!grid.empty()) {
+        const GroundGrid& g = grid[0];
+        constexpr auto K = ChunkKind::GroundGrid;
+        MEADOW_CHECK(g.columns >= 2 && g.columns <= kMaxGroundSamples && g.rows >= 2 &&
+                         g.rows <= kMaxGroundSamples,
+                     BadValue, GroundGrid, K, 0, columns,
+                     std::to_string(g.columns) + "x" + std::to_string(g.rows) +
+                         " samples (2 to " + std::to_string(kMaxGroundSamples) + " a side)");
+        // The far corner must be finite too: origin + cell_size * (samples - 1).
+        const float far_x = g.origin[0] + g.cell_size * float(g.columns - 1);
+        const float far_z = g.origin[1] + g.cell_size * float(g.rows - 1);
+        MEADOW_CHECK(finite(g.origin, 2) && std::isfinite(g.cell_size) && g.cell_size > 0 &&
+                         std::isfinite(far_x) && std::isfinite(far_z),
+                     BadValue, GroundGrid, K, 0, origin, "origin or cell size is not finite and positive");
+        MEADOW_CHECK(std::isfinite(g.min_height) && std::isfinite(g.max_height) &&
+                         g.min_height <= g.max_height,
+                     BadValue, GroundGrid, K, 0, min_height, "height range is not finite and ordered");
+        MEADOW_CHECK(g.reserved == 0, BadValue, GroundGrid, K, 0, reserved, "reserved field is not zero");
+        const ChunkEntry& e = toc_[hc];
+        if (e.count != uint64_t(g.columns) * g.rows)
+          return fail(ErrorKind::BadStride,
+                      "GroundHeights holds " + std::to_string(e.count) + " samples, its grid " +
+                          std::to_string(uint64_t(g.columns) * g.rows),
+                      hc, entry_offset(uint32_t(hc), offsetof(ChunkEntry, count)));
+        const uint8_t* p = bytes_.data() + e.offset;
+        for (uint64_t i = 0; i < e.count; ++i) {
+          float h;
+          std::memcpy(&h, p + 4 * i, 4);
+          if (h == kNoGround) continue;
+          if (!(std::isfinite(h) && h >= g.min_height && h <= g.max_height))
+            return fail(ErrorKind::BadValue,
+                        "GroundHeights sample " + std::to_string(i) +
+                            " is neither a height within the grid's range nor 'no ground'",
+                        hc, e.offset + 4 * i);
+        }
+      }
+    }
+
     const auto refs = rows<PackRef>(ChunkKind::PackRefs);
     for (size_t r = 0; r < refs.size(); ++r) {
       const PackRef& p = refs[r];
@@ -818,6 +887,13 @@ std::optional<uint32_t> Pack::find(ChunkKind kind) const {
   for (uint32_t i = 0; i < toc_.size(); ++i)
     if (toc_[i].kind == uint32_t(kind)) return i;
   return std::nullopt;
+}
+
+std::span<const float> Pack::ground_heights() const {
+  auto c = find(ChunkKind::GroundHeights);
+  if (!c) return {};
+  auto s = stored(*c);
+  return {reinterpret_cast<const float*>(s.data()), s.size() / sizeof(float)};
 }
 
 std::string_view Pack::string(StringRef ref) const {

@@ -157,6 +157,14 @@ uint32_t PackBuilder::add_texture_mip(uint32_t texture, uint32_t face, uint32_t 
                    texture, face << 16 | mip);
 }
 
+uint32_t PackBuilder::add_ground(const GroundGrid& grid, std::span<const float> heights, uint16_t flags) {
+  add_row(grid, flags);
+  const auto* p = reinterpret_cast<const uint8_t*>(heights.data());
+  return add_chunk(uint32_t(ChunkKind::GroundHeights), Codec::Raw, flags,
+                   std::vector<uint8_t>(p, p + heights.size_bytes()), heights.size_bytes(),
+                   heights.size(), sizeof(float), 0, 0);
+}
+
 std::vector<uint8_t> PackBuilder::serialize() const {
   std::vector<ChunkEntry> toc;
   std::vector<const std::vector<uint8_t>*> payloads;

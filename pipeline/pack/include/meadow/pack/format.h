@@ -17,6 +17,7 @@
 #include <bit>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <type_traits>
 
 namespace meadow::pack {
@@ -27,7 +28,9 @@ static_assert(std::endian::native == std::endian::little,
 inline constexpr char kMagic[8] = {'M', 'E', 'A', 'D', 'O', 'W', 'P', 'K'};
 // Version 2: textures may be block-compressed (BC1, BC3, BC4, BC5); a TextureData chunk counts
 // blocks of `stride` bytes. Version 1 packs (RGBA8 only) are refused: cook them again.
-inline constexpr uint32_t kFormatVersion = 2;
+// Version 3: where the free-flight camera may go: a scene pack's CameraBounds, and a static
+// pack's ground as a heightfield (GroundGrid and GroundHeights).
+inline constexpr uint32_t kFormatVersion = 3;
 
 inline constexpr uint32_t kPayloadAlignment = 64;
 inline constexpr uint32_t kLargePayloadAlignment = 4096;
@@ -40,6 +43,7 @@ inline constexpr uint32_t kMaxVertexStride = 256;  // meshopt vertex codec limit
 inline constexpr uint32_t kMaxLods = 8;
 inline constexpr uint32_t kMaxTextureSize = 16384;
 inline constexpr uint32_t kCubeFaces = 6;
+inline constexpr uint32_t kMaxGroundSamples = 512;  // per side of the ground heightfield
 // A coded chunk may claim at most this many raw bytes per stored byte (plus a small constant),
 // so a forged raw size cannot make a reader allocate without bound. meshopt's codecs reach
 // about 64:1 at best.
@@ -104,6 +108,10 @@ enum class ChunkKind : uint32_t {
   Sky = fourcc('S', 'K', 'Y', ' '),            // Sky (one)
   Settings = fourcc('S', 'E', 'T', 'S'),       // SceneSettings (one)
   PackRefs = fourcc('P', 'R', 'E', 'F'),       // PackRef[]
+  CameraBounds = fourcc('C', 'A', 'M', 'B'),   // CameraBounds (one)
+  GroundGrid = fourcc('G', 'R', 'N', 'D'),     // GroundGrid (one), with GroundHeights
+  GroundHeights = fourcc('G', 'H', 'G', 'T'),  // float[columns * rows] of the GroundGrid, row
+                                               // by row: a height, or kNoGround
 };
 
 enum class Codec : uint16_t {
@@ -417,6 +425,38 @@ struct PackRef {
 };
 static_assert(sizeof(PackRef) == 24);
 
+// ---- Where the camera may go ---------------------------------------------------------------
+
+inline constexpr uint32_t kCameraBox = 1u << 0;  // min and max hold a box (else both are zero)
+inline constexpr uint32_t kKnownCameraFlags = kCameraBox;
+
+// The free-flight camera's limits: inside the box (max[1] is the ceiling) when kCameraBox is
+// set, and at least `clearance` metres above the ground of the static pack's heightfield.
+struct CameraBounds {
+  float min[3];
+  float max[3];     // min <= max on every axis
+  float clearance;  // metres, >= 0
+  uint32_t flags;   // kCamera* bits
+};
+static_assert(sizeof(CameraBounds) == 32);
+
+// The height of a sample where no ground lies below it (the highest of no surfaces).
+inline constexpr float kNoGround = -std::numeric_limits<float>::infinity();
+
+// The ground the camera stays above, as a regular grid on the x/z plane. Sample (c, r) lies at
+// world (x, z) = (origin[0] + c * cell_size, origin[1] + r * cell_size) and is GroundHeights
+// element r * columns + c: the height of the highest ground surface there, or kNoGround.
+struct GroundGrid {
+  float origin[2];   // world x and z of sample (0, 0)
+  float cell_size;   // metres between neighbouring samples, > 0
+  uint32_t columns;  // samples along x, 2 to kMaxGroundSamples
+  uint32_t rows;     // samples along z, 2 to kMaxGroundSamples
+  float min_height;  // the lowest and highest sample that is not kNoGround (0 and 0 when
+  float max_height;  // every sample is)
+  uint32_t reserved;
+};
+static_assert(sizeof(GroundGrid) == 32);
+
 // Compile-time map from a table struct to its chunk kind.
 template <class T> struct TableKind;
 template <> struct TableKind<VertexLayout> { static constexpr ChunkKind value = ChunkKind::VertexLayouts; };
@@ -432,6 +472,8 @@ template <> struct TableKind<PathSample> { static constexpr ChunkKind value = Ch
 template <> struct TableKind<Sky> { static constexpr ChunkKind value = ChunkKind::Sky; };
 template <> struct TableKind<SceneSettings> { static constexpr ChunkKind value = ChunkKind::Settings; };
 template <> struct TableKind<PackRef> { static constexpr ChunkKind value = ChunkKind::PackRefs; };
+template <> struct TableKind<CameraBounds> { static constexpr ChunkKind value = ChunkKind::CameraBounds; };
+template <> struct TableKind<GroundGrid> { static constexpr ChunkKind value = ChunkKind::GroundGrid; };
 
 template <class T>
 concept TableRow = std::is_trivially_copyable_v<T> && std::is_standard_layout_v<T> &&

@@ -63,6 +63,10 @@ class Pack {
     return t.empty() ? nullptr : t.data();
   }
 
+  // The GroundHeights samples of the pack's GroundGrid (validated: columns * rows of them, each
+  // finite or kNoGround); empty when the pack has no ground.
+  std::span<const float> ground_heights() const;
+
   // A string of the string table; references were validated by open().
   std::string_view string(StringRef ref) const;
 

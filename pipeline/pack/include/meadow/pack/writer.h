@@ -55,6 +55,11 @@ class PackBuilder {
   uint32_t add_texture_mip(uint32_t texture, uint32_t face, uint32_t mip,
                            std::span<const uint8_t> blocks, uint32_t block_bytes);
 
+  // The ground heightfield: a GroundGrid row, then its GroundHeights (grid.columns * grid.rows
+  // samples, row by row). Returns the TOC index of the GroundHeights chunk.
+  uint32_t add_ground(const GroundGrid& grid, std::span<const float> heights,
+                      uint16_t flags = kChunkRequired);
+
   // The general form, for kinds without a helper and for tests that need a malformed chunk.
   uint32_t add_chunk(uint32_t kind, Codec codec, uint16_t flags, std::vector<uint8_t> stored,
                      uint64_t raw_size, uint64_t count, uint32_t stride, uint32_t param0,
