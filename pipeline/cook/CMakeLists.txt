@@ -22,6 +22,7 @@ add_library(meadow_cook STATIC
   src/file_io.cpp
   src/heap.cpp
   src/geometry.cpp
+  src/ground.cpp
   src/import.cpp
   src/import_gltf.cpp
   src/scene.cpp

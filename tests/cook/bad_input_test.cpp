@@ -288,6 +288,39 @@ const std::vector<Case>& cook_cases() {
          return Setup{cook_args(d / "in/scene.json", d)};
        },
        1, {"{d}/in/scene.json: error: cannot open scene description: is a folder"}},
+      // scene.json: where the camera may go (#13).
+      {"SceneCameraBoundsInverted", Program::Cook,
+       [](const fs::path& d) {
+         const fs::path s = scene_in(d);
+         replace_in(s, R"("camera": {"position": [27, 8, -3.5], "target": [0, 2, 0]})",
+                    R"("camera": {"bounds": {"min": [-40, 50, -40], "max": [40, 30, 40]}})");
+         return Setup{cook_args(s, d)};
+       },
+       1, {"{d}/in/scene.json: error: at /camera/bounds/min/1: min y 50.0 is greater than max y 30.0"}},
+      {"SceneCameraBoundsTooLargeForAFloat", Program::Cook,
+       [](const fs::path& d) {
+         const fs::path s = scene_in(d);
+         replace_in(s, R"("camera": {"position": [27, 8, -3.5], "target": [0, 2, 0]})",
+                    R"("camera": {"bounds": {"min": [-40, -5, -40], "max": [40, 1e39, 40]}})");
+         return Setup{cook_args(s, d)};
+       },
+       1, {"{d}/in/scene.json: error: at /camera/bounds/max/1: value 1e+39 is outside [-1e+30, 1e+30]"}},
+      {"SceneCameraClearanceNegative", Program::Cook,
+       [](const fs::path& d) {
+         const fs::path s = scene_in(d);
+         replace_in(s, R"("camera": {"position": [27, 8, -3.5], "target": [0, 2, 0]})",
+                    R"("camera": {"clearance": -0.5})");
+         return Setup{cook_args(s, d)};
+       },
+       1, {"{d}/in/scene.json: error: at /camera/clearance: value -0.5 is outside [0, 10000]"}},
+      {"SceneGroundObjectMissing", Program::Cook,
+       [](const fs::path& d) {
+         const fs::path s = scene_in(d);
+         replace_in(s, R"("static": {"sources": ["static.obj"]})",
+                    R"("static": {"sources": ["static.obj"], "ground": ["Terrain", "Meadow"]})");
+         return Setup{cook_args(s, d)};
+       },
+       1, {"{d}/in/scene.json: error: at /groups/static/ground/1: no object named 'Meadow' in the static sources (static.obj)"}},
       {"SceneSourceIsAFolder", Program::Cook,
        [](const fs::path& d) {
          const fs::path s = scene_in(d);

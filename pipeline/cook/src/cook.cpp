@@ -20,6 +20,7 @@
 #include <thread>
 
 #include "meadow/cook/file_io.h"
+#include "meadow/cook/ground.h"
 #include "meadow/cook/scene.h"
 #include "meadow/cook/source.h"
 #include "meadow/cook/texture.h"
@@ -626,8 +627,48 @@ void finish(pack::PackBuilder& pack, Built& b) {
   mesh_bounds(*check, b.bounds_lo, b.bounds_hi);
 }
 
+// The heightfield of the scene's ground objects (groups.static.ground), written to `pack`. An
+// object named there that no source holds is an error naming it.
+void build_ground(const std::vector<SourceModel>& models, const SceneDesc& scene, pack::PackBuilder& pack, Built& b) {
+  Stage s(b.report, "ground");
+  std::vector<glm::vec3> positions;
+  std::vector<uint32_t> indices;
+  std::set<std::string> found;
+  for (const SourceModel& m : models)
+    for (const SourceNode& node : m.nodes) {
+      const std::string& name = node.name.empty() ? m.meshes[node.mesh].name : node.name;
+      if (std::find(scene.ground_objects.begin(), scene.ground_objects.end(), name) == scene.ground_objects.end()) continue;
+      found.insert(name);
+      Triangles tri;
+      append_node(m, node, glm::mat4(1.0f), tri);
+      const uint32_t base = uint32_t(positions.size());
+      for (const Vertex& v : tri.vertices) positions.push_back(v.position);
+      for (uint32_t i : tri.indices) indices.push_back(base + i);
+    }
+  std::string sources;
+  for (const SourceModel& m : models) sources += (sources.empty() ? "" : ", ") + m.path.filename().string();
+  for (size_t i = 0; i < scene.ground_objects.size(); ++i)
+    if (!found.count(scene.ground_objects[i]))
+      b.diags.error(scene.file.string(), 0, "at /groups/static/ground/" + std::to_string(i) + ": no object named '" +
+                                                scene.ground_objects[i] + "' in the static sources (" + sources + ")");
+  if (b.diags.has_errors()) {
+    b.ok = false;
+    return;
+  }
+  GroundField field = bake_ground(positions, indices);
+  if (field.grid.columns == 0) {
+    b.diags.warn(scene.file.string(), 0, "the ground objects have no surface seen from above: the camera is kept in its "
+                                         "bounds alone");
+    return;
+  }
+  pack.add_ground(field.grid, field.heights);
+  b.report.notes.push_back("ground: " + std::to_string(field.grid.columns) + "x" + std::to_string(field.grid.rows) +
+                           " samples every " + std::to_string(field.grid.cell_size) + " m");
+}
+
+// Static geometry from `sources`; with `scene`, also the heightfield of its ground objects.
 Built build_static(const std::vector<fs::path>& sources, const CookSettings& st, pack::PackKind kind,
-                   const std::string& file, float tile) {
+                   const std::string& file, float tile, const SceneDesc* scene = nullptr) {
   Built b;
   b.report.file = file;
   std::vector<SourceModel> models;
@@ -639,6 +680,10 @@ Built build_static(const std::vector<fs::path>& sources, const CookSettings& st,
     }
   }
   pack::PackBuilder pack(kind);
+  if (scene && !scene->ground_objects.empty()) {
+    build_ground(models, *scene, pack, b);
+    if (!b.ok) return b;
+  }
   build_merged(models, tile, st, pack, b);
   finish(pack, b);
   return b;
@@ -1004,6 +1049,17 @@ Built build_scene_pack(const SceneDesc& scene, const std::vector<PackReport>& ot
   set.tour_speed = scene.tour_speed;
   set.start_at_night = scene.start_at_night;
   pack.add_row(set);
+  // Where the free-flight camera may go (a model's scene: no box; a model has no ground).
+  pack::CameraBounds cam{};
+  if (scene.camera_bounds) {
+    for (int c = 0; c < 3; ++c) {
+      cam.min[c] = scene.camera_bounds->first[c];
+      cam.max[c] = scene.camera_bounds->second[c];
+    }
+    cam.flags = pack::kCameraBox;
+  }
+  cam.clearance = scene.camera_clearance;
+  pack.add_row(cam);
 
   std::vector<pack::PackRef> refs;
   for (const PackReport& r : others) {
@@ -1368,7 +1424,7 @@ CookResult cook(const CookSettings& st, const PackCallback& on_pack) {
                     [&] { return build_static({st.input}, st, pack::PackKind::Model, "model.mpk", 0.0f); }});
   } else {
     jobs.push_back({"static.mpk", key_of("static", scene.static_json, st),
-                    [&] { return build_static(scene.static_sources, st, pack::PackKind::Static, "static.mpk", st.static_tile_size); }});
+                    [&] { return build_static(scene.static_sources, st, pack::PackKind::Static, "static.mpk", st.static_tile_size, &scene); }});
     if (!scene.prototypes.empty())
       jobs.push_back({"trees.mpk", key_of("trees", scene.trees_json, st), [&] { return build_trees(scene, st); }});
     if (!scene.balloon_sources.empty())

@@ -195,6 +195,17 @@ bool parse_scene(const fs::path& file, SceneDesc& out, Diagnostics& diags) {
   if (const json* s = r.child(*groups, "/groups", "static", true)) {
     out.static_sources = r.sources(*s, "/groups/static", out.dir);
     out.static_json = *s;
+    // The ground's names are part of static_json, so static.mpk's key covers them.
+    if (const json* g = r.child(*s, "/groups/static", "ground", false)) {
+      if (!g->is_array()) r.fail("/groups/static/ground", "expected a list of object names");
+      else
+        for (size_t i = 0; i < g->size(); ++i) {
+          const json& o = (*g)[i];
+          if (!o.is_string() || o.get<std::string>().empty())
+            r.fail("/groups/static/ground/" + std::to_string(i), "expected an object name");
+          else out.ground_objects.push_back(o.get<std::string>());
+        }
+    }
   }
   if (const json* t = r.child(*groups, "/groups", "trees", false)) {
     out.trees_json = *t;
@@ -356,6 +367,23 @@ bool parse_scene(const fs::path& file, SceneDesc& out, Diagnostics& diags) {
     r.number(*cam, "/camera", "far", out.far_plane, false, 1e-3f, 1e7f);
     r.number(*cam, "/camera", "speed", out.move_speed, false, 0.0f, 1e4f);
     if (out.far_plane <= out.near_plane) r.fail("/camera/far", "far must be greater than near");
+    r.number(*cam, "/camera", "clearance", out.camera_clearance, false, 0.0f, 1e4f);
+    if (const json* b = r.child(*cam, "/camera", "bounds", false)) {
+      glm::vec3 lo(0.0f), hi(0.0f);
+      const bool ok_before = r.ok();
+      r.vec<3>(*b, "/camera/bounds", "min", lo, true);
+      r.vec<3>(*b, "/camera/bounds", "max", hi, true);
+      static const char* kAxis[3] = {"x", "y", "z"};
+      bool ordered = true;
+      for (int c = 0; c < 3 && ok_before && r.ok(); ++c)
+        if (lo[c] > hi[c]) {
+          r.fail("/camera/bounds/min/" + std::to_string(c), std::string("min ") + kAxis[c] + " " + json(lo[c]).dump() +
+                                                                 " is greater than max " + kAxis[c] + " " +
+                                                                 json(hi[c]).dump());
+          ordered = false;
+        }
+      if (ok_before && r.ok() && ordered) out.camera_bounds = std::pair{lo, hi};
+    }
   }
   return r.ok();
 }

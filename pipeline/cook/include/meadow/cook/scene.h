@@ -60,6 +60,8 @@ struct SceneDesc {
   std::string name;
 
   std::vector<std::filesystem::path> static_sources;
+  // Objects (nodes) of the static sources whose surfaces are the ground the camera stays above.
+  std::vector<std::string> ground_objects;
   std::vector<TreePrototypeDesc> prototypes;
   std::vector<TreeInstanceDesc> trees;
   std::vector<std::filesystem::path> balloon_sources;
@@ -86,6 +88,10 @@ struct SceneDesc {
 
   glm::vec3 camera_position{27.0f, 8.0f, -3.5f}, camera_target{0.0f, 2.0f, 0.0f};
   float fov_y = 60.0f, near_plane = 0.1f, far_plane = 3000.0f, move_speed = 6.0f;
+  // Where the free-flight camera may go: a box (min, max; max.y is the ceiling), and how far
+  // above the ground its eye stays.
+  std::optional<std::pair<glm::vec3, glm::vec3>> camera_bounds;
+  float camera_clearance = 1.0f;
 
   // The JSON each pack is cooked from, for the incremental cache's keys.
   nlohmann::json static_json, trees_json, balloon_json, scene_json;
