@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <chrono>
+#include <cmath>
 
 #include <set>
 #include <tuple>
@@ -197,6 +198,107 @@ TEST(HeadlessView, CPrintsTheCameraAndTabLeavesItWhereItWas) {
   EXPECT_NE(r.out.find("camera 1.000,2.000,3.000:1.000,2.000,2.000"), std::string::npos) << r.out;
 }
 
+namespace {
+
+// The small scene with its terrain as the ground (not the house, nor the trees) and a box
+// around the middle (#13), and `ground` and `clearance` changed when given.
+fs::path write_bounded_scene(const fs::path& dir, const std::vector<std::string>& ground = {"Terrain"},
+                             double clearance = 1.5) {
+  const fs::path scene = write_small_scene(dir, 6);
+  std::ifstream in(scene);
+  nlohmann::json j = nlohmann::json::parse(in);
+  in.close();
+  j["groups"]["static"]["ground"] = ground;
+  j["camera"]["bounds"] = {{"min", {-30, -5, -25}}, {"max", {30, 12, 25}}};
+  j["camera"]["clearance"] = clearance;
+  j["camera"]["speed"] = 6;
+  std::ofstream(scene) << j.dump(1);
+  return scene;
+}
+
+// That scene, cooked once for the tests of this process.
+const fs::path& bounded_scene() {
+  static const fs::path out = [] {
+    const fs::path root = test_dir() / "bounded";
+    fs::remove_all(root);
+    const fs::path scene = write_bounded_scene(root / "src");
+    auto r = cook_dir(scene, root / "packs");
+    EXPECT_EQ(r.status, meadow::cook::CookResult::Status::Ok) << diags_text(r);
+    return root / "packs";
+  }();
+  return out;
+}
+
+// The small scene's terrain at its vertex (xi, zi): x = 4 xi - 40, z = 4 zi - 40 (cook_fixture).
+double terrain_at_vertex(int xi, int zi) { return std::sin(xi * 0.5) * std::cos(zi * 0.4); }
+
+// Where the camera ended after `frames` frames of 0.05 s holding `keys` from `camera`.
+glm::vec3 flown(const std::string& camera, const std::string& keys, int frames) {
+  const fs::path stats = test_dir() / "flight.json";
+  fs::create_directories(test_dir());
+  fs::remove(stats);
+  Ran r = view(bounded_scene().string() + " --headless --size 64x36 --fixed-dt 0.05 --frames " + std::to_string(frames) +
+               " --camera " + camera + " --hold \"" + keys + "\" --stats " + stats.string());
+  EXPECT_EQ(r.rc, 0) << r.err;
+  std::ifstream f(stats);
+  if (!f) {
+    ADD_FAILURE() << "no stats from the viewer";
+    return glm::vec3(NAN);
+  }
+  const auto p = nlohmann::json::parse(f)["camera"]["position"];
+  return {p.at(0).get<float>(), p.at(1).get<float>(), p.at(2).get<float>()};
+}
+
+}  // namespace
+
+// Free flight stays in the world: holding R (down) from 6 m up for 3 s (18 m at 6 m/s) ends
+// 1.5 m above the terrain; holding W and R towards +x as well ends held at the box's x = 30,
+// that far above the terrain there.
+TEST(HeadlessView, TheFreeFlightCameraStaysAboveTheGroundAndInsideTheBounds) {
+  // At a terrain vertex (x 4, z 4: xi = zi = 11), where the heightfield's sample is the vertex.
+  const glm::vec3 down = flown("4,6,4:4,6,0", "R", 60);
+  EXPECT_NEAR(down.x, 4.0f, 1e-3f);
+  EXPECT_NEAR(down.z, 4.0f, 1e-3f);
+  EXPECT_NEAR(down.y, terrain_at_vertex(11, 11) + 1.5, 2e-3) << "clearance 1.5 m above the terrain, not 18 m lower";
+
+  // Down and out: from x 20 towards +x for 4 s (24 m), through x = 30 where the box ends. There
+  // (between vertices xi 17 and 18 on row zi 11, on a triangle's edge) the terrain is the mean of
+  // the two vertices'.
+  const glm::vec3 out = flown("20,6,4:40,6,4", "W R", 80);
+  EXPECT_NEAR(out.x, 30.0f, 1e-3f) << "held at the bound, not at x 44";
+  EXPECT_NEAR(out.z, 4.0f, 1e-3f);
+  EXPECT_NEAR(out.y, 0.5 * (terrain_at_vertex(17, 11) + terrain_at_vertex(18, 11)) + 1.5, 2e-3);
+
+  // Up through the ceiling at 12 m.
+  const glm::vec3 up = flown("0,6,-10:0,6,-20", "E", 60);
+  EXPECT_NEAR(up.y, 12.0f, 1e-3f);
+}
+
+// The limits follow the packs as they are cooked again under the running viewer: the house
+// becomes ground (static.mpk) and the clearance 2 m (scene.mpk), so the camera, held down over
+// the house, ends 2 m above its roof (4 m) instead of 1.5 m above the terrain.
+TEST(HeadlessView, TheCameraLimitsFollowReloadedPacks) {
+  const fs::path d = test_dir() / "reload";
+  fs::remove_all(d);
+  ASSERT_EQ(cook_dir(write_bounded_scene(d / "src"), d / "packs").status, meadow::cook::CookResult::Status::Ok);
+  const fs::path stats = d / "stats.json";
+  Running viewer((d / "packs").string() + " --headless --size 32x18 --fixed-dt 0.05 --frames 1000000" +
+                     " --camera 11,6,3:11,6,-10 --press C --hold R --stats " + stats.string(),
+                 d / "viewer.out");
+  ASSERT_TRUE(viewer.started());
+  ASSERT_TRUE(viewer.wait_for_output("camera 11.000,6.000,3.000", std::chrono::seconds(120))) << viewer.output();
+  ASSERT_EQ(cook_dir(write_bounded_scene(d / "src", {"Terrain", "House"}, 2.0), d / "packs").status,
+            meadow::cook::CookResult::Status::Ok);
+  EXPECT_TRUE(viewer.wait_for_output("meadow-view: reloaded static.mpk", std::chrono::seconds(120))) << viewer.output();
+  EXPECT_TRUE(viewer.wait_for_output("meadow-view: reloaded scene.mpk", std::chrono::seconds(120))) << viewer.output();
+  ASSERT_EQ(viewer.stop(std::chrono::seconds(120)), 0) << viewer.output();
+  std::ifstream f(stats);
+  ASSERT_TRUE(f) << "no stats from the viewer";
+  const auto p = nlohmann::json::parse(f)["camera"]["position"];
+  EXPECT_NEAR(p.at(0).get<double>(), 11.0, 1e-3);
+  EXPECT_NEAR(p.at(1).get<double>(), 4.0 + 2.0, 1e-3) << "2 m above the house's roof";
+}
+
 TEST(HeadlessView, CaptureWritesEveryFrame) {
   const fs::path d = test_dir() / "frames";
   fs::remove_all(d);
@@ -255,6 +357,7 @@ TEST(HeadlessView, UsageErrorsExitWith2) {
   EXPECT_EQ(view("--bogus").rc, 2);
   EXPECT_EQ(view("--size 10").rc, 2);
   EXPECT_EQ(view("--press \"Q\"").rc, 2);
+  EXPECT_EQ(view("--hold \"Q\"").rc, 2);
   EXPECT_EQ(view("--help").rc, 0);
   EXPECT_EQ(view("--version").rc, 0);
 }

@@ -45,7 +45,8 @@ const char* kUsageText =
     "usage: meadow-view [SCENE_DIR|scene.mpk|SOURCE] [--headless] [--size WxH] [--frames N]\n"
     "                   [--screenshot FILE.png] [--capture DIR] [--stats FILE.json]\n"
     "                   [--camera X,Y,Z:TX,TY,TZ] [--time SECONDS] [--fixed-dt S] [--seed N]\n"
-    "                   [--press KEYS] [--vsync on|off] [--msaa N|auto] [--shadow-size N|auto]\n"
+    "                   [--press KEYS] [--hold KEYS] [--vsync on|off] [--msaa N|auto]\n"
+    "                   [--shadow-size N|auto]\n"
     "       meadow-view --help | --version\n";
 
 const char* kHelpText =
@@ -62,6 +63,7 @@ const char* kHelpText =
     "  --camera P:T         start at position P looking at T (x,y,z each)\n"
     "  --time S             start the clock at S seconds;  --fixed-dt S  advance S per frame\n"
     "  --press \"N F 7\"      press these keys, one per frame from the first\n"
+    "  --hold \"W E\"         hold these keys down through every frame (to fly, to turn)\n"
     "  --seed N             seed for random effects;  --vsync on|off\n"
     "  --msaa N|auto        samples per pixel, 1 (off), 2, 4 or 8; alpha-cut leaves use\n"
     "                       alpha to coverage when N > 1 (default auto: 4 on a GPU, 1 on\n"
@@ -236,7 +238,7 @@ struct StatsLog {
     max_shaded = std::max(max_shaded, s.fragments_shaded);
   }
 
-  bool write(const fs::path& path, const Renderer& renderer) const {
+  bool write(const fs::path& path, const Renderer& renderer, const Camera& camera) const {
     struct rusage ru {};
     getrusage(RUSAGE_SELF, &ru);
     nlohmann::ordered_json j;
@@ -274,6 +276,9 @@ struct StatsLog {
                          {"per_pixel", double(last.fs_invocations) / pixels_in_frame}}}};
     j["bytes_uploaded"] = renderer.bytes_uploaded();
     j["peak_rss_bytes"] = uint64_t(ru.ru_maxrss) * 1024;
+    // Where the camera ended, as C prints it and --camera takes it.
+    const glm::vec3 p = camera.position(), t = camera.position() + camera.front();
+    j["camera"] = {{"position", {p.x, p.y, p.z}}, {"target", {t.x, t.y, t.z}}};
     std::ofstream f(path);
     f << j.dump(2) << "\n";
     return bool(f);
@@ -357,17 +362,17 @@ bool parse_arguments(int argc, char** argv, ViewerSettings& s, std::string& mess
     } else if (a == "--seed") {
       if (!value(v)) return false;
       s.seed = uint32_t(std::strtoul(v.c_str(), nullptr, 10));
-    } else if (a == "--press") {
+    } else if (a == "--press" || a == "--hold") {
       if (!value(v)) return false;
       std::istringstream in(v);
       std::string k;
       while (in >> k) {
         Key key = key_from_name(k);
         if (key == Key::Unknown) {
-          message = "--press: unknown key '" + k + "'";
+          message = a + ": unknown key '" + k + "'";
           return false;
         }
-        s.presses.push_back(key);
+        (a == "--press" ? s.presses : s.held).push_back(key);
       }
     } else if (a == "--vsync") {
       if (!value(v)) return false;
@@ -488,6 +493,10 @@ int run_viewer(const ViewerSettings& st) {
   MotionSettings motion;
   TourPlayer tour;
   InputState input;
+  // Where the free-flight camera may go: the scene pack's bounds, the static pack's ground
+  // (taken again whenever the static pack the renderer holds changes: a reload, another scene).
+  CameraLimits limits;
+  uint64_t ground_of = 0;  // content hash of the static pack `limits.ground` came from; 0: none
   float sim_time = st.start_time;
   // Headless runs advance a fixed 1/60 s per frame unless told otherwise; windows use real time.
   const bool use_fixed_dt = st.fixed_dt.has_value() || st.headless;
@@ -504,6 +513,7 @@ int run_viewer(const ViewerSettings& st) {
     tour = TourPlayer(std::vector<pack::TourSample>(samples.begin(), samples.end()));
     state.touring = false;
     look = scene_look(p);
+    limits.set_bounds(p.single<pack::CameraBounds>());
     const pack::SceneSettings* set = p.single<pack::SceneSettings>();
     if (!set) return;
     settings = *set;
@@ -535,6 +545,8 @@ int run_viewer(const ViewerSettings& st) {
     tour = TourPlayer();
     look = SceneLook{};
     motion = MotionSettings{};
+    limits = CameraLimits{};
+    ground_of = 0;
     std::printf("meadow-view: opened %s\n", scene_file.c_str());
     std::fflush(stdout);
   };
@@ -621,13 +633,21 @@ int run_viewer(const ViewerSettings& st) {
     const bool loaded = packs.settled() && !renderer.uploads_pending();
     const bool counting = loaded || !st.headless;
     if (counting && press_index < st.presses.size()) handle_key(st.presses[press_index++]);
+    if (counting)
+      for (Key k : st.held) input.held[int(k)] = true;
 
-    // Camera: the tour, or the user.
+    const pack::Pack* static_pack = renderer.pack_of("static.mpk");
+    if (const uint64_t h = static_pack ? static_pack->header().content_hash : 0; h != ground_of) {
+      limits.ground = static_pack ? Heightfield::of(*static_pack) : Heightfield();
+      ground_of = h;
+    }
+    // Camera: the tour (its baked path, as it is), or the user's free flight, kept in the world.
     if (state.touring) {
       if (!tour.advance(dt)) state.touring = false;
       camera.look_at(tour.position(), tour.target());
     } else {
       apply_motion(input, state, motion, dt, camera);
+      camera.set_position(clamp_to_limits(camera.position(), limits));
     }
     if (counting) env.step(state, dt);
 
@@ -715,7 +735,7 @@ int run_viewer(const ViewerSettings& st) {
       return kFailed;
     }
   }
-  if (!st.stats.empty() && !log.write(st.stats, renderer)) {
+  if (!st.stats.empty() && !log.write(st.stats, renderer, camera)) {
     std::fprintf(stderr, "%s: error: cannot write stats\n", st.stats.c_str());
     return kFailed;
   }

@@ -24,6 +24,7 @@ struct ViewerSettings {
   std::optional<float> fixed_dt;  // headless default: 1/60
   uint32_t seed = 1;
   std::vector<Key> presses;  // one per frame from the first
+  std::vector<Key> held;     // held down through every frame (W, arrows...: the moving keys)
   bool vsync = true;
   int msaa = 0;  // samples per pixel; 0: auto (4 on a GPU, 1 on a software renderer)
   int shadow_size = -1;  // texels per cascade side; -1: auto (2048 on a GPU, 1024 software); 0: off

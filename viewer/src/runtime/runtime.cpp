@@ -137,6 +137,44 @@ void apply_motion(const InputState& in, const ViewState& s, const MotionSettings
   if (pitch != 0 || yaw != 0) cam.rotate(pitch, yaw);
 }
 
+Heightfield::Heightfield(const pack::GroundGrid& grid, std::span<const float> heights) : grid_(grid) {
+  if (grid.columns >= 2 && grid.rows >= 2 && heights.size() == size_t(grid.columns) * grid.rows && grid.cell_size > 0)
+    heights_.assign(heights.begin(), heights.end());
+}
+
+Heightfield Heightfield::of(const pack::Pack& p) {
+  const pack::GroundGrid* g = p.single<pack::GroundGrid>();
+  return g ? Heightfield(*g, p.ground_heights()) : Heightfield();
+}
+
+std::optional<float> Heightfield::height_at(float x, float z) const {
+  if (heights_.empty()) return std::nullopt;
+  const float fx = (x - grid_.origin[0]) / grid_.cell_size, fz = (z - grid_.origin[1]) / grid_.cell_size;
+  const float last_c = float(grid_.columns - 1), last_r = float(grid_.rows - 1);
+  if (!(fx >= 0 && fx <= last_c && fz >= 0 && fz <= last_r)) return std::nullopt;  // NaN too
+  const uint32_t c = std::min(uint32_t(fx), grid_.columns - 2), r = std::min(uint32_t(fz), grid_.rows - 2);
+  const float tx = fx - float(c), tz = fz - float(r);
+  auto at = [&](uint32_t cc, uint32_t rr) { return heights_[size_t(rr) * grid_.columns + cc]; };
+  const float h00 = at(c, r), h10 = at(c + 1, r), h01 = at(c, r + 1), h11 = at(c + 1, r + 1);
+  for (float h : {h00, h10, h01, h11})
+    if (h == pack::kNoGround) return std::nullopt;
+  return (h00 * (1 - tx) + h10 * tx) * (1 - tz) + (h01 * (1 - tx) + h11 * tx) * tz;
+}
+
+void CameraLimits::set_bounds(const pack::CameraBounds* b) {
+  box.reset();
+  clearance = 1.0f;
+  if (!b) return;
+  clearance = b->clearance;
+  if (b->flags & pack::kCameraBox) box = std::pair{glm::vec3(b->min[0], b->min[1], b->min[2]), glm::vec3(b->max[0], b->max[1], b->max[2])};
+}
+
+glm::vec3 clamp_to_limits(glm::vec3 p, const CameraLimits& l) {
+  if (l.box) p = glm::clamp(p, l.box->first, l.box->second);
+  if (auto ground = l.ground.height_at(p.x, p.z)) p.y = std::max(p.y, *ground + l.clearance);
+  return p;
+}
+
 TourPlayer::Lerp TourPlayer::at(float t) const {
   auto it = std::lower_bound(samples_.begin(), samples_.end(), t,
                              [](const pack::TourSample& s, float v) { return s.time < v; });

@@ -46,6 +46,7 @@ class Camera {
   void move_forward(float d) { position_ += front() * d; }
   void move_right(float d) { position_ += right() * d; }
   void move_up(float d) { position_ += glm::vec3(0, 1, 0) * d; }
+  void set_position(glm::vec3 position) { position_ = position; }  // keeps the direction
   void rotate(float pitch_degrees, float yaw_degrees);
 
   glm::vec3 position() const { return position_; }
@@ -114,6 +115,43 @@ struct MotionSettings {
 };
 void apply_motion(const InputState& input, const ViewState& state, const MotionSettings& m, float dt,
                   Camera& camera);
+
+// ---- Where the camera may go ---------------------------------------------------------------
+
+// The ground as the static pack bakes it (format.h: GroundGrid, GroundHeights): heights on a
+// regular x/z grid, pack::kNoGround where there is none.
+class Heightfield {
+ public:
+  Heightfield() = default;
+  Heightfield(const pack::GroundGrid& grid, std::span<const float> heights);
+  // The pack's ground (validated by the reader); empty when it has none.
+  static Heightfield of(const pack::Pack& pack);
+
+  bool empty() const { return heights_.empty(); }
+  // The ground's height at (x, z): bilinear between the four samples around it. None outside
+  // the grid, or where any of the four has no ground.
+  std::optional<float> height_at(float x, float z) const;
+
+ private:
+  pack::GroundGrid grid_{};
+  std::vector<float> heights_;
+};
+
+// Where the free-flight camera may go: the scene pack's box and clearance, the static pack's
+// ground.
+struct CameraLimits {
+  std::optional<std::pair<glm::vec3, glm::vec3>> box;  // min, max (max.y the ceiling); none: anywhere
+  float clearance = 1.0f;  // metres the eye stays above the ground
+  Heightfield ground;
+
+  // The box and clearance of a scene pack's CameraBounds (none: no box, the default clearance).
+  void set_bounds(const pack::CameraBounds* bounds);
+};
+
+// `position` held inside the box, then lifted to at least `clearance` above the ground where
+// there is ground under it. Where the ground comes within `clearance` of the ceiling, the ground
+// wins: the eye never goes under it.
+glm::vec3 clamp_to_limits(glm::vec3 position, const CameraLimits& limits);
 
 // ---- Tour and paths ------------------------------------------------------------------------
 
