@@ -12,6 +12,14 @@ PROTOTYPES = "Prototypes"  # child collection of Trees: one collection per tree 
 BALLOON_RIG = "BalloonRig"  # the animated empty the balloon's meshes hang from
 SKY_FACES = ("px", "nx", "py", "ny", "pz", "nz")
 SCHEMA_VERSION = 1
+# Where the viewer's free-flight camera may go (#13). A static object whose custom property
+# GROUND is true is ground the camera stays above; the scene's custom properties BOUNDS_MIN and
+# BOUNDS_MAX (three numbers each, viewer Y-up metres: max y is the ceiling) set the box it stays
+# in, and CLEARANCE (metres, default 1) how far above the ground its eye stays.
+GROUND = "meadow_ground"
+CAMERA_BOUNDS_MIN = "camera_bounds_min"
+CAMERA_BOUNDS_MAX = "camera_bounds_max"
+CAMERA_CLEARANCE = "camera_clearance"
 
 
 def to_blender(x, y, z):

@@ -11,6 +11,10 @@ Collections:
   Sky      an empty Sky whose custom properties day_px ... night_nz name the cube faces
            (relative to the .blend) and give day_ambient, night_ambient, moon_color
 
+A static mesh whose custom property meadow_ground is true is ground the viewer's camera stays
+above; the scene's custom properties camera_bounds_min and camera_bounds_max (viewer Y-up) give
+the box the camera stays in, camera_clearance how far above the ground (conventions.py).
+
 Writes one OBJ+MTL (or GLB) per group, the textures and sky faces, and scene.json
 (docs/scene-format.md). A broken convention raises ConventionError with a message that
 names the object. The .blend is left as it was: the exporter changes visibility, selection and
@@ -26,7 +30,8 @@ import shutil
 import bpy
 from mathutils import Matrix, Vector
 
-from .conventions import BALLOON_RIG, COLLECTIONS, PROTOTYPES, SCHEMA_VERSION, SKY_FACES, fail, to_viewer
+from .conventions import (BALLOON_RIG, CAMERA_BOUNDS_MAX, CAMERA_BOUNDS_MIN, CAMERA_CLEARANCE, COLLECTIONS, GROUND,
+                          PROTOTYPES, SCHEMA_VERSION, SKY_FACES, fail, to_viewer)
 
 # The record of what each group was exported from (.meadow-export.json in the export folder);
 # a new version here exports every group again.
@@ -202,6 +207,41 @@ def r3(v):
     return [round(float(x), 5) for x in v]
 
 
+def scene_vec3(scene, key):
+    """A scene custom property of three numbers, as a list of floats; a broken one stops the export."""
+    try:
+        v = [float(x) for x in scene[key]]
+    except (TypeError, ValueError):
+        v = None
+    if v is None or len(v) != 3 or not all(math.isfinite(x) for x in v):
+        fail("scene property '%s' must be three numbers (viewer x, y, z in metres), not %r" % (key, scene[key]))
+    return v
+
+
+def camera_limits(scene):
+    """scene.json's camera bounds and clearance from the scene's custom properties (#13)."""
+    out = {}
+    has_min, has_max = CAMERA_BOUNDS_MIN in scene, CAMERA_BOUNDS_MAX in scene
+    if has_min != has_max:
+        fail("scene property '%s' is set but '%s' is not: the camera's box needs both" %
+             ((CAMERA_BOUNDS_MIN, CAMERA_BOUNDS_MAX) if has_min else (CAMERA_BOUNDS_MAX, CAMERA_BOUNDS_MIN)))
+    if has_min:
+        lo, hi = scene_vec3(scene, CAMERA_BOUNDS_MIN), scene_vec3(scene, CAMERA_BOUNDS_MAX)
+        for axis, a, b in zip("xyz", lo, hi):
+            if a > b:
+                fail("scene property %s's %s (%g) is above %s's (%g)" % (CAMERA_BOUNDS_MIN, axis, a, CAMERA_BOUNDS_MAX, b))
+        out["bounds"] = {"min": r3(lo), "max": r3(hi)}
+    if CAMERA_CLEARANCE in scene:
+        try:
+            c = float(scene[CAMERA_CLEARANCE])
+        except (TypeError, ValueError):
+            c = float("nan")
+        if not (c >= 0 and math.isfinite(c)):
+            fail("scene property '%s' must be a number of metres, 0 or more, not %r" % (CAMERA_CLEARANCE, scene[CAMERA_CLEARANCE]))
+        out["clearance"] = round(c, 5)
+    return out
+
+
 def _export(out, fmt, restore, summary):
     os.makedirs(out, exist_ok=True)
     record = os.path.join(out, ".meadow-export.json")
@@ -218,6 +258,7 @@ def _export(out, fmt, restore, summary):
             fail("the scene has no collection '%s' (expected: %s)" % (name, ", ".join(COLLECTIONS)))
     scene = bpy.context.scene
     C = bpy.data.collections
+    limits = camera_limits(scene)  # checked before anything is written
     warnings = []
     inside = set()
     for name in COLLECTIONS:
@@ -245,6 +286,14 @@ def _export(out, fmt, restore, summary):
     copy_textures(static, out, restore, warnings)
     exported = export_group(static, os.path.join(out, "static" + ext), fmt, fingerprints)
     doc["groups"]["static"] = {"sources": ["static" + ext]}
+    # The ground the viewer's camera stays above: static meshes marked meadow_ground.
+    ground = sorted(o.name for o in static if o.get(GROUND))
+    if ground:
+        doc["groups"]["static"]["ground"] = ground
+    static_names = {o.name for o in static}
+    for o in sorted(scene.objects, key=lambda o: o.name):
+        if o.get(GROUND) and o.name not in static_names:
+            warnings.append("object '%s' has %s but is not a mesh in 'Static': it is not ground" % (o.name, GROUND))
     summary.append("Static: %d objects%s" % (len(static), "" if exported else " (unchanged: not exported again)"))
 
     # ---- Trees
@@ -420,6 +469,7 @@ def _export(out, fmt, restore, summary):
     first = wps[0]
     doc["camera"] = {"position": first["position"], "target": first["target"], "fov_y": 60, "near": 0.1,
                      "far": 3000, "speed": 6}
+    doc["camera"].update(limits)
     summary.extend("warning: " + w for w in warnings)
     with open(record, "w") as f:
         json.dump({"version": EXPORT_RECORD_VERSION, "format": fmt, "groups": fingerprints}, f, indent=1)

@@ -3,6 +3,9 @@ them, and saves it. blender -b --factory-startup --python make_scene.py -- CASE 
 
 CASE: valid | tree_without_prototype | tour_without_waypoints | area_light | no_lights_collection
       | moved_tree (valid, with Tree.001 five metres further along +x)
+      | camera_bounds (valid, with Ground as meadow_ground, the camera's box and clearance, and
+        meadow_ground on loose_thing, which is in no collection the export reads)
+      | camera_bounds_inverted (min y above max y) | camera_bounds_half (a min without a max)
 """
 
 import os
@@ -86,4 +89,11 @@ if case != "tour_without_waypoints":
         tt.location = to_blender(*t)
         C["Tour"].objects.link(e)
         C["Tour"].objects.link(tt)
+if case.startswith("camera_bounds"):
+    bpy.data.objects["Ground"]["meadow_ground"] = True
+    bpy.data.objects["loose_thing"]["meadow_ground"] = True
+    scene["camera_bounds_min"] = [-15.0, -2.0, -12.0]
+    if case != "camera_bounds_half":
+        scene["camera_bounds_max"] = [15.0, -5.0 if case == "camera_bounds_inverted" else 30.0, 12.0]
+    scene["camera_clearance"] = 2.0
 bpy.ops.wm.save_as_mainfile(filepath=os.path.abspath(out))

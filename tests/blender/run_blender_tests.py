@@ -2,7 +2,7 @@
 """The Blender side, with real Blender: run by ctest as
   run_blender_tests.py SOURCE_DIR BUILD_BIN_DIR TEST
 TEST: export_reproduces_committed | broken_conventions | moved_tree | author_deterministic | addon |
-      export_only_what_changed | export_warnings
+      export_only_what_changed | export_warnings | camera_bounds
 """
 
 import json
@@ -71,6 +71,18 @@ def pack_instances(path):
     return []
 
 
+def pack_chunks(path):
+    """Chunk kind (four characters) -> (payload bytes, count) of a Meadow pack of this format."""
+    data = open(path, "rb").read()
+    magic, version, kind, hsize, req, opt, toc_off, toc_count = struct.unpack_from("<8sIHHIIQI", data, 0)
+    assert magic == b"MEADOWPK" and version == format_version(), (path, version)
+    out = {}
+    for i in range(toc_count):
+        ckind, codec, flags, off, stored, raw, count, stride = struct.unpack_from("<IHHQQQQI", data, toc_off + 64 * i)
+        out[ckind.to_bytes(4, "little").decode("ascii", "replace")] = (data[off:off + stored], count)
+    return out
+
+
 def cook(scene_json, out):
     r = subprocess.run([os.path.join(BIN, "meadow-cook"), scene_json, "-o", out, "-q"], stderr=subprocess.PIPE, text=True)
     check(r.returncode == 0, "cooked %s (%s)" % (scene_json, r.stderr.strip()))
@@ -112,6 +124,8 @@ def broken_conventions():
         "tour_without_waypoints": "collection 'Tour' has no waypoints",
         "area_light": "light 'AreaLamp' is of type AREA",
         "no_lights_collection": "the scene has no collection 'Lights'",
+        "camera_bounds_inverted": "scene property camera_bounds_min's y (-2) is above camera_bounds_max's (-5)",
+        "camera_bounds_half": "scene property 'camera_bounds_min' is set but 'camera_bounds_max' is not",
     }
     with tempfile.TemporaryDirectory() as tmp:
         for case, message in cases.items():
@@ -334,6 +348,45 @@ def export_warnings():
               "an object outside every collection is a warning that names it (%s)" % warnings)
         check(any("tree prototype '" in w and "from the origin" in w for w in warnings),
               "a tree prototype away from the origin is a warning (%s)" % warnings)
+
+
+def camera_bounds():
+    """The camera's limits (#13): meadow_ground objects become scene.json's ground list and the
+    scene properties its camera bounds and clearance, which the cooker bakes into the packs."""
+    with tempfile.TemporaryDirectory() as tmp:
+        for case in ("valid", "camera_bounds"):
+            blender("--factory-startup", "--python", os.path.join(SRC, "tests", "blender", "make_scene.py"), "--", case,
+                    os.path.join(tmp, case + ".blend"))
+        plain = os.path.join(tmp, "valid_obj")
+        blender(os.path.join(tmp, "valid.blend"), "--python", os.path.join(SRC, "blender", "export.py"), "--", "--out", plain)
+        doc = json.load(open(os.path.join(plain, "scene.json")))
+        check("ground" not in doc["groups"]["static"] and "bounds" not in doc["camera"] and "clearance" not in doc["camera"],
+              "a scene without the properties exports no ground, bounds or clearance (%s)" % doc["camera"])
+        for fmt in ("obj", "glb"):
+            out = os.path.join(tmp, "bounded_" + fmt)
+            r = blender(os.path.join(tmp, "camera_bounds.blend"), "--python", os.path.join(SRC, "blender", "export.py"), "--",
+                        "--out", out, "--format", fmt)
+            doc = json.load(open(os.path.join(out, "scene.json")))
+            check(doc["groups"]["static"].get("ground") == ["Ground"],
+                  "%s: the static mesh marked meadow_ground is the ground, the shed is not (%s)" %
+                  (fmt, doc["groups"]["static"].get("ground")))
+            check(doc["camera"].get("bounds") == {"min": [-15.0, -2.0, -12.0], "max": [15.0, 30.0, 12.0]}
+                  and doc["camera"].get("clearance") == 2.0,
+                  "%s: camera_bounds_min/max and camera_clearance become camera.bounds and clearance (%s)" % (fmt, doc["camera"]))
+            check("object 'loose_thing' has meadow_ground but is not a mesh in 'Static'" in r.stderr,
+                  "%s: meadow_ground outside 'Static' is a warning that names the object" % fmt)
+            packs = os.path.join(tmp, "bounded_" + fmt + "_packs")
+            cook(os.path.join(out, "scene.json"), packs)
+            static, scene = pack_chunks(os.path.join(packs, "static.mpk")), pack_chunks(os.path.join(packs, "scene.mpk"))
+            check("GRND" in static and "GHGT" in static, "%s: static.mpk holds the ground heightfield" % fmt)
+            ox, oz, cell, cols, rows, lo, hi = struct.unpack_from("<3f2I2f", static["GRND"][0])
+            # The ground box is 40 m square with its top at y 0; the shed (2 m high) is not ground.
+            check(close([ox, oz, lo, hi], [-20, -20, 0, 0]) and cols == rows == 161 and close(cell, 0.25),
+                  "%s: the heightfield covers the ground's 40 m at 0.25 m, at its height, without the shed "
+                  "(origin %g %g, %dx%d, cell %g, heights %g..%g)" % (fmt, ox, oz, cols, rows, cell, lo, hi))
+            cam = struct.unpack_from("<7fI", scene["CAMB"][0])
+            check(close(list(cam[:7]), [-15, -2, -12, 15, 30, 12, 2]) and cam[7] == 1,
+                  "%s: scene.mpk holds the camera's box and clearance (%s)" % (fmt, cam))
 
 
 globals()[TEST]()
