@@ -296,6 +296,9 @@ def terrain(mats):
                     fence.box((mx, height(mx, mz) + rail_y, mz), (length, 0.08, 0.05), tile=1.0, rot_y=ang)
     p.make("Paths", mats["dirt"], coll("Static"))
     fence.make("Fences", mats["wood"], coll("Static"))
+    # The ground the viewer's camera stays above (#13).
+    for name in ("Terrain", "Lake"):
+        bpy.data.objects[name]["meadow_ground"] = True
 
 
 def house(mats):
@@ -754,6 +757,9 @@ def main():
     scene["fog_color"] = [0.66, 0.71, 0.76]
     scene["rain_drops"] = 8000
     scene["tour_speed"] = 3.5
+    # The box the viewer's free-flight camera stays in (viewer Y-up metres; max y is the ceiling).
+    scene["camera_bounds_min"] = [-48.0, -5.0, -48.0]
+    scene["camera_bounds_max"] = [48.0, 95.0, 48.0]
     if render:
         render_day_sky(sky_dir)
     night_sky(sky_dir)
