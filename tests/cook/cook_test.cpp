@@ -269,6 +269,52 @@ TEST_F(SmallScene, OptimizationImprovesTheVertexCacheAndLodsSimplifyWithinTheirB
   EXPECT_EQ(trees.lods.at("pine")[0].triangles, 64u + 576u);
 }
 
+TEST_F(SmallScene, AFarFormBecomesThePrototypesCoarsestLodAndNothingElse) {
+  // The pine gets a crossed pair of cards (4 triangles) as its far form; the oak has none.
+  {
+    std::ofstream obj(scene_.parent_path() / "trees.obj", std::ios::app);
+    obj << "o pine_far\nusemtl Leaves\n"
+           "v -2 0 0\nv 2 0 0\nv 2 6 0\nv -2 6 0\nv 0 0 2\nv 0 0 -2\nv 0 6 -2\nv 0 6 2\n"
+           "vt 0 0\nvt 0.5 0\nvt 0.5 1\nvt 0 1\nvt 1 0\nvt 1 1\n"
+           "f -8/-6 -7/-5 -6/-4 -5/-3\nf -4/-5 -3/-2 -2/-1 -1/-4\n";
+  }
+  const std::vector<uint8_t> bytes = read_bytes(scene_);
+  std::string json(bytes.begin(), bytes.end());
+  const std::string pine = R"("objects": ["pine_trunk", "pine_leaves"])";
+  ASSERT_NE(json.find(pine), std::string::npos);
+  json.replace(json.find(pine), pine.size(), pine + R"(, "far": ["pine_far"])");
+  write_text(scene_, json);
+
+  CookResult r = cook_dir(scene_, out_);
+  ASSERT_EQ(r.status, CookResult::Status::Ok) << diags_text(r);
+  const auto& lods = pack_report(r, "trees.mpk").lods;
+  ASSERT_EQ(lods.at("pine").size(), 3u);
+  EXPECT_EQ(lods.at("pine")[0].triangles, 64u + 576u) << "LOD 0 is the tree alone";
+  EXPECT_FALSE(lods.at("pine")[1].far_form);
+  EXPECT_TRUE(lods.at("pine")[2].far_form);
+  EXPECT_EQ(lods.at("pine")[2].triangles, 4u) << "LOD 2 is the far form alone";
+  EXPECT_FALSE(lods.at("oak")[2].far_form) << "without one, LOD 2 simplifies the tree";
+  EXPECT_LT(lods.at("oak")[2].triangles, lods.at("oak")[1].triangles);
+
+  // In the pack: the pine's mesh has three LODs, and its LOD 2 batches draw those 4 triangles.
+  pack::Pack trees = open_pack(out_ / "trees.mpk");
+  const auto meshes = trees.table<pack::Mesh>();
+  const auto batches = trees.table<pack::Batch>();
+  bool found = false;
+  for (const pack::Mesh& m : meshes) {
+    if (trees.string(m.name) != "pine") continue;
+    found = true;
+    EXPECT_EQ(m.lod_count, 3u);
+    uint32_t far_indices = 0;
+    for (uint32_t b = m.first_batch; b < m.first_batch + m.batch_count; ++b) {
+      EXPECT_GT(batches[b].index_count, 0u) << "no empty batches";
+      if (batches[b].lod == 2) far_indices += batches[b].index_count;
+    }
+    EXPECT_EQ(far_indices, 12u);
+  }
+  EXPECT_TRUE(found);
+}
+
 TEST_F(SmallScene, CookingIsDeterministicAcrossRunsAndJobCounts) {
   ASSERT_EQ(cook_dir(scene_, dir_ / "a", 1).status, CookResult::Status::Ok);
   ASSERT_EQ(cook_dir(scene_, dir_ / "b", 2).status, CookResult::Status::Ok);

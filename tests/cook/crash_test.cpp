@@ -105,18 +105,23 @@ TEST(CrashSafeCook, ACookKilledAtAnyMomentLeavesEachPackOldOrNewAndTheNextCookCl
                                                 std::chrono::steady_clock::now() - t0).count()));
   }
 
+  // Kills at random moments within that time. The machine's load changes while the test runs:
+  // a kill that comes after the cook has ended narrows the window for the next ones, and the
+  // rounds go on until enough kills have landed mid-cook (each round's checks hold either way).
   std::mt19937 rng(1234);  // fixed: a failure can be run again as it was
-  std::uniform_int_distribution<long> when(0, long(cook_us));
+  constexpr int kWantedMidCook = 10, kMaxRounds = 40;
+  long window_us = cook_us;
   int killed_mid_cook = 0, left_temporaries = 0;
-  for (int round = 0; round < 12; ++round) {
+  for (int round = 0; round < kMaxRounds && killed_mid_cook < kWantedMidCook; ++round) {
     const fs::path out = d / ("round" + std::to_string(round));
     fs::copy(d / "old", out, fs::copy_options::recursive);
     const pid_t pid = start_cook(scene, out);
     ASSERT_GT(pid, 0);
-    std::this_thread::sleep_for(std::chrono::microseconds(when(rng)));
+    std::this_thread::sleep_for(std::chrono::microseconds(std::uniform_int_distribution<long>(0, window_us)(rng)));
     ::kill(pid, SIGKILL);
     ASSERT_EQ(::waitpid(pid, &status, 0), pid);
     killed_mid_cook += WIFSIGNALED(status);
+    if (!WIFSIGNALED(status)) window_us = window_us * 7 / 10;
     for (const char* f : kPacks) {
       const std::vector<uint8_t> now = read_bytes(out / f);
       EXPECT_TRUE(now == old_packs[f] || now == new_packs[f]) << "round " << round << ": " << f
@@ -132,7 +137,7 @@ TEST(CrashSafeCook, ACookKilledAtAnyMomentLeavesEachPackOldOrNewAndTheNextCookCl
     const std::vector<fs::path> left = temporaries(out);
     EXPECT_TRUE(left.empty()) << "round " << round << ": " << (left.empty() ? fs::path() : left.front());
   }
-  EXPECT_GT(killed_mid_cook, 6) << "most kills must land while the cook runs";
+  EXPECT_GE(killed_mid_cook, kWantedMidCook) << "kills must land while the cook runs";
   RecordProperty("kills_that_left_temporaries", left_temporaries);
 }
 

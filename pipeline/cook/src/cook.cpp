@@ -34,7 +34,9 @@ using nlohmann::json;
 
 namespace meadow::cook {
 
-const char* cooker_version() { return MEADOW_VERSION "+cook3"; }
+// The suffix changes with what the cooker makes of the same input (cook4: far forms, world-grid
+// tiles that coarsen with distance), so caches from before are not trusted.
+const char* cooker_version() { return MEADOW_VERSION "+cook4"; }
 
 namespace {
 
@@ -433,13 +435,37 @@ ProcessOptions process_options(const CookSettings& st, pack::AlphaMode mode) {
   return o;
 }
 
+// Where a static triangle goes: the tile of its centre, on a grid that coarsens away from the
+// world's centre. Level 0 has tiles of `tile` metres out to 4 tiles from the centre (a 100 m
+// valley stays as it always was); each level beyond doubles the tile and the reach, so a world
+// of kilometres is a few hundred tiles, not tens of thousands, and each far tile holds about as
+// much of the view as a near one.
+struct TileKey {
+  int level, x, z;
+  auto operator<=>(const TileKey&) const = default;
+};
+TileKey tile_of(glm::vec3 c, float tile) {
+  const float reach = std::max(std::abs(c.x), std::abs(c.z));
+  int level = 0;
+  float size = tile;
+  while (level < 20 && reach >= size * 4.0f) {
+    ++level;
+    size *= 2.0f;
+  }
+  return {level, int(std::clamp(std::floor(c.x / size), -1e6f, 1e6f)), int(std::clamp(std::floor(c.z / size), -1e6f, 1e6f))};
+}
+std::string tile_name(const TileKey& k) {
+  const std::string xz = std::to_string(k.x) + "_" + std::to_string(k.z);
+  return k.level == 0 ? "tile_" + xz : "tile_L" + std::to_string(k.level) + "_" + xz;
+}
+
 void build_merged(const std::vector<SourceModel>& models, float tile, const CookSettings& st,
                   pack::PackBuilder& pack, Built& b) {
   const bool compress = st.compress;
   const unsigned jobs = st.jobs;
   MaterialTable materials(b, st);
   std::map<std::string, uint32_t> material_index;
-  std::map<std::tuple<int, int, uint32_t>, Triangles> buckets;  // (tile x, tile z, material)
+  std::map<std::pair<TileKey, uint32_t>, Triangles> buckets;  // (tile, material)
   struct Shared {
     const SourceModel* model;
     uint32_t mesh, material;
@@ -447,6 +473,12 @@ void build_merged(const std::vector<SourceModel>& models, float tile, const Cook
   };
   std::vector<Shared> shared;
   float max_step = 0.001f;  // metres
+  // Tiled scenes store positions on a world grid: the largest power of two metres within
+  // max_step near the centre, and twice as coarse at each tile level further out (the step
+  // stays a fixed fraction of the tile, and of the distance it is seen from).
+  const bool tiled = tile > 0 && tile < 1e30f;
+  const float base_step = std::exp2(std::floor(std::log2(max_step)));
+  auto level_step = [&](int level) { return std::ldexp(base_step, level); };
   {
     Stage s(b.report, "merge");
     if (tile <= 0) {
@@ -475,28 +507,34 @@ void build_merged(const std::vector<SourceModel>& models, float tile, const Cook
       for (const SourceNode& node : m.nodes) users[node.mesh].push_back(&node);
       for (uint32_t mi = 0; mi < m.meshes.size(); ++mi)
         if (users[mi].size() >= 2) shared.push_back({&m, mi, remap[m.meshes[mi].material], users[mi]});
+      const bool single = !(tile < 1e30f);
       for (const SourceNode& node : m.nodes) {
         if (users[node.mesh].size() >= 2) continue;
         Triangles tri;
         append_node(m, node, glm::mat4(1.0f), tri);
+        // Tiles store positions on the world's grid of their level (see level_step): each
+        // vertex goes onto the grid one level coarser than its own place, so that it is exactly
+        // representable in every tile that may hold a triangle of it, and tiles meet seamlessly.
+        if (!single)
+          for (Vertex& v : tri.vertices) {
+            const float grid = level_step(tile_of(v.position, tile).level + 1);
+            v.position = glm::round(v.position / grid) * grid;
+          }
         const uint32_t mat = remap[m.meshes[node.mesh].material];
         // Each triangle goes to the tile of its centre. One tile (a model, the balloon) must not
         // be cut at the origin by floor(-x / huge) == -1.
-        const bool single = !(tile < 1e30f);
-        std::vector<std::pair<int, int>> tiles(tri.indices.size() / 3);
+        std::vector<TileKey> tiles(tri.indices.size() / 3);
         bool one_tile = true;
         for (size_t t = 0; t + 2 < tri.indices.size(); t += 3) {
           glm::vec3 c = (tri.vertices[tri.indices[t]].position + tri.vertices[tri.indices[t + 1]].position +
                          tri.vertices[tri.indices[t + 2]].position) / 3.0f;
-          const int tx = single ? 0 : int(std::clamp(std::floor(c.x / tile), -1e6f, 1e6f));
-          const int tz = single ? 0 : int(std::clamp(std::floor(c.z / tile), -1e6f, 1e6f));
-          tiles[t / 3] = {tx, tz};
+          tiles[t / 3] = single ? TileKey{0, 0, 0} : tile_of(c, tile);
           one_tile = one_tile && tiles[t / 3] == tiles[0];
         }
         if (tiles.empty()) continue;
         if (one_tile) {
           // The whole node in one tile: its indexed vertices go in as they are.
-          Triangles& dst = buckets[{tiles[0].first, tiles[0].second, mat}];
+          Triangles& dst = buckets[{tiles[0], mat}];
           if (!tri.has_normals) dst.has_normals = false;
           const uint32_t base = uint32_t(dst.vertices.size());
           dst.vertices.insert(dst.vertices.end(), tri.vertices.begin(), tri.vertices.end());
@@ -505,7 +543,7 @@ void build_merged(const std::vector<SourceModel>& models, float tile, const Cook
           continue;
         }
         for (size_t t = 0; t + 2 < tri.indices.size(); t += 3) {
-          Triangles& dst = buckets[{tiles[t / 3].first, tiles[t / 3].second, mat}];
+          Triangles& dst = buckets[{tiles[t / 3], mat}];
           if (!tri.has_normals) dst.has_normals = false;
           for (int k = 0; k < 3; ++k) {
             dst.indices.push_back(uint32_t(dst.vertices.size()));
@@ -521,51 +559,53 @@ void build_merged(const std::vector<SourceModel>& models, float tile, const Cook
     Stage s(b.report, "textures");
     materials.cook();
   }
-  auto popt = [&](uint32_t material) {
+  auto popt = [&](uint32_t material, int level) {
     ProcessOptions o = process_options(st, materials.alpha_mode(material));
-    o.position_step = max_step;
+    o.position_step = tiled ? level_step(level) : max_step;
+    o.world_grid = tiled;
     return o;
   };
-  std::vector<std::tuple<int, int, uint32_t>> keys;
+  std::vector<std::pair<TileKey, uint32_t>> keys;
   for (auto& [k, v] : buckets) keys.push_back(k);
   std::vector<std::vector<ProcessedMesh>> processed(keys.size() + shared.size());
   {
     Stage s(b.report, "optimize");
     parallel_for(processed.size(), jobs, [&](size_t i) {
       if (i < keys.size()) {
-        processed[i] = split_mesh(process_mesh(std::move(buckets[keys[i]]), popt(std::get<2>(keys[i]))));
+        processed[i] = split_mesh(process_mesh(std::move(buckets[keys[i]]), popt(keys[i].second, keys[i].first.level)));
       } else {
         const Shared& sh = shared[i - keys.size()];
         SourceNode local;
         local.mesh = sh.mesh;
         Triangles tri;
         append_node(*sh.model, local, glm::mat4(1.0f), tri);
-        processed[i] = split_mesh(process_mesh(std::move(tri), popt(sh.material)));
+        processed[i] = split_mesh(process_mesh(std::move(tri), popt(sh.material, 0)));
       }
     });
   }
   std::vector<BatchGroup> groups;
   std::vector<std::string> mesh_names;
-  std::map<std::pair<int, int>, uint32_t> tile_mesh;
-  auto add_groups = [&](std::vector<ProcessedMesh>& pieces, uint32_t mesh, uint32_t mat, uint64_t placements) {
+  std::map<TileKey, uint32_t> tile_mesh;
+  auto add_groups = [&](std::vector<ProcessedMesh>& pieces, uint32_t mesh, uint32_t mat, int level) {
     for (ProcessedMesh& pm : pieces) {
       if (pm.indices.empty()) continue;
       b.report.mesh.accumulate(pm.stats);
       BatchGroup g;
       g.mesh = mesh;
       g.material = mat;
+      g.position_step = tiled ? level_step(level) : max_step;
+      g.world_grid = tiled;
       g.vertices = std::move(pm.vertices);
       g.lods.push_back(Lod{std::move(pm.indices), 0.0f, false});
       groups.push_back(std::move(g));
     }
-    (void)placements;
   };
   for (size_t i = 0; i < keys.size(); ++i) {
-    auto [tx, tz, mat] = keys[i];
+    const auto& [key, mat] = keys[i];
     if (processed[i].empty() || processed[i][0].indices.empty()) continue;  // all degenerate
-    auto [it, fresh] = tile_mesh.emplace(std::pair{tx, tz}, uint32_t(mesh_names.size()));
-    if (fresh) mesh_names.push_back("tile_" + std::to_string(tx) + "_" + std::to_string(tz));
-    add_groups(processed[i], it->second, mat, 1);
+    auto [it, fresh] = tile_mesh.emplace(key, uint32_t(mesh_names.size()));
+    if (fresh) mesh_names.push_back(tile_name(key));
+    add_groups(processed[i], it->second, mat, key.level);
   }
   std::vector<pack::Instance> instances;
   for (size_t k = 0; k < shared.size(); ++k) {
@@ -582,7 +622,7 @@ void build_merged(const std::vector<SourceModel>& models, float tile, const Cook
         hi = glm::max(hi, v.position);
       }
     for (const SourceNode* node : sh.nodes) instances.push_back(place_instance(mesh, node->transform, lo, hi));
-    add_groups(pieces, mesh, sh.material, sh.nodes.size());
+    add_groups(pieces, mesh, sh.material, 0);
   }
   // Counted here, over every piece: pieces left empty are not added as groups.
   b.report.mesh.dropped_triangles = 0;
@@ -709,6 +749,7 @@ Built build_trees(const SceneDesc& scene, const CookSettings& st) {
   std::vector<std::vector<ProcessedMesh>> per_proto(scene.prototypes.size());
   std::vector<std::vector<uint32_t>> proto_materials(scene.prototypes.size());
   std::vector<std::vector<Triangles>> proto_triangles(scene.prototypes.size());  // per material
+  std::vector<std::vector<bool>> proto_far(scene.prototypes.size());  // per material: the far form's
   {
     Stage s(b.report, "import");
     std::map<fs::path, SourceModel> cache;
@@ -725,31 +766,38 @@ Built build_trees(const SceneDesc& scene, const CookSettings& st) {
         it = cache.emplace(proto.source, std::move(m)).first;
       }
       const SourceModel& m = it->second;
-      std::map<uint32_t, Triangles> by_material;
+      // (far form?, material) -> triangles: the far form's are kept apart, even in a material
+      // the tree itself uses, since they become another LOD.
+      std::map<std::pair<bool, uint32_t>, Triangles> by_material;
       std::set<std::string> found;
+      auto listed = [](const std::vector<std::string>& list, const std::string& o) {
+        return std::find(list.begin(), list.end(), o) != list.end();
+      };
       for (const SourceNode& node : m.nodes) {
         const std::string& obj = node.name.empty() ? m.meshes[node.mesh].name : node.name;
-        if (!proto.objects.empty() &&
-            std::find(proto.objects.begin(), proto.objects.end(), obj) == proto.objects.end())
-          continue;
+        const bool far = listed(proto.far_objects, obj);
+        if (!far && !proto.objects.empty() && !listed(proto.objects, obj)) continue;
         found.insert(obj);
         const SourceMaterial& sm = m.materials[m.meshes[node.mesh].material];
         auto [mi, fresh] = material_index.emplace(proto.source.string() + "|" + sm.name, 0);
         if (fresh) mi->second = materials.add(sm);
-        append_node(m, node, glm::mat4(1.0f), by_material[mi->second]);
+        append_node(m, node, glm::mat4(1.0f), by_material[{far, mi->second}]);
       }
-      for (const std::string& o : proto.objects)
-        if (!found.count(o))
-          b.diags.error(scene.file.string(), 0,
-                        "tree prototype '" + proto.name + "': object '" + o + "' is not in " + proto.source.string());
-      if (by_material.empty()) {
-        b.diags.error(scene.file.string(), 0, "tree prototype '" + proto.name + "' has no triangles");
+      for (const auto* wanted : {&proto.objects, &proto.far_objects})
+        for (const std::string& o : *wanted)
+          if (!found.count(o))
+            b.diags.error(scene.file.string(), 0,
+                          "tree prototype '" + proto.name + "': object '" + o + "' is not in " + proto.source.string());
+      if (by_material.empty() || by_material.begin()->first.first) {
+        b.diags.error(scene.file.string(), 0, "tree prototype '" + proto.name + "' has no triangles" +
+                                                  (by_material.empty() ? "" : " but its far form's"));
         b.ok = false;
         continue;
       }
-      for (auto& [mat, tri] : by_material) {
+      for (auto& [key, tri] : by_material) {
         proto_triangles[p].push_back(std::move(tri));
-        proto_materials[p].push_back(mat);
+        proto_materials[p].push_back(key.second);
+        proto_far[p].push_back(key.first);
       }
     }
     if (b.diags.has_errors()) b.ok = false;
@@ -769,18 +817,26 @@ Built build_trees(const SceneDesc& scene, const CookSettings& st) {
   {
     Stage s(b.report, "lod");
     // Tree prototypes are small; each must fit 16-bit indices with its LODs sharing vertices.
+    // Three LODs: the tree, half its triangles, and then its far form where it has one (a
+    // crossed pair costs a few triangles and a little fill, where the tree's simplified card
+    // soup still costs layers of alpha-tested overdraw), else a fifth of its triangles.
     std::vector<std::vector<BatchGroup>> out(scene.prototypes.size());
     parallel_for(scene.prototypes.size(), st.jobs, [&](size_t p) {
+      const bool has_far = std::find(proto_far[p].begin(), proto_far[p].end(), true) != proto_far[p].end();
       for (size_t k = 0; k < per_proto[p].size(); ++k) {
         ProcessedMesh& pm = per_proto[p][k];
         BatchGroup g;
         g.mesh = uint32_t(p);
         g.material = proto_materials[p][k];
-        Lod l1 = simplify_lod(pm, 0.5f, 0.02f);
-        Lod l2 = simplify_lod(pm, 0.2f, 0.08f);
-        g.lods.push_back(Lod{pm.indices, 0.0f, false});
-        g.lods.push_back(std::move(l1));
-        g.lods.push_back(std::move(l2));
+        if (proto_far[p][k]) {
+          g.lods.resize(2);  // nothing at LODs 0 and 1
+          g.lods.push_back(Lod{pm.indices, 0.0f, false});
+        } else {
+          Lod l1 = simplify_lod(pm, 0.5f, 0.02f);
+          g.lods.push_back(Lod{pm.indices, 0.0f, false});
+          g.lods.push_back(std::move(l1));
+          if (!has_far) g.lods.push_back(simplify_lod(pm, 0.2f, 0.08f));
+        }
         g.vertices = pm.vertices;
         out[p].push_back(std::move(g));
       }
@@ -790,11 +846,12 @@ Built build_trees(const SceneDesc& scene, const CookSettings& st) {
       std::vector<LodReport> lr(3);
       for (size_t k = 0; k < out[p].size(); ++k) {
         b.report.mesh.accumulate(per_proto[p][k].stats);
-        for (uint32_t l = 0; l < 3; ++l) {
+        for (uint32_t l = 0; l < out[p][k].lods.size(); ++l) {
           lr[l].lod = l;
           lr[l].triangles += out[p][k].lods[l].indices.size() / 3;
           lr[l].error = std::max(lr[l].error, out[p][k].lods[l].error);
           lr[l].sloppy |= out[p][k].lods[l].sloppy;
+          lr[l].far_form |= proto_far[p][k] && !out[p][k].lods[l].indices.empty();
         }
         groups.push_back(std::move(out[p][k]));
       }
@@ -1048,6 +1105,7 @@ Built build_scene_pack(const SceneDesc& scene, const std::vector<PackReport>& ot
   set.rain_radius = scene.rain_radius;
   set.tour_speed = scene.tour_speed;
   set.start_at_night = scene.start_at_night;
+  set.haze_distance = scene.haze_distance;
   pack.add_row(set);
   // Where the free-flight camera may go (a model's scene: no box; a model has no ground).
   pack::CameraBounds cam{};
@@ -1626,7 +1684,7 @@ std::string report_json(const CookSettings& st, const CookResult& r) {
       for (const auto& [name, ls] : p.lods) {
         json a = json::array();
         for (const LodReport& l : ls)
-          a.push_back({{"lod", l.lod}, {"triangles", l.triangles}, {"error", l.error}, {"sloppy", l.sloppy}});
+          a.push_back({{"lod", l.lod}, {"triangles", l.triangles}, {"error", l.error}, {"sloppy", l.sloppy}, {"far_form", l.far_form}});
         lods[name] = a;
       }
       if (!p.lods.empty()) pj["lods"] = lods;

@@ -94,7 +94,7 @@ glm::vec3 oct_decode(const int8_t e[2]) {
 
 // Moves every attribute onto the grid write_geometry() will store it on, so that welding
 // merges vertices that would be stored identically and the optimizers see the final mesh.
-void snap_to_storage(std::vector<Vertex>& verts, float max_step) {
+void snap_to_storage(std::vector<Vertex>& verts, float max_step, bool world_grid) {
   if (verts.empty()) return;
   glm::vec3 lo(INFINITY), hi(-INFINITY);
   glm::vec2 uvlo(INFINITY), uvhi(-INFINITY);
@@ -112,7 +112,9 @@ void snap_to_storage(std::vector<Vertex>& verts, float max_step) {
   const int ubits = bits_for(std::max(uvext.x, uvext.y), 1.0f / 2048.0f, 10);
   const float pmax = float((1u << pbits) - 1), umax = float((1u << ubits) - 1);
   for (Vertex& v : verts) {
-    if (quantized)
+    if (world_grid)
+      v.position = glm::round(v.position / max_step) * max_step;
+    else if (quantized)
       for (int c = 0; c < 3; ++c)
         if (ext[c] > 0) v.position[c] = lo[c] + ext[c] * float(quantize((v.position[c] - lo[c]) / ext[c], pbits)) / pmax;
     for (int c = 0; c < 2; ++c)
@@ -172,7 +174,7 @@ ProcessedMesh process_mesh(Triangles in, const ProcessOptions& options) {
     if (!std::isfinite(v.uv.x + v.uv.y)) v.uv = glm::vec2(0);
   }
 
-  if (options.position_step > 0) snap_to_storage(in.vertices, options.position_step);
+  if (options.position_step > 0) snap_to_storage(in.vertices, options.position_step, options.world_grid);
 
   // Weld.
   std::vector<uint32_t> remap(in.vertices.size());
@@ -314,8 +316,9 @@ GeometryStats write_geometry(pack::PackBuilder& pack, std::vector<BatchGroup> gr
                    [](const BatchGroup& a, const BatchGroup& b) { return a.mesh < b.mesh; });
 
   struct Bounds {
-    glm::vec3 lo{INFINITY}, hi{-INFINITY};
+    glm::vec3 lo{INFINITY}, hi{-INFINITY};  // the range positions are quantized over
     glm::vec2 uvlo{INFINITY}, uvhi{-INFINITY};
+    glm::vec3 tight_lo{0}, tight_hi{0};  // the positions' own box, for culling
   };
   std::vector<Bounds> bounds(groups.size());
   std::vector<int> pos_bits(groups.size(), 16), uv_bits(groups.size(), 16);
@@ -329,10 +332,21 @@ GeometryStats write_geometry(pack::PackBuilder& pack, std::vector<BatchGroup> gr
       bounds[g].uvhi = glm::max(bounds[g].uvhi, v.uv);
     }
     if (groups[g].vertices.empty()) bounds[g] = Bounds{glm::vec3(0), glm::vec3(0), glm::vec2(0), glm::vec2(0)};
+    bounds[g].tight_lo = bounds[g].lo;
+    bounds[g].tight_hi = bounds[g].hi;
+    const float step = groups[g].position_step > 0 ? groups[g].position_step : max_step;
+    if (groups[g].world_grid && !groups[g].vertices.empty()) {
+      // The box's corners on the world's grid, and (below) a range that is a whole number of
+      // steps: every stored position is then exactly offset + q * step, whatever the batch.
+      bounds[g].lo = glm::floor(bounds[g].lo / step) * step;
+      bounds[g].hi = glm::ceil(bounds[g].hi / step) * step;
+    }
     glm::vec3 ext = bounds[g].hi - bounds[g].lo;
     const float max_ext = std::max({ext.x, ext.y, ext.z});
-    if (max_ext / 65535.0f > max_step) floats = true;
-    pos_bits[g] = bits_for(max_ext, max_step, 14);
+    if (max_ext / 65535.0f > step) floats = true;
+    pos_bits[g] = bits_for(max_ext, step, 14);
+    if (groups[g].world_grid && !groups[g].vertices.empty())
+      bounds[g].hi = bounds[g].lo + step * float((1u << pos_bits[g]) - 1);
     // Half a texel of a 1024-texel texture across the UV range.
     const glm::vec2 uvext = bounds[g].uvhi - bounds[g].uvlo;
     uv_bits[g] = bits_for(std::max(uvext.x, uvext.y), 1.0f / 2048.0f, 10);
@@ -427,6 +441,7 @@ GeometryStats write_geometry(pack::PackBuilder& pack, std::vector<BatchGroup> gr
     }
     vbytes.insert(vbytes.end(), q.begin(), q.end());
     for (uint32_t l = 0; l < grp.lods.size(); ++l) {
+      if (grp.lods[l].indices.empty()) continue;  // a far form has no LOD 0; nothing to draw there
       pending.push_back({g, l, uint32_t(indices.size()), uint32_t(grp.lods[l].indices.size()), uint32_t(vcursor)});
       indices.insert(indices.end(), grp.lods[l].indices.begin(), grp.lods[l].indices.end());
     }
@@ -449,8 +464,8 @@ GeometryStats write_geometry(pack::PackBuilder& pack, std::vector<BatchGroup> gr
     batch.lod = p.lod;
     batch.lod_error = grp.lods[p.lod].error;
     for (int c = 0; c < 3; ++c) {
-      batch.bounds.min[c] = b.lo[c];
-      batch.bounds.max[c] = b.hi[c];
+      batch.bounds.min[c] = b.tight_lo[c];
+      batch.bounds.max[c] = b.tight_hi[c];
       batch.quant_offset[c] = floats ? 0.0f : b.lo[c];
       batch.quant_scale[c] = floats ? 1.0f : dequant_scale(b.hi[c] - b.lo[c], pos_bits[p.group]);
     }
@@ -463,8 +478,8 @@ GeometryStats write_geometry(pack::PackBuilder& pack, std::vector<BatchGroup> gr
     m.batch_count++;
     m.lod_count = std::max<uint32_t>(m.lod_count, p.lod + 1);
     for (int c = 0; c < 3; ++c) {
-      m.bounds.min[c] = std::min(m.bounds.min[c], b.lo[c]);
-      m.bounds.max[c] = std::max(m.bounds.max[c], b.hi[c]);
+      m.bounds.min[c] = std::min(m.bounds.min[c], b.tight_lo[c]);
+      m.bounds.max[c] = std::max(m.bounds.max[c], b.tight_hi[c]);
     }
     batches.push_back(batch);
     stats.triangles += p.lod == 0 ? p.count / 3 : 0;

@@ -2,6 +2,7 @@
 
 #include "meadow/cook/file_io.h"
 
+#include <algorithm>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -218,14 +219,21 @@ bool parse_scene(const fs::path& file, SceneDesc& out, Diagnostics& diags) {
           TreePrototypeDesc p;
           r.string((*protos)[i], w, "name", p.name, true);
           if (const json* src = r.child((*protos)[i], w, "source", true)) p.source = r.file_path(*src, w + "/source", out.dir);
-          if (const json* objs = r.child((*protos)[i], w, "objects", false)) {
-            if (!objs->is_array()) r.fail(w + "/objects", "expected a list of object names");
-            else
-              for (const auto& o : *objs) {
-                if (o.is_string()) p.objects.push_back(o.get<std::string>());
-                else r.fail(w + "/objects", "expected object names");
-              }
-          }
+          auto names = [&](const char* key, std::vector<std::string>& dst) {
+            if (const json* objs = r.child((*protos)[i], w, key, false)) {
+              if (!objs->is_array()) r.fail(w + "/" + key, "expected a list of object names");
+              else
+                for (const auto& o : *objs) {
+                  if (o.is_string()) dst.push_back(o.get<std::string>());
+                  else r.fail(w + "/" + key, "expected object names");
+                }
+            }
+          };
+          names("objects", p.objects);
+          names("far", p.far_objects);
+          for (const std::string& f : p.far_objects)
+            if (std::find(p.objects.begin(), p.objects.end(), f) != p.objects.end())
+              r.fail(w + "/far", "object '" + f + "' is both the tree and its far form");
           if (index.count(p.name)) r.fail(w + "/name", "prototype '" + p.name + "' is defined twice");
           index[p.name] = uint32_t(out.prototypes.size());
           out.prototypes.push_back(std::move(p));
@@ -346,6 +354,8 @@ bool parse_scene(const fs::path& file, SceneDesc& out, Diagnostics& diags) {
     r.number(*fog, "/fog", "density_step", out.fog_density_step, false, 0.0f, 10.0f);
     r.vec<3>(*fog, "/fog", "color", out.fog_color);
   }
+  if (const json* haze = r.child(root, "", "haze", false))
+    r.number(*haze, "/haze", "distance", out.haze_distance, false, 0.0f, 1e7f);
   if (const json* rain = r.child(root, "", "rain", false)) {
     r.boolean(*rain, "/rain", "enabled", out.rain_enabled);
     float drops = float(out.rain_drops);

@@ -612,6 +612,8 @@ class Validator {
                    fov_y_degrees, "field of view outside (0, 180) degrees");
       MEADOW_CHECK(s.near_plane > 0 && s.far_plane > s.near_plane, BadValue, SceneSettings, K, 0,
                    near_plane, "near and far planes are not 0 < near < far");
+      MEADOW_CHECK(std::isfinite(s.haze_distance) && s.haze_distance >= 0, BadValue, SceneSettings, K, 0, haze_distance,
+                   "haze distance is not a finite number of metres >= 0");
       bool zero = true;
       for (uint32_t v : s.reserved) zero &= v == 0;
       MEADOW_CHECK(zero, BadValue, SceneSettings, K, 0, reserved, "reserved field is not zero");

@@ -45,6 +45,7 @@ struct LodReport {
   uint64_t triangles = 0;
   float error = 0;  // worst relative error among the prototype's batches at this LOD
   bool sloppy = false;
+  bool far_form = false;  // this LOD is the prototype's far form, not a simplification
 };
 
 struct TextureReport {

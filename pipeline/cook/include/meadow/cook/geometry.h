@@ -50,6 +50,10 @@ struct ProcessOptions {
   // When > 0, attributes are first snapped to the grid they will be stored on (positions at
   // this coarsest step): vertices that would be stored alike are welded before optimizing.
   float position_step = 0.001f;
+  // Positions on the world's grid of position_step (a power of two metres) rather than on one
+  // fitted to this mesh's box: tiles that share an edge then store its vertices alike, so no
+  // crack opens between them. (Vertices are on that grid already: cook snaps them.)
+  bool world_grid = false;
 };
 
 // Welds identical corners, computes missing normals, then optimizes for the vertex cache,
@@ -74,6 +78,10 @@ struct BatchGroup {
   uint32_t material = 0;
   std::vector<Vertex> vertices;
   std::vector<Lod> lods;  // lods[0] is full detail
+  // The coarsest position step this group may be stored with (metres); 0: write_geometry's.
+  // Far tiles of a large world allow a coarser one than the ground under the camera.
+  float position_step = 0;
+  bool world_grid = false;  // positions stored on the world's grid of position_step (ProcessOptions)
 };
 
 struct GeometryStats {

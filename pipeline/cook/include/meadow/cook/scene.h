@@ -22,7 +22,10 @@ inline constexpr int kSceneSchemaVersion = 1;
 struct TreePrototypeDesc {
   std::string name;
   std::filesystem::path source;
-  std::vector<std::string> objects;  // empty: every object of the source
+  std::vector<std::string> objects;  // empty: every object of the source but the far form
+  // The far form (a crossed pair or an impostor card): the coarsest LOD, drawn in place of the
+  // tree beyond the distances the viewer chooses. Empty: the LODs are all simplifications.
+  std::vector<std::string> far_objects;
 };
 
 struct TreeInstanceDesc {
@@ -79,6 +82,7 @@ struct SceneDesc {
 
   bool fog_enabled = false;
   float fog_density = 0.015f, fog_density_step = 0.0025f;
+  float haze_distance = 0;  // metres (aerial perspective); 0: none
   glm::vec3 fog_color{0.68f, 0.72f, 0.76f};
   bool rain_enabled = false;
   uint32_t rain_drops = 6000;

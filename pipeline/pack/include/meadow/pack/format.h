@@ -412,7 +412,10 @@ struct SceneSettings {
   float rain_radius;  // metres around the camera
   float tour_speed;   // metres per second along the baked tour
   uint32_t start_at_night;
-  uint32_t reserved[10];
+  // Aerial perspective: the distance (m) at which the air hides 63% of a surface behind the
+  // sky's colour; 0 (and packs from before it was stored): no haze.
+  float haze_distance;
+  uint32_t reserved[9];
 };
 static_assert(sizeof(SceneSettings) == 128);
 
