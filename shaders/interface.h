@@ -67,7 +67,7 @@
 //   sky_matrix     world to the sky occluder's map (a depth map of roofs and ground from above)
 //   rain           x drops drawn, y fall speed (m/s), z radius around the camera (m), w seed
 //   sky            x overcast 0..1 (rain greys the sky), y half the side of the sky occluder's
-//                  square (m), zw unused
+//                  square (m), z 1 / the haze distance (aerial perspective; 0 none), w unused
 //   sky_sh[9]      the sky's light on a surface by its normal: spherical-harmonic coefficients
 //                  of irradiance / pi (runtime/sky_light.h), rgb
 //   ground         rgb light the ground reflects up; w 1 when sky_sh holds the sky's light

@@ -12,9 +12,8 @@ MEADOW_COUNT_SHADED
 #include "lighting.glsl"
 #include "shadows.glsl"
 #include "fog.glsl"
+#include "sky.glsl"
 layout(binding = MEADOW_TEX_SKY_OCCLUDER) uniform sampler2DShadow u_sky_occluder;  // compared
-layout(binding = MEADOW_TEX_SKY_DAY) uniform samplerCube u_sky_day;
-layout(binding = MEADOW_TEX_SKY_NIGHT) uniform samplerCube u_sky_night;
 
 // What a glossy surface (water, glass, wet ground) mirrors of the sky, by Schlick's Fresnel term:
 // little head-on, much at grazing angles, as a lake seen across the valley. Rough surfaces
@@ -68,7 +67,15 @@ void main() {
   int mode = int(params.z + 0.5);
 
   vec3 n = normalize(v_normal);
-  if (!gl_FrontFacing) n = -n;  // double-sided leaves and cards
+  // Double-sided leaves and cards: a back face mirrors its normal through the face's plane. For
+  // a flat card that is the same as negating it; a far form's normals lean up (a crown's leaves
+  // face every way) and keep leaning up from behind. (Derivatives outside the branch: they need
+  // uniform control flow.)
+  vec3 face = cross(dFdx(v_world), dFdy(v_world));
+  if (!gl_FrontFacing) {
+    float len2 = dot(face, face);
+    n = len2 > 1e-20 ? reflect(n, face * inversesqrt(len2)) : -n;
+  }
   vec3 to_eye = camera_pos.xyz - v_world;
   float dist = length(to_eye);
   vec3 v = to_eye / max(dist, 1e-4);
@@ -101,6 +108,8 @@ void main() {
   }
   color += sky_reflection(n, v, shininess, spec_strength);
   color += emissive_spec.rgb;
+  // The air between: far land fades into the sky behind it, blurred (no stars in the haze).
+  if (sky.z > 0.0) color = mix(color, sky_light(-v, 4.0, false), haze_amount(dist));
   if (fog.w > 0.0) color = mix(color, fog_color_towards(-v), fog_amount(dist, v_world.y));
   frag = vec4(tonemap(color * weather.y), mode == MEADOW_ALPHA_BLEND ? base.a : 1.0);
 }

@@ -223,7 +223,7 @@ TEST(CameraProjection, SurfacesAFifthOfAMetreApartStayApartInFloatDepthOutToTheF
 TEST(Lod, CoarserWithDistanceAndNeverPastTheLast) {
   const float fov = glm::radians(60.0f);
   EXPECT_EQ(choose_lod(5, 3, 3, fov), 0u);
-  EXPECT_EQ(choose_lod(40, 3, 3, fov), 1u);
+  EXPECT_EQ(choose_lod(20, 3, 3, fov), 1u);
   EXPECT_EQ(choose_lod(200, 3, 3, fov), 2u);
   EXPECT_EQ(choose_lod(200, 3, 2, fov), 1u);
   EXPECT_EQ(choose_lod(200, 3, 1, fov), 0u);
@@ -233,6 +233,23 @@ TEST(Lod, CoarserWithDistanceAndNeverPastTheLast) {
     EXPECT_GE(l, last);
     last = l;
   }
+}
+
+// A tree of the default scene (a bounding sphere of about 5 m) under the viewer's 60 degree view:
+// full detail close by, then half its triangles, then from about 40 m its far form (the
+// crossed pair that LOD 2 is when the prototype has one), which is what a forest on the
+// valley's flanks is drawn with.
+TEST(Lod, ATreeTurnsToItsFarFormAtAFewDozenMetres) {
+  const float fov = glm::radians(60.0f), radius = 5.0f;
+  EXPECT_EQ(choose_lod(15, radius, 3, fov), 0u);
+  EXPECT_EQ(choose_lod(28, radius, 3, fov), 0u);
+  EXPECT_EQ(choose_lod(35, radius, 3, fov), 1u);
+  EXPECT_EQ(choose_lod(45, radius, 3, fov), 2u);
+  EXPECT_EQ(choose_lod(250, radius, 3, fov), 2u);
+  // The choice follows the projected size: a tree twice as big switches twice as far away,
+  // and a narrower view (a zoom) keeps detail further out.
+  EXPECT_EQ(choose_lod(56, 2 * radius, 3, fov), 0u);
+  EXPECT_EQ(choose_lod(45, radius, 3, glm::radians(30.0f)), 0u);
 }
 
 // ---- Opening sources (no GL) ------------------------------------------------------------

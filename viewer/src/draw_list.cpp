@@ -32,6 +32,14 @@ struct Item {
 // the balloon is), at LOD 0, and the instances, culled one by one with LOD by distance.
 std::vector<Item> collect(const std::map<std::string, GpuPack>& packs, const DrawView& view, DrawCounts& counts) {
   const Frustum frustum = Frustum::from(view.view_proj);
+  const bool sweep = view.caster_sweep != glm::vec3(0.0f);
+  const Frustum receivers = Frustum::from(view.receivers_view_proj);
+  // In this view, and (for a shadow view) casting where the receivers are.
+  auto visible = [&](const glm::vec3& lo, const glm::vec3& hi) {
+    if (!frustum.intersects(lo, hi)) return false;
+    if (!sweep) return true;
+    return receivers.intersects(glm::min(lo, lo + view.caster_sweep), glm::max(hi, hi + view.caster_sweep));
+  };
   auto distance_to = [&](const glm::vec3& lo, const glm::vec3& hi) {
     return glm::length(glm::clamp(view.eye, lo, hi) - view.eye);
   };
@@ -56,7 +64,7 @@ std::vector<Item> collect(const std::map<std::string, GpuPack>& packs, const Dra
           lo = c - e;
           hi = c + e;
         }
-        if (!frustum.intersects(lo, hi)) {
+        if (!visible(lo, hi)) {
           ++counts.culled;
           continue;
         }
@@ -69,7 +77,7 @@ std::vector<Item> collect(const std::map<std::string, GpuPack>& packs, const Dra
     }
     for (const pack::Instance& inst : p.instances) {
       const glm::vec3 lo = glm::make_vec3(inst.bounds.min), hi = glm::make_vec3(inst.bounds.max);
-      if (!frustum.intersects(lo, hi)) {
+      if (!visible(lo, hi) || distance_to(lo, hi) > view.instance_distance) {
         ++counts.culled;
         continue;
       }
@@ -77,7 +85,9 @@ std::vector<Item> collect(const std::map<std::string, GpuPack>& packs, const Dra
       const pack::Mesh& mesh = p.meshes[inst.mesh];
       const glm::vec3 c = 0.5f * (lo + hi);
       const uint32_t lod =
-          choose_lod(glm::length(c - view.eye), 0.5f * glm::length(hi - lo), mesh.lod_count, view.fov_y_radians);
+          choose_lod(glm::length(c - view.eye), 0.5f * glm::length(hi - lo) * view.lod_size_scale, mesh.lod_count,
+                     view.fov_y_radians);
+      ++counts.instance_lods[std::min<uint32_t>(lod, 3)];
       for (uint32_t b = mesh.first_batch; b < mesh.first_batch + mesh.batch_count; ++b) {
         const pack::Batch& batch = p.batches[b];
         if (batch.lod != lod) continue;

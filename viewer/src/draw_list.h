@@ -4,6 +4,8 @@
 // own list with the same code; the renderer binds a group's material and draws its run.
 #pragma once
 
+#include <array>
+#include <cmath>
 #include <glm/glm.hpp>
 #include <map>
 #include <string>
@@ -36,6 +38,17 @@ struct DrawView {
   glm::mat4 view_proj{1.0f};  // culls against this frustum
   glm::vec3 eye{0.0f};        // picks LODs and orders near to far (the camera's, for every list)
   float fov_y_radians = 1.0f;
+  // Scales each object's projected size before its LOD is chosen: below 1 picks coarser LODs
+  // (a shadow map's filtered silhouette needs less than the picture).
+  float lod_size_scale = 1.0f;
+  // A shadow view takes only casters whose shadow can fall where the camera looks: each
+  // object's box, swept along `caster_sweep` (the light's direction times the longest shadow
+  // kept), must meet the receivers' frustum. Off (an empty sweep) for the camera's own list.
+  glm::mat4 receivers_view_proj{1.0f};
+  glm::vec3 caster_sweep{0.0f};
+  // Instances farther than this from the eye are left out (a shadow view: distant trees' shadows
+  // are a few texels of the coarsest cascade, and their alpha-tested fill its largest cost).
+  float instance_distance = INFINITY;
   glm::mat4 balloon{1.0f};    // where the balloon's meshes are this frame
   // Pack kinds the list takes, as bits (1 << PackKind); all by default.
   uint32_t pack_kinds = ~0u;
@@ -45,6 +58,7 @@ struct DrawView {
 struct DrawCounts {
   uint64_t triangles = 0, instances = 0;
   uint64_t culled = 0;  // batches and instances outside the view
+  std::array<uint64_t, 4> instance_lods{};  // instances drawn at LOD 0, 1, 2, 3 or coarser
 };
 
 class DrawList {

@@ -18,6 +18,14 @@ namespace meadow::view {
 
 namespace {
 
+// Outer shadow cascades choose LODs as if objects were this much smaller (DrawView).
+constexpr float kShadowLodSizeScale = 0.5f;
+// Metres: casters whose shadow, swept this far along the light, cannot reach the camera's view
+// are left out of the cascades (a 20 m crown with the sun 20 degrees up casts about this far).
+constexpr float kLongestShadow = 60.0f;
+// Metres from the camera beyond which instances (trees) cast no shadow.
+constexpr float kInstanceShadowDistance = 100.0f;
+
 struct BatchData {
   glm::vec4 quant_offset, quant_scale, uv;
 };
@@ -438,6 +446,7 @@ void Renderer::render(const FrameInput& in) {
   stats_.triangles = counts.triangles;
   stats_.instances = counts.instances;
   stats_.culled = counts.culled;
+  stats_.instance_lods = counts.instance_lods;
   shadows_on_ = fit_shadows(in);
   sky_occluder_on_ = fit_sky_occluder(in);
   write_frame_uniforms(in);
@@ -521,7 +530,7 @@ void Renderer::write_frame_uniforms(const FrameInput& in) {
   u.weather = glm::vec4(w.wetness, w.exposure, sky_occluder_on_ ? 1.0f : 0.0f, in.pixel_angle);
   u.sky_matrix = to_texture * sky_view_proj_;
   u.rain = glm::vec4(float(w.rain_drops), w.rain_speed, w.rain_radius, float(seed_ % 65536u));
-  u.sky = glm::vec4(w.overcast, sky_half_, 0, 0);
+  u.sky = glm::vec4(w.overcast, sky_half_, w.haze_distance > 0 ? 1.0f / w.haze_distance : 0.0f, 0);
   for (size_t i = 0; i < 9; ++i) u.sky_sh[i] = glm::vec4(w.sky.sh[i], 0);
   u.ground = glm::vec4(w.ground_bounce, w.sky.valid ? 1.0f : 0.0f);
   u.rain_volume = glm::vec4(sky_top_, sky_range_, std::clamp(w.rain_radius, 12.0f, 30.0f), 1.0f / 30.0f);
@@ -581,6 +590,12 @@ bool Renderer::fit_shadows(const FrameInput& in) {
   // the light turned (a jump, a flick, 5 or 6, the moon taking over).
   c.margin = 1.08f;
   const CascadeSet fresh = fit_cascades(c);
+  // Where shadows are received: the camera's view, widened (tan of the half angles 1/0.7), since
+  // the outer cascades are redrawn every other frame and the camera may have turned meanwhile.
+  glm::mat4 widened = in.proj;
+  widened[0][0] *= 0.7f;
+  widened[1][1] *= 0.7f;
+  const glm::mat4 receivers = widened * in.view;
   for (int k = 0; k < kCascades; ++k) {
     const Cascade& kept = cascades_.cascades[size_t(k)];
     cascade_due_[size_t(k)] = !shadow_maps_valid_ || k == 0 || int(frame_ % 2) == k - 1 ||
@@ -589,7 +604,13 @@ bool Renderer::fit_shadows(const FrameInput& in) {
     cascades_.cascades[size_t(k)] = fresh.cascades[size_t(k)];
     DrawView v;
     v.view_proj = cascades_.cascades[size_t(k)].view_proj;
-    v.eye = in.camera_position;  // the camera's LODs, so shadows match what is seen
+    // The camera's LODs, so shadows match what is seen; beyond the nearest cascade a step
+    // coarser sooner, where a texel spans several centimetres and the kernel blurs the edge.
+    v.eye = in.camera_position;
+    v.lod_size_scale = k == 0 ? 1.0f : kShadowLodSizeScale;
+    v.receivers_view_proj = receivers;
+    v.caster_sweep = glm::normalize(in.world.light_direction) * kLongestShadow;
+    v.instance_distance = kInstanceShadowDistance;
     v.fov_y_radians = in.fov_y_radians;
     v.balloon = in.balloon_transform;
     shadow_lists_[size_t(k)].gather(packs_, v);

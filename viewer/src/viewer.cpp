@@ -264,6 +264,7 @@ struct StatsLog {
     j["pass_draw_calls"] = per_pass;  // the last frame's, by pass
     j["triangles"] = {{"last", last.triangles}, {"max", max_tris}};
     j["instances_drawn"] = last.instances;
+    j["instance_lods"] = last.instance_lods;  // the last frame's instances by LOD (0 = full detail)
     j["culled"] = last.culled;
     const double pixels_in_frame = double(renderer.width()) * double(renderer.height());
     // Shaded: the lighting and sky shaders' own count (what the budget is about). Invocations:

@@ -16,6 +16,8 @@ constexpr float kDryingSeconds = 12.0f;
 constexpr float kRainSeconds = 1.0f;
 // How far below the horizon the sun sinks (and the moon starts), in radians.
 constexpr float kBelowHorizon = 0.35f;
+// Aerial perspective under rain: the scene's haze distance times this.
+constexpr float kRainHaze = 0.2f;
 
 float move_towards(float v, float target, float step) {
   return v < target ? std::min(v + step, target) : std::max(v - step, target);
@@ -60,6 +62,7 @@ SceneLook scene_look(const pack::Pack& p) {
   if (const auto* set = p.single<pack::SceneSettings>()) {
     look.fog_color = glm::make_vec3(set->fog_color);
     look.rain_drops = set->rain_drop_count;
+    look.haze_distance = set->haze_distance;
     if (set->rain_speed > 0) look.rain_speed = set->rain_speed;
     if (set->rain_radius > 0) look.rain_radius = set->rain_radius;
   }
@@ -136,6 +139,9 @@ FrameState frame_state(const SceneLook& look, const Environment& env, const View
   f.fog_height_falloff = 0.07f;
   f.fog_base_height = 0.0f;
   f.fog_inscatter = 0.12f;
+  // The scene's clear air (mountains kilometres off show as blue-grey shapes); rain thickens it
+  // to a fifth of that.
+  f.haze_distance = look.haze_distance * glm::mix(1.0f, kRainHaze, f.overcast);
   f.wetness = env.wetness;
   f.rain_drops = uint32_t(float(look.rain_drops) * env.rain + 0.5f);
   f.rain_speed = look.rain_speed;

@@ -35,6 +35,7 @@ struct SceneLook {
   uint32_t rain_drops = 6000;  // at full rain
   float rain_speed = 14.0f;    // m/s
   float rain_radius = 35.0f;   // m around the camera
+  float haze_distance = 0;     // m (aerial perspective, in clear air); 0: none
 };
 
 // Reads the look from a scene pack's lights, sky and settings.
@@ -67,6 +68,9 @@ struct FrameState {
   float fog_base_height = 0;
   float fog_inscatter = 0;       // how much the fog brightens towards the sun
   float fog_sky_distance = 120;  // metres of fog a ray to the sky crosses at the horizon
+  // Aerial perspective (the scene's, thicker in rain): the distance (m) at which the air between
+  // hides 63% of a surface behind the sky's own colour. 0: none.
+  float haze_distance = 0;
   float wetness = 0;
   float overcast = 0;       // rain clouds: the sky greys, the sun dims
   uint32_t rain_drops = 0;  // drawn this frame; 0: no rain

@@ -295,7 +295,7 @@ uint32_t choose_lod(float distance, float radius, uint32_t lod_count, float fov_
   if (lod_count <= 1) return 0;
   // Fraction of the view height the object's bounding sphere spans.
   const float size = radius / (std::max(distance, 1e-3f) * std::tan(fov_y * 0.5f));
-  uint32_t lod = size > 0.25f ? 0 : size > 0.08f ? 1 : 2;
+  uint32_t lod = size > kLod0Size ? 0 : size > kLod1Size ? 1 : 2;
   return std::min(lod, lod_count - 1);
 }
 

@@ -214,5 +214,9 @@ struct Frustum {
 // view, coarser as it shrinks. Thresholds on the projected size keep the choice independent
 // of the object's own size.
 uint32_t choose_lod(float distance, float radius, uint32_t lod_count, float fov_y_radians);
+// The projected sizes (the bounding sphere's radius over the view's half height) below which
+// an object leaves LOD 0, and LOD 1. A tree of 5 m radius under a 60 degree view: full detail
+// to 29 m, half its triangles to 39 m, then its far form (a crossed pair) or a fifth of them.
+inline constexpr float kLod0Size = 0.30f, kLod1Size = 0.22f;
 
 }  // namespace meadow::view
