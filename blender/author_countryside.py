@@ -42,7 +42,8 @@ PATHS = [
     [(3.0, 4.6), (-5.0, -6.0), (-10.5, -12.0)],                        # to the barn doors
     [(-4.0, 4.0), (-3.0, 9.0)],                                        # down to the lake
 ]
-TERRAIN = 100.0  # metres, centred on the origin
+TERRAIN = 100.0  # the valley: metres, centred on the origin
+WORLD = 2500.0   # the landscape around it reaches this far from the centre along x and z
 
 
 def height(x, z):
@@ -57,6 +58,58 @@ def height(x, z):
         t = max(0.0, 1 - d / (LAKE[2] + 4))
         h -= 2.2 * (t * t * (3 - 2 * t))
     return h
+
+
+def _lattice(ix, iz, seed):
+    """A hash of a lattice point to [0, 1): the same on every run and platform."""
+    h = (ix * 374761393 + iz * 668265263 + seed * 1442695041) & 0xFFFFFFFF
+    h = ((h ^ (h >> 13)) * 1274126177) & 0xFFFFFFFF
+    return ((h ^ (h >> 16)) & 0xFFFF) / 65536.0
+
+
+def value_noise(x, z, seed):
+    """Smooth value noise in [0, 1) with unit feature size."""
+    ix, iz = math.floor(x), math.floor(z)
+    fx, fz = x - ix, z - iz
+    sx, sz = fx * fx * (3 - 2 * fx), fz * fz * (3 - 2 * fz)
+    a, b = _lattice(ix, iz, seed), _lattice(ix + 1, iz, seed)
+    c, d = _lattice(ix, iz + 1, seed), _lattice(ix + 1, iz + 1, seed)
+    return (a + (b - a) * sx) * (1 - sz) + (c + (d - c) * sx) * sz
+
+
+def fbm(x, z, octaves, seed, ridged=False):
+    """Fractal noise in [0, 1]; ridged: sharp crests, as mountain ranges have."""
+    total, amp, norm = 0.0, 1.0, 0.0
+    for o in range(octaves):
+        n = value_noise(x, z, seed + o * 101)
+        if ridged:
+            n = (1.0 - abs(2.0 * n - 1.0)) ** 2
+        total += amp * n
+        norm += amp
+        amp *= 0.5
+        x, z = x * 2.03 + 17.1, z * 2.03 - 9.7
+    return total / norm
+
+
+def smoothstep(e0, e1, x):
+    t = min(1.0, max(0.0, (x - e0) / (e1 - e0)))
+    return t * t * (3 - 2 * t)
+
+
+def world_height(x, z):
+    """The whole landscape: the valley (height(), unchanged inside its square), then hills that
+    roll away from its rim and, beyond a kilometre, mountains. Everything from 1.2 km out stands
+    higher than the camera's ceiling, so every view that looks below the horizon meets land."""
+    h = height(x, z)
+    out = max(abs(x), abs(z)) - TERRAIN / 2  # metres outside the valley's square
+    if out <= 0:
+        return h
+    r = math.hypot(x, z)
+    rise = 14.0 + 0.12 * max(0.0, r - 50.0)
+    hills = 45.0 * fbm(x / 230.0, z / 230.0, 4, 7) * smoothstep(30.0, 260.0, r)
+    mountains = 430.0 * fbm(x / 700.0, z / 700.0, 4, 31, ridged=True) ** 1.6 * smoothstep(650.0, 1700.0, r)
+    far = rise + hills + mountains
+    return h + (far - h) * smoothstep(0.0, 120.0, out)
 
 
 # ---- Scene set-up ----------------------------------------------------------------------------
@@ -251,6 +304,7 @@ def terrain(mats):
             faces.append((a, d, c, bb))
             uvs.append([(verts[k][0] / 4.0, verts[k][2] / 4.0) for k in (a, d, c, bb)])
     mesh_object("Terrain", verts, faces, uvs, mats["grass"], coll("Static"), smooth=True)
+    far_terrain(mats)
 
     # The lake's water surface.
     w = Builder()
@@ -299,6 +353,70 @@ def terrain(mats):
     # The ground the viewer's camera stays above (#13).
     for name in ("Terrain", "Lake"):
         bpy.data.objects[name]["meadow_ground"] = True
+
+
+def far_coordinates():
+    """Grid lines of the land around the valley along one axis: every 4 m under the valley's
+    square (where the valley's own mesh covers it), then steps growing by 13% each from the
+    valley's rim out to WORLD: fine where the camera is near, coarse where it is far."""
+    inner = [-44.0 + 4.0 * k for k in range(23)]
+    outer, x, step = [50.0, 51.0], 51.0, 1.5
+    while x < WORLD:
+        x = min(WORLD, x + step)
+        step *= 1.13
+        outer.append(x)
+    return [-c for c in reversed(outer)] + inner + outer
+
+
+def far_terrain(mats):
+    """The land around the valley, out to WORLD: meadows next to the valley (the valley's grass),
+    hills beyond, bare rock on the mountains. Under the valley's own terrain it lies a little
+    lower, so the valley's mesh covers it and their seam at the rim shows no gap."""
+    cs = far_coordinates()
+    n = len(cs)
+
+    def y_at(x, z):
+        y = world_height(x, z)
+        edge = max(abs(x), abs(z))
+        if edge <= TERRAIN / 2:  # under the valley's mesh: tucked beneath it
+            y -= 0.12 if edge >= TERRAIN / 2 - 0.01 else 0.5
+        return y
+
+    heights = [[y_at(cs[i], cs[j]) for i in range(n)] for j in range(n)]
+    parts = {"grass": ([], [], [], 4.0), "hills": ([], [], [], 96.0), "mountain": ([], [], [], 40.0)}
+    index = {k: {} for k in parts}
+
+    def vert(kind, i, j):
+        vs, _, _, _ = parts[kind]
+        k = index[kind].get((i, j))
+        if k is None:
+            k = index[kind][(i, j)] = len(vs)
+            vs.append((cs[i], heights[j][i], cs[j]))
+        return k
+
+    for j in range(n - 1):
+        for i in range(n - 1):
+            x0, x1, z0, z1 = cs[i], cs[i + 1], cs[j], cs[j + 1]
+            if max(abs(x0), abs(x1)) <= 44.0 and max(abs(z0), abs(z1)) <= 44.0:
+                continue  # wholly under the valley
+            cx, cz = (x0 + x1) / 2, (z0 + z1) / 2
+            ys = (heights[j][i], heights[j][i + 1], heights[j + 1][i], heights[j + 1][i + 1])
+            mean = sum(ys) / 4
+            out = max(abs(cx), abs(cz)) - TERRAIN / 2
+            if mean > 230.0 + 90.0 * fbm(cx / 300.0, cz / 300.0, 2, 71):
+                kind = "mountain"
+            elif out > 110.0 + 50.0 * fbm(cx / 80.0, cz / 80.0, 2, 73):
+                kind = "hills"
+            else:
+                kind = "grass"
+            vs, fs, uvs, tile = parts[kind]
+            quad = (vert(kind, i, j), vert(kind, i, j + 1), vert(kind, i + 1, j + 1), vert(kind, i + 1, j))
+            fs.append(quad)
+            uvs.append([(vs[k][0] / tile, vs[k][2] / tile) for k in quad])
+    names = {"grass": "FarMeadows", "hills": "FarHills", "mountain": "FarMountains"}
+    for kind, (vs, fs, uvs, _) in parts.items():
+        if fs:
+            mesh_object(names[kind], vs, fs, uvs, mats[kind], coll("Static"), smooth=True)
 
 
 def house(mats):
@@ -438,12 +556,50 @@ def keep_clear(x, z, margin):
 
 # ---- Trees ---------------------------------------------------------------------------------------
 
-def tree_prototypes(mats, rng):
+def builder_triangles(builder, texture):
+    """A Builder's faces as triangles for textures.impostor(): (positions, uvs, texture)."""
+    out = []
+    for face, uv in zip(builder.f, builder.uv):
+        for k in range(1, len(face) - 1):
+            out.append(([builder.v[face[0]], builder.v[face[k]], builder.v[face[k + 1]]], [uv[0], uv[k], uv[k + 1]], texture))
+    return out
+
+
+def far_form(name, triangles, pixels, tex_dir, collection):
+    """A prototype's far form: a crossed pair of cards showing the tree from the front and the
+    side, its image rendered from the prototype's own triangles (textures.impostor). Named
+    '<prototype>_far', which the exporter and cooker take as the prototype's coarsest LOD; hidden
+    from renders, which show the trees themselves."""
+    rgba, (half_w, y0, y1) = textures.impostor(triangles, pixels)
+    img = image(name + "_far", rgba, tex_dir)
+    mat = material(name.capitalize() + "Far", img, alpha=True, roughness=0.8, specular=0.15)
+    b = Builder()
+    w = half_w
+    b.quad((-w, y0, 0), (w, y0, 0), (w, y1, 0), (-w, y1, 0), ((0, 0), (0.5, 0), (0.5, 1), (0, 1)))
+    b.quad((0, y0, w), (0, y0, -w), (0, y1, -w), (0, y1, w), ((0.5, 0), (1, 0), (1, 1), (0.5, 1)))
+    ob = b.make(name + "_far", mat, collection)
+    # Normals between up and each card's facing: lit like a crown (whose leaves face every way),
+    # not like a wall. The viewer mirrors a card's normal through its plane on the back face,
+    # so both sides keep the upward part.
+    me = ob.data
+    facing = [(0, 0, 1)] * 4 + [(1, 0, 0)] * 4
+    normals = []
+    for f in facing:
+        n = Vector(to_blender(0.66 * f[0], 0.75, 0.66 * f[2])).normalized()
+        normals.append(n)
+    me.use_auto_smooth = True
+    me.normals_split_custom_set_from_vertices(normals)
+    ob.hide_render = True
+    ob.display_type = "BOUNDS"
+    return ob
+
+
+def tree_prototypes(mats, rng, pixels, tex_dir):
     protos = {}
     specs = {
-        "pine": dict(bark="bark", leaves="needles", trunk=(0.22, 7.0, 0.08)),
-        "broadleaf": dict(bark="bark", leaves="leaves", trunk=(0.3, 4.2, 0.18)),
-        "birch": dict(bark="birch_bark", leaves="birch_leaves", trunk=(0.14, 7.5, 0.07)),
+        "pine": dict(bark="bark", leaves="needles", leaves_tex="pine_needles", trunk=(0.22, 7.0, 0.08)),
+        "broadleaf": dict(bark="bark", leaves="leaves", leaves_tex="leaves", trunk=(0.3, 4.2, 0.18)),
+        "birch": dict(bark="birch_bark", leaves="birch_leaves", leaves_tex="birch_leaves", trunk=(0.14, 7.5, 0.07)),
     }
     for name, spec in specs.items():
         c = bpy.data.collections.new(name)
@@ -468,6 +624,7 @@ def tree_prototypes(mats, rng):
                 crown.card((px * 0.8, cy + py, pz * 0.8), size, size, rng.uniform(0, math.pi), tilt=rng.uniform(-0.5, 0.5))
         t.make(name + "_trunk", mats[spec["bark"]], c)
         crown.make(name + "_leaves", mats[spec["leaves"]], c)
+        far_form(name, builder_triangles(t, spec["bark"]) + builder_triangles(crown, spec["leaves_tex"]), pixels, tex_dir, c)
         protos[name] = c
     return protos
 
@@ -499,7 +656,57 @@ def forest(protos, rng):
         e.scale = (s, s, s)
         coll("Trees").objects.link(e)
         placed += 1
-    return placed
+    return placed + forest_stands(protos)
+
+
+def in_stand(x, z):
+    """Whether (x, z) lies in a stand of forest: where low-frequency noise is high, its edge
+    frayed by finer noise, so stands have bays, outliers and clearings rather than outlines."""
+    r = math.hypot(x, z)
+    if r < 26.0 or r > 220.0:
+        return False
+    field = fbm(x / 85.0, z / 85.0, 3, 53) + 0.10 * (fbm(x / 9.0, z / 9.0, 2, 59) - 0.5)
+    # Denser close to the valley's rim, thinning out over the hills.
+    return field > 0.70 + 0.06 * smoothstep(60.0, 220.0, r)
+
+
+def forest_stands(protos):
+    """Dense stands on the valley's flanks and the near hills: one candidate per 4.6 m cell,
+    jittered (so no rows show), kept where a stand is and the ground is free and not too steep;
+    the kind follows a slower noise, so pines, broadleaves and birches grow in patches."""
+    rng = random.Random(2026)
+    cell = 4.6
+    count = 0
+    kinds = ["pine", "broadleaf", "birch"]
+    span = int(220.0 / cell)
+    for j in range(-span, span + 1):
+        for i in range(-span, span + 1):
+            x = (i + rng.uniform(0.15, 0.85)) * cell
+            z = (j + rng.uniform(0.15, 0.85)) * cell
+            spin, size, pick = rng.uniform(0, 2 * math.pi), rng.uniform(0.8, 1.3), rng.random()
+            if not in_stand(x, z):
+                continue
+            if max(abs(x), abs(z)) < TERRAIN / 2 and keep_clear(x, z, 2.5):
+                continue
+            if min(seg_dist(x, z, (TOUR[k][0][0], TOUR[k][0][2]), (TOUR[k + 1][0][0], TOUR[k + 1][0][2]))
+                   for k in range(len(TOUR) - 1)) < 8.0:
+                continue
+            y = world_height(x, z)
+            if abs(world_height(x + 1.5, z) - y) > 1.2 or abs(world_height(x, z + 1.5) - y) > 1.2:
+                continue  # too steep to stand on
+            patch = fbm(x / 40.0 + 3.1, z / 40.0, 2, 61)
+            kind = kinds[0] if patch < 0.42 else kinds[1] if patch < 0.62 else kinds[2]
+            if pick < 0.15:
+                kind = kinds[int(pick / 0.05)]  # a few of another kind in every patch
+            e = bpy.data.objects.new("Stand.%04d" % count, None)
+            e.instance_type = "COLLECTION"
+            e.instance_collection = protos[kind]
+            e.location = to_blender(x, y - 0.1, z)
+            e.rotation_euler = (0, 0, spin)
+            e.scale = (size, size, size)
+            coll("Trees").objects.link(e)
+            count += 1
+    return count
 
 
 # ---- Balloon, lights, tour -----------------------------------------------------------------------
@@ -646,17 +853,33 @@ def render_day_sky(sky_dir):
         img.save()
         bpy.data.images.remove(img)
     bpy.data.scenes.remove(scene)
+    # Below the horizon Nishita's sky is black ground: haze instead (textures.ground_haze).
+    paths = [os.path.join(sky_dir, "day_%s.png" % face) for face in SKY_FACES]
+    faces = []
+    for path in paths:
+        img = bpy.data.images.load(path)
+        w, h = img.size
+        faces.append(np.array(img.pixels[:], dtype=np.float32).reshape(h, w, 4)[::-1])
+        bpy.data.images.remove(img)
+    for path, rgba in zip(paths, textures.ground_haze(faces)):
+        save_png(path, rgba)
+
+
+def save_png(path, rgba):
+    """Writes an (h, w, 4) array, rows top first, as an sRGB PNG."""
+    h, w = rgba.shape[:2]
+    img = bpy.data.images.new(os.path.basename(path), w, h, alpha=False)
+    img.pixels.foreach_set(np.ascontiguousarray(rgba[::-1]).astype(np.float32).ravel())
+    img.filepath_raw = path
+    img.file_format = "PNG"
+    img.save()
+    bpy.data.images.remove(img)
 
 
 def night_sky(sky_dir):
-    for face, name in enumerate(SKY_FACES):
-        rgba = textures.night_sky_face(face)
-        img = bpy.data.images.new("night_" + name, 512, 512, alpha=False)
-        img.pixels.foreach_set(np.ascontiguousarray(rgba[::-1]).astype(np.float32).ravel())
-        img.filepath_raw = os.path.join(sky_dir, "night_%s.png" % name)
-        img.file_format = "PNG"
-        img.save()
-        bpy.data.images.remove(img)
+    faces = textures.ground_haze([textures.night_sky_face(face) for face in range(6)], ground=(0.6, 0.62, 0.6))
+    for name, rgba in zip(SKY_FACES, faces):
+        save_png(os.path.join(sky_dir, "night_%s.png" % name), rgba)
 
 
 def sky_empty(day):
@@ -718,7 +941,8 @@ def main():
 
     scene = reset()
     rng = random.Random(1295)
-    imgs = {name: image(name, fn(), tex_dir) for name, fn in textures.ALL.items()}
+    pixels = {name: fn() for name, fn in textures.ALL.items()}
+    imgs = {name: image(name, px, tex_dir) for name, px in pixels.items()}
     mats = {
         "grass": material("Grass", imgs["grass"], roughness=0.95, specular=0.1),
         "dirt": material("Dirt", imgs["dirt"], roughness=1.0, specular=0.05),
@@ -734,6 +958,8 @@ def main():
         "birch_leaves": material("BirchLeaves", imgs["birch_leaves"], alpha=True, roughness=0.7, specular=0.2),
         "needles": material("PineNeedles", imgs["pine_needles"], alpha=True, roughness=0.8, specular=0.15),
         "grass_blades": material("GrassBlades", imgs["grass_blades"], alpha=True, roughness=0.9, specular=0.1),
+        "hills": material("Hills", imgs["hills"], roughness=0.95, specular=0.1),
+        "mountain": material("MountainRock", imgs["mountain"], roughness=0.85, specular=0.15),
         "fabric": material("BalloonFabric", imgs["fabric"], roughness=0.5, specular=0.3),
         "glass": material("WindowGlass", imgs["glass"], roughness=0.05, specular=0.9),
         "rope": material("Rope", color=(0.55, 0.45, 0.3), roughness=1.0, specular=0.05),
@@ -745,7 +971,7 @@ def main():
     house(mats)
     barn(mats)
     props(mats, rng)
-    protos = tree_prototypes(mats, rng)
+    protos = tree_prototypes(mats, rng, pixels, tex_dir)
     count = forest(protos, rng)
     balloon(mats)
     lights()
@@ -760,6 +986,8 @@ def main():
     # The box the viewer's free-flight camera stays in (viewer Y-up metres; max y is the ceiling).
     scene["camera_bounds_min"] = [-48.0, -5.0, -48.0]
     scene["camera_bounds_max"] = [48.0, 95.0, 48.0]
+    scene["camera_far"] = 3000.0  # the mountains at the world's edge, seen from the valley
+    scene["haze_distance"] = 3500.0  # clear summer air: mountains 2 km off half hidden
     if render:
         render_day_sky(sky_dir)
     night_sky(sky_dir)

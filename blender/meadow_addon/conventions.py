@@ -9,6 +9,7 @@ import sys
 
 COLLECTIONS = ("Static", "Trees", "Balloon", "Lights", "Tour", "Sky")
 PROTOTYPES = "Prototypes"  # child collection of Trees: one collection per tree kind
+FAR_SUFFIX = "_far"  # a prototype's mesh named so is its far form, the coarsest LOD
 BALLOON_RIG = "BalloonRig"  # the animated empty the balloon's meshes hang from
 SKY_FACES = ("px", "nx", "py", "ny", "pz", "nz")
 SCHEMA_VERSION = 1

@@ -30,8 +30,8 @@ import shutil
 import bpy
 from mathutils import Matrix, Vector
 
-from .conventions import (BALLOON_RIG, CAMERA_BOUNDS_MAX, CAMERA_BOUNDS_MIN, CAMERA_CLEARANCE, COLLECTIONS, GROUND,
-                          PROTOTYPES, SCHEMA_VERSION, SKY_FACES, fail, to_viewer)
+from .conventions import (BALLOON_RIG, CAMERA_BOUNDS_MAX, CAMERA_BOUNDS_MIN, CAMERA_CLEARANCE, COLLECTIONS, FAR_SUFFIX,
+                          GROUND, PROTOTYPES, SCHEMA_VERSION, SKY_FACES, fail, to_viewer)
 
 # The record of what each group was exported from (.meadow-export.json in the export folder);
 # a new version here exports every group again.
@@ -308,7 +308,16 @@ def _export(out, fmt, restore, summary):
         if not objs:
             fail("tree prototype '%s' has no meshes" % name)
         proto_objs += objs
-        proto_desc.append({"name": name, "source": "trees" + ext, "objects": sorted(o.name for o in objs)})
+        # Meshes named '<anything>_far' are the prototype's far form (a crossed pair or an
+        # impostor card): the cooker makes them its coarsest LOD.
+        near = sorted(o.name for o in objs if not o.name.endswith(FAR_SUFFIX))
+        far = sorted(o.name for o in objs if o.name.endswith(FAR_SUFFIX))
+        if not near:
+            fail("tree prototype '%s' has only far forms (%s): it needs the tree itself" % (name, ", ".join(far)))
+        desc = {"name": name, "source": "trees" + ext, "objects": near}
+        if far:
+            desc["far"] = far
+        proto_desc.append(desc)
         # A prototype's foot belongs at the origin: each tree stands where its empty is.
         corners = [o.matrix_world @ Vector(c) for o in objs for c in o.bound_box]
         cx = (min(v.x for v in corners) + max(v.x for v in corners)) / 2
@@ -466,9 +475,12 @@ def _export(out, fmt, restore, summary):
                   "color": r3(scene.get("fog_color", [0.68, 0.72, 0.76]))}
     doc["rain"] = {"enabled": False, "drops": int(scene.get("rain_drops", 6000)), "speed": 14, "radius": 35}
     doc["wind"] = {"strength": float(scene.get("wind_strength", 1.0))}
+    if float(scene.get("haze_distance", 0.0)) > 0:
+        doc["haze"] = {"distance": float(scene["haze_distance"])}
     first = wps[0]
+    # The far plane reaches the scene's horizon: 'camera_far' (metres) on a large world.
     doc["camera"] = {"position": first["position"], "target": first["target"], "fov_y": 60, "near": 0.1,
-                     "far": 3000, "speed": 6}
+                     "far": float(scene.get("camera_far", 3000.0)), "speed": 6}
     doc["camera"].update(limits)
     summary.extend("warning: " + w for w in warnings)
     with open(record, "w") as f:

@@ -6,6 +6,7 @@ TEST: export_reproduces_committed | broken_conventions | moved_tree | author_det
 """
 
 import json
+import math
 import os
 import re
 import struct
@@ -96,13 +97,15 @@ def export_reproduces_committed():
                 "--", "--out", out)
         a = json.load(open(os.path.join(committed, "scene.json")))
         b = json.load(open(os.path.join(out, "scene.json")))
-        check(len(a["groups"]["trees"]["instances"]) == len(b["groups"]["trees"]["instances"]) >= 150,
+        check(len(a["groups"]["trees"]["instances"]) == len(b["groups"]["trees"]["instances"]) >= 1500,
               "same tree instances (%d)" % len(b["groups"]["trees"]["instances"]))
         check(all(close(x["position"], y["position"]) and x["prototype"] == y["prototype"]
                   for x, y in zip(a["groups"]["trees"]["instances"], b["groups"]["trees"]["instances"])),
               "tree positions and kinds match")
         check([p["name"] for p in a["groups"]["trees"]["prototypes"]] == [p["name"] for p in b["groups"]["trees"]["prototypes"]],
               "same prototypes")
+        check(all(p.get("far") == [p["name"] + "_far"] for p in b["groups"]["trees"]["prototypes"]),
+              "every prototype has its far form")
         check([(l["name"], l["type"]) for l in a["lights"]] == [(l["name"], l["type"]) for l in b["lights"]]
               and len(a["lights"]) == 5, "same lights: a sun and four points")
         # zip() stops at the shorter list: the lengths are checked first.
@@ -181,7 +184,16 @@ def author_deterministic():
             stats.append(json.loads(line[6:]))
         check(stats[0] == stats[1], "two runs give the same %d objects, triangle counts and bounds" % len(stats[0]))
         trees = [o for o in stats[0] if o.get("instances")]
-        check(len(trees) >= 150 and len({o["instances"] for o in trees}) >= 3, "at least 150 trees of three kinds")
+        check(len(trees) >= 1500 and len({o["instances"] for o in trees}) >= 3,
+              "at least 1500 trees of three kinds (%d)" % len(trees))
+        # Most of them in the stands on the valley's flanks and the near hills, beyond its floor.
+        flanks = [o for o in trees if math.hypot(o["location"][0], o["location"][1]) > 26]
+        check(len(flanks) >= 0.8 * len(trees), "%d of %d trees on the flanks and hills" % (len(flanks), len(trees)))
+        # The land reaches 2 km out on every side of the valley.
+        far = [o for o in stats[0] if o["name"].startswith("Far") and o["type"] == "MESH"]
+        lo = [min(o["bounds"][0][i] for o in far) for i in range(2)]
+        hi = [max(o["bounds"][1][i] for o in far) for i in range(2)]
+        check(far and min(-lo[0], -lo[1], hi[0], hi[1]) >= 2000, "terrain to 2 km on every side (%s .. %s)" % (lo, hi))
 
 
 # Drives the installed add-on inside Blender: settings in the .blend, Export & Cook, its report.
