@@ -2,7 +2,7 @@
 # Benchmarks, on an optimized build. Prints figures as ratios against baselines measured in the
 # same run, never as pass or fail (the machine is shared and noisy).
 #
-#   scripts/bench.sh [cook|view|loop] [--rounds N] [MODEL...]
+#   scripts/bench.sh [cook|view|loop|world] [--rounds N] [MODEL...]
 #
 # cook: meadow-cook against Debian's gltfpack on the same models (time, ACMR, bytes, re-cook).
 #       Pass model files to measure others.
@@ -13,6 +13,9 @@
 #       & Cook clicked, until an open headless viewer (320x180 and 960x540) shows it, against
 #       the loop by hand (headless export.py, then meadow-cook). Needs Blender; JSON, also
 #       written to build/bench/loop.json.
+# world: the frame time over the tour's ten waypoints at 960x540 (tests/bench/world_bench.py),
+#       the default scene against the 100 m valley with 170 trees it was before the world grew
+#       (its export at commit 105f990, cooked by today's cooker), one viewer build, alternating.
 # With none of them, cook and view run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -21,7 +24,7 @@ rounds=5
 models=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
-    cook | view | loop) what=$1 ;;
+    cook | view | loop | world) what=$1 ;;
     --rounds) rounds=$2; shift ;;
     *) models+=("$1") ;;
   esac
@@ -71,4 +74,15 @@ if [[ $what == loop ]]; then
   /usr/bin/python3 tests/bench/artist_loop_bench.py --bin build/release/bin --blend assets_src/countryside.blend \
     --rounds "$rounds" --work build/bench/loop | tee build/bench/loop.json.tmp
   mv build/bench/loop.json.tmp build/bench/loop.json
+fi
+
+if [[ $what == world ]]; then
+  echo "== the world's cost: the tour's waypoints, the old valley against the default scene"
+  base=build/bench/world
+  rm -rf "$base/src" && mkdir -p "$base/src"
+  git archive 105f990 assets_src/countryside | tar -x -C "$base/src"
+  build/release/bin/meadow-cook "$base/src/assets_src/countryside/scene.json" -o "$base/valley" -q
+  cmake --build --preset release --target assets >/dev/null
+  /usr/bin/python3 tests/bench/world_bench.py "$base/valley" build_assets/countryside --rounds "$rounds" \
+    --json build/bench/world.json
 fi

@@ -10,7 +10,9 @@
 // - scripts/bless_goldens.sh (MEADOW_BLESS_GOLDENS=1) rewrites them after an intended change.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
+#include <glm/glm.hpp>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -167,5 +169,100 @@ TEST_P(Golden, ViewMatchesItsGolden) {
 
 INSTANTIATE_TEST_SUITE_P(DefaultScene, Golden, ::testing::ValuesIn(kViews),
                          [](const ::testing::TestParamInfo<View>& p) { return std::string(p.param.name); });
+
+// ---- The world has no edge ------------------------------------------------------------------
+
+// The default scene's sky, settings and lights over a world of nothing in range: a speck of
+// ground kilometres beyond the far plane. What the sky shows along a direction there is "bare
+// sky", the colour a view must never show below the horizon in the real world.
+const fs::path& empty_world() {
+  static const fs::path out = [] {
+    const fs::path src = fs::path(MEADOW_SOURCE_DIR) / "assets_src/countryside";
+    const fs::path dir = fs::path(MEADOW_GOLDEN_OUT) / "empty_world";
+    fs::create_directories(dir / "src");
+    nlohmann::json scene = nlohmann::json::parse(std::ifstream(src / "scene.json"));
+    for (auto& [time, faces] : scene["sky"].items())
+      if (faces.is_object())
+        for (auto& [face, path] : faces.items()) path = (src / path.get<std::string>()).string();
+    scene["groups"] = {{"static", {{"sources", {"speck.obj"}}}}};
+    scene["camera"].erase("bounds");
+    write_text(dir / "src/speck.obj", "v 0 -20000 0\nv 1 -20000 0\nv 0 -20000 1\nf 1 3 2\n");
+    write_text(dir / "src/scene.json", scene.dump(1));
+    cook::CookSettings st;
+    st.input = dir / "src/scene.json";
+    st.out_dir = dir / "packs";
+    const cook::CookResult r = cook::cook(st);
+    EXPECT_EQ(r.status, cook::CookResult::Status::Ok) << diags_text(r);
+    return st.out_dir;
+  }();
+  return out;
+}
+
+// Eight views 45 degrees apart, pitched 10 degrees down, from `eye` (the viewer keeps it in the
+// scene's bounds and above its ground): the left arrow held, a frame every half second at 90
+// degrees a second. Written to `dir` as frame_00000.png ... frame_00007.png.
+constexpr int kWorldW = 96, kWorldH = 54, kTurns = 8;
+void eight_views(const fs::path& packs, const glm::vec3& eye, const fs::path& dir) {
+  fs::remove_all(dir);
+  fs::create_directories(dir.parent_path());
+  const glm::vec3 target = eye + glm::vec3(10.0f, -10.0f * std::tan(glm::radians(10.0f)), 0.0f);
+  char cam[160];
+  std::snprintf(cam, sizeof cam, "%g,%g,%g:%g,%g,%g", eye.x, eye.y, eye.z, target.x, target.y, target.z);
+  const std::string cmd = std::string("ASAN_OPTIONS=detect_leaks=0 timeout 300 ") + MEADOW_VIEW_EXE + " " +
+                          packs.string() + " --headless --size " + std::to_string(kWorldW) + "x" + std::to_string(kWorldH) +
+                          " --msaa 1 --shadow-size 0 --time 0 --fixed-dt 0.5 --frames " + std::to_string(kTurns) +
+                          " --hold left --camera " + cam + " --capture " + dir.string() + " > " + dir.string() +
+                          ".log 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd << "\n" << read_text(dir.string() + ".log");
+}
+
+// From a grid of places in the valley, on the ground, 40 m and 80 m up, in eight directions:
+// below the horizon every pixel shows the world (terrain, trees, haze over far land), none the
+// bare sky. The horizon of a view pitched down by 10 degrees is the row at tan 10 / tan 30 of
+// the half height above the middle; two rows of margin below it.
+TEST(DefaultWorld, NoViewFromTheValleyShowsBareSkyBelowTheHorizon) {
+  const fs::path out = fs::path(MEADOW_GOLDEN_OUT) / "world";
+  ASSERT_NO_FATAL_FAILURE(eight_views(empty_world(), glm::vec3(0, 50, 0), out / "bare"));
+  std::vector<Rgba> bare;
+  for (int i = 0; i < kTurns; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.png", i);
+    bare.push_back(read_png(out / "bare" / name));
+    ASSERT_EQ(bare.back().w, kWorldW) << out / "bare" / name << " is missing or not the size asked for";
+    ASSERT_EQ(bare.back().h, kWorldH);
+  }
+  const float horizon_ndc = std::tan(glm::radians(10.0f)) / std::tan(glm::radians(30.0f));
+  const int first_row = int(std::ceil((1.0f - horizon_ndc) * 0.5f * kWorldH)) + 2;
+  // The middle and the four corners of the camera's box, near its edges (where the valley's own
+  // terrain ends and the land around it begins).
+  const glm::vec2 places[] = {{0, 0}, {-44, -44}, {44, -44}, {-44, 44}, {44, 44}};
+  const float heights[] = {0.0f, 40.0f, 95.0f};  // the ground (clamped up to it) ... the ceiling
+  int views = 0;
+  for (const glm::vec2& p : places)
+    for (float y : heights) {
+      char label[64];
+      std::snprintf(label, sizeof label, "at_%g_%g_%g", p.x, y, p.y);
+      ASSERT_NO_FATAL_FAILURE(eight_views(default_scene(), glm::vec3(p.x, y, p.y), out / label));
+      for (int i = 0; i < kTurns; ++i) {
+        char name[32];
+        std::snprintf(name, sizeof name, "frame_%05d.png", i);
+        const Rgba got = read_png(out / label / name);
+        ASSERT_EQ(got.w, kWorldW) << out / label / name << " is missing or not the size asked for";
+        ASSERT_EQ(got.h, kWorldH);
+        int bare_pixels = 0;
+        for (int row = first_row; row < kWorldH; ++row)
+          for (int x = 0; x < kWorldW; ++x) {
+            const size_t k = (size_t(row) * kWorldW + x) * 4;
+            int d = 0;
+            for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(int(got.px[k + c]) - int(bare[size_t(i)].px[k + c])));
+            bare_pixels += d <= 2;
+          }
+        EXPECT_EQ(bare_pixels, 0) << "view " << i << " (" << 45 * i << " degrees turned) " << label << ": "
+                                  << out / label / name;
+        ++views;
+      }
+    }
+  EXPECT_EQ(views, 5 * 3 * kTurns);
+}
 
 }  // namespace
