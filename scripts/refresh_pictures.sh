@@ -14,6 +14,8 @@ shot() { $view $scene --headless --size 960x540 --seed 3 "$@"; }
 # One counted frame each where possible: with four samples a frame takes seconds on llvmpipe.
 # The changes that take time (dusk, rain) are stepped to their moment in that one frame.
 shot --screenshot docs/images/day.png
+# The valley in its landscape, from near the ceiling at a corner of the camera's box.
+shot --camera 44,70,44:-300,20,-300 --screenshot docs/images/landscape.png
 shot --press N --fixed-dt 2.5 --screenshot docs/images/dusk.png   # half-way through the 5 s change
 shot --press N --fixed-dt 6 --screenshot docs/images/night.png
 # Rain after 8 s of it: streaks, splashes, wet ground, a grey sky.
