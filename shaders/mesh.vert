@@ -36,7 +36,10 @@ vec3 oct_decode(vec2 e) {
 
 void main() {
   BatchData b = batches[a_batch];
-  vec4 p = vec4(b.quant_offset.xyz + b.quant_scale.xyz * a_position, 1.0);
+  // precise: no fused multiply-add here, so that a vertex two tiles share decodes to the same
+  // float in both (the cooker stores it alike) and no pinhole opens along their edge.
+  precise vec3 decoded = b.quant_offset.xyz + b.quant_scale.xyz * a_position;
+  vec4 p = vec4(decoded, 1.0);
   vec3 world = vec3(dot(a_xform0, p), dot(a_xform1, p), dot(a_xform2, p));
   if (a_wind.y > 0.0) world += wind_offset(p.xyz, a_wind.x, a_wind.y);
   mat3 m = mat3(a_xform0.xyz, a_xform1.xyz, a_xform2.xyz);  // rows, as columns: the transpose

@@ -85,8 +85,7 @@ std::vector<Item> collect(const std::map<std::string, GpuPack>& packs, const Dra
       const pack::Mesh& mesh = p.meshes[inst.mesh];
       const glm::vec3 c = 0.5f * (lo + hi);
       const uint32_t lod =
-          choose_lod(glm::length(c - view.eye), 0.5f * glm::length(hi - lo) * view.lod_size_scale, mesh.lod_count,
-                     view.fov_y_radians);
+          choose_lod(glm::length(c - view.eye), 0.5f * glm::length(hi - lo), mesh.lod_count, view.fov_y_radians);
       ++counts.instance_lods[std::min<uint32_t>(lod, 3)];
       for (uint32_t b = mesh.first_batch; b < mesh.first_batch + mesh.batch_count; ++b) {
         const pack::Batch& batch = p.batches[b];

@@ -38,9 +38,6 @@ struct DrawView {
   glm::mat4 view_proj{1.0f};  // culls against this frustum
   glm::vec3 eye{0.0f};        // picks LODs and orders near to far (the camera's, for every list)
   float fov_y_radians = 1.0f;
-  // Scales each object's projected size before its LOD is chosen: below 1 picks coarser LODs
-  // (a shadow map's filtered silhouette needs less than the picture).
-  float lod_size_scale = 1.0f;
   // A shadow view takes only casters whose shadow can fall where the camera looks: each
   // object's box, swept along `caster_sweep` (the light's direction times the longest shadow
   // kept), must meet the receivers' frustum. Off (an empty sweep) for the camera's own list.

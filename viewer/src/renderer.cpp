@@ -18,11 +18,9 @@ namespace meadow::view {
 
 namespace {
 
-// Outer shadow cascades choose LODs as if objects were this much smaller (DrawView).
-constexpr float kShadowLodSizeScale = 0.5f;
-// Metres: casters whose shadow, swept this far along the light, cannot reach the camera's view
-// are left out of the cascades (a 20 m crown with the sun 20 degrees up casts about this far).
-constexpr float kLongestShadow = 60.0f;
+// Metres: the height of the tallest caster whose shadow is swept along the light to see whether
+// it reaches the camera's view (casters whose shadow cannot are left out of the cascades).
+constexpr float kTallestCaster = 25.0f;
 // Metres from the camera beyond which instances (trees) cast no shadow.
 constexpr float kInstanceShadowDistance = 100.0f;
 
@@ -589,6 +587,12 @@ bool Renderer::fit_shadows(const FrameInput& in) {
   // for the frame the camera moves meanwhile, and it is drawn anyway when the view left it or
   // the light turned (a jump, a flick, 5 or 6, the moon taking over).
   c.margin = 1.08f;
+  // How far a shadow reaches along the light: the tallest caster's, the lower the light the
+  // longer. Casters farther towards the light than that cannot shade the view; the cascades'
+  // depth ranges stop there (depth clamp keeps anything nearer at the near plane).
+  const glm::vec3 light = glm::normalize(in.world.light_direction);
+  const float shadow_reach = kTallestCaster / std::max(-light.y, 0.15f);
+  c.caster_reach = shadow_reach;
   const CascadeSet fresh = fit_cascades(c);
   // Where shadows are received: the camera's view, widened (tan of the half angles 1/0.7), since
   // the outer cascades are redrawn every other frame and the camera may have turned meanwhile.
@@ -604,12 +608,9 @@ bool Renderer::fit_shadows(const FrameInput& in) {
     cascades_.cascades[size_t(k)] = fresh.cascades[size_t(k)];
     DrawView v;
     v.view_proj = cascades_.cascades[size_t(k)].view_proj;
-    // The camera's LODs, so shadows match what is seen; beyond the nearest cascade a step
-    // coarser sooner, where a texel spans several centimetres and the kernel blurs the edge.
-    v.eye = in.camera_position;
-    v.lod_size_scale = k == 0 ? 1.0f : kShadowLodSizeScale;
+    v.eye = in.camera_position;  // the camera's LODs, so shadows match what is seen
     v.receivers_view_proj = receivers;
-    v.caster_sweep = glm::normalize(in.world.light_direction) * kLongestShadow;
+    v.caster_sweep = light * shadow_reach;
     v.instance_distance = kInstanceShadowDistance;
     v.fov_y_radians = in.fov_y_radians;
     v.balloon = in.balloon_transform;

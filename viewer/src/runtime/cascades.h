@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <glm/glm.hpp>
 
 namespace meadow::view {
@@ -19,6 +20,10 @@ struct CascadeInput {
   float lambda = 0.6f;             // 0 uniform splits .. 1 logarithmic
   glm::vec3 light_direction{0, -1, 0};  // the way the light travels
   glm::vec3 scene_min{-1.0f}, scene_max{1.0f};  // everything that may cast a shadow
+  // Metres towards the light beyond a slice's sphere from which casters can still shade it;
+  // each cascade's depth range reaches no farther (the shadow pass clamps nearer casters to its
+  // near plane). Infinite: to the scene's farthest caster.
+  float caster_reach = INFINITY;
   int map_size = 1024;  // texels per side of each cascade's map
   float margin = 1.0f;  // the bounding spheres' radius times this (room for a camera that moves
                         // while a cascade is not redrawn)
