@@ -318,8 +318,9 @@ def _export(out, fmt, restore, summary):
         if far:
             desc["far"] = far
         proto_desc.append(desc)
-        # A prototype's foot belongs at the origin: each tree stands where its empty is.
-        corners = [o.matrix_world @ Vector(c) for o in objs for c in o.bound_box]
+        # A prototype's foot belongs at the origin: each tree stands where its empty is. (Judged
+        # by the tree itself: a far form is centred by construction and would hide an offset.)
+        corners = [o.matrix_world @ Vector(c) for o in objs if o.name in near for c in o.bound_box]
         cx = (min(v.x for v in corners) + max(v.x for v in corners)) / 2
         cy = (min(v.y for v in corners) + max(v.y for v in corners)) / 2
         if math.hypot(cx, cy) > 0.5:

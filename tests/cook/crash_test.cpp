@@ -121,7 +121,8 @@ TEST(CrashSafeCook, ACookKilledAtAnyMomentLeavesEachPackOldOrNewAndTheNextCookCl
     ::kill(pid, SIGKILL);
     ASSERT_EQ(::waitpid(pid, &status, 0), pid);
     killed_mid_cook += WIFSIGNALED(status);
-    if (!WIFSIGNALED(status)) window_us = window_us * 7 / 10;
+    // (Never below a third of the cook: kills that all land in its start-up would test nothing.)
+    if (!WIFSIGNALED(status)) window_us = std::max(window_us * 7 / 10, cook_us / 3);
     for (const char* f : kPacks) {
       const std::vector<uint8_t> now = read_bytes(out / f);
       EXPECT_TRUE(now == old_packs[f] || now == new_packs[f]) << "round " << round << ": " << f

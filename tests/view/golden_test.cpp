@@ -216,7 +216,8 @@ void eight_views(const fs::path& packs, const glm::vec3& eye, const fs::path& di
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd << "\n" << read_text(dir.string() + ".log");
 }
 
-// From a grid of places in the valley, on the ground, 40 m and 80 m up, in eight directions:
+// From a grid of places in the valley, on the ground, 40 m up and at the camera's ceiling (95 m,
+// 80 m over the valley's rim), in eight directions:
 // below the horizon every pixel shows the world (terrain, trees, haze over far land), none the
 // bare sky. The horizon of a view pitched down by 10 degrees is the row at tan 10 / tan 30 of
 // the half height above the middle; two rows of margin below it.
