@@ -907,6 +907,7 @@ def reference_render(scene, path):
     cam_data = bpy.data.cameras.new("ReferenceCam")
     cam_data.angle_y = math.radians(60)
     cam_data.sensor_fit = "VERTICAL"
+    cam_data.clip_end = 3000.0  # the viewer's far plane: the mountains, not Blender's 100 m default
     cam = bpy.data.objects.new("ReferenceCam", cam_data)
     scene.collection.objects.link(cam)
     pos, target = TOUR[0]
