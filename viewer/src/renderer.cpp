@@ -23,6 +23,9 @@ namespace {
 constexpr float kTallestCaster = 25.0f;
 // Metres from the camera beyond which instances (trees) cast no shadow.
 constexpr float kInstanceShadowDistance = 100.0f;
+// The band at a cascade's far end over which it blends into the next, as a fraction of the
+// cascade's far end (shadows.glsl reads it as shadow_splits.w).
+constexpr float kCascadeBand = 0.12f;
 
 struct BatchData {
   glm::vec4 quant_offset, quant_scale, uv;
@@ -155,10 +158,13 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
   // Depth textures are compared when sampled; this sampler reads their depths as values (the M
   // view, the rain's heights).
   // Casters seen from the light (shadow maps, the sky occluder) test their texture's alpha at
-  // the map's resolution: trilinear is enough, and anisotropic filtering there multiplies
-  // texel fetches (block decodes, on a software rasterizer) for an edge nobody sees.
+  // the map's resolution, where a texel of the mip it picks is about a texel of the map: one
+  // mip, bilinear, is enough. Blending two mips (trilinear) or anisotropic filtering there
+  // multiplies texel fetches (block decodes, on a software rasterizer) for an edge the shadow
+  // filter blurs anyway; on llvmpipe the shadow pass of the default scene takes a third less
+  // time with one mip.
   caster_sampler_ = gl::make_sampler();
-  glSamplerParameteri(caster_sampler_.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glSamplerParameteri(caster_sampler_.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
   glSamplerParameteri(caster_sampler_.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glSamplerParameteri(caster_sampler_.id(), GL_TEXTURE_WRAP_S, GL_REPEAT);
   glSamplerParameteri(caster_sampler_.id(), GL_TEXTURE_WRAP_T, GL_REPEAT);
@@ -522,7 +528,7 @@ void Renderer::write_frame_uniforms(const FrameInput& in) {
     u.shadow_splits[c] = k.split_far;
     u.shadow_texel[c] = k.texel_world;
   }
-  u.shadow_splits.w = 0.12f;
+  u.shadow_splits.w = kCascadeBand;
   u.shadow_texel.w = shadow_size_ > 0 ? 1.0f / float(shadow_size_) : 0.0f;
   u.fog_params = glm::vec4(w.fog_height_falloff, w.fog_base_height, w.fog_inscatter, w.fog_sky_distance);
   u.weather = glm::vec4(w.wetness, w.exposure, sky_occluder_on_ ? 1.0f : 0.0f, in.pixel_angle);
@@ -594,13 +600,20 @@ bool Renderer::fit_shadows(const FrameInput& in) {
   const float shadow_reach = kTallestCaster / std::max(-light.y, 0.15f);
   c.caster_reach = shadow_reach;
   const CascadeSet fresh = fit_cascades(c);
-  // Where shadows are received: the camera's view, widened (tan of the half angles 1/0.7), since
-  // the outer cascades are redrawn every other frame and the camera may have turned meanwhile.
-  glm::mat4 widened = in.proj;
-  widened[0][0] *= 0.7f;
-  widened[1][1] *= 0.7f;
-  const glm::mat4 receivers = widened * in.view;
+  // Where each cascade's shadows are received: the slice of the camera's view that samples it
+  // (from the blend band at the previous cascade's end to its own end), widened in angle (tan of
+  // the half angles 1/0.7) and in depth (a tenth, and a metre, each way), since the outer
+  // cascades are redrawn every other frame and the camera may have moved meanwhile. A caster
+  // whose shadow falls only on nearer or farther slices is left out of this cascade: a near
+  // tree's shadow is drawn in the near cascade alone, not again in the coarse ones.
+  const float aspect = float(width_) / float(height_);
   for (int k = 0; k < kCascades; ++k) {
+    const float begin = k == 0 ? in.near_plane : fresh.cascades[size_t(k - 1)].split_far * (1.0f - kCascadeBand);
+    const float end = fresh.cascades[size_t(k)].split_far;
+    glm::mat4 slice = camera_projection(in.fov_y_radians, aspect, std::max(in.near_plane, begin * 0.9f - 1.0f), end * 1.1f + 1.0f);
+    slice[0][0] *= 0.7f;
+    slice[1][1] *= 0.7f;
+    const glm::mat4 receivers = slice * in.view;
     const Cascade& kept = cascades_.cascades[size_t(k)];
     cascade_due_[size_t(k)] = !shadow_maps_valid_ || k == 0 || int(frame_ % 2) == k - 1 ||
                               !cascade_covers(kept, fresh.cascades[size_t(k)]);

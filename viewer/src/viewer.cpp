@@ -218,7 +218,7 @@ class ScenePacks {
 struct StatsLog {
   std::vector<double> cpu_ms;
   std::vector<std::string> pass_names;  // every pass that ran in a counted frame, first seen first
-  std::map<std::string, std::vector<double>> pass_gpu_ms, pass_cpu_ms;
+  std::map<std::string, std::vector<double>> pass_gpu_ms, pass_cpu_ms, pass_fragments;
   uint64_t max_draws = 0, max_tris = 0, max_frags = 0, max_shaded = 0;
   FrameStats last;
   double first_frame_ms = -1, loaded_ms = -1;
@@ -231,6 +231,7 @@ struct StatsLog {
       if (!pass_gpu_ms.count(p.name)) pass_names.push_back(p.name);
       pass_gpu_ms[p.name].push_back(p.gpu_ms);
       pass_cpu_ms[p.name].push_back(p.cpu_ms);
+      pass_fragments[p.name].push_back(double(p.fs_invocations));
     }
     max_draws = std::max(max_draws, s.draw_calls);
     max_tris = std::max(max_tris, s.triangles);
@@ -251,13 +252,18 @@ struct StatsLog {
     j["time_to_fully_loaded_ms"] = loaded_ms;
     j["cpu_frame_ms"] = {{"median", percentile(cpu_ms, 0.5)}, {"p95", percentile(cpu_ms, 0.95)}, {"max", percentile(cpu_ms, 1.0)}};
     // Per pass, medians over the frames it ran in: GPU time, and the CPU time spent issuing it.
-    nlohmann::ordered_json gpu = nlohmann::ordered_json::object(), cpu = nlohmann::ordered_json::object();
+    // Fragment shader invocations, the driver's count (0 where it has no pipeline statistics):
+    // a pass's fill, which unlike its time does not depend on what else the machine is doing.
+    nlohmann::ordered_json gpu = nlohmann::ordered_json::object(), cpu = nlohmann::ordered_json::object(),
+                           frags = nlohmann::ordered_json::object();
     for (const std::string& name : pass_names) {
       gpu[name] = percentile(pass_gpu_ms.at(name), 0.5);
       cpu[name] = percentile(pass_cpu_ms.at(name), 0.5);
+      frags[name] = uint64_t(percentile(pass_fragments.at(name), 0.5));
     }
     j["gpu_ms"] = gpu;
     j["pass_cpu_ms"] = cpu;
+    j["pass_fragments"] = frags;
     j["draw_calls"] = {{"last", last.draw_calls}, {"max", max_draws}};
     nlohmann::ordered_json per_pass = nlohmann::ordered_json::object();
     for (const PassStats& p : last.passes) per_pass[p.name] = p.draw_calls;
