@@ -168,6 +168,11 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
   glSamplerParameteri(caster_sampler_.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glSamplerParameteri(caster_sampler_.id(), GL_TEXTURE_WRAP_S, GL_REPEAT);
   glSamplerParameteri(caster_sampler_.id(), GL_TEXTURE_WRAP_T, GL_REPEAT);
+  alpha_test_sampler_ = gl::make_sampler();
+  glSamplerParameteri(alpha_test_sampler_.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glSamplerParameteri(alpha_test_sampler_.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glSamplerParameteri(alpha_test_sampler_.id(), GL_TEXTURE_WRAP_S, GL_REPEAT);
+  glSamplerParameteri(alpha_test_sampler_.id(), GL_TEXTURE_WRAP_T, GL_REPEAT);
   depth_value_sampler_ = gl::make_sampler();
   glSamplerParameteri(depth_value_sampler_.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   glSamplerParameteri(depth_value_sampler_.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
@@ -715,6 +720,10 @@ void Renderer::shadows() {
 void Renderer::prepass() {
   const PipelineDesc depth_only{.color_write = Switch::Off};
   draw_groups(camera_list_, pack::AlphaMode::Opaque, depth_opaque_program_.id(), depth_only);
+  // The alpha test decides coverage with a trilinear sampler, not the textures' anisotropic
+  // filtering: llvmpipe's anisotropic filter (Mesa 22.3) can spend seconds on a frame of cards,
+  // and a cut edge gains nothing from it. The shading pass still filters colour anisotropically.
+  glBindSampler(MEADOW_TEX_BASE, alpha_test_sampler_.id());
   if (samples_ > 1) {
     PipelineDesc coverage = depth_only;
     coverage.alpha_to_coverage = Switch::On;
@@ -722,6 +731,7 @@ void Renderer::prepass() {
   } else {
     draw_groups(camera_list_, pack::AlphaMode::Cutout, depth_cutout_program_.id(), depth_only);
   }
+  glBindSampler(MEADOW_TEX_BASE, 0);
 }
 
 // Shading with depth test EQUAL and no depth writes: the lighting shader runs once for each

@@ -194,6 +194,7 @@ class Renderer {
   gl::Texture white_, black_cube_;
   GLuint sky_day_ = 0, sky_night_ = 0;  // this frame's cubemaps
   gl::Sampler depth_value_sampler_;
+  gl::Sampler alpha_test_sampler_;  // the depth prepass's alpha test: trilinear, no anisotropy
   gl::Sampler caster_sampler_;  // base textures as seen from the light: no anisotropy
   gl::StateCache state_;
   DrawList camera_list_;
