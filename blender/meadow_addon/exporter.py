@@ -21,6 +21,7 @@ names the object. The .blend is left as it was: the exporter changes visibility,
 image paths only for the time of the export.
 """
 
+import contextlib
 import filecmp
 import hashlib
 import json
@@ -28,7 +29,7 @@ import math
 import os
 import shutil
 import bpy
-from mathutils import Matrix, Vector
+from mathutils import Euler, Matrix, Quaternion, Vector
 
 from .conventions import (BALLOON_RIG, CAMERA_BOUNDS_MAX, CAMERA_BOUNDS_MIN, CAMERA_CLEARANCE, COLLECTIONS, FAR_SUFFIX,
                           GROUND, PROTOTYPES, SCHEMA_VERSION, SKY_FACES, fail, to_viewer)
@@ -100,19 +101,21 @@ def _material_signature(m):
     return repr(parts).encode()
 
 
-def group_fingerprint(objects):
+def group_fingerprint(objects, frame=None):
     """A hash of what an export of `objects` is made of: names, placements, custom properties,
     the evaluated meshes (positions, corners, UVs and the active one, smoothing, sharp edges,
     custom normals; modifiers applied) and the materials (settings, nodes, links). Derived
     normals are left out: they follow from these, and Blender's OBJ writer prints some of them
-    one digit differently from run to run, which must not count as a change."""
+    one digit differently from run to run, which must not count as a change. `frame`: a matrix
+    the placements are taken relative to (the balloon's rig), or None for the world."""
     import numpy as np
 
     h = hashlib.sha1()
     depsgraph = bpy.context.evaluated_depsgraph_get()
     for o in sorted(objects, key=lambda o: o.name):
         h.update(o.name.encode() + b"/" + o.data.name.encode())
-        h.update(np.array(o.matrix_world, dtype=np.float64).round(6).tobytes())
+        placement = o.matrix_world if frame is None else frame @ o.matrix_world
+        h.update(np.array(placement, dtype=np.float64).round(6).tobytes())
         # Custom properties travel in a GLB's extras.
         h.update(repr(sorted((k, repr(o[k])) for k in o.keys() if not k.startswith("_"))).encode())
         evaluated = o.evaluated_get(depsgraph)
@@ -147,16 +150,19 @@ def group_fingerprint(objects):
     return h.hexdigest()
 
 
-def export_group(objects, path, fmt, fingerprints):
+def export_group(objects, path, fmt, fingerprints, frame=None, staging=None):
     """Exports one group, unless its objects are as they were at the last export into this
-    folder (`fingerprints`, kept in .meadow-export.json) and its files are still there."""
+    folder (`fingerprints`, kept in .meadow-export.json) and its files are still there.
+    `frame`: see group_fingerprint. `staging`: a context manager the export itself runs in (the
+    balloon's rig moved to the origin), entered only when the group is exported."""
     written = [path, os.path.splitext(path)[0] + ".mtl"] if fmt == "obj" else [path]
     key = os.path.basename(path)
-    fingerprint = group_fingerprint(objects)
+    fingerprint = group_fingerprint(objects, frame)
     if fingerprints.get(key) == fingerprint and all(os.path.isfile(p) for p in written):
         return False
-    select_only(objects)
-    keep_if_same(written, lambda: _export_group(path, fmt))
+    with staging if staging is not None else contextlib.nullcontext():
+        select_only(objects)
+        keep_if_same(written, lambda: _export_group(path, fmt))
     fingerprints[key] = fingerprint
     return True
 
@@ -201,6 +207,44 @@ def copy_textures(objects, out_dir, restore, warnings):
                     restore.setdefault(n.image, n.image.filepath)
                     if n.image.filepath != dst:
                         n.image.filepath = dst
+
+
+def rig_flight(scene, rig, frames):
+    """The rig's world matrix at each of `frames`. A rig moved by its own keyframes alone (no
+    parent, constraints, drivers or NLA strips: the convention's rig) is evaluated from its
+    F-curves, as Blender's animation system evaluates them; anything else is sampled by setting
+    the scene's frame, which evaluates the whole scene each time (half a second for the default
+    scene's 576 samples, with 1,928 trees)."""
+    ad = rig.animation_data
+    action = ad.action if ad else None
+    simple = (action is not None and rig.parent is None and not rig.constraints and not ad.drivers
+              and not ad.nla_tracks and rig.rotation_mode in ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX", "QUATERNION")
+              and all(fc.data_path in ("location", "rotation_euler", "rotation_quaternion", "scale")
+                      for fc in action.fcurves))
+    if not simple:
+        out = []
+        for f in frames:
+            scene.frame_set(int(math.floor(f)), subframe=f - math.floor(f))
+            out.append(rig.matrix_world.copy())
+        scene.frame_set(scene.frame_start)
+        return out
+    curves = {(fc.data_path, fc.array_index): fc for fc in action.fcurves if not fc.mute}
+    base = {"location": list(rig.location), "rotation_euler": list(rig.rotation_euler),
+            "rotation_quaternion": list(rig.rotation_quaternion), "scale": list(rig.scale)}
+
+    def value(path, i, f):
+        fc = curves.get((path, i))
+        return fc.evaluate(f) if fc else base[path][i]
+    out = []
+    for f in frames:
+        loc = Vector([value("location", i, f) for i in range(3)])
+        scale = Vector([value("scale", i, f) for i in range(3)])
+        if rig.rotation_mode == "QUATERNION":
+            rot = Quaternion([value("rotation_quaternion", i, f) for i in range(4)]).normalized()
+        else:
+            rot = Euler([value("rotation_euler", i, f) for i in range(3)], rig.rotation_mode)
+        out.append(Matrix.LocRotScale(loc, rot, scale))
+    return out
 
 
 def r3(v):
@@ -327,6 +371,9 @@ def _export(out, fmt, restore, summary):
             warnings.append("tree prototype '%s' is centred %.1f m from the origin: its trees stand that far from "
                             "their empties (move its meshes to the origin)" % (name, math.hypot(cx, cy)))
     instances = []
+    # Blender Z-up to viewer Y-up: rotate each tree's frame by -90 degrees about X.
+    conv = Matrix.Rotation(-math.pi / 2, 4, "X").to_quaternion()
+    conv_inv = conv.inverted()
     for o in sorted(trees.objects, key=lambda o: o.name):
         if o.type == "MESH":
             fail("object '%s' in 'Trees' is a mesh: tree meshes belong in a prototype collection under '%s', "
@@ -337,10 +384,7 @@ def _export(out, fmt, restore, summary):
         if proto not in protos:
             fail("tree '%s' instances collection '%s', which is not a prototype under '%s'" % (o.name, proto, PROTOTYPES))
         loc, rot, scale = o.matrix_world.decompose()
-        # Blender Z-up to viewer Y-up: rotate the frame by -90 degrees about X.
-        q = rot
-        conv = Matrix.Rotation(-math.pi / 2, 4, "X").to_quaternion()
-        vq = conv @ q @ conv.inverted()
+        vq = conv @ rot @ conv_inv
         inst = {"prototype": proto, "position": r3(to_viewer(loc)), "rotation": r3([vq.x, vq.y, vq.z, vq.w]),
                 "scale": r3([scale.x, scale.z, scale.y])}
         if "wind_phase" in o:
@@ -368,30 +412,36 @@ def _export(out, fmt, restore, summary):
         rate = 12.0
         samples = []
         step = fps / rate
+        frames = []
         f = float(scene.frame_start)
         while f < scene.frame_end - 1e-6:
-            scene.frame_set(int(math.floor(f)), subframe=f - math.floor(f))
-            loc, rot, _ = rig.matrix_world.decompose()
-            conv = Matrix.Rotation(-math.pi / 2, 4, "X").to_quaternion()
+            frames.append(f)
+            f += step
+        conv = Matrix.Rotation(-math.pi / 2, 4, "X").to_quaternion()
+        for m in rig_flight(scene, rig, frames):
+            loc, rot, _ = m.decompose()
             vq = conv @ rot @ conv.inverted()
             samples.append({"position": r3(to_viewer(loc)), "rotation": r3([vq.x, vq.y, vq.z, vq.w])})
-            f += step
-        scene.frame_set(scene.frame_start)
-        # The meshes in the rig's own space: move the rig to the origin while exporting.
-        anim = rig.animation_data.action if rig.animation_data else None
-        saved = rig.matrix_basis.copy()
-        try:
-            if anim:
-                rig.animation_data.action = None
-            rig.matrix_world = Matrix.Identity(4)
-            bpy.context.view_layer.update()
-            copy_textures(balloon_meshes, out, restore, warnings)
-            exported = export_group(balloon_meshes, os.path.join(out, "balloon" + ext), fmt, fingerprints)
-        finally:  # the rig keeps its animation and place whatever happened
-            if anim:
-                rig.animation_data.action = anim
-            rig.matrix_basis = saved
-            bpy.context.view_layer.update()
+        # The meshes in the rig's own space: judged relative to the rig, and exported with the
+        # rig moved to the origin (two evaluations of the whole scene, so only when they changed).
+        @contextlib.contextmanager
+        def rig_at_origin():
+            anim = rig.animation_data.action if rig.animation_data else None
+            saved = rig.matrix_basis.copy()
+            try:
+                if anim:
+                    rig.animation_data.action = None
+                rig.matrix_world = Matrix.Identity(4)
+                bpy.context.view_layer.update()
+                yield
+            finally:  # the rig keeps its animation and place whatever happened
+                if anim:
+                    rig.animation_data.action = anim
+                rig.matrix_basis = saved
+                bpy.context.view_layer.update()
+        copy_textures(balloon_meshes, out, restore, warnings)
+        exported = export_group(balloon_meshes, os.path.join(out, "balloon" + ext), fmt, fingerprints,
+                                frame=rig.matrix_world.inverted(), staging=rig_at_origin())
         doc["groups"]["balloon"] = {"sources": ["balloon" + ext],
                                     "path": {"sample_rate": rate, "loop": True, "samples": samples}}
         summary.append("Balloon: %d meshes, %d path samples%s" % (len(balloon_meshes), len(samples),
@@ -487,8 +537,9 @@ def _export(out, fmt, restore, summary):
     with open(record, "w") as f:
         json.dump({"version": EXPORT_RECORD_VERSION, "format": fmt, "groups": fingerprints}, f, indent=1)
     with open(os.path.join(out, "scene.json"), "w") as f:
-        json.dump(doc, f, indent=1, sort_keys=False)
-        f.write("\n")
+        # One string, then one write: json.dump would write its 76,000 pieces one by one (a
+        # tenth of a second of every export of the default scene's 1,928 trees).
+        f.write(json.dumps(doc, indent=1, sort_keys=False) + "\n")
     summary.append("wrote %s" % os.path.join(out, "scene.json"))
 
 
@@ -509,14 +560,20 @@ def _visibility_state():
 
 def _restore_visibility(state):
     layers, objects, active, (frame, subframe) = state
-    bpy.context.scene.frame_set(frame, subframe=subframe)
+    scene = bpy.context.scene
+    if (scene.frame_current, scene.frame_subframe) != (frame, subframe):
+        scene.frame_set(frame, subframe=subframe)
     for lc, exclude, hide in layers:
         lc.exclude = exclude
         lc.hide_viewport = hide
+    # Only what changed: each set tags the scene for re-evaluation, and a world has thousands
+    # of trees.
     for o, selected, hidden in objects:
         try:
-            o.hide_set(hidden)
-            o.select_set(selected)
+            if o.hide_get() != hidden:
+                o.hide_set(hidden)
+            if o.select_get() != selected:
+                o.select_set(selected)
         except RuntimeError:
             pass  # an object no longer in the view layer
     bpy.context.view_layer.objects.active = active

@@ -339,6 +339,62 @@ def export_only_what_changed():
               "an edited static mesh exports the static group again, and only it")
 
 
+FLIGHT_DRIVER = """
+import bpy, json, math, os, sys
+sys.path.insert(0, os.path.join(os.environ["MEADOW_SRC"], "blender"))
+from meadow_addon.exporter import rig_flight
+scene = bpy.context.scene
+rig = bpy.data.objects["BalloonRig"]
+frames = [1 + k * 0.37 for k in range(130)]  # whole frames and subframes over the keys
+
+def by_frame_set():
+    out = []
+    for f in frames:
+        scene.frame_set(int(math.floor(f)), subframe=f - math.floor(f))
+        out.append([list(r) for r in rig.matrix_world])
+    scene.frame_set(scene.frame_start)
+    return out
+
+def worst(a, b):
+    return max(abs(x - y) for ma, mb in zip(a, b) for ra, rb in zip(ma, mb) for x, y in zip(ra, rb))
+
+result = {}
+# The convention's rig, turning and scaling too, with Bezier, linear and constant keys.
+for mode in ("XYZ", "ZXY", "QUATERNION"):
+    rig.animation_data_clear()
+    rig.rotation_mode = mode
+    for f, (x, yaw, s) in ((1, (0.0, 0.0, 1.0)), (17, (4.0, 1.2, 1.3)), (33, (9.0, -0.4, 0.8)), (49, (10.0, 2.0, 1.0))):
+        rig.location = (x, 20.0, 0.5 * x)
+        rig.rotation_euler = (0.1 * yaw, 0.0, yaw)
+        rig.rotation_quaternion = rig.rotation_euler.to_quaternion()
+        rig.scale = (s, s, 1.0)
+        for path in ("location", "rotation_quaternion" if mode == "QUATERNION" else "rotation_euler", "scale"):
+            rig.keyframe_insert(path, frame=f)
+    for k, fc in enumerate(rig.animation_data.action.fcurves):
+        for point in fc.keyframe_points:
+            point.interpolation = ("BEZIER", "LINEAR", "CONSTANT")[k % 3]
+    result[mode] = worst(rig_flight(scene, rig, frames), [[list(r) for r in m] for m in by_frame_set()])
+# A rig that follows something else: sampled through the scene, as Blender sees it.
+target = bpy.data.objects.new("Target", None)
+scene.collection.objects.link(target)
+target.location = (3.0, 1.0, 2.0)
+c = rig.constraints.new("COPY_LOCATION")
+c.target = target
+result["constrained"] = worst(rig_flight(scene, rig, frames), by_frame_set())
+print("FLIGHT " + json.dumps(result))
+"""
+
+
+def balloon_flight():
+    """The balloon's path is sampled from the rig's F-curves without evaluating the scene at each
+    sample (the default scene's 576 took 0.76 s that way); the samples must be what Blender
+    itself evaluates, for Euler and quaternion rigs, any interpolation, and a constrained rig."""
+    with tempfile.TemporaryDirectory() as tmp:
+        t = run_export_driver(tmp, FLIGHT_DRIVER, "FLIGHT")
+        for mode, err in t.items():
+            check(err < 1e-5, "%s rig: the sampled flight matches Blender's evaluation (worst difference %g)" % (mode, err))
+
+
 WARNINGS_DRIVER = """
 import bpy, json, os, sys
 sys.path.insert(0, os.path.join(os.environ["MEADOW_SRC"], "blender"))
