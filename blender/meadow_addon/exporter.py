@@ -106,15 +106,23 @@ def group_fingerprint(objects, frame=None):
     the evaluated meshes (positions, corners, UVs and the active one, smoothing, sharp edges,
     custom normals; modifiers applied) and the materials (settings, nodes, links). Derived
     normals are left out: they follow from these, and Blender's OBJ writer prints some of them
-    one digit differently from run to run, which must not count as a change. `frame`: a matrix
-    the placements are taken relative to (the balloon's rig), or None for the world."""
+    one digit differently from run to run, which must not count as a change. `frame`: None for
+    placements in the world; else the inverse of the parent's (the balloon's rig's) world
+    matrix, and each object's placement is taken relative to its parent."""
     import numpy as np
 
     h = hashlib.sha1()
     depsgraph = bpy.context.evaluated_depsgraph_get()
     for o in sorted(objects, key=lambda o: o.name):
         h.update(o.name.encode() + b"/" + o.data.name.encode())
-        placement = o.matrix_world if frame is None else frame @ o.matrix_world
+        if frame is None:
+            placement = o.matrix_world
+        elif o.parent is not None and not o.constraints:
+            # Relative to its parent (the rig): what the export at the rig's origin places, and
+            # the same whatever frame the rig is at.
+            placement = o.matrix_parent_inverse @ o.matrix_basis
+        else:
+            placement = frame @ o.matrix_world
         h.update(np.array(placement, dtype=np.float64).round(6).tobytes())
         # Custom properties travel in a GLB's extras.
         h.update(repr(sorted((k, repr(o[k])) for k in o.keys() if not k.startswith("_"))).encode())
@@ -209,28 +217,44 @@ def copy_textures(objects, out_dir, restore, warnings):
                         n.image.filepath = dst
 
 
-def rig_flight(scene, rig, frames):
-    """The rig's world matrix at each of `frames`. A rig moved by its own keyframes alone (no
-    parent, constraints, drivers or NLA strips: the convention's rig) is evaluated from its
-    F-curves, as Blender's animation system evaluates them; anything else is sampled by setting
-    the scene's frame, which evaluates the whole scene each time (half a second for the default
-    scene's 576 samples, with 1,928 trees)."""
+TRANSFORM_PATHS = ("location", "rotation_euler", "rotation_quaternion", "scale")
+
+
+def rig_moves_by_own_keys(scene, rig):
+    """Whether the rig is moved by its own keyframes alone, so that its F-curves give its world
+    matrix directly: an action, and no parent, constraints, drivers, NLA strips, delta
+    transforms, muted groups, time remapping or frame-change handlers (any of which Blender
+    applies on top), and Euler or quaternion rotation."""
     ad = rig.animation_data
     action = ad.action if ad else None
-    simple = (action is not None and rig.parent is None and not rig.constraints and not ad.drivers
-              and not ad.nla_tracks and rig.rotation_mode in ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX", "QUATERNION")
-              and all(fc.data_path in ("location", "rotation_euler", "rotation_quaternion", "scale")
-                      for fc in action.fcurves))
-    if not simple:
+    return (action is not None and rig.parent is None and not rig.constraints and not ad.drivers
+            and not ad.nla_tracks and rig.rotation_mode in ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX", "QUATERNION")
+            and all(fc.data_path in TRANSFORM_PATHS and not (fc.group and fc.group.mute) for fc in action.fcurves)
+            and tuple(rig.delta_location) == (0, 0, 0) and tuple(rig.delta_rotation_euler) == (0, 0, 0)
+            and tuple(rig.delta_rotation_quaternion) == (1, 0, 0, 0) and tuple(rig.delta_scale) == (1, 1, 1)
+            and scene.render.frame_map_old == scene.render.frame_map_new
+            and not bpy.app.handlers.frame_change_pre and not bpy.app.handlers.frame_change_post)
+
+
+def rig_flight(scene, rig, frames):
+    """The rig's world matrix at each of `frames`. A rig moved by its own keyframes alone (the
+    convention's rig, see rig_moves_by_own_keys) is evaluated from its F-curves, as Blender's
+    animation system evaluates them; anything else is sampled by setting the scene's frame,
+    which evaluates the whole scene each time (0.76 s for the default scene's 576 samples, with
+    1,928 trees), and the frame the file was on is set again afterwards."""
+    if not rig_moves_by_own_keys(scene, rig):
+        current = (scene.frame_current, scene.frame_subframe)
         out = []
         for f in frames:
             scene.frame_set(int(math.floor(f)), subframe=f - math.floor(f))
             out.append(rig.matrix_world.copy())
-        scene.frame_set(scene.frame_start)
+        scene.frame_set(current[0], subframe=current[1])
         return out
-    curves = {(fc.data_path, fc.array_index): fc for fc in action.fcurves if not fc.mute}
-    base = {"location": list(rig.location), "rotation_euler": list(rig.rotation_euler),
-            "rotation_quaternion": list(rig.rotation_quaternion), "scale": list(rig.scale)}
+    # Blender skips a muted F-curve, and one with neither keys nor modifiers: the property keeps
+    # its own value there.
+    curves = {(fc.data_path, fc.array_index): fc for fc in rig.animation_data.action.fcurves
+              if not fc.mute and (len(fc.keyframe_points) or len(fc.modifiers))}
+    base = {path: list(getattr(rig, path)) for path in TRANSFORM_PATHS}
 
     def value(path, i, f):
         fc = curves.get((path, i))
@@ -441,7 +465,7 @@ def _export(out, fmt, restore, summary):
                 bpy.context.view_layer.update()
         copy_textures(balloon_meshes, out, restore, warnings)
         exported = export_group(balloon_meshes, os.path.join(out, "balloon" + ext), fmt, fingerprints,
-                                frame=rig.matrix_world.inverted(), staging=rig_at_origin())
+                                frame=rig.matrix_world.inverted_safe(), staging=rig_at_origin())
         doc["groups"]["balloon"] = {"sources": ["balloon" + ext],
                                     "path": {"sample_rate": rate, "loop": True, "samples": samples}}
         summary.append("Balloon: %d meshes, %d path samples%s" % (len(balloon_meshes), len(samples),

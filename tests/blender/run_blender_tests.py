@@ -342,7 +342,7 @@ def export_only_what_changed():
 FLIGHT_DRIVER = """
 import bpy, json, math, os, sys
 sys.path.insert(0, os.path.join(os.environ["MEADOW_SRC"], "blender"))
-from meadow_addon.exporter import rig_flight
+from meadow_addon.exporter import rig_flight, rig_moves_by_own_keys
 scene = bpy.context.scene
 rig = bpy.data.objects["BalloonRig"]
 frames = [1 + k * 0.37 for k in range(130)]  # whole frames and subframes over the keys
@@ -358,9 +358,7 @@ def by_frame_set():
 def worst(a, b):
     return max(abs(x - y) for ma, mb in zip(a, b) for ra, rb in zip(ma, mb) for x, y in zip(ra, rb))
 
-result = {}
-# The convention's rig, turning and scaling too, with Bezier, linear and constant keys.
-for mode in ("XYZ", "ZXY", "QUATERNION"):
+def keyed(mode):
     rig.animation_data_clear()
     rig.rotation_mode = mode
     for f, (x, yaw, s) in ((1, (0.0, 0.0, 1.0)), (17, (4.0, 1.2, 1.3)), (33, (9.0, -0.4, 0.8)), (49, (10.0, 2.0, 1.0))):
@@ -369,18 +367,46 @@ for mode in ("XYZ", "ZXY", "QUATERNION"):
         rig.rotation_quaternion = rig.rotation_euler.to_quaternion()
         rig.scale = (s, s, 1.0)
         for path in ("location", "rotation_quaternion" if mode == "QUATERNION" else "rotation_euler", "scale"):
-            rig.keyframe_insert(path, frame=f)
+            rig.keyframe_insert(path, frame=f, group="Flight")
     for k, fc in enumerate(rig.animation_data.action.fcurves):
         for point in fc.keyframe_points:
-            point.interpolation = ("BEZIER", "LINEAR", "CONSTANT")[k % 3]
-    result[mode] = worst(rig_flight(scene, rig, frames), [[list(r) for r in m] for m in by_frame_set()])
-# A rig that follows something else: sampled through the scene, as Blender sees it.
+            point.interpolation = ("BEZIER", "LINEAR", "CONSTANT", "SINE")[k % 4]
+            point.easing = ("AUTO", "EASE_IN", "EASE_OUT", "EASE_IN_OUT")[k % 4]
+    # One curve with a modifier, evaluated past the last key (cyclic extrapolation).
+    rig.animation_data.action.fcurves[0].modifiers.new("CYCLES")
+
+result = {}
+def case(name):
+    result[name] = [rig_moves_by_own_keys(scene, rig), worst(rig_flight(scene, rig, frames), by_frame_set())]
+
+# The convention's rig, turning and scaling too, with several interpolations and easings.
+for mode in ("XYZ", "ZXY", "QUATERNION"):
+    keyed(mode)
+    case(mode)
+# An F-curve with no keys: Blender leaves the property at its value.
+keyed("XYZ")
+empty = rig.animation_data.action.fcurves.find("scale", index=2)
+while empty.keyframe_points:
+    empty.keyframe_points.remove(empty.keyframe_points[0])
+rig.scale[2] = 0.5
+case("empty curve")
+# What Blender applies on top of the keys: each goes through the scene instead.
+keyed("XYZ")
+rig.delta_location = (0.0, 0.0, 5.0)
+case("delta location")
+rig.delta_location = (0.0, 0.0, 0.0)
+rig.animation_data.action.groups["Flight"].mute = True
+case("muted group")
+rig.animation_data.action.groups["Flight"].mute = False
+scene.render.frame_map_new = 200
+case("time remapped")
+scene.render.frame_map_new = scene.render.frame_map_old
 target = bpy.data.objects.new("Target", None)
 scene.collection.objects.link(target)
 target.location = (3.0, 1.0, 2.0)
 c = rig.constraints.new("COPY_LOCATION")
 c.target = target
-result["constrained"] = worst(rig_flight(scene, rig, frames), by_frame_set())
+case("constrained")
 print("FLIGHT " + json.dumps(result))
 """
 
@@ -388,11 +414,16 @@ print("FLIGHT " + json.dumps(result))
 def balloon_flight():
     """The balloon's path is sampled from the rig's F-curves without evaluating the scene at each
     sample (the default scene's 576 took 0.76 s that way); the samples must be what Blender
-    itself evaluates, for Euler and quaternion rigs, any interpolation, and a constrained rig."""
+    itself evaluates: Euler and quaternion rigs with several interpolations, easings and a
+    modifier; and rigs with what Blender applies on top of the keys (deltas, a muted group,
+    time remapping, a constraint), which go through the scene."""
     with tempfile.TemporaryDirectory() as tmp:
         t = run_export_driver(tmp, FLIGHT_DRIVER, "FLIGHT")
-        for mode, err in t.items():
-            check(err < 1e-5, "%s rig: the sampled flight matches Blender's evaluation (worst difference %g)" % (mode, err))
+        fast = {"XYZ", "ZXY", "QUATERNION", "empty curve"}
+        for name, (own_keys, err) in t.items():
+            check(own_keys == (name in fast), "%s: the flight is taken %s" % (
+                name, "from the F-curves" if name in fast else "through the scene"))
+            check(err < 1e-5, "%s: the sampled flight matches Blender's evaluation (worst difference %g)" % (name, err))
 
 
 WARNINGS_DRIVER = """
