@@ -21,7 +21,7 @@ float shadow_in_cascade(int c, vec3 world, vec3 n, float ndl) {
 }
 
 // The key light's visibility at a surface point: the cascade its view depth falls in, blended
-// with the next one over a band at the cascade's far end (shadow_splits.w of its length),
+// with the next one over a band at the cascade's far end (shadow_splits.w of that far end),
 // fading out at the last one's end.
 float sun_shadow(vec3 world, vec3 n, float ndl) {
   if (camera_forward.w == 0.0) return 1.0;
