@@ -610,14 +610,13 @@ bool Renderer::fit_shadows(const FrameInput& in) {
   // the half angles 1/0.7) and in depth (a quarter nearer, a tenth farther, and a metre), since
   // the outer cascades are redrawn every other frame and the camera may have moved or turned
   // meanwhile (as far as cascade_covers lets a kept cascade serve: about 9 degrees; a turn
-  // brings the slice's near corners nearer along the new view). A caster
-  // whose shadow falls only on nearer or farther slices is left out of this cascade: a near
-  // tree's shadow is drawn in the near cascade alone, not again in the coarse ones.
-  const float aspect = float(width_) / float(height_);
+  // brings the slice's near corners nearer along the new view). A caster whose shadow falls
+  // only on nearer or farther slices is left out of this cascade: a near tree's shadow is drawn
+  // in the near cascade alone, not again in the coarse ones.
   for (int k = 0; k < kCascades; ++k) {
-    const float begin = k == 0 ? in.near_plane : fresh.cascades[size_t(k - 1)].split_far * (1.0f - kCascadeBand);
+    const float begin = k == 0 ? c.near_plane : fresh.cascades[size_t(k - 1)].split_far * (1.0f - kCascadeBand);
     const float end = fresh.cascades[size_t(k)].split_far;
-    glm::mat4 slice = camera_projection(in.fov_y_radians, aspect, std::max(in.near_plane, begin * 0.75f - 1.0f), end * 1.1f + 1.0f);
+    glm::mat4 slice = camera_projection(c.fov_y_radians, c.aspect, std::max(c.near_plane, begin * 0.75f - 1.0f), end * 1.1f + 1.0f);
     slice[0][0] *= 0.7f;
     slice[1][1] *= 0.7f;
     const glm::mat4 receivers = slice * in.view;

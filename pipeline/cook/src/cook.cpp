@@ -479,6 +479,8 @@ void build_merged(const std::vector<SourceModel>& models, float tile, const Cook
   const bool tiled = tile > 0 && tile < 1e30f;
   const float base_step = std::exp2(std::floor(std::log2(max_step)));
   auto level_step = [&](int level) { return std::ldexp(base_step, level); };
+  // The coarsest step a batch of a tile at this level is stored with (a model: its own step).
+  auto batch_step = [&](int level) { return tiled ? level_step(level) : max_step; };
   {
     Stage s(b.report, "merge");
     if (tile <= 0) {
@@ -507,7 +509,6 @@ void build_merged(const std::vector<SourceModel>& models, float tile, const Cook
       for (const SourceNode& node : m.nodes) users[node.mesh].push_back(&node);
       for (uint32_t mi = 0; mi < m.meshes.size(); ++mi)
         if (users[mi].size() >= 2) shared.push_back({&m, mi, remap[m.meshes[mi].material], users[mi]});
-      const bool single = !(tile < 1e30f);
       for (const SourceNode& node : m.nodes) {
         if (users[node.mesh].size() >= 2) continue;
         Triangles tri;
@@ -515,7 +516,7 @@ void build_merged(const std::vector<SourceModel>& models, float tile, const Cook
         // Tiles store positions on the world's grid of their level (see level_step): each
         // vertex goes onto the grid one level coarser than its own place, so that it is exactly
         // representable in every tile that may hold a triangle of it, and tiles meet seamlessly.
-        if (!single)
+        if (tiled)
           for (Vertex& v : tri.vertices) {
             const float grid = level_step(tile_of(v.position, tile).level + 1);
             v.position = glm::round(v.position / grid) * grid;
@@ -528,7 +529,7 @@ void build_merged(const std::vector<SourceModel>& models, float tile, const Cook
         for (size_t t = 0; t + 2 < tri.indices.size(); t += 3) {
           glm::vec3 c = (tri.vertices[tri.indices[t]].position + tri.vertices[tri.indices[t + 1]].position +
                          tri.vertices[tri.indices[t + 2]].position) / 3.0f;
-          tiles[t / 3] = single ? TileKey{0, 0, 0} : tile_of(c, tile);
+          tiles[t / 3] = tiled ? tile_of(c, tile) : TileKey{0, 0, 0};
           one_tile = one_tile && tiles[t / 3] == tiles[0];
         }
         if (tiles.empty()) continue;
@@ -561,7 +562,7 @@ void build_merged(const std::vector<SourceModel>& models, float tile, const Cook
   }
   auto popt = [&](uint32_t material, int level) {
     ProcessOptions o = process_options(st, materials.alpha_mode(material));
-    o.position_step = tiled ? level_step(level) : max_step;
+    o.position_step = batch_step(level);
     o.world_grid = tiled;
     return o;
   };
@@ -593,7 +594,7 @@ void build_merged(const std::vector<SourceModel>& models, float tile, const Cook
       BatchGroup g;
       g.mesh = mesh;
       g.material = mat;
-      g.position_step = tiled ? level_step(level) : max_step;
+      g.position_step = batch_step(level);
       g.world_grid = tiled;
       g.vertices = std::move(pm.vertices);
       g.lods.push_back(Lod{std::move(pm.indices), 0.0f, false});

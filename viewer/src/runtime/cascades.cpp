@@ -68,9 +68,9 @@ CascadeSet fit_cascades(const CascadeInput& in) {
     lc.y = std::floor(lc.y / texel) * texel;
     // Depth: from the caster nearest the light (or the sphere, if nearer; but no farther out
     // than caster_reach, so that a world kilometres wide keeps the maps' depths spread over what
-    // can cast here) to the sphere's far side; nothing beyond it is seen in this slice. glm::ortho takes distances along -z; its
-    // ZO form maps them to clip z 0..1, as the renderer's clip control has it (standard depth:
-    // 0 at the light).
+    // can cast here) to the sphere's far side; nothing beyond it is seen in this slice.
+    // glm::ortho takes distances along -z; its ZO form maps them to clip z 0..1, as the
+    // renderer's clip control has it (standard depth: 0 at the light).
     const float near_d = std::max(std::min(-zmax, -lc.z - radius), -lc.z - radius - in.caster_reach) - 1.0f;
     const float far_d = -lc.z + radius + 1.0f;
     const glm::mat4 proj = glm::orthoRH_ZO(lc.x - radius, lc.x + radius, lc.y - radius, lc.y + radius, near_d, far_d);
