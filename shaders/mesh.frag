@@ -35,6 +35,7 @@ vec3 sky_reflection(vec3 n, vec3 v, float shininess, float spec_strength) {
 in vec3 v_world;
 in vec3 v_normal;
 in vec2 v_uv;
+in float v_canopy;
 out vec4 frag;
 
 // How open to the sky this point is, 0 (under a roof) .. 1: whether the first surface seen from
@@ -92,13 +93,16 @@ void main() {
   shininess = mix(shininess, max(shininess, 64.0), wet);
   spec_strength = mix(spec_strength, max(spec_strength, 0.5), wet);
 
+  // Inside a tree's crown the leaves around shade both the sky and the sun (the shadow maps are
+  // too coarse for a crown's own leaves): a sixth of the light reaches its heart.
+  float canopy = mix(0.15, 1.0, v_canopy);
   // Under a roof the sky's light comes in only from the sides.
-  vec3 color = ambient_light(n) * mix(0.25, 1.0, open) * base.rgb;
+  vec3 color = ambient_light(n) * mix(0.25, 1.0, open) * canopy * base.rgb;
   if (sun_dir.w > 0.0) {
     vec3 l = normalize(-sun_dir.xyz);
     float ndl = dot(n, l);
     if (ndl > 0.0)
-      color += sun_color.rgb * kInvPi * sun_shadow(v_world, n, ndl) * blinn_phong(base.rgb, n, l, v, shininess, spec_strength);
+      color += canopy * sun_color.rgb * kInvPi * sun_shadow(v_world, n, ndl) * blinn_phong(base.rgb, n, l, v, shininess, spec_strength);
   }
   for (int i = 0; i < counts.x; ++i) {
     vec3 d = point_pos[i].xyz - v_world;

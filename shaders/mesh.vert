@@ -8,6 +8,8 @@ struct BatchData {
   vec4 quant_offset;
   vec4 quant_scale;
   vec4 uv;  // xy offset, zw scale
+  vec4 canopy_center;      // a tree's crown: its box's centre in model space, w 1 (all 0 otherwise)
+  vec4 canopy_inv_extent;  // one over the crown's horizontal and vertical half extents
 };
 layout(std430, binding = MEADOW_SSBO_BATCHES) readonly buffer Batches { BatchData batches[]; };
 
@@ -27,6 +29,16 @@ invariant gl_Position;
 out vec3 v_world;
 out vec3 v_normal;
 out vec2 v_uv;
+out float v_canopy;  // how far out in its tree's crown a leaf is, 0 (deep inside) .. 1 (1 elsewhere)
+
+// Leaves deep in a crown see little sky and little sun through the leaves around them; those at
+// its rim and top see both. The crown's box stands for its shape: out from the trunk's axis and
+// up from the crown's bottom both open a leaf, the height a little more.
+float canopy_openness(BatchData b, vec3 local) {
+  if (b.canopy_center.w == 0.0) return 1.0;
+  vec3 c = (local - b.canopy_center.xyz) * b.canopy_inv_extent.xyx;
+  return clamp(0.35 * length(c.xz) + 0.45 * (0.5 + 0.5 * c.y), 0.0, 1.0);
+}
 
 vec3 oct_decode(vec2 e) {
   vec3 n = vec3(e, 1.0 - abs(e.x) - abs(e.y));
@@ -47,6 +59,7 @@ void main() {
   // is the matrix itself, so normals use the same rows.
   v_normal = normalize(oct_decode(a_normal) * m);
   v_world = world;
+  v_canopy = canopy_openness(b, p.xyz);
   v_uv = b.uv.xy + b.uv.zw * a_uv;
   gl_Position = pass_view_proj * vec4(world, 1.0);
 }

@@ -10,6 +10,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include "runtime/canopy.h"
 #include "shader_sources.h"
 
 static_assert(meadow::view::kCascades == MEADOW_CASCADES, "runtime/cascades.h and shaders/interface.h agree");
@@ -29,6 +30,9 @@ constexpr float kCascadeBand = 0.12f;
 
 struct BatchData {
   glm::vec4 quant_offset, quant_scale, uv;
+  // A tree's crown (a cutout batch of an instanced pack): its box's centre in model space (w 1;
+  // all 0 for any other batch) and one over its horizontal and vertical half extents.
+  glm::vec4 canopy_center, canopy_inv_extent;
 };
 
 struct MaterialUniforms {
@@ -284,16 +288,21 @@ void Renderer::set_pack(const std::string& key, std::unique_ptr<LoadedPack> load
   }
 
   const auto batches = p.table<pack::Batch>();
+  const auto materials = p.table<pack::Material>();
   std::vector<BatchData> bd(std::max<size_t>(batches.size(), 1));
   for (size_t b = 0; b < batches.size(); ++b) {
     const pack::Batch& s = batches[b];
     bd[b].quant_offset = glm::vec4(s.quant_offset[0], s.quant_offset[1], s.quant_offset[2], 0);
     bd[b].quant_scale = glm::vec4(s.quant_scale[0], s.quant_scale[1], s.quant_scale[2], 0);
     bd[b].uv = glm::vec4(s.uv_offset[0], s.uv_offset[1], s.uv_scale[0], s.uv_scale[1]);
+    const auto alpha = s.material < materials.size() ? pack::AlphaMode(materials[s.material].alpha_mode) : pack::AlphaMode::Opaque;
+    if (const auto crown = canopy_of(g.kind, s, alpha)) {
+      bd[b].canopy_center = glm::vec4(crown->center, 1.0f);
+      bd[b].canopy_inv_extent = glm::vec4(crown->inv_radius, crown->inv_half_height, 0, 0);
+    }
   }
   g.batch_data = gl::make_buffer(GLsizeiptr(bd.size() * sizeof(BatchData)), bd.data(), 0);
 
-  const auto materials = p.table<pack::Material>();
   g.material_stride = (GLsizeiptr(sizeof(MaterialUniforms)) + ubo_align_ - 1) / ubo_align_ * ubo_align_;
   std::vector<uint8_t> md(std::max<size_t>(materials.size(), 1) * size_t(g.material_stride), 0);
   for (size_t m = 0; m < materials.size(); ++m) {
