@@ -155,3 +155,22 @@ TEST(SkyLight, AnEvenSkyLightsEveryFaceAlikeAndAnUpperSkyLightsFacesThatLookUp) 
   EXPECT_NEAR(upper.eval({1, 0, 0}).r, 0.5f, 0.05f);
   EXPECT_LT(upper.eval({0, -1, 0}).r, 0.08f);
 }
+
+TEST(SkyLight, ACubemapLightsFromAboveTheHorizonOnlyWhateverItShowsBelow) {
+  // The default scene's cube faces show haze below the horizon, for the eye; that is ground, not
+  // sky, and the ground's light is FrameState's bounce. An even grey cubemap lights a face looking
+  // up with all of it, a wall with about half and a face looking down with almost none.
+  const uint32_t size = 8;
+  std::array<std::vector<uint8_t>, 6> faces;
+  for (auto& f : faces) f.assign(size_t(size) * size * 4, 128);
+  const SkyLight s = sky_light_from_faces(faces, size, false);
+  ASSERT_TRUE(s.valid);
+  const float l = 128.0f / 255.0f;
+  EXPECT_NEAR(s.eval({0, 1, 0}).r, l, 0.08f * l);
+  EXPECT_NEAR(s.eval({1, 0, 0}).r, 0.5f * l, 0.05f * l);
+  EXPECT_NEAR(s.eval({0, 0, -1}).g, 0.5f * l, 0.05f * l);
+  EXPECT_LT(s.eval({0, -1, 0}).b, 0.08f * l);
+  // Faces of the wrong size are no sky light.
+  faces[3].resize(4);
+  EXPECT_FALSE(sky_light_from_faces(faces, size, false).valid);
+}

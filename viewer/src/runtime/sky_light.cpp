@@ -63,6 +63,29 @@ glm::vec3 SkyLight::eval(glm::vec3 n) const {
   return glm::max(e, glm::vec3(0.0f));
 }
 
+SkyLight sky_light_from_faces(const std::array<std::vector<uint8_t>, 6>& faces, uint32_t size, bool srgb) {
+  if (size == 0) return {};
+  for (const auto& f : faces)
+    if (f.size() != size_t(size) * size * 4) return {};
+  SkyLight s;
+  for (int face = 0; face < 6; ++face)
+    for (uint32_t y = 0; y < size; ++y)
+      for (uint32_t x = 0; x < size; ++x) {
+        const float sc = 2.0f * (float(x) + 0.5f) / float(size) - 1.0f, tc = 2.0f * (float(y) + 0.5f) / float(size) - 1.0f;
+        const glm::vec3 dir = detail::cube_direction(face, sc, tc);
+        // Below the horizon lies the ground, whose bounce FrameState adds; what the faces show
+        // there (haze painted in for the eye, past the terrain's edge) is no light on surfaces.
+        if (dir.y <= 0.0f) continue;
+        const uint8_t* c = &faces[size_t(face)][(size_t(y) * size + x) * 4];
+        const glm::vec3 radiance = srgb ? glm::vec3(srgb_to_linear(c[0]), srgb_to_linear(c[1]), srgb_to_linear(c[2]))
+                                        : glm::vec3(c[0], c[1], c[2]) / 255.0f;
+        const float d2 = 1.0f + sc * sc + tc * tc;
+        detail::add_sample(s, dir, radiance, 4.0f / float(size * size) / (d2 * std::sqrt(d2)));
+      }
+  detail::finish(s);
+  return s;
+}
+
 SkyLight sky_light_from_cubemap(const pack::Pack& p, uint32_t texture) {
   const auto textures = p.table<pack::Texture>();
   if (texture >= textures.size()) return {};
@@ -71,26 +94,13 @@ SkyLight sky_light_from_cubemap(const pack::Pack& p, uint32_t texture) {
   uint32_t mip = 0;
   while (mip + 1 < t.mip_count && pack::mip_extent(t.width, mip) > 32) ++mip;
   const uint32_t size = pack::mip_extent(t.width, mip);
-  const bool srgb = t.flags & pack::kTextureSrgb;
-  SkyLight s;
+  std::array<std::vector<uint8_t>, 6> faces;
   for (int face = 0; face < 6; ++face) {
     const auto chunk = p.texture_mip(texture, uint32_t(face), mip);
     if (!chunk) return {};
-    std::vector<uint8_t> px;
-    if (!pack::decode_texels(pack::TextureFormat(t.format), size, size, p.stored(*chunk), px)) return {};
-    for (uint32_t y = 0; y < size; ++y)
-      for (uint32_t x = 0; x < size; ++x) {
-        const uint8_t* c = &px[(size_t(y) * size + x) * 4];
-        const glm::vec3 radiance = srgb ? glm::vec3(srgb_to_linear(c[0]), srgb_to_linear(c[1]), srgb_to_linear(c[2]))
-                                        : glm::vec3(c[0], c[1], c[2]) / 255.0f;
-        const float sc = 2.0f * (float(x) + 0.5f) / float(size) - 1.0f, tc = 2.0f * (float(y) + 0.5f) / float(size) - 1.0f;
-        const float d2 = 1.0f + sc * sc + tc * tc;
-        detail::add_sample(s, detail::cube_direction(face, sc, tc), radiance,
-                           4.0f / float(size * size) / (d2 * std::sqrt(d2)));
-      }
+    if (!pack::decode_texels(pack::TextureFormat(t.format), size, size, p.stored(*chunk), faces[size_t(face)])) return {};
   }
-  detail::finish(s);
-  return s;
+  return sky_light_from_faces(faces, size, t.flags & pack::kTextureSrgb);
 }
 
 }  // namespace meadow::view

@@ -6,6 +6,8 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
+#include <vector>
 #include <glm/glm.hpp>
 
 #include "meadow/pack/reader.h"
@@ -22,8 +24,13 @@ struct SkyLight {
 };
 
 // From cubemap `texture` of `pack` (RGBA8, sRGB or linear, six faces), read at its first mip of
-// at most 32 texels a side. Invalid when the texture is not a cubemap of RGBA8 mips.
+// at most 32 texels a side (any format decode_texels reads). Invalid when the texture is not a
+// cubemap or its mip cannot be decoded.
 SkyLight sky_light_from_cubemap(const pack::Pack& pack, uint32_t texture);
+
+// From six decoded faces (RGBA8, `size` texels a side, GL's face order). Only the directions
+// above the horizon light: below it is the ground, whatever the faces show there.
+SkyLight sky_light_from_faces(const std::array<std::vector<uint8_t>, 6>& faces, uint32_t size, bool srgb);
 
 // Evaluates a radiance function given per direction (for tests and for other sources).
 template <class Radiance>
