@@ -22,7 +22,7 @@ vec3 sky_reflection(vec3 n, vec3 v, float shininess, float spec_strength) {
   float gloss = clamp((log2(shininess) - 7.0) / 3.0, 0.0, 1.0);
   if (gloss <= 0.0 || counts.y == 0) return vec3(0.0);
   vec3 r = reflect(-v, n);
-  r.y = abs(r.y);  // the cube's lower half is the black ground of the sky render: mirror the sky
+  r.y = abs(r.y);  // the cube's lower half is ground (haze painted in for the eye): mirror the sky
   float lod = (1.0 - gloss) * 6.0;
   vec3 sky_color = mix(textureLod(u_sky_day, r, lod).rgb, textureLod(u_sky_night, r, lod).rgb, ambient.w);
   // Low over the horizon a surface in the valley mirrors the hills around it, not the sky: the
@@ -93,8 +93,10 @@ void main() {
   shininess = mix(shininess, max(shininess, 64.0), wet);
   spec_strength = mix(spec_strength, max(spec_strength, 0.5), wet);
 
-  // Inside a tree's crown the leaves around shade both the sky and the sun (the shadow maps are
-  // too coarse for a crown's own leaves): a sixth of the light reaches its heart.
+  // In a tree's crown the leaves around shade both the sky and the sun (the shadow maps are too
+  // coarse for a crown's own leaves): from 0.15 of the light at the crown's bottom centre and
+  // about a third at its heart to a half (top) .. four fifths (upper rim) on its outside
+  // (mesh.vert's canopy_openness).
   float canopy = mix(0.15, 1.0, v_canopy);
   // Under a roof the sky's light comes in only from the sides.
   vec3 color = ambient_light(n) * mix(0.25, 1.0, open) * canopy * base.rgb;

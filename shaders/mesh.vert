@@ -29,11 +29,14 @@ invariant gl_Position;
 out vec3 v_world;
 out vec3 v_normal;
 out vec2 v_uv;
-out float v_canopy;  // how far out in its tree's crown a leaf is, 0 (deep inside) .. 1 (1 elsewhere)
+out float v_canopy;  // how open a leaf is in its tree's crown, 0 .. 1 (1 for anything else)
 
-// Leaves deep in a crown see little sky and little sun through the leaves around them; those at
-// its rim and top see both. The crown's box stands for its shape: out from the trunk's axis and
-// up from the crown's bottom both open a leaf, the height a little more.
+// Leaves deep in a crown see little sky and sun through the leaves around them, and in a forest
+// even a crown's outside is shaded by its neighbours. The crown's box stands for its shape: out
+// from the trunk's axis and up from the crown's bottom both open a leaf, the height a little
+// more: 0 at the bottom's centre, about 0.2 at the heart, 0.45 at the top's centre, 0.6 at the
+// rim half way up, 0.8 at its top and 0.95 at the box's upper corners. (Weights chosen against
+// Blender's render of the default scene, whose forest Cycles shades this deep.)
 float canopy_openness(BatchData b, vec3 local) {
   if (b.canopy_center.w == 0.0) return 1.0;
   vec3 c = (local - b.canopy_center.xyz) * b.canopy_inv_extent.xyx;

@@ -30,10 +30,11 @@ constexpr float kCascadeBand = 0.12f;
 
 struct BatchData {
   glm::vec4 quant_offset, quant_scale, uv;
-  // A tree's crown (a cutout batch of an instanced pack): its box's centre in model space (w 1;
-  // all 0 for any other batch) and one over its horizontal and vertical half extents.
+  // A tree's crown (a cutout batch of a trees pack, runtime/canopy.h): its box's centre in model
+  // space (w 1; all 0 for any other batch) and one over its horizontal and vertical half extents.
   glm::vec4 canopy_center, canopy_inv_extent;
 };
+static_assert(sizeof(BatchData) == 80, "five vec4s, as mesh.vert's std430 BatchData");
 
 struct MaterialUniforms {
   glm::vec4 base_color, emissive_spec, params;

@@ -1,8 +1,9 @@
 // The sky's light on surfaces: the irradiance of a sky cubemap as nine spherical-harmonic
 // coefficients (Ramamoorthi and Hanrahan's order-2 fit, accurate to a few percent for diffuse
 // light), so every surface is lit by the sky it faces: bright and warm from the horizon towards
-// the sun, blue from the zenith, nothing from the black ground below the horizon (the ground's
-// own bounce is added per frame, see FrameState). No GL: computed from the pack's mip data.
+// the sun, blue from the zenith, nothing from below the horizon, whatever the cube shows there
+// (the ground's own bounce is added per frame, see FrameState). No GL: computed from the pack's
+// mip data.
 #pragma once
 
 #include <array>
@@ -23,9 +24,9 @@ struct SkyLight {
   glm::vec3 eval(glm::vec3 n) const;
 };
 
-// From cubemap `texture` of `pack` (RGBA8, sRGB or linear, six faces), read at its first mip of
-// at most 32 texels a side (any format decode_texels reads). Invalid when the texture is not a
-// cubemap or its mip cannot be decoded.
+// From cubemap `texture` of `pack` (six faces, sRGB or linear, in any format decode_texels
+// reads), read at its first mip of at most 32 texels a side. Invalid when the texture is not a
+// cubemap or that mip cannot be decoded.
 SkyLight sky_light_from_cubemap(const pack::Pack& pack, uint32_t texture);
 
 // From six decoded faces (RGBA8, `size` texels a side, GL's face order). Only the directions
