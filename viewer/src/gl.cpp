@@ -76,9 +76,13 @@ Query make_query(GLenum) {
   return Query(id);
 }
 
-Sampler make_sampler() {
+Sampler make_sampler(GLenum min_filter, GLenum mag_filter, GLenum wrap) {
   GLuint id = 0;
   glCreateSamplers(1, &id);
+  glSamplerParameteri(id, GL_TEXTURE_MIN_FILTER, GLint(min_filter));
+  glSamplerParameteri(id, GL_TEXTURE_MAG_FILTER, GLint(mag_filter));
+  glSamplerParameteri(id, GL_TEXTURE_WRAP_S, GLint(wrap));
+  glSamplerParameteri(id, GL_TEXTURE_WRAP_T, GLint(wrap));
   return Sampler(id);
 }
 

@@ -76,7 +76,8 @@ std::string missing_texture_formats();
 Framebuffer make_framebuffer();
 Renderbuffer make_renderbuffer();
 Query make_query(GLenum target);
-Sampler make_sampler();
+// A sampler with these filters, wrapping both ways alike.
+Sampler make_sampler(GLenum min_filter, GLenum mag_filter, GLenum wrap);
 // A 32-bit float depth texture (2D, or a 2D array of `layers`) that shaders sample compared
 // (sampler2DShadow, sampler2DArrayShadow: LEQUAL, bilinear, so one tap filters 2x2 texels),
 // clamped at its edges: a shadow map or the like.

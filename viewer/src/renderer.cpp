@@ -160,29 +160,18 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
   samples_ = std::clamp(settings.samples > 0 ? settings.samples : software ? 1 : 4, 1, std::max(1, int(max_samples)));
 
   seed_ = settings.seed;
-  // Depth textures are compared when sampled; this sampler reads their depths as values (the M
-  // view, the rain's heights).
   // Casters seen from the light (shadow maps, the sky occluder) test their texture's alpha at
   // the map's resolution, where a texel of the mip it picks is about a texel of the map: one
   // mip, bilinear, is enough. Blending two mips (trilinear) or anisotropic filtering there
   // multiplies texel fetches (block decodes, on a software rasterizer) for an edge the shadow
   // filter blurs anyway; on llvmpipe the shadow pass of the default scene takes a third less
   // time with one mip.
-  caster_sampler_ = gl::make_sampler();
-  glSamplerParameteri(caster_sampler_.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
-  glSamplerParameteri(caster_sampler_.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glSamplerParameteri(caster_sampler_.id(), GL_TEXTURE_WRAP_S, GL_REPEAT);
-  glSamplerParameteri(caster_sampler_.id(), GL_TEXTURE_WRAP_T, GL_REPEAT);
-  alpha_test_sampler_ = gl::make_sampler();
-  glSamplerParameteri(alpha_test_sampler_.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-  glSamplerParameteri(alpha_test_sampler_.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glSamplerParameteri(alpha_test_sampler_.id(), GL_TEXTURE_WRAP_S, GL_REPEAT);
-  glSamplerParameteri(alpha_test_sampler_.id(), GL_TEXTURE_WRAP_T, GL_REPEAT);
-  depth_value_sampler_ = gl::make_sampler();
-  glSamplerParameteri(depth_value_sampler_.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glSamplerParameteri(depth_value_sampler_.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  glSamplerParameteri(depth_value_sampler_.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glSamplerParameteri(depth_value_sampler_.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  caster_sampler_ = gl::make_sampler(GL_LINEAR_MIPMAP_NEAREST, GL_LINEAR, GL_REPEAT);
+  // The depth prepass's alpha test: trilinear, no anisotropy (see prepass()).
+  alpha_test_sampler_ = gl::make_sampler(GL_LINEAR_MIPMAP_LINEAR, GL_LINEAR, GL_REPEAT);
+  // Depth textures are compared when sampled; this sampler reads their depths as values (the M
+  // view, the rain's heights).
+  depth_value_sampler_ = gl::make_sampler(GL_NEAREST, GL_NEAREST, GL_CLAMP_TO_EDGE);
   glSamplerParameteri(depth_value_sampler_.id(), GL_TEXTURE_COMPARE_MODE, GL_NONE);
   sky_occluder_ = gl::make_compared_depth_texture(kSkyOccluderSize, 0);
   sky_fbo_ = gl::make_framebuffer();
@@ -296,8 +285,8 @@ void Renderer::set_pack(const std::string& key, std::unique_ptr<LoadedPack> load
     bd[b].quant_offset = glm::vec4(s.quant_offset[0], s.quant_offset[1], s.quant_offset[2], 0);
     bd[b].quant_scale = glm::vec4(s.quant_scale[0], s.quant_scale[1], s.quant_scale[2], 0);
     bd[b].uv = glm::vec4(s.uv_offset[0], s.uv_offset[1], s.uv_scale[0], s.uv_scale[1]);
-    const auto alpha = s.material < materials.size() ? pack::AlphaMode(materials[s.material].alpha_mode) : pack::AlphaMode::Opaque;
-    if (const auto crown = canopy_of(g.kind, s, alpha)) {
+    // The reader has checked every batch's material index.
+    if (const auto crown = canopy_of(g.kind, s, pack::AlphaMode(materials[s.material].alpha_mode))) {
       bd[b].canopy_center = glm::vec4(crown->center, 1.0f);
       bd[b].canopy_inv_extent = glm::vec4(crown->inv_radius, crown->inv_half_height, 0, 0);
     }

@@ -68,20 +68,15 @@ SkyLight sky_light_from_faces(const std::array<std::vector<uint8_t>, 6>& faces, 
   for (const auto& f : faces)
     if (f.size() != size_t(size) * size * 4) return {};
   SkyLight s;
-  for (int face = 0; face < 6; ++face)
-    for (uint32_t y = 0; y < size; ++y)
-      for (uint32_t x = 0; x < size; ++x) {
-        const float sc = 2.0f * (float(x) + 0.5f) / float(size) - 1.0f, tc = 2.0f * (float(y) + 0.5f) / float(size) - 1.0f;
-        const glm::vec3 dir = detail::cube_direction(face, sc, tc);
-        // Below the horizon lies the ground, whose bounce FrameState adds; what the faces show
-        // there (haze painted in for the eye, past the terrain's edge) is no light on surfaces.
-        if (dir.y <= 0.0f) continue;
-        const uint8_t* c = &faces[size_t(face)][(size_t(y) * size + x) * 4];
-        const glm::vec3 radiance = srgb ? glm::vec3(srgb_to_linear(c[0]), srgb_to_linear(c[1]), srgb_to_linear(c[2]))
-                                        : glm::vec3(c[0], c[1], c[2]) / 255.0f;
-        const float d2 = 1.0f + sc * sc + tc * tc;
-        detail::add_sample(s, dir, radiance, 4.0f / float(size * size) / (d2 * std::sqrt(d2)));
-      }
+  detail::for_each_cube_texel(int(size), [&](int face, int x, int y, glm::vec3 dir, float solid_angle) {
+    // Below the horizon lies the ground, whose bounce FrameState adds; what the faces show there
+    // (haze painted in for the eye, past the terrain's edge) is no light on surfaces.
+    if (dir.y <= 0.0f) return;
+    const uint8_t* c = &faces[size_t(face)][(size_t(y) * size + size_t(x)) * 4];
+    const glm::vec3 radiance = srgb ? glm::vec3(srgb_to_linear(c[0]), srgb_to_linear(c[1]), srgb_to_linear(c[2]))
+                                    : glm::vec3(c[0], c[1], c[2]) / 255.0f;
+    detail::add_sample(s, dir, radiance, solid_angle);
+  });
   detail::finish(s);
   return s;
 }

@@ -42,19 +42,26 @@ namespace detail {
 void add_sample(SkyLight& s, glm::vec3 dir, glm::vec3 radiance, float solid_angle);
 void finish(SkyLight& s);
 glm::vec3 cube_direction(int face, float sc, float tc);
+
+// Calls texel(face, x, y, direction, solid angle) for every texel of a cube `size` a side.
+template <class Texel>
+void for_each_cube_texel(int size, Texel&& texel) {
+  for (int face = 0; face < 6; ++face)
+    for (int y = 0; y < size; ++y)
+      for (int x = 0; x < size; ++x) {
+        const float sc = 2.0f * (float(x) + 0.5f) / float(size) - 1.0f, tc = 2.0f * (float(y) + 0.5f) / float(size) - 1.0f;
+        const float d2 = 1.0f + sc * sc + tc * tc;
+        texel(face, x, y, cube_direction(face, sc, tc), 4.0f / float(size * size) / (d2 * std::sqrt(d2)));
+      }
+}
 }  // namespace detail
 
 template <class Radiance>
 SkyLight sky_light_from_function(Radiance&& radiance, int size) {
   SkyLight s;
-  for (int face = 0; face < 6; ++face)
-    for (int t = 0; t < size; ++t)
-      for (int x = 0; x < size; ++x) {
-        const float sc = 2.0f * (float(x) + 0.5f) / float(size) - 1.0f, tc = 2.0f * (float(t) + 0.5f) / float(size) - 1.0f;
-        const float d2 = 1.0f + sc * sc + tc * tc;
-        const glm::vec3 dir = detail::cube_direction(face, sc, tc);
-        detail::add_sample(s, dir, radiance(dir), 4.0f / float(size * size) / (d2 * std::sqrt(d2)));
-      }
+  detail::for_each_cube_texel(size, [&](int, int, int, glm::vec3 dir, float solid_angle) {
+    detail::add_sample(s, dir, radiance(dir), solid_angle);
+  });
   detail::finish(s);
   return s;
 }
