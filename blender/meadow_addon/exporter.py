@@ -275,6 +275,17 @@ def r3(v):
     return [round(float(x), 5) for x in v]
 
 
+# Blender Z-up to viewer Y-up: a rotation's frame turned by -90 degrees about X.
+_Z_UP_TO_Y_UP = Matrix.Rotation(-math.pi / 2, 4, "X").to_quaternion()
+_Y_UP_TO_Z_UP = _Z_UP_TO_Y_UP.inverted()
+
+
+def viewer_rotation(q):
+    """Blender rotation `q` as the viewer's quaternion [x, y, z, w], rounded as r3 does."""
+    vq = _Z_UP_TO_Y_UP @ q @ _Y_UP_TO_Z_UP
+    return r3([vq.x, vq.y, vq.z, vq.w])
+
+
 def scene_vec3(scene, key):
     """A scene custom property of three numbers, as a list of floats; a broken one stops the export."""
     try:
@@ -395,9 +406,6 @@ def _export(out, fmt, restore, summary):
             warnings.append("tree prototype '%s' is centred %.1f m from the origin: its trees stand that far from "
                             "their empties (move its meshes to the origin)" % (name, math.hypot(cx, cy)))
     instances = []
-    # Blender Z-up to viewer Y-up: rotate each tree's frame by -90 degrees about X.
-    conv = Matrix.Rotation(-math.pi / 2, 4, "X").to_quaternion()
-    conv_inv = conv.inverted()
     for o in sorted(trees.objects, key=lambda o: o.name):
         if o.type == "MESH":
             fail("object '%s' in 'Trees' is a mesh: tree meshes belong in a prototype collection under '%s', "
@@ -408,8 +416,7 @@ def _export(out, fmt, restore, summary):
         if proto not in protos:
             fail("tree '%s' instances collection '%s', which is not a prototype under '%s'" % (o.name, proto, PROTOTYPES))
         loc, rot, scale = o.matrix_world.decompose()
-        vq = conv @ rot @ conv_inv
-        inst = {"prototype": proto, "position": r3(to_viewer(loc)), "rotation": r3([vq.x, vq.y, vq.z, vq.w]),
+        inst = {"prototype": proto, "position": r3(to_viewer(loc)), "rotation": viewer_rotation(rot),
                 "scale": r3([scale.x, scale.z, scale.y])}
         if "wind_phase" in o:
             inst["wind_phase"] = float(o["wind_phase"])
@@ -441,11 +448,9 @@ def _export(out, fmt, restore, summary):
         while f < scene.frame_end - 1e-6:
             frames.append(f)
             f += step
-        conv = Matrix.Rotation(-math.pi / 2, 4, "X").to_quaternion()
         for m in rig_flight(scene, rig, frames):
             loc, rot, _ = m.decompose()
-            vq = conv @ rot @ conv.inverted()
-            samples.append({"position": r3(to_viewer(loc)), "rotation": r3([vq.x, vq.y, vq.z, vq.w])})
+            samples.append({"position": r3(to_viewer(loc)), "rotation": viewer_rotation(rot)})
         # The meshes in the rig's own space: judged relative to the rig, and exported with the
         # rig moved to the origin (two evaluations of the whole scene, so only when they changed).
         @contextlib.contextmanager
