@@ -31,6 +31,7 @@
 #define MEADOW_TEX_SHADOW_VIEW 4  // the same depths, read as values (the M view)
 #define MEADOW_TEX_SKY_OCCLUDER 5  // the sky occluder, compared (sampler2DShadow)
 #define MEADOW_TEX_SKY_HEIGHTS 6   // the same depths, read as values
+#define MEADOW_TEX_FOREST_SHADE 7  // the sky the forest's crowns leave open (runtime/canopy.h)
 
 #define MEADOW_CASCADES 3
 
@@ -72,6 +73,8 @@
 //                  of irradiance / pi (runtime/sky_light.h), rgb
 //   ground         rgb light the ground reflects up; w 1 when sky_sh holds the sky's light
 //                  (else surfaces take ambient.rgb)
+//   forest         xy world x, z of the forest shade's corner, zw one over its extent in x, z
+//                  (m); all 0 without a forest
 //   rain_volume    x height of the sky occluder's top (m), y its depth range (m), z height of the
 //                  column drops fall through around the camera (m), w streak length (s of fall)
 #define MEADOW_FRAME_FIELDS(FIELD, ARRAY) \
@@ -97,7 +100,8 @@
   FIELD(vec4, rain_volume) \
   FIELD(vec4, sky) \
   ARRAY(vec4, sky_sh, 9) \
-  FIELD(vec4, ground)
+  FIELD(vec4, ground) \
+  FIELD(vec4, forest)
 
 #define MEADOW_GLSL_FIELD(type, name) type name;
 #define MEADOW_GLSL_ARRAY(type, name, n) type name[n];

@@ -14,6 +14,7 @@ MEADOW_COUNT_SHADED
 #include "fog.glsl"
 #include "sky.glsl"
 layout(binding = MEADOW_TEX_SKY_OCCLUDER) uniform sampler2DShadow u_sky_occluder;  // compared
+layout(binding = MEADOW_TEX_FOREST_SHADE) uniform sampler2D u_forest_shade;
 
 // What a glossy surface (water, glass, wet ground) mirrors of the sky, by Schlick's Fresnel term:
 // little head-on, much at grazing angles, as a lake seen across the valley. Rough surfaces
@@ -54,6 +55,15 @@ float open_sky() {
                  texture(u_sky_occluder, vec3(c.xy + vec2(-d.x, d.y), ref)) +
                  texture(u_sky_occluder, vec3(c.xy + vec2(d.x, -d.y), ref)) +
                  texture(u_sky_occluder, vec3(c.xy + vec2(-d.x, -d.y), ref)));
+}
+
+// How much of the sky the forest's crowns leave open over this point (runtime/canopy.h,
+// forest_shade): what reaches the ground under them, fading to all of it at the canopy's top.
+float forest_open() {
+  if (forest.z == 0.0) return 1.0;
+  vec3 s = texture(u_forest_shade, (v_world.xz - forest.xy) * forest.zw).xyz;
+  float under = clamp((s.z - v_world.y) / max(s.z - s.y, 1.0), 0.0, 1.0);
+  return mix(1.0, s.x, under);
 }
 
 // How wet the surface is: the weather's wetness where rain reaches it, more on faces turned up.
@@ -99,7 +109,7 @@ void main() {
   // (mesh.vert's canopy_openness).
   float canopy = mix(0.15, 1.0, v_canopy);
   // Under a roof the sky's light comes in only from the sides.
-  vec3 color = ambient_light(n) * mix(0.25, 1.0, open) * canopy * base.rgb;
+  vec3 color = ambient_light(n) * mix(0.25, 1.0, open) * canopy * forest_open() * base.rgb;
   if (sun_dir.w > 0.0) {
     vec3 l = normalize(-sun_dir.xyz);
     float ndl = dot(n, l);

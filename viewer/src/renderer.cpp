@@ -365,7 +365,29 @@ void Renderer::set_pack(const std::string& key, std::unique_ptr<LoadedPack> load
     }
   }
   g.source = std::move(loaded);
+  const bool trees = g.kind == pack::PackKind::Trees;
   packs_.emplace(key, std::move(g));
+  if (trees) update_forest_shade();
+}
+
+void Renderer::update_forest_shade() {
+  std::vector<Crown> crowns;
+  for (const auto& [key, p] : packs_) {
+    const std::vector<Crown> c = crowns_of(p.kind, p.instances, p.meshes, p.batches, p.materials);
+    crowns.insert(crowns.end(), c.begin(), c.end());
+  }
+  const ForestShade s = forest_shade(crowns);
+  forest_shade_ = gl::Texture{};
+  forest_ = glm::vec4(0.0f);
+  if (s.empty()) return;
+  forest_shade_ = gl::make_texture(GL_TEXTURE_2D);
+  glTextureStorage2D(forest_shade_.id(), 1, GL_RGB16F, s.width, s.height);
+  glTextureSubImage2D(forest_shade_.id(), 0, 0, 0, s.width, s.height, GL_RGB, GL_FLOAT, s.texels.data());
+  glTextureParameteri(forest_shade_.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTextureParameteri(forest_shade_.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTextureParameteri(forest_shade_.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTextureParameteri(forest_shade_.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  forest_ = glm::vec4(s.origin, 1.0f / (float(s.width) * s.cell), 1.0f / (float(s.height) * s.cell));
 }
 
 void Renderer::remove_pack(const std::string& key) {
@@ -374,8 +396,11 @@ void Renderer::remove_pack(const std::string& key) {
   if (auto it = packs_.find(key); it != packs_.end() && (it->second.kind == pack::PackKind::Static ||
                                                          it->second.kind == pack::PackKind::Model))
     sky_occluder_valid_ = false;
+  const auto it = packs_.find(key);
+  const bool trees = it != packs_.end() && it->second.kind == pack::PackKind::Trees;
   packs_.erase(key);
   std::erase_if(mip_jobs_, [&](const MipJob& j) { return j.pack == key; });
+  if (trees) update_forest_shade();
 }
 
 void Renderer::clear_packs() {
@@ -482,6 +507,7 @@ void Renderer::render(const FrameInput& in) {
   glBindTextureUnit(MEADOW_TEX_SKY_OCCLUDER, sky_occluder_.id());
   glBindTextureUnit(MEADOW_TEX_SKY_HEIGHTS, sky_occluder_.id());
   glBindSampler(MEADOW_TEX_SKY_HEIGHTS, depth_value_sampler_.id());
+  glBindTextureUnit(MEADOW_TEX_FOREST_SHADE, forest_shade_.id() ? forest_shade_.id() : white_.id());
   glBindTextureUnit(MEADOW_TEX_SKY_DAY, sky_day_);
   glBindTextureUnit(MEADOW_TEX_SKY_NIGHT, sky_night_);
 
@@ -541,6 +567,7 @@ void Renderer::write_frame_uniforms(const FrameInput& in) {
   u.sky = glm::vec4(w.overcast, sky_half_, w.haze_distance > 0 ? 1.0f / w.haze_distance : 0.0f, 0);
   for (size_t i = 0; i < 9; ++i) u.sky_sh[i] = glm::vec4(w.sky.sh[i], 0);
   u.ground = glm::vec4(w.ground_bounce, w.sky.valid ? 1.0f : 0.0f);
+  u.forest = forest_;
   u.rain_volume = glm::vec4(sky_top_, sky_range_, std::clamp(w.rain_radius, 12.0f, 30.0f), 1.0f / 30.0f);
 
   // The sky comes from the scene pack, when it has cubemaps and they have arrived.

@@ -222,6 +222,11 @@ class Renderer {
   bool sky_occluder_redraw_ = false;  // this frame: it moved, or the static geometry changed
   bool sky_occluder_valid_ = false;   // holds the static geometry as it is
   glm::vec2 sky_centre_{0.0f};
+  // The forest's shade over the ground (runtime/canopy.h), remade when a trees pack comes or
+  // goes; forest_ is its placement for the frame block (zero: no forest).
+  gl::Texture forest_shade_;
+  glm::vec4 forest_{0.0f};
+  void update_forest_shade();
   uint32_t seed_ = 1;
   std::vector<PassQueries> pass_queries_;
   std::vector<size_t> ran_order_;  // this frame's passes, as indices into pass_queries_
