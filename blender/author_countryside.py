@@ -988,7 +988,9 @@ def main():
     scene["camera_bounds_min"] = [-48.0, -5.0, -48.0]
     scene["camera_bounds_max"] = [48.0, 95.0, 48.0]
     scene["camera_far"] = 3000.0  # the mountains at the world's edge, seen from the valley
-    scene["haze_distance"] = 3500.0  # clear summer air: mountains 2 km off half hidden
+    # Clear summer air: mountains 2 km off a seventh hidden. Blender renders no haze at all, and
+    # the viewer shows what the artist sees there; this is only enough to set the far land back.
+    scene["haze_distance"] = 14000.0
     if render:
         render_day_sky(sky_dir)
     night_sky(sky_dir)
