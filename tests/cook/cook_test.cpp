@@ -1062,3 +1062,38 @@ TEST(TextureEncode, NormalMapsBecomeBc5AndNoiseBelowTheFloorStaysRgba8) {
   cook::encode_texture(raw, off);
   EXPECT_EQ(raw.format, uint8_t(pack::TextureFormat::RGBA8));
 }
+
+// An OBJ model's open sheet (a roof) is drawn from both sides, as Blender draws it; a closed box
+// keeps back-face culling; the report says which materials were made double-sided.
+TEST(Sidedness, AnObjsOpenSheetCooksDoubleSidedAndAClosedBoxDoesNot) {
+  const fs::path d = test_dir();
+  fs::remove_all(d);
+  write_text(d / "m.mtl", "newmtl Box\nKd 0.8 0.8 0.8\nnewmtl Roof\nKd 0.6 0.1 0.1\n");
+  write_text(d / "m.obj",
+             "mtllib m.mtl\n"
+             "o Box\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\nusemtl Box\n"
+             "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n"
+             "o Roof\nv 0 2 0\nv 1 2 0\nv 1 2.5 1\nv 0 2.5 1\nusemtl Roof\nf 9 10 11 12\n");
+  const CookResult r = cook_dir(d / "m.obj", d / "out");
+  ASSERT_EQ(r.status, CookResult::Status::Ok) << diags_text(r);
+  pack::Pack p = open_pack(d / "out" / "model.mpk");
+  int seen = 0;
+  for (const pack::Material& m : p.table<pack::Material>()) {
+    const std::string name(p.string(m.name));
+    if (name == "Box") {
+      EXPECT_FALSE(m.flags & pack::kMaterialDoubleSided);
+      ++seen;
+    }
+    if (name == "Roof") {
+      EXPECT_TRUE(m.flags & pack::kMaterialDoubleSided);
+      ++seen;
+    }
+  }
+  EXPECT_EQ(seen, 2);
+  const auto model = std::find_if(r.packs.begin(), r.packs.end(), [](const auto& k) { return k.file == "model.mpk"; });
+  ASSERT_NE(model, r.packs.end());
+  const auto& notes = model->notes;
+  auto noted = [&](const std::string& what) { return std::find(notes.begin(), notes.end(), what) != notes.end(); };
+  EXPECT_TRUE(noted("material 'Roof': drawn double-sided (an open surface uses it)"));
+  EXPECT_FALSE(noted("material 'Box': drawn double-sided (an open surface uses it)"));
+}

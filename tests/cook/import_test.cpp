@@ -195,3 +195,58 @@ TEST(ModelImport, AnUnknownExtensionIsAnError) {
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.text().find("unknown model format"), std::string::npos);
 }
+
+// Sidedness: OBJ has none, and Blender draws both sides; open surfaces are drawn so.
+namespace {
+cook::SourceMesh mesh_of(std::vector<glm::vec3> positions, std::vector<uint32_t> indices) {
+  cook::SourceMesh m;
+  m.positions = std::move(positions);
+  m.indices = std::move(indices);
+  return m;
+}
+
+// A tetrahedron, each triangle with its own three corners (as an importer may give them).
+cook::SourceMesh split_tetrahedron() {
+  const glm::vec3 p[4] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  const int faces[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  cook::SourceMesh m;
+  for (const auto& f : faces)
+    for (int k : f) {
+      m.indices.push_back(uint32_t(m.positions.size()));
+      m.positions.push_back(p[k]);
+    }
+  return m;
+}
+}  // namespace
+
+TEST(Sidedness, AClosedMeshIsNotOpenWhateverItsCornersAndASheetIs) {
+  EXPECT_FALSE(cook::is_open_surface(split_tetrahedron()));
+  // The same tetrahedron with one corner at -0 instead of 0: still the same position.
+  cook::SourceMesh signed_zero = split_tetrahedron();
+  signed_zero.positions[0].x = -0.0f;
+  EXPECT_FALSE(cook::is_open_surface(signed_zero));
+  // Take a face away: open.
+  cook::SourceMesh three = split_tetrahedron();
+  three.indices.resize(9);
+  EXPECT_TRUE(cook::is_open_surface(three));
+  // A roof's sheet: two triangles, four edges of one triangle each.
+  EXPECT_TRUE(cook::is_open_surface(mesh_of({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}, {0, 1, 2, 0, 2, 3})));
+  EXPECT_FALSE(cook::is_open_surface(mesh_of({}, {})));
+}
+
+TEST(Sidedness, AMaterialAnOpenSurfaceUsesIsDrawnDoubleSided) {
+  cook::SourceModel model;
+  model.materials.resize(3);
+  model.materials[2].double_sided = true;  // said so by its source: not inferred
+  model.meshes.push_back(split_tetrahedron());  // material 0: closed
+  model.meshes.push_back(mesh_of({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}}, {0, 1, 2}));
+  model.meshes.back().material = 1;
+  model.meshes.push_back(mesh_of({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}}, {0, 1, 2}));
+  model.meshes.back().material = 2;
+  cook::double_side_open_surfaces(model);
+  EXPECT_FALSE(model.materials[0].double_sided);
+  EXPECT_TRUE(model.materials[1].double_sided);
+  EXPECT_TRUE(model.materials[1].double_sided_inferred);
+  EXPECT_TRUE(model.materials[2].double_sided);
+  EXPECT_FALSE(model.materials[2].double_sided_inferred);
+}

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <atomic>
 #include <chrono>
 #include <cstring>
@@ -35,8 +36,9 @@ using nlohmann::json;
 namespace meadow::cook {
 
 // The suffix changes with what the cooker makes of the same input (cook4: far forms, world-grid
-// tiles that coarsen with distance), so caches from before are not trusted.
-const char* cooker_version() { return MEADOW_VERSION "+cook4"; }
+// tiles that coarsen with distance; cook5: an OBJ's open surfaces double-sided), so caches from
+// before are not trusted.
+const char* cooker_version() { return MEADOW_VERSION "+cook5"; }
 
 namespace {
 
@@ -346,8 +348,15 @@ class MaterialTable {
         }
       }
     }
-    for (auto& row : rows)
-      if (row.alpha_mode == uint8_t(pack::AlphaMode::Cutout)) row.flags |= pack::kMaterialDoubleSided;
+    for (size_t i = 0; i < rows.size(); ++i) {
+      if (rows[i].alpha_mode == uint8_t(pack::AlphaMode::Cutout)) {
+        rows[i].flags |= pack::kMaterialDoubleSided;  // cards and leaves: always
+      } else if (materials_[i].double_sided_inferred) {
+        std::string note = "material '";
+        note.append(materials_[i].name).append("': drawn double-sided (an open surface uses it)");
+        b_.report.notes.push_back(std::move(note));
+      }
+    }
     pack.add_table<pack::Material>(rows);
     if (!textures.empty()) write_textures(pack, textures);
     report_textures(b_.report, textures);
@@ -393,7 +402,13 @@ bool import_all(const std::vector<fs::path>& sources, std::vector<SourceModel>& 
   models.resize(sources.size());
   bool ok = true;
   for (size_t i = 0; i < sources.size(); ++i) {
-    ok &= import_model(sources[i], models[i], b.diags);
+    const bool imported = import_model(sources[i], models[i], b.diags);
+    ok &= imported;
+    // Scenery drawn as Blender draws it (source.h). A tree's trunk is not: the ground and its
+    // crown close it, and its inside would cost every tree's back faces for nothing.
+    std::string ext = sources[i].extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (imported && ext == ".obj") double_side_open_surfaces(models[i]);
     b.inputs.insert(b.inputs.end(), models[i].inputs.begin(), models[i].inputs.end());
   }
   return ok;

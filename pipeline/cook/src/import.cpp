@@ -1,8 +1,11 @@
 // Which importer reads a model, and the loading of the OBJ importer's module.
 #include <dlfcn.h>
 
+#include <algorithm>
 #include <cstdlib>
+#include <cstring>
 #include <mutex>
+#include <unordered_map>
 
 #include "meadow/cook/source.h"
 #include "obj_module.h"
@@ -12,6 +15,15 @@ namespace fs = std::filesystem;
 namespace meadow::cook {
 
 namespace {
+
+struct PositionHash {
+  size_t operator()(const glm::vec3& p) const {
+    const glm::vec3 q = p + glm::vec3(0.0f);  // -0 and 0 are one position: hash them alike
+    uint32_t b[3];
+    std::memcpy(b, &q, sizeof b);
+    return size_t(b[0]) * 73856093u ^ size_t(b[1]) * 19349663u ^ size_t(b[2]) * 83492791u;
+  }
+};
 
 struct ObjModule {
   ObjImportFn import = nullptr;
@@ -73,6 +85,35 @@ bool import_obj(const fs::path& path, SourceModel& out, Diagnostics& diags) {
     return false;
   }
   return m.import(&path, &out, &diags);
+}
+
+bool is_open_surface(const SourceMesh& mesh) {
+  // Corners at one position are one vertex (the importer may give each corner its own).
+  std::unordered_map<glm::vec3, uint32_t, PositionHash> id;
+  std::vector<uint32_t> vertex(mesh.positions.size());
+  for (size_t v = 0; v < mesh.positions.size(); ++v)
+    vertex[v] = id.try_emplace(mesh.positions[v], uint32_t(id.size())).first->second;
+  std::unordered_map<uint64_t, uint32_t> edges;
+  for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3)
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t a = mesh.indices[t + size_t(k)], b = mesh.indices[t + size_t((k + 1) % 3)];
+      if (a >= vertex.size() || b >= vertex.size()) continue;
+      const uint32_t va = vertex[a], vb = vertex[b];
+      if (va == vb) continue;  // a degenerate triangle's collapsed edge
+      ++edges[uint64_t(std::min(va, vb)) << 32 | std::max(va, vb)];
+    }
+  for (const auto& [edge, count] : edges)
+    if (count == 1) return true;
+  return false;
+}
+
+void double_side_open_surfaces(SourceModel& model) {
+  for (const SourceMesh& m : model.meshes) {
+    if (m.material >= model.materials.size()) continue;
+    SourceMaterial& mat = model.materials[m.material];
+    if (mat.double_sided || !is_open_surface(m)) continue;
+    mat.double_sided = mat.double_sided_inferred = true;
+  }
 }
 
 bool import_model(const fs::path& path, SourceModel& out, Diagnostics& diags) {

@@ -33,6 +33,7 @@ struct SourceMaterial {
   pack::AlphaMode alpha_mode = pack::AlphaMode::Opaque;
   float alpha_cutoff = 0.5f;
   bool double_sided = false;
+  bool double_sided_inferred = false;  // set by double_side_open_surfaces, for the report
   TextureRef base_color_texture;
   TextureRef alpha_texture;  // OBJ map_d: a separate coverage mask
   TextureRef normal_texture;
@@ -65,6 +66,17 @@ struct SourceModel {
   // exist): the inputs of an incremental cook.
   std::vector<std::filesystem::path> inputs;
 };
+
+// Whether a mesh is an open surface, one whose back can be seen: some edge (between positions,
+// whatever the corners' normals and UVs) belongs to one triangle only. A roof sheet is; a box
+// is not.
+bool is_open_surface(const SourceMesh& mesh);
+
+// OBJ says nothing of sidedness, and Blender draws both sides of every face: a material that an
+// open surface uses is drawn double-sided (a roof's overhang seen from below, a barn's inside),
+// as Blender shows it; one only closed meshes use keeps back-face culling, which no view from
+// outside can tell apart. (glTF says so per material, and is taken at its word.)
+void double_side_open_surfaces(SourceModel& model);
 
 // Reads an OBJ (with its MTL libraries) through assimp, or a glTF 2.0 / GLB through tinygltf,
 // chosen by extension. Problems go to `diags` with file and line; returns false when the model
