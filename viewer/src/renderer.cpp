@@ -180,7 +180,12 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
   view_ubo_ = gl::make_buffer(GLsizeiptr(kViewCount) * view_stride(), nullptr, GL_DYNAMIC_STORAGE_BIT);
   GLint max_texture = 1024;
   glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_texture);
-  shadow_size_ = std::min(settings.shadow_size >= 0 ? settings.shadow_size : software ? 1024 : 2048, int(max_texture));
+  // "auto": 2048 on a GPU, 1024 on a software renderer, and no finer than the frame can show: a
+  // cascade's map spans about the frame, so texels past its larger side (as a power of two, at
+  // least 256) are never seen. Set from the starting size; a thumbnail draws small maps.
+  int auto_shadow = 256;
+  while (auto_shadow < std::max(width, height) && auto_shadow < (software ? 1024 : 2048)) auto_shadow *= 2;
+  shadow_size_ = std::min(settings.shadow_size >= 0 ? settings.shadow_size : auto_shadow, int(max_texture));
   if (shadow_size_ > 0) {
     shadow_maps_ = gl::make_compared_depth_texture(shadow_size_, kCascades);
     for (int c = 0; c < kCascades; ++c) {
