@@ -250,3 +250,42 @@ TEST(Sidedness, AMaterialAnOpenSurfaceUsesIsDrawnDoubleSided) {
   EXPECT_TRUE(model.materials[2].double_sided);
   EXPECT_FALSE(model.materials[2].double_sided_inferred);
 }
+
+TEST(Sidedness, AClosedObjectSplitByMaterialIsClosedAndItsOpenPartIsFound) {
+  // The tetrahedron's four faces as two parts (two materials of one object): closed together,
+  // each half open alone.
+  const cook::SourceMesh whole = split_tetrahedron();
+  cook::SourceMesh a = whole, b = whole;
+  a.indices.assign(whole.indices.begin(), whole.indices.begin() + 6);
+  b.indices.assign(whole.indices.begin() + 6, whole.indices.end());
+  b.material = 1;
+  const cook::SourceMesh* parts[] = {&a, &b};
+  EXPECT_EQ(cook::open_parts(parts), std::vector<bool>({false, false}));
+  EXPECT_TRUE(cook::is_open_surface(a));
+  // Through the model: one object ("Box", a node per part) keeps both materials culled; the same
+  // two parts as separate objects are each open.
+  cook::SourceModel model;
+  model.materials.resize(2);
+  model.meshes = {a, b};
+  model.nodes.resize(2);
+  model.nodes[0].name = model.nodes[1].name = "Box";
+  model.nodes[1].mesh = 1;
+  cook::double_side_open_surfaces(model);
+  EXPECT_FALSE(model.materials[0].double_sided);
+  EXPECT_FALSE(model.materials[1].double_sided);
+  model.nodes[1].name = "Other";
+  cook::double_side_open_surfaces(model);
+  EXPECT_TRUE(model.materials[0].double_sided);
+  EXPECT_TRUE(model.materials[1].double_sided);
+  // A sheet beside a closed part of the same object: only the sheet's material.
+  cook::SourceModel mixed;
+  mixed.materials.resize(2);
+  mixed.meshes = {whole, mesh_of({{5, 0, 0}, {6, 0, 0}, {6, 1, 0}}, {0, 1, 2})};
+  mixed.meshes[1].material = 1;
+  mixed.nodes.resize(2);
+  mixed.nodes[0].name = mixed.nodes[1].name = "Shed";
+  mixed.nodes[1].mesh = 1;
+  cook::double_side_open_surfaces(mixed);
+  EXPECT_FALSE(mixed.materials[0].double_sided);
+  EXPECT_TRUE(mixed.materials[1].double_sided);
+}

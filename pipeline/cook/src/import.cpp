@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#include <map>
 #include <mutex>
+#include <span>
 #include <unordered_map>
 
 #include "meadow/cook/source.h"
@@ -87,32 +89,63 @@ bool import_obj(const fs::path& path, SourceModel& out, Diagnostics& diags) {
   return m.import(&path, &out, &diags);
 }
 
-bool is_open_surface(const SourceMesh& mesh) {
-  // Corners at one position are one vertex (the importer may give each corner its own).
+std::vector<bool> open_parts(std::span<const SourceMesh* const> parts) {
+  // Corners at one position are one vertex (the importer may give each corner its own), across
+  // the parts: an object that OBJ splits by material is closed or open as a whole.
   std::unordered_map<glm::vec3, uint32_t, PositionHash> id;
-  std::vector<uint32_t> vertex(mesh.positions.size());
-  for (size_t v = 0; v < mesh.positions.size(); ++v)
-    vertex[v] = id.try_emplace(mesh.positions[v], uint32_t(id.size())).first->second;
-  std::unordered_map<uint64_t, uint32_t> edges;
-  for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3)
-    for (int k = 0; k < 3; ++k) {
-      const uint32_t a = mesh.indices[t + size_t(k)], b = mesh.indices[t + size_t((k + 1) % 3)];
-      if (a >= vertex.size() || b >= vertex.size()) continue;
-      const uint32_t va = vertex[a], vb = vertex[b];
-      if (va == vb) continue;  // a degenerate triangle's collapsed edge
-      ++edges[uint64_t(std::min(va, vb)) << 32 | std::max(va, vb)];
-    }
-  for (const auto& [edge, count] : edges)
-    if (count == 1) return true;
-  return false;
+  struct Edge {
+    uint32_t count = 0;
+    uint32_t part = 0;  // of its first triangle
+  };
+  std::unordered_map<uint64_t, Edge> edges;
+  for (uint32_t p = 0; p < parts.size(); ++p) {
+    const SourceMesh& mesh = *parts[p];
+    std::vector<uint32_t> vertex(mesh.positions.size());
+    for (size_t v = 0; v < mesh.positions.size(); ++v)
+      vertex[v] = id.try_emplace(mesh.positions[v], uint32_t(id.size())).first->second;
+    for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3)
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t a = mesh.indices[t + size_t(k)], b = mesh.indices[t + size_t((k + 1) % 3)];
+        if (a >= vertex.size() || b >= vertex.size()) continue;
+        const uint32_t va = vertex[a], vb = vertex[b];
+        if (va == vb) continue;  // a degenerate triangle's collapsed edge
+        Edge& e = edges[uint64_t(std::min(va, vb)) << 32 | std::max(va, vb)];
+        if (e.count++ == 0) e.part = p;
+      }
+  }
+  std::vector<bool> open(parts.size(), false);
+  for (const auto& [key, e] : edges)
+    if (e.count == 1) open[e.part] = true;
+  return open;
+}
+
+bool is_open_surface(const SourceMesh& mesh) {
+  const SourceMesh* one = &mesh;
+  return open_parts(std::span(&one, 1))[0];
 }
 
 void double_side_open_surfaces(SourceModel& model) {
-  for (const SourceMesh& m : model.meshes) {
-    if (m.material >= model.materials.size()) continue;
-    SourceMaterial& mat = model.materials[m.material];
-    if (mat.double_sided || !is_open_surface(m)) continue;
-    mat.double_sided = mat.double_sided_inferred = true;
+  // The parts of one object: the meshes its nodes (one per material) place.
+  std::map<std::string, std::vector<uint32_t>> objects;
+  std::vector<bool> placed(model.meshes.size(), false);
+  for (const SourceNode& n : model.nodes)
+    if (n.mesh < model.meshes.size() && !placed[n.mesh]) {
+      objects[n.name].push_back(n.mesh);
+      placed[n.mesh] = true;
+    }
+  std::vector<std::vector<uint32_t>> groups;
+  for (auto& [name, meshes] : objects) groups.push_back(std::move(meshes));
+  for (uint32_t m = 0; m < model.meshes.size(); ++m)
+    if (!placed[m]) groups.push_back({m});
+  for (const std::vector<uint32_t>& g : groups) {
+    std::vector<const SourceMesh*> parts;
+    for (uint32_t m : g) parts.push_back(&model.meshes[m]);
+    const std::vector<bool> open = open_parts(parts);
+    for (size_t i = 0; i < g.size(); ++i) {
+      const uint32_t material = model.meshes[g[i]].material;
+      if (!open[i] || material >= model.materials.size() || model.materials[material].double_sided) continue;
+      model.materials[material].double_sided = model.materials[material].double_sided_inferred = true;
+    }
   }
 }
 

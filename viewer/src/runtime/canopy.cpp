@@ -66,7 +66,8 @@ std::vector<Crown> crowns_of(pack::PackKind kind, std::span<const pack::Instance
     crown.center_y = c.y;
     crown.top_y = c.y + half.y;
     crown.foot_y = std::min(in.bounds.min[1], c.y - half.y);
-    if (std::isfinite(crown.radius) && crown.radius > 0.0f && std::isfinite(c.x + c.y + c.z)) out.push_back(crown);
+    if (std::isfinite(crown.radius) && crown.radius > 0.0f && std::isfinite(c.x + c.y + c.z + crown.top_y + crown.foot_y))
+      out.push_back(crown);
   }
   return out;
 }
@@ -109,12 +110,12 @@ ForestShade forest_shade(std::span<const Crown> crowns, float cell, int max_side
         const size_t i = size_t(z) * size_t(s.width) + size_t(x);
         depth[i] += f;
         foot[i] += f * c.foot_y;
-        if (f > 0.01f) top[i] = std::max(top[i], c.top_y);
+        top[i] = std::max(top[i], c.top_y);
       }
   }
   s.texels.resize(n);
   for (size_t i = 0; i < n; ++i) {
-    if (top[i] < -1e29f) {
+    if (!(depth[i] > 0.0f)) {
       s.texels[i] = glm::vec3(1.0f, 0.0f, 0.0f);  // open: nothing overhead
       continue;
     }

@@ -50,7 +50,8 @@ std::vector<Crown> crowns_of(pack::PackKind kind, std::span<const pack::Instance
 //      leaves: a crown of radius r whose centre lies at distance D and elevation e blocks about
 //      density * r^2 / D^2 * sin(e) of it, exact straight under a ball; the crowns' blocking
 //      adds up as optical depth),
-//   y  the height of the ground under the crowns (the lowest foot around),
+//   y  the height of the ground under the crowns (the feet of the crowns around, weighted by
+//      how much each blocks),
 //   z  the height of the canopy's top (the highest crown around).
 // A surface between y and z takes x, fading to fully open at the canopy's top (mesh.frag).
 struct ForestShade {

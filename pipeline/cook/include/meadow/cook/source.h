@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <glm/glm.hpp>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -72,10 +73,15 @@ struct SourceModel {
 // is not.
 bool is_open_surface(const SourceMesh& mesh);
 
+// The same for an object made of parts (OBJ splits an object by material): per part, whether a
+// triangle of it has an edge that no other triangle of the whole object shares.
+std::vector<bool> open_parts(std::span<const SourceMesh* const> parts);
+
 // OBJ says nothing of sidedness, and Blender draws both sides of every face: a material that an
-// open surface uses is drawn double-sided (a roof's overhang seen from below, a barn's inside),
-// as Blender shows it; one only closed meshes use keeps back-face culling, which no view from
-// outside can tell apart. (glTF says so per material, and is taken at its word.)
+// open surface uses (an object's open parts, its nodes' meshes taken together) is drawn
+// double-sided (a roof's overhang seen from below, a barn's inside), as Blender shows it; one
+// only closed meshes use keeps back-face culling, which no view from outside can tell apart.
+// (glTF says so per material, and is taken at its word.)
 void double_side_open_surfaces(SourceModel& model);
 
 // Reads an OBJ (with its MTL libraries) through assimp, or a glTF 2.0 / GLB through tinygltf,
