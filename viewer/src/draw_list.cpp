@@ -146,7 +146,7 @@ void DrawList::gather(const std::map<std::string, GpuPack>& packs, const DrawVie
   for (size_t i = 0; i < items.size(); ++i) {
     const Item& it = items[i];
     const bool new_group = i == 0 || items[i - 1].group() != it.group();
-    if (new_group) groups_.push_back({it.gpu, it.geometry, it.material, it.mode, commands.size(), 0});
+    if (new_group) groups_.push_back({it.gpu, it.geometry, it.material, it.mode, commands.size(), 0, 0});
     if (!new_group && items[i - 1].batch == it.batch) {
       commands.back().instance_count++;
     } else {
@@ -155,6 +155,7 @@ void DrawList::gather(const std::map<std::string, GpuPack>& packs, const DrawVie
       groups_.back().command_count++;
     }
     records.push_back(it.record);
+    groups_.back().triangles += it.gpu->batches[it.batch].index_count / 3;
     counts_.triangles += it.gpu->batches[it.batch].index_count / 3;
   }
 

@@ -67,6 +67,7 @@ class DrawList {
     uint32_t material;
     pack::AlphaMode mode;
     size_t first_command, command_count;
+    uint64_t triangles;  // over all its commands' instances
   };
 
   // Gathers what `view` sees of `packs`: culled, LOD-chosen and sorted (opaque, then cutout,

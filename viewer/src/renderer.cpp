@@ -27,6 +27,8 @@ constexpr float kInstanceShadowDistance = 100.0f;
 // The band at a cascade's far end over which it blends into the next, as a fraction of the
 // cascade's far end (shadows.glsl reads it as shadow_splits.w).
 constexpr float kCascadeBand = 0.12f;
+// On a software rasterizer, the most triangles binned before they are drawn (Renderer::settle).
+constexpr uint64_t kSettleTriangles = 10000;
 
 struct BatchData {
   glm::vec4 quant_offset, quant_scale, uv;
@@ -153,8 +155,9 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
   // gives them one sample per pixel and smaller shadow maps.
   const char* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   const std::string name = r ? r : "";
-  const bool software = name.find("llvmpipe") != std::string::npos || name.find("softpipe") != std::string::npos ||
-                        name.find("swrast") != std::string::npos;
+  software_ = name.find("llvmpipe") != std::string::npos || name.find("softpipe") != std::string::npos ||
+              name.find("swrast") != std::string::npos;
+  const bool software = software_;
   GLint max_samples = 1;
   glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
   samples_ = std::clamp(settings.samples > 0 ? settings.samples : software ? 1 : 4, 1, std::max(1, int(max_samples)));
@@ -816,11 +819,29 @@ void Renderer::draw_groups(const DrawList& list, std::optional<pack::AlphaMode> 
                       GLintptr(g.material) * p.material_stride, sizeof(MaterialUniforms));
     const GpuTexture* tex = p.base_texture(g.material);
     glBindTextureUnit(MEADOW_TEX_BASE, tex ? tex->tex.id() : white_.id());
+    if (g.triangles >= kSettleTriangles) settle();  // a large group is binned on its own
     glMultiDrawElementsIndirect(GL_TRIANGLES, geo.index_type,
                                 reinterpret_cast<const void*>(g.first_command * sizeof(DrawCommand)),
                                 GLsizei(g.command_count), 0);
     ++stats_.draw_calls;
+    unsettled_triangles_ += g.triangles;
+    if (unsettled_triangles_ >= kSettleTriangles) settle();
   }
+}
+
+// A software rasterizer bins the triangles it is given (each one's set-up, and a command in
+// every tile it covers) until something makes it draw them, and queues such scenes: llvmpipe
+// held some 24 MB of bins at once in the default scene's first frame (the camera's passes all
+// go to one framebuffer, so they make one scene), more than the packs' textures and buffers in
+// the GL (8.6 MB). Waiting for what was binned once about kSettleTriangles have been, and
+// before and after a group that large, bounds that to about one such group's bins: the
+// process's peak at 960x540 went from 153 to 130 MB. It costs some 5% of frame time there (a
+// scene has a cost of its own, and the binning no longer overlaps the drawing), paid only on a
+// software rasterizer: a GPU keeps its queue, where a wait would idle it.
+void Renderer::settle() {
+  if (!software_ || unsettled_triangles_ == 0) return;
+  glFinish();
+  unsettled_triangles_ = 0;
 }
 
 // Rain: one instanced draw of every drop (rain.vert), tested against the scene's depth, blended

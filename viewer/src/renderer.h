@@ -146,6 +146,8 @@ class Renderer {
   // Runs `body` as the pass `name`: timed, its fragments counted, when measuring.
   template <class Body>
   void pass(const char* name, bool picture, Body&& body);
+  // On a software rasterizer, waits until the triangles binned so far are drawn (see there).
+  void settle();
   void collect_pass_stats();
 
   // Slots of the per-view uniform buffer (MEADOW_PASS_UNIFORMS).
@@ -184,6 +186,8 @@ class Renderer {
   // multisampled renderbuffers and the frame is resolved into resolved_ (resolve_fbo_);
   // without, resolved_ is colour_ itself.
   int samples_ = 1;
+  bool software_ = false;  // the context rasterizes on the CPU (llvmpipe, softpipe)
+  uint64_t unsettled_triangles_ = 0;  // drawn since the last settle()
   gl::Framebuffer fbo_, resolve_fbo_;
   gl::Renderbuffer color_ms_, depth_ms_;
   gl::Texture color_, depth_;
