@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
@@ -27,8 +28,6 @@ constexpr float kInstanceShadowDistance = 100.0f;
 // The band at a cascade's far end over which it blends into the next, as a fraction of the
 // cascade's far end (shadows.glsl reads it as shadow_splits.w).
 constexpr float kCascadeBand = 0.12f;
-// On a software rasterizer, the most triangles binned before they are drawn (Renderer::settle).
-constexpr uint64_t kSettleTriangles = 10000;
 
 struct BatchData {
   glm::vec4 quant_offset, quant_scale, uv;
@@ -742,8 +741,12 @@ void Renderer::shadows() {
     glClearDepth(far_depth(DepthOrder::Standard));
     glClear(GL_DEPTH_BUFFER_BIT);
     bind_view(kViewCascade0 + k);
-    draw_groups(shadow_lists_[size_t(k)], pack::AlphaMode::Opaque, depth_opaque_program_.id(), opaque);
-    draw_groups(shadow_lists_[size_t(k)], pack::AlphaMode::Cutout, depth_cutout_program_.id(), cutout);
+    // A cascade's bins (depth only, small triangles) are small enough to settle as a whole,
+    // which costs less frame time than settling them in parts.
+    const uint64_t whole = std::numeric_limits<uint64_t>::max();
+    draw_groups(shadow_lists_[size_t(k)], pack::AlphaMode::Opaque, depth_opaque_program_.id(), opaque, whole);
+    draw_groups(shadow_lists_[size_t(k)], pack::AlphaMode::Cutout, depth_cutout_program_.id(), cutout, whole);
+    settle();
   }
 }
 
@@ -802,7 +805,7 @@ void Renderer::sky() {
 }
 
 void Renderer::draw_groups(const DrawList& list, std::optional<pack::AlphaMode> only, GLuint program,
-                           const PipelineDesc& desc) {
+                           const PipelineDesc& desc, uint64_t settle_every) {
   glUseProgram(program);
   glBindBuffer(GL_DRAW_INDIRECT_BUFFER, list.indirect_buffer());
   for (const DrawList::Group& g : list.groups()) {
@@ -819,13 +822,13 @@ void Renderer::draw_groups(const DrawList& list, std::optional<pack::AlphaMode> 
                       GLintptr(g.material) * p.material_stride, sizeof(MaterialUniforms));
     const GpuTexture* tex = p.base_texture(g.material);
     glBindTextureUnit(MEADOW_TEX_BASE, tex ? tex->tex.id() : white_.id());
-    if (g.triangles >= kSettleTriangles) settle();  // a large group is binned on its own
+    if (g.triangles >= settle_every) settle();  // a large group is binned on its own
     glMultiDrawElementsIndirect(GL_TRIANGLES, geo.index_type,
                                 reinterpret_cast<const void*>(g.first_command * sizeof(DrawCommand)),
                                 GLsizei(g.command_count), 0);
     ++stats_.draw_calls;
     unsettled_triangles_ += g.triangles;
-    if (unsettled_triangles_ >= kSettleTriangles) settle();
+    if (unsettled_triangles_ >= settle_every) settle();
   }
 }
 
@@ -833,11 +836,12 @@ void Renderer::draw_groups(const DrawList& list, std::optional<pack::AlphaMode> 
 // every tile it covers) until something makes it draw them, and queues such scenes: llvmpipe
 // held some 24 MB of bins at once in the default scene's first frame (the camera's passes all
 // go to one framebuffer, so they make one scene), more than the packs' textures and buffers in
-// the GL (8.6 MB). Waiting for what was binned once about kSettleTriangles have been, and
-// before and after a group that large, bounds that to about one such group's bins: the
-// process's peak at 960x540 went from 153 to 130 MB. It costs some 5% of frame time there (a
-// scene has a cost of its own, and the binning no longer overlaps the drawing), paid only on a
-// software rasterizer: a GPU keeps its queue, where a wait would idle it.
+// the GL (8.6 MB). Waiting for what was binned once about kSettleTriangles have been (the
+// camera's passes, the sky occluder), and before and after a group that large, or after each
+// shadow cascade, bounds that to about one such group's bins: the process's peak at 960x540
+// went from 153 to 130 MB. It costs some frame time there (a scene has a cost of its own, and
+// the binning no longer overlaps the drawing: the tour's waypoints took 6% longer), paid only
+// on a software rasterizer: a GPU keeps its queue, where a wait would idle it.
 void Renderer::settle() {
   if (!software_ || unsettled_triangles_ == 0) return;
   glFinish();

@@ -148,6 +148,7 @@ class Renderer {
   void pass(const char* name, bool picture, Body&& body);
   // On a software rasterizer, waits until the triangles binned so far are drawn (see there).
   void settle();
+  static constexpr uint64_t kSettleTriangles = 10000;
   void collect_pass_stats();
 
   // Slots of the per-view uniform buffer (MEADOW_PASS_UNIFORMS).
@@ -173,9 +174,10 @@ class Renderer {
   void overlay(const std::vector<std::string>& lines);
 
   // Draws the groups of `list` of one alpha mode (all when `only` is empty) with `program`,
-  // in the pass's pipeline state (double-sided materials drawn without culling).
+  // in the pass's pipeline state (double-sided materials drawn without culling). On a software
+  // rasterizer it settles every `settle_every` triangles and around a group that large.
   void draw_groups(const DrawList& list, std::optional<pack::AlphaMode> only, GLuint program,
-                   const PipelineDesc& desc);
+                   const PipelineDesc& desc, uint64_t settle_every = kSettleTriangles);
   void write_frame_uniforms(const FrameInput& in);
   void upload_mip(GpuPack& p, uint32_t t, uint32_t mip);
 
