@@ -41,6 +41,7 @@ Loader::Result load_pack(const std::filesystem::path& path) {
       return r;
     }
     loaded->decoded.emplace_back(i, std::move(bytes));
+    p.release(i);  // the coded bytes are not read again: their pages go back to the system
   }
   r.pack = std::move(loaded);
   return r;

@@ -18,8 +18,8 @@
 
 namespace meadow::view {
 
-// A pack, validated, with its coded chunks decoded. Raw chunks (texture mips) stay in the
-// pack's memory and are uploaded from there.
+// A pack, validated, with its coded chunks decoded (and their coded bytes released from the
+// pack's memory). Raw chunks (texture mips) stay in the pack's memory and are uploaded from there.
 struct LoadedPack {
   std::filesystem::path path;
   pack::Pack pack;
