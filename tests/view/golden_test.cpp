@@ -250,14 +250,19 @@ TEST(DefaultWorld, NoViewFromTheValleyShowsBareSkyBelowTheHorizon) {
         const Rgba got = read_png(out / label / name);
         ASSERT_EQ(got.w, kWorldW) << out / label / name << " is missing or not the size asked for";
         ASSERT_EQ(got.h, kWorldH);
+        // A pixel shows the bare sky when it and a neighbour (right or below) both match it: one
+        // pixel alone can match by chance (a birch's white bark 45 m off is the colour of the
+        // sky behind it at this size), while a gap in the world spans more than one.
+        auto matches = [&](int row, int x) {
+          const size_t k = (size_t(row) * kWorldW + x) * 4;
+          int d = 0;
+          for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(int(got.px[k + c]) - int(bare[size_t(i)].px[k + c])));
+          return d <= 2;
+        };
         int bare_pixels = 0;
         for (int row = first_row; row < kWorldH; ++row)
-          for (int x = 0; x < kWorldW; ++x) {
-            const size_t k = (size_t(row) * kWorldW + x) * 4;
-            int d = 0;
-            for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(int(got.px[k + c]) - int(bare[size_t(i)].px[k + c])));
-            bare_pixels += d <= 2;
-          }
+          for (int x = 0; x < kWorldW; ++x)
+            bare_pixels += matches(row, x) && ((x + 1 < kWorldW && matches(row, x + 1)) || (row + 1 < kWorldH && matches(row + 1, x)));
         EXPECT_EQ(bare_pixels, 0) << "view " << i << " (" << 45 * i << " degrees turned) " << label << ": "
                                   << out / label / name;
         ++views;
