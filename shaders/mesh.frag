@@ -33,6 +33,25 @@ vec3 sky_reflection(vec3 n, vec3 v, float shininess, float spec_strength) {
   return sky_color * (gloss * 0.5 * min(spec_strength, 1.0) * fresnel);
 }
 
+// What a rough surface mirrors of its surroundings, as Blender's Principled BSDF does at every
+// roughness (a roof's tiles seen across the valley take on the sky's grey-blue): the light of
+// the sky and the ground around the mirror direction (the spherical harmonics' irradiance stands
+// for the sky blurred by a rough lobe), weighted by the lobe's integral over the hemisphere, from
+// an analytic fit of the split-sum scale and bias on F0 (Karis 2014). Blender's specular s is
+// F0 = 0.08 s; its OBJ exporter writes roughness r as Ns = 1000 (1 - r)^2. Glossy surfaces (water,
+// glass) mirror the sharp sky of sky_reflection() instead: this fades out fast as that fades in.
+vec3 rough_reflection(vec3 n, vec3 v, float shininess, float spec_strength) {
+  float rough = 1.0 - clamp((log2(shininess) - 7.0) / 3.0, 0.0, 1.0);  // 1 - sky_reflection's gloss
+  if (rough <= 0.0) return vec3(0.0);
+  float roughness = 1.0 - sqrt(clamp(shininess / 1000.0, 0.0, 1.0));
+  float nv = max(dot(n, v), 1e-3);
+  vec4 r4 = roughness * vec4(-1.0, -0.0275, -0.572, 0.022) + vec4(1.0, 0.0425, 1.04, -0.04);
+  float a004 = min(r4.x * r4.x, exp2(-9.28 * nv)) * r4.x + r4.y;
+  vec2 scale_bias = vec2(-1.04, 1.04) * a004 + r4.zw;
+  float weight = 0.08 * min(spec_strength, 1.0) * scale_bias.x + scale_bias.y;
+  return ambient_light(reflect(-v, n)) * (weight * rough * rough * rough * rough);
+}
+
 in vec3 v_world;
 in vec3 v_normal;
 in vec2 v_uv;
@@ -96,6 +115,10 @@ void main() {
   // light whole cards at once. They get a broad sheen instead.
   if (mode == MEADOW_ALPHA_CUTOUT) shininess = min(shininess, 12.0);
 
+  // The surroundings a rough surface mirrors, as it is dry: the water film's gloss is the sun's
+  // lobe below (mirroring the grey rain sky as well washed the whole wet valley out).
+  vec3 mirrored = rough_reflection(n, v, shininess, spec_strength);
+
   // Wet: darker (water fills the surface's pores) and glossier (a film of water on top).
   float open = open_sky();
   float wet = weather.x > 0.0 ? surface_wetness(n, open) : 0.0;
@@ -109,7 +132,8 @@ void main() {
   // (mesh.vert's canopy_openness).
   float canopy = mix(0.15, 1.0, v_canopy);
   // Under a roof the sky's light comes in only from the sides.
-  vec3 color = ambient_light(n) * mix(0.25, 1.0, open) * canopy * forest_open() * base.rgb;
+  float sky_seen = mix(0.25, 1.0, open) * canopy * forest_open();
+  vec3 color = ambient_light(n) * sky_seen * base.rgb;
   if (sun_dir.w > 0.0) {
     vec3 l = normalize(-sun_dir.xyz);
     float ndl = dot(n, l);
@@ -123,6 +147,7 @@ void main() {
     if (atten > 0.0) color += point_color[i].rgb * kInvPi * atten * blinn_phong(base.rgb, n, d / max(r, 1e-4), v, shininess, spec_strength);
   }
   color += sky_reflection(n, v, shininess, spec_strength);
+  color += mirrored * sky_seen;
   color += emissive_spec.rgb;
   // The air between: far land fades into the sky behind it, blurred (no stars in the haze).
   if (sky.z > 0.0) color = mix(color, sky_light(-v, 4.0, false), haze_amount(dist));

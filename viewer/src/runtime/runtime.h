@@ -219,7 +219,7 @@ uint32_t choose_lod(float distance, float radius, uint32_t lod_count, float fov_
 // to 29 m, half its triangles to 48 m, then its far form (a crossed pair) or a fifth of them.
 // (The far form from 39 m drew the stands behind the house as flat cards, wider than their
 // crowns when seen across both: against Blender's render of the default view, luma SSIM 0.815
-// then, 0.834 now, for 11% more triangles in that view.)
+// then, 0.832 now, for 11% more triangles in that view.)
 inline constexpr float kLod0Size = 0.30f, kLod1Size = 0.18f;
 
 }  // namespace meadow::view
