@@ -160,6 +160,11 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
   GLint max_samples = 1;
   glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
   samples_ = std::clamp(settings.samples > 0 ? settings.samples : software ? 1 : 4, 1, std::max(1, int(max_samples)));
+  // llvmpipe (Mesa 22.3) filters anisotropically into a multisampled target some twenty times
+  // slower than into a single-sampled one: the default view at 640x360 and 4 samples took 51 s
+  // a frame with any anisotropy, 2.4 s without (and looked the same: SSIM against Blender's
+  // render 0.834 and 0.833). A software renderer asked for samples gets trilinear filtering.
+  if (software_ && samples_ > 1) anisotropy_ = 1.0f;
 
   seed_ = settings.seed;
   // Casters seen from the light (shadow maps, the sky occluder) test their texture's alpha at
