@@ -33,13 +33,14 @@ vec3 sky_reflection(vec3 n, vec3 v, float shininess, float spec_strength) {
   return sky_color * (gloss * 0.5 * min(spec_strength, 1.0) * fresnel);
 }
 
-// What a rough surface mirrors of its surroundings, as Blender's Principled BSDF does at every
-// roughness (a roof's tiles seen across the valley take on the sky's grey-blue): the light of
+// What a rough surface mirrors of its surroundings, as Blender's Principled BSDF does (a roof's tiles seen across the valley take on the sky's grey-blue): the light of
 // the sky and the ground around the mirror direction (the spherical harmonics' irradiance stands
 // for the sky blurred by a rough lobe), weighted by the lobe's integral over the hemisphere, from
 // an analytic fit of the split-sum scale and bias on F0 (Karis 2014). Blender's specular s is
-// F0 = 0.08 s; its OBJ exporter writes roughness r as Ns = 1000 (1 - r)^2. Glossy surfaces (water,
-// glass) mirror the sharp sky of sky_reflection() instead: this fades out fast as that fades in.
+// F0 = 0.08 s; its OBJ exporter writes roughness r as Ns = 1000 (1 - r)^2 (a glTF material's
+// Ns and specular, as the cooker derives them, read rougher and duller here than they are).
+// Glossy surfaces (water, glass) mirror the sharp sky of sky_reflection() instead: this fades
+// out fast as that fades in, from a roughness of about 0.6.
 vec3 rough_reflection(vec3 n, vec3 v, float shininess, float spec_strength) {
   float rough = 1.0 - clamp((log2(shininess) - 7.0) / 3.0, 0.0, 1.0);  // 1 - sky_reflection's gloss
   if (rough <= 0.0) return vec3(0.0);
@@ -48,7 +49,8 @@ vec3 rough_reflection(vec3 n, vec3 v, float shininess, float spec_strength) {
   vec4 r4 = roughness * vec4(-1.0, -0.0275, -0.572, 0.022) + vec4(1.0, 0.0425, 1.04, -0.04);
   float a004 = min(r4.x * r4.x, exp2(-9.28 * nv)) * r4.x + r4.y;
   vec2 scale_bias = vec2(-1.04, 1.04) * a004 + r4.zw;
-  float weight = 0.08 * min(spec_strength, 1.0) * scale_bias.x + scale_bias.y;
+  // The fit's bias dips a little below zero for rough surfaces seen head-on.
+  float weight = max(0.08 * min(spec_strength, 1.0) * scale_bias.x + scale_bias.y, 0.0);
   return ambient_light(reflect(-v, n)) * (weight * rough * rough * rough * rough);
 }
 

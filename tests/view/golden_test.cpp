@@ -250,9 +250,9 @@ TEST(DefaultWorld, NoViewFromTheValleyShowsBareSkyBelowTheHorizon) {
         const Rgba got = read_png(out / label / name);
         ASSERT_EQ(got.w, kWorldW) << out / label / name << " is missing or not the size asked for";
         ASSERT_EQ(got.h, kWorldH);
-        // A pixel shows the bare sky when it and a neighbour (right or below) both match it: one
-        // pixel alone can match by chance (a birch's white bark 45 m off is the colour of the
-        // sky behind it at this size), while a gap in the world spans more than one.
+        // A pixel shows the bare sky when it and a neighbour (right, below or diagonally below)
+        // both match it: one pixel alone can match by chance (a birch's white bark 45 m off is
+        // the colour of the sky behind it at this size), while a gap in the world spans more.
         auto matches = [&](int row, int x) {
           const size_t k = (size_t(row) * kWorldW + x) * 4;
           int d = 0;
@@ -262,7 +262,9 @@ TEST(DefaultWorld, NoViewFromTheValleyShowsBareSkyBelowTheHorizon) {
         int bare_pixels = 0;
         for (int row = first_row; row < kWorldH; ++row)
           for (int x = 0; x < kWorldW; ++x)
-            bare_pixels += matches(row, x) && ((x + 1 < kWorldW && matches(row, x + 1)) || (row + 1 < kWorldH && matches(row + 1, x)));
+            bare_pixels += matches(row, x) && ((x + 1 < kWorldW && matches(row, x + 1)) ||
+                                               (row + 1 < kWorldH && ((x > 0 && matches(row + 1, x - 1)) || matches(row + 1, x) ||
+                                                                      (x + 1 < kWorldW && matches(row + 1, x + 1)))));
         EXPECT_EQ(bare_pixels, 0) << "view " << i << " (" << 45 * i << " degrees turned) " << label << ": "
                                   << out / label / name;
         ++views;

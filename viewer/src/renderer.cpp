@@ -765,7 +765,8 @@ void Renderer::prepass() {
   draw_groups(camera_list_, pack::AlphaMode::Opaque, depth_opaque_program_.id(), depth_only);
   // The alpha test decides coverage with a trilinear sampler, not the textures' anisotropic
   // filtering: llvmpipe's anisotropic filter (Mesa 22.3) can spend seconds on a frame of cards,
-  // and a cut edge gains nothing from it. The shading pass still filters colour anisotropically.
+  // and a cut edge gains nothing from it. The shading pass still filters colour anisotropically
+  // (but on a software renderer with several samples: see init).
   glBindSampler(MEADOW_TEX_BASE, alpha_test_sampler_.id());
   if (samples_ > 1) {
     PipelineDesc coverage = depth_only;
@@ -843,10 +844,11 @@ void Renderer::draw_groups(const DrawList& list, std::optional<pack::AlphaMode> 
 // go to one framebuffer, so they make one scene), more than the packs' textures and buffers in
 // the GL (8.6 MB). Waiting for what was binned once about kSettleTriangles have been (the
 // camera's passes, the sky occluder), and before and after a group that large, or after each
-// shadow cascade, bounds that to about one such group's bins: the process's peak at 960x540
+// shadow cascade, bounds that to about two such groups' bins: the process's peak at 960x540
 // went from 153 to 130 MB. It costs some frame time there (a scene has a cost of its own, and
 // the binning no longer overlaps the drawing: the tour's waypoints took 6% longer), paid only
-// on a software rasterizer: a GPU keeps its queue, where a wait would idle it.
+// on a software rasterizer: a GPU keeps its queue, where a wait would idle it. There, a pass's
+// CPU time in the stats includes the waits: most of its drawing.
 void Renderer::settle() {
   if (!software_ || unsettled_triangles_ == 0) return;
   glFinish();
