@@ -19,8 +19,13 @@ layout(binding = MEADOW_TEX_FOREST_SHADE) uniform sampler2D u_forest_shade;
 // What a glossy surface (water, glass, wet ground) mirrors of the sky, by Schlick's Fresnel term:
 // little head-on, much at grazing angles, as a lake seen across the valley. Rough surfaces
 // mirror nothing; their specular lobe stands for it.
+// How glossy a surface's mirror is, 0 (rough: rough_reflection) .. 1 (sharp: sky_reflection).
+float mirror_gloss(float shininess) {
+  return clamp((log2(shininess) - 7.0) / 3.0, 0.0, 1.0);
+}
+
 vec3 sky_reflection(vec3 n, vec3 v, float shininess, float spec_strength) {
-  float gloss = clamp((log2(shininess) - 7.0) / 3.0, 0.0, 1.0);
+  float gloss = mirror_gloss(shininess);
   if (gloss <= 0.0 || counts.y == 0) return vec3(0.0);
   vec3 r = reflect(-v, n);
   r.y = abs(r.y);  // the cube's lower half is ground (haze painted in for the eye): mirror the sky
@@ -33,16 +38,17 @@ vec3 sky_reflection(vec3 n, vec3 v, float shininess, float spec_strength) {
   return sky_color * (gloss * 0.5 * min(spec_strength, 1.0) * fresnel);
 }
 
-// What a rough surface mirrors of its surroundings, as Blender's Principled BSDF does (a roof's tiles seen across the valley take on the sky's grey-blue): the light of
-// the sky and the ground around the mirror direction (the spherical harmonics' irradiance stands
-// for the sky blurred by a rough lobe), weighted by the lobe's integral over the hemisphere, from
+// What a rough surface mirrors of its surroundings, as Blender's Principled BSDF does (a roof's
+// tiles seen across the valley take on the sky's grey-blue): the light of the sky and the
+// ground around the mirror direction (the spherical harmonics' irradiance stands for the sky
+// blurred by a rough lobe), weighted by the lobe's integral over the hemisphere, from
 // an analytic fit of the split-sum scale and bias on F0 (Karis 2014). Blender's specular s is
 // F0 = 0.08 s; its OBJ exporter writes roughness r as Ns = 1000 (1 - r)^2 (a glTF material's
 // Ns and specular, as the cooker derives them, read rougher and duller here than they are).
 // Glossy surfaces (water, glass) mirror the sharp sky of sky_reflection() instead: this fades
 // out fast as that fades in, from a roughness of about 0.6.
 vec3 rough_reflection(vec3 n, vec3 v, float shininess, float spec_strength) {
-  float rough = 1.0 - clamp((log2(shininess) - 7.0) / 3.0, 0.0, 1.0);  // 1 - sky_reflection's gloss
+  float rough = 1.0 - mirror_gloss(shininess);
   if (rough <= 0.0) return vec3(0.0);
   float roughness = 1.0 - sqrt(clamp(shininess / 1000.0, 0.0, 1.0));
   float nv = max(dot(n, v), 1e-3);

@@ -254,6 +254,7 @@ TEST(DefaultWorld, NoViewFromTheValleyShowsBareSkyBelowTheHorizon) {
         // both match it: one pixel alone can match by chance (a birch's white bark 45 m off is
         // the colour of the sky behind it at this size), while a gap in the world spans more.
         auto matches = [&](int row, int x) {
+          if (x < 0 || x >= kWorldW || row >= kWorldH) return false;
           const size_t k = (size_t(row) * kWorldW + x) * 4;
           int d = 0;
           for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(int(got.px[k + c]) - int(bare[size_t(i)].px[k + c])));
@@ -262,9 +263,8 @@ TEST(DefaultWorld, NoViewFromTheValleyShowsBareSkyBelowTheHorizon) {
         int bare_pixels = 0;
         for (int row = first_row; row < kWorldH; ++row)
           for (int x = 0; x < kWorldW; ++x)
-            bare_pixels += matches(row, x) && ((x + 1 < kWorldW && matches(row, x + 1)) ||
-                                               (row + 1 < kWorldH && ((x > 0 && matches(row + 1, x - 1)) || matches(row + 1, x) ||
-                                                                      (x + 1 < kWorldW && matches(row + 1, x + 1)))));
+            bare_pixels += matches(row, x) && (matches(row, x + 1) || matches(row + 1, x - 1) ||
+                                               matches(row + 1, x) || matches(row + 1, x + 1));
         EXPECT_EQ(bare_pixels, 0) << "view " << i << " (" << 45 * i << " degrees turned) " << label << ": "
                                   << out / label / name;
         ++views;

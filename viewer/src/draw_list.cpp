@@ -155,8 +155,9 @@ void DrawList::gather(const std::map<std::string, GpuPack>& packs, const DrawVie
       groups_.back().command_count++;
     }
     records.push_back(it.record);
-    groups_.back().triangles += it.gpu->batches[it.batch].index_count / 3;
-    counts_.triangles += it.gpu->batches[it.batch].index_count / 3;
+    const uint64_t triangles = it.gpu->batches[it.batch].index_count / 3;
+    groups_.back().triangles += triangles;
+    counts_.triangles += triangles;
   }
 
   gl::ensure_stream_buffer(instances_, instances_cap_, GLsizeiptr(records.size() * sizeof(InstanceRecord)));

@@ -156,10 +156,9 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
   const std::string name = r ? r : "";
   software_ = name.find("llvmpipe") != std::string::npos || name.find("softpipe") != std::string::npos ||
               name.find("swrast") != std::string::npos;
-  const bool software = software_;
   GLint max_samples = 1;
   glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
-  samples_ = std::clamp(settings.samples > 0 ? settings.samples : software ? 1 : 4, 1, std::max(1, int(max_samples)));
+  samples_ = std::clamp(settings.samples > 0 ? settings.samples : software_ ? 1 : 4, 1, std::max(1, int(max_samples)));
   // llvmpipe (Mesa 22.3) filters anisotropically into a multisampled target some twenty times
   // slower than into a single-sampled one: the default view at 640x360 and 4 samples took 51 s
   // a frame with any anisotropy, 2.4 s without (and looked the same: SSIM against Blender's
@@ -191,7 +190,7 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
   // cascade's map spans about the frame, so texels past its larger side (as a power of two, at
   // least 256) are never seen. Set from the starting size; a thumbnail draws small maps.
   int auto_shadow = 256;
-  while (auto_shadow < std::max(width, height) && auto_shadow < (software ? 1024 : 2048)) auto_shadow *= 2;
+  while (auto_shadow < std::max(width, height) && auto_shadow < (software_ ? 1024 : 2048)) auto_shadow *= 2;
   shadow_size_ = std::min(settings.shadow_size >= 0 ? settings.shadow_size : auto_shadow, int(max_texture));
   if (shadow_size_ > 0) {
     shadow_maps_ = gl::make_compared_depth_texture(shadow_size_, kCascades);
