@@ -765,13 +765,14 @@ def lights():
     d = Vector(to_blender(-0.45, -0.72, -0.52)).normalized()
     o.rotation_euler = d.to_track_quat("-Z", "Y").to_euler()
     coll("Lights").objects.link(o)
+    # The lamps are lit at night only (custom property night_only); the campfire burns all day.
     points = [
-        ("Campfire", (CAMPFIRE[0], height(*CAMPFIRE) + 0.7, CAMPFIRE[1]), (1.0, 0.42, 0.10), 450, 12),
-        ("BarnLamp", (BARN[0], height(*BARN) - 0.2 + 3.3, BARN[1]), (1.0, 0.78, 0.40), 380, 11),
-        ("StreetLampNorth", (LAMPS[0][0], height(*LAMPS[0]) + 3.4, LAMPS[0][1]), (0.55, 0.75, 1.0), 320, 10),
-        ("StreetLampSouth", (LAMPS[1][0], height(*LAMPS[1]) + 3.4, LAMPS[1][1]), (0.70, 1.0, 0.55), 320, 10),
+        ("Campfire", (CAMPFIRE[0], height(*CAMPFIRE) + 0.7, CAMPFIRE[1]), (1.0, 0.42, 0.10), 450, 12, False),
+        ("BarnLamp", (BARN[0], height(*BARN) - 0.2 + 3.3, BARN[1]), (1.0, 0.78, 0.40), 380, 11, True),
+        ("StreetLampNorth", (LAMPS[0][0], height(*LAMPS[0]) + 3.4, LAMPS[0][1]), (0.55, 0.75, 1.0), 320, 10, True),
+        ("StreetLampSouth", (LAMPS[1][0], height(*LAMPS[1]) + 3.4, LAMPS[1][1]), (0.70, 1.0, 0.55), 320, 10, True),
     ]
-    for name, pos, color, watts, rng_m in points:
+    for name, pos, color, watts, rng_m, night_only in points:
         l = bpy.data.lights.new(name, "POINT")
         l.energy = watts
         l.color = color
@@ -781,6 +782,8 @@ def lights():
         o = bpy.data.objects.new(name, l)
         o.location = to_blender(*pos)
         o["range"] = float(rng_m)
+        if night_only:
+            o["night_only"] = True
         coll("Lights").objects.link(o)
 
 

@@ -7,6 +7,7 @@ Collections:
            the origin), and empties that instance those collections (the trees)
   Balloon  an empty named BalloonRig, animated, with the balloon's meshes parented to it
   Lights   one sun and point (or spot) lights; a light's custom property "range" (metres)
+           sets where it fades out, "night_only" (true) keeps it dark by day (street lamps)
   Tour     empties Tour.NN (waypoint positions, in order) and Tour.NN.target (look targets)
   Sky      an empty Sky whose custom properties day_px ... night_nz name the cube faces
            (relative to the .blend) and give day_ambient, night_ambient, moon_color
@@ -499,6 +500,11 @@ def _export(out, fmt, restore, summary):
                          inner_cone=round(math.degrees(l.spot_size / 2 * (1 - l.spot_blend)), 3))
         else:
             fail("light '%s' is of type %s; Meadow supports sun, point and spot lights" % (o.name, l.type))
+        if "night_only" in o:
+            if l.type == "SUN":
+                fail("light '%s': a sun cannot be night only (custom property 'night_only')" % o.name)
+            if o["night_only"]:
+                entry["night_only"] = True
         lights.append(entry)
     suns = [l for l in lights if l["type"] == "sun"]
     if len(suns) != 1:

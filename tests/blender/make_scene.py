@@ -2,6 +2,7 @@
 them, and saves it. blender -b --factory-startup --python make_scene.py -- CASE OUT.blend
 
 CASE: valid | tree_without_prototype | tour_without_waypoints | area_light | no_lights_collection
+      | night_only_sun (the sun's custom property night_only set)
       | moved_tree (valid, with Tree.001 five metres further along +x)
       | camera_bounds (valid, with Ground as meadow_ground, the camera's box and clearance, and
         meadow_ground on loose_thing, which is in no collection the export reads)
@@ -77,7 +78,10 @@ if "Lights" in C:
     C["Lights"].objects.link(sun)
     lamp = bpy.data.objects.new("Lamp", bpy.data.lights.new("Lamp", "POINT"))
     lamp.location = to_blender(2, 3, 2)
+    lamp["night_only"] = True
     C["Lights"].objects.link(lamp)
+    if case == "night_only_sun":
+        sun["night_only"] = True
     if case == "area_light":
         area = bpy.data.objects.new("AreaLamp", bpy.data.lights.new("AreaLamp", "AREA"))
         C["Lights"].objects.link(area)

@@ -106,8 +106,11 @@ def export_reproduces_committed():
               "same prototypes")
         check(all(p.get("far") == [p["name"] + "_far"] for p in b["groups"]["trees"]["prototypes"]),
               "every prototype has its far form")
-        check([(l["name"], l["type"]) for l in a["lights"]] == [(l["name"], l["type"]) for l in b["lights"]]
+        check([(l["name"], l["type"], l.get("night_only", False)) for l in a["lights"]] ==
+              [(l["name"], l["type"], l.get("night_only", False)) for l in b["lights"]]
               and len(a["lights"]) == 5, "same lights: a sun and four points")
+        check(sorted(l["name"] for l in b["lights"] if l.get("night_only")) ==
+              ["BarnLamp", "StreetLampNorth", "StreetLampSouth"], "the lamps are night only, the campfire is not")
         # zip() stops at the shorter list: the lengths are checked first.
         check(len(a["tour"]["waypoints"]) == len(b["tour"]["waypoints"]) == 10
               and all(close(x["position"], y["position"]) and close(x["target"], y["target"])
@@ -126,6 +129,7 @@ def broken_conventions():
         "tree_without_prototype": "tree 'Tree.bad' instances collection 'Loose', which is not a prototype",
         "tour_without_waypoints": "collection 'Tour' has no waypoints",
         "area_light": "light 'AreaLamp' is of type AREA",
+        "night_only_sun": "light 'Sun': a sun cannot be night only",
         "no_lights_collection": "the scene has no collection 'Lights'",
         "camera_bounds_inverted": "scene property camera_bounds_min's y (-2) is above camera_bounds_max's (-5)",
         "camera_bounds_half": "scene property 'camera_bounds_min' is set but 'camera_bounds_max' is not",
@@ -142,6 +146,9 @@ def broken_conventions():
         blender("--factory-startup", "--python", os.path.join(SRC, "tests", "blender", "make_scene.py"), "--", "valid", blend)
         blender(blend, "--python", os.path.join(SRC, "blender", "export.py"), "--", "--out", os.path.join(tmp, "valid"))
         check(os.path.isfile(os.path.join(tmp, "valid", "scene.json")), "a valid scene exports")
+        lights = json.load(open(os.path.join(tmp, "valid", "scene.json")))["lights"]
+        check([(l["name"], l.get("night_only")) for l in lights] == [("Lamp", True), ("Sun", None)],
+              "a light's custom property night_only reaches scene.json (got %s)" % [(l["name"], l.get("night_only")) for l in lights])
 
 
 def moved_tree():

@@ -417,14 +417,14 @@ const std::vector<Case>& pack_cases() {
          patch_version(packs / "model.mpk", meadow::pack::kFormatVersion + 1);
          return Setup{{"validate", (packs / "model.mpk").string(), (packs / "scene.mpk").string()}};
        },
-       1, {"{d}/packs/model.mpk: error: format version 4 is not supported (this reader reads version 3): it is newer"}},
+       1, {"{d}/packs/model.mpk: error: format version " + std::to_string(meadow::pack::kFormatVersion + 1) + " is not supported (this reader reads version " + std::to_string(meadow::pack::kFormatVersion) + "): it is newer"}},
       {"PackOfAnotherVersionInfo", Program::Pack,
        [](const fs::path& d) {
          const fs::path packs = cooked_packs(d);
          patch_version(packs / "model.mpk", 1);
          return Setup{{"info", (packs / "model.mpk").string()}};
        },
-       1, {"{d}/packs/model.mpk: error: format version 1 is not supported (this reader reads version 3): cook it again"}},
+       1, {"{d}/packs/model.mpk: error: format version 1 is not supported (this reader reads version " + std::to_string(meadow::pack::kFormatVersion) + "): cook it again"}},
   };
   return cases;
 }
@@ -445,14 +445,14 @@ const std::vector<Case>& view_cases() {
          patch_version(packs / "scene.mpk", meadow::pack::kFormatVersion + 1);
          return Setup{view_args(packs)};
        },
-       1, {"{d}/packs/scene.mpk: error: format version 4 is not supported"}},
+       1, {"{d}/packs/scene.mpk: error: format version " + std::to_string(meadow::pack::kFormatVersion + 1) + " is not supported"}},
       {"ModelPackOfAnotherVersion", Program::View,
        [](const fs::path& d) {
          const fs::path packs = cooked_packs(d);
          patch_version(packs / "model.mpk", meadow::pack::kFormatVersion + 1);
          return Setup{view_args(packs)};
        },
-       1, {"{d}/packs/model.mpk: error: format version 4 is not supported"}},
+       1, {"{d}/packs/model.mpk: error: format version " + std::to_string(meadow::pack::kFormatVersion + 1) + " is not supported"}},
       {"EmptyScenePack", Program::View,
        [](const fs::path& d) {
          const fs::path packs = cooked_packs(d);

@@ -161,8 +161,10 @@ fs::path write_small_scene(const fs::path& dir, int tree_count, bool shelter) {
     {"name": "Sun", "type": "sun", "color": [1, 0.95, 0.85], "intensity": 3, "direction": [-0.4, -0.8, -0.45]},
     {"name": "Campfire", "type": "point", "color": [1, 0.5, 0.15], "intensity": 6, "position": [-12, 0.5, -4], "range": 10},
     {"name": "BarnLamp", "type": "point", "color": [1, 0.85, 0.5], "intensity": 4, "position": [-8, 3, 6], "range": 8},
-    {"name": "StreetLampL", "type": "point", "color": [0.6, 0.7, 1], "intensity": 5, "position": [6, 4, 8], "range": 12},
-    {"name": "StreetLampR", "type": "point", "color": [0.5, 1, 0.6], "intensity": 5, "position": [12, 4, 8], "range": 12}
+    {"name": "StreetLampL", "type": "point", "color": [0.6, 0.7, 1], "intensity": 5, "position": [6, 4, 8], "range": 12,
+     "night_only": true},
+    {"name": "StreetLampR", "type": "point", "color": [0.5, 1, 0.6], "intensity": 5, "position": [12, 4, 8], "range": 12,
+     "night_only": true}
   ],
   "tour": {"speed": 4, "waypoints": [
     {"position": [27, 8, -3.5], "target": [0, 2, 0]}, {"position": [20, 7, 5], "target": [-2, 2, 0]},

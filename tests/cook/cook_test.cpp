@@ -223,6 +223,10 @@ TEST_F(SmallScene, ScenePackHoldsLightsTourSettingsAndPackHashes) {
   ASSERT_EQ(lights.size(), 5u);
   EXPECT_EQ(lights[0].type, uint8_t(pack::LightType::Directional));
   for (int i = 1; i < 5; ++i) EXPECT_EQ(lights[i].type, uint8_t(pack::LightType::Point));
+  // The street lamps are night only (scene.json's night_only); the sun, campfire and barn lamp not.
+  for (const pack::Light& l : lights)
+    EXPECT_EQ(l.flags, std::string(sc.string(l.name)).starts_with("StreetLamp") ? pack::kLightNightOnly : 0)
+        << sc.string(l.name);
   auto tour = sc.table<pack::TourSample>();
   ASSERT_GT(tour.size(), 50u);
   // The baked path passes through the waypoints: it starts and ends at the first one.
@@ -744,13 +748,17 @@ TEST(SceneDescription, ErrorsNameTheFileAndThePlace) {
     "static": {"sources": ["obj.obj"]},
     "trees": {"prototypes": [{"name": "pine", "source": "obj.obj"}],
               "instances": [{"prototype": "oak", "position": [0, 0, 0]}]}},
-    "lights": [{"type": "area", "position": [0, 0, 0]}],
+    "lights": [{"type": "area", "position": [0, 0, 0]},
+               {"type": "sun", "direction": [0, -1, 0], "night_only": true},
+               {"type": "point", "position": [0, 2, 0], "night_only": "yes"}],
     "tour": {"waypoints": [{"position": [0, 0, 0], "target": [1, 0, 0]}]}})");
   r = cook_dir(d / "proto.json", d / "out");
   EXPECT_EQ(r.status, CookResult::Status::BadInput);
   const std::string t = diags_text(r);
   EXPECT_NE(t.find("at /groups/trees/instances/0/prototype: no prototype named 'oak'"), std::string::npos) << t;
   EXPECT_NE(t.find("at /lights/0/type: unsupported light type 'area'"), std::string::npos) << t;
+  EXPECT_NE(t.find("at /lights/1/night_only: a sun cannot be night only"), std::string::npos) << t;
+  EXPECT_NE(t.find("at /lights/2/night_only: expected true or false"), std::string::npos) << t;
   EXPECT_NE(t.find("at /tour/waypoints: a tour needs at least two waypoints"), std::string::npos) << t;
 
   write_text(d / "version.json", R"({"format": "meadow-scene", "version": 7, "groups": {}})");

@@ -13,7 +13,7 @@ using namespace meadow::pack;
 using namespace meadow::test;
 
 namespace {
-const char* kFixture = MEADOW_FIXTURE_DIR "/sample_v3.mpk";
+const char* kFixture = MEADOW_FIXTURE_DIR "/sample_v4.mpk";
 
 std::vector<uint8_t> slurp(const char* p) {
   std::ifstream f(p, std::ios::binary);
@@ -41,7 +41,7 @@ TEST(PackGolden, CommittedFixtureReadsBackWithKnownLayout) {
   ASSERT_TRUE(r.ok()) << r.error().describe();
   const FileHeader& h = r->header();
   EXPECT_EQ(std::string(h.magic, 8), "MEADOWPK");
-  EXPECT_EQ(h.version, 3u);
+  EXPECT_EQ(h.version, 4u);
   EXPECT_EQ(h.kind, uint16_t(PackKind::Model));
   EXPECT_EQ(h.toc_offset, 64u);
   EXPECT_EQ(h.toc_count, 35u);
@@ -56,4 +56,8 @@ TEST(PackGolden, CommittedFixtureReadsBackWithKnownLayout) {
   EXPECT_EQ(r->chunks()[kSampleGroundHeights].kind, fourcc('G', 'H', 'G', 'T'));
   ASSERT_EQ(r->ground_heights().size(), 12u);
   EXPECT_EQ(r->ground_heights()[11], kNoGround);
+  const auto lights = r->table<Light>();
+  ASSERT_EQ(lights.size(), 5u);
+  EXPECT_EQ(lights[2].flags, 0u) << "the barn lamp";
+  EXPECT_EQ(lights[3].flags, kLightNightOnly) << "a street lamp (version 4)";
 }

@@ -645,6 +645,18 @@ TEST(PackReader, RejectsAPackReferenceThatIsNotAPlainFileName) {
   }
 }
 
+TEST(PackReader, RejectsUnknownLightFlags) {
+  auto b = make_sample_pack();
+  ChunkEntry e = entry(b, kSampleLights);
+  Light l = read_at<Light>(b, e.offset + 3 * sizeof(Light));
+  EXPECT_EQ(l.flags, kLightNightOnly) << "the sample's first street lamp";
+  l.flags = kLightNightOnly | 0x40;
+  write_at(b, e.offset + 3 * sizeof(Light), l);
+  reseal(b);
+  Error err = expect_rejected(b, ErrorKind::BadValue);
+  EXPECT_NE(err.message.find("Lights row 3: unknown light flags 64"), std::string::npos) << err.message;
+}
+
 TEST(PackReader, RejectsNonFiniteValues) {
   auto b = make_sample_pack();
   ChunkEntry e = entry(b, kSampleLights);

@@ -138,6 +138,7 @@ PackBuilder make_sample_builder(PackKind kind) {
     p.intensity = 8;
     p.position[0] = float(-10 + 5 * i); p.position[1] = 2; p.position[2] = 3;
     p.range = 12;
+    if (i >= 2) p.flags = kLightNightOnly;  // the street lamps
     lights.push_back(p);
   }
   b.add_table<Light>(lights);

@@ -38,6 +38,36 @@ TEST(FrameState, PointLightsAndFogFollowTheirToggles) {
   EXPECT_EQ(frame_state(look, env, s).fog_density, 0.02f);
 }
 
+TEST(FrameState, NightOnlyLampsAreDarkByDayAndComeUpWithTheDusk) {
+  SceneLook look;
+  look.point_lights.push_back({{0, 3, 0}, {1, 0.8f, 0.4f}, 10, true});   // a street lamp
+  look.point_lights.push_back({{5, 1, 0}, {1, 0.4f, 0.1f}, 12, false});  // a campfire
+  ViewState s;
+  Environment env;
+  auto lamp_level = [&] {
+    const FrameState f = frame_state(look, env, s);
+    for (const PointLight& l : f.point_lights)
+      if (l.night_only) return l.color.r;
+    return 0.0f;
+  };
+  const FrameState day = frame_state(look, env, s);
+  ASSERT_EQ(day.point_lights.size(), 1u) << "by day only the campfire shines";
+  EXPECT_FALSE(day.point_lights[0].night_only);
+  EXPECT_EQ(day.point_lights[0].color, look.point_lights[1].color);
+  float prev = 0;
+  for (int i = 1; i <= 20; ++i) {
+    env.night = float(i) / 20.0f;
+    const float level = lamp_level();
+    EXPECT_GT(level, prev) << "the lamp comes up steadily, at " << env.night;
+    EXPECT_LT(level - prev, 0.2f) << "no jump, at " << env.night;
+    prev = level;
+  }
+  EXPECT_EQ(prev, 1.0f) << "full at night";
+  EXPECT_EQ(frame_state(look, env, s).point_lights.size(), 2u);
+  s.point_lights = false;
+  EXPECT_TRUE(frame_state(look, env, s).point_lights.empty()) << "L switches the lamps too";
+}
+
 namespace {
 float luminance(glm::vec3 c) { return glm::dot(c, glm::vec3(0.2126f, 0.7152f, 0.0722f)); }
 }  // namespace

@@ -1010,6 +1010,7 @@ Built build_scene_pack(const SceneDesc& scene, const std::vector<PackReport>& ot
       pack::Light l{};
       l.name = pack.add_string(d.name);
       l.type = uint8_t(d.type);
+      l.flags = d.night_only ? pack::kLightNightOnly : 0;
       for (int c = 0; c < 3; ++c) {
         l.color[c] = d.color[c];
         l.position[c] = d.position[c];

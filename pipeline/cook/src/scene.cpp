@@ -313,6 +313,9 @@ bool parse_scene(const fs::path& file, SceneDesc& out, Diagnostics& diags) {
         r.number(j, w, "range", l.range, false, 0.01f, 1e5f);
         r.number(j, w, "inner_cone", l.inner_cone_deg, false, 0.0f, 90.0f);
         r.number(j, w, "outer_cone", l.outer_cone_deg, false, 0.0f, 90.0f);
+        r.boolean(j, w, "night_only", l.night_only);
+        if (l.night_only && l.type == pack::LightType::Directional)
+          r.fail(w + "/night_only", "a sun cannot be night only (the night has its own moon)");
         if (l.type != pack::LightType::Point && glm::length(l.direction) < 1e-6f)
           r.fail(w + "/direction", "direction has zero length");
         out.lights.push_back(l);

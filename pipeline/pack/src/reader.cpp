@@ -548,9 +548,10 @@ class Validator {
                    BadValue, Light, K, r, color, "a value is not finite");
       MEADOW_CHECK(l.type == uint8_t(LightType::Directional) || l.range > 0, BadValue, Light, K,
                    r, range, "a point or spot light needs a positive range");
-      MEADOW_CHECK(l.reserved0 == 0 && l.reserved1 == 0 && l.reserved2[0] == 0 &&
-                       l.reserved2[1] == 0 && l.reserved2[2] == 0,
-                   BadValue, Light, K, r, reserved0, "reserved field is not zero");
+      MEADOW_CHECK((l.flags & ~kLightFlagsKnown) == 0, BadValue, Light, K, r, flags,
+                   "unknown light flags " + std::to_string(l.flags & ~kLightFlagsKnown));
+      MEADOW_CHECK(l.reserved1 == 0 && l.reserved2[0] == 0 && l.reserved2[1] == 0 && l.reserved2[2] == 0,
+                   BadValue, Light, K, r, reserved1, "reserved field is not zero");
     }
 
     const auto tour = rows<TourSample>(ChunkKind::Tour);

@@ -51,7 +51,8 @@ SceneLook scene_look(const pack::Pack& p) {
   }
   for (const pack::Light& l : p.table<pack::Light>())
     if (l.type != uint8_t(pack::LightType::Directional))
-      look.point_lights.push_back({glm::make_vec3(l.position), glm::make_vec3(l.color) * l.intensity, l.range});
+      look.point_lights.push_back({glm::make_vec3(l.position), glm::make_vec3(l.color) * l.intensity, l.range,
+                                   (l.flags & pack::kLightNightOnly) != 0});
   if (const auto* sky = p.single<pack::Sky>()) {
     look.day_ambient = glm::make_vec3(sky->day_ambient);
     look.night_ambient = glm::make_vec3(sky->night_ambient);
@@ -148,7 +149,13 @@ FrameState frame_state(const SceneLook& look, const Environment& env, const View
   f.rain_radius = look.rain_radius;
   f.wind_direction = glm::normalize(glm::vec2(0.8f, 0.6f));
   f.wind_strength = 1.0f;
-  if (s.point_lights) f.point_lights = look.point_lights;
+  // L switches them all; a night-only lamp shines as much as it is night (the eased blend, so
+  // the lamps come up with the dusk and go out with the dawn), and not at all by full day.
+  if (s.point_lights)
+    for (PointLight l : look.point_lights) {
+      if (l.night_only) l.color *= dusk;
+      if (l.color != glm::vec3(0.0f)) f.point_lights.push_back(l);
+    }
   return f;
 }
 

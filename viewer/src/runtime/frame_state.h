@@ -17,6 +17,7 @@ struct PointLight {
   glm::vec3 position;
   glm::vec3 color;  // times intensity
   float range;
+  bool night_only = false;  // a street lamp: dark by day, fading in as night falls
 };
 
 // What a scene pack says about light, sky and weather; a scene without a scene pack (or with
@@ -77,7 +78,7 @@ struct FrameState {
   float rain_speed = 14.0f, rain_radius = 35.0f;
   glm::vec2 wind_direction{1, 0};  // over the ground, unit
   float wind_strength = 1.0f;      // times each tree's own (the scene's wind, cooked into the trees)
-  std::vector<PointLight> point_lights;  // those switched on
+  std::vector<PointLight> point_lights;  // those shining: switched on and, if night only, not by full day
 };
 
 FrameState frame_state(const SceneLook& look, const Environment& env, const ViewState& state);

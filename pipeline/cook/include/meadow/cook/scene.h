@@ -50,6 +50,7 @@ struct LightDesc {
   glm::vec3 direction{0.0f, -1.0f, 0.0f};
   float range = 10.0f;
   float inner_cone_deg = 20.0f, outer_cone_deg = 30.0f;
+  bool night_only = false;  // dark by day (pack::kLightNightOnly)
 };
 
 struct WaypointDesc {

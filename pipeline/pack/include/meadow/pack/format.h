@@ -30,7 +30,8 @@ inline constexpr char kMagic[8] = {'M', 'E', 'A', 'D', 'O', 'W', 'P', 'K'};
 // blocks of `stride` bytes. Version 1 packs (RGBA8 only) are refused: cook them again.
 // Version 3: where the free-flight camera may go: a scene pack's CameraBounds, and a static
 // pack's ground as a heightfield (GroundGrid and GroundHeights).
-inline constexpr uint32_t kFormatVersion = 3;
+// Version 4: a light's flags (kLightNightOnly: street lamps that are dark by day).
+inline constexpr uint32_t kFormatVersion = 4;
 
 inline constexpr uint32_t kPayloadAlignment = 64;
 inline constexpr uint32_t kLargePayloadAlignment = 4096;
@@ -338,10 +339,15 @@ static_assert(sizeof(Instance) == 96);
 enum class LightType : uint8_t { Directional = 0, Point = 1, Spot = 2 };
 inline constexpr uint8_t kLightTypeMax = 2;
 
+// Light::flags. Night only: the light shines at night and is dark by day (a street lamp, a lantern;
+// a campfire has no flag and burns all day); a viewer fades it in at dusk and out at dawn.
+inline constexpr uint8_t kLightNightOnly = 1u << 0;
+inline constexpr uint8_t kLightFlagsKnown = kLightNightOnly;
+
 struct Light {
   StringRef name;
-  uint8_t type;  // LightType
-  uint8_t reserved0;
+  uint8_t type;   // LightType
+  uint8_t flags;  // kLight* bits
   uint16_t reserved1;
   float color[3];  // linear RGB
   float intensity;
