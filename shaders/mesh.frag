@@ -70,9 +70,9 @@ out vec4 frag;
 // straight above (the sky occluder, around the camera) lies a metre or more over the point (a
 // roof, not the slope of the ground beside it), compared around the point so eaves and doorways
 // get partial sky. Beyond the occluder's square everything is open.
-float open_sky() {
+float open_sky(vec3 p) {
   if (weather.z == 0.0) return 1.0;
-  vec4 q = sky_matrix * vec4(v_world, 1.0);
+  vec4 q = sky_matrix * vec4(p, 1.0);
   vec3 c = q.xyz / q.w;
   if (any(lessThan(c.xy, vec2(0.0))) || any(greaterThan(c.xy, vec2(1.0)))) return 1.0;
   // Four taps half a metre around the point, each a hardware 2x2 comparison.
@@ -128,7 +128,7 @@ void main() {
   vec3 mirrored = rough_reflection(n, v, shininess, spec_strength);
 
   // Wet: darker (water fills the surface's pores) and glossier (a film of water on top).
-  float open = open_sky();
+  float open = open_sky(v_world);
   float wet = weather.x > 0.0 ? surface_wetness(n, open) : 0.0;
   base.rgb *= mix(1.0, 0.55, wet);
   shininess = mix(shininess, max(shininess, 64.0), wet);
@@ -140,7 +140,10 @@ void main() {
   // (mesh.vert's canopy_openness).
   float canopy = mix(0.15, 1.0, v_canopy);
   // Under a roof the sky's light comes in only from the sides.
-  float sky_seen = mix(0.25, 1.0, open) * canopy * forest_open();
+  // A face sees the sky over the ground a metre out in front of it: a wall under the eaves sees
+  // past them (they hide only sky its own face turns from), one inside a barn sees the roof.
+  float face_open = open_sky(v_world + vec3(n.x, 0.0, n.z));
+  float sky_seen = mix(0.25, 1.0, face_open) * canopy * forest_open();
   vec3 color = ambient_light(n) * sky_seen * base.rgb;
   if (sun_dir.w > 0.0) {
     vec3 l = normalize(-sun_dir.xyz);
