@@ -29,8 +29,31 @@ float point_attenuation(float r, float range) {
   return window * window / (1.0 + r * r);
 }
 
-// What a light arriving from `l` reflects towards `v`, per unit of irradiance/pi: Lambert diffuse
-// plus a Blinn-Phong lobe normalised for energy ((n + 8) / 8 keeps a rough surface's wide lobe
+// The diffuse part of Blender's Principled BSDF (Blender 3.x, the renderer of the reference) over
+// Lambert's: Burley's, whose rough surfaces reflect more back towards the light at grazing
+// angles. Seen head-on it is Lambert's within a few per cent; a rough meadow seen across the
+// valley with the sun behind the viewer is a third brighter. Roughness from the exponent as the
+// OBJ exporter wrote it (Ns = 1000 (1 - r)^2, as rough_reflection() reads it).
+float principled_diffuse(float nl, float nv, float lh, float shininess) {
+  float roughness = 1.0 - sqrt(clamp(shininess / 1000.0, 0.0, 1.0));
+  float fl = pow(1.0 - nl, 5.0), fv = pow(1.0 - nv, 5.0);
+  float rr = 2.0 * roughness * lh * lh;
+  return (1.0 - 0.5 * fl) * (1.0 - 0.5 * fv) + rr * (fl + fv + fl * fv * (rr - 1.0));
+}
+
+// The same for light from all over the sky: principled_diffuse() averaged over light directions
+// weighted by their cosine (the mean of (1 - n.l)^5 is 1/21, that of l is 2n/3, so (l.h)^2 is
+// about (1 + 2 n.v / 3) / 2): within 2 % of the exact mean (sampled) from head-on to n.v = 0.1.
+float principled_diffuse_ambient(float nv, float shininess) {
+  float roughness = 1.0 - sqrt(clamp(shininess / 1000.0, 0.0, 1.0));
+  const float fl = 1.0 / 21.0;
+  float fv = pow(1.0 - nv, 5.0);
+  float rr = roughness * (1.0 + 2.0 * nv / 3.0);
+  return (1.0 - 0.5 * fl) * (1.0 - 0.5 * fv) + rr * (fl + fv + fl * fv * (rr - 1.0));
+}
+
+// What a light arriving from `l` reflects towards `v`, per unit of irradiance/pi: Principled
+// diffuse plus a Blinn-Phong lobe normalised for energy ((n + 8) / 8 keeps a rough surface's wide lobe
 // from adding light it does not reflect; capped, since these materials' exponents stand for
 // bumpy leaves and plaster, not polished ones), weighted by Schlick's Fresnel term: a quarter
 // of the specular strength head-on, up to three quarters at grazing angles.
@@ -40,7 +63,8 @@ vec3 blinn_phong(vec3 base, vec3 n, vec3 l, vec3 v, float shininess, float spec_
   vec3 h = normalize(l + v);
   float fresnel = 0.25 + 0.5 * pow(1.0 - max(dot(v, h), 0.0), 5.0);
   float lobe = min((shininess + 8.0) / 8.0, 4.0) * pow(max(dot(n, h), 0.0), shininess);
-  return ndl * (base + vec3(spec_strength * fresnel * lobe));
+  float diffuse = principled_diffuse(ndl, clamp(abs(dot(n, v)), 0.0, 1.0), max(dot(l, h), 0.0), shininess);
+  return ndl * (base * diffuse + vec3(spec_strength * fresnel * lobe));
 }
 
 // The sky's and the ground's light on a surface facing n (frame block: sky_sh, ground), or the

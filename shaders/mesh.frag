@@ -144,7 +144,7 @@ void main() {
   // past them (they hide only sky its own face turns from), one inside a barn sees the roof.
   float face_open = open_sky(v_world + vec3(n.x, 0.0, n.z));
   float sky_seen = mix(0.25, 1.0, face_open) * canopy * forest_open();
-  vec3 color = ambient_light(n) * sky_seen * base.rgb;
+  vec3 color = ambient_light(n) * sky_seen * base.rgb * principled_diffuse_ambient(clamp(abs(dot(n, v)), 0.0, 1.0), shininess);
   if (sun_dir.w > 0.0) {
     vec3 l = normalize(-sun_dir.xyz);
     float ndl = dot(n, l);
