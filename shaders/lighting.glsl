@@ -29,13 +29,17 @@ float point_attenuation(float r, float range) {
   return window * window / (1.0 + r * r);
 }
 
+// Blender's roughness r from the exponent its OBJ exporter wrote for it: Ns = 1000 (1 - r)^2.
+float exporter_roughness(float shininess) {
+  return 1.0 - sqrt(clamp(shininess / 1000.0, 0.0, 1.0));
+}
+
 // The diffuse part of Blender's Principled BSDF (Blender 3.x, the renderer of the reference) over
 // Lambert's: Burley's, whose rough surfaces reflect more back towards the light at grazing
 // angles. Seen head-on it is Lambert's within a few per cent; a rough meadow seen across the
-// valley with the sun behind the viewer is a third brighter. Roughness from the exponent as the
-// OBJ exporter wrote it (Ns = 1000 (1 - r)^2, as rough_reflection() reads it).
+// valley with the sun behind the viewer is a third brighter.
 float principled_diffuse(float nl, float nv, float lh, float shininess) {
-  float roughness = 1.0 - sqrt(clamp(shininess / 1000.0, 0.0, 1.0));
+  float roughness = exporter_roughness(shininess);
   float fl = pow(1.0 - nl, 5.0), fv = pow(1.0 - nv, 5.0);
   float rr = 2.0 * roughness * lh * lh;
   return (1.0 - 0.5 * fl) * (1.0 - 0.5 * fv) + rr * (fl + fv + fl * fv * (rr - 1.0));
@@ -45,7 +49,7 @@ float principled_diffuse(float nl, float nv, float lh, float shininess) {
 // weighted by their cosine (the mean of (1 - n.l)^5 is 1/21, that of l is 2n/3, so (l.h)^2 is
 // about (1 + 2 n.v / 3) / 2): within 2 % of the exact mean (sampled) from head-on to n.v = 0.1.
 float principled_diffuse_ambient(float nv, float shininess) {
-  float roughness = 1.0 - sqrt(clamp(shininess / 1000.0, 0.0, 1.0));
+  float roughness = exporter_roughness(shininess);
   const float fl = 1.0 / 21.0;
   float fv = pow(1.0 - nv, 5.0);
   float rr = roughness * (1.0 + 2.0 * nv / 3.0);

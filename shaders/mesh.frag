@@ -50,7 +50,7 @@ vec3 sky_reflection(vec3 n, vec3 v, float shininess, float spec_strength) {
 vec3 rough_reflection(vec3 n, vec3 v, float shininess, float spec_strength) {
   float rough = 1.0 - mirror_gloss(shininess);
   if (rough <= 0.0) return vec3(0.0);
-  float roughness = 1.0 - sqrt(clamp(shininess / 1000.0, 0.0, 1.0));
+  float roughness = exporter_roughness(shininess);
   float nv = max(dot(n, v), 1e-3);
   vec4 r4 = roughness * vec4(-1.0, -0.0275, -0.572, 0.022) + vec4(1.0, 0.0425, 1.04, -0.04);
   float a004 = min(r4.x * r4.x, exp2(-9.28 * nv)) * r4.x + r4.y;
