@@ -125,6 +125,9 @@ def reset():
         scene.collection.children.link(bpy.data.collections.new(name))
     protos = bpy.data.collections.new(PROTOTYPES)
     bpy.data.collections["Trees"].children.link(protos)
+    # The prototypes are modelled at the origin, inside the house: renders show them only through
+    # the trees that instance them, as the viewer does.
+    protos.hide_render = True
     return scene
 
 

@@ -322,6 +322,36 @@ def camera_limits(scene):
     return out
 
 
+def rendered_prototypes():
+    """The tree prototypes that Blender's render shows where they are modelled, at the origin: those
+    with a mesh that no render setting or view-layer exclusion keeps out (the Trees and Prototypes
+    collections', the prototype's own, the object's). The viewer draws a prototype only through the
+    trees that instance it, so a rendered one is a tree in Blender's images that the viewer does not
+    show (the default scene once had three stacked behind its house)."""
+    trees = find_layer(bpy.context.view_layer.layer_collection, "Trees")
+    protos = find_layer(trees, PROTOTYPES) if trees else None
+    if protos is None or any(lc.exclude or lc.collection.hide_render for lc in (trees, protos)):
+        return []
+
+    def renders(lc):
+        if lc.exclude or lc.collection.hide_render:
+            return False
+        return (any(o.type == "MESH" and not o.hide_render for o in lc.collection.objects)
+                or any(renders(c) for c in lc.children))
+    return sorted(lc.collection.name for lc in protos.children if renders(lc))
+
+
+def find_layer(layer_coll, name):
+    """The view layer's entry for the collection `name` under `layer_coll`, or None."""
+    for c in layer_coll.children:
+        if c.collection.name == name:
+            return c
+        found = find_layer(c, name)
+        if found:
+            return found
+    return None
+
+
 def _export(out, fmt, restore, summary):
     os.makedirs(out, exist_ok=True)
     record = os.path.join(out, ".meadow-export.json")
@@ -351,6 +381,9 @@ def _export(out, fmt, restore, summary):
     doc = {"format": "meadow-scene", "version": SCHEMA_VERSION, "name": os.path.basename(out.rstrip("/")),
            "generator": "blender/export.py (Blender %s)" % bpy.app.version_string, "groups": {}}
 
+    # Which prototypes Blender renders at the origin, asked before include() below makes every
+    # collection visible for the exporters.
+    rendered = rendered_prototypes()
     # Make every collection visible and selectable for the exporters.
     def include(layer_coll):
         layer_coll.exclude = False
@@ -406,6 +439,12 @@ def _export(out, fmt, restore, summary):
         if math.hypot(cx, cy) > 0.5:
             warnings.append("tree prototype '%s' is centred %.1f m from the origin: its trees stand that far from "
                             "their empties (move its meshes to the origin)" % (name, math.hypot(cx, cy)))
+    if rendered:
+        warnings.append("tree prototype%s %s render%s in Blender where %s modelled, at the origin, but the viewer shows "
+                        "prototypes only through their trees: disable the collection '%s' in renders (the outliner's "
+                        "camera icon) or exclude it from the view layer"
+                        % ("s" if len(rendered) > 1 else "", ", ".join("'%s'" % n for n in rendered),
+                           "" if len(rendered) > 1 else "s", "they are" if len(rendered) > 1 else "it is", PROTOTYPES))
     instances = []
     for o in sorted(trees.objects, key=lambda o: o.name):
         if o.type == "MESH":

@@ -30,6 +30,7 @@ for n in names:
     scene.collection.children.link(C[n])
 protos = bpy.data.collections.new(PROTOTYPES)
 C["Trees"].children.link(protos)
+protos.hide_render = True  # as the conventions ask: Blender renders them only through their trees
 
 
 def box(name, center, size, coll):

@@ -93,8 +93,10 @@ def export_reproduces_committed():
     committed = os.path.join(SRC, "assets_src", "countryside")
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "countryside")
-        blender(os.path.join(SRC, "assets_src", "countryside.blend"), "--python", os.path.join(SRC, "blender", "export.py"),
-                "--", "--out", out)
+        r = blender(os.path.join(SRC, "assets_src", "countryside.blend"), "--python", os.path.join(SRC, "blender", "export.py"),
+                    "--", "--out", out)
+        # Blender's reference render shows what the viewer shows: no prototype at the origin.
+        check("in Blender where" not in r.stdout + r.stderr, "the default scene renders no tree prototype at the origin")
         a = json.load(open(os.path.join(committed, "scene.json")))
         b = json.load(open(os.path.join(out, "scene.json")))
         check(len(a["groups"]["trees"]["instances"]) == len(b["groups"]["trees"]["instances"]) >= 1500,
@@ -443,17 +445,33 @@ bpy.context.scene.collection.objects.link(stray)  # in the scene, in no Meadow c
 proto = bpy.data.collections["Prototypes"].children[0]
 for o in proto.all_objects:
     o.location.x += 3.0
-print("WARNINGS " + json.dumps([l for l in export_scene(out) if l.startswith("warning: ")]))
+def warnings(out):
+    return [l for l in export_scene(out) if l.startswith("warning: ")]
+result = {"hidden": warnings(out + "/hidden")}
+# The prototypes rendered where they are modelled, then kept out by the view layer instead.
+bpy.data.collections["Prototypes"].hide_render = False
+result["rendered"] = warnings(out + "/rendered")
+trees = [c for c in bpy.context.view_layer.layer_collection.children if c.name == "Trees"][0]
+[c for c in trees.children if c.name == "Prototypes"][0].exclude = True
+result["excluded"] = warnings(out + "/excluded")
+print("WARNINGS " + json.dumps(result))
 """
 
 
 def export_warnings():
     with tempfile.TemporaryDirectory() as tmp:
-        warnings = run_export_driver(tmp, WARNINGS_DRIVER, "WARNINGS")
+        result = run_export_driver(tmp, WARNINGS_DRIVER, "WARNINGS")
+        warnings = result["hidden"]
         check(any("object 'StrayEmpty' is in none of the collections" in w for w in warnings),
               "an object outside every collection is a warning that names it (%s)" % warnings)
         check(any("tree prototype '" in w and "from the origin" in w for w in warnings),
               "a tree prototype away from the origin is a warning (%s)" % warnings)
+        rendered = lambda ws: [w for w in ws if "in Blender where" in w]
+        check(not rendered(warnings), "prototypes hidden from renders are no warning (%s)" % warnings)
+        check(any("'Prototypes'" in w and "at the origin" in w for w in rendered(result["rendered"])),
+              "prototypes that Blender renders at the origin are a warning naming the collection (%s)" % result["rendered"])
+        check(not rendered(result["excluded"]), "prototypes excluded from the view layer are no warning (%s)"
+              % result["excluded"])
 
 
 def camera_bounds():
