@@ -8,6 +8,8 @@
 //   another renderer the comparison is skipped, saying so: another rasterizer's images differ
 //   in ways that say nothing about a regression.
 // - scripts/bless_goldens.sh (MEADOW_BLESS_GOLDENS=1) rewrites them after an intended change.
+// Also here: the world has no edge (DefaultWorld), and the look against Blender's own render of
+// the scene (Look), which holds on any renderer: it is a goal, not a golden.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -271,6 +273,89 @@ TEST(DefaultWorld, NoViewFromTheValleyShowsBareSkyBelowTheHorizon) {
       }
     }
   EXPECT_EQ(views, 5 * 3 * kTurns);
+}
+
+// ---- The look: what the artist sees in Blender ----------------------------------------------
+
+// Luma (Rec. 709 weights, on the images' sRGB values) of `img` scaled to 1/4 by 4x4 means.
+std::vector<double> quarter_luma(const Rgba& img, int& w, int& h) {
+  w = img.w / 4;
+  h = img.h / 4;
+  std::vector<double> out(size_t(w) * h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      double sum = 0;
+      for (int dy = 0; dy < 4; ++dy)
+        for (int dx = 0; dx < 4; ++dx) {
+          const uint8_t* p = &img.px[(size_t(y * 4 + dy) * img.w + x * 4 + dx) * 4];
+          sum += 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
+        }
+      out[size_t(y) * w + x] = sum / 16.0;
+    }
+  return out;
+}
+
+// Mean SSIM over every 7x7 window (population variances; C1 = (0.01 * 255)^2, C2 = (0.03 * 255)^2).
+double ssim7(const std::vector<double>& a, const std::vector<double>& b, int w, int h) {
+  constexpr int kWin = 7;
+  const double c1 = std::pow(0.01 * 255, 2), c2 = std::pow(0.03 * 255, 2), n = kWin * kWin;
+  double total = 0;
+  int windows = 0;
+  for (int y = 0; y + kWin <= h; ++y)
+    for (int x = 0; x + kWin <= w; ++x) {
+      double ma = 0, mb = 0;
+      for (int j = 0; j < kWin; ++j)
+        for (int i = 0; i < kWin; ++i) {
+          ma += a[size_t(y + j) * w + x + i];
+          mb += b[size_t(y + j) * w + x + i];
+        }
+      ma /= n;
+      mb /= n;
+      double va = 0, vb = 0, cov = 0;
+      for (int j = 0; j < kWin; ++j)
+        for (int i = 0; i < kWin; ++i) {
+          const double da = a[size_t(y + j) * w + x + i] - ma, db = b[size_t(y + j) * w + x + i] - mb;
+          va += da * da;
+          vb += db * db;
+          cov += da * db;
+        }
+      va /= n;
+      vb /= n;
+      cov /= n;
+      total += (2 * ma * mb + c1) * (2 * cov + c2) / ((ma * ma + mb * mb + c1) * (va + vb + c2));
+      ++windows;
+    }
+  return total / windows;
+}
+
+// The default view, at the reference's size and with 4 samples, against Blender's own Cycles
+// render of the scene (assets_src/countryside_reference.png, made by author_countryside.py): the
+// look goal of #9, measured as ../shared/tools/fidelity.py does.
+TEST(Look, DefaultViewIsCloseToBlendersRender) {
+  const fs::path out_dir = fs::path(MEADOW_GOLDEN_OUT);
+  fs::create_directories(out_dir);
+  const fs::path actual = out_dir / "look.actual.png", log = out_dir / "look.log";
+  fs::remove(actual);
+  const std::string cmd = std::string("ASAN_OPTIONS=detect_leaks=0 timeout 300 ") + MEADOW_VIEW_EXE + " " +
+                          default_scene().string() + " --headless --size 640x360 --msaa 4 --screenshot " +
+                          actual.string() + " > " + log.string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd << "\n" << read_text(log);
+  const fs::path reference = fs::path(MEADOW_SOURCE_DIR) / "assets_src/countryside_reference.png";
+  const Rgba got = read_png(actual), want = read_png(reference);
+  ASSERT_EQ(got.w, 640) << actual << " is missing or not the size asked for";
+  ASSERT_EQ(got.h, 360) << actual;
+  ASSERT_EQ(want.w, 640) << reference << " is missing or not 640x360";
+  ASSERT_EQ(want.h, 360) << reference;
+  int w = 0, h = 0;
+  const std::vector<double> a = quarter_luma(got, w, h), b = quarter_luma(want, w, h);
+  const double ssim = ssim7(a, b, w, h);
+  double diff = 0;
+  for (size_t i = 0; i < got.px.size(); i += 4)
+    for (int c = 0; c < 3; ++c) diff += std::abs(int(got.px[i + c]) - int(want.px[i + c]));
+  const double mad = diff / (double(got.px.size()) / 4 * 3);
+  std::printf("look: SSIM(1/4) %.4f (goal >= 0.88), mean abs diff %.2f/255 (goal <= 14)\n", ssim, mad);
+  EXPECT_GE(ssim, 0.88) << "the default view's structure has drifted from Blender's render: " << actual;
+  EXPECT_LE(mad, 14.0) << "the default view's colours have drifted from Blender's render: " << actual;
 }
 
 }  // namespace
