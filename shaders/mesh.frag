@@ -134,11 +134,13 @@ void main() {
   shininess = mix(shininess, max(shininess, 64.0), wet);
   spec_strength = mix(spec_strength, max(spec_strength, 0.5), wet);
 
-  // In a tree's crown the leaves around shade both the sky and the sun (the shadow maps are too
-  // coarse for a crown's own leaves): from 0.15 of the light at the crown's bottom centre and
-  // about a third at its heart to a half (top) .. four fifths (upper rim) on its outside
-  // (mesh.vert's canopy_openness).
+  // In a tree's crown the leaves around shade the sky's light: from 0.15 of it at the crown's
+  // bottom centre and about a third at its heart to a half (top) .. four fifths (upper rim) on
+  // its outside (mesh.vert's canopy_openness). They shade the sun too, but that the shadow maps
+  // do, leaf by leaf (their casters are alpha-tested): the same term again made forests a quarter
+  // darker than Cycles's. It stands in for them only where they do not reach.
   float canopy = mix(0.15, 1.0, v_canopy);
+  float sun_canopy = mix(canopy, 1.0, shadow_maps_reach(v_world));
   // Under a roof the sky's light comes in only from the sides.
   // A face sees the sky over the ground a metre out in front of it: a wall under the eaves sees
   // past them (they hide only sky its own face turns from), one inside a barn sees the roof.
@@ -149,7 +151,7 @@ void main() {
     vec3 l = normalize(-sun_dir.xyz);
     float ndl = dot(n, l);
     if (ndl > 0.0)
-      color += canopy * sun_color.rgb * kInvPi * sun_shadow(v_world, n, ndl) * blinn_phong(base.rgb, n, l, v, shininess, spec_strength);
+      color += sun_canopy * sun_color.rgb * kInvPi * sun_shadow(v_world, n, ndl) * blinn_phong(base.rgb, n, l, v, shininess, spec_strength);
   }
   for (int i = 0; i < counts.x; ++i) {
     vec3 d = point_pos[i].xyz - v_world;
