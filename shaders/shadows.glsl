@@ -5,15 +5,16 @@ layout(binding = MEADOW_TEX_SHADOW) uniform sampler2DArrayShadow u_shadow;
 // 1 lit .. 0 shadowed, in cascade c. The receiver is pushed off its surface along the normal by
 // about a texel of that cascade (more where the light grazes it), which keeps acne off slopes
 // without the peter-panning a large depth bias causes; the caster side has a slope-scaled
-// offset (the shadow pass). A 5x5-texel kernel from 9 bilinear compare taps, two texels apart:
-// each tap already filters 2x2 texels in hardware.
+// offset (the shadow pass). A 5x5-texel kernel from 9 bilinear compare taps a texel and a half
+// apart: each tap already filters 2x2 texels in hardware, so the outer ones reach the kernel's
+// edge (two texels apart made it 6x6 texels, a shade softer than asked).
 float shadow_in_cascade(int c, vec3 world, vec3 n, float ndl) {
   float texel = shadow_texel[c];
   vec3 p = world + n * (texel * (1.0 + 1.5 * (1.0 - ndl)));
   vec4 s = shadow_matrix[c] * vec4(p, 1.0);
   vec3 q = s.xyz / s.w;
   if (any(lessThan(q.xy, vec2(0.0))) || any(greaterThan(q.xy, vec2(1.0))) || q.z > 1.0) return 1.0;
-  vec2 step = vec2(shadow_texel.w * 2.0);
+  vec2 step = vec2(shadow_texel.w * 1.5);
   float sum = 0.0;
   for (int y = -1; y <= 1; ++y)
     for (int x = -1; x <= 1; ++x) sum += texture(u_shadow, vec4(q.xy + vec2(x, y) * step, float(c), q.z));
