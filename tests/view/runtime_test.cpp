@@ -236,7 +236,7 @@ TEST(Lod, CoarserWithDistanceAndNeverPastTheLast) {
 }
 
 // A tree of the default scene (a bounding sphere of about 5 m) under the viewer's 60 degree view:
-// full detail close by, then half its triangles, then from about 70 m its far form (the
+// full detail close by, then half its triangles, then from about 50 m its far form (the
 // crossed pair that LOD 2 is when the prototype has one), which is what a forest on the
 // valley's flanks is drawn with.
 TEST(Lod, ATreeTurnsToItsFarFormAtAFewDozenMetres) {
@@ -245,8 +245,7 @@ TEST(Lod, ATreeTurnsToItsFarFormAtAFewDozenMetres) {
   EXPECT_EQ(choose_lod(28, radius, 3, fov), 0u);
   EXPECT_EQ(choose_lod(35, radius, 3, fov), 1u);
   EXPECT_EQ(choose_lod(45, radius, 3, fov), 1u);
-  EXPECT_EQ(choose_lod(68, radius, 3, fov), 1u);
-  EXPECT_EQ(choose_lod(76, radius, 3, fov), 2u);
+  EXPECT_EQ(choose_lod(50, radius, 3, fov), 2u);
   EXPECT_EQ(choose_lod(250, radius, 3, fov), 2u);
   // The choice follows the projected size: a tree twice as big switches twice as far away,
   // and a narrower view (a zoom) keeps detail further out.

@@ -216,12 +216,12 @@ struct Frustum {
 uint32_t choose_lod(float distance, float radius, uint32_t lod_count, float fov_y_radians);
 // The projected sizes (the bounding sphere's radius over the view's half height) below which
 // an object leaves LOD 0, and LOD 1. A tree of 5 m radius under a 60 degree view: full detail
-// to 29 m, half its triangles to 72 m, then its far form (a crossed pair) or a fifth of them.
+// to 29 m, half its triangles to 48 m, then its far form (a crossed pair) or a fifth of them.
 // (The far form from 39 m drew the stands behind the house as flat cards, wider than their
-// crowns when seen across both: against Blender's render of the default view, luma SSIM 0.815
-// then, 0.832 from 48 m for 11% more triangles in that view; from 72 m the forest wall behind
-// the house keeps its crowns' shapes: 0.864 -> 0.871, for 31% more triangles in that view and
-// 0 to 7% more frame time on llvmpipe at 960x540.)
-inline constexpr float kLod0Size = 0.30f, kLod1Size = 0.12f;
+// crowns when seen across both. Luma SSIM against Blender's render of the default view, then:
+// far form from 39 m 0.815, from 48 m 0.832. Today from 48 m 0.884, from 72 m (kLod1Size 0.12)
+// 0.892; but 72 m cost the world 1.36x the old valley's frame time, past #13's 1.30x, and 58 m
+// 1.33x, against 1.27x for 48 m: `bash scripts/bench.sh world`.)
+inline constexpr float kLod0Size = 0.30f, kLod1Size = 0.18f;
 
 }  // namespace meadow::view
