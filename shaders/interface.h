@@ -56,7 +56,8 @@
 //   counts         x point lights on, y sky has a day cubemap, z has a night cubemap,
 //                  w 1 when the lighting and sky shaders count the fragments they shade
 //   wind           xy direction over the ground (unit), z strength (0 calm), w unused
-//   camera_forward xyz the camera's view direction; w 1 when sun shadows are drawn
+//   camera_forward xyz the camera's view direction; w how far from the camera trees cast sun
+//                  shadows (m), 0 when sun shadows are not drawn
 //   shadow_matrix  world to each cascade's shadow map: xy texture coordinates, z depth (0..1)
 //   shadow_splits  xyz view depth where each cascade ends; w the blend band, as a fraction of
 //                  the cascade's far end

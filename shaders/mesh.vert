@@ -31,12 +31,15 @@ out vec3 v_normal;
 out vec2 v_uv;
 out float v_canopy;  // how open a leaf is in its tree's crown, 0 .. 1 (1 for anything else)
 
-// Leaves deep in a crown see little sky and sun through the leaves around them, and in a forest
-// even a crown's outside is shaded by its neighbours. The crown's box stands for its shape: out
-// from the trunk's axis and up from the crown's bottom both open a leaf, the height a little
-// more: 0 at the bottom's centre, about 0.2 at the heart, 0.45 at the top's centre, 0.6 at the
-// rim half way up, 0.8 at its top and 0.95 at the box's upper corners. (Weights chosen against
-// Blender's render of the default scene, whose forest Cycles shades this deep.)
+// Leaves deep in a crown see little sky (and sun, where the shadow maps do not shade them:
+// mesh.frag) through the leaves around them, and in a forest even a crown's outside is shaded
+// by its neighbours. The crown's box stands for its shape: out from the trunk's axis and up from
+// the crown's bottom both open a leaf, the height a little more: 0 at the bottom's centre, about
+// 0.2 at the heart, 0.45 at the top's centre, 0.6 at the rim half way up, 0.8 at its top and 0.95
+// at the box's upper corners. (Weights chosen against Blender's render of the default scene,
+// whose forest Cycles shades this deep, when the term darkened the sun everywhere too; with the
+// sun left to the shadow maps, a floor of 0 or 0.30 for the sky's share instead of mesh.frag's
+// 0.15 moved the figure by under 0.001.)
 float canopy_openness(BatchData b, vec3 local) {
   if (b.canopy_center.w == 0.0) return 1.0;
   vec3 c = (local - b.canopy_center.xyz) * b.canopy_inv_extent.xyx;

@@ -40,14 +40,19 @@ float sun_shadow(vec3 world, vec3 n, float ndl) {
   return s;
 }
 
-// How much of the key light's shading the shadow maps do at a surface point: 1 inside the
-// cascades, falling to 0 across the last one's blend band (where sun_shadow fades to lit) and
-// beyond it; 0 without shadow maps. Where they reach, they shade a tree's crown by its own
-// leaves (the casters are alpha-tested); elsewhere mesh.frag's canopy term stands in for them.
+// How much of the key light's shading of a tree's crown the shadow maps do at a surface point: 1
+// inside the cascades, falling to 0 across the last one's blend band (where sun_shadow fades to
+// lit) and beyond it, and over the last tenth of the distance trees cast shadows to (they are left
+// out of the shadow pass farther away); 0 without shadow maps. Where they reach, they shade a
+// crown by its own leaves (the casters are alpha-tested); elsewhere mesh.frag's canopy term stands
+// in for them.
 float shadow_maps_reach(vec3 world) {
   if (camera_forward.w == 0.0) return 0.0;
   float depth = dot(world - camera_pos.xyz, camera_forward.xyz);
   float end = shadow_splits[MEADOW_CASCADES - 1];
   float band = shadow_splits.w * end;
-  return 1.0 - clamp((depth - (end - band)) / band, 0.0, 1.0);
+  float cascades = 1.0 - clamp((depth - (end - band)) / band, 0.0, 1.0);
+  float reach = camera_forward.w;
+  float trees = 1.0 - clamp((length(world - camera_pos.xyz) - 0.9 * reach) / (0.1 * reach), 0.0, 1.0);
+  return min(cascades, trees);
 }

@@ -558,7 +558,7 @@ void Renderer::write_frame_uniforms(const FrameInput& in) {
   u.counts.x = int(lights);
   u.counts.w = measure_ ? 1 : 0;
   u.wind = glm::vec4(w.wind_direction, w.wind_strength, 0);
-  u.camera_forward = glm::vec4(-in.view[0][2], -in.view[1][2], -in.view[2][2], shadows_on_ ? 1.0f : 0.0f);
+  u.camera_forward = glm::vec4(-in.view[0][2], -in.view[1][2], -in.view[2][2], shadows_on_ ? kInstanceShadowDistance : 0.0f);
   // Shadow maps are sampled in [0, 1]: clip space x and y scaled and shifted; z is already the
   // depth the map holds (clip z runs 0..1, glClipControl in init()).
   const glm::mat4 to_texture =

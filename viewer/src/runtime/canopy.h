@@ -1,6 +1,7 @@
 // Which batches are a tree's crown, and the box that stands for its shape. Leaves deep in a crown
-// are shaded by the leaves around them (mesh.vert's canopy_openness); the shadow maps are too
-// coarse to do that. Without GL, so the rule is unit-tested.
+// see less of the sky through the leaves around them (mesh.vert's canopy_openness); the sun's
+// light the shadow maps shade leaf by leaf, and the same term stands in for them only where they
+// do not reach (mesh.frag). Without GL, so the rule is unit-tested.
 #pragma once
 
 #include <glm/glm.hpp>
