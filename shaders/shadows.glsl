@@ -21,21 +21,26 @@ float shadow_in_cascade(int c, vec3 world, vec3 n, float ndl) {
   return sum / 9.0;
 }
 
+// How far view depth `depth` lies into the blend band at cascade c's far end (shadow_splits.w of
+// that far end): 0 before it .. 1 at the end and beyond.
+float cascade_blend(int c, float depth) {
+  float end = shadow_splits[c];
+  float band = shadow_splits.w * end;
+  return clamp((depth - (end - band)) / band, 0.0, 1.0);
+}
+
 // The key light's visibility at a surface point: the cascade its view depth falls in, blended
-// with the next one over a band at the cascade's far end (shadow_splits.w of that far end),
-// fading out at the last one's end.
+// with the next one over the band at the cascade's far end, fading out at the last one's end.
 float sun_shadow(vec3 world, vec3 n, float ndl) {
   if (camera_forward.w == 0.0) return 1.0;
   float depth = dot(world - camera_pos.xyz, camera_forward.xyz);
   int c = depth < shadow_splits.x ? 0 : depth < shadow_splits.y ? 1 : 2;
-  float end = shadow_splits[c];
-  if (depth > end) return 1.0;
+  if (depth > shadow_splits[c]) return 1.0;
   float s = shadow_in_cascade(c, world, n, ndl);
-  float band = shadow_splits.w * end;
-  float into_band = (depth - (end - band)) / band;
+  float into_band = cascade_blend(c, depth);
   if (into_band > 0.0) {
     float next = c < MEADOW_CASCADES - 1 ? shadow_in_cascade(c + 1, world, n, ndl) : 1.0;
-    s = mix(s, next, clamp(into_band, 0.0, 1.0));
+    s = mix(s, next, into_band);
   }
   return s;
 }
@@ -49,9 +54,7 @@ float sun_shadow(vec3 world, vec3 n, float ndl) {
 float shadow_maps_reach(vec3 world) {
   if (camera_forward.w == 0.0) return 0.0;
   float depth = dot(world - camera_pos.xyz, camera_forward.xyz);
-  float end = shadow_splits[MEADOW_CASCADES - 1];
-  float band = shadow_splits.w * end;
-  float cascades = 1.0 - clamp((depth - (end - band)) / band, 0.0, 1.0);
+  float cascades = 1.0 - cascade_blend(MEADOW_CASCADES - 1, depth);
   float reach = camera_forward.w;
   float trees = 1.0 - clamp((length(world - camera_pos.xyz) - 0.9 * reach) / (0.1 * reach), 0.0, 1.0);
   return min(cascades, trees);

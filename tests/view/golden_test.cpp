@@ -277,44 +277,50 @@ TEST(DefaultWorld, NoViewFromTheValleyShowsBareSkyBelowTheHorizon) {
 
 // ---- The look: what the artist sees in Blender ----------------------------------------------
 
+struct Luma {
+  int w = 0, h = 0;
+  std::vector<double> v;  // row-major
+  double at(int x, int y) const { return v[size_t(y) * w + x]; }
+};
+
 // Luma (Rec. 709 weights, on the images' sRGB values) of `img` scaled to 1/4 by 4x4 means.
-std::vector<double> quarter_luma(const Rgba& img, int& w, int& h) {
-  w = img.w / 4;
-  h = img.h / 4;
-  std::vector<double> out(size_t(w) * h);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
+Luma quarter_luma(const Rgba& img) {
+  Luma out{img.w / 4, img.h / 4, {}};
+  out.v.resize(size_t(out.w) * out.h);
+  for (int y = 0; y < out.h; ++y)
+    for (int x = 0; x < out.w; ++x) {
       double sum = 0;
       for (int dy = 0; dy < 4; ++dy)
         for (int dx = 0; dx < 4; ++dx) {
           const uint8_t* p = &img.px[(size_t(y * 4 + dy) * img.w + x * 4 + dx) * 4];
           sum += 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
         }
-      out[size_t(y) * w + x] = sum / 16.0;
+      out.v[size_t(y) * out.w + x] = sum / 16.0;
     }
   return out;
 }
 
-// Mean SSIM over every 7x7 window (population variances; C1 = (0.01 * 255)^2, C2 = (0.03 * 255)^2).
-double ssim7(const std::vector<double>& a, const std::vector<double>& b, int w, int h) {
+// Mean SSIM of two images of one size over every 7x7 window (population variances;
+// C1 = (0.01 * 255)^2, C2 = (0.03 * 255)^2).
+double ssim7(const Luma& a, const Luma& b) {
   constexpr int kWin = 7;
   const double c1 = std::pow(0.01 * 255, 2), c2 = std::pow(0.03 * 255, 2), n = kWin * kWin;
   double total = 0;
   int windows = 0;
-  for (int y = 0; y + kWin <= h; ++y)
-    for (int x = 0; x + kWin <= w; ++x) {
+  for (int y = 0; y + kWin <= a.h; ++y)
+    for (int x = 0; x + kWin <= a.w; ++x) {
       double ma = 0, mb = 0;
       for (int j = 0; j < kWin; ++j)
         for (int i = 0; i < kWin; ++i) {
-          ma += a[size_t(y + j) * w + x + i];
-          mb += b[size_t(y + j) * w + x + i];
+          ma += a.at(x + i, y + j);
+          mb += b.at(x + i, y + j);
         }
       ma /= n;
       mb /= n;
       double va = 0, vb = 0, cov = 0;
       for (int j = 0; j < kWin; ++j)
         for (int i = 0; i < kWin; ++i) {
-          const double da = a[size_t(y + j) * w + x + i] - ma, db = b[size_t(y + j) * w + x + i] - mb;
+          const double da = a.at(x + i, y + j) - ma, db = b.at(x + i, y + j) - mb;
           va += da * da;
           vb += db * db;
           cov += da * db;
@@ -346,9 +352,7 @@ TEST(Look, DefaultViewIsCloseToBlendersRender) {
   ASSERT_EQ(got.h, 360) << actual;
   ASSERT_EQ(want.w, 640) << reference << " is missing or not 640x360";
   ASSERT_EQ(want.h, 360) << reference;
-  int w = 0, h = 0;
-  const std::vector<double> a = quarter_luma(got, w, h), b = quarter_luma(want, w, h);
-  const double ssim = ssim7(a, b, w, h);
+  const double ssim = ssim7(quarter_luma(got), quarter_luma(want));
   double diff = 0;
   for (size_t i = 0; i < got.px.size(); i += 4)
     for (int c = 0; c < 3; ++c) diff += std::abs(int(got.px[i + c]) - int(want.px[i + c]));
