@@ -2,7 +2,7 @@
 # Benchmarks, on an optimized build. Prints figures as ratios against baselines measured in the
 # same run, never as pass or fail (the machine is shared and noisy).
 #
-#   scripts/bench.sh [cook|view|loop|world] [--rounds N] [MODEL...]
+#   scripts/bench.sh [cook|view|loop|world|modes] [--rounds N] [MODEL...]
 #
 # cook: meadow-cook against Debian's gltfpack on the same models (time, ACMR, bytes, re-cook).
 #       Pass model files to measure others.
@@ -16,6 +16,9 @@
 # world: the frame time over the tour's ten waypoints at 960x540 (tests/bench/world_bench.py),
 #       the default scene against the 100 m valley with 170 trees it was before the world grew
 #       (its export at commit 105f990, cooked by today's cooker), one viewer build, alternating.
+# modes: wireframe and points against solid (tests/bench/modes_bench.py): the median frame at
+#       160x90 from the default camera, the valley's east side and the tour's waypoints, each
+#       mode in turn within each round; MEADOW_VIEW=PATH measures another viewer build.
 # With none of them, cook and view run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -24,7 +27,7 @@ rounds=5
 models=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
-    cook | view | loop | world) what=$1 ;;
+    cook | view | loop | world | modes) what=$1 ;;
     --rounds) rounds=$2; shift ;;
     *) models+=("$1") ;;
   esac
@@ -85,4 +88,11 @@ if [[ $what == world ]]; then
   cmake --build --preset release --target assets >/dev/null
   /usr/bin/python3 tests/bench/world_bench.py "$base/valley" build_assets/countryside --rounds "$rounds" \
     --json build/bench/world.json
+fi
+
+if [[ $what == modes ]]; then
+  echo "== wireframe and points against solid, 160x90, the default scene"
+  cmake --build --preset release --target assets >/dev/null
+  /usr/bin/python3 tests/bench/modes_bench.py build_assets/countryside --rounds "$rounds" \
+    --view "${MEADOW_VIEW:-build/release/bin/meadow-view}" --json build/bench/modes.json
 fi

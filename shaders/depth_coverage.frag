@@ -4,7 +4,7 @@
 // distance and mip level.
 MEADOW_MATERIAL_UNIFORMS
 
-in vec2 v_uv;
+layout(location = MEADOW_VARY_UV) in vec2 v_uv;
 layout(location = 0) out vec4 coverage;
 
 void main() {

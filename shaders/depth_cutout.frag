@@ -2,7 +2,7 @@
 // only the depth of what survives is written. The shading pass then runs on exactly that.
 MEADOW_MATERIAL_UNIFORMS
 
-in vec2 v_uv;
+layout(location = MEADOW_VARY_UV) in vec2 v_uv;
 
 void main() {
   float a = base_color.a;

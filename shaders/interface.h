@@ -14,6 +14,15 @@
 #define MEADOW_ATTR_BATCH 6
 #define MEADOW_ATTR_WIND 7
 
+// What mesh.vert hands on, matched by location: to mesh.frag and the depth passes' fragment
+// shaders, or through mesh_edges.geom (wireframe and points), which adds the corner's
+// barycentric coordinates.
+#define MEADOW_VARY_WORLD 0
+#define MEADOW_VARY_NORMAL 1
+#define MEADOW_VARY_UV 2
+#define MEADOW_VARY_CANOPY 3
+#define MEADOW_VARY_CORNER 4
+
 // Buffer binding points.
 #define MEADOW_UBO_FRAME 0
 #define MEADOW_UBO_MATERIAL 1

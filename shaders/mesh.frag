@@ -60,11 +60,28 @@ vec3 rough_reflection(vec3 n, vec3 v, float shininess, float spec_strength) {
   return ambient_light(reflect(-v, n)) * (weight * rough * rough * rough * rough);
 }
 
-in vec3 v_world;
-in vec3 v_normal;
-in vec2 v_uv;
-in float v_canopy;
+layout(location = MEADOW_VARY_WORLD) in vec3 v_world;
+layout(location = MEADOW_VARY_NORMAL) in vec3 v_normal;
+layout(location = MEADOW_VARY_UV) in vec2 v_uv;
+layout(location = MEADOW_VARY_CANOPY) in float v_canopy;
 out vec4 frag;
+
+#ifdef MEADOW_EDGES
+// Wireframe and points: the triangle's corners (mesh_edges.geom), and which of its fragments
+// draw: those within about a pixel of an edge (u_edge_mode 1) or of a corner (2).
+layout(location = MEADOW_VARY_CORNER) in vec3 v_corner;
+layout(location = 0) uniform int u_edge_mode;
+
+// How far this fragment lies from its triangle's nearest edge, or corner, in pixels. A
+// barycentric coordinate is 0 along the edge opposite its corner and 1 at the corner; its change
+// per pixel turns the distance to either into pixels (for a corner, along the direction the
+// coordinate rises: a thin triangle's corner reaches a little further along its length).
+float pixels_from_edge() {
+  vec3 per_pixel = max(fwidth(v_corner), vec3(1e-7));
+  vec3 d = (u_edge_mode == 1 ? v_corner : 1.0 - v_corner) / per_pixel;
+  return min(d.x, min(d.y, d.z));
+}
+#endif
 
 // How open to the sky this point is, 0 (under a roof) .. 1: whether the first surface seen from
 // straight above (the sky occluder, around the camera) lies a metre or more over the point (a
@@ -114,6 +131,12 @@ void main() {
     float len2 = dot(face, face);
     n = len2 > 1e-20 ? reflect(n, face * inversesqrt(len2)) : -n;
   }
+#ifdef MEADOW_EDGES
+  // Only after the derivatives above (texture LOD, the face), which need the pixels around this
+  // one; what follows samples textures without mips or at an explicit level. A line about a pixel
+  // and a half wide where two triangles share an edge; a dot about three pixels across.
+  if (pixels_from_edge() > (u_edge_mode == 1 ? 0.75 : 1.5)) discard;
+#endif
   vec3 to_eye = camera_pos.xyz - v_world;
   float dist = length(to_eye);
   vec3 v = to_eye / max(dist, 1e-4);

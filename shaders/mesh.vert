@@ -26,10 +26,10 @@ layout(location = MEADOW_ATTR_WIND) in vec2 a_wind;  // phase, strength
 // bit-identical, which the shading pass's EQUAL test needs.
 invariant gl_Position;
 
-out vec3 v_world;
-out vec3 v_normal;
-out vec2 v_uv;
-out float v_canopy;  // how open a leaf is in its tree's crown, 0 .. 1 (1 for anything else)
+layout(location = MEADOW_VARY_WORLD) out vec3 v_world;
+layout(location = MEADOW_VARY_NORMAL) out vec3 v_normal;
+layout(location = MEADOW_VARY_UV) out vec2 v_uv;
+layout(location = MEADOW_VARY_CANOPY) out float v_canopy;  // how open a leaf is in its tree's crown, 0 .. 1 (1 for anything else)
 
 // Leaves deep in a crown see little sky (and sun, where the shadow maps do not shade them:
 // mesh.frag) through the leaves around them, and in a forest even a crown's outside is shaded

@@ -75,11 +75,11 @@ target_link_libraries(view_loader_tests PRIVATE meadow_viewer GTest::gtest_main 
 gtest_discover_tests(view_loader_tests PROPERTIES LABELS quick DISCOVERY_TIMEOUT 30)
 
 # The viewer itself, headless on llvmpipe, on scenes cooked by the tests.
-add_executable(view_headless_tests view/headless_test.cpp view/effects_test.cpp view/reload_test.cpp view/headless_util.cpp
-               cook/cook_fixture.cpp)
+add_executable(view_headless_tests view/headless_test.cpp view/effects_test.cpp view/reload_test.cpp view/responsive_test.cpp
+               view/headless_util.cpp view/default_scene.cpp cook/cook_fixture.cpp)
 
 # Golden images of the default scene (see view/golden_test.cpp; scripts/bless_goldens.sh).
-add_executable(view_golden_tests view/golden_test.cpp cook/cook_fixture.cpp)
+add_executable(view_golden_tests view/golden_test.cpp view/default_scene.cpp cook/cook_fixture.cpp)
 target_link_libraries(view_golden_tests PRIVATE meadow_cook GTest::gtest_main nlohmann_json::nlohmann_json stb meadow_warnings)
 target_include_directories(view_golden_tests PRIVATE /usr/include/stb)
 target_compile_definitions(view_golden_tests PRIVATE MEADOW_VIEW_EXE="$<TARGET_FILE:meadow-view>"
@@ -88,7 +88,8 @@ add_dependencies(view_golden_tests meadow-view)
 gtest_discover_tests(view_golden_tests PROPERTIES LABELS golden TIMEOUT 600 DISCOVERY_TIMEOUT 30)
 target_link_libraries(view_headless_tests PRIVATE meadow_cook GTest::gtest_main nlohmann_json::nlohmann_json stb meadow_warnings)
 target_include_directories(view_headless_tests PRIVATE /usr/include/stb)
-target_compile_definitions(view_headless_tests PRIVATE MEADOW_VIEW_EXE="$<TARGET_FILE:meadow-view>")
+target_compile_definitions(view_headless_tests PRIVATE MEADOW_VIEW_EXE="$<TARGET_FILE:meadow-view>"
+                           MEADOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}" MEADOW_GOLDEN_OUT="${CMAKE_BINARY_DIR}/golden")
 add_dependencies(view_headless_tests meadow-view)
 gtest_discover_tests(view_headless_tests PROPERTIES LABELS headless TIMEOUT 600 DISCOVERY_TIMEOUT 30)
 

@@ -24,7 +24,7 @@ set_target_properties(meadow_glad PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Shaders: each stage is compiled by glslangValidator as GL will see it, then embedded.
 set(shader_dir ${CMAKE_SOURCE_DIR}/shaders)
-set(shader_files mesh.vert mesh.frag depth_opaque.frag depth_cutout.frag depth_coverage.frag sky.vert sky.frag
+set(shader_files mesh.vert mesh.frag mesh_edges.geom depth_opaque.frag depth_cutout.frag depth_coverage.frag sky.vert sky.frag
                  overlay.vert overlay.frag shadow_view.vert shadow_view.frag rain.vert rain.frag)
 file(GLOB shader_includes CONFIGURE_DEPENDS ${shader_dir}/*.glsl)
 set(shader_paths)
@@ -63,6 +63,7 @@ add_library(meadow_viewer STATIC
   src/platform.cpp
   src/draw_list.cpp
   src/renderer.cpp
+  src/stop.cpp
   src/viewer.cpp
   ${shader_cpp})
 target_include_directories(meadow_viewer PUBLIC src PRIVATE ${CMAKE_SOURCE_DIR}/shaders /usr/include/stb)

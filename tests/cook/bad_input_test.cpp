@@ -480,6 +480,23 @@ const std::vector<Case>& view_cases() {
          return Setup{view_args(d / "in/model.obj")};
        },
        1, {"{d}/in/model.obj: error: the file is empty", "meadow-view: error: cannot cook {d}/in/model.obj"}},
+      // --views: each camera on its line, the bad one named by its line (a usage error).
+      {"ViewsFileWithABadLine", Program::View,
+       [](const fs::path& d) {
+         write_text(d / "views.txt", "27,8,-3.5:0,2,0\n# from the east\n  1,2:3,4,5  \n");
+         std::vector<std::string> a = view_args(d / "packs");
+         a.insert(a.end(), {"--views", (d / "views.txt").string()});
+         return Setup{a};
+       },
+       2, {"meadow-view: error: {d}/views.txt:3: a view needs X,Y,Z:TX,TY,TZ, not '1,2:3,4,5'"}},
+      {"ViewsFileWithNoViews", Program::View,
+       [](const fs::path& d) {
+         write_text(d / "views.txt", "# nothing yet\n\n");
+         std::vector<std::string> a = view_args(d / "packs");
+         a.insert(a.end(), {"--views", (d / "views.txt").string()});
+         return Setup{a};
+       },
+       2, {"meadow-view: error: {d}/views.txt: no views in the file"}},
   };
   return cases;
 }

@@ -20,6 +20,7 @@
 #include <sstream>
 
 #include "../cook/cook_fixture.h"
+#include "default_scene.h"
 
 #include <stb_image.h>
 #include <stb_image_write.h>
@@ -79,21 +80,6 @@ std::string read_text(const fs::path& p) {
   std::string t = s.str();
   while (!t.empty() && (t.back() == '\n' || t.back() == '\r')) t.pop_back();
   return t;
-}
-
-// The default scene, cooked once per test process into the build (incremental: quick).
-const fs::path& default_scene() {
-  static const fs::path out = [] {
-    const fs::path dir = fs::path(MEADOW_GOLDEN_OUT) / "scene";
-    cook::CookSettings st;
-    st.input = fs::path(MEADOW_SOURCE_DIR) / "assets_src/countryside/scene.json";
-    st.out_dir = dir;
-    st.jobs = 2;
-    const cook::CookResult r = cook::cook(st);
-    EXPECT_EQ(r.status, cook::CookResult::Status::Ok) << diags_text(r);
-    return dir;
-  }();
-  return out;
 }
 
 class Golden : public ::testing::TestWithParam<View> {};

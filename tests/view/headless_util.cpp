@@ -170,9 +170,24 @@ bool Running::wait_for_output(const std::string& text, std::chrono::seconds dead
   }
 }
 
+bool Running::signal(int sig) {
+  if (pid_ <= 0 || exited()) return false;
+  // To the viewer itself, timeout(1)'s child: timeout passes the first signal on and then
+  // ignores that signal (it sends it to its process group too), so a second would not arrive.
+  std::ifstream children("/proc/" + std::to_string(pid_) + "/task/" + std::to_string(pid_) + "/children");
+  pid_t viewer = 0;
+  if (!(children >> viewer) || viewer <= 0) return false;
+  return ::kill(viewer, sig) == 0;
+}
+
 int Running::stop(std::chrono::seconds deadline) {
   if (pid_ <= 0) return -1;
   if (!exited()) ::kill(pid_, SIGTERM);  // timeout(1) passes it on to the viewer
+  return wait(deadline);
+}
+
+int Running::wait(std::chrono::seconds deadline) {
+  if (pid_ <= 0) return -1;
   const auto until = std::chrono::steady_clock::now() + deadline;
   while (!exited()) {
     if (std::chrono::steady_clock::now() > until) {

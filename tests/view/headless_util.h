@@ -60,10 +60,14 @@ class Running {
   // Waits until the output holds `text`; false when the deadline passes or the viewer exits
   // first.
   bool wait_for_output(const std::string& text, std::chrono::seconds deadline);
-  // Asks the viewer to stop (SIGTERM: it finishes the frame, writes its screenshot and exits)
-  // and waits for it to exit: its exit status, or -1 if it had not exited by the deadline (it
+  // Asks the viewer to stop (SIGTERM: it finishes the frame, writes its screenshot and exits;
+  // in a frame that runs long it exits without them) and waits for it to exit: its exit status, or -1 if it had not exited by the deadline (it
   // is killed then) or was killed by a signal.
   int stop(std::chrono::seconds deadline);
+  // Waits for the viewer to exit by itself: its status as stop() gives it.
+  int wait(std::chrono::seconds deadline);
+  // Sends `sig` to the viewer (through timeout(1), which passes it on); false once it exited.
+  bool signal(int sig);
 
  private:
   bool exited();  // reaps the process if it has exited

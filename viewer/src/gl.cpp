@@ -175,36 +175,56 @@ std::string info_log(GLuint id, PFNGLGETSHADERIVPROC get_iv, PFNGLGETSHADERINFOL
   return log.data();
 }
 
-GLuint compile(GLenum stage, const char* src, const char* name, std::string& error) {
+GLuint compile(GLenum stage, const std::string& src, const char* name, std::string& error) {
   GLuint s = glCreateShader(stage);
-  glShaderSource(s, 1, &src, nullptr);
+  const char* text = src.c_str();
+  glShaderSource(s, 1, &text, nullptr);
   glCompileShader(s);
   GLint ok = 0;
   glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
   if (!ok) {
-    error = std::string(name) + (stage == GL_VERTEX_SHADER ? ".vert" : ".frag") + ": " +
-            info_log(s, glGetShaderiv, glGetShaderInfoLog);
+    const char* ext = stage == GL_VERTEX_SHADER ? ".vert" : stage == GL_GEOMETRY_SHADER ? ".geom" : ".frag";
+    error = std::string(name) + ext + ": " + info_log(s, glGetShaderiv, glGetShaderInfoLog);
     glDeleteShader(s);
     return 0;
   }
   return s;
 }
+
+// The stage's text with `defines` after its first line (the #version line, which must stay first).
+std::string with_defines(const char* src, const char* defines) {
+  std::string text = src;
+  if (!defines || !*defines) return text;
+  const size_t eol = text.find('\n');
+  text.insert(eol == std::string::npos ? text.size() : eol + 1, defines);
+  return text;
+}
 }  // namespace
 
-Program make_program(const char* vs, const char* fs, const char* name, std::string& error) {
-  GLuint v = compile(GL_VERTEX_SHADER, vs, name, error);
-  if (!v) return {};
-  GLuint f = compile(GL_FRAGMENT_SHADER, fs, name, error);
-  if (!f) {
-    glDeleteShader(v);
-    return {};
+Program make_program(const ProgramStages& stages, const char* name, std::string& error) {
+  GLuint shaders[3] = {};
+  const struct {
+    GLenum stage;
+    const char* src;
+  } parts[] = {{GL_VERTEX_SHADER, stages.vertex}, {GL_GEOMETRY_SHADER, stages.geometry}, {GL_FRAGMENT_SHADER, stages.fragment}};
+  auto release = [&] {
+    for (GLuint s : shaders)
+      if (s) glDeleteShader(s);
+  };
+  GLuint p = 0;
+  for (size_t i = 0; i < 3; ++i) {
+    if (!parts[i].src) continue;
+    shaders[i] = compile(parts[i].stage, with_defines(parts[i].src, stages.defines), name, error);
+    if (!shaders[i]) {
+      release();
+      return {};
+    }
   }
-  GLuint p = glCreateProgram();
-  glAttachShader(p, v);
-  glAttachShader(p, f);
+  p = glCreateProgram();
+  for (GLuint s : shaders)
+    if (s) glAttachShader(p, s);
   glLinkProgram(p);
-  glDeleteShader(v);
-  glDeleteShader(f);
+  release();
   GLint ok = 0;
   glGetProgramiv(p, GL_LINK_STATUS, &ok);
   if (!ok) {
@@ -213,6 +233,10 @@ Program make_program(const char* vs, const char* fs, const char* name, std::stri
     return {};
   }
   return Program(p);
+}
+
+Program make_program(const char* vs, const char* fs, const char* name, std::string& error) {
+  return make_program(ProgramStages{.vertex = vs, .fragment = fs}, name, error);
 }
 
 std::string error_string() {

@@ -100,7 +100,16 @@ class StateCache {
   bool known_ = false;
 };
 
+// A program's stages, as the build embedded them (shader_sources.h); `geometry` may be null.
+// `defines` (#define lines) go after each stage's #version line, for a stage's variants.
+struct ProgramStages {
+  const char* vertex = nullptr;
+  const char* geometry = nullptr;
+  const char* fragment = nullptr;
+  const char* defines = nullptr;
+};
 // Compiles and links; on failure returns an empty Program and the driver's log in `error`.
+Program make_program(const ProgramStages& stages, const char* name, std::string& error);
 Program make_program(const char* vertex_src, const char* fragment_src, const char* name, std::string& error);
 
 // The first pending GL error as text, or empty.

@@ -144,7 +144,10 @@ class WindowPlatform final : public Platform {
       if (k == Key::Unknown) return;
       if (action == GLFW_PRESS) {
         self->held_[int(k)] = true;
-        if (self->on_key_) self->on_key_(k);
+        if (self->on_key_)
+          self->on_key_(k);
+        else
+          self->pending_.push_back(k);  // read by pump(), in a frame: handled by the next poll()
       } else if (action == GLFW_RELEASE) {
         self->held_[int(k)] = false;
       }
@@ -160,6 +163,7 @@ class WindowPlatform final : public Platform {
   bool headless() const override { return false; }
   bool should_close() const override { return glfwWindowShouldClose(window_); }
   void poll(InputState& input, const std::function<void(Key)>& on_key) override {
+    for (Key k : std::exchange(pending_, {})) on_key(k);
     on_key_ = on_key;
     glfwPollEvents();
     on_key_ = nullptr;
@@ -169,6 +173,7 @@ class WindowPlatform final : public Platform {
     input.mouse_delta = m - last_mouse_;
     last_mouse_ = m;
   }
+  void pump() override { glfwPollEvents(); }
   void set_mouse_capture(bool captured) override {
     glfwSetInputMode(window_, GLFW_CURSOR, captured ? GLFW_CURSOR_DISABLED : GLFW_CURSOR_NORMAL);
     glfwGetCursorPos(window_, &last_mouse_.x, &last_mouse_.y);
@@ -180,6 +185,7 @@ class WindowPlatform final : public Platform {
  private:
   GLFWwindow* window_ = nullptr;
   std::vector<std::string> dropped_;
+  std::vector<Key> pending_;  // pressed while pump() read the events
   bool held_[32] = {};
   glm::dvec2 last_mouse_{0.0};
   std::function<void(Key)> on_key_;

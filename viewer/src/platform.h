@@ -29,6 +29,9 @@ class Platform {
   virtual bool should_close() const = 0;
   // Polls events: key presses go to `on_key`; held keys and mouse motion into `input`.
   virtual void poll(InputState& input, const std::function<void(Key)>& on_key) = 0;
+  // Reads the window's events in the middle of a frame: should_close() sees a closed window;
+  // key presses wait for the next poll(). Nothing to do headless.
+  virtual void pump() {}
   virtual void set_mouse_capture(bool captured) = 0;
   // Size of the visible surface (the window's framebuffer; the requested size headless).
   virtual void drawable_size(int& w, int& h) const = 0;

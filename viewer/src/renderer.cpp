@@ -113,6 +113,12 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
     *p.program = gl::make_program(p.vertex, p.fragment, p.name, error);
     if (!*p.program) return false;
   }
+  edges_program_ = gl::make_program({.vertex = shaders::mesh_vert,
+                                     .geometry = shaders::mesh_edges_geom,
+                                     .fragment = shaders::mesh_frag,
+                                     .defines = "#define MEADOW_EDGES 1\n"},
+                                    "mesh_edges", error);
+  if (!edges_program_) return false;
 
   GLint block = glGetUniformBlockIndex(mesh_program_.id(), "Frame");
   GLint block_size = 0;
@@ -522,14 +528,17 @@ void Renderer::render(const FrameInput& in) {
   glBindTextureUnit(MEADOW_TEX_SKY_DAY, sky_day_);
   glBindTextureUnit(MEADOW_TEX_SKY_NIGHT, sky_night_);
 
-  // Solid mode first decides what is visible (prepass), then shades exactly that with depth
-  // test EQUAL; wireframe and points show every primitive and skip the prepass. The sky comes
-  // after the geometry, so it is shaded only where nothing covers it.
-  if (in.mode == RenderMode::Solid) pass("prepass", true, [&] { prepass(); });
+  // Every mode first decides what is visible (prepass), then shades exactly that with depth
+  // test EQUAL. Solid mode draws the sky after the geometry, so it is shaded only where nothing
+  // covers it. Wireframe and points draw the sky first, everywhere, and over it only the
+  // visible triangles' edges or corners: a hidden-line drawing, at the cost of solid shading.
+  const bool solid = in.mode == RenderMode::Solid;
+  pass("prepass", true, [&] { prepass(solid); });
+  if (!solid) pass("sky", true, [&] { sky(DepthCompare::Always); });
   pass("opaque", true, [&] { shade_opaque(in); });
-  if (in.mode == RenderMode::Solid) pass("cutout", true, [&] { shade_cutout_and_blended(); });
-  pass("sky", true, [&] { sky(); });
-  if (in.world.rain_drops > 0 && in.mode == RenderMode::Solid) pass("rain", false, [&] { rain(in); });
+  if (solid) pass("cutout", true, [&] { shade_cutout_and_blended(); });
+  if (solid) pass("sky", true, [&] { sky(DepthCompare::NearerOrEqual); });
+  if (in.world.rain_drops > 0 && solid) pass("rain", false, [&] { rain(in); });
   if (in.shadow_view && shadow_size_ > 0) pass("shadow_view", false, [&] { shadow_view(); });
   if (!in.overlay_lines.empty()) pass("overlay", false, [&] { overlay(in.overlay_lines); });
 
@@ -758,10 +767,15 @@ void Renderer::shadows() {
 // cutout geometry (leaves, cards) with a shader that only runs the alpha test. With
 // multisampling the alpha test becomes alpha to coverage: each sample of a card's edge is
 // covered or not by its alpha, which smooths the cut. Coverage is decided here, so the shading
-// pass's EQUAL test applies it sample by sample.
-void Renderer::prepass() {
+// pass's EQUAL test applies it sample by sample. Wireframe and points (`solid` false) show
+// the triangles themselves: a card is whole there, its cutout not applied.
+void Renderer::prepass(bool solid) {
   const PipelineDesc depth_only{.color_write = Switch::Off};
   draw_groups(camera_list_, pack::AlphaMode::Opaque, depth_opaque_program_.id(), depth_only);
+  if (!solid) {
+    draw_groups(camera_list_, pack::AlphaMode::Cutout, depth_opaque_program_.id(), depth_only);
+    return;
+  }
   // The alpha test decides coverage with a trilinear sampler, not the textures' anisotropic
   // filtering: llvmpipe's anisotropic filter (Mesa 22.3) can spend seconds on a frame of cards,
   // and a cut edge gains nothing from it. The shading pass still filters colour anisotropically
@@ -779,15 +793,20 @@ void Renderer::prepass() {
 
 // Shading with depth test EQUAL and no depth writes: the lighting shader runs once for each
 // visible fragment and never for a hidden one (it has no discard, so the test runs before it).
-// Wireframe and points draw everything here, as lines or points, with an ordinary depth test.
+// Wireframe and points shade the edges or corners (mesh_edges.geom, mesh.frag's MEADOW_EDGES)
+// of the opaque and cutout triangles the same way, and those of blended geometry (which writes
+// no depth) tested against them.
 void Renderer::shade_opaque(const FrameInput& in) {
+  const PipelineDesc equal{.depth_compare = DepthCompare::Equal, .depth_write = Switch::Off};
   if (in.mode == RenderMode::Solid) {
-    draw_groups(camera_list_, pack::AlphaMode::Opaque, mesh_program_.id(),
-                {.depth_compare = DepthCompare::Equal, .depth_write = Switch::Off});
-  } else {
-    draw_groups(camera_list_, std::nullopt, mesh_program_.id(),
-                {.fill = in.mode == RenderMode::Wireframe ? FillMode::Lines : FillMode::Points});
+    draw_groups(camera_list_, pack::AlphaMode::Opaque, mesh_program_.id(), equal);
+    return;
   }
+  glProgramUniform1i(edges_program_.id(), 0, in.mode == RenderMode::Wireframe ? 1 : 2);  // u_edge_mode
+  draw_groups(camera_list_, pack::AlphaMode::Opaque, edges_program_.id(), equal);
+  draw_groups(camera_list_, pack::AlphaMode::Cutout, edges_program_.id(), equal);
+  draw_groups(camera_list_, pack::AlphaMode::Blend, edges_program_.id(),
+              {.depth_compare = DepthCompare::NearerOrEqual, .depth_write = Switch::Off});
 }
 
 // Cutout shading, as opaque; then blended geometry, tested against everything, writing no depth.
@@ -799,10 +818,9 @@ void Renderer::shade_cutout_and_blended() {
 }
 
 // A full-screen triangle at the far plane (depth 0, the cleared value), behind early fragment
-// tests: shaded only where nothing was drawn.
-void Renderer::sky() {
-  state_.apply(
-      resolve({.depth_compare = DepthCompare::NearerOrEqual, .depth_write = Switch::Off, .cull = CullMode::None}));
+// tests: with NearerOrEqual shaded only where nothing was drawn; with Always everywhere.
+void Renderer::sky(DepthCompare test) {
+  state_.apply(resolve({.depth_compare = test, .depth_write = Switch::Off, .cull = CullMode::None}));
   glUseProgram(sky_program_.id());
   glBindVertexArray(empty_vao_.id());
   glDrawArrays(GL_TRIANGLES, 0, 3);
@@ -852,6 +870,7 @@ void Renderer::settle() {
   if (!software_ || unsettled_triangles_ == 0) return;
   glFinish();
   unsettled_triangles_ = 0;
+  if (on_settle_) on_settle_();
 }
 
 // Rain: one instanced draw of every drop (rain.vert), tested against the scene's depth, blended

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <glm/glm.hpp>
 #include <map>
 #include <memory>
@@ -116,6 +117,10 @@ class Renderer {
 
   // Measure GPU time per pass and fragment counts (stalls the pipeline at the end of a frame).
   void set_measure(bool on);
+  // Called each time a software rasterizer has been waited for within a frame (every
+  // kSettleTriangles or so): the viewer reads its window's events there, so that a long frame
+  // does not leave a closed window unanswered. It must issue no GL calls.
+  void set_on_settle(std::function<void()> f) { on_settle_ = std::move(f); }
 
   void render(const FrameInput& in);
   const FrameStats& stats() const { return stats_; }
@@ -165,10 +170,10 @@ class Renderer {
   // The passes, in the order render() runs them.
   void shadows();
   void sky_occluder();
-  void prepass();
+  void prepass(bool solid);
   void shade_opaque(const FrameInput& in);
   void shade_cutout_and_blended();
-  void sky();
+  void sky(DepthCompare test);
   void rain(const FrameInput& in);
   void shadow_view();
   void overlay(const std::vector<std::string>& lines);
@@ -184,12 +189,14 @@ class Renderer {
   int width_ = 0, height_ = 0;
   gl::Program mesh_program_, depth_opaque_program_, depth_cutout_program_, depth_coverage_program_, sky_program_,
       overlay_program_, shadow_view_program_, rain_program_;
+  gl::Program edges_program_;  // wireframe and points: mesh.vert, mesh_edges.geom, mesh.frag's MEADOW_EDGES
   // The frame is drawn into fbo_ (colour_ and depth_). With multisampling those are
   // multisampled renderbuffers and the frame is resolved into resolved_ (resolve_fbo_);
   // without, resolved_ is colour_ itself.
   int samples_ = 1;
   bool software_ = false;  // the context rasterizes on the CPU (llvmpipe, softpipe)
   uint64_t unsettled_triangles_ = 0;  // drawn since the last settle()
+  std::function<void()> on_settle_;
   gl::Framebuffer fbo_, resolve_fbo_;
   gl::Renderbuffer color_ms_, depth_ms_;
   gl::Texture color_, depth_;

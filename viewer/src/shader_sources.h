@@ -4,6 +4,7 @@
 namespace meadow::view::shaders {
 extern const char* const mesh_vert;
 extern const char* const mesh_frag;
+extern const char* const mesh_edges_geom;
 extern const char* const depth_opaque_frag;
 extern const char* const depth_cutout_frag;
 extern const char* const depth_coverage_frag;

@@ -3,10 +3,10 @@
 #include <glad/gl.h>
 #include <png.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <csetjmp>
-#include <csignal>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -27,6 +27,7 @@
 #include "platform.h"
 #include "renderer.h"
 #include "runtime/sources.h"
+#include "stop.h"
 
 namespace fs = std::filesystem;
 
@@ -36,16 +37,11 @@ namespace {
 
 constexpr int kOk = 0, kFailed = 1, kNoContext = 3;  // 2, usage, is main()'s
 
-// SIGINT and SIGTERM end the frame loop cleanly, so a headless run still writes its
-// screenshot and stats.
-volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
-
 const char* kUsageText =
     "usage: meadow-view [SCENE_DIR|scene.mpk|SOURCE] [--headless] [--size WxH] [--frames N]\n"
     "                   [--screenshot FILE.png] [--capture DIR] [--stats FILE.json]\n"
-    "                   [--camera X,Y,Z:TX,TY,TZ] [--time SECONDS] [--fixed-dt S] [--seed N]\n"
-    "                   [--press KEYS] [--hold KEYS] [--vsync on|off] [--msaa N|auto]\n"
+    "                   [--camera X,Y,Z:TX,TY,TZ] [--views FILE] [--time SECONDS] [--fixed-dt S]\n"
+    "                   [--seed N] [--press KEYS] [--hold KEYS] [--vsync on|off] [--msaa N|auto]\n"
     "                   [--shadow-size N|auto]\n"
     "       meadow-view --help | --version\n";
 
@@ -61,6 +57,8 @@ const char* kHelpText =
     "  --screenshot F.png   write the last frame;  --capture DIR  write every frame\n"
     "  --stats F.json       timings, draw calls, triangles, fragments, memory\n"
     "  --camera P:T         start at position P looking at T (x,y,z each)\n"
+    "  --views FILE         counted frame i from the camera on line i of FILE (P:T each;\n"
+    "                       --frames defaults to their count); --stats lists each frame\n"
     "  --time S             start the clock at S seconds;  --fixed-dt S  advance S per frame\n"
     "  --press \"N F 7\"      press these keys, one per frame from the first\n"
     "  --hold \"W E\"         hold these keys down through every frame (to fly, to turn)\n"
@@ -91,17 +89,76 @@ bool parse_vec3(const std::string& s, glm::vec3& v) {
   return true;
 }
 
+// "X,Y,Z:TX,TY,TZ", as C prints a camera.
+bool parse_camera(const std::string& v, std::pair<glm::vec3, glm::vec3>& out) {
+  const size_t colon = v.find(':');
+  glm::vec3 p, t;
+  if (colon == std::string::npos || !parse_vec3(v.substr(0, colon), p) || !parse_vec3(v.substr(colon + 1), t)) return false;
+  out = {p, t};
+  return true;
+}
+
+// A --views file: a camera a line; blank lines and lines from # on are skipped.
+bool read_views(const fs::path& path, std::vector<std::pair<glm::vec3, glm::vec3>>& views, std::string& message) {
+  std::ifstream in(path);
+  if (!in) {
+    message = path.string() + ": cannot read the views";
+    return false;
+  }
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    line = line.substr(0, line.find('#'));
+    const size_t a = line.find_first_not_of(" \t\r"), b = line.find_last_not_of(" \t\r");
+    if (a == std::string::npos) continue;
+    std::pair<glm::vec3, glm::vec3> c;
+    if (!parse_camera(line.substr(a, b - a + 1), c)) {
+      message = path.string() + ":" + std::to_string(n) + ": a view needs X,Y,Z:TX,TY,TZ, not '" + line.substr(a, b - a + 1) + "'";
+      return false;
+    }
+    views.push_back(c);
+  }
+  if (views.empty()) {
+    message = path.string() + ": no views in the file";
+    return false;
+  }
+  return true;
+}
+
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
   return v[std::min(v.size() - 1, size_t(p * double(v.size() - 1) + 0.5))];
 }
 
+// A file is written beside its place and renamed there once whole: a viewer ended in the middle
+// (stop.h's watchdog, a kill) leaves the old file or none, never half of one.
+fs::path partial_path(const fs::path& path) {
+  fs::path partial = path.string() + ".partial-" + std::to_string(::getpid());
+  stop::writing(partial.c_str());
+  return partial;
+}
+
+bool finish_partial(const fs::path& partial, const fs::path& path, bool ok) {
+  std::error_code ec;
+  if (ok) fs::rename(partial, path, ec);
+  if (!ok || ec) fs::remove(partial, ec);
+  stop::writing(nullptr);
+  return ok && !ec;
+}
+
+bool write_whole(const fs::path& path, const std::string& text) {
+  const fs::path partial = partial_path(path);
+  bool ok = false;
+  {
+    std::ofstream f(partial, std::ios::binary);
+    ok = bool(f << text) && bool(f.flush());
+  }
+  return finish_partial(partial, path, ok);
+}
+
 // libpng at zlib's fastest level with the Sub filter: a 960x540 frame in about 25 ms and
 // 730 kB (stb_image_write took 175 ms for 910 kB, as long as drawing a frame on llvmpipe).
-bool write_png(const fs::path& path, int w, int h, const std::vector<uint8_t>& rgba) {
-  FILE* file = std::fopen(path.c_str(), "wb");
-  if (!file) return false;
+bool png_to(FILE* file, int w, int h, const std::vector<uint8_t>& rgba) {
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   bool ok = png && info;
@@ -120,12 +177,15 @@ bool write_png(const fs::path& path, int w, int h, const std::vector<uint8_t>& r
     png_write_end(png, nullptr);
   }
   png_destroy_write_struct(png ? &png : nullptr, info ? &info : nullptr);
-  ok = std::fclose(file) == 0 && ok;
-  if (!ok) {
-    std::error_code ec;
-    fs::remove(path, ec);  // no half-written picture left behind
-  }
   return ok;
+}
+
+bool write_png(const fs::path& path, int w, int h, const std::vector<uint8_t>& rgba) {
+  const fs::path partial = partial_path(path);
+  FILE* file = std::fopen(partial.c_str(), "wb");
+  if (!file) return false;
+  const bool written = png_to(file, w, h, rgba);
+  return finish_partial(partial, path, std::fclose(file) == 0 && written);
 }
 
 // The packs of the open scene: requested, loaded, and watched on disk. A scene pack pulls in
@@ -223,6 +283,7 @@ struct StatsLog {
   std::map<std::string, std::vector<double>> pass_gpu_ms, pass_cpu_ms, pass_fragments;
   uint64_t max_draws = 0, max_tris = 0, max_frags = 0, max_shaded = 0;
   FrameStats last;
+  nlohmann::ordered_json per_frame = nlohmann::ordered_json::array();  // each counted frame's figures
   double first_frame_ms = -1, loaded_ms = -1;
   uint64_t drawn = 0;  // every frame rendered, counted or not (a window draws while loading)
 
@@ -239,6 +300,16 @@ struct StatsLog {
     max_tris = std::max(max_tris, s.triangles);
     max_frags = std::max(max_frags, s.fs_invocations);
     max_shaded = std::max(max_shaded, s.fragments_shaded);
+    nlohmann::ordered_json gpu = nlohmann::ordered_json::object(), fills = nlohmann::ordered_json::object();
+    for (const PassStats& p : s.passes) {
+      gpu[p.name] = p.gpu_ms;
+      fills[p.name] = p.fs_invocations;
+    }
+    per_frame.push_back({{"cpu_ms", frame_cpu_ms},
+                         {"fragments_shaded", s.fragments_shaded},
+                         {"invocations", s.fs_invocations},
+                         {"gpu_ms", std::move(gpu)},
+                         {"pass_invocations", std::move(fills)}});
   }
 
   bool write(const fs::path& path, const Renderer& renderer, const Camera& camera) const {
@@ -288,9 +359,9 @@ struct StatsLog {
     // Where the camera ended, as C prints it and --camera takes it.
     const glm::vec3 p = camera.position(), t = camera.position() + camera.front();
     j["camera"] = {{"position", {p.x, p.y, p.z}}, {"target", {t.x, t.y, t.z}}};
-    std::ofstream f(path);
-    f << j.dump(2) << "\n";
-    return bool(f);
+    // Each counted frame (with --views, one a view): its time, fragments and fills by pass.
+    j["per_frame"] = per_frame;
+    return write_whole(path, j.dump(2) + "\n");
   }
 };
 
@@ -351,13 +422,15 @@ bool parse_arguments(int argc, char** argv, ViewerSettings& s, std::string& mess
       s.stats = v;
     } else if (a == "--camera") {
       if (!value(v)) return false;
-      const size_t colon = v.find(':');
-      glm::vec3 p, t;
-      if (colon == std::string::npos || !parse_vec3(v.substr(0, colon), p) || !parse_vec3(v.substr(colon + 1), t)) {
+      std::pair<glm::vec3, glm::vec3> c;
+      if (!parse_camera(v, c)) {
         message = "--camera needs X,Y,Z:TX,TY,TZ";
         return false;
       }
-      s.camera = std::pair{p, t};
+      s.camera = c;
+    } else if (a == "--views") {
+      if (!value(v)) return false;
+      if (!read_views(v, s.views, message)) return false;
     } else if (a == "--time" || a == "--fixed-dt") {
       if (!value(v)) return false;
       char* end = nullptr;
@@ -510,7 +583,7 @@ int run_viewer(const ViewerSettings& st) {
   // Headless runs advance a fixed 1/60 s per frame unless told otherwise; windows use real time.
   const bool use_fixed_dt = st.fixed_dt.has_value() || st.headless;
   const float fixed_step = st.fixed_dt.value_or(1.0f / 60.0f);
-  const int frame_limit = st.frames ? *st.frames : (st.headless ? 1 : 0);
+  const int frame_limit = st.frames ? *st.frames : !st.views.empty() ? int(st.views.size()) : (st.headless ? 1 : 0);
   StatsLog log;
   int counted = 0;
   size_t press_index = 0;
@@ -577,10 +650,18 @@ int run_viewer(const ViewerSettings& st) {
     }
   };
 
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  // SIGINT and SIGTERM end the frame loop between frames, so a headless run still writes its
+  // screenshot and stats; within a frame that runs long, stop.h's watchdog ends the process.
+  // A window is closed through its events, which a software rasterizer's long frame would leave
+  // unread: the renderer lets them in each time it waits for what it has drawn so far.
+  stop::install();
+  if (!platform->headless())
+    renderer.set_on_settle([&platform] {
+      platform->pump();
+      if (platform->should_close()) stop::request_window_close();
+    });
   auto last_frame = Clock::now();
-  while (!state.quit && !platform->should_close() && !g_stop) {
+  while (!state.quit && !platform->should_close() && !stop::requested()) {
     const auto frame_start = Clock::now();
     const float real_dt = std::chrono::duration<float>(frame_start - last_frame).count();
     last_frame = frame_start;
@@ -650,7 +731,9 @@ int run_viewer(const ViewerSettings& st) {
       limits.ground = static_pack ? Heightfield::of(*static_pack) : Heightfield();
       ground_of = h;
     }
-    // Camera: the tour (its baked path, as it is), or the user's free flight, kept in the world.
+    // Camera: --views' camera for this frame, then the tour (its baked path, as it is), or the
+    // user's free flight, kept in the world.
+    if (counting && size_t(counted) < st.views.size()) camera.look_at(st.views[size_t(counted)].first, st.views[size_t(counted)].second);
     if (state.touring) {
       if (!tour.advance(dt)) state.touring = false;
       camera.look_at(tour.position(), tour.target());
@@ -732,6 +815,10 @@ int run_viewer(const ViewerSettings& st) {
     if (frame_limit > 0 && counted >= frame_limit) break;
   }
 
+  stop::loop_ended();
+  if (stop::requested() && std::strcmp(stop::reason(), "the window's closing") != 0) {
+    std::fprintf(stderr, "meadow-view: stopped by %s after %d frames\n", stop::reason(), counted);
+  }
   if (st.headless && log.drawn == 0) {
     // Stopped (SIGINT, SIGTERM) before the scene was in: there is no picture to write.
     std::fprintf(stderr, "%s: error: stopped before the scene had loaded; nothing was drawn\n", scene_file.c_str());

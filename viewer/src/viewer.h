@@ -20,6 +20,7 @@ struct ViewerSettings {
   std::filesystem::path capture_dir;
   std::filesystem::path stats;
   std::optional<std::pair<glm::vec3, glm::vec3>> camera;  // position, target
+  std::vector<std::pair<glm::vec3, glm::vec3>> views;     // counted frame i's camera (--views)
   float start_time = 0;
   std::optional<float> fixed_dt;  // headless default: 1/60
   uint32_t seed = 1;
