@@ -165,11 +165,13 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
   GLint max_samples = 1;
   glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
   samples_ = std::clamp(settings.samples > 0 ? settings.samples : software_ ? 1 : 4, 1, std::max(1, int(max_samples)));
-  // llvmpipe (Mesa 22.3) filters anisotropically into a multisampled target some twenty times
-  // slower than into a single-sampled one: the default view at 640x360 and 4 samples took 51 s
-  // a frame with any anisotropy, 2.4 s without (and looked the same: SSIM against Blender's
-  // render 0.834 and 0.833). A software renderer asked for samples gets trilinear filtering.
-  if (software_ && samples_ > 1) anisotropy_ = 1.0f;
+  // A software renderer filters trilinearly. llvmpipe's anisotropic filter (Mesa 22.3) can cost
+  // a hundred times the rest of the frame, whatever the anisotropy allowed: into a multisampled
+  // target the default view at 640x360 and 4 samples took 51 s a frame with it, 2.4 s without
+  // (and looked the same: SSIM against Blender's render 0.834 and 0.833); single-sampled, the
+  // hills' texture seen from 40 m up over the valley took 4.8 s of a 160x90 frame, at any
+  // anisotropy from 2 to 8, and 0.05 s without it.
+  if (software_) anisotropy_ = 1.0f;
 
   seed_ = settings.seed;
   // Casters seen from the light (shadow maps, the sky occluder) test their texture's alpha at
