@@ -32,7 +32,8 @@ target_include_directories(cook_tests PRIVATE /usr/include/stb)
 target_link_libraries(cook_tests PRIVATE stb)
 target_compile_definitions(cook_tests PRIVATE
   MEADOW_COOK_EXE="$<TARGET_FILE:meadow-cook>"
-  MEADOW_PACK_EXE="$<TARGET_FILE:meadow-pack>")
+  MEADOW_PACK_EXE="$<TARGET_FILE:meadow-pack>"
+  MEADOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(cook_tests meadow-cook meadow-pack)
 gtest_discover_tests(cook_tests TEST_FILTER "-AssimpTestModels.*" PROPERTIES LABELS quick DISCOVERY_TIMEOUT 30)
 gtest_discover_tests(cook_tests TEST_FILTER "AssimpTestModels.*" TEST_SUFFIX ".corpus"

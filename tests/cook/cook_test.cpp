@@ -4,6 +4,11 @@
 
 #include <array>
 #include <fstream>
+#include <iterator>
+#include <numeric>
+#include <random>
+#include <sstream>
+#include <tuple>
 #include <map>
 #include <set>
 #include <thread>
@@ -848,6 +853,186 @@ TEST(ModelCook, TheOrderOfAnObjsAttributeListsDoesNotChangeThePack) {
   ASSERT_EQ(b.status, CookResult::Status::Ok) << diags_text(b);
   EXPECT_EQ(lod0_triangles(open_pack(d / "a" / "out/model.mpk")), 72u);
   EXPECT_EQ(read_bytes(d / "a" / "out/model.mpk"), read_bytes(d / "b" / "out/model.mpk"));
+}
+
+namespace {
+struct Corner {
+  glm::vec3 p;
+  glm::vec2 uv;
+  glm::vec3 n;
+};
+using Tri = std::array<Corner, 3>;
+
+// A UV sphere's triangles: flat (each face its own normal, as Blender writes a flat-shaded
+// mesh) or smooth (each corner the sphere's normal there).
+std::vector<Tri> sphere_tris(bool flat) {
+  const int seg = 10, rings = 6;
+  auto corner = [&](int i, int j) {
+    const float u = float(i) / seg, v = float(j) / rings;
+    const float th = u * 6.2831853f, ph = v * 3.14159265f;
+    const glm::vec3 n(std::sin(ph) * std::cos(th), std::cos(ph), std::sin(ph) * std::sin(th));
+    return Corner{n * 2.0f + glm::vec3(0, 3, 0), glm::vec2(u, v), n};
+  };
+  std::vector<Tri> out;
+  for (int j = 0; j < rings; ++j)
+    for (int i = 0; i < seg; ++i) {
+      const Corner a = corner(i, j), b = corner(i + 1, j), c = corner(i + 1, j + 1), d = corner(i, j + 1);
+      for (Tri t : {Tri{a, b, c}, Tri{a, c, d}}) {
+        if (glm::length(glm::cross(t[1].p - t[0].p, t[2].p - t[0].p)) < 1e-6f) continue;  // at a pole
+        if (flat) {
+          const glm::vec3 fn = glm::normalize(glm::cross(t[2].p - t[0].p, t[1].p - t[0].p));
+          for (Corner& k : t) k.n = fn;
+        }
+        out.push_back(t);
+      }
+    }
+  return out;
+}
+
+// The triangles as OBJ, with the v, vt and vn lists each in an order of its own and the faces
+// in another, each face starting at another of its corners (the winding kept): seed 0 writes
+// everything in its natural order. Without `normals` no vn is written (the cooker computes them).
+std::string shuffled_obj(const std::vector<Tri>& tris, uint32_t seed, bool normals) {
+  std::mt19937 rng(seed);
+  auto permutation = [&](size_t n) {
+    std::vector<size_t> p(n);
+    std::iota(p.begin(), p.end(), size_t(0));
+    if (seed != 0)
+      for (size_t k = n; k > 1; --k) std::swap(p[k - 1], p[rng() % k]);
+    return p;
+  };
+  // Each list holds its distinct values; `at` maps a value's first index to its place.
+  auto list = [&](auto get) {
+    std::vector<std::decay_t<decltype(get(tris[0][0]))>> values;
+    std::vector<std::array<size_t, 3>> index(tris.size());
+    for (size_t t = 0; t < tris.size(); ++t)
+      for (int k = 0; k < 3; ++k) {
+        const auto v = get(tris[t][k]);
+        auto it = std::find(values.begin(), values.end(), v);
+        index[t][k] = size_t(it - values.begin());
+        if (it == values.end()) values.push_back(v);
+      }
+    const std::vector<size_t> order = permutation(values.size());  // place -> value
+    std::vector<size_t> place(values.size());
+    for (size_t k = 0; k < order.size(); ++k) place[order[k]] = k;
+    for (auto& tri : index)
+      for (size_t& i : tri) i = place[i];
+    return std::pair{std::move(values), std::pair{order, index}};
+  };
+  const auto [ps, pi] = list([](const Corner& c) { return c.p; });
+  const auto [uvs, ui] = list([](const Corner& c) { return c.uv; });
+  const auto [ns, ni] = list([](const Corner& c) { return c.n; });
+  std::string o = "o Shape\n";
+  char line[160];
+  for (size_t k : pi.first) {
+    std::snprintf(line, sizeof line, "v %.6f %.6f %.6f\n", ps[k].x, ps[k].y, ps[k].z);
+    o += line;
+  }
+  for (size_t k : ui.first) {
+    std::snprintf(line, sizeof line, "vt %.6f %.6f\n", uvs[k].x, uvs[k].y);
+    o += line;
+  }
+  if (normals)
+    for (size_t k : ni.first) {
+      std::snprintf(line, sizeof line, "vn %.4f %.4f %.4f\n", ns[k].x, ns[k].y, ns[k].z);
+      o += line;
+    }
+  for (size_t t : permutation(tris.size())) {
+    const size_t start = seed == 0 ? 0 : rng() % 3;
+    o += "f";
+    for (size_t k = 0; k < 3; ++k) {
+      const size_t c = (start + k) % 3;
+      o += " " + std::to_string(pi.second[t][c] + 1) + "/" + std::to_string(ui.second[t][c] + 1);
+      if (normals) o += "/" + std::to_string(ni.second[t][c] + 1);
+    }
+    o += "\n";
+  }
+  return o;
+}
+}  // namespace
+
+// Blender's OBJ writer lists the same faces in another order from one export to the next; the
+// pack is a function of the geometry (#28): the order of the faces, of each face's corners and of
+// the v, vt and vn lists changes nothing, flat-shaded, smooth, or with the normals computed.
+TEST(ModelCook, TheOrderOfAnObjsFacesAndListsDoesNotChangeThePack) {
+  const fs::path d = test_dir();
+  fs::remove_all(d);
+  for (const auto& [name, flat, normals] : {std::tuple{"flat", true, true}, std::tuple{"smooth", false, true},
+                                            std::tuple{"computed", false, false}}) {
+    const std::vector<Tri> tris = sphere_tris(flat);
+    std::vector<uint8_t> first;
+    for (uint32_t seed : {0u, 1u, 2u}) {
+      const fs::path dir = d / name / std::to_string(seed);
+      const std::string obj = shuffled_obj(tris, seed, normals);
+      if (seed != 0) {
+        ASSERT_NE(obj, shuffled_obj(tris, 0, normals)) << name;
+      }
+      write_text(dir / "shape.obj", obj);
+      const CookResult r = cook_dir(dir / "shape.obj", dir / "out");
+      ASSERT_EQ(r.status, CookResult::Status::Ok) << diags_text(r);
+      const std::vector<uint8_t> bytes = read_bytes(dir / "out/model.mpk");
+      if (seed == 0) {
+        EXPECT_EQ(lod0_triangles(open_pack(dir / "out/model.mpk")), tris.size()) << name;
+        first = bytes;
+      } else {
+        EXPECT_EQ(bytes, first) << name << " shuffled with seed " << seed;
+      }
+    }
+  }
+}
+
+// The same of the default scene's balloon as exported: its faces shuffled within each object and
+// each face's corners turned.
+TEST(ModelCook, TheBalloonsPackDoesNotDependOnTheOrderOfItsFaces) {
+  const fs::path d = test_dir();
+  fs::remove_all(d);
+  const fs::path src = fs::path(MEADOW_SOURCE_DIR) / "assets_src/countryside";
+  std::vector<std::string> lines;
+  {
+    std::ifstream in(src / "balloon.obj");
+    ASSERT_TRUE(in) << src / "balloon.obj";
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+  }
+  std::mt19937 rng(7);
+  std::vector<std::string> shuffled;
+  std::vector<std::string> faces;
+  auto flush = [&] {
+    for (size_t k = faces.size(); k > 1; --k) std::swap(faces[k - 1], faces[rng() % k]);
+    for (std::string& f : faces) {
+      std::istringstream s(f.substr(2));
+      std::vector<std::string> c{std::istream_iterator<std::string>(s), {}};
+      std::rotate(c.begin(), c.begin() + long(rng() % c.size()), c.end());
+      std::string out = "f";
+      for (const std::string& k : c) out += " " + k;
+      shuffled.push_back(out);
+    }
+    faces.clear();
+  };
+  for (const std::string& l : lines) {
+    if (l.rfind("f ", 0) == 0) {
+      faces.push_back(l);
+      continue;
+    }
+    flush();
+    shuffled.push_back(l);
+  }
+  flush();
+  ASSERT_EQ(shuffled.size(), lines.size());
+  ASSERT_NE(shuffled, lines);
+  for (const char* dir : {"a", "b"}) {
+    fs::create_directories(d / dir);
+    fs::copy(src / "balloon.mtl", d / dir / "balloon.mtl");
+    fs::copy(src / "textures", d / dir / "textures", fs::copy_options::recursive);
+  }
+  std::string a, b;
+  for (const std::string& l : lines) a += l + "\n";
+  for (const std::string& l : shuffled) b += l + "\n";
+  write_text(d / "a/balloon.obj", a);
+  write_text(d / "b/balloon.obj", b);
+  const CookResult ra = cook_dir(d / "a/balloon.obj", d / "a/out"), rb = cook_dir(d / "b/balloon.obj", d / "b/out");
+  ASSERT_EQ(ra.status, CookResult::Status::Ok) << diags_text(ra);
+  ASSERT_EQ(rb.status, CookResult::Status::Ok) << diags_text(rb);
+  EXPECT_EQ(read_bytes(d / "a/out/model.mpk"), read_bytes(d / "b/out/model.mpk"));
 }
 
 TEST(ModelCook, AModelGetsAModelPackAndAFramingScene) {

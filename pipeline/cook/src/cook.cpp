@@ -36,9 +36,9 @@ using nlohmann::json;
 namespace meadow::cook {
 
 // The suffix changes with what the cooker makes of the same input (cook4: far forms, world-grid
-// tiles that coarsen with distance; cook5: an OBJ's open surfaces double-sided), so caches from
-// before are not trusted.
-const char* cooker_version() { return MEADOW_VERSION "+cook5"; }
+// tiles that coarsen with distance; cook5: an OBJ's open surfaces double-sided; cook6: triangles
+// in a canonical order before optimizing), so caches from before are not trusted.
+const char* cooker_version() { return MEADOW_VERSION "+cook6"; }
 
 namespace {
 

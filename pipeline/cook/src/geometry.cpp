@@ -125,6 +125,59 @@ void snap_to_storage(std::vector<Vertex>& verts, float max_step, bool world_grid
   }
 }
 
+// Orders a mesh's triangles by what they are, not by where a source lists them: Blender's OBJ
+// writer lists the same faces (and their normals) in another order from one export of a scene
+// to the next, and every step after this one (welding, computed normals, the cache, overdraw and
+// fetch optimizers) follows the order it is given, so the pack would differ. Each triangle
+// starts at its least corner, the winding kept; triangles go in the Morton order of their
+// centres over the mesh's box (the optimizers then start from neighbours, not from a scatter),
+// ties broken by their corners' bytes. Triangles identical in every corner are interchangeable.
+// Needs finite positions.
+void canonical_order(Triangles& in) {
+  const size_t n = in.indices.size() / 3;
+  if (n < 2) return;
+  auto corner_less = [&](uint32_t a, uint32_t b) {
+    return std::memcmp(&in.vertices[a], &in.vertices[b], sizeof(Vertex)) < 0;
+  };
+  glm::vec3 lo(INFINITY), hi(-INFINITY);
+  for (uint32_t i : in.indices) {
+    lo = glm::min(lo, in.vertices[i].position);
+    hi = glm::max(hi, in.vertices[i].position);
+  }
+  const glm::vec3 scale = 1023.0f / glm::max(hi - lo, glm::vec3(1e-30f));
+  auto spread = [](uint32_t v) {  // 10 bits to every third of 30
+    v &= 0x3ff;
+    v = (v | (v << 16)) & 0x030000ff;
+    v = (v | (v << 8)) & 0x0300f00f;
+    v = (v | (v << 4)) & 0x030c30c3;
+    v = (v | (v << 2)) & 0x09249249;
+    return v;
+  };
+  std::vector<uint32_t> morton(n), order(n);
+  for (size_t t = 0; t < n; ++t) {
+    uint32_t* c = &in.indices[3 * t];
+    const int least = corner_less(c[1], c[0]) ? (corner_less(c[2], c[1]) ? 2 : 1) : (corner_less(c[2], c[0]) ? 2 : 0);
+    std::rotate(c, c + least, c + 3);
+    const glm::vec3 centre = (in.vertices[c[0]].position + in.vertices[c[1]].position + in.vertices[c[2]].position) / 3.0f;
+    const glm::uvec3 q = glm::uvec3(glm::clamp((centre - lo) * scale, glm::vec3(0.0f), glm::vec3(1023.0f)));
+    morton[t] = spread(q.x) | (spread(q.y) << 1) | (spread(q.z) << 2);
+    order[t] = uint32_t(t);
+  }
+  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+    if (morton[a] != morton[b]) return morton[a] < morton[b];
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t ca = in.indices[3 * a + k], cb = in.indices[3 * b + k];
+      if (corner_less(ca, cb)) return true;
+      if (corner_less(cb, ca)) return false;
+    }
+    return false;
+  });
+  std::vector<uint32_t> sorted(in.indices.size());
+  for (size_t t = 0; t < n; ++t)
+    for (int k = 0; k < 3; ++k) sorted[3 * t + k] = in.indices[3 * order[t] + k];
+  in.indices = std::move(sorted);
+}
+
 }  // namespace
 
 void MeshStats::accumulate(const MeshStats& o) {
@@ -148,8 +201,8 @@ void MeshStats::accumulate(const MeshStats& o) {
 ProcessedMesh process_mesh(Triangles in, const ProcessOptions& options) {
   ProcessedMesh out;
   out.stats.corners = in.vertices.size();
-  if (!in.has_normals) compute_normals(in.vertices, in.indices);
-  // Non-finite data would poison every analyzer: triangles with such a corner are dropped.
+  // Non-finite data would poison every analyzer (and the normals computed from it): triangles
+  // with such a corner are dropped.
   {
     size_t w = 0;
     for (size_t t = 0; t + 2 < in.indices.size(); t += 3) {
@@ -166,6 +219,8 @@ ProcessedMesh process_mesh(Triangles in, const ProcessOptions& options) {
     }
     in.indices.resize(w);
   }
+  canonical_order(in);
+  if (!in.has_normals) compute_normals(in.vertices, in.indices);
   for (Vertex& v : in.vertices) {
     if (!std::isfinite(v.position.x + v.position.y + v.position.z)) v.position = glm::vec3(0);
     if (!std::isfinite(v.normal.x + v.normal.y + v.normal.z) || glm::dot(v.normal, v.normal) < 1e-20f)
