@@ -323,7 +323,8 @@ TEST(HeadlessView, ACorruptPackIsRefusedWithItsName) {
   Ran r = view((d / "packs").string() + " --headless" + kSize);
   EXPECT_EQ(r.rc, 1);
   EXPECT_NE(r.err.find("trees.mpk: error: "), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("checksum"), std::string::npos) << r.err;
+  // A chunk's checksum, or (a byte between chunks) the pack's content hash.
+  EXPECT_TRUE(r.err.find("checksum") != std::string::npos || r.err.find("content hash") != std::string::npos) << r.err;
 
   Ran missing = view((d / "nowhere").string() + " --headless" + kSize);
   EXPECT_EQ(missing.rc, 1);
