@@ -68,7 +68,8 @@ out vec4 frag;
 
 #ifdef MEADOW_EDGES
 // Wireframe and points: the triangle's corners (mesh_edges.geom), and which of its fragments
-// draw: those within about a pixel of an edge (u_edge_mode 1) or of a corner (2).
+// are lit: those within about a pixel of an edge (u_edge_mode 1) or of a corner (2); the rest
+// take the surface's own colour, dimmed and unlit.
 layout(location = MEADOW_VARY_CORNER) in vec3 v_corner;
 layout(location = 0) uniform int u_edge_mode;
 
@@ -135,7 +136,10 @@ void main() {
   // Only after the derivatives above (texture LOD, the face), which need the pixels around this
   // one; what follows samples textures without mips or at an explicit level. A line about a pixel
   // and a half wide where two triangles share an edge; a dot about three pixels across.
-  if (pixels_from_edge() > (u_edge_mode == 1 ? 0.75 : 1.5)) discard;
+  if (pixels_from_edge() > (u_edge_mode == 1 ? 0.75 : 1.5)) {
+    frag = vec4(base.rgb * 0.12, mode == MEADOW_ALPHA_BLEND ? base.a : 1.0);
+    return;
+  }
 #endif
   vec3 to_eye = camera_pos.xyz - v_world;
   float dist = length(to_eye);

@@ -1,7 +1,7 @@
 // Wireframe and points (keys 1 and 2): each triangle of mesh.vert passes on unchanged, its
 // corners tagged with their barycentric coordinates, from which mesh.frag (MEADOW_EDGES) tells
 // how many pixels a fragment lies from the triangle's edges or corners. The triangles are
-// filled, clipped and tested as in solid mode, so lines cost what solid shading costs: drawing
+// filled, clipped and tested as in solid mode, so lines cost about what solid shading costs: drawing
 // them as lines instead (polygon mode) sent the landscape's big tiles that cross the near plane
 // across the whole frame as long lines, 2 M fragments for a 160x90 frame (202 s on llvmpipe).
 layout(triangles) in;
@@ -21,8 +21,8 @@ layout(location = MEADOW_VARY_CANOPY) out float v_canopy;
 // plane and its corners have no position on the screen.
 layout(location = MEADOW_VARY_CORNER) out vec3 v_corner;
 
-// The depth passes project the same vertices without this stage; gl_Position is passed on as it
-// is, so the EQUAL test against their depths holds here too.
+// gl_Position is passed on as it is; even so llvmpipe rasterizes the triangle to depths a little
+// off those of the prepass, which has no geometry stage: renderer.cpp tests them a hair nearer.
 invariant gl_Position;
 
 void main() {

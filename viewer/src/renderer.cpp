@@ -531,15 +531,14 @@ void Renderer::render(const FrameInput& in) {
   glBindTextureUnit(MEADOW_TEX_SKY_NIGHT, sky_night_);
 
   // Every mode first decides what is visible (prepass), then shades exactly that with depth
-  // test EQUAL. Solid mode draws the sky after the geometry, so it is shaded only where nothing
-  // covers it. Wireframe and points draw the sky first, everywhere, and over it only the
-  // visible triangles' edges or corners: a hidden-line drawing, at the cost of solid shading.
+  // test EQUAL; wireframe and points light only the visible triangles' edges or corners and
+  // give the rest of each a dim flat colour (a hidden-line drawing at the cost of solid
+  // shading). The sky comes after the geometry, so it is shaded only where nothing covers it.
   const bool solid = in.mode == RenderMode::Solid;
   pass("prepass", true, [&] { prepass(solid); });
-  if (!solid) pass("sky", true, [&] { sky(DepthCompare::Always); });
   pass("opaque", true, [&] { shade_opaque(in); });
   if (solid) pass("cutout", true, [&] { shade_cutout_and_blended(); });
-  if (solid) pass("sky", true, [&] { sky(DepthCompare::NearerOrEqual); });
+  pass("sky", true, [&] { sky(); });
   if (in.world.rain_drops > 0 && solid) pass("rain", false, [&] { rain(in); });
   if (in.shadow_view && shadow_size_ > 0) pass("shadow_view", false, [&] { shadow_view(); });
   if (!in.overlay_lines.empty()) pass("overlay", false, [&] { overlay(in.overlay_lines); });
@@ -796,8 +795,8 @@ void Renderer::prepass(bool solid) {
 // Shading with depth test EQUAL and no depth writes: the lighting shader runs once for each
 // visible fragment and never for a hidden one (it has no discard, so the test runs before it).
 // Wireframe and points shade the edges or corners (mesh_edges.geom, mesh.frag's MEADOW_EDGES)
-// of the opaque and cutout triangles the same way, and those of blended geometry (which writes
-// no depth) tested against them.
+// of the opaque and cutout triangles the prepass found visible, and those of blended geometry
+// (which writes no depth, blended as in solid) tested against them.
 void Renderer::shade_opaque(const FrameInput& in) {
   const PipelineDesc equal{.depth_compare = DepthCompare::Equal, .depth_write = Switch::Off};
   if (in.mode == RenderMode::Solid) {
@@ -805,10 +804,15 @@ void Renderer::shade_opaque(const FrameInput& in) {
     return;
   }
   glProgramUniform1i(edges_program_.id(), 0, in.mode == RenderMode::Wireframe ? 1 : 2);  // u_edge_mode
-  draw_groups(camera_list_, pack::AlphaMode::Opaque, edges_program_.id(), equal);
-  draw_groups(camera_list_, pack::AlphaMode::Cutout, edges_program_.id(), equal);
+  // Not EQUAL: llvmpipe rasterizes a triangle that went through a geometry stage to depths a
+  // little off those of the same triangle in the prepass, which had none (running the stage
+  // there too would double its cost, most of these modes' own). Drawn a hair nearer instead.
+  const PipelineDesc visible{.depth_compare = DepthCompare::NearerOrEqual, .depth_write = Switch::Off,
+                             .slope_bias = 1.0f, .constant_bias = 1.0f};
+  draw_groups(camera_list_, pack::AlphaMode::Opaque, edges_program_.id(), visible);
+  draw_groups(camera_list_, pack::AlphaMode::Cutout, edges_program_.id(), visible);
   draw_groups(camera_list_, pack::AlphaMode::Blend, edges_program_.id(),
-              {.depth_compare = DepthCompare::NearerOrEqual, .depth_write = Switch::Off});
+              {.depth_compare = DepthCompare::NearerOrEqual, .depth_write = Switch::Off, .blend = BlendMode::Alpha});
 }
 
 // Cutout shading, as opaque; then blended geometry, tested against everything, writing no depth.
@@ -820,9 +824,10 @@ void Renderer::shade_cutout_and_blended() {
 }
 
 // A full-screen triangle at the far plane (depth 0, the cleared value), behind early fragment
-// tests: with NearerOrEqual shaded only where nothing was drawn; with Always everywhere.
-void Renderer::sky(DepthCompare test) {
-  state_.apply(resolve({.depth_compare = test, .depth_write = Switch::Off, .cull = CullMode::None}));
+// tests: shaded only where nothing was drawn.
+void Renderer::sky() {
+  state_.apply(
+      resolve({.depth_compare = DepthCompare::NearerOrEqual, .depth_write = Switch::Off, .cull = CullMode::None}));
   glUseProgram(sky_program_.id());
   glBindVertexArray(empty_vao_.id());
   glDrawArrays(GL_TRIANGLES, 0, 3);

@@ -173,7 +173,7 @@ class Renderer {
   void prepass(bool solid);
   void shade_opaque(const FrameInput& in);
   void shade_cutout_and_blended();
-  void sky(DepthCompare test);
+  void sky();
   void rain(const FrameInput& in);
   void shadow_view();
   void overlay(const std::vector<std::string>& lines);
