@@ -153,25 +153,36 @@ void canonical_order(Triangles& in) {
     v = (v | (v << 2)) & 0x09249249;
     return v;
   };
-  std::vector<uint32_t> morton(n), order(n);
+  // Sorted as 64-bit keys (Morton code, then the input's place), then each run of one Morton code
+  // by its corners: only that second sort decides among neighbours, so the input's place in the
+  // key never shows in the result.
+  std::vector<uint64_t> keyed(n);
   for (size_t t = 0; t < n; ++t) {
     uint32_t* c = &in.indices[3 * t];
     const int least = corner_less(c[1], c[0]) ? (corner_less(c[2], c[1]) ? 2 : 1) : (corner_less(c[2], c[0]) ? 2 : 0);
     std::rotate(c, c + least, c + 3);
     const glm::vec3 centre = (in.vertices[c[0]].position + in.vertices[c[1]].position + in.vertices[c[2]].position) / 3.0f;
     const glm::uvec3 q = glm::uvec3(glm::clamp((centre - lo) * scale, glm::vec3(0.0f), glm::vec3(1023.0f)));
-    morton[t] = spread(q.x) | (spread(q.y) << 1) | (spread(q.z) << 2);
-    order[t] = uint32_t(t);
+    keyed[t] = uint64_t(spread(q.x) | (spread(q.y) << 1) | (spread(q.z) << 2)) << 32 | uint64_t(t);
   }
-  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
-    if (morton[a] != morton[b]) return morton[a] < morton[b];
+  std::sort(keyed.begin(), keyed.end());
+  auto tri_less = [&](uint64_t a, uint64_t b) {
+    const uint32_t ta = uint32_t(a), tb = uint32_t(b);
     for (int k = 0; k < 3; ++k) {
-      const uint32_t ca = in.indices[3 * a + k], cb = in.indices[3 * b + k];
+      const uint32_t ca = in.indices[3 * size_t(ta) + k], cb = in.indices[3 * size_t(tb) + k];
       if (corner_less(ca, cb)) return true;
       if (corner_less(cb, ca)) return false;
     }
     return false;
-  });
+  };
+  for (size_t a = 0; a < n;) {
+    size_t b = a + 1;
+    while (b < n && (keyed[b] >> 32) == (keyed[a] >> 32)) ++b;
+    if (b - a > 1) std::sort(keyed.begin() + long(a), keyed.begin() + long(b), tri_less);
+    a = b;
+  }
+  std::vector<uint32_t> order(n);
+  for (size_t t = 0; t < n; ++t) order[t] = uint32_t(keyed[t]);
   std::vector<uint32_t> sorted(in.indices.size());
   for (size_t t = 0; t < n; ++t)
     for (int k = 0; k < 3; ++k) sorted[3 * t + k] = in.indices[3 * order[t] + k];
