@@ -780,7 +780,7 @@ void Renderer::prepass(bool solid) {
   // The alpha test decides coverage with a trilinear sampler, not the textures' anisotropic
   // filtering: llvmpipe's anisotropic filter (Mesa 22.3) can spend seconds on a frame of cards,
   // and a cut edge gains nothing from it. The shading pass still filters colour anisotropically
-  // (but on a software renderer with several samples: see init).
+  // (but not on a software renderer: see init).
   glBindSampler(MEADOW_TEX_BASE, alpha_test_sampler_.id());
   if (samples_ > 1) {
     PipelineDesc coverage = depth_only;

@@ -10,8 +10,9 @@
 
 namespace meadow::view::stop {
 
-// How long after a request the process may still run: the frame under way and the writing of
-// the outputs, within the second a user or a supervisor (timeout(1), a CI runner) waits.
+// How long the frame under way may run on after a request, and then how long the writing of the
+// outputs may take: together within the second a user or a supervisor (timeout(1), a CI
+// runner) waits.
 inline constexpr std::chrono::milliseconds kGrace{500};
 
 // Installs the SIGINT and SIGTERM handlers and starts the watchdog (once per process).
@@ -22,9 +23,12 @@ void request_window_close();
 bool requested();
 // What asked for it: "SIGTERM", "SIGINT" or "the window's closing"; empty while nothing did.
 const char* reason();
-// The frame loop has ended: what the watchdog prints if it still ends the process names the
-// outputs being written instead of the frame.
+// The frame loop has ended: the outputs get kGrace of their own from here, and what the
+// watchdog prints if it still ends the process names them instead of the frame.
 void loop_ended();
+// Everything is written; the process is about to exit with `exit_code`. If its teardown runs
+// past the watchdog's time, it is ended with that code, silently.
+void finished(int exit_code);
 // A file is being written at `path` (then renamed into its place): if the watchdog ends the
 // process meanwhile, it removes it. writing(nullptr) once it is renamed or removed.
 void writing(const char* path);

@@ -283,6 +283,7 @@ struct StatsLog {
   std::map<std::string, std::vector<double>> pass_gpu_ms, pass_cpu_ms, pass_fragments;
   uint64_t max_draws = 0, max_tris = 0, max_frags = 0, max_shaded = 0;
   FrameStats last;
+  bool keep_frames = false;  // per_frame: only for --stats (a window counts every frame)
   nlohmann::ordered_json per_frame = nlohmann::ordered_json::array();  // each counted frame's figures
   double first_frame_ms = -1, loaded_ms = -1;
   uint64_t drawn = 0;  // every frame rendered, counted or not (a window draws while loading)
@@ -300,6 +301,7 @@ struct StatsLog {
     max_tris = std::max(max_tris, s.triangles);
     max_frags = std::max(max_frags, s.fs_invocations);
     max_shaded = std::max(max_shaded, s.fragments_shaded);
+    if (!keep_frames) return;
     nlohmann::ordered_json gpu = nlohmann::ordered_json::object(), fills = nlohmann::ordered_json::object();
     for (const PassStats& p : s.passes) {
       gpu[p.name] = p.gpu_ms;
@@ -517,9 +519,20 @@ bool cook_source(const OpenTarget& t) {
   return true;
 }
 
+// The viewer; run_viewer() tells stop.h once it has returned.
+int run(const ViewerSettings& st);
+
 }  // namespace
 
 int run_viewer(const ViewerSettings& st) {
+  const int code = run(st);
+  stop::finished(code);
+  return code;
+}
+
+namespace {
+
+int run(const ViewerSettings& st) {
   using Clock = std::chrono::steady_clock;
   const auto t_start = Clock::now();
   auto ms_since = [&](Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); };
@@ -585,6 +598,7 @@ int run_viewer(const ViewerSettings& st) {
   const float fixed_step = st.fixed_dt.value_or(1.0f / 60.0f);
   const int frame_limit = st.frames ? *st.frames : !st.views.empty() ? int(st.views.size()) : (st.headless ? 1 : 0);
   StatsLog log;
+  log.keep_frames = !st.stats.empty();
   int counted = 0;
   size_t press_index = 0;
   std::vector<uint8_t> pixels;
@@ -837,5 +851,7 @@ int run_viewer(const ViewerSettings& st) {
   }
   return packs_ptr->failed() && st.headless ? kFailed : kOk;
 }
+
+}  // namespace
 
 }  // namespace meadow::view

@@ -129,7 +129,7 @@ void snap_to_storage(std::vector<Vertex>& verts, float max_step, bool world_grid
 // writer lists the same faces (and their normals) in another order from one export of a scene
 // to the next, and every step after this one (welding, computed normals, the cache, overdraw and
 // fetch optimizers) follows the order it is given, so the pack would differ. Each triangle
-// starts at its least corner, the winding kept; triangles go in the Morton order of their
+// starts where its corners, compared in turn, are least (the winding kept); triangles go in the Morton order of their
 // centres over the mesh's box (the optimizers then start from neighbours, not from a scatter),
 // ties broken by their corners' bytes. Triangles identical in every corner are interchangeable.
 // Needs finite positions.
@@ -139,12 +139,31 @@ void canonical_order(Triangles& in) {
   auto corner_less = [&](uint32_t a, uint32_t b) {
     return std::memcmp(&in.vertices[a], &in.vertices[b], sizeof(Vertex)) < 0;
   };
+  // Which of a triangle's three rotations is the least, its corners compared in turn (so that
+  // two equal corners, as in a triangle that welding will drop, still give one answer).
+  auto least_rotation = [&](const uint32_t* c) {
+    auto rotation_less = [&](int a, int b) {
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t ca = c[(a + k) % 3], cb = c[(b + k) % 3];
+        if (corner_less(ca, cb)) return true;
+        if (corner_less(cb, ca)) return false;
+      }
+      return false;
+    };
+    int best = 0;
+    for (int r = 1; r < 3; ++r)
+      if (rotation_less(r, best)) best = r;
+    return best;
+  };
   glm::vec3 lo(INFINITY), hi(-INFINITY);
   for (uint32_t i : in.indices) {
     lo = glm::min(lo, in.vertices[i].position);
     hi = glm::max(hi, in.vertices[i].position);
   }
-  const glm::vec3 scale = 1023.0f / glm::max(hi - lo, glm::vec3(1e-30f));
+  // (Positions past 1e30 are not a scene: their extent overflows; everything is then one cell.)
+  const glm::vec3 extent = hi - lo;
+  const bool boxed = glm::all(glm::lessThan(extent, glm::vec3(1e30f)));
+  const glm::vec3 scale = boxed ? 1023.0f / glm::max(extent, glm::vec3(1e-30f)) : glm::vec3(0.0f);
   auto spread = [](uint32_t v) {  // 10 bits to every third of 30
     v &= 0x3ff;
     v = (v | (v << 16)) & 0x030000ff;
@@ -159,10 +178,10 @@ void canonical_order(Triangles& in) {
   std::vector<uint64_t> keyed(n);
   for (size_t t = 0; t < n; ++t) {
     uint32_t* c = &in.indices[3 * t];
-    const int least = corner_less(c[1], c[0]) ? (corner_less(c[2], c[1]) ? 2 : 1) : (corner_less(c[2], c[0]) ? 2 : 0);
-    std::rotate(c, c + least, c + 3);
+    std::rotate(c, c + least_rotation(c), c + 3);
     const glm::vec3 centre = (in.vertices[c[0]].position + in.vertices[c[1]].position + in.vertices[c[2]].position) / 3.0f;
-    const glm::uvec3 q = glm::uvec3(glm::clamp((centre - lo) * scale, glm::vec3(0.0f), glm::vec3(1023.0f)));
+    const glm::uvec3 q = boxed ? glm::uvec3(glm::clamp((centre - lo) * scale, glm::vec3(0.0f), glm::vec3(1023.0f)))
+                               : glm::uvec3(0);
     keyed[t] = uint64_t(spread(q.x) | (spread(q.y) << 1) | (spread(q.z) << 2)) << 32 | uint64_t(t);
   }
   std::sort(keyed.begin(), keyed.end());
