@@ -76,7 +76,8 @@ const char* kHelpText =
     "      7/8 fog density up/down, L point lights, 5/6 turn the sun, 0 tour, H overlay, Esc quits\n"
     "\n"
     "exit codes: 0 ok, 1 a pack could not be used (headless) or a GL error, 2 usage,\n"
-    "            3 no OpenGL 4.5 context\n";
+    "            3 no OpenGL 4.5 context, 130/143 SIGINT/SIGTERM ended a frame or its output\n"
+    "            half a second on (or came twice): nothing written\n";
 
 bool parse_vec3(const std::string& s, glm::vec3& v) {
   float x, y, z;
