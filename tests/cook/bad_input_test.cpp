@@ -437,6 +437,14 @@ std::vector<std::string> view_args(const fs::path& scene) {
   return a;
 }
 
+// The viewer given `text` as its --views file.
+Setup views_file(const fs::path& d, const std::string& text) {
+  write_text(d / "views.txt", text);
+  std::vector<std::string> a = view_args(d / "packs");
+  a.insert(a.end(), {"--views", (d / "views.txt").string()});
+  return Setup{a};
+}
+
 const std::vector<Case>& view_cases() {
   static const std::vector<Case> cases = {
       {"ScenePackOfAnotherVersion", Program::View,
@@ -482,20 +490,9 @@ const std::vector<Case>& view_cases() {
        1, {"{d}/in/model.obj: error: the file is empty", "meadow-view: error: cannot cook {d}/in/model.obj"}},
       // --views: each camera on its line, the bad one named by its line (a usage error).
       {"ViewsFileWithABadLine", Program::View,
-       [](const fs::path& d) {
-         write_text(d / "views.txt", "27,8,-3.5:0,2,0\n# from the east\n  1,2:3,4,5  \n");
-         std::vector<std::string> a = view_args(d / "packs");
-         a.insert(a.end(), {"--views", (d / "views.txt").string()});
-         return Setup{a};
-       },
+       [](const fs::path& d) { return views_file(d, "27,8,-3.5:0,2,0\n# from the east\n  1,2:3,4,5  \n"); },
        2, {"meadow-view: error: {d}/views.txt:3: a view needs X,Y,Z:TX,TY,TZ, not '1,2:3,4,5'"}},
-      {"ViewsFileWithNoViews", Program::View,
-       [](const fs::path& d) {
-         write_text(d / "views.txt", "# nothing yet\n\n");
-         std::vector<std::string> a = view_args(d / "packs");
-         a.insert(a.end(), {"--views", (d / "views.txt").string()});
-         return Setup{a};
-       },
+      {"ViewsFileWithNoViews", Program::View, [](const fs::path& d) { return views_file(d, "# nothing yet\n\n"); },
        2, {"meadow-view: error: {d}/views.txt: no views in the file"}},
   };
   return cases;

@@ -132,6 +132,33 @@ TEST(PackWriter, FailedWriteLeavesThePreviousFileWholeAndNoTemporary) {
   EXPECT_EQ(entries_in(d), 1u) << "a temporary file was left behind";
 }
 
+namespace {
+std::vector<std::string> g_told;  // what on_temporary was told, null as ""
+void tell(const char* path) { g_told.push_back(path ? path : ""); }
+}  // namespace
+
+// The viewer's watchdog removes a temporary file whose writer it ends: the writer names it while
+// it exists, and says when it is gone, renamed or removed.
+TEST(PackWriter, TheTemporaryFileIsNamedWhileItExists) {
+  fs::path d = fresh_dir("told");
+  const std::vector<uint8_t> bytes = {1, 2, 3};
+  g_told.clear();
+  ASSERT_TRUE(write_file_atomic(d / "shot.png", bytes, {.sync = false, .on_temporary = tell}));
+  ASSERT_EQ(g_told.size(), 2u);
+  EXPECT_EQ(fs::path(g_told[0]).parent_path(), d);
+  EXPECT_EQ(fs::path(g_told[0]).filename().string().rfind(".shot.png.tmp-", 0), 0u) << g_told[0];
+  EXPECT_EQ(g_told[1], "");
+  EXPECT_FALSE(fs::exists(g_told[0]));
+  EXPECT_EQ(slurp(d / "shot.png"), bytes);
+
+  fs::create_directory(d / "dir.png");  // renaming onto a folder fails: the temporary is removed
+  g_told.clear();
+  EXPECT_FALSE(write_file_atomic(d / "dir.png", bytes, {.sync = false, .on_temporary = tell}).ok());
+  ASSERT_EQ(g_told.size(), 2u);
+  EXPECT_EQ(g_told[1], "");
+  EXPECT_FALSE(fs::exists(g_told[0]));
+}
+
 TEST(PackWriter, WriteOverADirectoryFailsAndRemovesItsTemporary) {
   fs::path d = fresh_dir("over_dir");
   fs::create_directory(d / "trees.mpk");

@@ -183,7 +183,7 @@ TEST(Responsive, SigtermInTheMiddleOfALongFrameEndsTheViewerWithinASecond) {
     EXPECT_EQ(rc, 0) << v.output();
     EXPECT_TRUE(fs::exists(d / "shot.png"));
   }
-  for (const auto& e : fs::directory_iterator(d)) EXPECT_EQ(e.path().string().find(".partial-"), std::string::npos) << e.path();
+  for (const auto& e : fs::directory_iterator(d)) EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
 }
 
 TEST(Responsive, ASecondSignalEndsTheViewerAtOnce) {

@@ -124,6 +124,7 @@ void install() {
 void request_window_close() { first_request(kWindow); }
 bool requested() { return g_reason.load() != 0; }
 const char* reason() { return name_of(g_reason.load()); }
+bool signalled() { return g_reason.load() > 0; }
 void loop_ended() { g_loop_ended_ns.store(now_ns()); }
 void finished(int exit_code) { g_exit_code.store(exit_code < 0 ? 1 : exit_code); }
 

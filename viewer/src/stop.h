@@ -23,14 +23,17 @@ void request_window_close();
 bool requested();
 // What asked for it: "SIGTERM", "SIGINT" or "the window's closing"; empty while nothing did.
 const char* reason();
+// Whether a signal asked (not the window).
+bool signalled();
 // The frame loop has ended: the outputs get kGrace of their own from here, and what the
 // watchdog prints if it still ends the process names them instead of the frame.
 void loop_ended();
 // Everything is written; the process is about to exit with `exit_code`. If its teardown runs
 // past the watchdog's time, it is ended with that code, silently.
 void finished(int exit_code);
-// A file is being written at `path` (then renamed into its place): if the watchdog ends the
-// process meanwhile, it removes it. writing(nullptr) once it is renamed or removed.
+// A temporary file is being written at `path` (then renamed into its place): if the watchdog
+// or a second signal ends the process meanwhile, it is removed. writing(nullptr) once it is
+// renamed or removed (pack::WriteOptions::on_temporary has this shape).
 void writing(const char* path);
 
 }  // namespace meadow::view::stop

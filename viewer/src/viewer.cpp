@@ -3,7 +3,6 @@
 #include <glad/gl.h>
 #include <png.h>
 #include <sys/resource.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <csetjmp>
@@ -20,9 +19,11 @@
 #include <atomic>
 #include <optional>
 #include <nlohmann/json.hpp>
+#include <span>
 #include <sstream>
 
 #include "loader.h"
+#include "meadow/pack/writer.h"
 #include "meadow/version.h"
 #include "platform.h"
 #include "renderer.h"
@@ -131,44 +132,31 @@ double percentile(std::vector<double> v, double p) {
   return v[std::min(v.size() - 1, size_t(p * double(v.size() - 1) + 0.5))];
 }
 
-// A file is written beside its place and renamed there once whole: a viewer ended in the middle
-// (stop.h's watchdog, a kill) leaves the old file or none, never half of one.
-fs::path partial_path(const fs::path& path) {
-  fs::path partial = path.string() + ".partial-" + std::to_string(::getpid());
-  stop::writing(partial.c_str());
-  return partial;
-}
-
-bool finish_partial(const fs::path& partial, const fs::path& path, bool ok) {
-  std::error_code ec;
-  if (ok) fs::rename(partial, path, ec);
-  if (!ok || ec) fs::remove(partial, ec);
-  stop::writing(nullptr);
-  return ok && !ec;
-}
-
-bool write_whole(const fs::path& path, const std::string& text) {
-  const fs::path partial = partial_path(path);
-  bool ok = false;
-  {
-    std::ofstream f(partial, std::ios::binary);
-    ok = bool(f << text) && bool(f.flush());
-  }
-  return finish_partial(partial, path, ok);
+// Written whole or not at all (pack::write_file_atomic: a temporary file beside it, renamed
+// over it), so a viewer ended in the middle (stop.h's watchdog, a kill) leaves the old file or
+// none; the watchdog removes the temporary one.
+bool write_whole(const fs::path& path, std::span<const uint8_t> bytes) {
+  return pack::write_file_atomic(path, bytes, {.sync = false, .on_temporary = stop::writing}).ok();
 }
 
 // libpng at zlib's fastest level with the Sub filter: a 960x540 frame in about 25 ms and
 // 730 kB (stb_image_write took 175 ms for 910 kB, as long as drawing a frame on llvmpipe).
-bool png_to(FILE* file, int w, int h, const std::vector<uint8_t>& rgba) {
+bool png_encode(int w, int h, const std::vector<uint8_t>& rgba, std::vector<uint8_t>& encoded) {
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   bool ok = png && info;
   if (!ok) {
-    // nothing written
+    // nothing encoded
   } else if (setjmp(png_jmpbuf(png))) {  // libpng reports an error by a longjmp to here
     ok = false;
   } else {
-    png_init_io(png, file);
+    png_set_write_fn(
+        png, &encoded,
+        [](png_structp p, png_bytep data, png_size_t n) {
+          auto* out = static_cast<std::vector<uint8_t>*>(png_get_io_ptr(p));
+          out->insert(out->end(), data, data + n);
+        },
+        nullptr);
     png_set_compression_level(png, 1);
     png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
     png_set_IHDR(png, info, png_uint_32(w), png_uint_32(h), 8, PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE,
@@ -181,12 +169,10 @@ bool png_to(FILE* file, int w, int h, const std::vector<uint8_t>& rgba) {
   return ok;
 }
 
+// Encoded in memory, then written whole.
 bool write_png(const fs::path& path, int w, int h, const std::vector<uint8_t>& rgba) {
-  const fs::path partial = partial_path(path);
-  FILE* file = std::fopen(partial.c_str(), "wb");
-  if (!file) return false;
-  const bool written = png_to(file, w, h, rgba);
-  return finish_partial(partial, path, std::fclose(file) == 0 && written);
+  std::vector<uint8_t> encoded;
+  return png_encode(w, h, rgba, encoded) && write_whole(path, encoded);
 }
 
 // The packs of the open scene: requested, loaded, and watched on disk. A scene pack pulls in
@@ -364,7 +350,8 @@ struct StatsLog {
     j["camera"] = {{"position", {p.x, p.y, p.z}}, {"target", {t.x, t.y, t.z}}};
     // Each counted frame (with --views, one a view): its time, fragments and fills by pass.
     j["per_frame"] = per_frame;
-    return write_whole(path, j.dump(2) + "\n");
+    const std::string text = j.dump(2) + "\n";
+    return write_whole(path, {reinterpret_cast<const uint8_t*>(text.data()), text.size()});
   }
 };
 
@@ -831,7 +818,7 @@ int run(const ViewerSettings& st) {
   }
 
   stop::loop_ended();
-  if (stop::requested() && std::strcmp(stop::reason(), "the window's closing") != 0) {
+  if (stop::signalled()) {
     std::fprintf(stderr, "meadow-view: stopped by %s after %d frames\n", stop::reason(), counted);
   }
   if (st.headless && log.drawn == 0) {

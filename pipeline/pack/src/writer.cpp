@@ -258,10 +258,15 @@ Status write_file_atomic(const std::filesystem::path& path, std::span<const uint
     }
   }
   if (fd < 0) return io_error(path, "cannot lock a temporary file for", EAGAIN);
+  auto told = [&](const char* p) {
+    if (options.on_temporary) options.on_temporary(p);
+  };
+  told(tmpl.c_str());
 
   auto fail = [&](const char* what) {
     int err = errno;
     ::unlink(tmpl.c_str());
+    told(nullptr);
     ::close(fd);
     return Status(io_error(path, what, err));
   };
@@ -281,6 +286,7 @@ Status write_file_atomic(const std::filesystem::path& path, std::span<const uint
   if (options.sync && ::fsync(fd) != 0) return fail("cannot flush");
   // Renamed while still open and locked, so no cleaner can take it in between.
   if (::rename(tmpl.c_str(), path.c_str()) != 0) return fail("cannot rename the temporary file onto");
+  told(nullptr);
   if (::close(fd) != 0) return Status(io_error(path, "cannot close", errno));
   // Make the rename itself durable; a failure here cannot undo it, so it is not an error.
   if (!options.sync) return {};

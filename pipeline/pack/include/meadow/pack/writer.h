@@ -93,6 +93,10 @@ struct WriteOptions {
   // reader and against a failed or interrupted writer, but a crash of the machine itself may
   // leave the old file or an empty one.
   bool sync = true;
+  // Told the temporary file's path once it exists, and null once it has been renamed or
+  // removed: a process that may be ended in the middle of a write (the viewer's watchdog) can
+  // then remove it. Called from the writing thread.
+  void (*on_temporary)(const char* path) = nullptr;
 };
 Status write_file_atomic(const std::filesystem::path& path, std::span<const uint8_t> bytes,
                          const WriteOptions& options = {});
