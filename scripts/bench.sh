@@ -2,7 +2,7 @@
 # Benchmarks, on an optimized build. Prints figures as ratios against baselines measured in the
 # same run, never as pass or fail (the machine is shared and noisy).
 #
-#   scripts/bench.sh [cook|view|loop|world|modes] [--rounds N] [MODEL...]
+#   scripts/bench.sh [cook|view|loop|world|modes|forest] [--rounds N] [MODEL...]
 #
 # cook: meadow-cook against Debian's gltfpack on the same models (time, ACMR, bytes, re-cook).
 #       Pass model files to measure others.
@@ -19,6 +19,10 @@
 # modes: wireframe and points against solid (tests/bench/modes_bench.py): the median frame at
 #       160x90 from the default camera, the valley's east side and the tour's waypoints, each
 #       mode in turn within each round; MEADOW_VIEW=PATH measures another viewer build.
+# forest: dense forests (tests/bench/forest_bench.py): the default scene with each tree repeated
+#       10 and 50 times within 6 m of it, cooked, and viewed at 960x540 from the default camera:
+#       triangles and instances drawn, median frame, peak RSS, first frame and cook time against
+#       the scene as it is, the scenes alternating in each round; MEADOW_VIEW=PATH as for modes.
 # With none of them, cook and view run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -27,7 +31,7 @@ rounds=5
 models=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
-    cook | view | loop | world | modes) what=$1 ;;
+    cook | view | loop | world | modes | forest) what=$1 ;;
     --rounds) rounds=$2; shift ;;
     *) models+=("$1") ;;
   esac
@@ -95,4 +99,11 @@ if [[ $what == modes ]]; then
   cmake --build --preset release --target assets >/dev/null
   /usr/bin/python3 tests/bench/modes_bench.py build_assets/countryside --rounds "$rounds" \
     --view "${MEADOW_VIEW:-build/release/bin/meadow-view}" --json build/bench/modes.json
+fi
+
+if [[ $what == forest ]]; then
+  echo "== dense forests: the default scene's trees 1x, 10x and 50x, 960x540, the default camera"
+  /usr/bin/python3 tests/bench/forest_bench.py --bin build/release/bin --scene assets_src/countryside \
+    --work build/bench/forest --rounds "$rounds" --view "${MEADOW_VIEW:-build/release/bin/meadow-view}" \
+    --json build/bench/forest.json
 fi
