@@ -10,12 +10,13 @@ pack=(libxxhash-dev libmeshoptimizer-dev)
 cook=(libassimp-dev libtinygltf-dev nlohmann-json3-dev libstb-dev libsquish-dev)
 viewer=(libglfw3-dev libglm-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libpng-dev
         python3-glad glslang-tools)
+cli=(libcli11-dev)  # the three programs' command lines (pipeline/cli)
 tests=(libgtest-dev libgmock-dev libbenchmark-dev assimp-testmodels gltfpack assimp-utils
        xvfb xauth)
 blender=(blender python3-numpy)
 fuzz=(clang-14 libclang-rt-14-dev)  # libFuzzer (scripts/fuzz.sh)
 
-want=("${build[@]}" "${pack[@]}" "${cook[@]}" "${viewer[@]}" "${tests[@]}" "${blender[@]}" "${fuzz[@]}")
+want=("${build[@]}" "${pack[@]}" "${cli[@]}" "${cook[@]}" "${viewer[@]}" "${tests[@]}" "${blender[@]}" "${fuzz[@]}")
 
 missing=()
 for p in "${want[@]}"; do

@@ -71,6 +71,10 @@ target_link_libraries(view_runtime_tests PRIVATE meadow_runtime GTest::gtest_mai
 gtest_discover_tests(view_runtime_tests PROPERTIES LABELS quick DISCOVERY_TIMEOUT 30)
 
 # The viewer's loader (its thread, watching packs), without GL (quick).
+add_executable(cli_tests cli/args_test.cpp)
+target_link_libraries(cli_tests PRIVATE meadow_cli meadow_viewer GTest::gtest_main meadow_warnings)
+gtest_discover_tests(cli_tests PROPERTIES LABELS quick DISCOVERY_TIMEOUT 30)
+
 add_executable(view_loader_tests view/loader_test.cpp pack/sample_pack.cpp)
 target_link_libraries(view_loader_tests PRIVATE meadow_viewer GTest::gtest_main meadow_warnings)
 gtest_discover_tests(view_loader_tests PROPERTIES LABELS quick DISCOVERY_TIMEOUT 30)

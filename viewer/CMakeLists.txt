@@ -68,7 +68,7 @@ add_library(meadow_viewer STATIC
   ${shader_cpp})
 target_include_directories(meadow_viewer PUBLIC src PRIVATE ${CMAKE_SOURCE_DIR}/shaders /usr/include/stb)
 target_link_libraries(meadow_viewer
-  PUBLIC meadow_runtime meadow_glad
+  PUBLIC meadow_runtime meadow_glad meadow_cli
   PRIVATE glfw OpenGL::EGL OpenGL::GL nlohmann_json::nlohmann_json PkgConfig::STB_VIEW PNG::PNG meadow_version meadow_warnings)
 
 add_executable(meadow-view src/main.cpp)

@@ -11,6 +11,7 @@
 #include <thread>
 #include <algorithm>
 
+#include "meadow/cli/args.h"
 #include "meadow/cook/cook.h"
 #include "meadow/cook/heap.h"
 #include "meadow/pack/format.h"
@@ -60,89 +61,92 @@ int usage_error(const std::string& msg) {
   return kUsage;
 }
 
+// What the command line asks for.
+struct Request {
+  meadow::cook::CookSettings st;
+  std::string report, depfile, stamp;
+  bool quiet = false, verbose = false, jobs_given = false;
+};
+
+// Parses the command line into `r`; "" or the usage error.
+std::string parse(int argc, char** argv, Request& r, meadow::cli::Args& args) {
+  meadow::cook::CookSettings& st = r.st;
+  auto file = [](std::string& into) {
+    return [&into](const std::string& v) {
+      into = v;
+      return std::string();
+    };
+  };
+  args.value("-o,--out", "-o needs a folder", [&](const std::string& v) {
+    st.out_dir = v;
+    return std::string();
+  });
+  args.value("-j,--jobs", "--jobs needs a number from 1 to 256", [&](const std::string& v) {
+    char* end = nullptr;
+    const long n = std::strtol(v.c_str(), &end, 10);
+    if (v.empty() || *end || n < 1 || n > 256) return std::string("--jobs needs a number from 1 to 256");
+    st.jobs = unsigned(n);
+    r.jobs_given = true;
+    return std::string();
+  });
+  args.value("--report", "--report needs a file", file(r.report));
+  args.value("--depfile", "--depfile needs a file", file(r.depfile));
+  args.value("--stamp", "--stamp needs a file", file(r.stamp));
+  args.value("--overdraw-threshold", "--overdraw-threshold needs a number from 1 to 3", [&](const std::string& v) {
+    char* end = nullptr;
+    const double t = std::strtod(v.c_str(), &end);
+    if (v.empty() || *end || !(t >= 1.0 && t <= 3.0)) return std::string("--overdraw-threshold needs a number from 1 to 3");
+    st.overdraw_threshold = float(t);
+    return std::string();
+  });
+  args.value("--only", "--only needs one of static, trees, balloon, scene", [&](const std::string& v) {
+    if (v != "static" && v != "trees" && v != "balloon" && v != "scene")
+      return std::string("--only needs one of static, trees, balloon, scene");
+    st.only = v;
+    return std::string();
+  });
+  args.flag("--force", [&] { st.force = true; });
+  args.flag("--sync", [&] { st.sync = true; });
+  args.flag("--no-compress", [&] { st.compress = false; });
+  args.flag("--raw-textures", [&] { st.compress_textures = false; });
+  args.flag("-q,--quiet", [&] { r.quiet = true; });
+  args.flag("-v,--verbose", [&] { r.verbose = true; });
+  args.positionals([&](const std::string& v) {
+    if (!st.input.empty()) return std::string("more than one input");
+    st.input = v;
+    return std::string();
+  });
+  if (std::string e = args.parse(argc, argv); !e.empty()) return e;
+  if (args.help() || args.version()) return "";
+  if (st.input.empty()) return "no input";
+  if (!st.only.empty() && st.input.extension() != ".json")
+    return "--only cooks one pack of a scene description (scene.json), not of a model";
+  if (st.out_dir.empty()) return "no output folder (-o DIR)";
+  return "";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   meadow::cook::tune_heap();
-  meadow::cook::CookSettings st;
-  std::string report, depfile, stamp;
-  bool quiet = false, verbose = false, jobs_given = false;
-  for (int i = 1; i < argc; ++i) {
-    std::string_view a = argv[i];
-    auto value = [&](const char* what) -> const char* {
-      if (i + 1 >= argc) return nullptr;
-      (void)what;
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      std::printf("%s\n%s", kUsageText, kHelpText);
-      return kOk;
-    } else if (a == "--version") {
-      std::printf("meadow-cook %s (cooker %s, pack format %u)\n", MEADOW_VERSION, meadow::cook::cooker_version(),
-                  meadow::pack::kFormatVersion);
-      return kOk;
-    } else if (a == "-o" || a == "--out") {
-      const char* v = value("DIR");
-      if (!v) return usage_error("-o needs a folder");
-      st.out_dir = v;
-    } else if (a == "-j" || a == "--jobs") {
-      const char* v = value("N");
-      char* end = nullptr;
-      long n = v ? std::strtol(v, &end, 10) : 0;
-      if (!v || *end || n < 1 || n > 256) return usage_error("--jobs needs a number from 1 to 256");
-      st.jobs = unsigned(n);
-      jobs_given = true;
-    } else if (a == "--report") {
-      const char* v = value("FILE");
-      if (!v) return usage_error("--report needs a file");
-      report = v;
-    } else if (a == "--depfile") {
-      const char* v = value("FILE");
-      if (!v) return usage_error("--depfile needs a file");
-      depfile = v;
-    } else if (a == "--overdraw-threshold") {
-      const char* v = value("T");
-      char* end = nullptr;
-      double t = v ? std::strtod(v, &end) : 0;
-      if (!v || *end || t < 1.0 || t > 3.0) return usage_error("--overdraw-threshold needs a number from 1 to 3");
-      st.overdraw_threshold = float(t);
-    } else if (a == "--stamp") {
-      const char* v = value("FILE");
-      if (!v) return usage_error("--stamp needs a file");
-      stamp = v;
-    } else if (a == "--only") {
-      const char* v = value("PACK");
-      const std::string_view w = v ? v : "";
-      if (w != "static" && w != "trees" && w != "balloon" && w != "scene")
-        return usage_error("--only needs one of static, trees, balloon, scene");
-      st.only = std::string(w);
-    } else if (a == "--force") {
-      st.force = true;
-    } else if (a == "--sync") {
-      st.sync = true;
-    } else if (a == "--no-compress") {
-      st.compress = false;
-    } else if (a == "--raw-textures") {
-      st.compress_textures = false;
-    } else if (a == "-q" || a == "--quiet") {
-      quiet = true;
-    } else if (a == "-v" || a == "--verbose") {
-      verbose = true;
-    } else if (!a.empty() && a[0] == '-') {
-      return usage_error("unknown option '" + std::string(a) + "'");
-    } else if (st.input.empty()) {
-      st.input = std::string(a);
-    } else {
-      return usage_error("more than one input");
-    }
+  Request request;
+  meadow::cli::Args args("meadow-cook");
+  if (std::string e = parse(argc, argv, request, args); !e.empty()) return usage_error(e);
+  if (args.help()) {
+    std::printf("%s\n%s", kUsageText, kHelpText);
+    return kOk;
   }
-  if (st.input.empty()) return usage_error("no input");
-  if (!st.only.empty() && st.input.extension() != ".json")
-    return usage_error("--only cooks one pack of a scene description (scene.json), not of a model");
-  if (!jobs_given) st.jobs = std::max(1u, std::thread::hardware_concurrency());
+  if (args.version()) {
+    std::printf("meadow-cook %s (cooker %s, pack format %u)\n", MEADOW_VERSION, meadow::cook::cooker_version(),
+                meadow::pack::kFormatVersion);
+    return kOk;
+  }
+  meadow::cook::CookSettings& st = request.st;
+  const std::string &report = request.report, &depfile = request.depfile, &stamp = request.stamp;
+  const bool quiet = request.quiet, verbose = request.verbose;
+  if (!request.jobs_given) st.jobs = std::max(1u, std::thread::hardware_concurrency());
   // Overdraw is measured by rasterizing every mesh: only worth it when someone reads it.
   st.analyze_overdraw = !report.empty() || verbose;
-  if (st.out_dir.empty()) return usage_error("no output folder (-o DIR)");
 
   const bool tty = isatty(STDERR_FILENO);
   if (!quiet && tty) std::fprintf(stderr, "cooking %s ...\r", st.input.c_str());

@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "meadow/cli/args.h"
 #include "meadow/pack/reader.h"
 #include "meadow/version.h"
 
@@ -75,25 +76,7 @@ uint64_t ground_samples(const Pack& pack) {
   return n;
 }
 
-int cmd_info(const std::vector<std::string_view>& args) {
-  bool json = false;
-  std::string path;
-  for (auto a : args) {
-    if (a == "--json") json = true;
-    else if (!a.empty() && a[0] == '-') {
-      std::fprintf(stderr, "meadow-pack: error: unknown option '%.*s'\n%s", int(a.size()),
-                   a.data(), kUsageText);
-      return kUsage;
-    } else if (path.empty()) path = a;
-    else {
-      std::fprintf(stderr, "meadow-pack: error: info takes one pack\n%s", kUsageText);
-      return kUsage;
-    }
-  }
-  if (path.empty()) {
-    std::fprintf(stderr, "meadow-pack: error: info needs a pack\n%s", kUsageText);
-    return kUsage;
-  }
+int cmd_info(const std::string& path, bool json) {
   auto pack = Pack::open(path);
   if (!pack) {
     report(path, pack.error());
@@ -198,21 +181,7 @@ int cmd_info(const std::vector<std::string_view>& args) {
   return kOk;
 }
 
-int cmd_validate(const std::vector<std::string_view>& args) {
-  bool quiet = false;
-  std::vector<std::string> paths;
-  for (auto a : args) {
-    if (a == "--quiet" || a == "-q") quiet = true;
-    else if (!a.empty() && a[0] == '-') {
-      std::fprintf(stderr, "meadow-pack: error: unknown option '%.*s'\n%s", int(a.size()),
-                   a.data(), kUsageText);
-      return kUsage;
-    } else paths.emplace_back(a);
-  }
-  if (paths.empty()) {
-    std::fprintf(stderr, "meadow-pack: error: validate needs at least one pack\n%s", kUsageText);
-    return kUsage;
-  }
+int cmd_validate(const std::vector<std::string>& paths, bool quiet) {
   int rc = kOk;
   for (const auto& p : paths) {
     auto pack = Pack::open(p);
@@ -227,12 +196,7 @@ int cmd_validate(const std::vector<std::string_view>& args) {
   return rc;
 }
 
-int cmd_diff(const std::vector<std::string_view>& args) {
-  if (args.size() != 2) {
-    std::fprintf(stderr, "meadow-pack: error: diff takes two packs\n%s", kUsageText);
-    return kUsage;
-  }
-  const std::string pa(args[0]), pb(args[1]);
+int cmd_diff(const std::string& pa, const std::string& pb) {
   auto a = Pack::open(pa);
   auto b = Pack::open(pb);
   if (!a) report(pa, a.error());
@@ -240,10 +204,19 @@ int cmd_diff(const std::vector<std::string_view>& args) {
   if (!a || !b) return kDiffUnreadable;
 
   auto label = [](const ChunkDiff& d) {
+    // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "[" + std::to_string(...) here.
     std::string s = kind_text(d.kind);
-    if (d.param0 || d.param1)
-      s += "[" + std::to_string(d.param0) + "," + std::to_string(d.param1) + "]";
-    if (d.ordinal) s += "#" + std::to_string(d.ordinal);
+    if (d.param0 || d.param1) {
+      s += '[';
+      s += std::to_string(d.param0);
+      s += ',';
+      s += std::to_string(d.param1);
+      s += ']';
+    }
+    if (d.ordinal) {
+      s += '#';
+      s += std::to_string(d.ordinal);
+    }
     return s;
   };
   auto delta = [](uint64_t x, uint64_t y) {
@@ -285,33 +258,63 @@ int cmd_diff(const std::vector<std::string_view>& args) {
   return (changed || added || removed || kind_differs) ? kInvalid : kOk;
 }
 
+int usage_error(const std::string& message) {
+  std::fprintf(stderr, "meadow-pack: error: %s\n%s", message.c_str(), kUsageText);
+  return kUsage;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string_view> args(argv + 1, argv + argc);
-  if (args.empty()) {
+  if (argc < 2) {
     std::fputs(kUsageText, stderr);
     return kUsage;
   }
-  const std::string_view cmd = args[0];
-  if (cmd == "--help" || cmd == "-h" || cmd == "help") {
+  enum class Command { None, Info, Validate, Diff } command = Command::None;
+  std::vector<std::string> paths;
+  bool json = false, quiet = false;
+  auto pack_path = [&](const std::string& v) {
+    paths.push_back(v);
+    return std::string();
+  };
+  meadow::cli::Args args("meadow-pack");
+  args.positionals([](const std::string& v) {
+    if (v == "help") return std::string();
+    std::string message = "unknown command '";  // appended piecewise: GCC 12 warns falsely on "'" + v
+    message += v;
+    message += '\'';
+    return message;
+  });
+  meadow::cli::Args& info = args.command("info", [&] { command = Command::Info; });
+  info.flag("--json", [&] { json = true; });
+  info.positionals(pack_path);
+  meadow::cli::Args& validate = args.command("validate", [&] { command = Command::Validate; });
+  validate.flag("-q,--quiet", [&] { quiet = true; });
+  validate.positionals(pack_path);
+  args.command("diff", [&] { command = Command::Diff; }).positionals(pack_path);
+  const std::string error = args.parse(argc, argv);
+  if (args.help() || std::string_view(argv[1]) == "help") {
     std::printf("%s\n%s", kUsageText, kHelpText);
     return kOk;
   }
-  if (cmd == "--version") {
+  if (args.version()) {
     std::printf("meadow-pack %s (pack format %u)\n", MEADOW_VERSION, kFormatVersion);
     return kOk;
   }
-  std::vector<std::string_view> rest(args.begin() + 1, args.end());
-  for (auto a : rest)
-    if (a == "--help" || a == "-h") {
-      std::printf("%s\n%s", kUsageText, kHelpText);
-      return kOk;
-    }
-  if (cmd == "info") return cmd_info(rest);
-  if (cmd == "validate") return cmd_validate(rest);
-  if (cmd == "diff") return cmd_diff(rest);
-  std::fprintf(stderr, "meadow-pack: error: unknown command '%.*s'\n%s", int(cmd.size()),
-               cmd.data(), kUsageText);
+  if (!error.empty()) return usage_error(error);
+  switch (command) {
+    case Command::Info:
+      if (paths.empty()) return usage_error("info needs a pack");
+      if (paths.size() > 1) return usage_error("info takes one pack");
+      return cmd_info(paths[0], json);
+    case Command::Validate:
+      if (paths.empty()) return usage_error("validate needs at least one pack");
+      return cmd_validate(paths, quiet);
+    case Command::Diff:
+      if (paths.size() != 2) return usage_error("diff takes two packs");
+      return cmd_diff(paths[0], paths[1]);
+    case Command::None: break;
+  }
+  std::fputs(kUsageText, stderr);
   return kUsage;
 }

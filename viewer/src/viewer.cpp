@@ -27,6 +27,7 @@
 #include "meadow/version.h"
 #include "platform.h"
 #include "renderer.h"
+#include "meadow/cli/args.h"
 #include "runtime/sources.h"
 #include "stop.h"
 
@@ -74,7 +75,8 @@ const char* kHelpText =
     "\n"
     "keys: W/A/S/D move, E up, R down, arrows turn, mouse looks while captured (TAB),\n"
     "      C prints the camera, 1 wireframe, 2 points, 3 solid, N day/night, F fog,\n"
-    "      7/8 fog density up/down, L point lights, 5/6 turn the sun, 0 tour, H overlay, Esc quits\n"
+    "      7/8 fog density up/down, L point lights, 5/6 turn the sun, P rain, M the shadow\n"
+    "      cascades' depth maps, 0 tour, H overlay, Esc quits\n"
     "\n"
     "exit codes: 0 ok, 1 a pack could not be used (headless) or a GL error, 2 usage,\n"
     "            3 no OpenGL 4.5 context, 130/143 SIGINT/SIGTERM ended a frame or its output\n"
@@ -359,135 +361,124 @@ struct StatsLog {
 
 bool parse_arguments(int argc, char** argv, ViewerSettings& s, std::string& message, bool& exit_now) {
   exit_now = false;
-  bool scene_given = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](std::string& out) {
-      if (i + 1 >= argc) {
-        message = a + " needs a value";
-        return false;
-      }
-      out = argv[++i];
-      return true;
+  cli::Args args("meadow-view");
+  auto text = [](auto& into) {
+    return [&into](const std::string& v) {
+      into = v;
+      return std::string();
     };
-    std::string v;
-    if (a == "--help" || a == "-h") {
-      message = std::string(kUsageText) + "\n" + kHelpText;
-      exit_now = true;
-      return true;
-    } else if (a == "--version") {
-      message = std::string("meadow-view ") + MEADOW_VERSION + " (pack format " + std::to_string(pack::kFormatVersion) + ")\n";
-      exit_now = true;
-      return true;
-    } else if (a == "--headless") {
-      s.headless = true;
-    } else if (a == "--size") {
-      if (!value(v)) return false;
-      int w = 0, h = 0;
-      char x = 0;
-      std::istringstream in(v);
-      if (!(in >> w >> x >> h) || x != 'x' || w < 16 || h < 16 || w > 8192 || h > 8192) {
-        message = "--size needs WxH between 16 and 8192";
-        return false;
-      }
-      s.width = w;
-      s.height = h;
-    } else if (a == "--frames") {
-      if (!value(v)) return false;
+  };
+  // Each option's messages: "--frames needs a value" when none follows it, its own when the
+  // value is wrong.
+  auto option = [&](const std::string& names, const std::string& flag, std::function<std::string(const std::string&)> take) {
+    args.value(names, flag + " needs a value", std::move(take));
+  };
+  args.flag("--headless", [&] { s.headless = true; });
+  option("--size", "--size", [&](const std::string& v) {
+    int w = 0, h = 0;
+    char x = 0;
+    std::istringstream in(v);
+    if (!(in >> w >> x >> h) || x != 'x' || w < 16 || h < 16 || w > 8192 || h > 8192)
+      return std::string("--size needs WxH between 16 and 8192");
+    s.width = w;
+    s.height = h;
+    return std::string();
+  });
+  option("--frames", "--frames", [&](const std::string& v) {
+    char* end = nullptr;
+    const long n = std::strtol(v.c_str(), &end, 10);
+    if (v.empty() || *end || n < 1) return std::string("--frames needs a positive number");
+    s.frames = int(n);
+    return std::string();
+  });
+  option("--screenshot", "--screenshot", text(s.screenshot));
+  option("--capture", "--capture", text(s.capture_dir));
+  option("--stats", "--stats", text(s.stats));
+  option("--camera", "--camera", [&](const std::string& v) {
+    std::pair<glm::vec3, glm::vec3> c;
+    if (!parse_camera(v, c)) return std::string("--camera needs X,Y,Z:TX,TY,TZ");
+    s.camera = c;
+    return std::string();
+  });
+  option("--views", "--views", [&](const std::string& v) {
+    std::string why;
+    return read_views(v, s.views, why) ? std::string() : why;
+  });
+  for (const char* name : {"--time", "--fixed-dt"}) {
+    const std::string flag = name;
+    option(flag, flag, [&s, flag](const std::string& v) {
       char* end = nullptr;
-      long n = std::strtol(v.c_str(), &end, 10);
-      if (*end || n < 1) {
-        message = "--frames needs a positive number";
-        return false;
-      }
-      s.frames = int(n);
-    } else if (a == "--screenshot") {
-      if (!value(v)) return false;
-      s.screenshot = v;
-    } else if (a == "--capture") {
-      if (!value(v)) return false;
-      s.capture_dir = v;
-    } else if (a == "--stats") {
-      if (!value(v)) return false;
-      s.stats = v;
-    } else if (a == "--camera") {
-      if (!value(v)) return false;
-      std::pair<glm::vec3, glm::vec3> c;
-      if (!parse_camera(v, c)) {
-        message = "--camera needs X,Y,Z:TX,TY,TZ";
-        return false;
-      }
-      s.camera = c;
-    } else if (a == "--views") {
-      if (!value(v)) return false;
-      if (!read_views(v, s.views, message)) return false;
-    } else if (a == "--time" || a == "--fixed-dt") {
-      if (!value(v)) return false;
-      char* end = nullptr;
-      float f = std::strtof(v.c_str(), &end);
-      if (*end || !(f >= 0) || (a == "--fixed-dt" && !(f > 0 && f < 10))) {
-        message = a + " needs a number of seconds";
-        return false;
-      }
-      if (a == "--time") s.start_time = f;
+      const float f = std::strtof(v.c_str(), &end);
+      if (v.empty() || *end || !(f >= 0) || (flag == "--fixed-dt" && !(f > 0 && f < 10)))
+        return flag + " needs a number of seconds";
+      if (flag == "--time") s.start_time = f;
       else s.fixed_dt = f;
-    } else if (a == "--seed") {
-      if (!value(v)) return false;
-      s.seed = uint32_t(std::strtoul(v.c_str(), nullptr, 10));
-    } else if (a == "--press" || a == "--hold") {
-      if (!value(v)) return false;
+      return std::string();
+    });
+  }
+  option("--seed", "--seed", [&](const std::string& v) {
+    s.seed = uint32_t(std::strtoul(v.c_str(), nullptr, 10));
+    return std::string();
+  });
+  for (const char* name : {"--press", "--hold"}) {
+    const std::string flag = name;
+    std::vector<Key>& keys = flag == "--press" ? s.presses : s.held;
+    option(flag, flag, [flag, &keys](const std::string& v) {
       std::istringstream in(v);
       std::string k;
       while (in >> k) {
-        Key key = key_from_name(k);
-        if (key == Key::Unknown) {
-          message = a + ": unknown key '" + k + "'";
-          return false;
-        }
-        (a == "--press" ? s.presses : s.held).push_back(key);
+        const Key key = key_from_name(k);
+        if (key == Key::Unknown) return flag + ": unknown key '" + k + "'";
+        keys.push_back(key);
       }
-    } else if (a == "--vsync") {
-      if (!value(v)) return false;
-      if (v != "on" && v != "off") {
-        message = "--vsync needs on or off";
-        return false;
-      }
-      s.vsync = v == "on";
-    } else if (a == "--msaa") {
-      if (!value(v)) return false;
-      if (v == "auto") {
-        s.msaa = 0;
-      } else if (v == "1" || v == "2" || v == "4" || v == "8") {
-        s.msaa = std::stoi(v);
-      } else {
-        message = "--msaa needs 1, 2, 4, 8 or auto";
-        return false;
-      }
-    } else if (a == "--shadow-size") {
-      if (!value(v)) return false;
-      if (v == "auto") {
-        s.shadow_size = -1;
-      } else {
-        char* end = nullptr;
-        const long n = std::strtol(v.c_str(), &end, 10);
-        if (*end || v.empty() || !(n == 0 || (n >= 64 && n <= 8192))) {
-          message = "--shadow-size needs 0 (no shadows), auto, or a size from 64 to 8192";
-          return false;
-        }
-        s.shadow_size = int(n);
-      }
-    } else if (!a.empty() && a[0] == '-') {
-      message = "unknown option '" + a + "'";
-      return false;
-    } else if (!scene_given) {
-      s.scene = a;
-      scene_given = true;
-    } else {
-      message = "more than one scene";
-      return false;
-    }
+      return std::string();
+    });
   }
-  return true;
+  auto on_off = [](const std::string& flag, bool& into) {
+    return [flag, &into](const std::string& v) {
+      if (v != "on" && v != "off") return flag + " needs on or off";
+      into = v == "on";
+      return std::string();
+    };
+  };
+  option("--vsync", "--vsync", on_off("--vsync", s.vsync));
+  option("--msaa", "--msaa", [&](const std::string& v) {
+    if (v == "auto") s.msaa = 0;
+    else if (v == "1" || v == "2" || v == "4" || v == "8") s.msaa = std::stoi(v);
+    else return std::string("--msaa needs 1, 2, 4, 8 or auto");
+    return std::string();
+  });
+  option("--shadow-size", "--shadow-size", [&](const std::string& v) {
+    if (v == "auto") {
+      s.shadow_size = -1;
+      return std::string();
+    }
+    char* end = nullptr;
+    const long n = std::strtol(v.c_str(), &end, 10);
+    if (*end || v.empty() || !(n == 0 || (n >= 64 && n <= 8192)))
+      return std::string("--shadow-size needs 0 (no shadows), auto, or a size from 64 to 8192");
+    s.shadow_size = int(n);
+    return std::string();
+  });
+  bool scene_given = false;
+  args.positionals([&](const std::string& v) {
+    if (scene_given) return std::string("more than one scene");
+    s.scene = v;
+    scene_given = true;
+    return std::string();
+  });
+  message = args.parse(argc, argv);
+  if (args.help()) {
+    message = std::string(kUsageText) + "\n" + kHelpText;
+    exit_now = true;
+    return true;
+  }
+  if (args.version()) {
+    message = std::string("meadow-view ") + MEADOW_VERSION + " (pack format " + std::to_string(pack::kFormatVersion) + ")\n";
+    exit_now = true;
+    return true;
+  }
+  return message.empty();
 }
 
 namespace {

@@ -1,0 +1,5 @@
+# The programs' command lines (include/meadow/cli/args.h), over CLI11 (libcli11-dev).
+find_package(CLI11 CONFIG REQUIRED)
+add_library(meadow_cli STATIC src/args.cpp)
+target_include_directories(meadow_cli PUBLIC include)
+target_link_libraries(meadow_cli PRIVATE CLI11::CLI11 meadow_warnings)
