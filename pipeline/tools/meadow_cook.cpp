@@ -8,7 +8,9 @@
 #include <fstream>
 #include <string>
 #include <string_view>
+#include <filesystem>
 #include <thread>
+#include <vector>
 #include <algorithm>
 
 #include "meadow/cli/args.h"
@@ -125,6 +127,82 @@ std::string parse(int argc, char** argv, Request& r, meadow::cli::Args& args) {
   return "";
 }
 
+// One line a pack as it is cooked (and with -v what the cooker decided, stage by stage).
+void print_pack(const meadow::cook::PackReport& r, bool verbose) {
+  if (!r.cooked) {
+    std::fprintf(stderr, "up to date  %-12s %10llu bytes\n", r.file.c_str(), static_cast<unsigned long long>(r.bytes));
+    return;
+  }
+  double secs = 0;
+  for (const auto& [name, s] : r.stage_seconds) secs += s;
+  // Cooked, but to the bytes already there: the file was left alone (an open viewer keeps it).
+  std::fprintf(stderr, "%-11s %-12s %10llu bytes  %8llu tris  %5llu batches  %3u textures  %.2f s\n",
+               r.rewritten ? "cooked" : "unchanged", r.file.c_str(), static_cast<unsigned long long>(r.bytes),
+               static_cast<unsigned long long>(r.geometry.triangles), static_cast<unsigned long long>(r.geometry.batches),
+               r.textures, secs);
+  if (!verbose) return;
+  for (const std::string& n : r.notes) std::fprintf(stderr, "            note: %s\n", n.c_str());
+  for (const auto& [name, s] : r.stage_seconds) std::fprintf(stderr, "            %-10s %.3f s\n", name.c_str(), s);
+  if (r.geometry.triangles)
+    std::fprintf(stderr, "            ACMR %.3f -> %.3f (stored), overdraw %.3f -> %.3f\n", r.mesh.acmr_before,
+                 r.geometry.acmr, r.mesh.overdraw_before, r.mesh.overdraw_after);
+  for (const auto& t : r.texture_details) {
+    char quality[32] = "lossless";
+    if (std::isfinite(t.psnr_db)) std::snprintf(quality, sizeof quality, "%.1f dB", t.psnr_db);
+    std::fprintf(stderr, "            texture %-22s %-5s %8llu bytes (%.1fx smaller)  %-8s  %-7s %6.1f ms%s\n",
+                 t.name.c_str(), t.format.c_str(), static_cast<unsigned long long>(t.bytes),
+                 t.bytes ? double(t.rgba8_bytes) / double(t.bytes) : 0.0, quality, t.fit.c_str(), t.encode_ms,
+                 t.cached ? " (cached)" : "");
+  }
+}
+
+// The Makefile-style list of every input (spaces escaped), for `target`. False when it could
+// not be written.
+bool write_depfile(const std::string& path, const std::string& target, const std::vector<std::filesystem::path>& inputs) {
+  std::ofstream f(path);
+  f << target << ":";
+  for (const auto& p : inputs) {
+    std::string esc;
+    for (char c : p.string()) {
+      if (c == ' ') esc += '\\';
+      esc += c;
+    }
+    f << " \\\n  " << esc;
+  }
+  f << "\n";
+  f.close();
+  return bool(f);
+}
+
+// The files the cook writes besides its packs: the report, the depfile and the stamp. The
+// exit code (kOk, or kOutput with the message printed).
+int write_outputs(const Request& request, const meadow::cook::CookResult& result) {
+  const meadow::cook::CookSettings& st = request.st;
+  if (!request.report.empty()) {
+    std::ofstream f(request.report);
+    f << meadow::cook::report_json(st, result) << "\n";
+    if (!f) {
+      std::fprintf(stderr, "%s: error: cannot write the report\n", request.report.c_str());
+      return kOutput;
+    }
+  }
+  if (result.status != meadow::cook::CookResult::Status::Ok) return kOk;
+  const std::string target = request.stamp.empty() ? (st.out_dir / "scene.mpk").string() : request.stamp;
+  if (!request.depfile.empty() && !write_depfile(request.depfile, target, result.inputs)) {
+    std::fprintf(stderr, "%s: error: cannot write the depfile\n", request.depfile.c_str());
+    return kOutput;
+  }
+  if (!request.stamp.empty()) {
+    std::ofstream f(request.stamp, std::ios::trunc);
+    f << meadow::cook::cooker_version() << "\n";
+    if (!f) {
+      std::fprintf(stderr, "%s: error: cannot write the stamp file\n", request.stamp.c_str());
+      return kOutput;
+    }
+  }
+  return kOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -142,44 +220,15 @@ int main(int argc, char** argv) {
     return kOk;
   }
   meadow::cook::CookSettings& st = request.st;
-  const std::string &report = request.report, &depfile = request.depfile, &stamp = request.stamp;
-  const bool quiet = request.quiet, verbose = request.verbose;
+  const bool quiet = request.quiet;
   if (!request.jobs_given) st.jobs = std::max(1u, std::thread::hardware_concurrency());
   // Overdraw is measured by rasterizing every mesh: only worth it when someone reads it.
-  st.analyze_overdraw = !report.empty() || verbose;
+  st.analyze_overdraw = !request.report.empty() || request.verbose;
 
-  const bool tty = isatty(STDERR_FILENO);
-  if (!quiet && tty) std::fprintf(stderr, "cooking %s ...\r", st.input.c_str());
-  auto on_pack = [&](const meadow::cook::PackReport& r) {
-    if (quiet) return;
-    if (!r.cooked) {
-      std::fprintf(stderr, "up to date  %-12s %10llu bytes\n", r.file.c_str(), static_cast<unsigned long long>(r.bytes));
-      return;
-    }
-    double secs = 0;
-    for (const auto& [name, s] : r.stage_seconds) secs += s;
-    // Cooked, but to the bytes already there: the file was left alone (an open viewer keeps it).
-    std::fprintf(stderr, "%-11s %-12s %10llu bytes  %8llu tris  %5llu batches  %3u textures  %.2f s\n",
-                 r.rewritten ? "cooked" : "unchanged", r.file.c_str(), static_cast<unsigned long long>(r.bytes),
-                 static_cast<unsigned long long>(r.geometry.triangles), static_cast<unsigned long long>(r.geometry.batches),
-                 r.textures, secs);
-    if (verbose) {
-      for (const std::string& n : r.notes) std::fprintf(stderr, "            note: %s\n", n.c_str());
-      for (const auto& [name, s] : r.stage_seconds) std::fprintf(stderr, "            %-10s %.3f s\n", name.c_str(), s);
-      if (r.geometry.triangles)
-        std::fprintf(stderr, "            ACMR %.3f -> %.3f (stored), overdraw %.3f -> %.3f\n", r.mesh.acmr_before,
-                     r.geometry.acmr, r.mesh.overdraw_before, r.mesh.overdraw_after);
-      for (const auto& t : r.texture_details) {
-        char quality[32] = "lossless";
-        if (std::isfinite(t.psnr_db)) std::snprintf(quality, sizeof quality, "%.1f dB", t.psnr_db);
-        std::fprintf(stderr, "            texture %-22s %-5s %8llu bytes (%.1fx smaller)  %-8s  %-7s %6.1f ms%s\n",
-                     t.name.c_str(), t.format.c_str(), static_cast<unsigned long long>(t.bytes),
-                     t.bytes ? double(t.rgba8_bytes) / double(t.bytes) : 0.0, quality, t.fit.c_str(), t.encode_ms,
-                     t.cached ? " (cached)" : "");
-      }
-    }
-  };
-  meadow::cook::CookResult result = meadow::cook::cook(st, on_pack);
+  if (!quiet && isatty(STDERR_FILENO)) std::fprintf(stderr, "cooking %s ...\r", st.input.c_str());
+  meadow::cook::CookResult result = meadow::cook::cook(st, [&](const meadow::cook::PackReport& r) {
+    if (!quiet) print_pack(r, request.verbose);
+  });
   if (!quiet && result.stale_temporaries_removed > 0)
     std::fprintf(stderr, "removed %zu temporary file%s that an interrupted cook left in %s\n",
                  result.stale_temporaries_removed, result.stale_temporaries_removed == 1 ? "" : "s", st.out_dir.c_str());
@@ -187,41 +236,7 @@ int main(int argc, char** argv) {
     if (quiet && d.severity != meadow::cook::Diagnostic::Severity::Error) continue;
     std::fprintf(stderr, "%s\n", d.format().c_str());
   }
-  if (!report.empty()) {
-    std::ofstream f(report);
-    f << meadow::cook::report_json(st, result) << "\n";
-    if (!f) {
-      std::fprintf(stderr, "%s: error: cannot write the report\n", report.c_str());
-      return kOutput;
-    }
-  }
-  if (!depfile.empty() && result.status == meadow::cook::CookResult::Status::Ok) {
-    std::ofstream f(depfile);
-    f << (stamp.empty() ? (st.out_dir / "scene.mpk").string() : stamp) << ":";
-    for (const auto& p : result.inputs) {
-      std::string s = p.string();
-      std::string esc;
-      for (char c : s) {
-        if (c == ' ') esc += '\\';
-        esc += c;
-      }
-      f << " \\\n  " << esc;
-    }
-    f << "\n";
-    f.close();
-    if (!f) {
-      std::fprintf(stderr, "%s: error: cannot write the depfile\n", depfile.c_str());
-      return kOutput;
-    }
-  }
-  if (!stamp.empty() && result.status == meadow::cook::CookResult::Status::Ok) {
-    std::ofstream f(stamp, std::ios::trunc);
-    f << meadow::cook::cooker_version() << "\n";
-    if (!f) {
-      std::fprintf(stderr, "%s: error: cannot write the stamp file\n", stamp.c_str());
-      return kOutput;
-    }
-  }
+  if (const int rc = write_outputs(request, result); rc != kOk) return rc;
   switch (result.status) {
     case meadow::cook::CookResult::Status::Ok:
       if (!quiet) std::fprintf(stderr, "done in %.2f s: %s\n", result.seconds, st.out_dir.c_str());
