@@ -17,7 +17,7 @@
 #include "draw_list.h"
 #include "interface.h"
 #include "gl.h"
-#include "gpu_pack.h"
+#include "gpu_packs.h"
 #include "loader.h"
 #include "runtime/cascades.h"
 #include "runtime/frame_state.h"
@@ -106,13 +106,13 @@ class Renderer {
   void clear_packs();  // every pack (another scene is opened)
   // Uploads queued texture mips until `budget` bytes are spent; returns the bytes uploaded.
   uint64_t upload(uint64_t budget);
-  bool uploads_pending() const;
-  uint64_t bytes_uploaded() const { return bytes_uploaded_; }
-  bool has_pack(const std::string& key) const { return packs_.count(key) != 0; }
+  bool uploads_pending() const { return packs_.uploads_pending(); }
+  uint64_t bytes_uploaded() const { return packs_.bytes_uploaded(); }
+  bool has_pack(const std::string& key) const { return packs_.find(key) != nullptr; }
   // The pack held under `key`, for its tables; null when absent.
   const pack::Pack* pack_of(const std::string& key) const {
-    auto it = packs_.find(key);
-    return it == packs_.end() ? nullptr : &it->second.source->pack;
+    const GpuPack* p = packs_.find(key);
+    return p ? &p->source->pack : nullptr;
   }
 
   // Measure GPU time per pass and fragment counts (stalls the pipeline at the end of a frame).
@@ -141,13 +141,6 @@ class Renderer {
     double cpu_ms = 0;
     uint64_t draw_calls = 0;
   };
-  struct MipJob {
-    std::string pack;
-    uint32_t texture;
-    uint32_t mip;
-    uint64_t bytes;
-  };
-
   // Runs `body` as the pass `name`: timed, its fragments counted, when measuring.
   template <class Body>
   void pass(const char* name, bool picture, Body&& body);
@@ -184,7 +177,6 @@ class Renderer {
   void draw_groups(const DrawList& list, std::optional<pack::AlphaMode> only, GLuint program,
                    const PipelineDesc& desc, uint64_t settle_every = kSettleTriangles);
   void write_frame_uniforms(const FrameInput& in);
-  void upload_mip(GpuPack& p, uint32_t t, uint32_t mip);
 
   int width_ = 0, height_ = 0;
   gl::Program mesh_program_, depth_opaque_program_, depth_cutout_program_, depth_coverage_program_, sky_program_,
@@ -249,9 +241,7 @@ class Renderer {
   GLint ubo_align_ = 256;
   float anisotropy_ = 1.0f;
 
-  std::map<std::string, GpuPack> packs_;
-  std::vector<MipJob> mip_jobs_;  // smallest first
-  uint64_t bytes_uploaded_ = 0;
+  GpuPacks packs_;
   FrameStats stats_;
 };
 

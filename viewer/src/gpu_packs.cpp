@@ -1,0 +1,249 @@
+#include "gpu_packs.h"
+
+#include <algorithm>
+#include <cstring>
+#include <glm/gtc/type_ptr.hpp>
+
+#include "draw_list.h"
+#include "interface.h"
+#include "runtime/canopy.h"
+#include "shader_sources.h"
+
+namespace meadow::view {
+
+namespace {
+
+bool setup_attribute(GLuint vao, GLuint location, const pack::VertexAttribute& a) {
+  using pack::AttributeFormat;
+  GLint size = 0;
+  GLenum type = GL_FLOAT;
+  GLboolean norm = GL_FALSE;
+  switch (AttributeFormat(a.format)) {
+    case AttributeFormat::Float32x2: size = 2; break;
+    case AttributeFormat::Float32x3: size = 3; break;
+    case AttributeFormat::Float32x4: size = 4; break;
+    case AttributeFormat::Unorm16x2: size = 2; type = GL_UNSIGNED_SHORT; norm = GL_TRUE; break;
+    case AttributeFormat::Unorm16x4: size = 4; type = GL_UNSIGNED_SHORT; norm = GL_TRUE; break;
+    case AttributeFormat::Snorm16x2: size = 2; type = GL_SHORT; norm = GL_TRUE; break;
+    case AttributeFormat::Snorm8x4: size = 4; type = GL_BYTE; norm = GL_TRUE; break;
+    case AttributeFormat::Unorm8x4: size = 4; type = GL_UNSIGNED_BYTE; norm = GL_TRUE; break;
+  }
+  if (!size) return false;
+  // The shaders read positions as vec3, normals and UVs as vec2: GL drops the rest.
+  glVertexArrayAttribFormat(vao, location, size, type, norm, a.offset);
+  glVertexArrayAttribBinding(vao, location, 0);
+  glEnableVertexArrayAttrib(vao, location);
+  return true;
+}
+
+}  // namespace
+
+void GpuPacks::set(const std::string& key, std::unique_ptr<LoadedPack> loaded) {
+  remove(key);
+  GpuPack g;
+  const pack::Pack& p = loaded->pack;
+  g.kind = p.kind();
+  const auto layouts = p.table<pack::VertexLayout>();
+
+  for (uint32_t i = 0; i < p.chunks().size(); ++i) {
+    const pack::ChunkEntry& e = p.chunks()[i];
+    if (e.kind != uint32_t(pack::ChunkKind::Vertices) && e.kind != uint32_t(pack::ChunkKind::Indices)) continue;
+    const std::vector<uint8_t>* bytes = loaded->decoded_chunk(i);
+    g.buffers.emplace(i, gl::make_buffer(GLsizeiptr(bytes->size()), bytes->data(), 0));
+    bytes_uploaded_ += bytes->size();
+  }
+  // The GL has its copy: the decoded geometry is not needed again (a reload decodes anew).
+  loaded->decoded.clear();
+  loaded->decoded.shrink_to_fit();
+  for (uint32_t i = 0; i < p.chunks().size(); ++i) {
+    const pack::ChunkEntry& e = p.chunks()[i];
+    if (e.kind != uint32_t(pack::ChunkKind::Indices)) continue;
+    const pack::ChunkEntry& ve = p.chunks()[e.param0];
+    const pack::VertexLayout& layout = layouts[ve.param0];
+    GpuGeometry geo;
+    geo.vao = gl::make_vertex_array();
+    geo.index_type = e.stride == 2 ? GL_UNSIGNED_SHORT : GL_UNSIGNED_INT;
+    const GLuint vao = geo.vao.id();
+    glVertexArrayVertexBuffer(vao, 0, g.buffers.at(e.param0).id(), 0, layout.stride);
+    for (uint32_t a = 0; a < layout.attribute_count; ++a) {
+      const pack::VertexAttribute& at = layout.attributes[a];
+      switch (pack::Semantic(at.semantic)) {
+        case pack::Semantic::Position: setup_attribute(vao, MEADOW_ATTR_POSITION, at); break;
+        case pack::Semantic::Normal: setup_attribute(vao, MEADOW_ATTR_NORMAL, at); break;
+        case pack::Semantic::TexCoord0: setup_attribute(vao, MEADOW_ATTR_UV, at); break;
+        default: break;  // tangents and colours: not used by this renderer
+      }
+    }
+    for (GLuint k = 0; k < 3; ++k) {
+      glVertexArrayAttribFormat(vao, MEADOW_ATTR_XFORM0 + k, 4, GL_FLOAT, GL_FALSE, k * 16);
+      glVertexArrayAttribBinding(vao, MEADOW_ATTR_XFORM0 + k, 1);
+      glEnableVertexArrayAttrib(vao, MEADOW_ATTR_XFORM0 + k);
+    }
+    glVertexArrayAttribIFormat(vao, MEADOW_ATTR_BATCH, 1, GL_UNSIGNED_INT, offsetof(InstanceRecord, batch));
+    glVertexArrayAttribBinding(vao, MEADOW_ATTR_BATCH, 1);
+    glEnableVertexArrayAttrib(vao, MEADOW_ATTR_BATCH);
+    glVertexArrayAttribFormat(vao, MEADOW_ATTR_WIND, 2, GL_FLOAT, GL_FALSE, offsetof(InstanceRecord, wind_phase));
+    glVertexArrayAttribBinding(vao, MEADOW_ATTR_WIND, 1);
+    glEnableVertexArrayAttrib(vao, MEADOW_ATTR_WIND);
+    glVertexArrayBindingDivisor(vao, 1, 1);
+    glVertexArrayElementBuffer(vao, g.buffers.at(i).id());
+    g.geometries.emplace(i, std::move(geo));
+  }
+
+  const auto batches = p.table<pack::Batch>();
+  const auto materials = p.table<pack::Material>();
+  std::vector<BatchData> bd(std::max<size_t>(batches.size(), 1));
+  for (size_t b = 0; b < batches.size(); ++b) {
+    const pack::Batch& s = batches[b];
+    bd[b].quant_offset = glm::vec4(s.quant_offset[0], s.quant_offset[1], s.quant_offset[2], 0);
+    bd[b].quant_scale = glm::vec4(s.quant_scale[0], s.quant_scale[1], s.quant_scale[2], 0);
+    bd[b].uv = glm::vec4(s.uv_offset[0], s.uv_offset[1], s.uv_scale[0], s.uv_scale[1]);
+    // The reader has checked every batch's material index.
+    if (const auto crown = canopy_of(g.kind, s, pack::AlphaMode(materials[s.material].alpha_mode))) {
+      bd[b].canopy_center = glm::vec4(crown->center, 1.0f);
+      bd[b].canopy_inv_extent = glm::vec4(crown->inv_radius, crown->inv_half_height, 0, 0);
+    }
+  }
+  g.batch_data = gl::make_buffer(GLsizeiptr(bd.size() * sizeof(BatchData)), bd.data(), 0);
+
+  g.material_stride = (GLsizeiptr(sizeof(MaterialUniforms)) + ubo_align_ - 1) / ubo_align_ * ubo_align_;
+  std::vector<uint8_t> md(std::max<size_t>(materials.size(), 1) * size_t(g.material_stride), 0);
+  for (size_t m = 0; m < materials.size(); ++m) {
+    const pack::Material& s = materials[m];
+    MaterialUniforms u;
+    u.base_color = glm::make_vec4(s.base_color);
+    u.emissive_spec = glm::vec4(s.emissive[0], s.emissive[1], s.emissive[2], s.specular_strength);
+    // w: 1 once the base texture has a mip (upload_mip sets it), so that until then the
+    // material shows its flat colour.
+    u.params = glm::vec4(s.shininess, s.alpha_cutoff, float(s.alpha_mode), 0.0f);
+    std::memcpy(md.data() + m * size_t(g.material_stride), &u, sizeof u);
+  }
+  g.material_data = gl::make_buffer(GLsizeiptr(md.size()), md.data(), GL_DYNAMIC_STORAGE_BIT);
+
+  for (const pack::Texture& t : p.table<pack::Texture>()) {
+    GpuTexture gt;
+    gt.info = t;
+    const bool cube = t.flags & pack::kTextureCubemap;
+    gt.tex = gl::make_texture(cube ? GL_TEXTURE_CUBE_MAP : GL_TEXTURE_2D);
+    gt.gl_format = gl::texture_format(pack::TextureFormat(t.format), t.flags & pack::kTextureSrgb);
+    glTextureStorage2D(gt.tex.id(), t.mip_count, gt.gl_format.internal, GLsizei(t.width), GLsizei(t.height));
+    glTextureParameteri(gt.tex.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTextureParameteri(gt.tex.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    const GLint wrap = cube ? GL_CLAMP_TO_EDGE : GL_REPEAT;
+    glTextureParameteri(gt.tex.id(), GL_TEXTURE_WRAP_S, wrap);
+    glTextureParameteri(gt.tex.id(), GL_TEXTURE_WRAP_T, wrap);
+    if (cube) glTextureParameteri(gt.tex.id(), GL_TEXTURE_CUBE_MAP_SEAMLESS, GL_TRUE);
+    if (anisotropy_ > 1.0f && !cube) glTextureParameterf(gt.tex.id(), GL_TEXTURE_MAX_ANISOTROPY, anisotropy_);
+    g.textures.push_back(std::move(gt));
+  }
+  for (uint32_t t = 0; t < g.textures.size(); ++t) {
+    const pack::Texture& info = g.textures[t].info;
+    for (uint32_t mip = 0; mip < info.mip_count; ++mip) {
+      const pack::TextureFormat f = pack::TextureFormat(info.format);
+      const uint64_t bytes =
+          pack::mip_blocks(f, info.width, info.height, mip) * pack::texture_block_bytes(f) * info.face_count;
+      mip_jobs_.push_back({key, t, mip, bytes});
+    }
+  }
+  // Smallest mips first, over every texture: everything gets blurry colour at once, then sharpens.
+  std::stable_sort(mip_jobs_.begin(), mip_jobs_.end(), [](const MipJob& a, const MipJob& b) { return a.bytes < b.bytes; });
+
+  g.batches = p.table<pack::Batch>();
+  g.meshes = p.table<pack::Mesh>();
+  g.materials = p.table<pack::Material>();
+  g.instances = p.table<pack::Instance>();
+  g.mesh_instanced.assign(g.meshes.size(), false);
+  for (const pack::Instance& in : g.instances) g.mesh_instanced[in.mesh] = true;
+  auto grow = [&](const glm::vec3& lo, const glm::vec3& hi) {
+    g.bounds_lo = glm::min(g.bounds_lo, lo);
+    g.bounds_hi = glm::max(g.bounds_hi, hi);
+  };
+  for (const pack::Instance& in : g.instances) grow(glm::make_vec3(in.bounds.min), glm::make_vec3(in.bounds.max));
+  for (size_t m = 0; m < g.meshes.size(); ++m) {
+    if (g.mesh_instanced[m]) continue;
+    for (uint32_t b = g.meshes[m].first_batch; b < g.meshes[m].first_batch + g.meshes[m].batch_count; ++b)
+      grow(glm::make_vec3(g.batches[b].bounds.min), glm::make_vec3(g.batches[b].bounds.max));
+  }
+  if (g.kind == pack::PackKind::Balloon && g.bounds_lo.x <= g.bounds_hi.x) {
+    // The balloon flies: its modelled bounds' reach around every point of its path.
+    const float reach = glm::length(glm::max(glm::abs(g.bounds_lo), glm::abs(g.bounds_hi)));
+    glm::vec3 lo(1e30f), hi(-1e30f);
+    for (const pack::PathSample& ps : p.table<pack::PathSample>()) {
+      lo = glm::min(lo, glm::make_vec3(ps.position) - reach);
+      hi = glm::max(hi, glm::make_vec3(ps.position) + reach);
+    }
+    if (lo.x <= hi.x) {
+      g.bounds_lo = lo;
+      g.bounds_hi = hi;
+    }
+  }
+  g.source = std::move(loaded);
+  packs_.emplace(key, std::move(g));
+}
+
+std::optional<pack::PackKind> GpuPacks::remove(const std::string& key) {
+  const auto it = packs_.find(key);
+  if (it == packs_.end()) return std::nullopt;
+  const pack::PackKind kind = it->second.kind;
+  packs_.erase(it);
+  std::erase_if(mip_jobs_, [&](const MipJob& j) { return j.pack == key; });
+  return kind;
+}
+
+std::vector<std::string> GpuPacks::keys() const {
+  std::vector<std::string> keys;
+  for (const auto& [key, p] : packs_) keys.push_back(key);
+  return keys;
+}
+
+void GpuPacks::upload_mip(GpuPack& p, uint32_t t, uint32_t mip) {
+  GpuTexture& gt = p.textures[t];
+  const pack::Texture& info = gt.info;
+  const GLsizei w = GLsizei(pack::mip_extent(info.width, mip)), h = GLsizei(pack::mip_extent(info.height, mip));
+  const bool cube = info.flags & pack::kTextureCubemap;
+  for (uint32_t face = 0; face < info.face_count; ++face) {
+    const auto chunk = p.source->pack.texture_mip(t, face, mip);
+    const auto data = p.source->pack.stored(*chunk);
+    // Straight from the pack as read: block-compressed mips as stored, plain ones as texels.
+    const gl::TextureFormat& f = gt.gl_format;
+    if (f.compressed && cube)
+      glCompressedTextureSubImage3D(gt.tex.id(), GLint(mip), 0, 0, GLint(face), w, h, 1, f.internal, GLsizei(data.size()),
+                                    data.data());
+    else if (f.compressed)
+      glCompressedTextureSubImage2D(gt.tex.id(), GLint(mip), 0, 0, w, h, f.internal, GLsizei(data.size()), data.data());
+    else if (cube)
+      glTextureSubImage3D(gt.tex.id(), GLint(mip), 0, 0, GLint(face), w, h, 1, f.format, GL_UNSIGNED_BYTE, data.data());
+    else
+      glTextureSubImage2D(gt.tex.id(), GLint(mip), 0, 0, w, h, f.format, GL_UNSIGNED_BYTE, data.data());
+    bytes_uploaded_ += data.size();
+    // The GL copied the texels before returning: the pack's pages of them can go.
+    p.source->pack.release(*chunk);
+  }
+  if (gt.base_level < 0) {  // the texture's first mip: the materials that use it start sampling it
+    const float textured = 1.0f;
+    for (size_t m = 0; m < p.materials.size(); ++m)
+      if (p.materials[m].base_color_texture == t)
+        glNamedBufferSubData(p.material_data.id(), GLintptr(m) * p.material_stride + GLintptr(offsetof(MaterialUniforms, params) + 12),
+                             4, &textured);
+  }
+  // Mips arrive coarse to fine: sample only from the finest one present.
+  if (gt.base_level < 0 || GLint(mip) < gt.base_level) {
+    gt.base_level = GLint(mip);
+    glTextureParameteri(gt.tex.id(), GL_TEXTURE_BASE_LEVEL, gt.base_level);
+  }
+}
+
+uint64_t GpuPacks::upload(uint64_t budget) {
+  uint64_t spent = 0;
+  size_t done = 0;
+  while (done < mip_jobs_.size() && (spent == 0 || spent + mip_jobs_[done].bytes <= budget)) {
+    const MipJob& j = mip_jobs_[done];
+    upload_mip(packs_.at(j.pack), j.texture, j.mip);
+    spent += j.bytes;
+    ++done;
+  }
+  mip_jobs_.erase(mip_jobs_.begin(), mip_jobs_.begin() + long(done));
+  return spent;
+}
+
+}  // namespace meadow::view
