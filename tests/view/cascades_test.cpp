@@ -1,10 +1,14 @@
 // Shadow cascades fitted without GL: practical splits, slices inside their cascades, and stable
-// fitting (a camera that moves by less than a texel does not move the shadow map's texels).
+// fitting (a camera that moves by less than a texel does not move the shadow map's texels);
+// and the schedule: which cascades a frame draws and which casters each takes.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "runtime/cascades.h"
+#include "runtime/runtime.h"
 
 using namespace meadow::view;
 
@@ -101,4 +105,79 @@ TEST(Cascades, AKeptCascadeServesASmallMoveButNotAJumpOrATurnedSun) {
     EXPECT_FALSE(cascade_covers(kept.cascades[size_t(i)], fit_cascades(jump).cascades[size_t(i)])) << i;
     EXPECT_FALSE(cascade_covers(kept.cascades[size_t(i)], fit_cascades(turned).cascades[size_t(i)])) << i;
   }
+}
+
+// ---- The schedule (plan_shadows) -----------------------------------------------------------
+
+namespace {
+
+ShadowFrame valley_frame(glm::vec3 eye = {27, 8, -3.5f}, glm::vec3 target = {0, 2, 0}) {
+  ShadowFrame f;
+  f.eye = eye;
+  f.forward = glm::normalize(target - eye);
+  f.view = glm::lookAt(eye, target, glm::vec3(0, 1, 0));
+  f.fov_y_radians = glm::radians(60.0f);
+  f.aspect = 16.0f / 9.0f;
+  f.near_plane = 0.1f;
+  f.light_direction = glm::normalize(glm::vec3(-0.4f, -0.8f, -0.3f));
+  f.scene_min = {-2500, -50, -2500};
+  f.scene_max = {2500, 400, 2500};
+  return f;
+}
+
+}  // namespace
+
+TEST(ShadowSchedule, TheNearCascadeEveryFrameTheFarOnesInTurn) {
+  const ShadowFrame f = valley_frame();
+  ShadowPlan first = plan_shadows(f, CascadeSet{}, false, 0);
+  for (bool d : first.due) EXPECT_TRUE(d) << "nothing drawn yet: every cascade";
+  int drawn[kCascades] = {};
+  CascadeSet kept = first.cascades;
+  for (uint64_t frame = 1; frame <= 6; ++frame) {
+    const ShadowPlan p = plan_shadows(f, kept, true, frame);
+    EXPECT_TRUE(p.due[0]);
+    EXPECT_NE(p.due[1], p.due[2]) << "frame " << frame << ": one far cascade a frame";
+    for (int k = 0; k < kCascades; ++k) drawn[k] += p.due[size_t(k)];
+    kept = p.cascades;
+  }
+  EXPECT_EQ(drawn[0], 6);
+  EXPECT_EQ(drawn[1], 3);
+  EXPECT_EQ(drawn[2], 3);
+}
+
+TEST(ShadowSchedule, AKeptCascadeIsRedrawnWhenTheViewLeavesIt) {
+  const ShadowFrame f = valley_frame();
+  const CascadeSet kept = plan_shadows(f, CascadeSet{}, false, 0).cascades;
+  // An even frame draws cascade 1 and keeps 2; a half-turn leaves cascade 2's sphere.
+  const ShadowPlan still = plan_shadows(f, kept, true, 2);
+  EXPECT_FALSE(still.due[2]);
+  EXPECT_EQ(still.cascades.cascades[2].view_proj, kept.cascades[2].view_proj) << "kept as drawn";
+  const ShadowPlan turned = plan_shadows(valley_frame({27, 8, -3.5f}, {54, 2, -7}), kept, true, 2);
+  EXPECT_TRUE(turned.due[2]);
+  EXPECT_NE(turned.cascades.cascades[2].view_proj, kept.cascades[2].view_proj);
+  // A turned sun, too.
+  ShadowFrame dusk = f;
+  dusk.light_direction = glm::normalize(glm::vec3(0.8f, -0.3f, 0.1f));
+  EXPECT_TRUE(plan_shadows(dusk, kept, true, 2).due[2]);
+}
+
+TEST(ShadowSchedule, ACasterOnlyReachesTheCascadesWhoseSliceItsShadowFallsOn) {
+  const ShadowFrame f = valley_frame();
+  const ShadowPlan p = plan_shadows(f, CascadeSet{}, false, 0);
+  auto receives = [&](int k, glm::vec3 at) {
+    const glm::vec3 lo = at - glm::vec3(0.5f, 0, 0.5f), hi = at + glm::vec3(0.5f, 10, 0.5f);
+    return Frustum::from(p.receivers[size_t(k)])
+        .intersects(glm::min(lo, lo + p.caster_sweep), glm::max(hi, hi + p.caster_sweep));
+  };
+  // A tree 3 m ahead shades the near slice, not the last one; one 120 m ahead the reverse.
+  const glm::vec3 near_tree = f.eye + 3.0f * f.forward - glm::vec3(0, 6, 0);
+  const glm::vec3 far_tree = f.eye + 120.0f * glm::normalize(glm::vec3(f.forward.x, 0, f.forward.z)) - glm::vec3(0, 8, 0);
+  EXPECT_TRUE(receives(0, near_tree));
+  EXPECT_FALSE(receives(2, near_tree));
+  EXPECT_FALSE(receives(0, far_tree));
+  EXPECT_TRUE(receives(2, far_tree));
+  // The lower the sun, the longer the sweep: a shadow reaches farther.
+  ShadowFrame low = f;
+  low.light_direction = glm::normalize(glm::vec3(-0.9f, -0.2f, 0.0f));
+  EXPECT_GT(glm::length(plan_shadows(low, CascadeSet{}, false, 0).caster_sweep), 2.0f * glm::length(p.caster_sweep));
 }

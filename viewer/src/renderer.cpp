@@ -20,14 +20,8 @@ namespace meadow::view {
 
 namespace {
 
-// Metres: the height of the tallest caster whose shadow is swept along the light to see whether
-// it reaches the camera's view (casters whose shadow cannot are left out of the cascades).
-constexpr float kTallestCaster = 25.0f;
 // Metres from the camera beyond which instances (trees) cast no shadow.
 constexpr float kInstanceShadowDistance = 100.0f;
-// The band at a cascade's far end over which it blends into the next, as a fraction of the
-// cascade's far end (shadows.glsl reads it as shadow_splits.w).
-constexpr float kCascadeBand = 0.12f;
 
 struct OverlayVertex {
   float x, y;
@@ -395,62 +389,33 @@ bool Renderer::fit_shadows(const FrameInput& in) {
     shadow_maps_valid_ = false;
     return false;
   }
-  CascadeInput c;
-  c.eye = in.camera_position;
-  c.forward = glm::vec3(-in.view[0][2], -in.view[1][2], -in.view[2][2]);
-  c.fov_y_radians = in.fov_y_radians;
-  c.aspect = float(width_) / float(height_);
-  c.near_plane = in.near_plane;
-  c.light_direction = in.world.light_direction;
-  c.map_size = shadow_size_;
+  ShadowFrame f;
+  f.eye = in.camera_position;
+  f.forward = glm::vec3(-in.view[0][2], -in.view[1][2], -in.view[2][2]);
+  f.view = in.view;
+  f.fov_y_radians = in.fov_y_radians;
+  f.aspect = float(width_) / float(height_);
+  f.near_plane = in.near_plane;
+  f.light_direction = in.world.light_direction;
+  f.map_size = shadow_size_;
   glm::vec3 lo(1e30f), hi(-1e30f);
   for (const auto& [key, p] : packs_.all()) {
     lo = glm::min(lo, p.bounds_lo);
     hi = glm::max(hi, p.bounds_hi);
   }
   if (lo.x > hi.x) return false;  // nothing to cast or receive
-  c.scene_min = lo;
-  c.scene_max = hi;
-  // Shadows over the distance the view looks at in this scene, within its bounds.
-  c.shadow_distance = std::clamp(glm::length(hi - lo) * 0.5f, 4.0f * c.near_plane + 1.0f, 150.0f);
-  // The nearest cascade is drawn every frame; the two far ones, whose texels are large and whose
-  // casters move little on screen, take turns. A cascade not drawn this frame keeps the matrix
-  // it was drawn with, so what it holds is sampled where it was drawn; its sphere has a margin
-  // for the frame the camera moves meanwhile, and it is drawn anyway when the view left it or
-  // the light turned (a jump, a flick, 5 or 6, the moon taking over).
-  c.margin = 1.08f;
-  // How far a shadow reaches along the light: the tallest caster's, the lower the light the
-  // longer. Casters farther towards the light than that cannot shade the view; the cascades'
-  // depth ranges stop there (depth clamp keeps anything nearer at the near plane).
-  const glm::vec3 light = glm::normalize(in.world.light_direction);
-  const float shadow_reach = kTallestCaster / std::max(-light.y, 0.15f);
-  c.caster_reach = shadow_reach;
-  const CascadeSet fresh = fit_cascades(c);
-  // Where each cascade's shadows are received: the slice of the camera's view that samples it
-  // (from the blend band at the previous cascade's end to its own end), widened in angle (tan of
-  // the half angles 1/0.7) and in depth (a quarter nearer, a tenth farther, and a metre), since
-  // the outer cascades are redrawn every other frame and the camera may have moved or turned
-  // meanwhile (as far as cascade_covers lets a kept cascade serve: about 9 degrees; a turn
-  // brings the slice's near corners nearer along the new view). A caster whose shadow falls
-  // only on nearer or farther slices is left out of this cascade: a near tree's shadow is drawn
-  // in the near cascade alone, not again in the coarse ones.
+  f.scene_min = lo;
+  f.scene_max = hi;
+  const ShadowPlan plan = plan_shadows(f, cascades_, shadow_maps_valid_, frame_);
+  cascades_ = plan.cascades;
+  cascade_due_ = plan.due;
   for (int k = 0; k < kCascades; ++k) {
-    const float begin = k == 0 ? c.near_plane : fresh.cascades[size_t(k - 1)].split_far * (1.0f - kCascadeBand);
-    const float end = fresh.cascades[size_t(k)].split_far;
-    glm::mat4 slice = camera_projection(c.fov_y_radians, c.aspect, std::max(c.near_plane, begin * 0.75f - 1.0f), end * 1.1f + 1.0f);
-    slice[0][0] *= 0.7f;
-    slice[1][1] *= 0.7f;
-    const glm::mat4 receivers = slice * in.view;
-    const Cascade& kept = cascades_.cascades[size_t(k)];
-    cascade_due_[size_t(k)] = !shadow_maps_valid_ || k == 0 || int(frame_ % 2) == k - 1 ||
-                              !cascade_covers(kept, fresh.cascades[size_t(k)]);
     if (!cascade_due_[size_t(k)]) continue;
-    cascades_.cascades[size_t(k)] = fresh.cascades[size_t(k)];
     DrawView v;
     v.view_proj = cascades_.cascades[size_t(k)].view_proj;
     v.eye = in.camera_position;  // the camera's LODs, so shadows match what is seen
-    v.receivers_view_proj = receivers;
-    v.caster_sweep = light * shadow_reach;
+    v.receivers_view_proj = plan.receivers[size_t(k)];
+    v.caster_sweep = plan.caster_sweep;
     v.instance_distance = kInstanceShadowDistance;
     v.fov_y_radians = in.fov_y_radians;
     v.balloon = in.balloon_transform;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "runtime/runtime.h"
+
 namespace meadow::view {
 
 std::array<float, kCascades> cascade_splits(float n, float f, float lambda) {
@@ -85,6 +87,60 @@ CascadeSet fit_cascades(const CascadeInput& in) {
     slice_near = slice_far;
   }
   return out;
+}
+
+}  // namespace meadow::view
+
+namespace meadow::view {
+
+ShadowPlan plan_shadows(const ShadowFrame& f, const CascadeSet& kept, bool kept_valid, uint64_t frame) {
+  CascadeInput c;
+  c.eye = f.eye;
+  c.forward = f.forward;
+  c.fov_y_radians = f.fov_y_radians;
+  c.aspect = f.aspect;
+  c.near_plane = f.near_plane;
+  c.light_direction = f.light_direction;
+  c.map_size = f.map_size;
+  c.scene_min = f.scene_min;
+  c.scene_max = f.scene_max;
+  // Shadows over the distance the view looks at in this scene, within its bounds.
+  c.shadow_distance = std::clamp(glm::length(f.scene_max - f.scene_min) * 0.5f, 4.0f * c.near_plane + 1.0f, 150.0f);
+  // A cascade not drawn this frame keeps the matrix it was drawn with, so what it holds is
+  // sampled where it was drawn; its sphere has a margin for the frame the camera moves
+  // meanwhile, and it is drawn anyway when the view left it or the light turned (a jump, a
+  // flick, 5 or 6, the moon taking over).
+  c.margin = 1.08f;
+  // How far a shadow reaches along the light: the tallest caster's, the lower the light the
+  // longer. Casters farther towards the light than that cannot shade the view; the cascades'
+  // depth ranges stop there (depth clamp keeps anything nearer at the near plane).
+  const glm::vec3 light = glm::normalize(f.light_direction);
+  const float shadow_reach = kTallestCaster / std::max(-light.y, 0.15f);
+  c.caster_reach = shadow_reach;
+  const CascadeSet fresh = fit_cascades(c);
+  ShadowPlan plan;
+  plan.cascades = kept;
+  plan.caster_sweep = light * shadow_reach;
+  // Where each cascade's shadows are received: the slice of the camera's view that samples it
+  // (from the blend band at the previous cascade's end to its own end), widened in angle (tan of
+  // the half angles 1/0.7) and in depth (a quarter nearer, a tenth farther, and a metre), since
+  // the outer cascades are redrawn every other frame and the camera may have moved or turned
+  // meanwhile (as far as cascade_covers lets a kept cascade serve: about 9 degrees; a turn
+  // brings the slice's near corners nearer along the new view). A caster whose shadow falls
+  // only on nearer or farther slices is left out of this cascade: a near tree's shadow is drawn
+  // in the near cascade alone, not again in the coarse ones.
+  for (int k = 0; k < kCascades; ++k) {
+    const size_t i = size_t(k);
+    const float begin = k == 0 ? c.near_plane : fresh.cascades[i - 1].split_far * (1.0f - kCascadeBand);
+    const float end = fresh.cascades[i].split_far;
+    glm::mat4 slice = camera_projection(c.fov_y_radians, c.aspect, std::max(c.near_plane, begin * 0.75f - 1.0f), end * 1.1f + 1.0f);
+    slice[0][0] *= 0.7f;
+    slice[1][1] *= 0.7f;
+    plan.receivers[i] = slice * f.view;
+    plan.due[i] = !kept_valid || k == 0 || int(frame % 2) == k - 1 || !cascade_covers(kept.cascades[i], fresh.cascades[i]);
+    if (plan.due[i]) plan.cascades.cascades[i] = fresh.cascades[i];
+  }
+  return plan;
 }
 
 }  // namespace meadow::view

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <cmath>
 #include <glm/glm.hpp>
 
@@ -51,5 +52,41 @@ struct CascadeSet {
 std::array<float, kCascades> cascade_splits(float near_plane, float distance, float lambda);
 
 CascadeSet fit_cascades(const CascadeInput& in);
+
+// ---- The schedule: which cascades a frame draws, and which casters each takes --------------
+
+// Metres: the height of the tallest caster whose shadow is swept along the light to see whether
+// it reaches the camera's view (casters whose shadow cannot are left out of the cascades).
+inline constexpr float kTallestCaster = 25.0f;
+// The band at a cascade's far end over which it blends into the next, as a fraction of the
+// cascade's far end (shadows.glsl reads it as shadow_splits.w).
+inline constexpr float kCascadeBand = 0.12f;
+
+// The frame's view and scene, as the schedule needs them.
+struct ShadowFrame {
+  glm::vec3 eye{0.0f}, forward{0, 0, -1};
+  glm::mat4 view{1.0f};  // the camera's
+  float fov_y_radians = 1.0f, aspect = 16.0f / 9.0f, near_plane = 0.1f;
+  glm::vec3 light_direction{0, -1, 0};
+  glm::vec3 scene_min{0.0f}, scene_max{0.0f};  // every pack's bounds together
+  int map_size = 1024;
+};
+
+struct ShadowPlan {
+  CascadeSet cascades;                    // as each is sampled this frame (drawn now or kept)
+  std::array<bool, kCascades> due{};      // drawn this frame
+  // Where each cascade's shadows are received: the part of the camera's view that samples it,
+  // widened for a cascade that is kept while the camera moves. A caster is drawn into a cascade
+  // only if its box, swept along `caster_sweep` (the light's direction times the longest
+  // shadow), meets its receivers.
+  std::array<glm::mat4, kCascades> receivers{};
+  glm::vec3 caster_sweep{0.0f};
+};
+
+// Plans the frame's cascades. The nearest is drawn every frame; the two far ones, whose texels
+// are large and whose casters move little on screen, take turns (`frame` counts frames); a
+// cascade not drawn keeps `kept`'s matrix, and is drawn anyway when it no longer covers the
+// view (cascade_covers) or `kept_valid` is false (the first frame, another scene, a finer mip).
+ShadowPlan plan_shadows(const ShadowFrame& f, const CascadeSet& kept, bool kept_valid, uint64_t frame);
 
 }  // namespace meadow::view
