@@ -12,7 +12,7 @@ viewer=(libglfw3-dev libglm-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dr
         python3-glad glslang-tools)
 cli=(libcli11-dev)  # the three programs' command lines (pipeline/cli)
 tests=(libgtest-dev libgmock-dev libbenchmark-dev assimp-testmodels gltfpack assimp-utils
-       xvfb xauth)
+       xvfb xauth universal-ctags)  # ctags: scripts/check_sizes.py measures functions
 blender=(blender python3-numpy)
 fuzz=(clang-14 libclang-rt-14-dev)  # libFuzzer (scripts/fuzz.sh)
 

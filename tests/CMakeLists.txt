@@ -112,3 +112,8 @@ endif()
 
 # Fuzz targets' replays of their seeds and regressions (and, with MEADOW_FUZZ, the fuzzers).
 add_subdirectory(fuzz)
+
+# The size limits (scripts/check_sizes.py): no function in viewer/ or pipeline/ past 80 lines,
+# no file past 700, but those recorded in scripts/size_baseline.txt, which may not grow.
+add_test(NAME size_limits COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/check_sizes.py)
+set_tests_properties(size_limits PROPERTIES LABELS quick)

@@ -62,6 +62,7 @@ add_library(meadow_viewer STATIC
   src/loader.cpp
   src/platform.cpp
   src/draw_list.cpp
+  src/arguments.cpp
   src/gpu_packs.cpp
   src/renderer.cpp
   src/stop.cpp

@@ -41,20 +41,30 @@ bool setup_attribute(GLuint vao, GLuint location, const pack::VertexAttribute& a
 void GpuPacks::set(const std::string& key, std::unique_ptr<LoadedPack> loaded) {
   remove(key);
   GpuPack g;
-  const pack::Pack& p = loaded->pack;
-  g.kind = p.kind();
+  g.kind = loaded->pack.kind();
+  make_geometry(g, *loaded);
+  make_tables(g, loaded->pack);
+  make_textures(g, loaded->pack, key);
+  look_up(g, loaded->pack);
+  g.source = std::move(loaded);
+  packs_.emplace(key, std::move(g));
+}
+
+// The vertex and index buffers, and a vertex array for each index buffer.
+void GpuPacks::make_geometry(GpuPack& g, LoadedPack& source) {
+  const pack::Pack& p = source.pack;
   const auto layouts = p.table<pack::VertexLayout>();
 
   for (uint32_t i = 0; i < p.chunks().size(); ++i) {
     const pack::ChunkEntry& e = p.chunks()[i];
     if (e.kind != uint32_t(pack::ChunkKind::Vertices) && e.kind != uint32_t(pack::ChunkKind::Indices)) continue;
-    const std::vector<uint8_t>* bytes = loaded->decoded_chunk(i);
+    const std::vector<uint8_t>* bytes = source.decoded_chunk(i);
     g.buffers.emplace(i, gl::make_buffer(GLsizeiptr(bytes->size()), bytes->data(), 0));
     bytes_uploaded_ += bytes->size();
   }
   // The GL has its copy: the decoded geometry is not needed again (a reload decodes anew).
-  loaded->decoded.clear();
-  loaded->decoded.shrink_to_fit();
+  source.decoded.clear();
+  source.decoded.shrink_to_fit();
   for (uint32_t i = 0; i < p.chunks().size(); ++i) {
     const pack::ChunkEntry& e = p.chunks()[i];
     if (e.kind != uint32_t(pack::ChunkKind::Indices)) continue;
@@ -90,6 +100,10 @@ void GpuPacks::set(const std::string& key, std::unique_ptr<LoadedPack> loaded) {
     g.geometries.emplace(i, std::move(geo));
   }
 
+}
+
+// Each batch's dequantization and crown, and each material's uniforms, as buffers.
+void GpuPacks::make_tables(GpuPack& g, const pack::Pack& p) {
   const auto batches = p.table<pack::Batch>();
   const auto materials = p.table<pack::Material>();
   std::vector<BatchData> bd(std::max<size_t>(batches.size(), 1));
@@ -120,6 +134,10 @@ void GpuPacks::set(const std::string& key, std::unique_ptr<LoadedPack> loaded) {
   }
   g.material_data = gl::make_buffer(GLsizeiptr(md.size()), md.data(), GL_DYNAMIC_STORAGE_BIT);
 
+}
+
+// The textures, allocated, their mips queued (smallest first over every pack).
+void GpuPacks::make_textures(GpuPack& g, const pack::Pack& p, const std::string& key) {
   for (const pack::Texture& t : p.table<pack::Texture>()) {
     GpuTexture gt;
     gt.info = t;
@@ -148,6 +166,10 @@ void GpuPacks::set(const std::string& key, std::unique_ptr<LoadedPack> loaded) {
   // Smallest mips first, over every texture: everything gets blurry colour at once, then sharpens.
   std::stable_sort(mip_jobs_.begin(), mip_jobs_.end(), [](const MipJob& a, const MipJob& b) { return a.bytes < b.bytes; });
 
+}
+
+// The tables the draw lists read for every draw, and the pack's bounds.
+void GpuPacks::look_up(GpuPack& g, const pack::Pack& p) {
   g.batches = p.table<pack::Batch>();
   g.meshes = p.table<pack::Mesh>();
   g.materials = p.table<pack::Material>();
@@ -177,8 +199,6 @@ void GpuPacks::set(const std::string& key, std::unique_ptr<LoadedPack> loaded) {
       g.bounds_hi = hi;
     }
   }
-  g.source = std::move(loaded);
-  packs_.emplace(key, std::move(g));
 }
 
 std::optional<pack::PackKind> GpuPacks::remove(const std::string& key) {

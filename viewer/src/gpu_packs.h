@@ -47,6 +47,10 @@ class GpuPacks {
     uint32_t mip;
     uint64_t bytes;
   };
+  void make_geometry(GpuPack& g, LoadedPack& source);
+  void make_tables(GpuPack& g, const pack::Pack& p);
+  void make_textures(GpuPack& g, const pack::Pack& p, const std::string& key);
+  static void look_up(GpuPack& g, const pack::Pack& p);
   void upload_mip(GpuPack& p, uint32_t t, uint32_t mip);
 
   GLint ubo_align_ = 256;
