@@ -1,7 +1,5 @@
 #include "renderer.h"
 
-#include <stb_easy_font.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -23,10 +21,6 @@ namespace {
 // Metres from the camera beyond which instances (trees) cast no shadow.
 constexpr float kInstanceShadowDistance = 100.0f;
 
-struct OverlayVertex {
-  float x, y;
-  uint8_t color[4];
-};
 
 }  // namespace
 
@@ -63,10 +57,6 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
       {&depth_opaque_program_, shaders::mesh_vert, shaders::depth_opaque_frag, "depth_opaque"},
       {&depth_cutout_program_, shaders::mesh_vert, shaders::depth_cutout_frag, "depth_cutout"},
       {&depth_coverage_program_, shaders::mesh_vert, shaders::depth_coverage_frag, "depth_coverage"},
-      {&sky_program_, shaders::sky_vert, shaders::sky_frag, "sky"},
-      {&overlay_program_, shaders::overlay_vert, shaders::overlay_frag, "overlay"},
-      {&shadow_view_program_, shaders::shadow_view_vert, shaders::shadow_view_frag, "shadow_view"},
-      {&rain_program_, shaders::rain_vert, shaders::rain_frag, "rain"},
   };
   for (const auto& p : programs) {
     *p.program = gl::make_program(p.vertex, p.fragment, p.name, error);
@@ -78,6 +68,7 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
                                      .defines = "#define MEADOW_EDGES 1\n"},
                                     "mesh_edges", error);
   if (!edges_program_) return false;
+  if (!sky_.init(error) || !rain_.init(error) || !shadow_view_.init(error) || !overlay_.init(error)) return false;
 
   GLint block = glGetUniformBlockIndex(mesh_program_.id(), "Frame");
   GLint block_size = 0;
@@ -102,7 +93,6 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
 
   frame_ubo_ = gl::make_buffer(sizeof(FrameUniforms), nullptr, GL_DYNAMIC_STORAGE_BIT);
   empty_vao_ = gl::make_vertex_array();
-  overlay_vao_ = gl::make_vertex_array();
   const GLuint zero = 0;
   shaded_counter_ = gl::make_buffer(sizeof zero, &zero, GL_DYNAMIC_STORAGE_BIT);
 
@@ -303,13 +293,15 @@ void Renderer::render(const FrameInput& in) {
   // give the rest of each a dim flat colour (a hidden-line drawing at the cost of solid
   // shading). The sky comes after the geometry, so it is shaded only where nothing covers it.
   const bool solid = in.mode == RenderMode::Solid;
+  PassContext c{state_, width_, height_, empty_vao_.id(), stats_.draw_calls};
   pass("prepass", true, [&] { prepass(solid); });
   pass("opaque", true, [&] { shade_opaque(in); });
   if (solid) pass("cutout", true, [&] { shade_cutout_and_blended(); });
-  pass("sky", true, [&] { sky(); });
-  if (in.world.rain_drops > 0 && solid) pass("rain", false, [&] { rain(in); });
-  if (in.shadow_view && shadow_size_ > 0) pass("shadow_view", false, [&] { shadow_view(); });
-  if (!in.overlay_lines.empty()) pass("overlay", false, [&] { overlay(in.overlay_lines); });
+  pass("sky", true, [&] { sky_.run(c); });
+  if (in.world.rain_drops > 0 && solid) pass("rain", false, [&] { rain_.run(c, in.world.rain_drops); });
+  if (in.shadow_view && shadow_size_ > 0)
+    pass("shadow_view", false, [&] { shadow_view_.run(c, shadow_maps_.id(), depth_value_sampler_.id()); });
+  if (!in.overlay_lines.empty()) pass("overlay", false, [&] { overlay_.run(c, in.overlay_lines); });
 
   if (samples_ > 1)
     glBlitNamedFramebuffer(fbo_.id(), resolve_fbo_.id(), 0, 0, width_, height_, 0, 0, width_, height_,
@@ -562,17 +554,6 @@ void Renderer::shade_cutout_and_blended() {
               {.depth_write = Switch::Off, .blend = BlendMode::Alpha});
 }
 
-// A full-screen triangle at the far plane (depth 0, the cleared value), behind early fragment
-// tests: shaded only where nothing was drawn.
-void Renderer::sky() {
-  state_.apply(
-      resolve({.depth_compare = DepthCompare::NearerOrEqual, .depth_write = Switch::Off, .cull = CullMode::None}));
-  glUseProgram(sky_program_.id());
-  glBindVertexArray(empty_vao_.id());
-  glDrawArrays(GL_TRIANGLES, 0, 3);
-  ++stats_.draw_calls;
-}
-
 void Renderer::draw_groups(const DrawList& list, std::optional<pack::AlphaMode> only, GLuint program,
                            const PipelineDesc& desc, uint64_t settle_every) {
   glUseProgram(program);
@@ -617,29 +598,6 @@ void Renderer::settle() {
   glFinish();
   unsettled_triangles_ = 0;
   if (on_settle_) on_settle_();
-}
-
-// Rain: one instanced draw of every drop (rain.vert), tested against the scene's depth, blended
-// over it, writing no depth.
-void Renderer::rain(const FrameInput& in) {
-  state_.apply(resolve({.depth_write = Switch::Off, .blend = BlendMode::Alpha, .cull = CullMode::None}));
-  glUseProgram(rain_program_.id());
-  glBindVertexArray(empty_vao_.id());
-  glDrawArraysInstanced(GL_TRIANGLES, 0, 6, GLsizei(in.world.rain_drops));
-  ++stats_.draw_calls;
-}
-
-// M: the cascades' depth maps along the bottom of the frame.
-void Renderer::shadow_view() {
-  state_.apply(resolve({.depth_compare = DepthCompare::Off, .cull = CullMode::None}));
-  glUseProgram(shadow_view_program_.id());
-  glUniform1f(glGetUniformLocation(shadow_view_program_.id(), "u_aspect"), float(width_) / float(height_));
-  glBindTextureUnit(MEADOW_TEX_SHADOW_VIEW, shadow_maps_.id());
-  glBindSampler(MEADOW_TEX_SHADOW_VIEW, depth_value_sampler_.id());
-  glBindVertexArray(empty_vao_.id());
-  glDrawArraysInstanced(GL_TRIANGLES, 0, 6, kCascades);
-  glBindSampler(MEADOW_TEX_SHADOW_VIEW, 0);
-  ++stats_.draw_calls;
 }
 
 // ---- Pass timing -----------------------------------------------------------------------------
@@ -706,63 +664,6 @@ void Renderer::collect_pass_stats() {
   GLuint shaded = 0;
   glGetNamedBufferSubData(shaded_counter_.id(), 0, sizeof shaded, &shaded);
   stats_.fragments_shaded = shaded;
-}
-
-// ---- Overlay ---------------------------------------------------------------------------------
-
-void Renderer::overlay(const std::vector<std::string>& lines) {
-  std::vector<OverlayVertex> verts;
-  // A translucent panel behind the text; text scaled with the framebuffer, 1x to 2x.
-  const float scale = std::clamp(float(width_) / 900.0f, 1.0f, 2.0f);
-  size_t longest = 0;
-  for (const auto& l : lines) longest = std::max(longest, l.size());
-  const float pw = float(longest) * 6.0f * scale + 16, ph = float(lines.size()) * 12.0f * scale + 12;
-  const uint8_t panel[4] = {10, 14, 20, 170};
-  const OverlayVertex quad[6] = {{4, 4, {}}, {4 + pw, 4, {}}, {4 + pw, 4 + ph, {}},
-                                 {4, 4, {}}, {4 + pw, 4 + ph, {}}, {4, 4 + ph, {}}};
-  for (OverlayVertex v : quad) {
-    std::memcpy(v.color, panel, 4);
-    verts.push_back(v);
-  }
-  std::vector<char> buf(64 * 1024);
-  for (size_t i = 0; i < lines.size(); ++i) {
-    unsigned char color[4] = {235, 240, 230, 255};
-    std::string text = lines[i];
-    const int quads = stb_easy_font_print(0, 0, text.data(), color, buf.data(), int(buf.size()));
-    for (int q = 0; q < quads; ++q) {
-      struct EasyVertex {
-        float x, y, z;
-        uint8_t c[4];
-      };
-      const auto* v = reinterpret_cast<const EasyVertex*>(buf.data()) + q * 4;
-      const int order[6] = {0, 1, 2, 0, 2, 3};
-      for (int k : order) {
-        OverlayVertex o{12 + v[k].x * scale, 10 + (float(i) * 12.0f + v[k].y) * scale, {}};
-        std::memcpy(o.color, v[k].c, 4);
-        verts.push_back(o);
-      }
-    }
-  }
-  const GLsizeiptr need = GLsizeiptr(verts.size() * sizeof(OverlayVertex));
-  const GLuint old_vbo = overlay_vbo_.id();
-  gl::ensure_stream_buffer(overlay_vbo_, overlay_cap_, need);
-  if (overlay_vbo_.id() != old_vbo) {
-    const GLuint vao = overlay_vao_.id();
-    glVertexArrayVertexBuffer(vao, 0, overlay_vbo_.id(), 0, sizeof(OverlayVertex));
-    glVertexArrayAttribFormat(vao, 0, 2, GL_FLOAT, GL_FALSE, 0);
-    glVertexArrayAttribFormat(vao, 1, 4, GL_UNSIGNED_BYTE, GL_TRUE, offsetof(OverlayVertex, color));
-    glVertexArrayAttribBinding(vao, 0, 0);
-    glVertexArrayAttribBinding(vao, 1, 0);
-    glEnableVertexArrayAttrib(vao, 0);
-    glEnableVertexArrayAttrib(vao, 1);
-  }
-  glNamedBufferSubData(overlay_vbo_.id(), 0, need, verts.data());
-  state_.apply(resolve({.depth_compare = DepthCompare::Off, .blend = BlendMode::Alpha, .cull = CullMode::None}));
-  glUseProgram(overlay_program_.id());
-  glUniform2f(glGetUniformLocation(overlay_program_.id(), "u_viewport"), float(width_), float(height_));
-  glBindVertexArray(overlay_vao_.id());
-  glDrawArrays(GL_TRIANGLES, 0, GLsizei(verts.size()));
-  ++stats_.draw_calls;
 }
 
 void Renderer::blit_to_default(int width, int height) {

@@ -19,6 +19,10 @@
 #include "gl.h"
 #include "gpu_packs.h"
 #include "loader.h"
+#include "passes/overlay.h"
+#include "passes/rain.h"
+#include "passes/shadow_view.h"
+#include "passes/sky.h"
 #include "runtime/cascades.h"
 #include "runtime/frame_state.h"
 #include "runtime/runtime.h"
@@ -160,16 +164,13 @@ class Renderer {
   // has no static geometry.
   bool fit_sky_occluder(const FrameInput& in);
 
-  // The passes, in the order render() runs them.
+  // The passes still here, in the order render() runs them (then the sky, rain, the shadow
+  // view and the overlay, from passes/).
   void shadows();
   void sky_occluder();
   void prepass(bool solid);
   void shade_opaque(const FrameInput& in);
   void shade_cutout_and_blended();
-  void sky();
-  void rain(const FrameInput& in);
-  void shadow_view();
-  void overlay(const std::vector<std::string>& lines);
 
   // Draws the groups of `list` of one alpha mode (all when `only` is empty) with `program`,
   // in the pass's pipeline state (double-sided materials drawn without culling). On a software
@@ -179,8 +180,7 @@ class Renderer {
   void write_frame_uniforms(const FrameInput& in);
 
   int width_ = 0, height_ = 0;
-  gl::Program mesh_program_, depth_opaque_program_, depth_cutout_program_, depth_coverage_program_, sky_program_,
-      overlay_program_, shadow_view_program_, rain_program_;
+  gl::Program mesh_program_, depth_opaque_program_, depth_cutout_program_, depth_coverage_program_;
   gl::Program edges_program_;  // wireframe and points: mesh.vert, mesh_edges.geom, mesh.frag's MEADOW_EDGES
   // The frame is drawn into fbo_ (colour_ and depth_). With multisampling those are
   // multisampled renderbuffers and the frame is resolved into resolved_ (resolve_fbo_);
@@ -193,9 +193,12 @@ class Renderer {
   gl::Renderbuffer color_ms_, depth_ms_;
   gl::Texture color_, depth_;
   gl::Buffer frame_ubo_;
-  gl::Buffer overlay_vbo_;
-  GLsizeiptr overlay_cap_ = 0;
-  gl::VertexArray empty_vao_, overlay_vao_;
+  gl::VertexArray empty_vao_;
+  // The passes in rooms of their own (passes/).
+  SkyPass sky_;
+  RainPass rain_;
+  ShadowViewPass shadow_view_;
+  OverlayPass overlay_;
   gl::Texture white_, black_cube_;
   GLuint sky_day_ = 0, sky_night_ = 0;  // this frame's cubemaps
   gl::Sampler depth_value_sampler_;
