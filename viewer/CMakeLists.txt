@@ -64,6 +64,7 @@ add_library(meadow_viewer STATIC
   src/draw_list.cpp
   src/arguments.cpp
   src/gpu_packs.cpp
+  src/passes/groups.cpp
   src/passes/overlay.cpp
   src/passes/rain.cpp
   src/passes/shadow_view.cpp

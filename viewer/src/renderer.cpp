@@ -111,6 +111,7 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
   const std::string name = r ? r : "";
   software_ = name.find("llvmpipe") != std::string::npos || name.find("softpipe") != std::string::npos ||
               name.find("swrast") != std::string::npos;
+  groups_.init(software_, white_.id());
   GLint max_samples = 1;
   glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
   samples_ = std::clamp(settings.samples > 0 ? settings.samples : software_ ? 1 : 4, 1, std::max(1, int(max_samples)));
@@ -464,8 +465,8 @@ void Renderer::sky_occluder() {
   bind_view(kViewSky);
   // Standard depth, 0 at the top: the rain reads it as a height (rain.vert).
   const PipelineDesc from_above{.depth_order = DepthOrder::Standard, .cull = CullMode::None, .depth_clamp = Switch::On};
-  draw_groups(sky_list_, pack::AlphaMode::Opaque, depth_opaque_program_.id(), from_above);
-  draw_groups(sky_list_, pack::AlphaMode::Cutout, depth_cutout_program_.id(), from_above);
+  groups_.draw(state_, stats_.draw_calls, sky_list_, pack::AlphaMode::Opaque, depth_opaque_program_.id(), from_above);
+  groups_.draw(state_, stats_.draw_calls, sky_list_, pack::AlphaMode::Cutout, depth_cutout_program_.id(), from_above);
 }
 
 // Each cascade's depth from the light: opaque casters, then cutout ones through the alpha test
@@ -489,9 +490,9 @@ void Renderer::shadows() {
     // A cascade's bins (depth only, small triangles) are small enough to settle as a whole,
     // which costs less frame time than settling them in parts.
     const uint64_t whole = std::numeric_limits<uint64_t>::max();
-    draw_groups(shadow_lists_[size_t(k)], pack::AlphaMode::Opaque, depth_opaque_program_.id(), opaque, whole);
-    draw_groups(shadow_lists_[size_t(k)], pack::AlphaMode::Cutout, depth_cutout_program_.id(), cutout, whole);
-    settle();
+    groups_.draw(state_, stats_.draw_calls, shadow_lists_[size_t(k)], pack::AlphaMode::Opaque, depth_opaque_program_.id(), opaque, whole);
+    groups_.draw(state_, stats_.draw_calls, shadow_lists_[size_t(k)], pack::AlphaMode::Cutout, depth_cutout_program_.id(), cutout, whole);
+    groups_.settle();
   }
 }
 
@@ -503,9 +504,9 @@ void Renderer::shadows() {
 // the triangles themselves: a card is whole there, its cutout not applied.
 void Renderer::prepass(bool solid) {
   const PipelineDesc depth_only{.color_write = Switch::Off};
-  draw_groups(camera_list_, pack::AlphaMode::Opaque, depth_opaque_program_.id(), depth_only);
+  groups_.draw(state_, stats_.draw_calls, camera_list_, pack::AlphaMode::Opaque, depth_opaque_program_.id(), depth_only);
   if (!solid) {
-    draw_groups(camera_list_, pack::AlphaMode::Cutout, depth_opaque_program_.id(), depth_only);
+    groups_.draw(state_, stats_.draw_calls, camera_list_, pack::AlphaMode::Cutout, depth_opaque_program_.id(), depth_only);
     return;
   }
   // The alpha test decides coverage with a trilinear sampler, not the textures' anisotropic
@@ -516,9 +517,9 @@ void Renderer::prepass(bool solid) {
   if (samples_ > 1) {
     PipelineDesc coverage = depth_only;
     coverage.alpha_to_coverage = Switch::On;
-    draw_groups(camera_list_, pack::AlphaMode::Cutout, depth_coverage_program_.id(), coverage);
+    groups_.draw(state_, stats_.draw_calls, camera_list_, pack::AlphaMode::Cutout, depth_coverage_program_.id(), coverage);
   } else {
-    draw_groups(camera_list_, pack::AlphaMode::Cutout, depth_cutout_program_.id(), depth_only);
+    groups_.draw(state_, stats_.draw_calls, camera_list_, pack::AlphaMode::Cutout, depth_cutout_program_.id(), depth_only);
   }
   glBindSampler(MEADOW_TEX_BASE, 0);
 }
@@ -531,7 +532,7 @@ void Renderer::prepass(bool solid) {
 void Renderer::shade_opaque(const FrameInput& in) {
   const PipelineDesc equal{.depth_compare = DepthCompare::Equal, .depth_write = Switch::Off};
   if (in.mode == RenderMode::Solid) {
-    draw_groups(camera_list_, pack::AlphaMode::Opaque, mesh_program_.id(), equal);
+    groups_.draw(state_, stats_.draw_calls, camera_list_, pack::AlphaMode::Opaque, mesh_program_.id(), equal);
     return;
   }
   glProgramUniform1i(edges_program_.id(), 0, in.mode == RenderMode::Wireframe ? 1 : 2);  // u_edge_mode
@@ -540,64 +541,18 @@ void Renderer::shade_opaque(const FrameInput& in) {
   // there too would double its cost, most of these modes' own). Drawn a hair nearer instead.
   const PipelineDesc visible{.depth_compare = DepthCompare::NearerOrEqual, .depth_write = Switch::Off,
                              .slope_bias = 1.0f, .constant_bias = 1.0f};
-  draw_groups(camera_list_, pack::AlphaMode::Opaque, edges_program_.id(), visible);
-  draw_groups(camera_list_, pack::AlphaMode::Cutout, edges_program_.id(), visible);
-  draw_groups(camera_list_, pack::AlphaMode::Blend, edges_program_.id(),
+  groups_.draw(state_, stats_.draw_calls, camera_list_, pack::AlphaMode::Opaque, edges_program_.id(), visible);
+  groups_.draw(state_, stats_.draw_calls, camera_list_, pack::AlphaMode::Cutout, edges_program_.id(), visible);
+  groups_.draw(state_, stats_.draw_calls, camera_list_, pack::AlphaMode::Blend, edges_program_.id(),
               {.depth_compare = DepthCompare::NearerOrEqual, .depth_write = Switch::Off, .blend = BlendMode::Alpha});
 }
 
 // Cutout shading, as opaque; then blended geometry, tested against everything, writing no depth.
 void Renderer::shade_cutout_and_blended() {
-  draw_groups(camera_list_, pack::AlphaMode::Cutout, mesh_program_.id(),
+  groups_.draw(state_, stats_.draw_calls, camera_list_, pack::AlphaMode::Cutout, mesh_program_.id(),
               {.depth_compare = DepthCompare::Equal, .depth_write = Switch::Off});
-  draw_groups(camera_list_, pack::AlphaMode::Blend, mesh_program_.id(),
+  groups_.draw(state_, stats_.draw_calls, camera_list_, pack::AlphaMode::Blend, mesh_program_.id(),
               {.depth_write = Switch::Off, .blend = BlendMode::Alpha});
-}
-
-void Renderer::draw_groups(const DrawList& list, std::optional<pack::AlphaMode> only, GLuint program,
-                           const PipelineDesc& desc, uint64_t settle_every) {
-  glUseProgram(program);
-  glBindBuffer(GL_DRAW_INDIRECT_BUFFER, list.indirect_buffer());
-  for (const DrawList::Group& g : list.groups()) {
-    if (only && g.mode != *only) continue;
-    const GpuPack& p = *g.pack;
-    PipelineDesc d = desc;
-    if (p.materials[g.material].flags & pack::kMaterialDoubleSided) d.cull = CullMode::None;
-    state_.apply(resolve(d));
-    const GpuGeometry& geo = p.geometries.at(g.geometry);
-    glBindVertexArray(geo.vao.id());
-    glVertexArrayVertexBuffer(geo.vao.id(), 1, list.instance_buffer(), 0, sizeof(InstanceRecord));
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, MEADOW_SSBO_BATCHES, p.batch_data.id());
-    glBindBufferRange(GL_UNIFORM_BUFFER, MEADOW_UBO_MATERIAL, p.material_data.id(),
-                      GLintptr(g.material) * p.material_stride, sizeof(MaterialUniforms));
-    const GpuTexture* tex = p.base_texture(g.material);
-    glBindTextureUnit(MEADOW_TEX_BASE, tex ? tex->tex.id() : white_.id());
-    if (g.triangles >= settle_every) settle();  // a large group is binned on its own
-    glMultiDrawElementsIndirect(GL_TRIANGLES, geo.index_type,
-                                reinterpret_cast<const void*>(g.first_command * sizeof(DrawCommand)),
-                                GLsizei(g.command_count), 0);
-    ++stats_.draw_calls;
-    unsettled_triangles_ += g.triangles;
-    if (unsettled_triangles_ >= settle_every) settle();
-  }
-}
-
-// A software rasterizer bins the triangles it is given (each one's set-up, and a command in
-// every tile it covers) until something makes it draw them, and queues such scenes: llvmpipe
-// held some 24 MB of bins at once in the default scene's first frame (the camera's passes all
-// go to one framebuffer, so they make one scene), more than the packs' textures and buffers in
-// the GL (8.6 MB). Waiting for what was binned once about kSettleTriangles have been (the
-// camera's passes, the sky occluder), and before and after a group that large, or after each
-// shadow cascade, bounds that to about two such groups' bins: the process's peak at 960x540
-// went from 153 to 130 MB. It costs some frame time there (a scene has a cost of its own, and
-// the binning no longer overlaps the drawing: the tour's waypoints took 6% longer), paid only
-// on a software rasterizer: a GPU keeps its queue, where a wait would idle it. There, a pass's
-// CPU time in the stats includes the waits: most of its drawing.
-void Renderer::settle() {
-  if (!software_ || unsettled_triangles_ == 0) return;
-  glFinish();
-  unsettled_triangles_ = 0;
-  if (on_settle_) on_settle_();
 }
 
 // ---- Pass timing -----------------------------------------------------------------------------

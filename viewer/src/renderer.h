@@ -19,6 +19,7 @@
 #include "gl.h"
 #include "gpu_packs.h"
 #include "loader.h"
+#include "passes/groups.h"
 #include "passes/overlay.h"
 #include "passes/rain.h"
 #include "passes/shadow_view.h"
@@ -124,7 +125,7 @@ class Renderer {
   // Called each time a software rasterizer has been waited for within a frame (every
   // kSettleTriangles or so): the viewer reads its window's events there, so that a long frame
   // does not leave a closed window unanswered. It must issue no GL calls.
-  void set_on_settle(std::function<void()> f) { on_settle_ = std::move(f); }
+  void set_on_settle(std::function<void()> f) { groups_.set_on_settle(std::move(f)); }
 
   void render(const FrameInput& in);
   const FrameStats& stats() const { return stats_; }
@@ -148,9 +149,6 @@ class Renderer {
   // Runs `body` as the pass `name`: timed, its fragments counted, when measuring.
   template <class Body>
   void pass(const char* name, bool picture, Body&& body);
-  // On a software rasterizer, waits until the triangles binned so far are drawn (see there).
-  void settle();
-  static constexpr uint64_t kSettleTriangles = 10000;
   void collect_pass_stats();
 
   // Slots of the per-view uniform buffer (MEADOW_PASS_UNIFORMS).
@@ -172,11 +170,6 @@ class Renderer {
   void shade_opaque(const FrameInput& in);
   void shade_cutout_and_blended();
 
-  // Draws the groups of `list` of one alpha mode (all when `only` is empty) with `program`,
-  // in the pass's pipeline state (double-sided materials drawn without culling). On a software
-  // rasterizer it settles every `settle_every` triangles and around a group that large.
-  void draw_groups(const DrawList& list, std::optional<pack::AlphaMode> only, GLuint program,
-                   const PipelineDesc& desc, uint64_t settle_every = kSettleTriangles);
   void write_frame_uniforms(const FrameInput& in);
 
   int width_ = 0, height_ = 0;
@@ -187,8 +180,7 @@ class Renderer {
   // without, resolved_ is colour_ itself.
   int samples_ = 1;
   bool software_ = false;  // the context rasterizes on the CPU (llvmpipe, softpipe)
-  uint64_t unsettled_triangles_ = 0;  // drawn since the last settle()
-  std::function<void()> on_settle_;
+  GroupDrawer groups_;  // every scene pass draws its lists through it
   gl::Framebuffer fbo_, resolve_fbo_;
   gl::Renderbuffer color_ms_, depth_ms_;
   gl::Texture color_, depth_;
