@@ -33,21 +33,9 @@ void GLAD_API_PTR debug_message(GLenum, GLenum type, GLuint, GLenum severity, GL
 }
 }  // namespace
 
-bool Renderer::init(int width, int height, const RendererSettings& settings, std::string& error) {
-  // An error left by context creation or the loader is not ours to report.
-  while (glGetError() != GL_NO_ERROR) {
-  }
-  // MEADOW_GL_DEBUG=1 prints the driver's own explanation of every GL error.
-  if (std::getenv("MEADOW_GL_DEBUG")) {
-    glEnable(GL_DEBUG_OUTPUT);
-    glEnable(GL_DEBUG_OUTPUT_SYNCHRONOUS);
-    glDebugMessageCallback(debug_message, nullptr);
-  }
-  // Clip space z runs 0..w and becomes depth as it is, not 0.5 z + 0.5: with the camera's
-  // reversed projection (near 1, far 0) the float depth buffer's precision, densest near 0,
-  // then lands on the far distances, where a standard projection runs out of it, and no
-  // 1 - small loses it on the way. Every projection here is built for this (the "ZO" ones).
-  glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
+// The programs, the passes' own included; false with a message when one does not build or
+// the Frame block's layout differs between GLSL and C++.
+bool Renderer::compile_programs(std::string& error) {
   // The depth-only programs share the lighting program's vertex shader (see mesh.vert).
   const struct {
     gl::Program* program;
@@ -78,6 +66,25 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
             std::to_string(sizeof(FrameUniforms)) + " in C++";
     return false;
   }
+  return true;
+}
+
+bool Renderer::init(int width, int height, const RendererSettings& settings, std::string& error) {
+  // An error left by context creation or the loader is not ours to report.
+  while (glGetError() != GL_NO_ERROR) {
+  }
+  // MEADOW_GL_DEBUG=1 prints the driver's own explanation of every GL error.
+  if (std::getenv("MEADOW_GL_DEBUG")) {
+    glEnable(GL_DEBUG_OUTPUT);
+    glEnable(GL_DEBUG_OUTPUT_SYNCHRONOUS);
+    glDebugMessageCallback(debug_message, nullptr);
+  }
+  // Clip space z runs 0..w and becomes depth as it is, not 0.5 z + 0.5: with the camera's
+  // reversed projection (near 1, far 0) the float depth buffer's precision, densest near 0,
+  // then lands on the far distances, where a standard projection runs out of it, and no
+  // 1 - small loses it on the way. Every projection here is built for this (the "ZO" ones).
+  glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
+  if (!compile_programs(error)) return false;
   glGetIntegerv(GL_UNIFORM_BUFFER_OFFSET_ALIGNMENT, &ubo_align_);
   if (GLAD_GL_EXT_texture_filter_anisotropic || GLAD_GL_ARB_texture_filter_anisotropic) {
     glGetFloatv(GL_MAX_TEXTURE_MAX_ANISOTROPY, &anisotropy_);

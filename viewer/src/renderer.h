@@ -170,6 +170,7 @@ class Renderer {
   void shade_opaque(const FrameInput& in);
   void shade_cutout_and_blended();
 
+  bool compile_programs(std::string& error);
   void write_frame_uniforms(const FrameInput& in);
 
   int width_ = 0, height_ = 0;
