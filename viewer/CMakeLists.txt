@@ -64,9 +64,13 @@ add_library(meadow_viewer STATIC
   src/draw_list.cpp
   src/arguments.cpp
   src/gpu_packs.cpp
+  src/passes/cutout.cpp
   src/passes/groups.cpp
+  src/passes/opaque.cpp
   src/passes/overlay.cpp
+  src/passes/prepass.cpp
   src/passes/rain.cpp
+  src/passes/scene_programs.cpp
   src/passes/shadow_view.cpp
   src/passes/sky.cpp
   src/renderer.cpp

@@ -36,31 +36,12 @@ void GLAD_API_PTR debug_message(GLenum, GLenum type, GLuint, GLenum severity, GL
 // The programs, the passes' own included; false with a message when one does not build or
 // the Frame block's layout differs between GLSL and C++.
 bool Renderer::compile_programs(std::string& error) {
-  // The depth-only programs share the lighting program's vertex shader (see mesh.vert).
-  const struct {
-    gl::Program* program;
-    const char *vertex, *fragment, *name;
-  } programs[] = {
-      {&mesh_program_, shaders::mesh_vert, shaders::mesh_frag, "mesh"},
-      {&depth_opaque_program_, shaders::mesh_vert, shaders::depth_opaque_frag, "depth_opaque"},
-      {&depth_cutout_program_, shaders::mesh_vert, shaders::depth_cutout_frag, "depth_cutout"},
-      {&depth_coverage_program_, shaders::mesh_vert, shaders::depth_coverage_frag, "depth_coverage"},
-  };
-  for (const auto& p : programs) {
-    *p.program = gl::make_program(p.vertex, p.fragment, p.name, error);
-    if (!*p.program) return false;
-  }
-  edges_program_ = gl::make_program({.vertex = shaders::mesh_vert,
-                                     .geometry = shaders::mesh_edges_geom,
-                                     .fragment = shaders::mesh_frag,
-                                     .defines = "#define MEADOW_EDGES 1\n"},
-                                    "mesh_edges", error);
-  if (!edges_program_) return false;
+  if (!programs_.init(error) || !prepass_.init(error)) return false;
   if (!sky_.init(error) || !rain_.init(error) || !shadow_view_.init(error) || !overlay_.init(error)) return false;
 
-  GLint block = glGetUniformBlockIndex(mesh_program_.id(), "Frame");
+  GLint block = glGetUniformBlockIndex(programs_.mesh.id(), "Frame");
   GLint block_size = 0;
-  glGetActiveUniformBlockiv(mesh_program_.id(), GLuint(block), GL_UNIFORM_BLOCK_DATA_SIZE, &block_size);
+  glGetActiveUniformBlockiv(programs_.mesh.id(), GLuint(block), GL_UNIFORM_BLOCK_DATA_SIZE, &block_size);
   if (block_size != GLint(sizeof(FrameUniforms))) {
     error = "Frame uniform block is " + std::to_string(block_size) + " bytes in GLSL but " +
             std::to_string(sizeof(FrameUniforms)) + " in C++";
@@ -139,8 +120,6 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
   // filter blurs anyway; on llvmpipe the shadow pass of the default scene takes a third less
   // time with one mip.
   caster_sampler_ = gl::make_sampler(GL_LINEAR_MIPMAP_NEAREST, GL_LINEAR, GL_REPEAT);
-  // The depth prepass's alpha test: trilinear, no anisotropy (see prepass()).
-  alpha_test_sampler_ = gl::make_sampler(GL_LINEAR_MIPMAP_LINEAR, GL_LINEAR, GL_REPEAT);
   // Depth textures are compared when sampled; this sampler reads their depths as values (the M
   // view, the rain's heights).
   depth_value_sampler_ = gl::make_sampler(GL_NEAREST, GL_NEAREST, GL_CLAMP_TO_EDGE);
@@ -301,10 +280,10 @@ void Renderer::render(const FrameInput& in) {
   // give the rest of each a dim flat colour (a hidden-line drawing at the cost of solid
   // shading). The sky comes after the geometry, so it is shaded only where nothing covers it.
   const bool solid = in.mode == RenderMode::Solid;
-  PassContext c{state_, width_, height_, empty_vao_.id(), stats_.draw_calls};
-  pass("prepass", true, [&] { prepass(solid); });
-  pass("opaque", true, [&] { shade_opaque(in); });
-  if (solid) pass("cutout", true, [&] { shade_cutout_and_blended(); });
+  PassContext c{state_, groups_, width_, height_, empty_vao_.id(), stats_.draw_calls};
+  pass("prepass", true, [&] { prepass_.run(c, programs_, camera_list_, solid, samples_); });
+  pass("opaque", true, [&] { opaque_.run(c, programs_, camera_list_, in.mode); });
+  if (solid) pass("cutout", true, [&] { cutout_.run(c, programs_, camera_list_); });
   pass("sky", true, [&] { sky_.run(c); });
   if (in.world.rain_drops > 0 && solid) pass("rain", false, [&] { rain_.run(c, in.world.rain_drops); });
   if (in.shadow_view && shadow_size_ > 0)
@@ -472,8 +451,8 @@ void Renderer::sky_occluder() {
   bind_view(kViewSky);
   // Standard depth, 0 at the top: the rain reads it as a height (rain.vert).
   const PipelineDesc from_above{.depth_order = DepthOrder::Standard, .cull = CullMode::None, .depth_clamp = Switch::On};
-  groups_.draw(state_, stats_.draw_calls, sky_list_, pack::AlphaMode::Opaque, depth_opaque_program_.id(), from_above);
-  groups_.draw(state_, stats_.draw_calls, sky_list_, pack::AlphaMode::Cutout, depth_cutout_program_.id(), from_above);
+  groups_.draw(state_, stats_.draw_calls, sky_list_, pack::AlphaMode::Opaque, programs_.depth_opaque.id(), from_above);
+  groups_.draw(state_, stats_.draw_calls, sky_list_, pack::AlphaMode::Cutout, programs_.depth_cutout.id(), from_above);
 }
 
 // Each cascade's depth from the light: opaque casters, then cutout ones through the alpha test
@@ -497,69 +476,10 @@ void Renderer::shadows() {
     // A cascade's bins (depth only, small triangles) are small enough to settle as a whole,
     // which costs less frame time than settling them in parts.
     const uint64_t whole = std::numeric_limits<uint64_t>::max();
-    groups_.draw(state_, stats_.draw_calls, shadow_lists_[size_t(k)], pack::AlphaMode::Opaque, depth_opaque_program_.id(), opaque, whole);
-    groups_.draw(state_, stats_.draw_calls, shadow_lists_[size_t(k)], pack::AlphaMode::Cutout, depth_cutout_program_.id(), cutout, whole);
+    groups_.draw(state_, stats_.draw_calls, shadow_lists_[size_t(k)], pack::AlphaMode::Opaque, programs_.depth_opaque.id(), opaque, whole);
+    groups_.draw(state_, stats_.draw_calls, shadow_lists_[size_t(k)], pack::AlphaMode::Cutout, programs_.depth_cutout.id(), cutout, whole);
     groups_.settle();
   }
-}
-
-// Depth of everything that writes depth: opaque geometry near to far with an empty shader, then
-// cutout geometry (leaves, cards) with a shader that only runs the alpha test. With
-// multisampling the alpha test becomes alpha to coverage: each sample of a card's edge is
-// covered or not by its alpha, which smooths the cut. Coverage is decided here, so the shading
-// pass's EQUAL test applies it sample by sample. Wireframe and points (`solid` false) show
-// the triangles themselves: a card is whole there, its cutout not applied.
-void Renderer::prepass(bool solid) {
-  const PipelineDesc depth_only{.color_write = Switch::Off};
-  groups_.draw(state_, stats_.draw_calls, camera_list_, pack::AlphaMode::Opaque, depth_opaque_program_.id(), depth_only);
-  if (!solid) {
-    groups_.draw(state_, stats_.draw_calls, camera_list_, pack::AlphaMode::Cutout, depth_opaque_program_.id(), depth_only);
-    return;
-  }
-  // The alpha test decides coverage with a trilinear sampler, not the textures' anisotropic
-  // filtering: llvmpipe's anisotropic filter (Mesa 22.3) can spend seconds on a frame of cards,
-  // and a cut edge gains nothing from it. The shading pass still filters colour anisotropically
-  // (but not on a software renderer: see init).
-  glBindSampler(MEADOW_TEX_BASE, alpha_test_sampler_.id());
-  if (samples_ > 1) {
-    PipelineDesc coverage = depth_only;
-    coverage.alpha_to_coverage = Switch::On;
-    groups_.draw(state_, stats_.draw_calls, camera_list_, pack::AlphaMode::Cutout, depth_coverage_program_.id(), coverage);
-  } else {
-    groups_.draw(state_, stats_.draw_calls, camera_list_, pack::AlphaMode::Cutout, depth_cutout_program_.id(), depth_only);
-  }
-  glBindSampler(MEADOW_TEX_BASE, 0);
-}
-
-// Shading with depth test EQUAL and no depth writes: the lighting shader runs once for each
-// visible fragment and never for a hidden one (it has no discard, so the test runs before it).
-// Wireframe and points shade the edges or corners (mesh_edges.geom, mesh.frag's MEADOW_EDGES)
-// of the opaque and cutout triangles the prepass found visible, and those of blended geometry
-// (which writes no depth, blended as in solid) tested against them.
-void Renderer::shade_opaque(const FrameInput& in) {
-  const PipelineDesc equal{.depth_compare = DepthCompare::Equal, .depth_write = Switch::Off};
-  if (in.mode == RenderMode::Solid) {
-    groups_.draw(state_, stats_.draw_calls, camera_list_, pack::AlphaMode::Opaque, mesh_program_.id(), equal);
-    return;
-  }
-  glProgramUniform1i(edges_program_.id(), 0, in.mode == RenderMode::Wireframe ? 1 : 2);  // u_edge_mode
-  // Not EQUAL: llvmpipe rasterizes a triangle that went through a geometry stage to depths a
-  // little off those of the same triangle in the prepass, which had none (running the stage
-  // there too would double its cost, most of these modes' own). Drawn a hair nearer instead.
-  const PipelineDesc visible{.depth_compare = DepthCompare::NearerOrEqual, .depth_write = Switch::Off,
-                             .slope_bias = 1.0f, .constant_bias = 1.0f};
-  groups_.draw(state_, stats_.draw_calls, camera_list_, pack::AlphaMode::Opaque, edges_program_.id(), visible);
-  groups_.draw(state_, stats_.draw_calls, camera_list_, pack::AlphaMode::Cutout, edges_program_.id(), visible);
-  groups_.draw(state_, stats_.draw_calls, camera_list_, pack::AlphaMode::Blend, edges_program_.id(),
-              {.depth_compare = DepthCompare::NearerOrEqual, .depth_write = Switch::Off, .blend = BlendMode::Alpha});
-}
-
-// Cutout shading, as opaque; then blended geometry, tested against everything, writing no depth.
-void Renderer::shade_cutout_and_blended() {
-  groups_.draw(state_, stats_.draw_calls, camera_list_, pack::AlphaMode::Cutout, mesh_program_.id(),
-              {.depth_compare = DepthCompare::Equal, .depth_write = Switch::Off});
-  groups_.draw(state_, stats_.draw_calls, camera_list_, pack::AlphaMode::Blend, mesh_program_.id(),
-              {.depth_write = Switch::Off, .blend = BlendMode::Alpha});
 }
 
 // ---- Pass timing -----------------------------------------------------------------------------

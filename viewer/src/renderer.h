@@ -19,9 +19,13 @@
 #include "gl.h"
 #include "gpu_packs.h"
 #include "loader.h"
+#include "passes/cutout.h"
 #include "passes/groups.h"
+#include "passes/opaque.h"
 #include "passes/overlay.h"
+#include "passes/prepass.h"
 #include "passes/rain.h"
+#include "passes/scene_programs.h"
 #include "passes/shadow_view.h"
 #include "passes/sky.h"
 #include "runtime/cascades.h"
@@ -162,20 +166,16 @@ class Renderer {
   // has no static geometry.
   bool fit_sky_occluder(const FrameInput& in);
 
-  // The passes still here, in the order render() runs them (then the sky, rain, the shadow
-  // view and the overlay, from passes/).
+  // The passes still here, in the order render() runs them (then the prepass, the shading
+  // passes, the sky, rain, the shadow view and the overlay, from passes/).
   void shadows();
   void sky_occluder();
-  void prepass(bool solid);
-  void shade_opaque(const FrameInput& in);
-  void shade_cutout_and_blended();
 
   bool compile_programs(std::string& error);
   void write_frame_uniforms(const FrameInput& in);
 
   int width_ = 0, height_ = 0;
-  gl::Program mesh_program_, depth_opaque_program_, depth_cutout_program_, depth_coverage_program_;
-  gl::Program edges_program_;  // wireframe and points: mesh.vert, mesh_edges.geom, mesh.frag's MEADOW_EDGES
+  ScenePrograms programs_;  // shared by every pass that draws the scene
   // The frame is drawn into fbo_ (colour_ and depth_). With multisampling those are
   // multisampled renderbuffers and the frame is resolved into resolved_ (resolve_fbo_);
   // without, resolved_ is colour_ itself.
@@ -188,6 +188,9 @@ class Renderer {
   gl::Buffer frame_ubo_;
   gl::VertexArray empty_vao_;
   // The passes in rooms of their own (passes/).
+  PrepassPass prepass_;
+  OpaquePass opaque_;
+  CutoutPass cutout_;
   SkyPass sky_;
   RainPass rain_;
   ShadowViewPass shadow_view_;
@@ -195,7 +198,6 @@ class Renderer {
   gl::Texture white_, black_cube_;
   GLuint sky_day_ = 0, sky_night_ = 0;  // this frame's cubemaps
   gl::Sampler depth_value_sampler_;
-  gl::Sampler alpha_test_sampler_;  // the depth prepass's alpha test: trilinear, no anisotropy
   gl::Sampler caster_sampler_;  // base textures as seen from the light: no anisotropy
   gl::StateCache state_;
   DrawList camera_list_;

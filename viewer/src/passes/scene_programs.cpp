@@ -1,0 +1,29 @@
+#include "passes/scene_programs.h"
+
+#include "shader_sources.h"
+
+namespace meadow::view {
+
+bool ScenePrograms::init(std::string& error) {
+  const struct {
+    gl::Program* program;
+    const char *fragment, *name;
+  } programs[] = {
+      {&mesh, shaders::mesh_frag, "mesh"},
+      {&depth_opaque, shaders::depth_opaque_frag, "depth_opaque"},
+      {&depth_cutout, shaders::depth_cutout_frag, "depth_cutout"},
+      {&depth_coverage, shaders::depth_coverage_frag, "depth_coverage"},
+  };
+  for (const auto& p : programs) {
+    *p.program = gl::make_program(shaders::mesh_vert, p.fragment, p.name, error);
+    if (!*p.program) return false;
+  }
+  edges = gl::make_program({.vertex = shaders::mesh_vert,
+                            .geometry = shaders::mesh_edges_geom,
+                            .fragment = shaders::mesh_frag,
+                            .defines = "#define MEADOW_EDGES 1\n"},
+                           "mesh_edges", error);
+  return bool(edges);
+}
+
+}  // namespace meadow::view
