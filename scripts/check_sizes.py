@@ -21,18 +21,40 @@ SOURCES = (".cpp", ".h", ".hpp")
 
 
 def sources():
-    for d in DIRS:
-        for base, _, files in os.walk(os.path.join(ROOT, d)):
-            for f in sorted(files):
-                if f.endswith(SOURCES):
-                    yield os.path.relpath(os.path.join(base, f), ROOT)
+    """The project's own files (git's list when this is a checkout: no build output or stray
+    copies), under DIRS."""
+    try:
+        listed = subprocess.run(["git", "ls-files", *DIRS], cwd=ROOT, check=True, capture_output=True,
+                                text=True).stdout.split()
+        return [f for f in listed if f.endswith(SOURCES)]
+    except (OSError, subprocess.CalledProcessError):
+        found = []
+        for d in DIRS:
+            for base, _, files in os.walk(os.path.join(ROOT, d)):
+                found += [os.path.relpath(os.path.join(base, f), ROOT) for f in files if f.endswith(SOURCES)]
+        return found
+
+
+def ctags(files):
+    """universal-ctags' JSON tags of the functions in `files`, or exit 2 saying what is missing."""
+    try:
+        version = subprocess.run(["ctags", "--version"], capture_output=True, text=True).stdout
+    except OSError:
+        version = ""
+    if "Universal Ctags" not in version:
+        sys.exit("check_sizes: error: needs universal-ctags (Debian's universal-ctags; scripts/setup.sh "
+                 "installs it) as ctags" + (f", found: {version.splitlines()[0]}" if version else ""))
+    run = subprocess.run(["ctags", "--output-format=json", "--c++-kinds=f", "--fields=+neS", "-f", "-", *files],
+                         cwd=ROOT, capture_output=True, text=True)
+    if run.returncode != 0:
+        sys.exit(f"check_sizes: error: ctags failed: {run.stderr.strip()}")
+    return run.stdout
 
 
 def measure():
     """{key: (lines, where)} for every function and file past the limits."""
     files = sorted(sources())
-    out = subprocess.run(["ctags", "--output-format=json", "--c++-kinds=f", "--fields=+ne", "-f", "-", *files],
-                         cwd=ROOT, check=True, capture_output=True, text=True).stdout
+    out = ctags(files)
     over = {}
     for line in out.splitlines():
         tag = json.loads(line)
@@ -44,7 +66,8 @@ def measure():
         scope = tag.get("scope", "")
         # Anonymous namespaces get a made-up name per run: not part of a function's identity.
         scope = "::".join(p for p in scope.split("::") if not p.startswith("__anon"))
-        key = f"function {tag['path']} {scope + '::' if scope else ''}{tag['name']}"
+        # The signature too: an overload is a function of its own.
+        key = f"function {tag['path']} {scope + '::' if scope else ''}{tag['name']}{tag.get('signature', '')}"
         if n > over.get(key, (0, ""))[0]:
             over[key] = (n, f"{tag['path']}:{tag['line']}")
     for f in files:

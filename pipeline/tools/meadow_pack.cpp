@@ -270,6 +270,14 @@ int main(int argc, char** argv) {
     std::fputs(kUsageText, stderr);
     return kUsage;
   }
+  // The first word is the command (or -h, --help, --version).
+  if (const std::string first = argv[1]; first.size() > 1 && first[0] == '-' && first != "-h" && first != "--help" &&
+                                         first != "--version") {
+    std::string message = "unknown command '";  // appended piecewise: GCC 12 warns falsely on "'" + first
+    message += first;
+    message += '\'';
+    return usage_error(message);
+  }
   enum class Command { None, Info, Validate, Diff } command = Command::None;
   std::vector<std::string> paths;
   bool json = false, quiet = false;

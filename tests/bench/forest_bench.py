@@ -5,7 +5,9 @@ and writes it as JSON. Figures, not assertions: the frame figures are medians ov
 alternate the scenes, and every ratio is against the 1x scene of the same run.
 
 The copies stand within `--spread` metres of their tree (a seeded scatter, the same every run),
-on the tree's own height: the same world with a denser forest.
+turned as it is and on its height (on a slope a copy stands up to spread x slope above or below
+the ground): the same world with a denser forest. The cook time is one cook of each scene,
+1x first.
 """
 import argparse
 import json
@@ -33,7 +35,7 @@ def denser(base, k, spread):
     for t in trees:
         out.append(t)
         for _ in range(k - 1):
-            # Uniform over a disc of radius `spread`, the copy turned about its own axis.
+            # Uniform over a disc of radius `spread`.
             r, a = spread * math.sqrt(rand()), 2 * math.pi * rand()
             c = dict(t)
             p = t["position"]

@@ -77,6 +77,32 @@ TEST(Args, NamesTheOptionAndWhatItNeeds) {
   EXPECT_EQ(parse(two.args, {"a.obj", "b.obj"}), "more than one input");
 }
 
+TEST(Args, AWordWithOneDashIsAnOptionOnlyAsItsWholeName) {
+  for (const char* word : {"-out", "-help", "-fj", "-j4", "-o=x"}) {
+    Program p;
+    EXPECT_EQ(parse(p.args, {"in.obj", word}), std::string("unknown option '") + word + "'");
+    EXPECT_FALSE(p.args.help()) << word;
+  }
+  Program flag_value;
+  EXPECT_EQ(parse(flag_value.args, {"in.obj", "--force=no"}), "unknown option '--force=no'");
+  Program dashes;
+  EXPECT_EQ(parse(dashes.args, {"in.obj", "--", "x"}), "unknown option '--'");
+  Program dash;
+  EXPECT_EQ(parse(dash.args, {"-"}), "unknown option '-'");
+}
+
+TEST(Args, TheFirstErrorOnTheLineIsTheOneTold) {
+  Program p;
+  EXPECT_EQ(parse(p.args, {"a.obj", "b.obj", "-j", "x"}), "more than one input");
+  Program q;
+  EXPECT_EQ(parse(q.args, {"--press", "N", "--jobs", "x", "--bogus"}), "--jobs needs a number");
+  Program r;
+  EXPECT_EQ(parse(r.args, {"--bogus", "--jobs", "x"}), "unknown option '--bogus'");
+  Program t;
+  EXPECT_EQ(parse(t.args, {"--help", "-o"}), "") << "help wins, even over a missing value";
+  EXPECT_TRUE(t.args.help());
+}
+
 TEST(Args, AnOptionGivenTwiceTakesBothValuesInTurn) {
   Program p;
   EXPECT_EQ(parse(p.args, {"--press", "N", "-j", "1", "--press", "F", "--jobs", "2"}), "");
@@ -120,6 +146,19 @@ TEST(Args, CommandsHaveTheirOwnOptionsAndPositionals) {
   EXPECT_EQ(chosen, "info");
   EXPECT_TRUE(json);
   EXPECT_EQ(paths, std::vector<std::string>{"a.mpk"});
+
+  // One command a line: a later command's name is an argument of the first.
+  Args one("prog");
+  std::string which;
+  std::vector<std::string> args_of_one;
+  one.command("validate", [&] { which = "validate"; }).positionals([&](const std::string& v) {
+    args_of_one.push_back(v);
+    return std::string();
+  });
+  one.command("diff", [&] { which = "diff"; });
+  EXPECT_EQ(parse(one, {"validate", "a.mpk", "diff", "b.mpk"}), "");
+  EXPECT_EQ(which, "validate");
+  EXPECT_EQ(args_of_one, (std::vector<std::string>{"a.mpk", "diff", "b.mpk"}));
 
   Args other("prog");
   other.positionals([](const std::string& v) { return "unknown command '" + v + "'"; });

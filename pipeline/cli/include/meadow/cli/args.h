@@ -1,9 +1,11 @@
 // Command lines of Meadow's programs, parsed by CLI11 (Debian's libcli11-dev) on Meadow's
 // terms: each option is declared once with the message that says what it takes; --help and
 // --version print the program's own text; a usage error is one sentence naming the option
-// ("--jobs needs a number from 1 to 256", "unknown option '--bogus'"), which the program
-// prints with its usage and exit code 2. An option given twice takes both values in turn (the
-// last setting wins; a list, as --press, grows).
+// ("--jobs needs a number from 1 to 256", "unknown option '--bogus'"), the first on the line
+// when there are several, which the program prints with its usage and exit code 2. An option
+// given twice takes both values in turn (the last setting wins; a list, as --press, grows).
+// A word with one dash is an option only as its whole name ("-out" is unknown, not -o "ut");
+// a value follows its option or its long name and "=".
 #pragma once
 
 #include <functional>
@@ -51,6 +53,7 @@ class Args {
   struct State;
   Args(CLI::App* app, std::shared_ptr<State> state);
   void finish(std::vector<std::string> extras);  // positionals and unknown options, in order
+  void scan();  // what CLI11 would read otherwise, before it reads the line
   std::unique_ptr<CLI::App> owned_;
   CLI::App* app_;
   std::shared_ptr<State> state_;  // shared by a program's Args and its commands'
