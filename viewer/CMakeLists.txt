@@ -73,6 +73,7 @@ add_library(meadow_viewer STATIC
   src/passes/scene_programs.cpp
   src/passes/shadow_view.cpp
   src/passes/sky.cpp
+  src/passes/sky_occluder.cpp
   src/renderer.cpp
   src/stop.cpp
   src/viewer.cpp

@@ -124,10 +124,7 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
   // view, the rain's heights).
   depth_value_sampler_ = gl::make_sampler(GL_NEAREST, GL_NEAREST, GL_CLAMP_TO_EDGE);
   glSamplerParameteri(depth_value_sampler_.id(), GL_TEXTURE_COMPARE_MODE, GL_NONE);
-  sky_occluder_ = gl::make_compared_depth_texture(kSkyOccluderSize, 0);
-  sky_fbo_ = gl::make_framebuffer();
-  glNamedFramebufferTexture(sky_fbo_.id(), GL_DEPTH_ATTACHMENT, sky_occluder_.id(), 0);
-  glNamedFramebufferDrawBuffer(sky_fbo_.id(), GL_NONE);
+  if (!sky_occluder_.init(error)) return false;
   view_ubo_ = gl::make_buffer(GLsizeiptr(kViewCount) * view_stride(), nullptr, GL_DYNAMIC_STORAGE_BIT);
   GLint max_texture = 1024;
   glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_texture);
@@ -212,7 +209,7 @@ void Renderer::remove_pack(const std::string& key) {
   // What casts shadows changed, and what covers the ground if the pack is static.
   shadow_maps_valid_ = false;
   const std::optional<pack::PackKind> kind = packs_.remove(key);
-  if (kind == pack::PackKind::Static || kind == pack::PackKind::Model) sky_occluder_valid_ = false;
+  if (kind == pack::PackKind::Static || kind == pack::PackKind::Model) sky_occluder_.invalidate();
   if (kind == pack::PackKind::Trees) update_forest_shade();
 }
 
@@ -223,7 +220,10 @@ void Renderer::clear_packs() {
 uint64_t Renderer::upload(uint64_t budget) {
   const uint64_t spent = packs_.upload(budget);
   // Cutout casters test their texture's alpha: maps drawn before a finer mip arrived are stale.
-  if (spent > 0) shadow_maps_valid_ = sky_occluder_valid_ = false;
+  if (spent > 0) {
+    shadow_maps_valid_ = false;
+    sky_occluder_.invalidate();
+  }
   return spent;
 }
 
@@ -239,19 +239,25 @@ void Renderer::render(const FrameInput& in) {
   view.fov_y_radians = in.fov_y_radians;
   view.balloon = in.balloon_transform;
   camera_list_.gather(packs_.all(), view);
+  PassContext c{state_, groups_, width_, height_, empty_vao_.id(), stats_.draw_calls};
   const DrawCounts& counts = camera_list_.counts();
   stats_.triangles = counts.triangles;
   stats_.instances = counts.instances;
   stats_.culled = counts.culled;
   stats_.instance_lods = counts.instance_lods;
   shadows_on_ = fit_shadows(in);
-  sky_occluder_on_ = fit_sky_occluder(in);
+  sky_occluder_on_ = sky_occluder_.fit(packs_.all(), in.camera_position, in.world.rain_radius, in.fov_y_radians);
+  if (sky_occluder_on_ && sky_occluder_.redraw())
+    glNamedBufferSubData(view_ubo_.id(), GLintptr(kViewSky) * view_stride(), sizeof(glm::mat4), &sky_occluder_.view_proj());
   write_frame_uniforms(in);
   glNamedBufferSubData(view_ubo_.id(), GLintptr(kViewCamera) * view_stride(), sizeof(glm::mat4), &view.view_proj);
 
   glBindSampler(MEADOW_TEX_BASE, caster_sampler_.id());
   if (shadows_on_) pass("shadow", false, [&] { shadows(); });
-  if (sky_occluder_on_ && sky_occluder_redraw_) pass("sky_occluder", false, [&] { sky_occluder(); });
+  if (sky_occluder_on_ && sky_occluder_.redraw()) pass("sky_occluder", false, [&] {
+      bind_view(kViewSky);
+      sky_occluder_.run(c, programs_);
+    });
   glBindSampler(MEADOW_TEX_BASE, 0);
 
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
@@ -268,8 +274,8 @@ void Renderer::render(const FrameInput& in) {
   glBindBufferBase(GL_ATOMIC_COUNTER_BUFFER, MEADOW_ATOMIC_SHADED, shaded_counter_.id());
   bind_view(kViewCamera);
   glBindTextureUnit(MEADOW_TEX_SHADOW, shadow_maps_.id());
-  glBindTextureUnit(MEADOW_TEX_SKY_OCCLUDER, sky_occluder_.id());
-  glBindTextureUnit(MEADOW_TEX_SKY_HEIGHTS, sky_occluder_.id());
+  glBindTextureUnit(MEADOW_TEX_SKY_OCCLUDER, sky_occluder_.texture());
+  glBindTextureUnit(MEADOW_TEX_SKY_HEIGHTS, sky_occluder_.texture());
   glBindSampler(MEADOW_TEX_SKY_HEIGHTS, depth_value_sampler_.id());
   glBindTextureUnit(MEADOW_TEX_FOREST_SHADE, forest_shade_.id() ? forest_shade_.id() : white_.id());
   glBindTextureUnit(MEADOW_TEX_SKY_DAY, sky_day_);
@@ -280,7 +286,6 @@ void Renderer::render(const FrameInput& in) {
   // give the rest of each a dim flat colour (a hidden-line drawing at the cost of solid
   // shading). The sky comes after the geometry, so it is shaded only where nothing covers it.
   const bool solid = in.mode == RenderMode::Solid;
-  PassContext c{state_, groups_, width_, height_, empty_vao_.id(), stats_.draw_calls};
   pass("prepass", true, [&] { prepass_.run(c, programs_, camera_list_, solid, samples_); });
   pass("opaque", true, [&] { opaque_.run(c, programs_, camera_list_, in.mode); });
   if (solid) pass("cutout", true, [&] { cutout_.run(c, programs_, camera_list_); });
@@ -330,13 +335,13 @@ void Renderer::write_frame_uniforms(const FrameInput& in) {
   u.shadow_texel.w = shadow_size_ > 0 ? 1.0f / float(shadow_size_) : 0.0f;
   u.fog_params = glm::vec4(w.fog_height_falloff, w.fog_base_height, w.fog_inscatter, w.fog_sky_distance);
   u.weather = glm::vec4(w.wetness, w.exposure, sky_occluder_on_ ? 1.0f : 0.0f, in.pixel_angle);
-  u.sky_matrix = to_texture * sky_view_proj_;
+  u.sky_matrix = to_texture * sky_occluder_.view_proj();
   u.rain = glm::vec4(float(w.rain_drops), w.rain_speed, w.rain_radius, float(seed_ % 65536u));
-  u.sky = glm::vec4(w.overcast, sky_half_, w.haze_distance > 0 ? 1.0f / w.haze_distance : 0.0f, 0);
+  u.sky = glm::vec4(w.overcast, sky_occluder_.half(), w.haze_distance > 0 ? 1.0f / w.haze_distance : 0.0f, 0);
   for (size_t i = 0; i < 9; ++i) u.sky_sh[i] = glm::vec4(w.sky.sh[i], 0);
   u.ground = glm::vec4(w.ground_bounce, w.sky.valid ? 1.0f : 0.0f);
   u.forest = forest_;
-  u.rain_volume = glm::vec4(sky_top_, sky_range_, std::clamp(w.rain_radius, 12.0f, 30.0f), 1.0f / 30.0f);
+  u.rain_volume = glm::vec4(sky_occluder_.top(), sky_occluder_.range(), std::clamp(w.rain_radius, 12.0f, 30.0f), 1.0f / 30.0f);
 
   // The sky comes from the scene pack, when it has cubemaps and they have arrived.
   sky_day_ = sky_night_ = black_cube_.id();
@@ -403,56 +408,6 @@ bool Renderer::fit_shadows(const FrameInput& in) {
   }
   shadow_maps_valid_ = true;
   return true;
-}
-
-bool Renderer::fit_sky_occluder(const FrameInput& in) {
-  glm::vec3 lo(1e30f), hi(-1e30f);
-  for (const auto& [key, p] : packs_.all())
-    if (p.kind == pack::PackKind::Static || p.kind == pack::PackKind::Model) {
-      lo = glm::min(lo, p.bounds_lo);
-      hi = glm::max(hi, p.bounds_hi);
-    }
-  if (lo.x > hi.x) return false;
-  // A square of the rain's diameter over the camera, moved in whole texels (so the roofs'
-  // edges stay put as the camera moves), seen from above the highest roof.
-  const float half = in.world.rain_radius * 1.05f;
-  const float texel = 2.0f * half / float(kSkyOccluderSize);
-  const glm::vec2 c = glm::floor(glm::vec2(in.camera_position.x, in.camera_position.z) / texel) * texel;
-  // Static geometry does not move: the map is redrawn only when it moved or the packs changed.
-  sky_occluder_redraw_ = !sky_occluder_valid_ || c != sky_centre_ || half != sky_half_;
-  sky_half_ = half;
-  if (!sky_occluder_redraw_) return true;
-  sky_centre_ = c;
-  sky_occluder_valid_ = true;
-  sky_top_ = hi.y + 1.0f;
-  sky_range_ = hi.y - lo.y + 2.0f;
-  // From above, looking down: view x is world x, view y is world -z.
-  const glm::mat4 view = glm::lookAt(glm::vec3(c.x, sky_top_, c.y), glm::vec3(c.x, sky_top_ - 1.0f, c.y), glm::vec3(0, 0, -1));
-  sky_view_proj_ = glm::orthoRH_ZO(-half, half, -half, half, 0.0f, sky_range_) * view;
-  DrawView v;
-  v.view_proj = sky_view_proj_;
-  v.eye = in.camera_position;
-  v.fov_y_radians = in.fov_y_radians;
-  v.pack_kinds = (1u << unsigned(pack::PackKind::Static)) | (1u << unsigned(pack::PackKind::Model));
-  sky_list_.gather(packs_.all(), v);
-  glNamedBufferSubData(view_ubo_.id(), GLintptr(kViewSky) * view_stride(), sizeof(glm::mat4), &sky_view_proj_);
-  return true;
-}
-
-// The first surface below the sky around the camera: roofs, the ground, anything static. Rain
-// stops there (none falls inside the barn), wet surfaces are those it reaches, and what lies
-// under a roof gets little of the sky's light.
-void Renderer::sky_occluder() {
-  glViewport(0, 0, kSkyOccluderSize, kSkyOccluderSize);
-  glBindFramebuffer(GL_FRAMEBUFFER, sky_fbo_.id());
-  state_.apply(resolve({}));
-  glClearDepth(far_depth(DepthOrder::Standard));
-  glClear(GL_DEPTH_BUFFER_BIT);
-  bind_view(kViewSky);
-  // Standard depth, 0 at the top: the rain reads it as a height (rain.vert).
-  const PipelineDesc from_above{.depth_order = DepthOrder::Standard, .cull = CullMode::None, .depth_clamp = Switch::On};
-  groups_.draw(state_, stats_.draw_calls, sky_list_, pack::AlphaMode::Opaque, programs_.depth_opaque.id(), from_above);
-  groups_.draw(state_, stats_.draw_calls, sky_list_, pack::AlphaMode::Cutout, programs_.depth_cutout.id(), from_above);
 }
 
 // Each cascade's depth from the light: opaque casters, then cutout ones through the alpha test

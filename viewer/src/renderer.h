@@ -28,6 +28,7 @@
 #include "passes/scene_programs.h"
 #include "passes/shadow_view.h"
 #include "passes/sky.h"
+#include "passes/sky_occluder.h"
 #include "runtime/cascades.h"
 #include "runtime/frame_state.h"
 #include "runtime/runtime.h"
@@ -162,14 +163,10 @@ class Renderer {
   // Fits the cascades to the camera and gathers their draw lists; false when no shadows are
   // drawn this frame.
   bool fit_shadows(const FrameInput& in);
-  // Places the sky occluder over the camera and gathers its draw list; false when the scene
-  // has no static geometry.
-  bool fit_sky_occluder(const FrameInput& in);
 
-  // The passes still here, in the order render() runs them (then the prepass, the shading
-  // passes, the sky, rain, the shadow view and the overlay, from passes/).
+  // The pass still here: the shadow cascades, run first (then the sky occluder, the prepass,
+  // the shading passes, the sky, rain, the shadow view and the overlay, from passes/).
   void shadows();
-  void sky_occluder();
 
   bool compile_programs(std::string& error);
   void write_frame_uniforms(const FrameInput& in);
@@ -213,18 +210,8 @@ class Renderer {
   bool shadow_maps_valid_ = false;  // every cascade holds a drawing of the current scene
   bool shadows_on_ = false;         // this frame
   uint64_t frame_ = 0;
-  // The sky occluder: depth of the static geometry seen from straight above, around the camera
-  // (what stops rain, and the sky's light).
-  static constexpr int kSkyOccluderSize = 512;
-  gl::Texture sky_occluder_;
-  gl::Framebuffer sky_fbo_;
-  DrawList sky_list_;
-  glm::mat4 sky_view_proj_{1.0f};
-  float sky_top_ = 0, sky_range_ = 1, sky_half_ = 1;
-  bool sky_occluder_on_ = false;      // this frame
-  bool sky_occluder_redraw_ = false;  // this frame: it moved, or the static geometry changed
-  bool sky_occluder_valid_ = false;   // holds the static geometry as it is
-  glm::vec2 sky_centre_{0.0f};
+  SkyOccluderPass sky_occluder_;  // what stops rain and the sky's light (passes/sky_occluder.h)
+  bool sky_occluder_on_ = false;  // this frame
   // The forest's shade over the ground (runtime/canopy.h), remade when a trees pack comes or
   // goes; forest_ is its placement for the frame block (zero: no forest).
   gl::Texture forest_shade_;
