@@ -72,6 +72,7 @@ add_library(meadow_viewer STATIC
   src/passes/rain.cpp
   src/passes/scene_programs.cpp
   src/passes/shadow_view.cpp
+  src/passes/shadows.cpp
   src/passes/sky.cpp
   src/passes/sky_occluder.cpp
   src/renderer.cpp

@@ -18,8 +18,6 @@ namespace meadow::view {
 
 namespace {
 
-// Metres from the camera beyond which instances (trees) cast no shadow.
-constexpr float kInstanceShadowDistance = 100.0f;
 
 
 }  // namespace
@@ -133,15 +131,7 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
   // least 256) are never seen. Set from the starting size; a thumbnail draws small maps.
   int auto_shadow = 256;
   while (auto_shadow < std::max(width, height) && auto_shadow < (software_ ? 1024 : 2048)) auto_shadow *= 2;
-  shadow_size_ = std::min(settings.shadow_size >= 0 ? settings.shadow_size : auto_shadow, int(max_texture));
-  if (shadow_size_ > 0) {
-    shadow_maps_ = gl::make_compared_depth_texture(shadow_size_, kCascades);
-    for (int c = 0; c < kCascades; ++c) {
-      shadow_fbos_[size_t(c)] = gl::make_framebuffer();
-      glNamedFramebufferTextureLayer(shadow_fbos_[size_t(c)].id(), GL_DEPTH_ATTACHMENT, shadow_maps_.id(), 0, c);
-      glNamedFramebufferDrawBuffer(shadow_fbos_[size_t(c)].id(), GL_NONE);
-    }
-  }
+  shadows_.init(std::min(settings.shadow_size >= 0 ? settings.shadow_size : auto_shadow, int(max_texture)));
   resize(width, height);
   const std::string e = gl::error_string();
   if (!e.empty()) {
@@ -207,7 +197,7 @@ void Renderer::set_pack(const std::string& key, std::unique_ptr<LoadedPack> load
 
 void Renderer::remove_pack(const std::string& key) {
   // What casts shadows changed, and what covers the ground if the pack is static.
-  shadow_maps_valid_ = false;
+  shadows_.invalidate();
   const std::optional<pack::PackKind> kind = packs_.remove(key);
   if (kind == pack::PackKind::Static || kind == pack::PackKind::Model) sky_occluder_.invalidate();
   if (kind == pack::PackKind::Trees) update_forest_shade();
@@ -221,7 +211,7 @@ uint64_t Renderer::upload(uint64_t budget) {
   const uint64_t spent = packs_.upload(budget);
   // Cutout casters test their texture's alpha: maps drawn before a finer mip arrived are stale.
   if (spent > 0) {
-    shadow_maps_valid_ = false;
+    shadows_.invalidate();
     sky_occluder_.invalidate();
   }
   return spent;
@@ -253,7 +243,7 @@ void Renderer::render(const FrameInput& in) {
   glNamedBufferSubData(view_ubo_.id(), GLintptr(kViewCamera) * view_stride(), sizeof(glm::mat4), &view.view_proj);
 
   glBindSampler(MEADOW_TEX_BASE, caster_sampler_.id());
-  if (shadows_on_) pass("shadow", false, [&] { shadows(); });
+  if (shadows_on_) pass("shadow", false, [&] { shadows_.run(c, programs_, [&](int k) { bind_view(kViewCascade0 + k); }); });
   if (sky_occluder_on_ && sky_occluder_.redraw()) pass("sky_occluder", false, [&] {
       bind_view(kViewSky);
       sky_occluder_.run(c, programs_);
@@ -273,7 +263,7 @@ void Renderer::render(const FrameInput& in) {
   }
   glBindBufferBase(GL_ATOMIC_COUNTER_BUFFER, MEADOW_ATOMIC_SHADED, shaded_counter_.id());
   bind_view(kViewCamera);
-  glBindTextureUnit(MEADOW_TEX_SHADOW, shadow_maps_.id());
+  glBindTextureUnit(MEADOW_TEX_SHADOW, shadows_.maps());
   glBindTextureUnit(MEADOW_TEX_SKY_OCCLUDER, sky_occluder_.texture());
   glBindTextureUnit(MEADOW_TEX_SKY_HEIGHTS, sky_occluder_.texture());
   glBindSampler(MEADOW_TEX_SKY_HEIGHTS, depth_value_sampler_.id());
@@ -291,8 +281,8 @@ void Renderer::render(const FrameInput& in) {
   if (solid) pass("cutout", true, [&] { cutout_.run(c, programs_, camera_list_); });
   pass("sky", true, [&] { sky_.run(c); });
   if (in.world.rain_drops > 0 && solid) pass("rain", false, [&] { rain_.run(c, in.world.rain_drops); });
-  if (in.shadow_view && shadow_size_ > 0)
-    pass("shadow_view", false, [&] { shadow_view_.run(c, shadow_maps_.id(), depth_value_sampler_.id()); });
+  if (in.shadow_view && shadows_.size() > 0)
+    pass("shadow_view", false, [&] { shadow_view_.run(c, shadows_.maps(), depth_value_sampler_.id()); });
   if (!in.overlay_lines.empty()) pass("overlay", false, [&] { overlay_.run(c, in.overlay_lines); });
 
   if (samples_ > 1)
@@ -320,19 +310,19 @@ void Renderer::write_frame_uniforms(const FrameInput& in) {
   u.counts.x = int(lights);
   u.counts.w = measure_ ? 1 : 0;
   u.wind = glm::vec4(w.wind_direction, w.wind_strength, 0);
-  u.camera_forward = glm::vec4(-in.view[0][2], -in.view[1][2], -in.view[2][2], shadows_on_ ? kInstanceShadowDistance : 0.0f);
+  u.camera_forward = glm::vec4(-in.view[0][2], -in.view[1][2], -in.view[2][2], shadows_on_ ? ShadowsPass::kInstanceDistance : 0.0f);
   // Shadow maps are sampled in [0, 1]: clip space x and y scaled and shifted; z is already the
   // depth the map holds (clip z runs 0..1, glClipControl in init()).
   const glm::mat4 to_texture =
       glm::translate(glm::mat4(1.0f), glm::vec3(0.5f, 0.5f, 0.0f)) * glm::scale(glm::mat4(1.0f), glm::vec3(0.5f, 0.5f, 1.0f));
   for (int c = 0; c < kCascades; ++c) {
-    const Cascade& k = cascades_.cascades[size_t(c)];
+    const Cascade& k = shadows_.cascades().cascades[size_t(c)];
     u.shadow_matrix[c] = to_texture * k.view_proj;
     u.shadow_splits[c] = k.split_far;
     u.shadow_texel[c] = k.texel_world;
   }
   u.shadow_splits.w = kCascadeBand;
-  u.shadow_texel.w = shadow_size_ > 0 ? 1.0f / float(shadow_size_) : 0.0f;
+  u.shadow_texel.w = shadows_.size() > 0 ? 1.0f / float(shadows_.size()) : 0.0f;
   u.fog_params = glm::vec4(w.fog_height_falloff, w.fog_base_height, w.fog_inscatter, w.fog_sky_distance);
   u.weather = glm::vec4(w.wetness, w.exposure, sky_occluder_on_ ? 1.0f : 0.0f, in.pixel_angle);
   u.sky_matrix = to_texture * sky_occluder_.view_proj();
@@ -369,8 +359,8 @@ void Renderer::bind_view(int slot) {
 }
 
 bool Renderer::fit_shadows(const FrameInput& in) {
-  if (shadow_size_ <= 0 || !in.world.light_up) {
-    shadow_maps_valid_ = false;
+  if (shadows_.size() <= 0 || !in.world.light_up) {
+    shadows_.invalidate();
     return false;
   }
   ShadowFrame f;
@@ -381,60 +371,12 @@ bool Renderer::fit_shadows(const FrameInput& in) {
   f.aspect = float(width_) / float(height_);
   f.near_plane = in.near_plane;
   f.light_direction = in.world.light_direction;
-  f.map_size = shadow_size_;
-  glm::vec3 lo(1e30f), hi(-1e30f);
-  for (const auto& [key, p] : packs_.all()) {
-    lo = glm::min(lo, p.bounds_lo);
-    hi = glm::max(hi, p.bounds_hi);
-  }
-  if (lo.x > hi.x) return false;  // nothing to cast or receive
-  f.scene_min = lo;
-  f.scene_max = hi;
-  const ShadowPlan plan = plan_shadows(f, cascades_, shadow_maps_valid_, frame_);
-  cascades_ = plan.cascades;
-  cascade_due_ = plan.due;
-  for (int k = 0; k < kCascades; ++k) {
-    if (!cascade_due_[size_t(k)]) continue;
-    DrawView v;
-    v.view_proj = cascades_.cascades[size_t(k)].view_proj;
-    v.eye = in.camera_position;  // the camera's LODs, so shadows match what is seen
-    v.receivers_view_proj = plan.receivers[size_t(k)];
-    v.caster_sweep = plan.caster_sweep;
-    v.instance_distance = kInstanceShadowDistance;
-    v.fov_y_radians = in.fov_y_radians;
-    v.balloon = in.balloon_transform;
-    shadow_lists_[size_t(k)].gather(packs_.all(), v);
-    glNamedBufferSubData(view_ubo_.id(), GLintptr(kViewCascade0 + k) * view_stride(), sizeof(glm::mat4), &v.view_proj);
-  }
-  shadow_maps_valid_ = true;
+  if (!shadows_.fit(packs_.all(), f, frame_, in.camera_position, in.fov_y_radians, in.balloon_transform)) return false;
+  for (int k = 0; k < kCascades; ++k)
+    if (shadows_.due(k))
+      glNamedBufferSubData(view_ubo_.id(), GLintptr(kViewCascade0 + k) * view_stride(), sizeof(glm::mat4),
+                           &shadows_.cascades().cascades[size_t(k)].view_proj);
   return true;
-}
-
-// Each cascade's depth from the light: opaque casters, then cutout ones through the alpha test
-// (leaves cast leaf-shaped shadows, cards from both sides), both through mesh.vert, so wind moves
-// shadows with the trees. Each cascade's depth range reaches back to the scene's farthest caster
-// towards the light (depth clamp is a guard, not a need); a slope-scaled offset keeps surfaces
-// from shadowing themselves.
-void Renderer::shadows() {
-  const PipelineDesc opaque{
-      .depth_order = DepthOrder::Standard, .depth_clamp = Switch::On, .slope_bias = 2.0f, .constant_bias = 2.0f};
-  PipelineDesc cutout = opaque;
-  cutout.cull = CullMode::None;
-  glViewport(0, 0, shadow_size_, shadow_size_);
-  for (int k = 0; k < kCascades; ++k) {
-    if (!cascade_due_[size_t(k)]) continue;
-    glBindFramebuffer(GL_FRAMEBUFFER, shadow_fbos_[size_t(k)].id());
-    state_.apply(resolve({}));
-    glClearDepth(far_depth(DepthOrder::Standard));
-    glClear(GL_DEPTH_BUFFER_BIT);
-    bind_view(kViewCascade0 + k);
-    // A cascade's bins (depth only, small triangles) are small enough to settle as a whole,
-    // which costs less frame time than settling them in parts.
-    const uint64_t whole = std::numeric_limits<uint64_t>::max();
-    groups_.draw(state_, stats_.draw_calls, shadow_lists_[size_t(k)], pack::AlphaMode::Opaque, programs_.depth_opaque.id(), opaque, whole);
-    groups_.draw(state_, stats_.draw_calls, shadow_lists_[size_t(k)], pack::AlphaMode::Cutout, programs_.depth_cutout.id(), cutout, whole);
-    groups_.settle();
-  }
 }
 
 // ---- Pass timing -----------------------------------------------------------------------------

@@ -27,6 +27,7 @@
 #include "passes/rain.h"
 #include "passes/scene_programs.h"
 #include "passes/shadow_view.h"
+#include "passes/shadows.h"
 #include "passes/sky.h"
 #include "passes/sky_occluder.h"
 #include "runtime/cascades.h"
@@ -104,7 +105,7 @@ class Renderer {
   // Compiles the programs and makes the render targets. False with a message on failure.
   bool init(int width, int height, const RendererSettings& settings, std::string& error);
   int samples() const { return samples_; }
-  int shadow_size() const { return shadow_size_; }
+  int shadow_size() const { return shadows_.size(); }
   void resize(int width, int height);
   int width() const { return width_; }
   int height() const { return height_; }
@@ -164,9 +165,6 @@ class Renderer {
   // drawn this frame.
   bool fit_shadows(const FrameInput& in);
 
-  // The pass still here: the shadow cascades, run first (then the sky occluder, the prepass,
-  // the shading passes, the sky, rain, the shadow view and the overlay, from passes/).
-  void shadows();
 
   bool compile_programs(std::string& error);
   void write_frame_uniforms(const FrameInput& in);
@@ -199,15 +197,7 @@ class Renderer {
   gl::StateCache state_;
   DrawList camera_list_;
   gl::Buffer view_ubo_;  // kViewCount slots of ubo_align_ bytes
-  // Sun shadows: a depth texture array of one layer per cascade, compared when sampled (and
-  // read as plain values through depth_value_sampler_ for the M view).
-  int shadow_size_ = 0;
-  gl::Texture shadow_maps_;
-  std::array<gl::Framebuffer, kCascades> shadow_fbos_;
-  std::array<DrawList, kCascades> shadow_lists_;
-  CascadeSet cascades_;  // as each cascade was last drawn
-  std::array<bool, kCascades> cascade_due_{};  // drawn this frame
-  bool shadow_maps_valid_ = false;  // every cascade holds a drawing of the current scene
+  ShadowsPass shadows_;  // the sun's cascades (passes/shadows.h)
   bool shadows_on_ = false;         // this frame
   uint64_t frame_ = 0;
   SkyOccluderPass sky_occluder_;  // what stops rain and the sky's light (passes/sky_occluder.h)
