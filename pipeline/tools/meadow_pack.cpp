@@ -258,6 +258,13 @@ int cmd_diff(const std::string& pa, const std::string& pb) {
   return (changed || added || removed || kind_differs) ? kInvalid : kOk;
 }
 
+std::string unknown_command(const std::string& word) {
+  std::string message = "unknown command '";  // appended piecewise: GCC 12 warns falsely on "'" + word
+  message += word;
+  message += '\'';
+  return message;
+}
+
 int usage_error(const std::string& message) {
   std::fprintf(stderr, "meadow-pack: error: %s\n%s", message.c_str(), kUsageText);
   return kUsage;
@@ -272,12 +279,8 @@ int main(int argc, char** argv) {
   }
   // The first word is the command (or -h, --help, --version).
   if (const std::string first = argv[1]; first.size() > 1 && first[0] == '-' && first != "-h" && first != "--help" &&
-                                         first != "--version") {
-    std::string message = "unknown command '";  // appended piecewise: GCC 12 warns falsely on "'" + first
-    message += first;
-    message += '\'';
-    return usage_error(message);
-  }
+                                         first != "--version")
+    return usage_error(unknown_command(first));
   enum class Command { None, Info, Validate, Diff } command = Command::None;
   std::vector<std::string> paths;
   bool json = false, quiet = false;
@@ -286,13 +289,7 @@ int main(int argc, char** argv) {
     return std::string();
   };
   meadow::cli::Args args("meadow-pack");
-  args.positionals([](const std::string& v) {
-    if (v == "help") return std::string();
-    std::string message = "unknown command '";  // appended piecewise: GCC 12 warns falsely on "'" + v
-    message += v;
-    message += '\'';
-    return message;
-  });
+  args.positionals([](const std::string& v) { return v == "help" ? std::string() : unknown_command(v); });
   meadow::cli::Args& info = args.command("info", [&] { command = Command::Info; });
   info.flag("--json", [&] { json = true; });
   info.positionals(pack_path);

@@ -10,7 +10,6 @@ namespace meadow::cli {
 struct Args::State {
   std::vector<std::pair<size_t, std::string>> errors;  // (place on the line, message)
   bool help = false, version = false;
-  std::vector<Args*> all;  // the program's Args and its commands'
   std::vector<std::string> line;
   std::map<std::string, std::string> values;  // every spelling of an option with a value: its message when missing
   std::set<std::string> flags;                // every spelling of an option without one
@@ -55,12 +54,10 @@ std::vector<std::string> spellings(const std::string& names) {
 Args::Args(const std::string& program)
     : owned_(std::make_unique<CLI::App>("", program)), app_(owned_.get()), state_(std::make_shared<State>()) {
   configure(*app_);
-  state_->all.push_back(this);
 }
 
 Args::Args(CLI::App* app, std::shared_ptr<State> state) : app_(app), state_(std::move(state)) {
   configure(*app_);
-  state_->all.push_back(this);
 }
 
 Args::~Args() = default;
@@ -77,7 +74,6 @@ void Args::value(const std::string& names, const std::string& missing, std::func
           s->error(s->place_of_value(spelt, k), values[k].rfind("--", 0) == 0 ? missing : take(values[k]));
       });
   o->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)->allow_extra_args(false);
-  missing_.emplace_back(o->get_name(), missing);
 }
 
 void Args::flag(const std::string& names, std::function<void()> set) {
@@ -126,7 +122,7 @@ void Args::scan() {
       continue;
     }
     if (a == "-h" || a == "--help") s.help = true;
-    if (a == "--version" && this == s.all.front()) s.version = true;
+    if (a == "--version" && owned_) s.version = true;  // the program's own, not a command's
     if (a.size() < 2 || a[0] != '-') {
       if (a == "-") s.error(i, "unknown option '-'");
       continue;
@@ -158,13 +154,11 @@ std::string Args::parse(int argc, const char* const* argv) {
     for (const auto& c : commands_)
       if (c->app_->parsed()) c->finish(c->app_->remaining(false));
   } catch (const CLI::ArgumentMismatch& e) {
-    // An option without its value: its own message, at its last place (CLI11 names it first).
+    // An option without its value: its own message, at the line's end (CLI11 names the option
+    // first, by one of its spellings).
     const std::string what = e.what();
-    std::string message = what;
-    for (const Args* a : s.all)
-      for (const auto& [name, m] : a->missing_)
-        if (what.rfind(name + ":", 0) == 0 && message == what) message = m;
-    s.error(s.line.size(), message);
+    const auto named = s.values.find(what.substr(0, what.find(':')));
+    s.error(s.line.size(), named != s.values.end() ? named->second : what);
   } catch (const CLI::ParseError& e) {
     s.error(s.line.size(), e.what());
   }

@@ -59,7 +59,6 @@ class Args {
   std::shared_ptr<State> state_;  // shared by a program's Args and its commands'
   std::function<std::string(const std::string&)> positional_;
   std::vector<std::unique_ptr<Args>> commands_;
-  std::vector<std::pair<std::string, std::string>> missing_;  // option name, message
 };
 
 }  // namespace meadow::cli
