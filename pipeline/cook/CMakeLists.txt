@@ -17,6 +17,9 @@ target_include_directories(meadow_squish SYSTEM INTERFACE ${SQUISH_INCLUDE_DIR})
 target_link_libraries(meadow_squish INTERFACE ${SQUISH_LIBRARY})
 
 add_library(meadow_cook STATIC
+  src/balloon_pack.cpp
+  src/builder.cpp
+  src/cache.cpp
   src/cook.cpp
   src/diagnostics.cpp
   src/file_io.cpp
@@ -25,10 +28,17 @@ add_library(meadow_cook STATIC
   src/ground.cpp
   src/import.cpp
   src/import_gltf.cpp
+  src/materials.cpp
+  src/merged.cpp
+  src/report.cpp
   src/scene.cpp
+  src/scene_pack.cpp
+  src/static_pack.cpp
   src/texture.cpp
   src/texture_cache.cpp
-  src/tinygltf_impl.cpp)
+  src/tinygltf_impl.cpp
+  src/tour.cpp
+  src/trees_pack.cpp)
 target_include_directories(meadow_cook PUBLIC include)
 # tiny_gltf.h includes "json.hpp" and "stb_image.h" by their bare names.
 target_include_directories(meadow_cook PRIVATE /usr/include/nlohmann /usr/include/stb)

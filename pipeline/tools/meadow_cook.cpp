@@ -121,7 +121,7 @@ std::string parse(int argc, char** argv, Request& r, meadow::cli::Args& args) {
   if (std::string e = args.parse(argc, argv); !e.empty()) return e;
   if (args.help() || args.version()) return "";
   if (st.input.empty()) return "no input";
-  if (!st.only.empty() && st.input.extension() != ".json")
+  if (!st.only.empty() && !meadow::cook::is_scene_description(st.input))
     return "--only cooks one pack of a scene description (scene.json), not of a model";
   if (st.out_dir.empty()) return "no output folder (-o DIR)";
   return "";
@@ -187,7 +187,8 @@ int write_outputs(const Request& request, const meadow::cook::CookResult& result
     }
   }
   if (result.status != meadow::cook::CookResult::Status::Ok) return kOk;
-  const std::string target = request.stamp.empty() ? (st.out_dir / "scene.mpk").string() : request.stamp;
+  const std::string scene_pack = meadow::pack::pack_file_name(meadow::pack::PackKind::Scene);
+  const std::string target = request.stamp.empty() ? (st.out_dir / scene_pack).string() : request.stamp;
   if (!request.depfile.empty() && !write_depfile(request.depfile, target, result.inputs)) {
     std::fprintf(stderr, "%s: error: cannot write the depfile\n", request.depfile.c_str());
     return kOutput;

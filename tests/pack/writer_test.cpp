@@ -176,3 +176,19 @@ TEST(PackWriter, WriteIntoAMissingFolderNamesThePath) {
   EXPECT_EQ(s.error().kind, ErrorKind::Io);
   EXPECT_NE(s.error().message.find(p.string()), std::string::npos) << s.error().message;
 }
+
+// The file names of a cooked folder come from one table: every kind has one, and it reads back.
+TEST(PackKinds, EachKindHasOneFileNameThatReadsBack) {
+  for (uint16_t k = meadow::pack::kPackKindMin; k <= meadow::pack::kPackKindMax; ++k) {
+    const auto kind = meadow::pack::PackKind(k);
+    const std::string file = meadow::pack::pack_file_name(kind);
+    EXPECT_EQ(file, std::string(meadow::pack::pack_kind_name(k)) + ".mpk");
+    EXPECT_EQ(meadow::pack::pack_kind_of_file(file), kind) << file;
+    EXPECT_EQ(meadow::pack::pack_kind_of_file(meadow::pack::pack_kind_name(k)), kind) << file;
+  }
+  EXPECT_EQ(meadow::pack::pack_file_name(meadow::pack::PackKind::Trees), "trees.mpk");
+  EXPECT_EQ(meadow::pack::pack_file_name(meadow::pack::PackKind(99)), "");
+  EXPECT_FALSE(meadow::pack::pack_kind_of_file("forest.mpk"));
+  EXPECT_FALSE(meadow::pack::pack_kind_of_file("Static.mpk"));
+  EXPECT_FALSE(meadow::pack::pack_kind_of_file(""));
+}

@@ -235,6 +235,18 @@ void TextureCache::prune() {
   }
 }
 
+bool TextureCache::find_or_cook(std::optional<uint64_t> key, CachedTexture& out, Diagnostics& diags,
+                                const std::function<bool()>& make) {
+  if (key && find(*key, out)) {
+    out.texture.cached = true;
+    for (const Diagnostic& d : out.warnings) diags.warn(d.file, d.line, d.message);
+    return true;
+  }
+  if (!make()) return false;
+  if (key) store(*key, out.texture, out.inferred_cutout, diags.items());
+  return true;
+}
+
 fs::path texture_cache_root(const fs::path& out_dir) { return out_dir / ".meadow-cook-cache.d"; }
 
 fs::path texture_cache_dir(const fs::path& out_dir, const std::string& pack) {

@@ -64,6 +64,18 @@ const char* pack_kind_name(uint16_t kind) {
   return nullptr;
 }
 
+std::string pack_file_name(PackKind kind) {
+  const char* name = pack_kind_name(uint16_t(kind));
+  return name ? std::string(name) + ".mpk" : std::string();
+}
+
+std::optional<PackKind> pack_kind_of_file(std::string_view file) {
+  if (file.ends_with(".mpk")) file.remove_suffix(4);
+  for (uint16_t k = kPackKindMin; k <= kPackKindMax; ++k)
+    if (file == pack_kind_name(k)) return PackKind(k);
+  return std::nullopt;
+}
+
 const char* error_kind_name(ErrorKind kind) {
   switch (kind) {
     case ErrorKind::Io: return "io";

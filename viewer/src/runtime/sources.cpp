@@ -37,7 +37,7 @@ std::optional<OpenTarget> open_target(const fs::path& p, const fs::path& cache_r
   t.path = p;
   if (fs::is_directory(p, ec)) {
     // A folder of packs, or an export folder with a scene.json but no packs yet.
-    if (fs::exists(p / "scene.mpk", ec) || !fs::exists(p / "scene.json", ec)) {
+    if (fs::exists(p / pack::pack_file_name(pack::PackKind::Scene), ec) || !fs::exists(p / "scene.json", ec)) {
       t.packs = p;
       return t;
     }

@@ -101,6 +101,10 @@ std::string report_json(const CookSettings& settings, const CookResult& result);
 std::vector<pack::TourSample> bake_tour(const std::vector<WaypointDesc>& waypoints, float speed,
                                         float spacing);
 
+// Whether `input` is a scene description (scene.json, by its extension in any case) rather
+// than a model: the one rule meadow-cook and cook() both go by.
+bool is_scene_description(const std::filesystem::path& input);
+
 // Version string that takes part in every cache key: a new cooker re-cooks everything.
 const char* cooker_version();
 

@@ -13,7 +13,9 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -66,6 +68,13 @@ class TextureCache {
   // Thread-safe. Best effort: a failed write only costs the next cook an encode.
   void store(uint64_t key, const CookedTexture& texture, bool inferred_cutout,
              const std::vector<Diagnostic>& warnings);
+  // The one way a cook goes through the cache (materials and sky faces alike). With `key`
+  // (a complete key; none when an image could not be read), a hit fills `out` (marked cached)
+  // and replays its cook's warnings into `diags`. Otherwise `make` cooks into `out` and
+  // `diags` and says whether it made a texture; one made under a key is stored with the
+  // warnings it gave. Returns whether `out` holds a texture.
+  bool find_or_cook(std::optional<uint64_t> key, CachedTexture& out, Diagnostics& diags,
+                    const std::function<bool()>& make);
   // Removes the entries (and stray temporary files) this cook neither found nor stored: the
   // folder holds what the pack's last cook used, no more.
   void prune();

@@ -18,6 +18,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <optional>
+#include <string>
+#include <string_view>
 #include <type_traits>
 
 namespace meadow::pack {
@@ -493,5 +496,11 @@ const char* chunk_kind_name(uint32_t kind);
 const char* codec_name(uint16_t codec);
 const char* pack_kind_name(uint16_t kind);
 const char* texture_format_name(uint8_t format);
+
+// The file a pack of each kind has in a cooked folder: its kind's name and ".mpk"
+// ("static.mpk"), the one place the names are made. Empty for a kind this version does not
+// know. pack_kind_of_file reads the kind back from such a name (or the bare name, "static").
+std::string pack_file_name(PackKind kind);
+std::optional<PackKind> pack_kind_of_file(std::string_view file);
 
 }  // namespace meadow::pack
