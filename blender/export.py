@@ -1,7 +1,7 @@
 """The headless entry point of the exporter (the add-on's Export runs the same code):
 blender -b FILE.blend --python blender/export.py -- --out DIR [--format obj|glb]
 
-The conventions are described in blender/meadow_addon/exporter.py and the README. A broken
+The conventions are described in blender/meadow_addon/exporter.py and docs/artist-scene.md. A broken
 convention ends Blender with exit 1 and a message that names the object.
 """
 

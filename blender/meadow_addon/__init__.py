@@ -2,7 +2,7 @@
 from Blender's UI (File > Export > Meadow scene; the 3D view's sidebar, tab Meadow). The export
 is the same code as blender/export.py, the headless entry point. Settings live in the .blend.
 
-Install and enable: bash scripts/install_blender_addon.sh (see the README).
+Install and enable: bash scripts/install_blender_addon.sh (see docs/artist-scene.md).
 """
 
 bl_info = {

@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """Load, scale and incremental-cook benchmarks for meadow-view and meadow-cook, as whole
-processes, printed as one JSON object (scripts/bench.sh runs it; see the README's Performance
-section). Figures, not assertions: every comparison is made within this run, with the commands
-of a comparison alternated round by round and medians taken, because the machine is shared.
+processes, printed as one JSON object (scripts/bench.sh runs it; see docs/performance.md).
+Figures, not assertions: every comparison is made within this run, with the commands of a
+comparison alternated round by round and medians taken, because the machine is shared.
 
 A figure that cannot be measured is null, with the reason in "skipped".
 """

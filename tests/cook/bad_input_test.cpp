@@ -1,6 +1,6 @@
 // Bad input end to end (#12): the real programs on broken inputs. Each case builds its input in
 // a fresh folder (usually the small scene of cook_fixture.h, then broken), runs meadow-cook,
-// meadow-pack or meadow-view, and expects an exit code (README: 0 ok, 1 bad input, 2 usage,
+// meadow-pack or meadow-view, and expects an exit code (docs/cli.md: 0 ok, 1 bad input, 2 usage,
 // 3 output or I/O failure) and messages that name the file and, for text, the line or the
 // JSON pointer. A run that dies from a signal or hangs fails whatever it printed.
 #include <gtest/gtest.h>
