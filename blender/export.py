@@ -1,8 +1,8 @@
 """The headless entry point of the exporter (the add-on's Export runs the same code):
 blender -b FILE.blend --python blender/export.py -- --out DIR [--format obj|glb]
 
-The conventions are described in blender/meadow_addon/exporter.py and docs/artist-scene.md. A broken
-convention ends Blender with exit 1 and a message that names the object.
+The conventions are described in blender/meadow_addon/exporter.py and docs/artist-scene.md. A
+broken convention ends Blender with exit 1 and a message that names the object.
 """
 
 import os
