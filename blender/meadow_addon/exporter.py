@@ -352,99 +352,119 @@ def find_layer(layer_coll, name):
     return None
 
 
-def _export(out, fmt, restore, summary):
-    os.makedirs(out, exist_ok=True)
-    record = os.path.join(out, ".meadow-export.json")
-    fingerprints = {}
+class _Run:
+    """What one export's parts share: where it goes and in which format, the scene.json being
+    built, the groups' fingerprints, the images to point back (`restore`), the warnings and the
+    summary lines."""
+
+    def __init__(self, out, fmt, restore, summary):
+        self.out, self.fmt, self.restore, self.summary = out, fmt, restore, summary
+        self.ext = ".obj" if fmt == "obj" else ".glb"
+        self.scene = bpy.context.scene
+        self.record = os.path.join(out, ".meadow-export.json")
+        self.fingerprints = {}
+        self.warnings = []
+        self.doc = {"format": "meadow-scene", "version": SCHEMA_VERSION, "name": os.path.basename(out.rstrip("/")),
+                    "generator": "blender/export.py (Blender %s)" % bpy.app.version_string, "groups": {}}
+
+    def source(self, group):
+        """The file a group is exported to, by name ('static.obj') and by path."""
+        return group + self.ext, os.path.join(self.out, group + self.ext)
+
+    def unchanged(self, exported, what="not exported again"):
+        return "" if exported else " (%s)" % what
+
+
+def _read_record(run):
+    """The fingerprints of the last export into this folder in this format, if any."""
     try:
-        with open(record) as f:
+        with open(run.record) as f:
             saved = json.load(f)
-        if saved.get("version") == EXPORT_RECORD_VERSION and saved.get("format") == fmt:
-            fingerprints = saved.get("groups", {})
+        if saved.get("version") == EXPORT_RECORD_VERSION and saved.get("format") == run.fmt:
+            run.fingerprints = saved.get("groups", {})
     except (OSError, ValueError):
         pass
+
+
+def _check_collections(run):
+    """Every convention's collection is there; objects in none of them are reported."""
     for name in COLLECTIONS:
         if name not in bpy.data.collections:
             fail("the scene has no collection '%s' (expected: %s)" % (name, ", ".join(COLLECTIONS)))
-    scene = bpy.context.scene
-    C = bpy.data.collections
-    limits = camera_limits(scene)  # checked before anything is written
-    warnings = []
     inside = set()
     for name in COLLECTIONS:
-        inside.update(o.name for o in C[name].all_objects)
-    for o in sorted(scene.objects, key=lambda o: o.name):
+        inside.update(o.name for o in bpy.data.collections[name].all_objects)
+    for o in sorted(run.scene.objects, key=lambda o: o.name):
         # Cameras are never exported (the tour and the camera settings are), so they may be anywhere.
         if o.name not in inside and o.type != "CAMERA":
-            warnings.append("object '%s' is in none of the collections %s: it is not exported" % (o.name, ", ".join(COLLECTIONS)))
-    ext = ".obj" if fmt == "obj" else ".glb"
-    doc = {"format": "meadow-scene", "version": SCHEMA_VERSION, "name": os.path.basename(out.rstrip("/")),
-           "generator": "blender/export.py (Blender %s)" % bpy.app.version_string, "groups": {}}
+            run.warnings.append("object '%s' is in none of the collections %s: it is not exported"
+                                % (o.name, ", ".join(COLLECTIONS)))
 
-    # Which prototypes Blender renders at the origin, asked before include() below makes every
-    # collection visible for the exporters.
-    rendered = rendered_prototypes()
-    # Make every collection visible and selectable for the exporters.
-    def include(layer_coll):
-        layer_coll.exclude = False
-        layer_coll.hide_viewport = False
-        for c in layer_coll.children:
-            include(c)
-    include(bpy.context.view_layer.layer_collection)
 
-    # ---- Static
-    static = meshes_of(C["Static"])
+def _include(layer_coll):
+    """Makes a collection and all below it visible and selectable for the exporters."""
+    layer_coll.exclude = False
+    layer_coll.hide_viewport = False
+    for c in layer_coll.children:
+        _include(c)
+
+
+def _export_static(run):
+    static = meshes_of(bpy.data.collections["Static"])
     if not static:
         fail("collection 'Static' has no meshes")
-    copy_textures(static, out, restore, warnings)
-    exported = export_group(static, os.path.join(out, "static" + ext), fmt, fingerprints)
-    doc["groups"]["static"] = {"sources": ["static" + ext]}
+    copy_textures(static, run.out, run.restore, run.warnings)
+    name, path = run.source("static")
+    exported = export_group(static, path, run.fmt, run.fingerprints)
+    group = run.doc["groups"]["static"] = {"sources": [name]}
     # The ground the viewer's camera stays above: static meshes marked meadow_ground.
     ground = sorted(o.name for o in static if o.get(GROUND))
     if ground:
-        doc["groups"]["static"]["ground"] = ground
+        group["ground"] = ground
     static_names = {o.name for o in static}
-    for o in sorted(scene.objects, key=lambda o: o.name):
+    for o in sorted(run.scene.objects, key=lambda o: o.name):
         if o.get(GROUND) and o.name not in static_names:
-            warnings.append("object '%s' has %s but is not a mesh in 'Static': it is not ground" % (o.name, GROUND))
-    summary.append("Static: %d objects%s" % (len(static), "" if exported else " (unchanged: not exported again)"))
+            run.warnings.append("object '%s' has %s but is not a mesh in 'Static': it is not ground" % (o.name, GROUND))
+    run.summary.append("Static: %d objects%s" % (len(static), run.unchanged(exported)))
 
-    # ---- Trees
-    trees = C["Trees"]
-    if PROTOTYPES not in [c.name for c in trees.children]:
-        fail("collection 'Trees' has no child collection '%s'" % PROTOTYPES)
-    protos = {c.name: c for c in C[PROTOTYPES].children}
-    proto_objs = []
-    proto_desc = []
-    for name, c in sorted(protos.items()):
-        objs = [o for o in c.all_objects if o.type == "MESH"]
-        if not objs:
-            fail("tree prototype '%s' has no meshes" % name)
-        proto_objs += objs
-        # Meshes named '<anything>_far' are the prototype's far form (a crossed pair or an
-        # impostor card): the cooker makes them its coarsest LOD.
-        near = sorted(o.name for o in objs if not o.name.endswith(FAR_SUFFIX))
-        far = sorted(o.name for o in objs if o.name.endswith(FAR_SUFFIX))
-        if not near:
-            fail("tree prototype '%s' has only far forms (%s): it needs the tree itself" % (name, ", ".join(far)))
-        desc = {"name": name, "source": "trees" + ext, "objects": near}
-        if far:
-            desc["far"] = far
-        proto_desc.append(desc)
-        # A prototype's foot belongs at the origin: each tree stands where its empty is. (Judged
-        # by the tree itself: a far form is centred by construction and would hide an offset.)
-        corners = [o.matrix_world @ Vector(c) for o in objs if o.name in near for c in o.bound_box]
-        cx = (min(v.x for v in corners) + max(v.x for v in corners)) / 2
-        cy = (min(v.y for v in corners) + max(v.y for v in corners)) / 2
-        if math.hypot(cx, cy) > 0.5:
-            warnings.append("tree prototype '%s' is centred %.1f m from the origin: its trees stand that far from "
+
+def _prototype(run, name, collection):
+    """One tree prototype's meshes and its entry in scene.json; its near form is checked for
+    being at the origin."""
+    objs = [o for o in collection.all_objects if o.type == "MESH"]
+    if not objs:
+        fail("tree prototype '%s' has no meshes" % name)
+    # Meshes named '<anything>_far' are the prototype's far form (a crossed pair or an
+    # impostor card): the cooker makes them its coarsest LOD.
+    near = sorted(o.name for o in objs if not o.name.endswith(FAR_SUFFIX))
+    far = sorted(o.name for o in objs if o.name.endswith(FAR_SUFFIX))
+    if not near:
+        fail("tree prototype '%s' has only far forms (%s): it needs the tree itself" % (name, ", ".join(far)))
+    desc = {"name": name, "source": run.source("trees")[0], "objects": near}
+    if far:
+        desc["far"] = far
+    # A prototype's foot belongs at the origin: each tree stands where its empty is. (Judged
+    # by the tree itself: a far form is centred by construction and would hide an offset.)
+    corners = [o.matrix_world @ Vector(c) for o in objs if o.name in near for c in o.bound_box]
+    cx = (min(v.x for v in corners) + max(v.x for v in corners)) / 2
+    cy = (min(v.y for v in corners) + max(v.y for v in corners)) / 2
+    if math.hypot(cx, cy) > 0.5:
+        run.warnings.append("tree prototype '%s' is centred %.1f m from the origin: its trees stand that far from "
                             "their empties (move its meshes to the origin)" % (name, math.hypot(cx, cy)))
-    if rendered:
-        warnings.append("tree prototype%s %s render%s in Blender where %s modelled, at the origin, but the viewer shows "
-                        "prototypes only through their trees: disable the collection '%s' in renders (the outliner's "
-                        "camera icon) or exclude it from the view layer"
-                        % ("s" if len(rendered) > 1 else "", ", ".join("'%s'" % n for n in rendered),
-                           "" if len(rendered) > 1 else "s", "they are" if len(rendered) > 1 else "it is", PROTOTYPES))
+    return objs, desc
+
+
+def _rendered_warning(rendered):
+    n = len(rendered)
+    return ("tree prototype%s %s render%s in Blender where %s modelled, at the origin, but the viewer shows "
+            "prototypes only through their trees: disable the collection '%s' in renders (the outliner's "
+            "camera icon) or exclude it from the view layer"
+            % ("s" if n > 1 else "", ", ".join("'%s'" % r for r in rendered), "" if n > 1 else "s",
+               "they are" if n > 1 else "it is", PROTOTYPES))
+
+
+def _tree_instances(trees, protos):
+    """The trees: empties in 'Trees' instancing a prototype, as scene.json's instances."""
     instances = []
     for o in sorted(trees.objects, key=lambda o: o.name):
         if o.type == "MESH":
@@ -461,98 +481,132 @@ def _export(out, fmt, restore, summary):
         if "wind_phase" in o:
             inst["wind_phase"] = float(o["wind_phase"])
         instances.append(inst)
+    return instances
+
+
+def _export_trees(run, rendered):
+    """`rendered`: the prototypes Blender renders at the origin (rendered_prototypes)."""
+    trees = bpy.data.collections["Trees"]
+    if PROTOTYPES not in [c.name for c in trees.children]:
+        fail("collection 'Trees' has no child collection '%s'" % PROTOTYPES)
+    protos = {c.name: c for c in bpy.data.collections[PROTOTYPES].children}
+    proto_objs, proto_desc = [], []
+    for name, c in sorted(protos.items()):
+        objs, desc = _prototype(run, name, c)
+        proto_objs += objs
+        proto_desc.append(desc)
+    if rendered:
+        run.warnings.append(_rendered_warning(rendered))
+    instances = _tree_instances(trees, protos)
+    exported = True
     if protos:
-        copy_textures(proto_objs, out, restore, warnings)
+        copy_textures(proto_objs, run.out, run.restore, run.warnings)
         # Prototypes are exported in their own space: at the origin, unrotated.
-        exported = export_group(proto_objs, os.path.join(out, "trees" + ext), fmt, fingerprints)
-        doc["groups"]["trees"] = {"prototypes": proto_desc, "instances": instances}
-    summary.append("Trees: %d prototypes, %d instances%s" % (len(protos), len(instances),
-                                                             "" if not protos or exported else " (prototypes unchanged: not exported again)"))
+        exported = export_group(proto_objs, run.source("trees")[1], run.fmt, run.fingerprints)
+        run.doc["groups"]["trees"] = {"prototypes": proto_desc, "instances": instances}
+    run.summary.append("Trees: %d prototypes, %d instances%s" % (
+        len(protos), len(instances), run.unchanged(exported, "prototypes unchanged: not exported again")))
 
-    # ---- Balloon
-    balloon = C["Balloon"]
+
+@contextlib.contextmanager
+def _rig_at_origin(rig):
+    """The balloon's rig at the origin, without its animation, for the time of its export."""
+    anim = rig.animation_data.action if rig.animation_data else None
+    saved = rig.matrix_basis.copy()
+    try:
+        if anim:
+            rig.animation_data.action = None
+        rig.matrix_world = Matrix.Identity(4)
+        bpy.context.view_layer.update()
+        yield
+    finally:  # the rig keeps its animation and place whatever happened
+        if anim:
+            rig.animation_data.action = anim
+        rig.matrix_basis = saved
+        bpy.context.view_layer.update()
+
+
+def _balloon_path(scene, rig, rate):
+    """The rig's flight sampled `rate` times a second over the scene's frame range."""
+    step = scene.render.fps / scene.render.fps_base / rate
+    frames = []
+    f = float(scene.frame_start)
+    while f < scene.frame_end - 1e-6:
+        frames.append(f)
+        f += step
+    samples = []
+    for m in rig_flight(scene, rig, frames):
+        loc, rot, _ = m.decompose()
+        samples.append({"position": r3(to_viewer(loc)), "rotation": viewer_rotation(rot)})
+    return samples
+
+
+def _export_balloon(run):
+    balloon = bpy.data.collections["Balloon"]
     balloon_meshes = meshes_of(balloon)
-    if balloon_meshes:
-        rig = bpy.data.objects.get(BALLOON_RIG)
-        if rig is None or rig.name not in balloon.objects:
-            fail("collection 'Balloon' has meshes but no empty named '%s' to animate them" % BALLOON_RIG)
-        for o in balloon_meshes:
-            if o.parent != rig:
-                fail("balloon mesh '%s' is not parented to '%s'" % (o.name, BALLOON_RIG))
-        fps = scene.render.fps / scene.render.fps_base
-        rate = 12.0
-        samples = []
-        step = fps / rate
-        frames = []
-        f = float(scene.frame_start)
-        while f < scene.frame_end - 1e-6:
-            frames.append(f)
-            f += step
-        for m in rig_flight(scene, rig, frames):
-            loc, rot, _ = m.decompose()
-            samples.append({"position": r3(to_viewer(loc)), "rotation": viewer_rotation(rot)})
-        # The meshes in the rig's own space: judged relative to the rig, and exported with the
-        # rig moved to the origin (two evaluations of the whole scene, so only when they changed).
-        @contextlib.contextmanager
-        def rig_at_origin():
-            anim = rig.animation_data.action if rig.animation_data else None
-            saved = rig.matrix_basis.copy()
-            try:
-                if anim:
-                    rig.animation_data.action = None
-                rig.matrix_world = Matrix.Identity(4)
-                bpy.context.view_layer.update()
-                yield
-            finally:  # the rig keeps its animation and place whatever happened
-                if anim:
-                    rig.animation_data.action = anim
-                rig.matrix_basis = saved
-                bpy.context.view_layer.update()
-        copy_textures(balloon_meshes, out, restore, warnings)
-        exported = export_group(balloon_meshes, os.path.join(out, "balloon" + ext), fmt, fingerprints,
-                                frame=rig.matrix_world.inverted_safe(), staging=rig_at_origin())
-        doc["groups"]["balloon"] = {"sources": ["balloon" + ext],
-                                    "path": {"sample_rate": rate, "loop": True, "samples": samples}}
-        summary.append("Balloon: %d meshes, %d path samples%s" % (len(balloon_meshes), len(samples),
-                                                                  "" if exported else " (unchanged: not exported again)"))
+    if not balloon_meshes:
+        return
+    rig = bpy.data.objects.get(BALLOON_RIG)
+    if rig is None or rig.name not in balloon.objects:
+        fail("collection 'Balloon' has meshes but no empty named '%s' to animate them" % BALLOON_RIG)
+    for o in balloon_meshes:
+        if o.parent != rig:
+            fail("balloon mesh '%s' is not parented to '%s'" % (o.name, BALLOON_RIG))
+    rate = 12.0
+    samples = _balloon_path(run.scene, rig, rate)
+    # The meshes in the rig's own space: judged relative to the rig, and exported with the
+    # rig moved to the origin (two evaluations of the whole scene, so only when they changed).
+    copy_textures(balloon_meshes, run.out, run.restore, run.warnings)
+    name, path = run.source("balloon")
+    exported = export_group(balloon_meshes, path, run.fmt, run.fingerprints,
+                            frame=rig.matrix_world.inverted_safe(), staging=_rig_at_origin(rig))
+    run.doc["groups"]["balloon"] = {"sources": [name], "path": {"sample_rate": rate, "loop": True, "samples": samples}}
+    run.summary.append("Balloon: %d meshes, %d path samples%s" % (len(balloon_meshes), len(samples),
+                                                                  run.unchanged(exported)))
 
-    # ---- Lights
-    lights = []
-    for o in sorted(C["Lights"].all_objects, key=lambda o: o.name):
-        if o.type != "LIGHT":
-            fail("object '%s' in 'Lights' is not a light" % o.name)
-        l = o.data
-        d = to_viewer(o.matrix_world.to_quaternion() @ Vector((0, 0, -1)))
-        entry = {"name": o.name, "color": r3(l.color)}
+
+def _light(o):
+    """One light of 'Lights' as scene.json's entry."""
+    if o.type != "LIGHT":
+        fail("object '%s' in 'Lights' is not a light" % o.name)
+    l = o.data
+    d = to_viewer(o.matrix_world.to_quaternion() @ Vector((0, 0, -1)))
+    entry = {"name": o.name, "color": r3(l.color)}
+    if l.type == "SUN":
+        entry.update(type="sun", intensity=round(l.energy, 4), direction=r3(d))
+    elif l.type == "POINT":
+        rng = float(o.get("range", l.cutoff_distance if l.use_custom_distance else 10.0))
+        # Blender's point power (W) to intensity: irradiance at 1 m, P / (4 pi).
+        entry.update(type="point", intensity=round(l.energy / (4 * math.pi), 4),
+                     position=r3(to_viewer(o.matrix_world.translation)), range=round(rng, 3))
+    elif l.type == "SPOT":
+        rng = float(o.get("range", 10.0))
+        entry.update(type="spot", intensity=round(l.energy / (4 * math.pi), 4),
+                     position=r3(to_viewer(o.matrix_world.translation)), direction=r3(d), range=round(rng, 3),
+                     outer_cone=round(math.degrees(l.spot_size / 2), 3),
+                     inner_cone=round(math.degrees(l.spot_size / 2 * (1 - l.spot_blend)), 3))
+    else:
+        fail("light '%s' is of type %s; Meadow supports sun, point and spot lights" % (o.name, l.type))
+    if "night_only" in o:
         if l.type == "SUN":
-            entry.update(type="sun", intensity=round(l.energy, 4), direction=r3(d))
-        elif l.type == "POINT":
-            rng = float(o.get("range", l.cutoff_distance if l.use_custom_distance else 10.0))
-            # Blender's point power (W) to intensity: irradiance at 1 m, P / (4 pi).
-            entry.update(type="point", intensity=round(l.energy / (4 * math.pi), 4),
-                         position=r3(to_viewer(o.matrix_world.translation)), range=round(rng, 3))
-        elif l.type == "SPOT":
-            rng = float(o.get("range", 10.0))
-            entry.update(type="spot", intensity=round(l.energy / (4 * math.pi), 4),
-                         position=r3(to_viewer(o.matrix_world.translation)), direction=r3(d), range=round(rng, 3),
-                         outer_cone=round(math.degrees(l.spot_size / 2), 3),
-                         inner_cone=round(math.degrees(l.spot_size / 2 * (1 - l.spot_blend)), 3))
-        else:
-            fail("light '%s' is of type %s; Meadow supports sun, point and spot lights" % (o.name, l.type))
-        if "night_only" in o:
-            if l.type == "SUN":
-                fail("light '%s': a sun cannot be night only (custom property 'night_only')" % o.name)
-            if o["night_only"]:
-                entry["night_only"] = True
-        lights.append(entry)
+            fail("light '%s': a sun cannot be night only (custom property 'night_only')" % o.name)
+        if o["night_only"]:
+            entry["night_only"] = True
+    return entry
+
+
+def _export_lights(run):
+    lights = [_light(o) for o in sorted(bpy.data.collections["Lights"].all_objects, key=lambda o: o.name)]
     suns = [l for l in lights if l["type"] == "sun"]
     if len(suns) != 1:
         fail("collection 'Lights' must hold exactly one sun, it holds %d" % len(suns))
-    doc["lights"] = lights
-    summary.append("Lights: %d" % len(lights))
+    run.doc["lights"] = lights
+    run.summary.append("Lights: %d" % len(lights))
 
-    # ---- Tour
-    tour = C["Tour"]
+
+def _export_tour(run):
+    """The tour's waypoints, in order; returns them (the first is where the camera starts)."""
+    tour = bpy.data.collections["Tour"]
     waypoints = sorted((o for o in tour.objects if not o.name.endswith(".target")), key=lambda o: o.name)
     if not waypoints:
         fail("collection 'Tour' has no waypoints (empties named Tour.00, Tour.01, ...)")
@@ -565,36 +619,51 @@ def _export(out, fmt, restore, summary):
                     "target": r3(to_viewer(t.matrix_world.translation))})
     if len(wps) < 2:
         fail("the tour needs at least two waypoints; '%s' is alone" % waypoints[0].name)
-    doc["tour"] = {"speed": float(scene.get("tour_speed", 3.5)), "waypoints": wps}
-    summary.append("Tour: %d waypoints" % len(wps))
+    run.doc["tour"] = {"speed": float(run.scene.get("tour_speed", 3.5)), "waypoints": wps}
+    run.summary.append("Tour: %d waypoints" % len(wps))
+    return wps
 
-    # ---- Sky
+
+def _sky_face_source(sky, key):
+    """The file a face property names: next to the .blend's own sky folder, else relative to the .blend."""
+    blend = bpy.data.filepath
+    src = os.path.join(os.path.dirname(blend), os.path.splitext(os.path.basename(blend))[0] + "_sky",
+                       os.path.basename(sky[key]))
+    if not os.path.isfile(src):
+        src = bpy.path.abspath("//" + sky[key])
+    if not os.path.isfile(src):
+        fail("sky '%s': face %s file %s does not exist" % (sky.name, key, src))
+    return src
+
+
+def _export_sky(run):
     sky = bpy.data.objects.get("Sky")
-    if sky is not None and sky.name in C["Sky"].objects:
-        sky_doc = {}
-        os.makedirs(os.path.join(out, "sky"), exist_ok=True)
-        for which in ("day", "night"):
-            if ("%s_px" % which) not in sky:
-                continue
-            faces = {}
-            for f in SKY_FACES:
-                key = "%s_%s" % (which, f)
-                if key not in sky:
-                    fail("sky '%s' names %s faces but not '%s'" % (sky.name, which, key))
-                src = os.path.join(os.path.dirname(bpy.data.filepath), os.path.splitext(os.path.basename(bpy.data.filepath))[0] + "_sky",
-                                   os.path.basename(sky[key]))
-                if not os.path.isfile(src):
-                    src = bpy.path.abspath("//" + sky[key])
-                if not os.path.isfile(src):
-                    fail("sky '%s': face %s file %s does not exist" % (sky.name, key, src))
-                copy_if_changed(src, os.path.join(out, "sky", os.path.basename(src)))
-                faces[f] = "sky/" + os.path.basename(src)
-            sky_doc[which] = faces
-        for k in ("day_ambient", "night_ambient", "moon_color"):
-            if k in sky:
-                sky_doc[k] = r3(sky[k])
-        doc["sky"] = sky_doc
+    if sky is None or sky.name not in bpy.data.collections["Sky"].objects:
+        return
+    sky_doc = {}
+    os.makedirs(os.path.join(run.out, "sky"), exist_ok=True)
+    for which in ("day", "night"):
+        if ("%s_px" % which) not in sky:
+            continue
+        faces = {}
+        for f in SKY_FACES:
+            key = "%s_%s" % (which, f)
+            if key not in sky:
+                fail("sky '%s' names %s faces but not '%s'" % (sky.name, which, key))
+            src = _sky_face_source(sky, key)
+            copy_if_changed(src, os.path.join(run.out, "sky", os.path.basename(src)))
+            faces[f] = "sky/" + os.path.basename(src)
+        sky_doc[which] = faces
+    for k in ("day_ambient", "night_ambient", "moon_color"):
+        if k in sky:
+            sky_doc[k] = r3(sky[k])
+    run.doc["sky"] = sky_doc
 
+
+def _scene_settings(run, first, limits):
+    """Fog, rain, wind, haze and the camera, from the scene's custom properties; `first`: the
+    tour's first waypoint, where the camera starts."""
+    scene, doc = run.scene, run.doc
     doc["fog"] = {"enabled": False, "density": float(scene.get("fog_density", 0.015)),
                   "density_step": float(scene.get("fog_density_step", 0.0025)),
                   "color": r3(scene.get("fog_color", [0.68, 0.72, 0.76]))}
@@ -602,19 +671,43 @@ def _export(out, fmt, restore, summary):
     doc["wind"] = {"strength": float(scene.get("wind_strength", 1.0))}
     if float(scene.get("haze_distance", 0.0)) > 0:
         doc["haze"] = {"distance": float(scene["haze_distance"])}
-    first = wps[0]
     # The far plane reaches the scene's horizon: 'camera_far' (metres) on a large world.
     doc["camera"] = {"position": first["position"], "target": first["target"], "fov_y": 60, "near": 0.1,
                      "far": float(scene.get("camera_far", 3000.0)), "speed": 6}
     doc["camera"].update(limits)
-    summary.extend("warning: " + w for w in warnings)
-    with open(record, "w") as f:
-        json.dump({"version": EXPORT_RECORD_VERSION, "format": fmt, "groups": fingerprints}, f, indent=1)
-    with open(os.path.join(out, "scene.json"), "w") as f:
+
+
+def _write(run):
+    """The record of the groups' fingerprints, then scene.json."""
+    run.summary.extend("warning: " + w for w in run.warnings)
+    with open(run.record, "w") as f:
+        json.dump({"version": EXPORT_RECORD_VERSION, "format": run.fmt, "groups": run.fingerprints}, f, indent=1)
+    path = os.path.join(run.out, "scene.json")
+    with open(path, "w") as f:
         # One string, then one write: json.dump would write its 76,000 pieces one by one (a
         # tenth of a second of every export of the default scene's 1,928 trees).
-        f.write(json.dumps(doc, indent=1, sort_keys=False) + "\n")
-    summary.append("wrote %s" % os.path.join(out, "scene.json"))
+        f.write(json.dumps(run.doc, indent=1, sort_keys=False) + "\n")
+    run.summary.append("wrote %s" % path)
+
+
+def _export(out, fmt, restore, summary):
+    os.makedirs(out, exist_ok=True)
+    run = _Run(out, fmt, restore, summary)
+    _read_record(run)
+    _check_collections(run)
+    limits = camera_limits(run.scene)  # checked before anything is written
+    # Which prototypes Blender renders at the origin, asked before _include() makes every
+    # collection visible for the exporters.
+    rendered = rendered_prototypes()
+    _include(bpy.context.view_layer.layer_collection)
+    _export_static(run)
+    _export_trees(run, rendered)
+    _export_balloon(run)
+    _export_lights(run)
+    first = _export_tour(run)[0]
+    _export_sky(run)
+    _scene_settings(run, first, limits)
+    _write(run)
 
 
 def _visibility_state():
