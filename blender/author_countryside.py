@@ -7,12 +7,12 @@ Blender's Nishita sky rendered to six cube faces with Cycles, the night sky a nu
 with stars and a moon. --no-render skips the sky and reference renders (the tests use it).
 """
 
+import argparse
 import math
 import os
 import random
 import sys
 
-import bmesh
 import bpy
 import numpy as np
 from mathutils import Matrix, Vector
@@ -44,6 +44,51 @@ PATHS = [
 ]
 TERRAIN = 100.0  # the valley: metres, centred on the origin
 WORLD = 2500.0   # the landscape around it reaches this far from the centre along x and z
+
+# The materials, by the name the builders ask for: Blender's name for it, the texture it shows
+# (a name in textures.ALL, or None for a flat colour) and its Principled BSDF settings
+# (material()'s keywords).
+MATERIALS = {
+    "grass": ("Grass", "grass", dict(roughness=0.95, specular=0.1)),
+    "dirt": ("Dirt", "dirt", dict(roughness=1.0, specular=0.05)),
+    "rock": ("Rock", "rock", dict(roughness=0.8, specular=0.2)),
+    "water": ("Water", "water", dict(roughness=0.1, specular=0.8)),
+    "plaster": ("Plaster", "plaster", dict(roughness=0.9, specular=0.1)),
+    "wood": ("Wood", "wood", dict(roughness=0.7, specular=0.2)),
+    "planks": ("BarnPlanks", "barn_planks", dict(roughness=0.8, specular=0.15)),
+    "roof": ("RoofTiles", "roof_tiles", dict(roughness=0.6, specular=0.3)),
+    "bark": ("Bark", "bark", dict(roughness=0.9, specular=0.1)),
+    "birch_bark": ("BirchBark", "birch_bark", dict(roughness=0.8, specular=0.1)),
+    "leaves": ("Leaves", "leaves", dict(alpha=True, roughness=0.7, specular=0.2)),
+    "birch_leaves": ("BirchLeaves", "birch_leaves", dict(alpha=True, roughness=0.7, specular=0.2)),
+    "needles": ("PineNeedles", "pine_needles", dict(alpha=True, roughness=0.8, specular=0.15)),
+    "grass_blades": ("GrassBlades", "grass_blades", dict(alpha=True, roughness=0.9, specular=0.1)),
+    "hills": ("Hills", "hills", dict(roughness=0.95, specular=0.1)),
+    "mountain": ("MountainRock", "mountain", dict(roughness=0.85, specular=0.15)),
+    "fabric": ("BalloonFabric", "fabric", dict(roughness=0.5, specular=0.3)),
+    "glass": ("WindowGlass", "glass", dict(roughness=0.05, specular=0.9)),
+    "rope": ("Rope", None, dict(color=(0.55, 0.45, 0.3), roughness=1.0, specular=0.05)),
+    "iron": ("Iron", None, dict(color=(0.08, 0.08, 0.09), roughness=0.4, specular=0.6)),
+    "lampglass": ("LampGlass", None, dict(color=(1.0, 0.95, 0.8), emission=(1.0, 0.9, 0.65))),
+    "embers": ("Embers", None, dict(color=(0.2, 0.05, 0.02), emission=(1.0, 0.35, 0.05))),
+}
+
+# Scene-wide settings, kept as the scene's custom properties: the exporter writes them to
+# scene.json.
+SCENE_SETTINGS = {
+    "fog_density": 0.018,
+    "fog_density_step": 0.003,
+    "fog_color": [0.66, 0.71, 0.76],
+    "rain_drops": 8000,
+    "tour_speed": 3.5,
+    # The box the viewer's free-flight camera stays in (viewer Y-up metres; max y is the ceiling).
+    "camera_bounds_min": [-48.0, -5.0, -48.0],
+    "camera_bounds_max": [48.0, 95.0, 48.0],
+    "camera_far": 3000.0,  # the mountains at the world's edge, seen from the valley
+    # Clear summer air: mountains 2 km off a seventh hidden. Blender renders no haze at all, and
+    # the viewer shows what the artist sees there; this is only enough to set the far land back.
+    "haze_distance": 14000.0,
+}
 
 
 def height(x, z):
@@ -294,7 +339,6 @@ def path_dist(x, z):
 def terrain(mats):
     n = 101
     step = TERRAIN / (n - 1)
-    b = Builder()
     grid = [[(-TERRAIN / 2 + i * step, height(-TERRAIN / 2 + i * step, -TERRAIN / 2 + j * step), -TERRAIN / 2 + j * step)
              for i in range(n)] for j in range(n)]
     verts, faces, uvs = [], [], []
@@ -927,53 +971,38 @@ def reference_render(scene, path):
     bpy.data.objects.remove(cam)
 
 
-def main():
-    args = script_args()
-    out = "assets_src/countryside.blend"
-    render = True
-    i = 0
-    while i < len(args):
-        if args[i] == "--out":
-            out = args[i + 1]
-            i += 1
-        elif args[i] == "--no-render":
-            render = False
-        i += 1
-    out = os.path.abspath(out)
-    base = os.path.splitext(out)[0]
-    tex_dir = os.path.join(base + "_textures")
-    sky_dir = os.path.join(base + "_sky")
-    os.makedirs(tex_dir, exist_ok=True)
-    os.makedirs(sky_dir, exist_ok=True)
+def parse_args(argv):
+    parser = argparse.ArgumentParser(
+        prog="author_countryside.py",
+        description="Builds the default countryside scene (run as: blender -b --factory-startup --python "
+                    "blender/author_countryside.py -- [options]).")
+    parser.add_argument("--out", default="assets_src/countryside.blend",
+                        help="the .blend to write; its textures and sky faces go beside it, into <name>_textures/ "
+                             "and <name>_sky/ (default: %(default)s)")
+    parser.add_argument("--no-render", dest="render", action="store_false",
+                        help="skip the Cycles renders: the day sky (the scene then has the night sky only) and "
+                             "the reference picture")
+    return parser.parse_args(argv)
 
-    scene = reset()
-    rng = random.Random(1295)
+
+def make_materials(tex_dir):
+    """The textures (saved into tex_dir) and MATERIALS; returns the materials by name and the
+    textures' pixels (for the far forms' images)."""
     pixels = {name: fn() for name, fn in textures.ALL.items()}
     imgs = {name: image(name, px, tex_dir) for name, px in pixels.items()}
-    mats = {
-        "grass": material("Grass", imgs["grass"], roughness=0.95, specular=0.1),
-        "dirt": material("Dirt", imgs["dirt"], roughness=1.0, specular=0.05),
-        "rock": material("Rock", imgs["rock"], roughness=0.8, specular=0.2),
-        "water": material("Water", imgs["water"], roughness=0.1, specular=0.8),
-        "plaster": material("Plaster", imgs["plaster"], roughness=0.9, specular=0.1),
-        "wood": material("Wood", imgs["wood"], roughness=0.7, specular=0.2),
-        "planks": material("BarnPlanks", imgs["barn_planks"], roughness=0.8, specular=0.15),
-        "roof": material("RoofTiles", imgs["roof_tiles"], roughness=0.6, specular=0.3),
-        "bark": material("Bark", imgs["bark"], roughness=0.9, specular=0.1),
-        "birch_bark": material("BirchBark", imgs["birch_bark"], roughness=0.8, specular=0.1),
-        "leaves": material("Leaves", imgs["leaves"], alpha=True, roughness=0.7, specular=0.2),
-        "birch_leaves": material("BirchLeaves", imgs["birch_leaves"], alpha=True, roughness=0.7, specular=0.2),
-        "needles": material("PineNeedles", imgs["pine_needles"], alpha=True, roughness=0.8, specular=0.15),
-        "grass_blades": material("GrassBlades", imgs["grass_blades"], alpha=True, roughness=0.9, specular=0.1),
-        "hills": material("Hills", imgs["hills"], roughness=0.95, specular=0.1),
-        "mountain": material("MountainRock", imgs["mountain"], roughness=0.85, specular=0.15),
-        "fabric": material("BalloonFabric", imgs["fabric"], roughness=0.5, specular=0.3),
-        "glass": material("WindowGlass", imgs["glass"], roughness=0.05, specular=0.9),
-        "rope": material("Rope", color=(0.55, 0.45, 0.3), roughness=1.0, specular=0.05),
-        "iron": material("Iron", color=(0.08, 0.08, 0.09), roughness=0.4, specular=0.6),
-        "lampglass": material("LampGlass", color=(1.0, 0.95, 0.8), emission=(1.0, 0.9, 0.65)),
-        "embers": material("Embers", color=(0.2, 0.05, 0.02), emission=(1.0, 0.35, 0.05)),
-    }
+    mats = {key: material(name, imgs[texture] if texture else None, **settings)
+            for key, (name, texture, settings) in MATERIALS.items()}
+    return mats, pixels
+
+
+def build(scene, base, render):
+    """The whole scene; its textures and sky faces go into base_textures and base_sky.
+    Returns the number of trees."""
+    tex_dir, sky_dir = base + "_textures", base + "_sky"
+    os.makedirs(tex_dir, exist_ok=True)
+    os.makedirs(sky_dir, exist_ok=True)
+    rng = random.Random(1295)
+    mats, pixels = make_materials(tex_dir)
     terrain(mats)
     house(mats)
     barn(mats)
@@ -984,31 +1013,30 @@ def main():
     lights()
     tour()
     sky_empty(render)
-    # Scene-wide defaults the exporter writes to scene.json.
-    scene["fog_density"] = 0.018
-    scene["fog_density_step"] = 0.003
-    scene["fog_color"] = [0.66, 0.71, 0.76]
-    scene["rain_drops"] = 8000
-    scene["tour_speed"] = 3.5
-    # The box the viewer's free-flight camera stays in (viewer Y-up metres; max y is the ceiling).
-    scene["camera_bounds_min"] = [-48.0, -5.0, -48.0]
-    scene["camera_bounds_max"] = [48.0, 95.0, 48.0]
-    scene["camera_far"] = 3000.0  # the mountains at the world's edge, seen from the valley
-    # Clear summer air: mountains 2 km off a seventh hidden. Blender renders no haze at all, and
-    # the viewer shows what the artist sees there; this is only enough to set the far land back.
-    scene["haze_distance"] = 14000.0
+    for key, value in SCENE_SETTINGS.items():
+        scene[key] = value
     if render:
         render_day_sky(sky_dir)
     night_sky(sky_dir)
+    return count
+
+
+def main():
+    args = parse_args(script_args())
+    out = os.path.abspath(args.out)
+    base = os.path.splitext(out)[0]
+    scene = reset()
+    count = build(scene, base, args.render)
     # Paths relative to the .blend, so the folder can move.
     bpy.ops.wm.save_as_mainfile(filepath=out, compress=True)
     for img in bpy.data.images:
         if img.filepath and not img.filepath.startswith("//"):
             img.filepath = bpy.path.relpath(bpy.path.abspath(img.filepath))
     bpy.ops.wm.save_as_mainfile(filepath=out, compress=True)
-    if render:
+    if args.render:
         reference_render(scene, base + "_reference.png")
     print("author_countryside: %d trees, %d objects, saved %s" % (count, len(bpy.data.objects), out))
 
 
-main()
+if __name__ == "__main__":
+    main()
