@@ -5,6 +5,11 @@ Deterministic (fixed seeds). Authored in the viewer's Y-up metres and converted 
 Z-up as objects are made. Textures are made with numpy (blender/textures.py); the day sky is
 Blender's Nishita sky rendered to six cube faces with Cycles, the night sky a numpy gradient
 with stars and a moon. --no-render skips the sky and reference renders (the tests use it).
+
+The textures and sky faces are written once, where the export keeps them: into textures/ and
+sky/ of the folder named as the .blend (assets_src/countryside/ for assets_src/countryside.blend),
+and the .blend names them relative to itself. Beside it: <name>_reference.png, Cycles' picture
+from the tour's first waypoint.
 """
 
 import argparse
@@ -932,12 +937,13 @@ def night_sky(sky_dir):
         save_png(os.path.join(sky_dir, "night_%s.png" % name), rgba)
 
 
-def sky_empty(day):
+def sky_empty(day, folder):
+    """The Sky empty; its faces are named relative to the .blend: folder/sky/<face>.png."""
     e = bpy.data.objects.new("Sky", None)
     for face in SKY_FACES:
         if day:
-            e["day_" + face] = "sky/day_%s.png" % face
-        e["night_" + face] = "sky/night_%s.png" % face
+            e["day_" + face] = "%s/sky/day_%s.png" % (folder, face)
+        e["night_" + face] = "%s/sky/night_%s.png" % (folder, face)
     e["day_ambient"] = [0.30, 0.34, 0.42]
     e["night_ambient"] = [0.025, 0.03, 0.06]
     e["moon_color"] = [0.30, 0.36, 0.50]
@@ -977,8 +983,8 @@ def parse_args(argv):
         description="Builds the default countryside scene (run as: blender -b --factory-startup --python "
                     "blender/author_countryside.py -- [options]).")
     parser.add_argument("--out", default="assets_src/countryside.blend",
-                        help="the .blend to write; its textures and sky faces go beside it, into <name>_textures/ "
-                             "and <name>_sky/ (default: %(default)s)")
+                        help="the .blend to write; its textures and sky faces go into textures/ and sky/ of the "
+                             "folder of the same name beside it, the export's folder (default: %(default)s)")
     parser.add_argument("--no-render", dest="render", action="store_false",
                         help="skip the Cycles renders: the day sky (the scene then has the night sky only) and "
                              "the reference picture")
@@ -995,10 +1001,10 @@ def make_materials(tex_dir):
     return mats, pixels
 
 
-def build(scene, base, render):
-    """The whole scene; its textures and sky faces go into base_textures and base_sky.
+def build(scene, folder, render):
+    """The whole scene; its textures and sky faces go into folder/textures and folder/sky.
     Returns the number of trees."""
-    tex_dir, sky_dir = base + "_textures", base + "_sky"
+    tex_dir, sky_dir = os.path.join(folder, "textures"), os.path.join(folder, "sky")
     os.makedirs(tex_dir, exist_ok=True)
     os.makedirs(sky_dir, exist_ok=True)
     rng = random.Random(1295)
@@ -1012,7 +1018,7 @@ def build(scene, base, render):
     balloon(mats)
     lights()
     tour()
-    sky_empty(render)
+    sky_empty(render, os.path.basename(folder))
     for key, value in SCENE_SETTINGS.items():
         scene[key] = value
     if render:

@@ -625,12 +625,8 @@ def _export_tour(run):
 
 
 def _sky_face_source(sky, key):
-    """The file a face property names: next to the .blend's own sky folder, else relative to the .blend."""
-    blend = bpy.data.filepath
-    src = os.path.join(os.path.dirname(blend), os.path.splitext(os.path.basename(blend))[0] + "_sky",
-                       os.path.basename(sky[key]))
-    if not os.path.isfile(src):
-        src = bpy.path.abspath("//" + sky[key])
+    """The file a face property names, relative to the .blend."""
+    src = bpy.path.abspath("//" + sky[key])
     if not os.path.isfile(src):
         fail("sky '%s': face %s file %s does not exist" % (sky.name, key, src))
     return src
