@@ -228,28 +228,31 @@ void MeshStats::accumulate(const MeshStats& o) {
   triangles += o.triangles;
 }
 
-ProcessedMesh process_mesh(Triangles in, const ProcessOptions& options) {
-  ProcessedMesh out;
-  out.stats.corners = in.vertices.size();
-  // Non-finite data would poison every analyzer (and the normals computed from it): triangles
-  // with such a corner are dropped.
-  {
-    size_t w = 0;
-    for (size_t t = 0; t + 2 < in.indices.size(); t += 3) {
-      bool finite = true;
-      for (int k = 0; k < 3; ++k) {
-        const glm::vec3& p = in.vertices[in.indices[t + k]].position;
-        finite &= std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
-      }
-      if (!finite) {
-        ++out.stats.dropped_triangles;
-        continue;
-      }
-      for (int k = 0; k < 3; ++k) in.indices[w++] = in.indices[t + k];
+namespace {
+
+// Non-finite data would poison every analyzer (and the normals computed from it): triangles
+// with such a corner are dropped. Returns how many.
+uint64_t drop_non_finite(Triangles& in) {
+  uint64_t dropped = 0;
+  size_t w = 0;
+  for (size_t t = 0; t + 2 < in.indices.size(); t += 3) {
+    bool finite = true;
+    for (int k = 0; k < 3; ++k) {
+      const glm::vec3& p = in.vertices[in.indices[t + k]].position;
+      finite &= std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
     }
-    in.indices.resize(w);
+    if (!finite) {
+      ++dropped;
+      continue;
+    }
+    for (int k = 0; k < 3; ++k) in.indices[w++] = in.indices[t + k];
   }
-  canonical_order(in);
+  in.indices.resize(w);
+  return dropped;
+}
+
+// Normals where the source has none, and every attribute finite and normalized.
+void clean_attributes(Triangles& in) {
   if (!in.has_normals) compute_normals(in.vertices, in.indices);
   for (Vertex& v : in.vertices) {
     if (!std::isfinite(v.position.x + v.position.y + v.position.z)) v.position = glm::vec3(0);
@@ -258,10 +261,11 @@ ProcessedMesh process_mesh(Triangles in, const ProcessOptions& options) {
     v.normal = glm::normalize(v.normal);
     if (!std::isfinite(v.uv.x + v.uv.y)) v.uv = glm::vec2(0);
   }
+}
 
-  if (options.position_step > 0) snap_to_storage(in.vertices, options.position_step, options.world_grid);
-
-  // Weld.
+// Equal vertices welded into `out.vertices`; the indices into them, without the triangles
+// welding made degenerate (two equal corners: they cost and show nothing).
+std::vector<uint32_t> weld(const Triangles& in, ProcessedMesh& out) {
   std::vector<uint32_t> remap(in.vertices.size());
   const size_t unique = meshopt_generateVertexRemap(remap.data(), in.indices.data(), in.indices.size(),
                                                     in.vertices.data(), in.vertices.size(), sizeof(Vertex));
@@ -269,8 +273,6 @@ ProcessedMesh process_mesh(Triangles in, const ProcessOptions& options) {
   meshopt_remapVertexBuffer(out.vertices.data(), in.vertices.data(), in.vertices.size(), sizeof(Vertex), remap.data());
   std::vector<uint32_t> idx(in.indices.size());
   meshopt_remapIndexBuffer(idx.data(), in.indices.data(), in.indices.size(), remap.data());
-
-  // Drop degenerate triangles (two equal corners after welding): they cost and show nothing.
   size_t w = 0;
   for (size_t t = 0; t + 2 < idx.size(); t += 3)
     if (idx[t] != idx[t + 1] && idx[t + 1] != idx[t + 2] && idx[t] != idx[t + 2]) {
@@ -279,32 +281,48 @@ ProcessedMesh process_mesh(Triangles in, const ProcessOptions& options) {
       idx[w++] = idx[t + 2];
     }
   idx.resize(w);
+  return idx;
+}
 
-  if (idx.empty()) {
-    out.vertices.clear();
-    return out;
-  }
-  MeshStats before = analyze(idx, out.vertices, options.measure_overdraw);
-
-  // Two vertex cache orders: meshopt's general one, and Tipsify's for a 16-entry FIFO, the
-  // cache the figures are measured with; each then goes through the overdraw optimizer, and
-  // the one that keeps the lower ACMR is kept (the general one on a tie). Neither wins
-  // everywhere: the FIFO order is better on the grid-like terrain, the general one on most
-  // models.
-  const size_t nv = out.vertices.size();
+// Two vertex cache orders: meshopt's general one, and Tipsify's for a 16-entry FIFO, the
+// cache the figures are measured with; each then goes through the overdraw optimizer, and
+// the one that keeps the lower ACMR is kept (the general one on a tie). Neither wins
+// everywhere: the FIFO order is better on the grid-like terrain, the general one on most
+// models.
+std::vector<uint32_t> best_order(const std::vector<uint32_t>& idx, const std::vector<Vertex>& vertices,
+                                 float overdraw_threshold) {
+  const size_t nv = vertices.size();
   auto ordered = [&](bool fifo) {
     std::vector<uint32_t> cache(idx.size()), result(idx.size());
     if (fifo) meshopt_optimizeVertexCacheFifo(cache.data(), idx.data(), idx.size(), nv, kCacheSize);
     else meshopt_optimizeVertexCache(cache.data(), idx.data(), idx.size(), nv);
-    meshopt_optimizeOverdraw(result.data(), cache.data(), cache.size(), &out.vertices[0].position.x, nv,
-                             sizeof(Vertex), options.overdraw_threshold);
+    meshopt_optimizeOverdraw(result.data(), cache.data(), cache.size(), &vertices[0].position.x, nv, sizeof(Vertex),
+                             overdraw_threshold);
     return result;
   };
   auto acmr = [&](const std::vector<uint32_t>& order) {
     return meshopt_analyzeVertexCache(order.data(), order.size(), nv, kCacheSize, 0, 0).acmr;
   };
   std::vector<uint32_t> general = ordered(false), fifo = ordered(true);
-  idx = acmr(fifo) < acmr(general) ? std::move(fifo) : std::move(general);
+  return acmr(fifo) < acmr(general) ? std::move(fifo) : std::move(general);
+}
+
+}  // namespace
+
+ProcessedMesh process_mesh(Triangles in, const ProcessOptions& options) {
+  ProcessedMesh out;
+  out.stats.corners = in.vertices.size();
+  out.stats.dropped_triangles = drop_non_finite(in);
+  canonical_order(in);
+  clean_attributes(in);
+  if (options.position_step > 0) snap_to_storage(in.vertices, options.position_step, options.world_grid);
+  std::vector<uint32_t> idx = weld(in, out);
+  if (idx.empty()) {
+    out.vertices.clear();
+    return out;
+  }
+  MeshStats before = analyze(idx, out.vertices, options.measure_overdraw);
+  idx = best_order(idx, out.vertices, options.overdraw_threshold);
   std::vector<Vertex> fetched(out.vertices.size());
   const size_t used = meshopt_optimizeVertexFetch(fetched.data(), idx.data(), idx.size(), out.vertices.data(),
                                                   out.vertices.size(), sizeof(Vertex));
@@ -391,106 +409,116 @@ Lod simplify_lod(const ProcessedMesh& mesh, float target_ratio, float max_error)
   return lod;
 }
 
-GeometryStats write_geometry(pack::PackBuilder& pack, std::vector<BatchGroup> groups,
-                             const std::vector<std::string>& mesh_names, bool compress, float max_step) {
-  using namespace meadow::pack;
-  GeometryStats stats;
+namespace {
 
-  // Batches are ordered mesh by mesh, then LOD by LOD, as the Meshes table requires.
-  std::stable_sort(groups.begin(), groups.end(),
-                   [](const BatchGroup& a, const BatchGroup& b) { return a.mesh < b.mesh; });
+// One write_geometry: every group's quantization range, its vertices encoded and welded once
+// more, its LODs' indices appended, then the batches and meshes that name them.
+class GeometryWriter {
+ public:
+  GeometryWriter(pack::PackBuilder& pack, std::vector<BatchGroup> groups, const std::vector<std::string>& mesh_names,
+                 float max_step)
+      : pack_(pack), groups_(std::move(groups)), mesh_names_(mesh_names), max_step_(max_step) {}
 
+  GeometryStats write(bool compress) {
+    // Batches are ordered mesh by mesh, then LOD by LOD, as the Meshes table requires.
+    std::stable_sort(groups_.begin(), groups_.end(),
+                     [](const BatchGroup& a, const BatchGroup& b) { return a.mesh < b.mesh; });
+    plan_ranges();
+    stats_.quantized_positions = !floats_;
+    layout_ = vertex_layout(floats_);
+    pack_.add_row(layout_);
+    vbytes_.reserve(total_vertices_ * layout_.stride);
+    for (size_t g = 0; g < groups_.size(); ++g) encode_group(g);
+    make_batches();
+    write_chunks(compress);
+    return stats_;
+  }
+
+ private:
   struct Bounds {
     glm::vec3 lo{INFINITY}, hi{-INFINITY};  // the range positions are quantized over
     glm::vec2 uvlo{INFINITY}, uvhi{-INFINITY};
     glm::vec3 tight_lo{0}, tight_hi{0};  // the positions' own box, for culling
   };
-  std::vector<Bounds> bounds(groups.size());
-  std::vector<int> pos_bits(groups.size(), 16), uv_bits(groups.size(), 16);
-  bool floats = false;
-  size_t total_vertices = 0;
-  for (size_t g = 0; g < groups.size(); ++g) {
-    for (const Vertex& v : groups[g].vertices) {
-      bounds[g].lo = glm::min(bounds[g].lo, v.position);
-      bounds[g].hi = glm::max(bounds[g].hi, v.position);
-      bounds[g].uvlo = glm::min(bounds[g].uvlo, v.uv);
-      bounds[g].uvhi = glm::max(bounds[g].uvhi, v.uv);
-    }
-    if (groups[g].vertices.empty()) bounds[g] = Bounds{glm::vec3(0), glm::vec3(0), glm::vec2(0), glm::vec2(0)};
-    bounds[g].tight_lo = bounds[g].lo;
-    bounds[g].tight_hi = bounds[g].hi;
-    const float step = groups[g].position_step > 0 ? groups[g].position_step : max_step;
-    if (groups[g].world_grid && !groups[g].vertices.empty()) {
-      // The box's corners on the world's grid, and (below) a range that is a whole number of
-      // steps: every stored position is then exactly offset + q * step, whatever the batch.
-      bounds[g].lo = glm::floor(bounds[g].lo / step) * step;
-      bounds[g].hi = glm::ceil(bounds[g].hi / step) * step;
-    }
-    glm::vec3 ext = bounds[g].hi - bounds[g].lo;
-    const float max_ext = std::max({ext.x, ext.y, ext.z});
-    if (max_ext / 65535.0f > step) floats = true;
-    pos_bits[g] = bits_for(max_ext, step, 14);
-    if (groups[g].world_grid && !groups[g].vertices.empty())
-      bounds[g].hi = bounds[g].lo + step * float((1u << pos_bits[g]) - 1);
-    // Half a texel of a 1024-texel texture across the UV range.
-    const glm::vec2 uvext = bounds[g].uvhi - bounds[g].uvlo;
-    uv_bits[g] = bits_for(std::max(uvext.x, uvext.y), 1.0f / 2048.0f, 10);
-    if (groups[g].vertices.size() > 65536) stats.index32 = true;
-    total_vertices += groups[g].vertices.size();
-  }
-  stats.quantized_positions = !floats;
-
-  VertexLayout layout{};
-  layout.attribute_count = 3;
-  if (floats) {
-    layout.stride = 20;
-    layout.attributes[0] = {uint8_t(Semantic::Position), uint8_t(AttributeFormat::Float32x3), 0};
-    layout.attributes[1] = {uint8_t(Semantic::Normal), uint8_t(AttributeFormat::Snorm8x4), 12};
-    layout.attributes[2] = {uint8_t(Semantic::TexCoord0), uint8_t(AttributeFormat::Unorm16x2), 16};
-  } else {
-    layout.stride = 16;
-    layout.attributes[0] = {uint8_t(Semantic::Position), uint8_t(AttributeFormat::Unorm16x4), 0};
-    layout.attributes[1] = {uint8_t(Semantic::Normal), uint8_t(AttributeFormat::Snorm8x4), 8};
-    layout.attributes[2] = {uint8_t(Semantic::TexCoord0), uint8_t(AttributeFormat::Unorm16x2), 12};
-  }
-  pack.add_row(layout);
-
-  std::vector<uint8_t> vbytes;
-  vbytes.reserve(total_vertices * layout.stride);
-  std::vector<uint32_t> indices;
-  std::vector<Batch> batches;
-  std::vector<Mesh> meshes(mesh_names.size());
-  for (size_t m = 0; m < mesh_names.size(); ++m) {
-    meshes[m].name = pack.add_string(mesh_names[m]);
-    meshes[m].first_batch = UINT32_MAX;
-    meshes[m].bounds = {{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}};
-  }
-
+  // A LOD's indices in the index chunk, before batches are sorted.
   struct Pending {
     size_t group;
     uint32_t lod;
     uint32_t first_index, count, base_vertex;
   };
-  std::vector<Pending> pending;
-  size_t vcursor = 0;
-  std::vector<uint8_t> q;
-  double acmr_sum = 0, atvr_sum = 0, tri_sum = 0, vert_sum = 0;
-  for (size_t g = 0; g < groups.size(); ++g) {
-    BatchGroup& grp = groups[g];
-    const Bounds& b = bounds[g];
+
+  // Each group's quantization range and bits; whether any group needs float positions.
+  void plan_ranges() {
+    bounds_.resize(groups_.size());
+    pos_bits_.assign(groups_.size(), 16);
+    uv_bits_.assign(groups_.size(), 16);
+    for (size_t g = 0; g < groups_.size(); ++g) {
+      const BatchGroup& grp = groups_[g];
+      Bounds& b = bounds_[g];
+      for (const Vertex& v : grp.vertices) {
+        b.lo = glm::min(b.lo, v.position);
+        b.hi = glm::max(b.hi, v.position);
+        b.uvlo = glm::min(b.uvlo, v.uv);
+        b.uvhi = glm::max(b.uvhi, v.uv);
+      }
+      if (grp.vertices.empty()) b = Bounds{glm::vec3(0), glm::vec3(0), glm::vec2(0), glm::vec2(0)};
+      b.tight_lo = b.lo;
+      b.tight_hi = b.hi;
+      const float step = grp.position_step > 0 ? grp.position_step : max_step_;
+      if (grp.world_grid && !grp.vertices.empty()) {
+        // The box's corners on the world's grid, and (below) a range that is a whole number of
+        // steps: every stored position is then exactly offset + q * step, whatever the batch.
+        b.lo = glm::floor(b.lo / step) * step;
+        b.hi = glm::ceil(b.hi / step) * step;
+      }
+      glm::vec3 ext = b.hi - b.lo;
+      const float max_ext = std::max({ext.x, ext.y, ext.z});
+      if (max_ext / 65535.0f > step) floats_ = true;
+      pos_bits_[g] = bits_for(max_ext, step, 14);
+      if (grp.world_grid && !grp.vertices.empty()) b.hi = b.lo + step * float((1u << pos_bits_[g]) - 1);
+      // Half a texel of a 1024-texel texture across the UV range.
+      const glm::vec2 uvext = b.uvhi - b.uvlo;
+      uv_bits_[g] = bits_for(std::max(uvext.x, uvext.y), 1.0f / 2048.0f, 10);
+      if (grp.vertices.size() > 65536) stats_.index32 = true;
+      total_vertices_ += grp.vertices.size();
+    }
+  }
+
+  static pack::VertexLayout vertex_layout(bool floats) {
+    using pack::AttributeFormat, pack::Semantic;
+    pack::VertexLayout layout{};
+    layout.attribute_count = 3;
+    if (floats) {
+      layout.stride = 20;
+      layout.attributes[0] = {uint8_t(Semantic::Position), uint8_t(AttributeFormat::Float32x3), 0};
+      layout.attributes[1] = {uint8_t(Semantic::Normal), uint8_t(AttributeFormat::Snorm8x4), 12};
+      layout.attributes[2] = {uint8_t(Semantic::TexCoord0), uint8_t(AttributeFormat::Unorm16x2), 16};
+    } else {
+      layout.stride = 16;
+      layout.attributes[0] = {uint8_t(Semantic::Position), uint8_t(AttributeFormat::Unorm16x4), 0};
+      layout.attributes[1] = {uint8_t(Semantic::Normal), uint8_t(AttributeFormat::Snorm8x4), 8};
+      layout.attributes[2] = {uint8_t(Semantic::TexCoord0), uint8_t(AttributeFormat::Unorm16x2), 12};
+    }
+    return layout;
+  }
+
+  // Group g's vertices in the layout's bytes.
+  std::vector<uint8_t> encode_vertices(size_t g) const {
+    const BatchGroup& grp = groups_[g];
+    const Bounds& b = bounds_[g];
     const glm::vec3 ext = b.hi - b.lo;
     const glm::vec2 uvext = b.uvhi - b.uvlo;
-    q.assign(grp.vertices.size() * layout.stride, 0);
+    std::vector<uint8_t> q(grp.vertices.size() * layout_.stride, 0);
     for (size_t i = 0; i < grp.vertices.size(); ++i) {
       const Vertex& v = grp.vertices[i];
-      uint8_t* dst = q.data() + i * layout.stride;
+      uint8_t* dst = q.data() + i * layout_.stride;
       size_t o = 0;
-      if (floats) {
+      if (floats_) {
         std::memcpy(dst, &v.position, 12);
         o = 12;
       } else {
         uint16_t p[4] = {0, 0, 0, 0};
-        for (int c = 0; c < 3; ++c) p[c] = ext[c] > 0 ? quantize((v.position[c] - b.lo[c]) / ext[c], pos_bits[g]) : 0;
+        for (int c = 0; c < 3; ++c) p[c] = ext[c] > 0 ? quantize((v.position[c] - b.lo[c]) / ext[c], pos_bits_[g]) : 0;
         std::memcpy(dst, p, 8);
         o = 8;
       }
@@ -498,50 +526,58 @@ GeometryStats write_geometry(pack::PackBuilder& pack, std::vector<BatchGroup> gr
       oct_encode(v.normal, n);
       std::memcpy(dst + o, n, 4);
       uint16_t uv[2];
-      for (int c = 0; c < 2; ++c) uv[c] = uvext[c] > 0 ? quantize((v.uv[c] - b.uvlo[c]) / uvext[c], uv_bits[g]) : 0;
+      for (int c = 0; c < 2; ++c) uv[c] = uvext[c] > 0 ? quantize((v.uv[c] - b.uvlo[c]) / uvext[c], uv_bits_[g]) : 0;
       std::memcpy(dst + o + 4, uv, 4);
     }
-    // Vertices that quantize to the same bytes are one vertex: weld again, keeping the
-    // fetch order (the remap numbers vertices in order of first use by LOD 0).
+    return q;
+  }
+
+  // Vertices that quantize to the same bytes are one vertex: weld again, keeping the fetch
+  // order (the remap numbers vertices in order of first use by LOD 0). Returns the count left.
+  size_t weld(BatchGroup& grp, std::vector<uint8_t>& q) const {
     size_t count = grp.vertices.size();
-    if (!grp.lods.empty() && !grp.lods[0].indices.empty()) {
-      const auto& base = grp.lods[0].indices;
-      std::vector<uint32_t> remap(count);
-      const size_t unique = meshopt_generateVertexRemap(remap.data(), base.data(), base.size(), q.data(), count, layout.stride);
-      if (unique < count) {
-        std::vector<uint8_t> welded(unique * layout.stride);
-        meshopt_remapVertexBuffer(welded.data(), q.data(), count, layout.stride, remap.data());
-        q.swap(welded);
-        for (Lod& lod : grp.lods) meshopt_remapIndexBuffer(lod.indices.data(), lod.indices.data(), lod.indices.size(), remap.data());
-        count = unique;
-      }
+    if (grp.lods.empty() || grp.lods[0].indices.empty()) return count;
+    const auto& base = grp.lods[0].indices;
+    std::vector<uint32_t> remap(count);
+    const size_t unique =
+        meshopt_generateVertexRemap(remap.data(), base.data(), base.size(), q.data(), count, layout_.stride);
+    if (unique < count) {
+      std::vector<uint8_t> welded(unique * layout_.stride);
+      meshopt_remapVertexBuffer(welded.data(), q.data(), count, layout_.stride, remap.data());
+      q.swap(welded);
+      for (Lod& lod : grp.lods)
+        meshopt_remapIndexBuffer(lod.indices.data(), lod.indices.data(), lod.indices.size(), remap.data());
+      count = unique;
     }
+    return count;
+  }
+
+  // Group g's vertices into the vertex bytes and its LODs into the indices.
+  void encode_group(size_t g) {
+    BatchGroup& grp = groups_[g];
+    std::vector<uint8_t> q = encode_vertices(g);
+    const size_t count = weld(grp, q);
     if (!grp.lods.empty() && !grp.lods[0].indices.empty()) {
       const auto& base = grp.lods[0].indices;
       auto vc = meshopt_analyzeVertexCache(base.data(), base.size(), count, kCacheSize, 0, 0);
-      acmr_sum += vc.acmr * double(base.size() / 3);
-      atvr_sum += vc.atvr * double(count);
-      tri_sum += double(base.size() / 3);
-      vert_sum += double(count);
+      acmr_sum_ += vc.acmr * double(base.size() / 3);
+      atvr_sum_ += vc.atvr * double(count);
+      tri_sum_ += double(base.size() / 3);
+      vert_sum_ += double(count);
     }
-    vbytes.insert(vbytes.end(), q.begin(), q.end());
+    vbytes_.insert(vbytes_.end(), q.begin(), q.end());
     for (uint32_t l = 0; l < grp.lods.size(); ++l) {
       if (grp.lods[l].indices.empty()) continue;  // a far form has no LOD 0; nothing to draw there
-      pending.push_back({g, l, uint32_t(indices.size()), uint32_t(grp.lods[l].indices.size()), uint32_t(vcursor)});
-      indices.insert(indices.end(), grp.lods[l].indices.begin(), grp.lods[l].indices.end());
+      pending_.push_back({g, l, uint32_t(indices_.size()), uint32_t(grp.lods[l].indices.size()), uint32_t(vcursor_)});
+      indices_.insert(indices_.end(), grp.lods[l].indices.begin(), grp.lods[l].indices.end());
     }
-    vcursor += count;
+    vcursor_ += count;
   }
-  // Within a mesh: LOD ascending, groups in order.
-  std::stable_sort(pending.begin(), pending.end(), [&](const Pending& x, const Pending& y) {
-    const uint32_t mx = groups[x.group].mesh, my = groups[y.group].mesh;
-    return mx != my ? mx < my : x.lod < y.lod;
-  });
 
-  for (const Pending& p : pending) {
-    const BatchGroup& grp = groups[p.group];
-    const Bounds& b = bounds[p.group];
-    Batch batch{};
+  pack::Batch batch_of(const Pending& p) const {
+    const BatchGroup& grp = groups_[p.group];
+    const Bounds& b = bounds_[p.group];
+    pack::Batch batch{};
     batch.first_index = p.first_index;
     batch.index_count = p.count;
     batch.base_vertex = p.base_vertex;
@@ -551,48 +587,92 @@ GeometryStats write_geometry(pack::PackBuilder& pack, std::vector<BatchGroup> gr
     for (int c = 0; c < 3; ++c) {
       batch.bounds.min[c] = b.tight_lo[c];
       batch.bounds.max[c] = b.tight_hi[c];
-      batch.quant_offset[c] = floats ? 0.0f : b.lo[c];
-      batch.quant_scale[c] = floats ? 1.0f : dequant_scale(b.hi[c] - b.lo[c], pos_bits[p.group]);
+      batch.quant_offset[c] = floats_ ? 0.0f : b.lo[c];
+      batch.quant_scale[c] = floats_ ? 1.0f : dequant_scale(b.hi[c] - b.lo[c], pos_bits_[p.group]);
     }
     for (int c = 0; c < 2; ++c) {
       batch.uv_offset[c] = b.uvlo[c];
-      batch.uv_scale[c] = dequant_scale(b.uvhi[c] - b.uvlo[c], uv_bits[p.group]);
+      batch.uv_scale[c] = dequant_scale(b.uvhi[c] - b.uvlo[c], uv_bits_[p.group]);
     }
-    Mesh& m = meshes[grp.mesh];
-    if (m.first_batch == UINT32_MAX) m.first_batch = uint32_t(batches.size());
-    m.batch_count++;
-    m.lod_count = std::max<uint32_t>(m.lod_count, p.lod + 1);
-    for (int c = 0; c < 3; ++c) {
-      m.bounds.min[c] = std::min(m.bounds.min[c], b.tight_lo[c]);
-      m.bounds.max[c] = std::max(m.bounds.max[c], b.tight_hi[c]);
-    }
-    batches.push_back(batch);
-    stats.triangles += p.lod == 0 ? p.count / 3 : 0;
+    return batch;
   }
 
-  const Codec vcodec = compress ? Codec::MeshoptVertex : Codec::Raw;
-  const Codec icodec = compress ? Codec::MeshoptIndex : Codec::Raw;
-  const uint32_t vchunk = pack.add_vertices(vbytes, layout.stride, 0, vcodec).value();
-  // Indices are relative to each batch's base vertex; the chunk-level check is against the
-  // whole vertex chunk, which relative indices always satisfy.
-  const uint32_t ichunk = pack.add_indices(indices, stats.index32 ? 4 : 2, vchunk, icodec).value();
-  for (Batch& b : batches) b.index_chunk = ichunk;
-  pack.add_table<Batch>(batches);
-  for (Mesh& m : meshes)
-    if (m.first_batch == UINT32_MAX) {  // a mesh with no triangles: an empty box at the origin
-      m.first_batch = 0;
-      m.lod_count = 1;
-      m.bounds = {{0, 0, 0}, {0, 0, 0}};
+  // The batches, within a mesh LOD ascending and groups in order, and the meshes' rows.
+  void make_batches() {
+    std::stable_sort(pending_.begin(), pending_.end(), [&](const Pending& x, const Pending& y) {
+      const uint32_t mx = groups_[x.group].mesh, my = groups_[y.group].mesh;
+      return mx != my ? mx < my : x.lod < y.lod;
+    });
+    meshes_.resize(mesh_names_.size());
+    for (size_t m = 0; m < mesh_names_.size(); ++m) {
+      meshes_[m].name = pack_.add_string(mesh_names_[m]);
+      meshes_[m].first_batch = UINT32_MAX;
+      meshes_[m].bounds = {{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}};
     }
-  pack.add_table<Mesh>(meshes);
+    for (const Pending& p : pending_) {
+      const Bounds& b = bounds_[p.group];
+      pack::Mesh& m = meshes_[groups_[p.group].mesh];
+      if (m.first_batch == UINT32_MAX) m.first_batch = uint32_t(batches_.size());
+      m.batch_count++;
+      m.lod_count = std::max<uint32_t>(m.lod_count, p.lod + 1);
+      for (int c = 0; c < 3; ++c) {
+        m.bounds.min[c] = std::min(m.bounds.min[c], b.tight_lo[c]);
+        m.bounds.max[c] = std::max(m.bounds.max[c], b.tight_hi[c]);
+      }
+      batches_.push_back(batch_of(p));
+      stats_.triangles += p.lod == 0 ? p.count / 3 : 0;
+    }
+  }
 
-  stats.vertex_bytes = pack.entry(vchunk).stored_size;
-  stats.index_bytes = pack.entry(ichunk).stored_size;
-  stats.vertices = vcursor;
-  stats.acmr = tri_sum > 0 ? acmr_sum / tri_sum : 0;
-  stats.atvr = vert_sum > 0 ? atvr_sum / vert_sum : 0;
-  stats.batches = batches.size();
-  return stats;
+  void write_chunks(bool compress) {
+    using pack::Codec;
+    const Codec vcodec = compress ? Codec::MeshoptVertex : Codec::Raw;
+    const Codec icodec = compress ? Codec::MeshoptIndex : Codec::Raw;
+    const uint32_t vchunk = pack_.add_vertices(vbytes_, layout_.stride, 0, vcodec).value();
+    // Indices are relative to each batch's base vertex; the chunk-level check is against the
+    // whole vertex chunk, which relative indices always satisfy.
+    const uint32_t ichunk = pack_.add_indices(indices_, stats_.index32 ? 4 : 2, vchunk, icodec).value();
+    for (pack::Batch& b : batches_) b.index_chunk = ichunk;
+    pack_.add_table<pack::Batch>(batches_);
+    for (pack::Mesh& m : meshes_)
+      if (m.first_batch == UINT32_MAX) {  // a mesh with no triangles: an empty box at the origin
+        m.first_batch = 0;
+        m.lod_count = 1;
+        m.bounds = {{0, 0, 0}, {0, 0, 0}};
+      }
+    pack_.add_table<pack::Mesh>(meshes_);
+    stats_.vertex_bytes = pack_.entry(vchunk).stored_size;
+    stats_.index_bytes = pack_.entry(ichunk).stored_size;
+    stats_.vertices = vcursor_;
+    stats_.acmr = tri_sum_ > 0 ? acmr_sum_ / tri_sum_ : 0;
+    stats_.atvr = vert_sum_ > 0 ? atvr_sum_ / vert_sum_ : 0;
+    stats_.batches = batches_.size();
+  }
+
+  pack::PackBuilder& pack_;
+  std::vector<BatchGroup> groups_;
+  const std::vector<std::string>& mesh_names_;
+  const float max_step_;
+  GeometryStats stats_;
+  std::vector<Bounds> bounds_;
+  std::vector<int> pos_bits_, uv_bits_;
+  bool floats_ = false;
+  size_t total_vertices_ = 0;
+  pack::VertexLayout layout_{};
+  std::vector<uint8_t> vbytes_;
+  std::vector<uint32_t> indices_;
+  std::vector<Pending> pending_;
+  size_t vcursor_ = 0;
+  double acmr_sum_ = 0, atvr_sum_ = 0, tri_sum_ = 0, vert_sum_ = 0;
+  std::vector<pack::Batch> batches_;
+  std::vector<pack::Mesh> meshes_;
+};
+
+}  // namespace
+
+GeometryStats write_geometry(pack::PackBuilder& pack, std::vector<BatchGroup> groups,
+                             const std::vector<std::string>& mesh_names, bool compress, float max_step) {
+  return GeometryWriter(pack, std::move(groups), mesh_names, max_step).write(compress);
 }
 
 }  // namespace meadow::cook
