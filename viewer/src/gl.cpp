@@ -165,6 +165,59 @@ void StateCache::apply(const PipelineState& s) {
   known_ = true;
 }
 
+void StateCache::bind(const Target& t) {
+  if (target_known_ && t == target_) return;
+  glBindFramebuffer(GL_FRAMEBUFFER, t.framebuffer);
+  glViewport(0, 0, t.width, t.height);
+  target_ = t;
+  target_known_ = true;
+}
+
+void StateCache::clear(const Clear& c) {
+  if (!c.color && !c.depth) return;
+  PipelineState open = known_ ? current_ : PipelineState{};
+  open.depth_write = open.depth_write || c.depth;
+  open.color_write = open.color_write || c.color;
+  apply(open);
+  GLbitfield bits = 0;
+  if (c.color) {
+    glClearColor(c.color_value[0], c.color_value[1], c.color_value[2], c.color_value[3]);
+    bits |= GL_COLOR_BUFFER_BIT;
+  }
+  if (c.depth) {
+    glClearDepth(c.depth_value);
+    bits |= GL_DEPTH_BUFFER_BIT;
+  }
+  glClear(bits);
+}
+
+void StateCache::bind_texture(GLuint unit, GLuint texture) {
+  Unit& u = units_[unit];
+  if (u.texture_known && u.texture == texture) return;
+  glBindTextureUnit(unit, texture);
+  u.texture = texture;
+  u.texture_known = true;
+}
+
+void StateCache::bind(const TextureBinding& b) {
+  bind_texture(b.unit, b.texture);
+  bind(SamplerBinding{b.unit, b.sampler});
+}
+
+void StateCache::bind(const SamplerBinding& b) {
+  Unit& u = units_[b.unit];
+  if (u.sampler_known && u.sampler == b.sampler) return;
+  glBindSampler(b.unit, b.sampler);
+  u.sampler = b.sampler;
+  u.sampler_known = true;
+}
+
+void StateCache::invalidate() {
+  known_ = false;
+  target_known_ = false;
+  for (Unit& u : units_) u.texture_known = u.sampler_known = false;
+}
+
 namespace {
 // A shader's or a program's info log (the driver's compile or link messages).
 std::string info_log(GLuint id, PFNGLGETSHADERIVPROC get_iv, PFNGLGETSHADERINFOLOGPROC get_log) {

@@ -86,18 +86,58 @@ Texture make_compared_depth_texture(int size, int layers);
 // contents lost) when it is smaller, growing by doubling so that reallocations stay rare.
 void ensure_stream_buffer(Buffer& buf, GLsizeiptr& capacity, GLsizeiptr need);
 
-// The pipeline state of the context, as last applied. apply() sets what differs from it, so
-// passes declare the whole state they need and never undo another pass's.
+// Where a pass draws: a framebuffer (0: the window's) and the viewport over all of it.
+struct Target {
+  GLuint framebuffer = 0;
+  int width = 0, height = 0;
+  bool operator==(const Target&) const = default;
+};
+
+// What a pass clears of its target as it begins (GL clears through the write masks; the
+// cache opens them for it).
+struct Clear {
+  bool color = false, depth = false;
+  float color_value[4] = {0, 0, 0, 1};
+  float depth_value = 1;
+};
+
+// A texture on a unit and the sampler it is read through (0: the texture's own parameters).
+struct TextureBinding {
+  GLuint unit = 0, texture = 0, sampler = 0;
+};
+
+// A sampler on a unit whose texture the draws choose (a material's base colour).
+struct SamplerBinding {
+  GLuint unit = 0, sampler = 0;
+};
+
+// The state of the context that passes set, as last applied: the pipeline, the target and
+// the textures and samplers of each unit. Each call sets only what differs from it, so passes
+// declare the whole state they need and never undo another pass's; nothing goes around it.
 class StateCache {
  public:
+  static constexpr GLuint kUnits = 16;
+
   void apply(const PipelineState& s);
-  // Forgets what it knew: the next apply() sets everything (after GL state was changed
-  // behind its back).
-  void invalidate() { known_ = false; }
+  void bind(const Target& t);
+  void clear(const Clear& c);
+  void bind(const TextureBinding& b);
+  void bind(const SamplerBinding& b);
+  void bind_texture(GLuint unit, GLuint texture);
+  // Forgets what it knew: the next call of each kind sets everything (after GL state was
+  // changed behind its back).
+  void invalidate();
 
  private:
   PipelineState current_;
   bool known_ = false;
+  Target target_;
+  bool target_known_ = false;
+  struct Unit {
+    GLuint texture = 0, sampler = 0;
+    bool texture_known = false, sampler_known = false;
+  };
+  Unit units_[kUnits];
 };
 
 // A program's stages, as the build embedded them (shader_sources.h); `geometry` may be null.

@@ -63,6 +63,8 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
   // then lands on the far distances, where a standard projection runs out of it, and no
   // 1 - small loses it on the way. Every projection here is built for this (the "ZO" ones).
   glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
+  // Every colour target holds sRGB: shaders write linear colour, stored encoded.
+  glEnable(GL_FRAMEBUFFER_SRGB);
   if (!compile_programs(error)) return false;
   glGetIntegerv(GL_UNIFORM_BUFFER_OFFSET_ALIGNMENT, &ubo_align_);
   if (GLAD_GL_EXT_texture_filter_anisotropic || GLAD_GL_ARB_texture_filter_anisotropic) {
@@ -111,13 +113,6 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
   packs_.init(ubo_align_, anisotropy_);
 
   seed_ = settings.seed;
-  // Casters seen from the light (shadow maps, the sky occluder) test their texture's alpha at
-  // the map's resolution, where a texel of the mip it picks is about a texel of the map: one
-  // mip, bilinear, is enough. Blending two mips (trilinear) or anisotropic filtering there
-  // multiplies texel fetches (block decodes, on a software rasterizer) for an edge the shadow
-  // filter blurs anyway; on llvmpipe the shadow pass of the default scene takes a third less
-  // time with one mip.
-  caster_sampler_ = gl::make_sampler(GL_LINEAR_MIPMAP_NEAREST, GL_LINEAR, GL_REPEAT);
   // Depth textures are compared when sampled; this sampler reads their depths as values (the M
   // view, the rain's heights).
   depth_value_sampler_ = gl::make_sampler(GL_NEAREST, GL_NEAREST, GL_CLAMP_TO_EDGE);
@@ -219,17 +214,15 @@ uint64_t Renderer::upload(uint64_t budget) {
 
 // ---- The frame -------------------------------------------------------------------------------
 
-void Renderer::render(const FrameInput& in) {
-  stats_ = FrameStats{};
-  ran_order_.clear();
-
+// What the frame's passes need before any runs: the camera's draw list (and its counts for
+// the stats), the shadow cascades' plan, the sky occluder's place and the frame's uniforms.
+void Renderer::fit(const FrameInput& in) {
   DrawView view;
   view.view_proj = in.proj * in.view;
   view.eye = in.camera_position;
   view.fov_y_radians = in.fov_y_radians;
   view.balloon = in.balloon_transform;
   camera_list_.gather(packs_.all(), view);
-  PassContext c{state_, groups_, width_, height_, empty_vao_.id(), stats_.draw_calls};
   const DrawCounts& counts = camera_list_.counts();
   stats_.triangles = counts.triangles;
   stats_.instances = counts.instances;
@@ -241,49 +234,67 @@ void Renderer::render(const FrameInput& in) {
     glNamedBufferSubData(view_ubo_.id(), GLintptr(kViewSky) * view_stride(), sizeof(glm::mat4), &sky_occluder_.view_proj());
   write_frame_uniforms(in);
   glNamedBufferSubData(view_ubo_.id(), GLintptr(kViewCamera) * view_stride(), sizeof(glm::mat4), &view.view_proj);
+}
 
-  glBindSampler(MEADOW_TEX_BASE, caster_sampler_.id());
-  if (shadows_on_) pass("shadow", false, [&] { shadows_.run(c, programs_, [&](int k) { bind_view(kViewCascade0 + k); }); });
-  if (sky_occluder_on_ && sky_occluder_.redraw()) pass("sky_occluder", false, [&] {
-      bind_view(kViewSky);
-      sky_occluder_.run(c, programs_);
-    });
-  glBindSampler(MEADOW_TEX_BASE, 0);
+void Renderer::render(const FrameInput& in) {
+  stats_ = FrameStats{};
+  ran_order_.clear();
+  // Between frames packs come and go and targets are remade; GL unbinds what it deletes, and
+  // may give a new object a deleted one's name. So each frame's first pass sets everything.
+  state_.invalidate();
+  fit(in);
 
-  glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
-  glViewport(0, 0, width_, height_);
-  glEnable(GL_FRAMEBUFFER_SRGB);
-  state_.apply(resolve({}));  // clearing obeys the depth and colour write masks
-  glClearColor(0, 0, 0, 1);
-  glClearDepth(far_depth(DepthOrder::Reversed));
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  // The textures the lit shaders read, for the passes that shade to declare.
+  const gl::TextureBinding lighting[] = {
+      {MEADOW_TEX_SHADOW, shadows_.maps(), 0},
+      {MEADOW_TEX_SKY_OCCLUDER, sky_occluder_.texture(), 0},
+      {MEADOW_TEX_SKY_HEIGHTS, sky_occluder_.texture(), depth_value_sampler_.id()},
+      {MEADOW_TEX_FOREST_SHADE, forest_shade_.id() ? forest_shade_.id() : white_.id(), 0},
+      {MEADOW_TEX_SKY_DAY, sky_day_, 0},
+      {MEADOW_TEX_SKY_NIGHT, sky_night_, 0},
+  };
+  PassContext c{state_, groups_, {fbo_.id(), width_, height_}, lighting, empty_vao_.id(), stats_.draw_calls};
   if (measure_) {
     const GLuint zero = 0;
     glNamedBufferSubData(shaded_counter_.id(), 0, sizeof zero, &zero);
   }
   glBindBufferBase(GL_ATOMIC_COUNTER_BUFFER, MEADOW_ATOMIC_SHADED, shaded_counter_.id());
-  bind_view(kViewCamera);
-  glBindTextureUnit(MEADOW_TEX_SHADOW, shadows_.maps());
-  glBindTextureUnit(MEADOW_TEX_SKY_OCCLUDER, sky_occluder_.texture());
-  glBindTextureUnit(MEADOW_TEX_SKY_HEIGHTS, sky_occluder_.texture());
-  glBindSampler(MEADOW_TEX_SKY_HEIGHTS, depth_value_sampler_.id());
-  glBindTextureUnit(MEADOW_TEX_FOREST_SHADE, forest_shade_.id() ? forest_shade_.id() : white_.id());
-  glBindTextureUnit(MEADOW_TEX_SKY_DAY, sky_day_);
-  glBindTextureUnit(MEADOW_TEX_SKY_NIGHT, sky_night_);
 
-  // Every mode first decides what is visible (prepass), then shades exactly that with depth
-  // test EQUAL; wireframe and points light only the visible triangles' edges or corners and
-  // give the rest of each a dim flat colour (a hidden-line drawing at the cost of solid
-  // shading). The sky comes after the geometry, so it is shaded only where nothing covers it.
+  // The frame, in order. The maps seen from elsewhere (the sun's cascades, the sky occluder)
+  // come first, when due. Then every mode decides what is visible (prepass, which begins the
+  // camera's frame), then shades exactly that with depth test EQUAL; wireframe and points light
+  // only the visible triangles' edges or corners and give the rest of each a dim flat colour (a
+  // hidden-line drawing at the cost of solid shading). The sky comes after the geometry, so it
+  // is shaded only where nothing covers it; rain, the shadow view (M) and the overlay (H) last.
+  // `picture`: the pass draws the picture's surfaces, whose fragments --stats counts.
   const bool solid = in.mode == RenderMode::Solid;
-  pass("prepass", true, [&] { prepass_.run(c, programs_, camera_list_, solid, samples_); });
-  pass("opaque", true, [&] { opaque_.run(c, programs_, camera_list_, in.mode); });
-  if (solid) pass("cutout", true, [&] { cutout_.run(c, programs_, camera_list_); });
-  pass("sky", true, [&] { sky_.run(c); });
-  if (in.world.rain_drops > 0 && solid) pass("rain", false, [&] { rain_.run(c, in.world.rain_drops); });
-  if (in.shadow_view && shadows_.size() > 0)
-    pass("shadow_view", false, [&] { shadow_view_.run(c, shadows_.maps(), depth_value_sampler_.id()); });
-  if (!in.overlay_lines.empty()) pass("overlay", false, [&] { overlay_.run(c, in.overlay_lines); });
+  const struct {
+    const char* name;
+    bool picture, runs;
+    std::function<void()> run;
+  } frame[] = {
+      {"shadow", false, shadows_on_,
+       [&] { shadows_.run(c, programs_, [&](int k) { bind_view(kViewCascade0 + k); }); }},
+      {"sky_occluder", false, sky_occluder_on_ && sky_occluder_.redraw(),
+       [&] {
+         bind_view(kViewSky);
+         sky_occluder_.run(c, programs_);
+       }},
+      {"prepass", true, true,
+       [&] {
+         bind_view(kViewCamera);
+         prepass_.run(c, programs_, camera_list_, solid, samples_);
+       }},
+      {"opaque", true, true, [&] { opaque_.run(c, programs_, camera_list_, in.mode); }},
+      {"cutout", true, solid, [&] { cutout_.run(c, programs_, camera_list_); }},
+      {"sky", true, true, [&] { sky_.run(c); }},
+      {"rain", false, in.world.rain_drops > 0 && solid, [&] { rain_.run(c, in.world.rain_drops); }},
+      {"shadow_view", false, in.shadow_view && shadows_.size() > 0,
+       [&] { shadow_view_.run(c, shadows_.maps(), depth_value_sampler_.id()); }},
+      {"overlay", false, !in.overlay_lines.empty(), [&] { overlay_.run(c, in.overlay_lines); }},
+  };
+  for (const auto& p : frame)
+    if (p.runs) pass(p.name, p.picture, p.run);
 
   if (samples_ > 1)
     glBlitNamedFramebuffer(fbo_.id(), resolve_fbo_.id(), 0, 0, width_, height_, 0, 0, width_, height_,
@@ -388,9 +399,9 @@ void Renderer::set_measure(bool on) {
   // since boot). One query around a clear takes that first place, so the first frame's
   // shadow pass (often the only frame, headless) is timed like any other.
   gl::Query warm = gl::make_query(GL_TIME_ELAPSED);
-  glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
+  state_.bind(gl::Target{fbo_.id(), width_, height_});
   glBeginQuery(GL_TIME_ELAPSED, warm.id());
-  glClear(GL_COLOR_BUFFER_BIT);
+  state_.clear({.color = true});
   glEndQuery(GL_TIME_ELAPSED);
   GLuint64 ns = 0;
   glGetQueryObjectui64v(warm.id(), GL_QUERY_RESULT, &ns);

@@ -167,6 +167,7 @@ class Renderer {
 
 
   bool compile_programs(std::string& error);
+  void fit(const FrameInput& in);
   void write_frame_uniforms(const FrameInput& in);
 
   int width_ = 0, height_ = 0;
@@ -193,7 +194,6 @@ class Renderer {
   gl::Texture white_, black_cube_;
   GLuint sky_day_ = 0, sky_night_ = 0;  // this frame's cubemaps
   gl::Sampler depth_value_sampler_;
-  gl::Sampler caster_sampler_;  // base textures as seen from the light: no anisotropy
   gl::StateCache state_;
   DrawList camera_list_;
   gl::Buffer view_ubo_;  // kViewCount slots of ubo_align_ bytes

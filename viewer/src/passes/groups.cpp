@@ -22,7 +22,7 @@ void GroupDrawer::draw(gl::StateCache& state, uint64_t& draw_calls, const DrawLi
     glBindBufferRange(GL_UNIFORM_BUFFER, MEADOW_UBO_MATERIAL, p.material_data.id(),
                       GLintptr(g.material) * p.material_stride, sizeof(MaterialUniforms));
     const GpuTexture* tex = p.base_texture(g.material);
-    glBindTextureUnit(MEADOW_TEX_BASE, tex ? tex->tex.id() : white_);
+    state.bind_texture(MEADOW_TEX_BASE, tex ? tex->tex.id() : white_);
     if (g.triangles >= settle_every) settle();  // a large group is binned on its own
     glMultiDrawElementsIndirect(GL_TRIANGLES, geo.index_type,
                                 reinterpret_cast<const void*>(g.first_command * sizeof(DrawCommand)),

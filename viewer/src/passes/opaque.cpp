@@ -1,11 +1,14 @@
 #include "passes/opaque.h"
 
+#include "interface.h"
+
 namespace meadow::view {
 
 // Wireframe and points shade the edges or corners (mesh_edges.geom, mesh.frag's MEADOW_EDGES)
 // of the opaque and cutout triangles the prepass found visible, and those of blended geometry
 // (which writes no depth, blended as in solid) tested against them.
 void OpaquePass::run(PassContext& c, const ScenePrograms& programs, const DrawList& list, RenderMode mode) {
+  c.begin(c.lit({}, {{MEADOW_TEX_BASE, 0}}));  // base colour through each texture's own filtering
   const PipelineDesc equal{.depth_compare = DepthCompare::Equal, .depth_write = Switch::Off};
   if (mode == RenderMode::Solid) {
     c.draw(list, pack::AlphaMode::Opaque, programs.mesh.id(), equal);

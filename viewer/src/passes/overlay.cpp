@@ -28,7 +28,7 @@ bool OverlayPass::init(std::string& error) {
 void OverlayPass::run(PassContext& c, const std::vector<std::string>& lines) {
   std::vector<OverlayVertex> verts;
   // A translucent panel behind the text; text scaled with the framebuffer, 1x to 2x.
-  const float scale = std::clamp(float(c.width) / 900.0f, 1.0f, 2.0f);
+  const float scale = std::clamp(float(c.width()) / 900.0f, 1.0f, 2.0f);
   size_t longest = 0;
   for (const auto& l : lines) longest = std::max(longest, l.size());
   const float pw = float(longest) * 6.0f * scale + 16, ph = float(lines.size()) * 12.0f * scale + 12;
@@ -74,7 +74,7 @@ void OverlayPass::run(PassContext& c, const std::vector<std::string>& lines) {
   glNamedBufferSubData(vbo_.id(), 0, need, verts.data());
   c.state.apply(resolve({.depth_compare = DepthCompare::Off, .blend = BlendMode::Alpha, .cull = CullMode::None}));
   glUseProgram(program_.id());
-  glUniform2f(glGetUniformLocation(program_.id(), "u_viewport"), float(c.width), float(c.height));
+  glUniform2f(glGetUniformLocation(program_.id(), "u_viewport"), float(c.width()), float(c.height()));
   glBindVertexArray(vao_.id());
   glDrawArrays(GL_TRIANGLES, 0, GLsizei(verts.size()));
   ++c.draw_calls;

@@ -15,18 +15,21 @@ bool PrepassPass::init(std::string&) {
 // Coverage is decided here, so the shading passes' EQUAL test applies it sample by sample.
 // Wireframe and points (`solid` false) show the triangles themselves: a card is whole there,
 // its cutout not applied.
+//
+// The prepass begins the camera's frame: it clears its colour to black and its depth to far.
+// The alpha test decides coverage with a trilinear sampler, not the textures' anisotropic
+// filtering: llvmpipe's anisotropic filter (Mesa 22.3) can spend seconds on a frame of cards,
+// and a cut edge gains nothing from it. The shading passes still filter colour anisotropically
+// (but not on a software renderer: see Renderer::init).
 void PrepassPass::run(PassContext& c, const ScenePrograms& programs, const DrawList& list, bool solid, int samples) {
+  c.begin({c.camera, {.color = true, .depth = true, .depth_value = far_depth(DepthOrder::Reversed)}, {},
+           {{MEADOW_TEX_BASE, alpha_test_.id()}}});
   const PipelineDesc depth_only{.color_write = Switch::Off};
   c.draw(list, pack::AlphaMode::Opaque, programs.depth_opaque.id(), depth_only);
   if (!solid) {
     c.draw(list, pack::AlphaMode::Cutout, programs.depth_opaque.id(), depth_only);
     return;
   }
-  // The alpha test decides coverage with a trilinear sampler, not the textures' anisotropic
-  // filtering: llvmpipe's anisotropic filter (Mesa 22.3) can spend seconds on a frame of cards,
-  // and a cut edge gains nothing from it. The shading passes still filter colour anisotropically
-  // (but not on a software renderer: see Renderer::init).
-  glBindSampler(MEADOW_TEX_BASE, alpha_test_.id());
   if (samples > 1) {
     PipelineDesc coverage = depth_only;
     coverage.alpha_to_coverage = Switch::On;
@@ -34,7 +37,6 @@ void PrepassPass::run(PassContext& c, const ScenePrograms& programs, const DrawL
   } else {
     c.draw(list, pack::AlphaMode::Cutout, programs.depth_cutout.id(), depth_only);
   }
-  glBindSampler(MEADOW_TEX_BASE, 0);
 }
 
 }  // namespace meadow::view

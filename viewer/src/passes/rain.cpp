@@ -1,5 +1,7 @@
 #include "passes/rain.h"
 
+#include "interface.h"
+
 #include "runtime/pipeline_desc.h"
 #include "shader_sources.h"
 
@@ -11,6 +13,7 @@ bool RainPass::init(std::string& error) {
 }
 
 void RainPass::run(PassContext& c, uint32_t drops) {
+  c.begin(c.lit());
   c.state.apply(resolve({.depth_write = Switch::Off, .blend = BlendMode::Alpha, .cull = CullMode::None}));
   glUseProgram(program_.id());
   glBindVertexArray(c.empty_vao);

@@ -18,6 +18,13 @@ bool ScenePrograms::init(std::string& error) {
     *p.program = gl::make_program(shaders::mesh_vert, p.fragment, p.name, error);
     if (!*p.program) return false;
   }
+  // Casters seen from the light (shadow maps, the sky occluder) test their texture's alpha at
+  // the map's resolution, where a texel of the mip it picks is about a texel of the map: one
+  // mip, bilinear, is enough. Blending two mips (trilinear) or anisotropic filtering there
+  // multiplies texel fetches (block decodes, on a software rasterizer) for an edge the shadow
+  // filter blurs anyway; on llvmpipe the shadow pass of the default scene takes a third less
+  // time with one mip.
+  caster = gl::make_sampler(GL_LINEAR_MIPMAP_NEAREST, GL_LINEAR, GL_REPEAT);
   edges = gl::make_program({.vertex = shaders::mesh_vert,
                             .geometry = shaders::mesh_edges_geom,
                             .fragment = shaders::mesh_frag,

@@ -3,7 +3,7 @@
 // instances and wind, the same in every pass) with a fragment stage of its own: lighting
 // (mesh.frag), depth only (depth_opaque), the alpha test (depth_cutout), alpha to coverage
 // (depth_coverage), and wireframe's and points' edges (mesh_edges.geom, mesh.frag's
-// MEADOW_EDGES).
+// MEADOW_EDGES). And the sampler casters read their base colour through.
 #pragma once
 
 #include <string>
@@ -14,6 +14,7 @@ namespace meadow::view {
 
 struct ScenePrograms {
   gl::Program mesh, depth_opaque, depth_cutout, depth_coverage, edges;
+  gl::Sampler caster;  // base textures as seen from the light: no anisotropy, one mip
   bool init(std::string& error);
 };
 

@@ -13,14 +13,12 @@ bool ShadowViewPass::init(std::string& error) {
 }
 
 void ShadowViewPass::run(PassContext& c, GLuint maps, GLuint values) {
+  c.begin({c.camera, {}, {{MEADOW_TEX_SHADOW_VIEW, maps, values}}, {}});
   c.state.apply(resolve({.depth_compare = DepthCompare::Off, .cull = CullMode::None}));
   glUseProgram(program_.id());
-  glUniform1f(glGetUniformLocation(program_.id(), "u_aspect"), float(c.width) / float(c.height));
-  glBindTextureUnit(MEADOW_TEX_SHADOW_VIEW, maps);
-  glBindSampler(MEADOW_TEX_SHADOW_VIEW, values);
+  glUniform1f(glGetUniformLocation(program_.id(), "u_aspect"), float(c.width()) / float(c.height()));
   glBindVertexArray(c.empty_vao);
   glDrawArraysInstanced(GL_TRIANGLES, 0, 6, kCascades);
-  glBindSampler(MEADOW_TEX_SHADOW_VIEW, 0);
   ++c.draw_calls;
 }
 

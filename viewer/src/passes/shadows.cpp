@@ -1,5 +1,7 @@
 #include "passes/shadows.h"
 
+#include "interface.h"
+
 #include <limits>
 
 namespace meadow::view {
@@ -55,13 +57,10 @@ void ShadowsPass::run(PassContext& c, const ScenePrograms& programs, const std::
       .depth_order = DepthOrder::Standard, .depth_clamp = Switch::On, .slope_bias = 2.0f, .constant_bias = 2.0f};
   PipelineDesc cutout = opaque;
   cutout.cull = CullMode::None;
-  glViewport(0, 0, size_, size_);
   for (int k = 0; k < kCascades; ++k) {
     if (!due_[size_t(k)]) continue;
-    glBindFramebuffer(GL_FRAMEBUFFER, fbos_[size_t(k)].id());
-    c.state.apply(resolve({}));
-    glClearDepth(far_depth(DepthOrder::Standard));
-    glClear(GL_DEPTH_BUFFER_BIT);
+    c.begin({{fbos_[size_t(k)].id(), size_, size_}, {.depth = true, .depth_value = far_depth(DepthOrder::Standard)}, {},
+             {{MEADOW_TEX_BASE, programs.caster.id()}}});
     bind_view(k);
     // A cascade's bins (depth only, small triangles) are small enough to settle as a whole,
     // which costs less frame time than settling them in parts.

@@ -1,5 +1,7 @@
 #include "passes/sky.h"
 
+#include "interface.h"
+
 #include "runtime/pipeline_desc.h"
 #include "shader_sources.h"
 
@@ -11,6 +13,7 @@ bool SkyPass::init(std::string& error) {
 }
 
 void SkyPass::run(PassContext& c) {
+  c.begin(c.lit());
   c.state.apply(
       resolve({.depth_compare = DepthCompare::NearerOrEqual, .depth_write = Switch::Off, .cull = CullMode::None}));
   glUseProgram(program_.id());

@@ -1,5 +1,7 @@
 #include "passes/sky_occluder.h"
 
+#include "interface.h"
+
 #include <glm/gtc/matrix_transform.hpp>
 
 namespace meadow::view {
@@ -47,11 +49,8 @@ bool SkyOccluderPass::fit(const std::map<std::string, GpuPack>& packs, const glm
 }
 
 void SkyOccluderPass::run(PassContext& c, const ScenePrograms& programs) {
-  glViewport(0, 0, kSize, kSize);
-  glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
-  c.state.apply(resolve({}));
-  glClearDepth(far_depth(DepthOrder::Standard));
-  glClear(GL_DEPTH_BUFFER_BIT);
+  c.begin({{fbo_.id(), kSize, kSize}, {.depth = true, .depth_value = far_depth(DepthOrder::Standard)}, {},
+           {{MEADOW_TEX_BASE, programs.caster.id()}}});
   // Standard depth, 0 at the top: the rain reads it as a height (rain.vert).
   const PipelineDesc from_above{.depth_order = DepthOrder::Standard, .cull = CullMode::None, .depth_clamp = Switch::On};
   c.draw(list_, pack::AlphaMode::Opaque, programs.depth_opaque.id(), from_above);
