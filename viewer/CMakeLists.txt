@@ -63,6 +63,8 @@ add_library(meadow_viewer STATIC
   src/platform.cpp
   src/draw_list.cpp
   src/arguments.cpp
+  src/drop_cook.cpp
+  src/frame_recorder.cpp
   src/gpu_packs.cpp
   src/passes/cutout.cpp
   src/passes/groups.cpp
@@ -75,8 +77,13 @@ add_library(meadow_viewer STATIC
   src/passes/shadows.cpp
   src/passes/sky.cpp
   src/passes/sky_occluder.cpp
+  src/png_file.cpp
   src/renderer.cpp
+  src/scene_session.cpp
+  src/scripted_input.cpp
+  src/stats_log.cpp
   src/stop.cpp
+  src/view_controls.cpp
   src/viewer.cpp
   ${shader_cpp})
 target_include_directories(meadow_viewer PUBLIC src PRIVATE ${CMAKE_SOURCE_DIR}/shaders /usr/include/stb)
