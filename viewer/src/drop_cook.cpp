@@ -42,14 +42,16 @@ std::optional<fs::path> DropAndCook::update(const std::vector<std::string>& drop
         job->done.store(true, std::memory_order_release);
       }).detach();
     } else {
-      tell("still cooking " + cook_->target.path.filename().string() + "; drop again when it is open", std::chrono::seconds(4));
+      tell("still cooking " + cook_->target.path.filename().string() + "; drop again when it is open",
+           std::chrono::seconds(4));
     }
   }
   if (cook_ && cook_->done.load(std::memory_order_acquire)) {
     if (cook_->ok) {
       open = cook_->target.packs;
     } else {
-      tell("cannot cook " + cook_->target.path.filename().string() + " (see the terminal); kept the scene", std::chrono::seconds(6));
+      tell("cannot cook " + cook_->target.path.filename().string() + " (see the terminal); kept the scene",
+           std::chrono::seconds(6));
     }
     cook_.reset();
   }

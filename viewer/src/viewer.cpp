@@ -94,7 +94,7 @@ FrameLoop::Gate FrameLoop::headless_gate(ScenePacks& packs) {
   if (packs.settled() && !renderer_.uploads_pending()) return Gate::Draw;
   if (packs.failed()) return Gate::Fail;
   // Nothing loadable: give up rather than wait forever.
-  if (!packs.have_scene() && !packs.busy() && std::chrono::duration<double, std::milli>(Clock::now() - start_).count() > 30000) {
+  if (!packs.have_scene() && !packs.busy() && Clock::now() - start_ > std::chrono::seconds(30)) {
     std::fprintf(stderr, "%s: error: no scene pack arrived\n", session_.scene_file().c_str());
     return Gate::Fail;
   }
