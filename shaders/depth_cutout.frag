@@ -5,7 +5,7 @@ MEADOW_MATERIAL_UNIFORMS
 layout(location = MEADOW_VARY_UV) in vec2 v_uv;
 
 void main() {
-  float a = base_color.a;
-  if (params.w > 0.5) a *= texture(u_base, v_uv).a;
-  if (a < params.y) discard;
+  float a = material.base_color.a;
+  if (material.textured != 0) a *= texture(u_base, v_uv).a;
+  if (a < material.alpha_cutoff) discard;
 }

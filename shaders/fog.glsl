@@ -6,9 +6,9 @@
 // The mean of the height falloff along a ray from height y0 to y1: 1 below the fog's base,
 // exp(-k h) at h above it, integrated over the part of the ray on each side.
 float fog_height_mean(float y0, float y1) {
-  float k = fog_params.x;
+  float k = fog_falloff;
   if (k <= 0.0) return 1.0;
-  float lo = min(y0, y1) - fog_params.y, hi = max(y0, y1) - fog_params.y;
+  float lo = min(y0, y1) - fog_base, hi = max(y0, y1) - fog_base;
   float span = hi - lo;
   if (span < 1e-3) return exp(-k * max(lo, 0.0));
   float below = clamp(-lo, 0.0, span);  // the length under the base, at full density
@@ -18,18 +18,18 @@ float fog_height_mean(float y0, float y1) {
 
 // How much fog lies over a ray of `dist` metres from the camera to a point at height `y`: 0..1.
 float fog_amount(float dist, float y) {
-  if (fog.w <= 0.0) return 0.0;
-  float density = fog.w * fog_height_mean(camera_pos.y, y);
+  if (fog_density <= 0.0) return 0.0;
+  float density = fog_density * fog_height_mean(camera_pos.y, y);
   return 1.0 - clamp(exp(-pow(dist * density, 2.0)), 0.0, 1.0);
 }
 
 // The fog's colour seen along `view_dir` (from the camera): light scattered towards the eye
 // brightens it around the sun.
 vec3 fog_color_towards(vec3 view_dir) {
-  vec3 c = fog.rgb;
-  if (sun_dir.w > 0.0) {
-    float towards = max(dot(view_dir, -sun_dir.xyz), 0.0);
-    c += sun_color.rgb * (fog_params.z * pow(towards, 8.0) * (1.0 - ambient.w));
+  vec3 c = fog_color;
+  if (sun_up != 0) {
+    float towards = max(dot(view_dir, -sun_dir), 0.0);
+    c += sun_color * (fog_inscatter * pow(towards, 8.0) * (1.0 - night));
   }
   return c;
 }

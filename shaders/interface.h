@@ -1,5 +1,6 @@
 // The interface between the viewer's C++ and its GLSL: attribute locations, binding points.
-// Only #defines, so the same text is valid C++ and GLSL; the build prepends it to every shader.
+// Only #defines (and comments), so the same text is valid C++ and GLSL; the build prepends it
+// to every shader.
 #ifndef MEADOW_SHADER_INTERFACE_H
 #define MEADOW_SHADER_INTERFACE_H
 
@@ -51,71 +52,102 @@
 #define MEADOW_ALPHA_CUTOUT 1
 #define MEADOW_ALPHA_BLEND 2
 
-// The per-frame uniform block, std140, declared once: MEADOW_FRAME_FIELDS lists its members,
-// and each side expands the list with its own field macros (GLSL below, C++ in renderer.h, as
-// meadow::view::FrameUniforms with glm types). Every member is a vec4 or a mat4, so std140 adds
-// no padding and the two layouts agree by construction; the viewer still checks the block's
-// size against the driver's at start-up.
-//   camera_pos.w   time in seconds
-//   sun_dir        direction sunlight travels; w 1 when the sun is up
-//   sun_color      linear rgb times intensity
-//   ambient        rgb; w night factor 0..1
-//   fog            rgb; w density (0: off)
-//   point_pos[i]   xyz; w range.   point_color[i]: rgb times intensity
-//   counts         x point lights on, y sky has a day cubemap, z has a night cubemap,
-//                  w 1 when the lighting and sky shaders count the fragments they shade
-//   wind           xy direction over the ground (unit), z strength (0 calm), w unused
-//   camera_forward xyz the camera's view direction; w how far from the camera trees cast sun
-//                  shadows (m), 0 when sun shadows are not drawn
-//   shadow_matrix  world to each cascade's shadow map: xy texture coordinates, z depth (0..1)
-//   shadow_splits  xyz view depth where each cascade ends; w the blend band, as a fraction of
-//                  the cascade's far end
-//   shadow_texel   xyz world size of a texel of each cascade; w 1 / map size
-//   fog_params     x height falloff (1/m; 0 none), y height of the fog's base, z in-scattering
-//                  towards the sun, w distance the sky's fog is reckoned over (m)
-//   weather        x wetness 0..1, y exposure, z 1 when the sky occluder is drawn, w the view's
-//                  angle per pixel (radians), for things drawn about a pixel wide
-//   sky_matrix     world to the sky occluder's map (a depth map of roofs and ground from above)
-//   rain           x drops drawn, y fall speed (m/s), z radius around the camera (m), w seed
-//   sky            x overcast 0..1 (rain greys the sky), y half the side of the sky occluder's
-//                  square (m), z 1 / the haze distance (aerial perspective; 0 none), w unused
-//   sky_sh[9]      the sky's light on a surface by its normal: spherical-harmonic coefficients
-//                  of irradiance / pi (runtime/sky_light.h), rgb
-//   ground         rgb light the ground reflects up; w 1 when sky_sh holds the sky's light
-//                  (else surfaces take ambient.rgb)
-//   forest         xy world x, z of the forest shade's corner, zw one over its extent in x, z
-//                  (m); all 0 without a forest
-//   rain_volume    x height of the sky occluder's top (m), y its depth range (m), z height of the
-//                  column drops fall through around the camera (m), w streak length (s of fall)
+// The blocks C++ and GLSL share, each declared once: a list macro names its members as
+// FIELD(type, name) and ARRAY(type, name, count), and each side expands the list with its own
+// field macros (GLSL below; C++ in viewer/src/shader_blocks.h, as structs of glm types aligned
+// as std140 aligns them, with static_asserts on their sizes and offsets). Types: float, int,
+// vec2, vec3, vec4, mat4, and arrays of vec4, mat4 or a shared struct. A scalar after a vec3
+// takes the vec3's fourth slot in both layouts, so nothing is packed by hand; flags are ints,
+// 0 or 1. At start-up the viewer also asks the driver where it put every member
+// (shader_blocks.cpp), and stops if that differs from C++.
+
+// A point light of the frame.
+#define MEADOW_POINT_LIGHT_FIELDS(FIELD, ARRAY) \
+  FIELD(vec3, position) \
+  FIELD(float, range)   /* m: the light reaches exactly zero there */ \
+  FIELD(vec3, color)    /* linear rgb times intensity (irradiance at 1 m) */
+
+// The per-frame uniform block, std140.
 #define MEADOW_FRAME_FIELDS(FIELD, ARRAY) \
   FIELD(mat4, view_proj) \
   FIELD(mat4, inv_view_proj) \
-  FIELD(vec4, camera_pos) \
-  FIELD(vec4, sun_dir) \
-  FIELD(vec4, sun_color) \
-  FIELD(vec4, ambient) \
-  FIELD(vec4, fog) \
-  ARRAY(vec4, point_pos, MEADOW_MAX_POINT_LIGHTS) \
-  ARRAY(vec4, point_color, MEADOW_MAX_POINT_LIGHTS) \
-  FIELD(ivec4, counts) \
-  FIELD(vec4, wind) \
-  FIELD(vec4, camera_forward) \
-  ARRAY(mat4, shadow_matrix, MEADOW_CASCADES) \
-  FIELD(vec4, shadow_splits) \
-  FIELD(vec4, shadow_texel) \
-  FIELD(vec4, fog_params) \
-  FIELD(vec4, weather) \
-  FIELD(mat4, sky_matrix) \
-  FIELD(vec4, rain) \
-  FIELD(vec4, rain_volume) \
-  FIELD(vec4, sky) \
-  ARRAY(vec4, sky_sh, 9) \
-  FIELD(vec4, ground) \
-  FIELD(vec4, forest)
+  FIELD(vec3, camera_pos) \
+  FIELD(float, time)                     /* s */ \
+  FIELD(vec3, sun_dir)                   /* the direction sunlight (or moonlight) travels */ \
+  FIELD(int, sun_up)                     /* the key light shines */ \
+  FIELD(vec3, sun_color)                 /* linear rgb times intensity */ \
+  FIELD(vec3, ambient)                   /* rgb, for surfaces when the sky's light is unknown */ \
+  FIELD(float, night)                    /* 0 day .. 1 night */ \
+  FIELD(vec3, fog_color) \
+  FIELD(float, fog_density)              /* 0: no fog */ \
+  ARRAY(PointLight, point_lights, MEADOW_MAX_POINT_LIGHTS) \
+  FIELD(int, point_light_count)          /* how many of point_lights shine */ \
+  FIELD(int, has_day_sky)                /* the scene's day cubemap has arrived */ \
+  FIELD(int, has_night_sky)              /* and its night one */ \
+  FIELD(int, count_shaded)               /* the lighting and sky shaders count what they shade */ \
+  FIELD(vec2, wind_direction)            /* over the ground, unit */ \
+  FIELD(float, wind_strength)            /* 0 calm */ \
+  FIELD(vec3, camera_forward)            /* the camera's view direction */ \
+  FIELD(float, tree_shadow_distance)     /* m from the camera trees cast sun shadows to; 0: no sun shadows */ \
+  ARRAY(mat4, shadow_matrix, MEADOW_CASCADES) /* world to each cascade's map: xy texture, z depth 0..1 */ \
+  FIELD(vec3, cascade_end)               /* the view depth where each cascade ends */ \
+  FIELD(float, cascade_band)             /* the blend band, as a fraction of a cascade's far end */ \
+  FIELD(vec3, cascade_texel)             /* the world size of a texel of each cascade */ \
+  FIELD(float, shadow_map_texel)         /* 1 / a cascade map's size in texels */ \
+  FIELD(float, fog_falloff)              /* the fog's height falloff (1/m); 0 none */ \
+  FIELD(float, fog_base)                 /* the height of the fog's base (m) */ \
+  FIELD(float, fog_inscatter)            /* its in-scattering towards the sun */ \
+  FIELD(float, fog_sky_distance)         /* m of fog a ray to the sky crosses */ \
+  FIELD(float, wetness)                  /* 0..1 */ \
+  FIELD(float, exposure) \
+  FIELD(int, sky_occluder_drawn)         /* sky_matrix's map is drawn this frame */ \
+  FIELD(float, pixel_angle)              /* the view's radians a pixel, for things about a pixel wide */ \
+  FIELD(mat4, sky_matrix)                /* world to the sky occluder's map: xy texture, z depth 0..1 */ \
+  FIELD(float, rain_drops)               /* how many drops are drawn */ \
+  FIELD(float, rain_speed)               /* their fall speed (m/s) */ \
+  FIELD(float, rain_radius)              /* m around the camera */ \
+  FIELD(float, rain_seed) \
+  FIELD(float, sky_occluder_top)         /* the height of the occluder's top (m) */ \
+  FIELD(float, sky_occluder_range)       /* its depth range (m) */ \
+  FIELD(float, rain_column)              /* the height of the column drops fall through (m) */ \
+  FIELD(float, rain_streak)              /* a streak's length, in s of fall */ \
+  FIELD(float, overcast)                 /* 0..1: rain greys the sky */ \
+  FIELD(float, sky_occluder_half)        /* half the side of the occluder's square (m) */ \
+  FIELD(float, haze_inv_distance)        /* 1 / the haze (aerial perspective) distance; 0 none */ \
+  ARRAY(vec4, sky_sh, 9)                 /* rgb: the sky's light on a surface by its normal, */ \
+                                         /* spherical harmonics of irradiance / pi (runtime/sky_light.h) */ \
+  FIELD(vec3, ground_bounce)             /* rgb light the ground reflects up */ \
+  FIELD(int, sky_light_valid)            /* sky_sh holds the sky's light (else surfaces take ambient) */ \
+  FIELD(vec2, forest_corner)             /* world x, z of the forest shade's corner */ \
+  FIELD(vec2, forest_inv_extent)         /* one over its extent in x, z (1/m); 0 without a forest */
+
+// A material, std140 (GLSL reads it as material.*: the names would clash with the shaders' own).
+#define MEADOW_MATERIAL_FIELDS(FIELD, ARRAY) \
+  FIELD(vec4, base_color) \
+  FIELD(vec3, emissive)                  /* rgb */ \
+  FIELD(float, specular_strength) \
+  FIELD(float, shininess) \
+  FIELD(float, alpha_cutoff) \
+  FIELD(int, alpha_mode)                 /* MEADOW_ALPHA_* */ \
+  FIELD(int, textured)                   /* its base texture has a mip: sample it */
+
+// Each batch's entry of mesh.vert's batch table, std430.
+#define MEADOW_BATCH_FIELDS(FIELD, ARRAY) \
+  FIELD(vec3, quant_offset)              /* a quantized position's dequantization */ \
+  FIELD(vec3, quant_scale) \
+  FIELD(vec2, uv_offset) \
+  FIELD(vec2, uv_scale) \
+  FIELD(vec3, canopy_center)             /* a tree's crown: its box's centre in model space */ \
+  FIELD(int, is_crown)                   /* the batch is a tree's crown (runtime/canopy.h) */ \
+  FIELD(vec2, canopy_inv_extent)         /* one over the crown's horizontal and vertical half extents */
 
 #define MEADOW_GLSL_FIELD(type, name) type name;
 #define MEADOW_GLSL_ARRAY(type, name, n) type name[n];
+
 #define MEADOW_FRAME_UNIFORMS \
+  struct PointLight { \
+    MEADOW_POINT_LIGHT_FIELDS(MEADOW_GLSL_FIELD, MEADOW_GLSL_ARRAY) \
+  }; \
   layout(std140, binding = MEADOW_UBO_FRAME) uniform Frame { \
     MEADOW_FRAME_FIELDS(MEADOW_GLSL_FIELD, MEADOW_GLSL_ARRAY) \
   };
@@ -128,15 +160,17 @@
     mat4 pass_view_proj; \
   };
 
-// A material, std140; C++ mirrors it as MaterialUniforms in renderer.cpp.
-//   params         x shininess, y alpha cutoff, z alpha mode, w 1 when textured
 #define MEADOW_MATERIAL_UNIFORMS \
   layout(std140, binding = MEADOW_UBO_MATERIAL) uniform Material { \
-    vec4 base_color; \
-    vec4 emissive_spec; \
-    vec4 params; \
-  }; \
+    MEADOW_MATERIAL_FIELDS(MEADOW_GLSL_FIELD, MEADOW_GLSL_ARRAY) \
+  } material; \
   layout(binding = MEADOW_TEX_BASE) uniform sampler2D u_base;
+
+#define MEADOW_BATCH_TABLE \
+  struct BatchData { \
+    MEADOW_BATCH_FIELDS(MEADOW_GLSL_FIELD, MEADOW_GLSL_ARRAY) \
+  }; \
+  layout(std430, binding = MEADOW_SSBO_BATCHES) readonly buffer Batches { BatchData batches[]; };
 
 // Counts a shaded fragment when the frame asks for it (counts.w). With early fragment tests
 // a fragment that fails the depth test never runs the shader, so this counts shading work.

@@ -74,10 +74,10 @@ vec3 blinn_phong(vec3 base, vec3 n, vec3 l, vec3 v, float shininess, float spec_
 // The sky's and the ground's light on a surface facing n (frame block: sky_sh, ground), or the
 // flat ambient colour for a scene without a sky.
 vec3 ambient_light(vec3 n) {
-  if (ground.w == 0.0) return ambient.rgb;
+  if (sky_light_valid == 0) return ambient;
   vec3 e = sky_sh[0].rgb * 0.282095 + sky_sh[1].rgb * (0.488603 * n.y) + sky_sh[2].rgb * (0.488603 * n.z) +
            sky_sh[3].rgb * (0.488603 * n.x) + sky_sh[4].rgb * (1.092548 * n.x * n.y) +
            sky_sh[5].rgb * (1.092548 * n.y * n.z) + sky_sh[6].rgb * (0.315392 * (3.0 * n.z * n.z - 1.0)) +
            sky_sh[7].rgb * (1.092548 * n.x * n.z) + sky_sh[8].rgb * (0.546274 * (n.x * n.x - n.y * n.y));
-  return max(e, vec3(0.0)) + ground.rgb * clamp(0.5 - 0.5 * n.y, 0.0, 1.0);
+  return max(e, vec3(0.0)) + ground_bounce * clamp(0.5 - 0.5 * n.y, 0.0, 1.0);
 }

@@ -7,7 +7,7 @@
 // fragment is shaded once, and nothing hidden.
 layout(early_fragment_tests) in;
 MEADOW_FRAME_UNIFORMS
-MEADOW_MATERIAL_UNIFORMS  // emissive_spec: rgb emissive, w specular strength
+MEADOW_MATERIAL_UNIFORMS
 MEADOW_COUNT_SHADED
 #include "lighting.glsl"
 #include "shadows.glsl"
@@ -26,14 +26,14 @@ float mirror_gloss(float shininess) {
 
 vec3 sky_reflection(vec3 n, vec3 v, float shininess, float spec_strength) {
   float gloss = mirror_gloss(shininess);
-  if (gloss <= 0.0 || counts.y == 0) return vec3(0.0);
+  if (gloss <= 0.0 || has_day_sky == 0) return vec3(0.0);
   vec3 r = reflect(-v, n);
   r.y = abs(r.y);  // the cube's lower half is ground (haze painted in for the eye): mirror the sky
   float lod = (1.0 - gloss) * 6.0;
-  vec3 sky_color = mix(textureLod(u_sky_day, r, lod).rgb, textureLod(u_sky_night, r, lod).rgb, ambient.w);
+  vec3 sky_color = mix(textureLod(u_sky_day, r, lod).rgb, textureLod(u_sky_night, r, lod).rgb, night);
   // Low over the horizon a surface in the valley mirrors the hills around it, not the sky: the
   // light the ground reflects stands for them.
-  sky_color = mix(ground.w > 0.0 ? ground.rgb : ambient.rgb * 0.2, sky_color, smoothstep(0.03, 0.3, r.y));
+  sky_color = mix(sky_light_valid != 0 ? ground_bounce : ambient * 0.2, sky_color, smoothstep(0.03, 0.3, r.y));
   float fresnel = 0.04 + 0.96 * pow(1.0 - max(dot(n, v), 0.0), 5.0);
   return sky_color * (gloss * 0.5 * min(spec_strength, 1.0) * fresnel);
 }
@@ -89,13 +89,13 @@ float pixels_from_edge() {
 // roof, not the slope of the ground beside it), compared around the point so eaves and doorways
 // get partial sky. Beyond the occluder's square everything is open.
 float open_sky(vec3 p) {
-  if (weather.z == 0.0) return 1.0;
+  if (sky_occluder_drawn == 0) return 1.0;
   vec4 q = sky_matrix * vec4(p, 1.0);
   vec3 c = q.xyz / q.w;
   if (any(lessThan(c.xy, vec2(0.0))) || any(greaterThan(c.xy, vec2(1.0)))) return 1.0;
   // Four taps half a metre around the point, each a hardware 2x2 comparison.
-  vec2 d = vec2(0.5 / (2.0 * sky.y));  // half a metre, in the map's units
-  float ref = c.z - 1.0 / rain_volume.y;
+  vec2 d = vec2(0.5 / (2.0 * sky_occluder_half));  // half a metre, in the map's units
+  float ref = c.z - 1.0 / sky_occluder_range;
   return 0.25 * (texture(u_sky_occluder, vec3(c.xy + vec2(d.x, d.y), ref)) +
                  texture(u_sky_occluder, vec3(c.xy + vec2(-d.x, d.y), ref)) +
                  texture(u_sky_occluder, vec3(c.xy + vec2(d.x, -d.y), ref)) +
@@ -105,22 +105,22 @@ float open_sky(vec3 p) {
 // How much of the sky the forest's crowns leave open over this point (runtime/canopy.h,
 // forest_shade): what reaches the ground under them, fading to all of it at the canopy's top.
 float forest_open() {
-  if (forest.z == 0.0) return 1.0;
-  vec3 s = texture(u_forest_shade, (v_world.xz - forest.xy) * forest.zw).xyz;
+  if (forest_inv_extent.x == 0.0) return 1.0;
+  vec3 s = texture(u_forest_shade, (v_world.xz - forest_corner) * forest_inv_extent).xyz;
   float under = clamp((s.z - v_world.y) / max(s.z - s.y, 1.0), 0.0, 1.0);
   return mix(1.0, s.x, under);
 }
 
 // How wet the surface is: the weather's wetness where rain reaches it, more on faces turned up.
 float surface_wetness(vec3 n, float open) {
-  return weather.x * open * mix(0.35, 1.0, clamp(n.y, 0.0, 1.0));
+  return wetness * open * mix(0.35, 1.0, clamp(n.y, 0.0, 1.0));
 }
 
 void main() {
-  if (counts.w != 0) atomicCounterIncrement(shaded_fragments);
-  vec4 base = base_color;
-  if (params.w > 0.5) base *= texture(u_base, v_uv);
-  int mode = int(params.z + 0.5);
+  if (count_shaded != 0) atomicCounterIncrement(shaded_fragments);
+  vec4 base = material.base_color;
+  if (material.textured != 0) base *= texture(u_base, v_uv);
+  int mode = material.alpha_mode;
 
   vec3 n = normalize(v_normal);
   // Double-sided leaves and cards: a back face mirrors its normal through the face's plane. For
@@ -144,8 +144,8 @@ void main() {
   vec3 to_eye = camera_pos.xyz - v_world;
   float dist = length(to_eye);
   vec3 v = to_eye / max(dist, 1e-4);
-  float shininess = max(params.x, 1.0);
-  float spec_strength = emissive_spec.w;
+  float shininess = max(material.shininess, 1.0);
+  float spec_strength = material.specular_strength;
   // A cutout card's flat normal stands for many leaves facing every way: a narrow lobe would
   // light whole cards at once. They get a broad sheen instead.
   if (mode == MEADOW_ALPHA_CUTOUT) shininess = min(shininess, 12.0);
@@ -156,7 +156,7 @@ void main() {
 
   // Wet: darker (water fills the surface's pores) and glossier (a film of water on top).
   float open = open_sky(v_world);
-  float wet = weather.x > 0.0 ? surface_wetness(n, open) : 0.0;
+  float wet = wetness > 0.0 ? surface_wetness(n, open) : 0.0;
   base.rgb *= mix(1.0, 0.55, wet);
   shininess = mix(shininess, max(shininess, 64.0), wet);
   spec_strength = mix(spec_strength, max(spec_strength, 0.5), wet);
@@ -174,23 +174,23 @@ void main() {
   float face_open = open_sky(v_world + vec3(n.x, 0.0, n.z));
   float sky_seen = mix(0.25, 1.0, face_open) * canopy * forest_open();
   vec3 color = ambient_light(n) * sky_seen * base.rgb * principled_diffuse_ambient(clamp(abs(dot(n, v)), 0.0, 1.0), shininess);
-  if (sun_dir.w > 0.0) {
-    vec3 l = normalize(-sun_dir.xyz);
+  if (sun_up != 0) {
+    vec3 l = normalize(-sun_dir);
     float ndl = dot(n, l);
     if (ndl > 0.0)
-      color += sun_canopy * sun_color.rgb * kInvPi * sun_shadow(v_world, n, ndl) * blinn_phong(base.rgb, n, l, v, shininess, spec_strength);
+      color += sun_canopy * sun_color * kInvPi * sun_shadow(v_world, n, ndl) * blinn_phong(base.rgb, n, l, v, shininess, spec_strength);
   }
-  for (int i = 0; i < counts.x; ++i) {
-    vec3 d = point_pos[i].xyz - v_world;
+  for (int i = 0; i < point_light_count; ++i) {
+    vec3 d = point_lights[i].position - v_world;
     float r = length(d);
-    float atten = point_attenuation(r, point_pos[i].w);
-    if (atten > 0.0) color += point_color[i].rgb * kInvPi * atten * blinn_phong(base.rgb, n, d / max(r, 1e-4), v, shininess, spec_strength);
+    float atten = point_attenuation(r, point_lights[i].range);
+    if (atten > 0.0) color += point_lights[i].color * kInvPi * atten * blinn_phong(base.rgb, n, d / max(r, 1e-4), v, shininess, spec_strength);
   }
   color += sky_reflection(n, v, shininess, spec_strength);
   color += mirrored * sky_seen;
-  color += emissive_spec.rgb;
+  color += material.emissive;
   // The air between: far land fades into the sky behind it, blurred (no stars in the haze).
-  if (sky.z > 0.0) color = mix(color, sky_light(-v, 4.0, false), haze_amount(dist));
-  if (fog.w > 0.0) color = mix(color, fog_color_towards(-v), fog_amount(dist, v_world.y));
-  frag = vec4(tonemap(color * weather.y), mode == MEADOW_ALPHA_BLEND ? base.a : 1.0);
+  if (haze_inv_distance > 0.0) color = mix(color, sky_light(-v, 4.0, false), haze_amount(dist));
+  if (fog_density > 0.0) color = mix(color, fog_color_towards(-v), fog_amount(dist, v_world.y));
+  frag = vec4(tonemap(color * exposure), mode == MEADOW_ALPHA_BLEND ? base.a : 1.0);
 }

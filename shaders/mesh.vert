@@ -4,14 +4,7 @@ MEADOW_FRAME_UNIFORMS
 MEADOW_PASS_UNIFORMS
 #include "wind.glsl"
 
-struct BatchData {
-  vec4 quant_offset;
-  vec4 quant_scale;
-  vec4 uv;  // xy offset, zw scale
-  vec4 canopy_center;      // a tree's crown: its box's centre in model space, w 1 (all 0 otherwise)
-  vec4 canopy_inv_extent;  // one over the crown's horizontal and vertical half extents
-};
-layout(std430, binding = MEADOW_SSBO_BATCHES) readonly buffer Batches { BatchData batches[]; };
+MEADOW_BATCH_TABLE
 
 layout(location = MEADOW_ATTR_POSITION) in vec3 a_position;
 layout(location = MEADOW_ATTR_NORMAL) in vec2 a_normal;
@@ -41,7 +34,7 @@ layout(location = MEADOW_VARY_CANOPY) out float v_canopy;  // how open a leaf is
 // sun left to the shadow maps, a floor of 0 or 0.30 for the sky's share instead of mesh.frag's
 // 0.15 moved the figure by under 0.001.)
 float canopy_openness(BatchData b, vec3 local) {
-  if (b.canopy_center.w == 0.0) return 1.0;
+  if (b.is_crown == 0) return 1.0;
   vec3 c = (local - b.canopy_center.xyz) * b.canopy_inv_extent.xyx;
   return clamp(0.35 * length(c.xz) + 0.45 * (0.5 + 0.5 * c.y), 0.0, 1.0);
 }
@@ -56,7 +49,7 @@ void main() {
   BatchData b = batches[a_batch];
   // precise: no fused multiply-add here, so that a vertex two tiles share decodes to the same
   // float in both (the cooker stores it alike) and no pinhole opens along their edge.
-  precise vec3 decoded = b.quant_offset.xyz + b.quant_scale.xyz * a_position;
+  precise vec3 decoded = b.quant_offset + b.quant_scale * a_position;
   vec4 p = vec4(decoded, 1.0);
   vec3 world = vec3(dot(a_xform0, p), dot(a_xform1, p), dot(a_xform2, p));
   if (a_wind.y > 0.0) world += wind_offset(p.xyz, a_wind.x, a_wind.y);
@@ -66,6 +59,6 @@ void main() {
   v_normal = normalize(oct_decode(a_normal) * m);
   v_world = world;
   v_canopy = canopy_openness(b, p.xyz);
-  v_uv = b.uv.xy + b.uv.zw * a_uv;
+  v_uv = b.uv_offset + b.uv_scale * a_uv;
   gl_Position = pass_view_proj * vec4(world, 1.0);
 }

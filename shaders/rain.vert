@@ -22,15 +22,15 @@ uint hash(uint x) {
   x ^= x >> 16;
   return x;
 }
-float random01(uint drop, uint k) { return float(hash(drop * 4u + k + hash(floatBitsToUint(rain.w)))) / 4294967295.0; }
+float random01(uint drop, uint k) { return float(hash(drop * 4u + k + hash(floatBitsToUint(rain_seed)))) / 4294967295.0; }
 
 // The height of the first surface below the sky at xz, and whether the occluder covers xz.
 float surface_height(vec2 xz, out bool known) {
   vec4 q = sky_matrix * vec4(xz.x, 0.0, xz.y, 1.0);
   vec2 uv = q.xy / q.w;
-  known = weather.z > 0.0 && all(greaterThan(uv, vec2(0.0))) && all(lessThan(uv, vec2(1.0)));
+  known = sky_occluder_drawn != 0 && all(greaterThan(uv, vec2(0.0))) && all(lessThan(uv, vec2(1.0)));
   if (!known) return -1e9;
-  return rain_volume.x - texture(u_occluder, uv).r * rain_volume.y;
+  return sky_occluder_top - texture(u_occluder, uv).r * sky_occluder_range;
 }
 
 void main() {
@@ -40,14 +40,14 @@ void main() {
   v_quad = corner;
   v_splash = 0;
   gl_Position = vec4(2.0, 2.0, 2.0, 1.0);  // outside the view: a drop that is not drawn
-  if (float(id) >= rain.x) return;
+  if (float(id) >= rain_drops) return;
 
-  float t = camera_pos.w;
+  float t = time;
   // Most drops fill a small cylinder close around the camera, where they are seen, the rest the
   // whole radius: rain looks dense near and goes on into the distance.
-  float radius = id % 5u < 3u ? rain.z * 0.3 : rain.z;
-  float column = rain_volume.z, speed = rain.y;
-  vec2 drift = wind.xy * (1.5 + 2.5 * wind.z);  // m/s over the ground
+  float radius = id % 5u < 3u ? rain_radius * 0.3 : rain_radius;
+  float column = rain_column, speed = rain_speed;
+  vec2 drift = wind_direction * (1.5 + 2.5 * wind_strength);  // m/s over the ground
   vec3 velocity = vec3(drift.x, -speed * (0.85 + 0.3 * random01(id, 3u)), drift.y);
   // World-fixed, moving with the rain, wrapped into the tile and column around the camera.
   vec3 start = vec3(random01(id, 0u) * 2.0 - 1.0, random01(id, 2u), random01(id, 1u) * 2.0 - 1.0) *
@@ -64,7 +64,7 @@ void main() {
   vec3 to_eye = camera_pos.xyz - p;
   float dist = length(to_eye);
   // A streak at least about a pixel wide at any distance, fainter as it widens.
-  float pixel = dist * weather.w;
+  float pixel = dist * pixel_angle;
   float width = max(0.006, pixel);
   float alpha = 0.35 * min(1.0, 0.006 / width * 3.0);
   vec3 world;
@@ -85,13 +85,13 @@ void main() {
   } else {
     vec3 axis = normalize(velocity);
     vec3 side = normalize(cross(axis, to_eye));
-    float length_m = -velocity.y * rain_volume.w;
+    float length_m = -velocity.y * rain_streak;
     world = p - axis * (corner.y * length_m) + side * (corner.x * width);
   }
   // Lit by the sky, the sun or moon, and the point lights near it (the lamps at night).
-  vec3 light = ambient.rgb * 1.6 + sun_color.rgb * (0.08 * sun_dir.w);
-  for (int i = 0; i < counts.x; ++i) light += point_color[i].rgb * point_attenuation(length(point_pos[i].xyz - p), point_pos[i].w) * 0.8;
-  v_color = tonemap(light * weather.y * 0.9);
+  vec3 light = ambient * 1.6 + sun_color * (0.08 * float(sun_up));
+  for (int i = 0; i < point_light_count; ++i) light += point_lights[i].color * point_attenuation(length(point_lights[i].position - p), point_lights[i].range) * 0.8;
+  v_color = tonemap(light * exposure * 0.9);
   v_alpha = alpha * clamp(dist / 1.5, 0.0, 1.0);  // drops at the lens would be huge blurs: fade them
   gl_Position = view_proj * vec4(world, 1.0);
 }

@@ -4,15 +4,15 @@
 // The trunk bends with the square of the height; leaves, away from the trunk's axis, flutter
 // on top at a higher frequency. Scene strength and direction come from wind (frame block).
 vec3 wind_offset(vec3 local, float phase, float strength) {
-  float s = strength * wind.z;
+  float s = strength * wind_strength;
   if (s <= 0.0) return vec3(0.0);
-  float t = camera_pos.w;
+  float t = time;
   float h = max(local.y, 0.0);
   // The sway: a lean downwind that breathes with slow gusts, and a little across the wind.
   float gust = 0.6 + 0.4 * sin(t * 0.37 + phase * 0.5) * sin(t * 0.23 + phase);
   float along = (0.55 + 0.45 * sin(t * 1.3 + phase)) * gust;
   float across = 0.3 * sin(t * 0.9 + phase * 1.7);
-  vec2 dir = wind.xy;
+  vec2 dir = wind_direction;
   vec2 side = vec2(-dir.y, dir.x);
   vec2 bend = (dir * along + side * across) * (0.004 * h * h * s);
   // The flutter: leaves far from the axis shiver; the trunk (near the axis) does not.

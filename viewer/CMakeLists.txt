@@ -76,6 +76,7 @@ add_library(meadow_viewer STATIC
   src/passes/sky.cpp
   src/passes/sky_occluder.cpp
   src/renderer.cpp
+  src/shader_blocks.cpp
   src/stop.cpp
   src/viewer.cpp
   ${shader_cpp})

@@ -11,23 +11,9 @@
 
 #include "gl.h"
 #include "loader.h"
+#include "shader_blocks.h"  // BatchData, MaterialUniforms
 
 namespace meadow::view {
-
-// Each batch's and each material's data as the shaders read them (mesh.vert's std430
-// BatchData, the Material uniform block).
-struct BatchData {
-  glm::vec4 quant_offset, quant_scale, uv;
-  // A tree's crown (a cutout batch of a trees pack, runtime/canopy.h): its box's centre in model
-  // space (w 1; all 0 for any other batch) and one over its horizontal and vertical half extents.
-  glm::vec4 canopy_center, canopy_inv_extent;
-};
-static_assert(sizeof(BatchData) == 80, "five vec4s, as mesh.vert's std430 BatchData");
-
-struct MaterialUniforms {
-  glm::vec4 base_color, emissive_spec, params;
-};
-
 
 struct GpuGeometry {
   gl::VertexArray vao;

@@ -109,13 +109,15 @@ void GpuPacks::make_tables(GpuPack& g, const pack::Pack& p) {
   std::vector<BatchData> bd(std::max<size_t>(batches.size(), 1));
   for (size_t b = 0; b < batches.size(); ++b) {
     const pack::Batch& s = batches[b];
-    bd[b].quant_offset = glm::vec4(s.quant_offset[0], s.quant_offset[1], s.quant_offset[2], 0);
-    bd[b].quant_scale = glm::vec4(s.quant_scale[0], s.quant_scale[1], s.quant_scale[2], 0);
-    bd[b].uv = glm::vec4(s.uv_offset[0], s.uv_offset[1], s.uv_scale[0], s.uv_scale[1]);
+    bd[b].quant_offset = glm::make_vec3(s.quant_offset);
+    bd[b].quant_scale = glm::make_vec3(s.quant_scale);
+    bd[b].uv_offset = glm::make_vec2(s.uv_offset);
+    bd[b].uv_scale = glm::make_vec2(s.uv_scale);
     // The reader has checked every batch's material index.
     if (const auto crown = canopy_of(g.kind, s, pack::AlphaMode(materials[s.material].alpha_mode))) {
-      bd[b].canopy_center = glm::vec4(crown->center, 1.0f);
-      bd[b].canopy_inv_extent = glm::vec4(crown->inv_radius, crown->inv_half_height, 0, 0);
+      bd[b].canopy_center = crown->center;
+      bd[b].is_crown = 1;
+      bd[b].canopy_inv_extent = glm::vec2(crown->inv_radius, crown->inv_half_height);
     }
   }
   g.batch_data = gl::make_buffer(GLsizeiptr(bd.size() * sizeof(BatchData)), bd.data(), 0);
@@ -124,12 +126,16 @@ void GpuPacks::make_tables(GpuPack& g, const pack::Pack& p) {
   std::vector<uint8_t> md(std::max<size_t>(materials.size(), 1) * size_t(g.material_stride), 0);
   for (size_t m = 0; m < materials.size(); ++m) {
     const pack::Material& s = materials[m];
-    MaterialUniforms u;
+    MaterialUniforms u{};
     u.base_color = glm::make_vec4(s.base_color);
-    u.emissive_spec = glm::vec4(s.emissive[0], s.emissive[1], s.emissive[2], s.specular_strength);
-    // w: 1 once the base texture has a mip (upload_mip sets it), so that until then the
-    // material shows its flat colour.
-    u.params = glm::vec4(s.shininess, s.alpha_cutoff, float(s.alpha_mode), 0.0f);
+    u.emissive = glm::make_vec3(s.emissive);
+    u.specular_strength = s.specular_strength;
+    u.shininess = s.shininess;
+    u.alpha_cutoff = s.alpha_cutoff;
+    u.alpha_mode = int(s.alpha_mode);
+    // 1 once the base texture has a mip (upload_mip sets it), so that until then the material
+    // shows its flat colour.
+    u.textured = 0;
     std::memcpy(md.data() + m * size_t(g.material_stride), &u, sizeof u);
   }
   g.material_data = gl::make_buffer(GLsizeiptr(md.size()), md.data(), GL_DYNAMIC_STORAGE_BIT);
@@ -240,11 +246,11 @@ void GpuPacks::upload_mip(GpuPack& p, uint32_t t, uint32_t mip) {
     p.source->pack.release(*chunk);
   }
   if (gt.base_level < 0) {  // the texture's first mip: the materials that use it start sampling it
-    const float textured = 1.0f;
+    const decltype(MaterialUniforms::textured) textured = 1;
     for (size_t m = 0; m < p.materials.size(); ++m)
       if (p.materials[m].base_color_texture == t)
-        glNamedBufferSubData(p.material_data.id(), GLintptr(m) * p.material_stride + GLintptr(offsetof(MaterialUniforms, params) + 12),
-                             4, &textured);
+        glNamedBufferSubData(p.material_data.id(), GLintptr(m) * p.material_stride + GLintptr(offsetof(MaterialUniforms, textured)),
+                             sizeof textured, &textured);
   }
   // Mips arrive coarse to fine: sample only from the finest one present.
   if (gt.base_level < 0 || GLint(mip) < gt.base_level) {

@@ -32,7 +32,7 @@ void GLAD_API_PTR debug_message(GLenum, GLenum type, GLuint, GLenum severity, GL
 }  // namespace
 
 // The programs, the passes' own included; false with a message when one does not build or
-// the Frame block's layout differs between GLSL and C++.
+// a block shared with GLSL (Frame, Material, Batch) is laid out differently there.
 bool Renderer::compile_programs(std::string& error) {
   if (!programs_.init(error) || !prepass_.init(error)) return false;
   if (!sky_.init(error) || !rain_.init(error) || !shadow_view_.init(error) || !overlay_.init(error)) return false;
@@ -45,7 +45,7 @@ bool Renderer::compile_programs(std::string& error) {
             std::to_string(sizeof(FrameUniforms)) + " in C++";
     return false;
   }
-  return true;
+  return check_block_layouts(programs_.mesh.id(), error);
 }
 
 bool Renderer::init(int width, int height, const RendererSettings& settings, std::string& error) {
@@ -176,7 +176,7 @@ void Renderer::update_forest_shade() {
   }
   const ForestShade s = forest_shade(crowns);
   forest_shade_ = gl::Texture{};
-  forest_ = glm::vec4(0.0f);
+  forest_corner_ = forest_inv_extent_ = glm::vec2(0.0f);
   if (s.empty()) return;
   forest_shade_ = gl::make_texture(GL_TEXTURE_2D);
   glTextureStorage2D(forest_shade_.id(), 1, GL_RGB16F, s.width, s.height);
@@ -185,7 +185,8 @@ void Renderer::update_forest_shade() {
   glTextureParameteri(forest_shade_.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTextureParameteri(forest_shade_.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTextureParameteri(forest_shade_.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  forest_ = glm::vec4(s.origin, 1.0f / (float(s.width) * s.cell), 1.0f / (float(s.height) * s.cell));
+  forest_corner_ = s.origin;
+  forest_inv_extent_ = glm::vec2(1.0f / (float(s.width) * s.cell), 1.0f / (float(s.height) * s.cell));
 }
 
 void Renderer::set_pack(const std::string& key, std::unique_ptr<LoadedPack> loaded) {
@@ -292,25 +293,54 @@ void Renderer::render(const FrameInput& in) {
   ++frame_;
 }
 
+// The frame block's sky occluder, rain, sky light and forest shade.
+void Renderer::write_sky_and_rain(FrameUniforms& u, const FrameState& w, const glm::mat4& to_texture) const {
+  u.sky_occluder_drawn = sky_occluder_on_ ? 1 : 0;
+  u.sky_matrix = to_texture * sky_occluder_.view_proj();
+  u.sky_occluder_top = sky_occluder_.top();
+  u.sky_occluder_range = sky_occluder_.range();
+  u.sky_occluder_half = sky_occluder_.half();
+  u.rain_drops = float(w.rain_drops);
+  u.rain_speed = w.rain_speed;
+  u.rain_radius = w.rain_radius;
+  u.rain_seed = float(seed_ % 65536u);
+  u.rain_column = std::clamp(w.rain_radius, 12.0f, 30.0f);
+  u.rain_streak = 1.0f / 30.0f;
+  u.overcast = w.overcast;
+  u.haze_inv_distance = w.haze_distance > 0 ? 1.0f / w.haze_distance : 0.0f;
+  for (size_t i = 0; i < 9; ++i) u.sky_sh[i] = glm::vec4(w.sky.sh[i], 0);
+  u.ground_bounce = w.ground_bounce;
+  u.sky_light_valid = w.sky.valid ? 1 : 0;
+  u.forest_corner = forest_corner_;
+  u.forest_inv_extent = forest_inv_extent_;
+}
+
 void Renderer::write_frame_uniforms(const FrameInput& in) {
   const FrameState& w = in.world;
   FrameUniforms u{};
   u.view_proj = in.proj * in.view;
   u.inv_view_proj = glm::inverse(u.view_proj);
-  u.camera_pos = glm::vec4(in.camera_position, in.time);
-  u.sun_dir = glm::vec4(glm::normalize(w.light_direction), w.light_up ? 1.0f : 0.0f);
-  u.sun_color = glm::vec4(w.light_color, 0);
-  u.ambient = glm::vec4(w.ambient, w.night);
-  u.fog = glm::vec4(w.fog_color, w.fog_density);
+  u.camera_pos = in.camera_position;
+  u.time = in.time;
+  u.sun_dir = glm::normalize(w.light_direction);
+  u.sun_up = w.light_up ? 1 : 0;
+  u.sun_color = w.light_color;
+  u.ambient = w.ambient;
+  u.night = w.night;
+  u.fog_color = w.fog_color;
+  u.fog_density = w.fog_density;
   const size_t lights = std::min<size_t>(w.point_lights.size(), MEADOW_MAX_POINT_LIGHTS);
   for (size_t i = 0; i < lights; ++i) {
-    u.point_pos[i] = glm::vec4(w.point_lights[i].position, w.point_lights[i].range);
-    u.point_color[i] = glm::vec4(w.point_lights[i].color, 0);
+    u.point_lights[i].position = w.point_lights[i].position;
+    u.point_lights[i].range = w.point_lights[i].range;
+    u.point_lights[i].color = w.point_lights[i].color;
   }
-  u.counts.x = int(lights);
-  u.counts.w = measure_ ? 1 : 0;
-  u.wind = glm::vec4(w.wind_direction, w.wind_strength, 0);
-  u.camera_forward = glm::vec4(-in.view[0][2], -in.view[1][2], -in.view[2][2], shadows_on_ ? ShadowsPass::kInstanceDistance : 0.0f);
+  u.point_light_count = int(lights);
+  u.count_shaded = measure_ ? 1 : 0;
+  u.wind_direction = w.wind_direction;
+  u.wind_strength = w.wind_strength;
+  u.camera_forward = glm::vec3(-in.view[0][2], -in.view[1][2], -in.view[2][2]);
+  u.tree_shadow_distance = shadows_on_ ? ShadowsPass::kInstanceDistance : 0.0f;
   // Shadow maps are sampled in [0, 1]: clip space x and y scaled and shifted; z is already the
   // depth the map holds (clip z runs 0..1, glClipControl in init()).
   const glm::mat4 to_texture =
@@ -318,21 +348,19 @@ void Renderer::write_frame_uniforms(const FrameInput& in) {
   for (int c = 0; c < kCascades; ++c) {
     const Cascade& k = shadows_.cascades().cascades[size_t(c)];
     u.shadow_matrix[c] = to_texture * k.view_proj;
-    u.shadow_splits[c] = k.split_far;
-    u.shadow_texel[c] = k.texel_world;
+    u.cascade_end[c] = k.split_far;
+    u.cascade_texel[c] = k.texel_world;
   }
-  u.shadow_splits.w = kCascadeBand;
-  u.shadow_texel.w = shadows_.size() > 0 ? 1.0f / float(shadows_.size()) : 0.0f;
-  u.fog_params = glm::vec4(w.fog_height_falloff, w.fog_base_height, w.fog_inscatter, w.fog_sky_distance);
-  u.weather = glm::vec4(w.wetness, w.exposure, sky_occluder_on_ ? 1.0f : 0.0f, in.pixel_angle);
-  u.sky_matrix = to_texture * sky_occluder_.view_proj();
-  u.rain = glm::vec4(float(w.rain_drops), w.rain_speed, w.rain_radius, float(seed_ % 65536u));
-  u.sky = glm::vec4(w.overcast, sky_occluder_.half(), w.haze_distance > 0 ? 1.0f / w.haze_distance : 0.0f, 0);
-  for (size_t i = 0; i < 9; ++i) u.sky_sh[i] = glm::vec4(w.sky.sh[i], 0);
-  u.ground = glm::vec4(w.ground_bounce, w.sky.valid ? 1.0f : 0.0f);
-  u.forest = forest_;
-  u.rain_volume = glm::vec4(sky_occluder_.top(), sky_occluder_.range(), std::clamp(w.rain_radius, 12.0f, 30.0f), 1.0f / 30.0f);
-
+  u.cascade_band = kCascadeBand;
+  u.shadow_map_texel = shadows_.size() > 0 ? 1.0f / float(shadows_.size()) : 0.0f;
+  u.fog_falloff = w.fog_height_falloff;
+  u.fog_base = w.fog_base_height;
+  u.fog_inscatter = w.fog_inscatter;
+  u.fog_sky_distance = w.fog_sky_distance;
+  u.wetness = w.wetness;
+  u.exposure = w.exposure;
+  u.pixel_angle = in.pixel_angle;
+  write_sky_and_rain(u, w, to_texture);
   // The sky comes from the scene pack, when it has cubemaps and they have arrived.
   sky_day_ = sky_night_ = black_cube_.id();
   for (const auto& [key, p] : packs_.all()) {
@@ -340,11 +368,11 @@ void Renderer::write_frame_uniforms(const FrameInput& in) {
     if (const pack::Sky* sky = p.source->pack.single<pack::Sky>()) {
       if (sky->day_cubemap != pack::kNone && p.textures[sky->day_cubemap].base_level >= 0) {
         sky_day_ = p.textures[sky->day_cubemap].tex.id();
-        u.counts.y = 1;
+        u.has_day_sky = 1;
       }
       if (sky->night_cubemap != pack::kNone && p.textures[sky->night_cubemap].base_level >= 0) {
         sky_night_ = p.textures[sky->night_cubemap].tex.id();
-        u.counts.z = 1;
+        u.has_night_sky = 1;
       }
     }
   }

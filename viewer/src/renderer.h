@@ -33,23 +33,9 @@
 #include "runtime/cascades.h"
 #include "runtime/frame_state.h"
 #include "runtime/runtime.h"
+#include "shader_blocks.h"
 
 namespace meadow::view {
-
-// The frame uniform block of shaders/interface.h, with glm types: the member list is written
-// once, there.
-namespace glsl_types {
-using mat4 = glm::mat4;
-using vec4 = glm::vec4;
-using ivec4 = glm::ivec4;
-}  // namespace glsl_types
-#define MEADOW_CXX_FIELD(type, name) glsl_types::type name;
-#define MEADOW_CXX_ARRAY(type, name, n) glsl_types::type name[n];
-struct FrameUniforms {
-  MEADOW_FRAME_FIELDS(MEADOW_CXX_FIELD, MEADOW_CXX_ARRAY)
-};
-#undef MEADOW_CXX_FIELD
-#undef MEADOW_CXX_ARRAY
 
 struct RendererSettings {
   int samples = 0;       // per pixel; 0: 4 on a GPU, 1 on a software renderer
@@ -168,6 +154,7 @@ class Renderer {
 
   bool compile_programs(std::string& error);
   void write_frame_uniforms(const FrameInput& in);
+  void write_sky_and_rain(FrameUniforms& u, const FrameState& w, const glm::mat4& to_texture) const;
 
   int width_ = 0, height_ = 0;
   ScenePrograms programs_;  // shared by every pass that draws the scene
@@ -203,9 +190,9 @@ class Renderer {
   SkyOccluderPass sky_occluder_;  // what stops rain and the sky's light (passes/sky_occluder.h)
   bool sky_occluder_on_ = false;  // this frame
   // The forest's shade over the ground (runtime/canopy.h), remade when a trees pack comes or
-  // goes; forest_ is its placement for the frame block (zero: no forest).
+  // goes; forest_corner_ and forest_inv_extent_ place it for the frame block (zero: no forest).
   gl::Texture forest_shade_;
-  glm::vec4 forest_{0.0f};
+  glm::vec2 forest_corner_{0.0f}, forest_inv_extent_{0.0f};
   void update_forest_shade();
   uint32_t seed_ = 1;
   std::vector<PassQueries> pass_queries_;
