@@ -1,7 +1,10 @@
-// Fog (frame block: fog, fog_params): the original's squared exponential of distance, made
+// Fog (frame block: fog_*): the original's squared exponential of distance, made
 // denser low down (a height falloff, so it pools in the valley and over the lake) and brighter
 // towards the sun (in-scattering). The sky uses the same functions, so at the horizon it
 // matches the fogged terrain and no hard line shows where the terrain ends.
+#ifndef MEADOW_FOG_GLSL
+#define MEADOW_FOG_GLSL
+#include "frame.glsl"
 
 // The mean of the height falloff along a ray from height y0 to y1: 1 below the fog's base,
 // exp(-k h) at h above it, integrated over the part of the ray on each side.
@@ -33,3 +36,5 @@ vec3 fog_color_towards(vec3 view_dir) {
   }
   return c;
 }
+
+#endif

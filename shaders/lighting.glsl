@@ -1,6 +1,9 @@
 // Light shared by the shaders that light things (meshes, rain): Blender's units and the tone
 // curve. A sun's strength is irradiance, so a white diffuse surface facing it has radiance
 // strength / pi; a point light's intensity is its irradiance at 1 m.
+#ifndef MEADOW_LIGHTING_GLSL
+#define MEADOW_LIGHTING_GLSL
+#include "frame.glsl"
 const float kInvPi = 0.31830989;
 
 // The tone curve: a fit of Blender's Filmic view (base contrast), the look the artist judges the
@@ -81,3 +84,5 @@ vec3 ambient_light(vec3 n) {
            sky_sh[7].rgb * (1.092548 * n.x * n.z) + sky_sh[8].rgb * (0.546274 * (n.x * n.x - n.y * n.y));
   return max(e, vec3(0.0)) + ground_bounce * clamp(0.5 - 0.5 * n.y, 0.0, 1.0);
 }
+
+#endif

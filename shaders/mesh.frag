@@ -6,7 +6,7 @@
 // discard here, so the test runs before the shader (early fragment tests): each visible
 // fragment is shaded once, and nothing hidden.
 layout(early_fragment_tests) in;
-MEADOW_FRAME_UNIFORMS
+#include "frame.glsl"
 MEADOW_MATERIAL_UNIFORMS
 MEADOW_COUNT_SHADED
 #include "lighting.glsl"

@@ -1,6 +1,6 @@
 // Every mesh: static batches, tree instances, the balloon. Positions and UVs arrive quantized;
 // the batch table says how to expand them. Each instance brings its own transform.
-MEADOW_FRAME_UNIFORMS
+#include "frame.glsl"
 MEADOW_PASS_UNIFORMS
 #include "wind.glsl"
 

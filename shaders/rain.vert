@@ -5,7 +5,7 @@
 // makes while the shutter is open). Where the sky occluder (a depth map of roofs and ground
 // seen from above) says a drop has reached a surface it becomes a splash there, briefly; below
 // a surface (inside the barn) there are no drops at all.
-MEADOW_FRAME_UNIFORMS
+#include "frame.glsl"
 #include "lighting.glsl"
 layout(binding = MEADOW_TEX_SKY_HEIGHTS) uniform sampler2D u_occluder;  // the same map, as depths
 

@@ -1,5 +1,8 @@
-// Sun (or moon) shadows from the cascaded shadow maps (frame block: shadow_*). Needs
-// MEADOW_FRAME_UNIFORMS before it.
+// Sun (or moon) shadows from the cascaded shadow maps (frame block: shadow_matrix, cascade_*,
+// shadow_map_texel, tree_shadow_distance).
+#ifndef MEADOW_SHADOWS_GLSL
+#define MEADOW_SHADOWS_GLSL
+#include "frame.glsl"
 layout(binding = MEADOW_TEX_SHADOW) uniform sampler2DArrayShadow u_shadow;
 
 // 1 lit .. 0 shadowed, in cascade c. The receiver is pushed off its surface along the normal by
@@ -59,3 +62,5 @@ float shadow_maps_reach(vec3 world) {
   float trees = 1.0 - clamp((length(world - camera_pos.xyz) - 0.9 * reach) / (0.1 * reach), 0.0, 1.0);
   return min(cascades, trees);
 }
+
+#endif

@@ -1,7 +1,7 @@
 // The sky: its light along each view ray (sky.glsl), with fog at the horizon reckoned as the
 // terrain's (fog.glsl), so the two meet without a line.
 layout(early_fragment_tests) in;  // drawn last, at the far plane: only where nothing is
-MEADOW_FRAME_UNIFORMS
+#include "frame.glsl"
 MEADOW_COUNT_SHADED
 #include "fog.glsl"
 #include "lighting.glsl"

@@ -1,8 +1,12 @@
-// The sky's light along a direction (frame block: has_day_sky, has_night_sky, night, sun_*, overcast): the scene's
-// day and night cubemaps cross-faded by the night factor, or a gradient when the scene has none,
-// greyed under rain clouds. The sky pass draws it; lit surfaces fade into it with distance
-// (aerial perspective), so far mountains take the colour of the sky behind them. Needs
-// MEADOW_FRAME_UNIFORMS and lighting.glsl (untonemap) before it.
+// The sky's light along a direction (frame block: has_day_sky, has_night_sky, night, sun_*,
+// overcast, haze_inv_distance): the scene's day and night cubemaps cross-faded by the night
+// factor, or a gradient when the scene has none, greyed under rain clouds. The sky pass draws
+// it; lit surfaces fade into it with distance (aerial perspective), so far mountains take the
+// colour of the sky behind them.
+#ifndef MEADOW_SKY_GLSL
+#define MEADOW_SKY_GLSL
+#include "frame.glsl"
+#include "lighting.glsl"
 layout(binding = MEADOW_TEX_SKY_DAY) uniform samplerCube u_sky_day;
 layout(binding = MEADOW_TEX_SKY_NIGHT) uniform samplerCube u_sky_night;
 
@@ -39,3 +43,5 @@ vec3 sky_light(vec3 dir, float lod, bool disc) {
 float haze_amount(float dist) {
   return 1.0 - exp(-dist * haze_inv_distance);
 }
+
+#endif

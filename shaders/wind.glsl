@@ -2,7 +2,10 @@
 // shadows and depth move with the leaves. `local` is the vertex in the tree's own frame (its
 // base at the origin), `phase` the tree's own (the packs carry it), `strength` the tree's.
 // The trunk bends with the square of the height; leaves, away from the trunk's axis, flutter
-// on top at a higher frequency. Scene strength and direction come from wind (frame block).
+// on top at a higher frequency. Scene strength and direction come from the frame block (wind_*).
+#ifndef MEADOW_WIND_GLSL
+#define MEADOW_WIND_GLSL
+#include "frame.glsl"
 vec3 wind_offset(vec3 local, float phase, float strength) {
   float s = strength * wind_strength;
   if (s <= 0.0) return vec3(0.0);
@@ -21,3 +24,5 @@ vec3 wind_offset(vec3 local, float phase, float strength) {
                       sin(t * 8.2 + local.z * 2.7 + phase * 2.0)) * (0.025 * reach * s);
   return vec3(bend.x, 0.0, bend.y) + flutter;
 }
+
+#endif

@@ -113,6 +113,15 @@ endif()
 # Fuzz targets' replays of their seeds and regressions (and, with MEADOW_FUZZ, the fuzzers).
 add_subdirectory(fuzz)
 
+# Every shared shader file (shaders/*.glsl) compiles included on its own, and twice: it includes
+# what it needs and has an include guard (cmake/check_shader_includes.cmake).
+if(GLSLANG_VALIDATOR)
+  add_test(NAME shader_includes
+           COMMAND ${CMAKE_COMMAND} -DVALIDATOR=${GLSLANG_VALIDATOR} -DINTERFACE=${CMAKE_SOURCE_DIR}/shaders/interface.h
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/shader_includes -P ${CMAKE_SOURCE_DIR}/cmake/check_shader_includes.cmake)
+  set_tests_properties(shader_includes PROPERTIES LABELS quick)
+endif()
+
 # The size limits (scripts/check_sizes.py): no function in viewer/ or pipeline/ past 80 lines,
 # no file past 700, but those recorded in scripts/size_baseline.txt, which may not grow.
 add_test(NAME size_limits COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/check_sizes.py)

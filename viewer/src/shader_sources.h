@@ -1,4 +1,5 @@
-// The GLSL of shaders/, as the build embedded it (interface header prepended).
+// The GLSL of shaders/, as the build embedded it (interface header prepended, includes inserted:
+// cmake/shader_text.cmake).
 #pragma once
 
 namespace meadow::view::shaders {
