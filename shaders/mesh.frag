@@ -13,6 +13,7 @@ MEADOW_COUNT_SHADED
 #include "shadows.glsl"
 #include "fog.glsl"
 #include "sky.glsl"
+#include "sky_occluder.glsl"
 layout(binding = MEADOW_TEX_SKY_OCCLUDER) uniform sampler2DShadow u_sky_occluder;  // compared
 layout(binding = MEADOW_TEX_FOREST_SHADE) uniform sampler2D u_forest_shade;
 
@@ -89,10 +90,8 @@ float pixels_from_edge() {
 // roof, not the slope of the ground beside it), compared around the point so eaves and doorways
 // get partial sky. Beyond the occluder's square everything is open.
 float open_sky(vec3 p) {
-  if (sky_occluder_drawn == 0) return 1.0;
-  vec4 q = sky_matrix * vec4(p, 1.0);
-  vec3 c = q.xyz / q.w;
-  if (any(lessThan(c.xy, vec2(0.0))) || any(greaterThan(c.xy, vec2(1.0)))) return 1.0;
+  vec3 c;
+  if (!sky_occluder_at(p, c)) return 1.0;
   // Four taps half a metre around the point, each a hardware 2x2 comparison.
   vec2 d = vec2(0.5 / (2.0 * sky_occluder_half));  // half a metre, in the map's units
   float ref = c.z - 1.0 / sky_occluder_range;

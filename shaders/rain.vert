@@ -7,6 +7,7 @@
 // a surface (inside the barn) there are no drops at all.
 #include "frame.glsl"
 #include "lighting.glsl"
+#include "sky_occluder.glsl"
 layout(binding = MEADOW_TEX_SKY_HEIGHTS) uniform sampler2D u_occluder;  // the same map, as depths
 
 out vec2 v_quad;      // x across -1..1, y along 0..1 (streak) or -1..1 (splash)
@@ -26,11 +27,10 @@ float random01(uint drop, uint k) { return float(hash(drop * 4u + k + hash(float
 
 // The height of the first surface below the sky at xz, and whether the occluder covers xz.
 float surface_height(vec2 xz, out bool known) {
-  vec4 q = sky_matrix * vec4(xz.x, 0.0, xz.y, 1.0);
-  vec2 uv = q.xy / q.w;
-  known = sky_occluder_drawn != 0 && all(greaterThan(uv, vec2(0.0))) && all(lessThan(uv, vec2(1.0)));
+  vec3 at;
+  known = sky_occluder_at(vec3(xz.x, 0.0, xz.y), at);
   if (!known) return -1e9;
-  return sky_occluder_top - texture(u_occluder, uv).r * sky_occluder_range;
+  return sky_occluder_top - texture(u_occluder, at.xy).r * sky_occluder_range;
 }
 
 void main() {
