@@ -121,6 +121,10 @@
   FIELD(vec2, forest_corner)             /* world x, z of the forest shade's corner */ \
   FIELD(vec2, forest_inv_extent)         /* one over its extent in x, z (1/m); 0 without a forest */
 
+// One view's slot of the per-view buffer, std140 (MEADOW_PASS_UNIFORMS below).
+#define MEADOW_PASS_FIELDS(FIELD, ARRAY) \
+  FIELD(mat4, pass_view_proj)            /* world to the view's clip space */
+
 // A material, std140 (GLSL reads it as material.*: the names would clash with the shaders' own).
 #define MEADOW_MATERIAL_FIELDS(FIELD, ARRAY) \
   FIELD(vec4, base_color) \
@@ -157,7 +161,7 @@
 // so the depth passes of every view run the same vertex code (wind included).
 #define MEADOW_PASS_UNIFORMS \
   layout(std140, binding = MEADOW_UBO_PASS) uniform Pass { \
-    mat4 pass_view_proj; \
+    MEADOW_PASS_FIELDS(MEADOW_GLSL_FIELD, MEADOW_GLSL_ARRAY) \
   };
 
 #define MEADOW_MATERIAL_UNIFORMS \

@@ -239,9 +239,9 @@ void Renderer::render(const FrameInput& in) {
   shadows_on_ = fit_shadows(in);
   sky_occluder_on_ = sky_occluder_.fit(packs_.all(), in.camera_position, in.world.rain_radius, in.fov_y_radians);
   if (sky_occluder_on_ && sky_occluder_.redraw())
-    glNamedBufferSubData(view_ubo_.id(), GLintptr(kViewSky) * view_stride(), sizeof(glm::mat4), &sky_occluder_.view_proj());
+    write_view(kViewSky, sky_occluder_.view_proj());
   write_frame_uniforms(in);
-  glNamedBufferSubData(view_ubo_.id(), GLintptr(kViewCamera) * view_stride(), sizeof(glm::mat4), &view.view_proj);
+  write_view(kViewCamera, view.view_proj);
 
   glBindSampler(MEADOW_TEX_BASE, caster_sampler_.id());
   if (shadows_on_) pass("shadow", false, [&] { shadows_.run(c, programs_, [&](int k) { bind_view(kViewCascade0 + k); }); });
@@ -380,10 +380,16 @@ void Renderer::write_frame_uniforms(const FrameInput& in) {
   glBindBufferBase(GL_UNIFORM_BUFFER, MEADOW_UBO_FRAME, frame_ubo_.id());
 }
 
-GLsizeiptr Renderer::view_stride() const { return (GLsizeiptr(sizeof(glm::mat4)) + ubo_align_ - 1) / ubo_align_ * ubo_align_; }
+GLsizeiptr Renderer::view_stride() const { return (GLsizeiptr(sizeof(PassUniforms)) + ubo_align_ - 1) / ubo_align_ * ubo_align_; }
+
+void Renderer::write_view(int slot, const glm::mat4& view_proj) {
+  PassUniforms u{};
+  u.pass_view_proj = view_proj;
+  glNamedBufferSubData(view_ubo_.id(), GLintptr(slot) * view_stride(), sizeof u, &u);
+}
 
 void Renderer::bind_view(int slot) {
-  glBindBufferRange(GL_UNIFORM_BUFFER, MEADOW_UBO_PASS, view_ubo_.id(), GLintptr(slot) * view_stride(), sizeof(glm::mat4));
+  glBindBufferRange(GL_UNIFORM_BUFFER, MEADOW_UBO_PASS, view_ubo_.id(), GLintptr(slot) * view_stride(), sizeof(PassUniforms));
 }
 
 bool Renderer::fit_shadows(const FrameInput& in) {
@@ -402,8 +408,7 @@ bool Renderer::fit_shadows(const FrameInput& in) {
   if (!shadows_.fit(packs_.all(), f, frame_, in.camera_position, in.fov_y_radians, in.balloon_transform)) return false;
   for (int k = 0; k < kCascades; ++k)
     if (shadows_.due(k))
-      glNamedBufferSubData(view_ubo_.id(), GLintptr(kViewCascade0 + k) * view_stride(), sizeof(glm::mat4),
-                           &shadows_.cascades().cascades[size_t(k)].view_proj);
+      write_view(kViewCascade0 + k, shadows_.cascades().cascades[size_t(k)].view_proj);
   return true;
 }
 

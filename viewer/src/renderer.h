@@ -146,6 +146,7 @@ class Renderer {
   // Slots of the per-view uniform buffer (MEADOW_PASS_UNIFORMS).
   enum ViewSlot { kViewCamera, kViewSky, kViewCascade0, kViewCount = kViewCascade0 + kCascades };
   void bind_view(int slot);
+  void write_view(int slot, const glm::mat4& view_proj);  // its view-projection into a slot
   GLsizeiptr view_stride() const;
   // Fits the cascades to the camera and gathers their draw lists; false when no shadows are
   // drawn this frame.

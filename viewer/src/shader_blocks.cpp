@@ -58,6 +58,10 @@ bool check_block_layouts(GLuint program, std::string& error) {
   MEADOW_FRAME_FIELDS(MEADOW_CHECK_FIELD, MEADOW_CHECK_ARRAY)
 #undef MEADOW_CHECK_FIELD
 #undef MEADOW_CHECK_ARRAY
+  LayoutCheck pass{program, GL_UNIFORM, {}};
+#define MEADOW_CHECK_FIELD(type, name) pass.member(#name, offsetof(PassUniforms, name));
+  MEADOW_PASS_FIELDS(MEADOW_CHECK_FIELD, )
+#undef MEADOW_CHECK_FIELD
   LayoutCheck material{program, GL_UNIFORM, {}};
 #define MEADOW_CHECK_FIELD(type, name) material.member("Material." #name, offsetof(MaterialUniforms, name));
   MEADOW_MATERIAL_FIELDS(MEADOW_CHECK_FIELD, )
@@ -68,7 +72,7 @@ bool check_block_layouts(GLuint program, std::string& error) {
   MEADOW_BATCH_FIELDS(MEADOW_CHECK_FIELD, )
 #undef MEADOW_CHECK_FIELD
   batch.expect("batches[0].quant_offset", GL_TOP_LEVEL_ARRAY_STRIDE, sizeof(BatchData));
-  for (const LayoutCheck* c : {&frame, &material, &batch})
+  for (const LayoutCheck* c : {&frame, &pass, &material, &batch})
     if (!c->error.empty()) {
       error = "shader block layouts differ: " + c->error;
       return false;

@@ -43,6 +43,9 @@ struct PointLight {
 struct FrameUniforms {
   MEADOW_FRAME_FIELDS(MEADOW_CXX_FIELD, MEADOW_CXX_ARRAY)
 };
+struct PassUniforms {
+  MEADOW_PASS_FIELDS(MEADOW_CXX_FIELD, MEADOW_CXX_ARRAY)
+};
 struct MaterialUniforms {
   MEADOW_MATERIAL_FIELDS(MEADOW_CXX_FIELD, MEADOW_CXX_ARRAY)
 };
@@ -64,6 +67,7 @@ static_assert(offsetof(FrameUniforms, haze_inv_distance) == 872 && offsetof(Fram
 static_assert(offsetof(FrameUniforms, sky_light_valid) == 1036 && offsetof(FrameUniforms, forest_inv_extent) == 1048);
 static_assert(sizeof(FrameUniforms) == 1056);
 static_assert(offsetof(MaterialUniforms, specular_strength) == 28 && offsetof(MaterialUniforms, textured) == 44);
+static_assert(sizeof(PassUniforms) == 64);
 static_assert(sizeof(MaterialUniforms) == 48);
 // std430: the table's stride is the struct's size rounded up to its alignment (16).
 static_assert(offsetof(BatchData, uv_offset) == 32 && offsetof(BatchData, is_crown) == 60);
@@ -73,6 +77,7 @@ static_assert(offsetof(BatchData, canopy_inv_extent) == 64 && sizeof(BatchData) 
 using glsl::BatchData;
 using glsl::FrameUniforms;
 using glsl::MaterialUniforms;
+using glsl::PassUniforms;
 
 // Whether the driver lays out the blocks of `program` (one that runs mesh.vert and mesh.frag)
 // as C++ does, member by member; false with the first difference in `error`.
