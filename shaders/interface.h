@@ -88,10 +88,10 @@
   FIELD(vec2, wind_direction)            /* over the ground, unit */ \
   FIELD(float, wind_strength)            /* 0 calm */ \
   FIELD(vec3, camera_forward)            /* the camera's view direction */ \
-  FIELD(float, tree_shadow_distance)     /* m from the camera trees cast sun shadows to; 0: no sun shadows */ \
-  ARRAY(mat4, shadow_matrix, MEADOW_CASCADES) /* world to each cascade's map: xy texture, z depth 0..1 */ \
+  FIELD(float, tree_shadow_distance)     /* m out to which trees cast sun shadows; 0: none */ \
+  ARRAY(mat4, shadow_matrix, MEADOW_CASCADES) /* world to each cascade's map: xy texture, z depth */ \
   FIELD(vec3, cascade_end)               /* the view depth where each cascade ends */ \
-  FIELD(float, cascade_band)             /* the blend band, as a fraction of a cascade's far end */ \
+  FIELD(float, cascade_band)             /* the blend band, a fraction of a cascade's far end */ \
   FIELD(vec3, cascade_texel)             /* the world size of a texel of each cascade */ \
   FIELD(float, shadow_map_texel)         /* 1 / a cascade map's size in texels */ \
   FIELD(float, fog_falloff)              /* the fog's height falloff (1/m); 0 none */ \
@@ -101,8 +101,8 @@
   FIELD(float, wetness)                  /* 0..1 */ \
   FIELD(float, exposure) \
   FIELD(int, sky_occluder_drawn)         /* sky_matrix's map is drawn this frame */ \
-  FIELD(float, pixel_angle)              /* the view's radians a pixel, for things about a pixel wide */ \
-  FIELD(mat4, sky_matrix)                /* world to the sky occluder's map: xy texture, z depth 0..1 */ \
+  FIELD(float, pixel_angle)              /* radians a pixel, for things about a pixel wide */ \
+  FIELD(mat4, sky_matrix)                /* world to the sky occluder's map: xy texture, z depth */ \
   FIELD(float, rain_drops)               /* how many drops are drawn */ \
   FIELD(float, rain_speed)               /* their fall speed (m/s) */ \
   FIELD(float, rain_radius)              /* m around the camera */ \
@@ -114,10 +114,10 @@
   FIELD(float, overcast)                 /* 0..1: rain greys the sky */ \
   FIELD(float, sky_occluder_half)        /* half the side of the occluder's square (m) */ \
   FIELD(float, haze_inv_distance)        /* 1 / the haze (aerial perspective) distance; 0 none */ \
-  ARRAY(vec4, sky_sh, 9)                 /* rgb: the sky's light on a surface by its normal, */ \
-                                         /* spherical harmonics of irradiance / pi (runtime/sky_light.h) */ \
+  ARRAY(vec4, sky_sh, 9)                 /* rgb: the sky's light by a surface's normal, spherical */ \
+                                         /* harmonics of irradiance / pi (runtime/sky_light.h) */ \
   FIELD(vec3, ground_bounce)             /* rgb light the ground reflects up */ \
-  FIELD(int, sky_light_valid)            /* sky_sh holds the sky's light (else surfaces take ambient) */ \
+  FIELD(int, sky_light_valid)            /* sky_sh holds the sky's light (else: ambient) */ \
   FIELD(vec2, forest_corner)             /* world x, z of the forest shade's corner */ \
   FIELD(vec2, forest_inv_extent)         /* one over its extent in x, z (1/m); 0 without a forest */
 
@@ -143,7 +143,7 @@
   FIELD(vec2, uv_scale) \
   FIELD(vec3, canopy_center)             /* a tree's crown: its box's centre in model space */ \
   FIELD(int, is_crown)                   /* the batch is a tree's crown (runtime/canopy.h) */ \
-  FIELD(vec2, canopy_inv_extent)         /* one over the crown's horizontal and vertical half extents */
+  FIELD(vec2, canopy_inv_extent)         /* one over its horizontal and vertical half extents */
 
 #define MEADOW_GLSL_FIELD(type, name) type name;
 #define MEADOW_GLSL_ARRAY(type, name, n) type name[n];

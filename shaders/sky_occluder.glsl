@@ -12,7 +12,8 @@
 bool sky_occluder_at(vec3 p, out vec3 at) {
   vec4 q = sky_matrix * vec4(p, 1.0);
   at = q.xyz / q.w;
-  return sky_occluder_drawn != 0 && all(greaterThanEqual(at.xy, vec2(0.0))) && all(lessThanEqual(at.xy, vec2(1.0)));
+  return sky_occluder_drawn != 0 && all(greaterThanEqual(at.xy, vec2(0.0))) &&
+         all(lessThanEqual(at.xy, vec2(1.0)));
 }
 
 #endif

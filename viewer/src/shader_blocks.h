@@ -58,15 +58,23 @@ struct BatchData {
 
 // The layouts GLSL gives the blocks (std140 rules worked by hand), so a change to a list that
 // the two sides would lay out differently fails here.
-static_assert(sizeof(PointLight) == 32 && offsetof(PointLight, range) == 12 && offsetof(PointLight, color) == 16);
+static_assert(sizeof(PointLight) == 32);
+static_assert(offsetof(PointLight, range) == 12);
+static_assert(offsetof(PointLight, color) == 16);
 static_assert(offsetof(FrameUniforms, time) == 140 && offsetof(FrameUniforms, point_lights) == 208);
-static_assert(offsetof(FrameUniforms, point_light_count) == 464 && offsetof(FrameUniforms, wind_strength) == 488);
-static_assert(offsetof(FrameUniforms, camera_forward) == 496 && offsetof(FrameUniforms, shadow_matrix) == 512);
-static_assert(offsetof(FrameUniforms, shadow_map_texel) == 732 && offsetof(FrameUniforms, sky_matrix) == 768);
-static_assert(offsetof(FrameUniforms, haze_inv_distance) == 872 && offsetof(FrameUniforms, sky_sh) == 880);
-static_assert(offsetof(FrameUniforms, sky_light_valid) == 1036 && offsetof(FrameUniforms, forest_inv_extent) == 1048);
+static_assert(offsetof(FrameUniforms, point_light_count) == 464);
+static_assert(offsetof(FrameUniforms, wind_strength) == 488);
+static_assert(offsetof(FrameUniforms, camera_forward) == 496);
+static_assert(offsetof(FrameUniforms, shadow_matrix) == 512);
+static_assert(offsetof(FrameUniforms, shadow_map_texel) == 732);
+static_assert(offsetof(FrameUniforms, sky_matrix) == 768);
+static_assert(offsetof(FrameUniforms, haze_inv_distance) == 872);
+static_assert(offsetof(FrameUniforms, sky_sh) == 880);
+static_assert(offsetof(FrameUniforms, sky_light_valid) == 1036);
+static_assert(offsetof(FrameUniforms, forest_inv_extent) == 1048);
 static_assert(sizeof(FrameUniforms) == 1056);
-static_assert(offsetof(MaterialUniforms, specular_strength) == 28 && offsetof(MaterialUniforms, textured) == 44);
+static_assert(offsetof(MaterialUniforms, specular_strength) == 28);
+static_assert(offsetof(MaterialUniforms, textured) == 44);
 static_assert(sizeof(PassUniforms) == 64);
 static_assert(sizeof(MaterialUniforms) == 48);
 // std430: the table's stride is the struct's size rounded up to its alignment (16).
