@@ -81,6 +81,7 @@ add_library(meadow_viewer STATIC
   src/renderer.cpp
   src/scene_session.cpp
   src/scripted_input.cpp
+  src/shader_blocks.cpp
   src/stats_log.cpp
   src/stop.cpp
   src/view_controls.cpp
