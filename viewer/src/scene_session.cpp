@@ -69,7 +69,9 @@ void ScenePacks::request_named(const pack::Pack& scene) {
 }
 
 namespace {
-fs::path scene_file_of(const fs::path& scene) { return scene.extension() == ".mpk" ? scene : scene / "scene.mpk"; }
+fs::path scene_file_of(const fs::path& scene) {
+  return scene.extension() == ".mpk" ? scene : scene / pack::pack_file_name(pack::PackKind::Scene);
+}
 }  // namespace
 
 SceneSession::SceneSession(const fs::path& scene)

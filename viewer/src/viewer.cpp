@@ -114,7 +114,7 @@ bool FrameLoop::frame(ScenePacks& packs, Clock::time_point frame_start, float dt
     if (const std::optional<Key> k = script_.next_press()) view_.press(*k, platform_);
     script_.hold(view_.input());
   }
-  view_.take_ground(renderer_.pack_of("static.mpk"));
+  view_.take_ground(renderer_.pack_of(pack::pack_file_name(pack::PackKind::Static)));
   view_.move(dt, counting, script_.view(recorder_.counted()));
   if (!draw()) return false;
   recorder_.drawn(packs.have_scene(), loaded);
@@ -134,7 +134,8 @@ bool FrameLoop::draw() {
   platform_.drawable_size(w, h);
   if ((w != renderer_.width() || h != renderer_.height()) && w > 0 && h > 0) renderer_.resize(w, h);
 
-  FrameInput fi = view_.frame_input(renderer_.width(), renderer_.height(), sim_time_, renderer_.pack_of("balloon.mpk"));
+  const pack::Pack* balloon = renderer_.pack_of(pack::pack_file_name(pack::PackKind::Balloon));
+  FrameInput fi = view_.frame_input(renderer_.width(), renderer_.height(), sim_time_, balloon);
   if (view_.state().overlay)
     fi.overlay_lines = overlay_lines(view_.state(), {recorder_.last_cpu_ms(), recorder_.last().draw_calls,
                                                      recorder_.last().triangles, recorder_.last().instances,
