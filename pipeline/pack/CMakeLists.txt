@@ -6,6 +6,8 @@ pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 add_library(meadow_pack STATIC
   src/names.cpp
   src/reader.cpp
+  src/validate_chunks.cpp
+  src/validate_tables.cpp
   src/summary.cpp
   src/texels.cpp
   src/writer.cpp)
