@@ -76,89 +76,103 @@ uint64_t ground_samples(const Pack& pack) {
   return n;
 }
 
-int cmd_info(const std::string& path, bool json) {
-  auto pack = Pack::open(path);
-  if (!pack) {
-    report(path, pack.error());
-    return kInvalid;
+nlohmann::ordered_json chunks_json(const Pack& pack) {
+  auto chunks = nlohmann::ordered_json::array();
+  for (uint32_t i = 0; i < pack.chunks().size(); ++i) {
+    const ChunkEntry& e = pack.chunks()[i];
+    chunks.push_back({{"index", i},
+                      {"kind", kind_text(e.kind)},
+                      {"codec", codec_name(e.codec)},
+                      {"required", bool(e.flags & kChunkRequired)},
+                      {"offset", e.offset},
+                      {"stored_size", e.stored_size},
+                      {"raw_size", e.raw_size},
+                      {"count", e.count},
+                      {"stride", e.stride},
+                      {"param0", e.param0},
+                      {"param1", e.param1},
+                      {"checksum", hex(e.checksum)}});
   }
-  const FileHeader& h = pack->header();
-  const PackSummary s = summarize(*pack);
-  if (json) {
-    nlohmann::ordered_json j;
-    j["path"] = path;
-    j["kind"] = pack_kind_name(h.kind);
-    j["version"] = h.version;
-    j["size"] = h.file_size;
-    j["content_hash"] = hex(h.content_hash);
-    j["compressed"] = bool(h.optional_flags & kOptionalCompressed);
-    auto& chunks = j["chunks"] = nlohmann::ordered_json::array();
-    for (uint32_t i = 0; i < pack->chunks().size(); ++i) {
-      const ChunkEntry& e = pack->chunks()[i];
-      chunks.push_back({{"index", i},
-                        {"kind", kind_text(e.kind)},
-                        {"codec", codec_name(e.codec)},
-                        {"required", bool(e.flags & kChunkRequired)},
-                        {"offset", e.offset},
-                        {"stored_size", e.stored_size},
-                        {"raw_size", e.raw_size},
-                        {"count", e.count},
-                        {"stride", e.stride},
-                        {"param0", e.param0},
-                        {"param1", e.param1},
-                        {"checksum", hex(e.checksum)}});
+  return chunks;
+}
+
+nlohmann::ordered_json textures_json(const Pack& pack) {
+  auto textures = nlohmann::ordered_json::array();
+  for (const Texture& t : pack.table<Texture>())
+    textures.push_back({{"name", pack.string(t.name)},
+                        {"width", t.width},
+                        {"height", t.height},
+                        {"faces", t.face_count},
+                        {"mips", t.mip_count},
+                        {"format", texture_format_name(t.format)},
+                        {"srgb", bool(t.flags & kTextureSrgb)}});
+  return textures;
+}
+
+// `info --json`: the header, every chunk and texture, the camera's bounds and the ground when the
+// pack has them, and the totals, as one object.
+void print_info_json(const std::string& path, const Pack& pack, const PackSummary& s) {
+  const FileHeader& h = pack.header();
+  nlohmann::ordered_json j;
+  j["path"] = path;
+  j["kind"] = pack_kind_name(h.kind);
+  j["version"] = h.version;
+  j["size"] = h.file_size;
+  j["content_hash"] = hex(h.content_hash);
+  j["compressed"] = bool(h.optional_flags & kOptionalCompressed);
+  j["chunks"] = chunks_json(pack);
+  j["textures"] = textures_json(pack);
+  if (const CameraBounds* c = pack.single<CameraBounds>()) {
+    auto& cj = j["camera_bounds"] = nlohmann::ordered_json::object();
+    if (c->flags & kCameraBox) {
+      cj["min"] = {c->min[0], c->min[1], c->min[2]};
+      cj["max"] = {c->max[0], c->max[1], c->max[2]};
+    } else {
+      cj["min"] = cj["max"] = nullptr;
     }
-    auto& textures = j["textures"] = nlohmann::ordered_json::array();
-    for (const Texture& t : pack->table<Texture>())
-      textures.push_back({{"name", pack->string(t.name)},
-                          {"width", t.width},
-                          {"height", t.height},
-                          {"faces", t.face_count},
-                          {"mips", t.mip_count},
-                          {"format", texture_format_name(t.format)},
-                          {"srgb", bool(t.flags & kTextureSrgb)}});
-    if (const CameraBounds* c = pack->single<CameraBounds>()) {
-      auto& cj = j["camera_bounds"] = nlohmann::ordered_json::object();
-      if (c->flags & kCameraBox) {
-        cj["min"] = {c->min[0], c->min[1], c->min[2]};
-        cj["max"] = {c->max[0], c->max[1], c->max[2]};
-      } else {
-        cj["min"] = cj["max"] = nullptr;
-      }
-      cj["clearance"] = c->clearance;
-    }
-    if (const GroundGrid* g = pack->single<GroundGrid>())
-      j["ground"] = {{"origin", {g->origin[0], g->origin[1]}}, {"cell_size", g->cell_size}, {"columns", g->columns},
-                     {"rows", g->rows}, {"min_height", g->min_height}, {"max_height", g->max_height},
-                     {"samples_with_ground", ground_samples(*pack)}};
-    j["totals"] = totals_json(s);
-    std::printf("%s\n", j.dump(2).c_str());
-    return kOk;
+    cj["clearance"] = c->clearance;
   }
-  std::printf("%s: %s pack, format version %u, %llu bytes%s\n", path.c_str(),
-              pack_kind_name(h.kind), h.version, static_cast<unsigned long long>(h.file_size),
-              (h.optional_flags & kOptionalCompressed) ? ", compressed" : "");
-  std::printf("content hash %s\n\n", hex(h.content_hash).c_str());
+  if (const GroundGrid* g = pack.single<GroundGrid>())
+    j["ground"] = {{"origin", {g->origin[0], g->origin[1]}}, {"cell_size", g->cell_size}, {"columns", g->columns},
+                   {"rows", g->rows}, {"min_height", g->min_height}, {"max_height", g->max_height},
+                   {"samples_with_ground", ground_samples(pack)}};
+  j["totals"] = totals_json(s);
+  std::printf("%s\n", j.dump(2).c_str());
+}
+
+// A count as printf's %llu takes it.
+unsigned long long llu(uint64_t v) { return static_cast<unsigned long long>(v); }
+
+// The text form's tables: one line per chunk, then (when there are any) one per texture.
+void print_chunk_and_texture_tables(const Pack& pack) {
   std::printf("%4s  %-13s %-14s %10s %10s %9s %6s  %s\n", "#", "kind", "codec", "stored", "raw",
               "count", "stride", "checksum");
-  for (uint32_t i = 0; i < pack->chunks().size(); ++i) {
-    const ChunkEntry& e = pack->chunks()[i];
+  for (uint32_t i = 0; i < pack.chunks().size(); ++i) {
+    const ChunkEntry& e = pack.chunks()[i];
     std::printf("%4u  %-13s %-14s %10llu %10llu %9llu %6u  %s\n", i, kind_text(e.kind).c_str(),
-                codec_name(e.codec), static_cast<unsigned long long>(e.stored_size),
-                static_cast<unsigned long long>(e.raw_size),
-                static_cast<unsigned long long>(e.count), e.stride, hex(e.checksum).c_str());
+                codec_name(e.codec), llu(e.stored_size), llu(e.raw_size), llu(e.count), e.stride,
+                hex(e.checksum).c_str());
   }
-  auto u = [](uint64_t v) { return static_cast<unsigned long long>(v); };
-  const auto textures = pack->table<Texture>();
+  const auto textures = pack.table<Texture>();
   if (!textures.empty()) std::printf("\n%4s  %-24s %11s %5s %4s  %s\n", "tex", "name", "size", "faces", "mips", "format");
   for (size_t t = 0; t < textures.size(); ++t) {
     const Texture& x = textures[t];
     const std::string size = std::to_string(x.width) + "x" + std::to_string(x.height);
-    std::printf("%4zu  %-24s %11s %5u %4u  %s%s\n", t, std::string(pack->string(x.name)).c_str(), size.c_str(),
+    std::printf("%4zu  %-24s %11s %5u %4u  %s%s\n", t, std::string(pack.string(x.name)).c_str(), size.c_str(),
                 unsigned(x.face_count), unsigned(x.mip_count), texture_format_name(x.format),
                 (x.flags & kTextureSrgb) ? " sRGB" : "");
   }
-  if (const CameraBounds* c = pack->single<CameraBounds>()) {
+}
+
+// `info`: what print_info_json says, as lines for a person.
+void print_info_text(const std::string& path, const Pack& pack, const PackSummary& s) {
+  const FileHeader& h = pack.header();
+  std::printf("%s: %s pack, format version %u, %llu bytes%s\n", path.c_str(),
+              pack_kind_name(h.kind), h.version, llu(h.file_size),
+              (h.optional_flags & kOptionalCompressed) ? ", compressed" : "");
+  std::printf("content hash %s\n\n", hex(h.content_hash).c_str());
+  print_chunk_and_texture_tables(pack);
+  if (const CameraBounds* c = pack.single<CameraBounds>()) {
     if (c->flags & kCameraBox)
       std::printf("\ncamera: within [%g, %g, %g] .. [%g, %g, %g] (ceiling %g m), %g m above the ground\n",
                   double(c->min[0]), double(c->min[1]), double(c->min[2]), double(c->max[0]), double(c->max[1]),
@@ -166,18 +180,31 @@ int cmd_info(const std::string& path, bool json) {
     else
       std::printf("\ncamera: no box, %g m above the ground\n", double(c->clearance));
   }
-  if (const GroundGrid* g = pack->single<GroundGrid>())
+  if (const GroundGrid* g = pack.single<GroundGrid>())
     std::printf("\nground: %ux%u samples every %g m from x %g, z %g; heights %g .. %g m; %llu of %llu samples on ground\n",
                 g->columns, g->rows, double(g->cell_size), double(g->origin[0]), double(g->origin[1]),
-                double(g->min_height), double(g->max_height), u(ground_samples(*pack)),
-                u(uint64_t(g->columns) * g->rows));
+                double(g->min_height), double(g->max_height), llu(ground_samples(pack)),
+                llu(uint64_t(g->columns) * g->rows));
   std::printf(
       "\ntotals: %llu vertices, %llu triangles, %llu batches, %llu meshes, %llu materials, "
       "%llu instances, %llu textures (%llu bytes), %llu lights, %llu tour points, %llu paths\n",
-      u(s.vertices), u(s.triangles), u(s.batches), u(s.meshes), u(s.materials), u(s.instances),
-      u(s.textures), u(s.texture_bytes), u(s.lights), u(s.tour_points), u(s.paths));
-  std::printf("payloads: %llu bytes stored, %llu bytes decoded\n", u(s.stored_bytes),
-              u(s.raw_bytes));
+      llu(s.vertices), llu(s.triangles), llu(s.batches), llu(s.meshes), llu(s.materials), llu(s.instances),
+      llu(s.textures), llu(s.texture_bytes), llu(s.lights), llu(s.tour_points), llu(s.paths));
+  std::printf("payloads: %llu bytes stored, %llu bytes decoded\n", llu(s.stored_bytes),
+              llu(s.raw_bytes));
+}
+
+int cmd_info(const std::string& path, bool json) {
+  auto pack = Pack::open(path);
+  if (!pack) {
+    report(path, pack.error());
+    return kInvalid;
+  }
+  const PackSummary s = summarize(*pack);
+  if (json)
+    print_info_json(path, *pack, s);
+  else
+    print_info_text(path, *pack, s);
   return kOk;
 }
 
