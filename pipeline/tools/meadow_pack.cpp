@@ -137,7 +137,8 @@ void print_info_json(const std::string& path, const Pack& pack, const PackSummar
                    {"rows", g->rows}, {"min_height", g->min_height}, {"max_height", g->max_height},
                    {"samples_with_ground", ground_samples(pack)}};
   j["totals"] = totals_json(s);
-  std::printf("%s\n", j.dump(2).c_str());
+  // Names are bytes to the reader: any that are not UTF-8 are shown as U+FFFD.
+  std::printf("%s\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
 }
 
 // A count as printf's %llu takes it.

@@ -155,3 +155,42 @@ TEST(AssimpTestModels, EachCooksOrFailsCleanly) {
   std::printf("assimp-testmodels: %d cooked, %d refused with an error\n", cooked, refused);
   EXPECT_GT(cooked, refused);
 }
+
+// A model whose file name is not UTF-8 (Linux allows any bytes) cooks, reports and is
+// inspected like any other: the JSON the cooker and meadow-pack write shows such bytes as
+// U+FFFD instead of stopping.
+TEST(MeadowCookCli, AFileNameThatIsNotUtf8CooksReportsAndInspects) {
+  const fs::path d = test_dir();
+  fs::remove_all(d);
+  fs::create_directories(d);
+  const fs::path glb = "/usr/share/assimp/models/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb";
+  ASSERT_TRUE(fs::exists(glb)) << "assimp-testmodels is a test dependency";
+  const fs::path model = d / "box\x90.glb";
+  fs::copy_file(glb, model);
+  auto run = [&](const std::string& cmd) {
+    const int status = std::system(("timeout 120 " + cmd + " >" + (d / "out.txt").string() + " 2>&1").c_str());
+    std::ifstream f(d / "out.txt");
+    std::stringstream s;
+    s << f.rdbuf();
+    return std::pair{WIFEXITED(status) ? WEXITSTATUS(status) : -1, s.str()};
+  };
+  const std::string out = (d / "out").string();
+  auto [rc, text] = run(std::string(MEADOW_COOK_EXE) + " '" + model.string() + "' -o " + out + " --report " +
+                        (d / "report.json").string());
+  EXPECT_EQ(rc, 0) << text;
+  std::ifstream report(d / "report.json");
+  std::stringstream r;
+  r << report.rdbuf();
+  EXPECT_NE(r.str().find("box\xef\xbf\xbd.glb"), std::string::npos) << r.str();
+  auto [again, again_text] = run(std::string(MEADOW_COOK_EXE) + " '" + model.string() + "' -o " + out);
+  EXPECT_EQ(again, 0) << again_text;
+  // A texture named by its image file carries the bytes into the pack.
+  fs::copy_file("/usr/share/assimp/models/glTF2/BoxTextured-glTF/CesiumLogoFlat.png", d / "logo\x90.png");
+  write_text(d / "quad.mtl", "newmtl Logo\nmap_Kd logo\x90.png\n");
+  write_text(d / "quad.obj", "mtllib quad.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl Logo\nf 1/1 2/2 3/3\n");
+  auto [quad, quad_text] = run(std::string(MEADOW_COOK_EXE) + " " + (d / "quad.obj").string() + " -o " + out + "2");
+  EXPECT_EQ(quad, 0) << quad_text;
+  auto [info, info_text] = run(std::string(MEADOW_PACK_EXE) + " info --json " + out + "2/model.mpk");
+  EXPECT_EQ(info, 0) << info_text;
+  EXPECT_NE(info_text.find("logo\xef\xbf\xbd.png"), std::string::npos) << info_text;
+}

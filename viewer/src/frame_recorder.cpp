@@ -64,7 +64,8 @@ bool FrameRecorder::write_outputs(const Renderer& renderer, const Camera& camera
                              .peak_rss_bytes = uint64_t(ru.ru_maxrss) * 1024,
                              .camera_position = camera.position(),
                              .camera_target = camera.position() + camera.front()};
-  const std::string text = log_.json(context).dump(2) + "\n";
+  // A scene's path or a pack's name may hold bytes that are not UTF-8: written as U+FFFD.
+  const std::string text = log_.json(context).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
   if (!write_whole(stats_, {reinterpret_cast<const uint8_t*>(text.data()), text.size()})) {
     std::fprintf(stderr, "%s: error: cannot write stats\n", stats_.c_str());
     return false;

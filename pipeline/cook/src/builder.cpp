@@ -155,7 +155,7 @@ json settings_json(const CookSettings& st) {
 }
 
 std::string hash_of(const json& j) {
-  const std::string text = j.dump();
+  const std::string text = json_text(j);
   return hex(pack::hash_bytes({reinterpret_cast<const uint8_t*>(text.data()), text.size()}));
 }
 

@@ -27,6 +27,13 @@ using Clock = std::chrono::steady_clock;
 
 inline double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
+// JSON text of `j` whose strings may hold bytes that are not UTF-8 (a file's name, a material's
+// name from an OBJ): those are written as U+FFFD instead of stopping the cook. The cache then
+// misses for such a name (its recorded path no longer names the file) and cooks again.
+inline std::string json_text(const nlohmann::json& j, int indent = -1) {
+  return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 // v as 16 hex digits, as cache keys and content hashes are written.
 std::string hex(uint64_t v);
 

@@ -47,7 +47,7 @@ pack::Status write_cache(const fs::path& dir, const Cache& cache, bool sync) {
     for (const InputStamp& s : e.inputs) in.push_back({s.path, s.hash, s.size, s.mtime_ns});
     cj["packs"][name] = {{"key", e.key}, {"pack_hash", e.pack_hash}, {"inputs", in}};
   }
-  const std::string text = cj.dump(1);
+  const std::string text = json_text(cj, 1);
   return pack::write_file_atomic(dir / kCacheFile, {reinterpret_cast<const uint8_t*>(text.data()), text.size()},
                                  {.sync = sync});
 }

@@ -79,7 +79,7 @@ std::string report_json(const CookSettings& st, const CookResult& r) {
     packs.push_back(pj);
   }
   j["packs"] = packs;
-  return j.dump(2);
+  return json_text(j, 2);
 }
 
 }  // namespace meadow::cook
