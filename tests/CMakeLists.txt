@@ -83,8 +83,7 @@ gtest_discover_tests(view_loader_tests PROPERTIES LABELS quick DISCOVERY_TIMEOUT
 # script (--press, --hold, --views, the time step), PNG frames (quick).
 add_executable(view_frame_tests view/stats_log_test.cpp view/scripted_input_test.cpp view/png_file_test.cpp)
 target_link_libraries(view_frame_tests PRIVATE meadow_viewer GTest::gtest_main nlohmann_json::nlohmann_json stb meadow_warnings)
-# stats_log.h takes FrameStats from renderer.h, which includes the shaders' interface.h.
-target_include_directories(view_frame_tests PRIVATE ${CMAKE_SOURCE_DIR}/shaders /usr/include/stb)
+target_include_directories(view_frame_tests PRIVATE /usr/include/stb)
 gtest_discover_tests(view_frame_tests PROPERTIES LABELS quick DISCOVERY_TIMEOUT 30)
 
 # The viewer itself, headless on llvmpipe, on scenes cooked by the tests.

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "renderer.h"  // FrameStats, PassStats
+#include "frame_stats.h"
 
 namespace meadow::view {
 
