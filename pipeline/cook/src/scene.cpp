@@ -146,16 +146,14 @@ struct ParseError : nlohmann::json_sax<json> {
   }
 };
 
-}  // namespace
-
-bool parse_scene(const fs::path& file, SceneDesc& out, Diagnostics& diags) {
+// Reads the file and parses it as JSON; a syntax error is reported with its line.
+bool read_scene_json(const fs::path& file, json& root, Diagnostics& diags) {
   const std::string name = file.string();
   std::string text, why;
   if (!read_file(file, text, why)) {
     diags.error(name, 0, "cannot open scene description: " + why);
     return false;
   }
-  json root;
   try {
     root = json::parse(text);
   } catch (const json::exception&) {
@@ -171,10 +169,12 @@ bool parse_scene(const fs::path& file, SceneDesc& out, Diagnostics& diags) {
     diags.error(name, line, msg);
     return false;
   }
+  return true;
+}
 
-  Reader r(name, diags);
-  out.file = file;
-  out.dir = file.parent_path();
+// The document's kind and schema version, then its name. False when it is not a scene this
+// cooker reads, so nothing else in it is looked at.
+bool parse_header(Reader& r, const json& root, const fs::path& file, SceneDesc& out) {
   if (!root.is_object()) {
     r.fail("", "the scene description must be a JSON object");
     return false;
@@ -190,167 +190,189 @@ bool parse_scene(const fs::path& file, SceneDesc& out, Diagnostics& diags) {
   if (!r.ok()) return false;
   out.name = file.parent_path().filename().string();
   r.string(root, "", "name", out.name);
+  return true;
+}
 
-  const json* groups = r.child(root, "", "groups", true);
-  if (!groups) return false;
-  if (const json* s = r.child(*groups, "/groups", "static", true)) {
-    out.static_sources = r.sources(*s, "/groups/static", out.dir);
-    out.static_json = *s;
-    // The ground's names are part of static_json, so static.mpk's key covers them.
-    if (const json* g = r.child(*s, "/groups/static", "ground", false)) {
-      if (!g->is_array()) r.fail("/groups/static/ground", "expected a list of object names");
-      else
-        for (size_t i = 0; i < g->size(); ++i) {
-          const json& o = (*g)[i];
-          if (!o.is_string() || o.get<std::string>().empty())
-            r.fail("/groups/static/ground/" + std::to_string(i), "expected an object name");
-          else out.ground_objects.push_back(o.get<std::string>());
-        }
-    }
+void parse_static_group(Reader& r, const json& groups, SceneDesc& out) {
+  const json* s = r.child(groups, "/groups", "static", true);
+  if (!s) return;
+  out.static_sources = r.sources(*s, "/groups/static", out.dir);
+  out.static_json = *s;
+  // The ground's names are part of static_json, so static.mpk's key covers them.
+  const json* g = r.child(*s, "/groups/static", "ground", false);
+  if (!g) return;
+  if (!g->is_array()) return r.fail("/groups/static/ground", "expected a list of object names");
+  for (size_t i = 0; i < g->size(); ++i) {
+    const json& o = (*g)[i];
+    if (!o.is_string() || o.get<std::string>().empty())
+      r.fail("/groups/static/ground/" + std::to_string(i), "expected an object name");
+    else out.ground_objects.push_back(o.get<std::string>());
   }
-  if (const json* t = r.child(*groups, "/groups", "trees", false)) {
-    out.trees_json = *t;
-    std::map<std::string, uint32_t> index;
-    if (const json* protos = r.child(*t, "/groups/trees", "prototypes", true)) {
-      if (!protos->is_array() || protos->empty()) r.fail("/groups/trees/prototypes", "expected a non-empty list");
-      else
-        for (size_t i = 0; i < protos->size(); ++i) {
-          const std::string w = "/groups/trees/prototypes/" + std::to_string(i);
-          TreePrototypeDesc p;
-          r.string((*protos)[i], w, "name", p.name, true);
-          if (const json* src = r.child((*protos)[i], w, "source", true)) p.source = r.file_path(*src, w + "/source", out.dir);
-          auto names = [&](const char* key, std::vector<std::string>& dst) {
-            if (const json* objs = r.child((*protos)[i], w, key, false)) {
-              if (!objs->is_array()) r.fail(w + "/" + key, "expected a list of object names");
-              else
-                for (const auto& o : *objs) {
-                  if (o.is_string()) dst.push_back(o.get<std::string>());
-                  else r.fail(w + "/" + key, "expected object names");
-                }
-            }
-          };
-          names("objects", p.objects);
-          names("far", p.far_objects);
-          for (const std::string& f : p.far_objects)
-            if (std::find(p.objects.begin(), p.objects.end(), f) != p.objects.end())
-              r.fail(w + "/far", "object '" + f + "' is both the tree and its far form");
-          if (index.count(p.name)) r.fail(w + "/name", "prototype '" + p.name + "' is defined twice");
-          index[p.name] = uint32_t(out.prototypes.size());
-          out.prototypes.push_back(std::move(p));
-        }
-    }
-    if (const json* inst = r.child(*t, "/groups/trees", "instances", true)) {
-      if (!inst->is_array()) r.fail("/groups/trees/instances", "expected a list");
-      else
-        for (size_t i = 0; i < inst->size(); ++i) {
-          const std::string w = "/groups/trees/instances/" + std::to_string(i);
-          const json& j = (*inst)[i];
-          TreeInstanceDesc d;
-          std::string proto;
-          r.string(j, w, "prototype", proto, true);
-          if (!proto.empty()) {
-            auto it = index.find(proto);
-            if (it == index.end()) r.fail(w + "/prototype", "no prototype named '" + proto + "'");
-            else d.prototype = it->second;
-          }
-          r.vec<3>(j, w, "position", d.position, true);
-          r.quat(j, w, "rotation", d.rotation);
-          if (const json* sc = r.child(j, w, "scale", false)) {
-            float s = 1;
-            if (!sc->is_number()) r.vec<3>(j, w, "scale", d.scale);
-            else if (r.to_float(*sc, w + "/scale", s)) d.scale = glm::vec3(s);
-          }
-          if (j.is_object() && j.contains("wind_phase")) {
-            float p = 0;
-            r.number(j, w, "wind_phase", p);
-            d.wind_phase = p;
-          }
-          out.trees.push_back(d);
-        }
-    }
-  }
-  if (const json* b = r.child(*groups, "/groups", "balloon", false)) {
-    out.balloon_json = *b;
-    out.balloon_sources = r.sources(*b, "/groups/balloon", out.dir);
-    if (const json* path = r.child(*b, "/groups/balloon", "path", true)) {
-      r.number(*path, "/groups/balloon/path", "sample_rate", out.balloon_sample_rate, true, 0.1f, 1000.0f);
-      r.boolean(*path, "/groups/balloon/path", "loop", out.balloon_loops);
-      if (const json* samples = r.child(*path, "/groups/balloon/path", "samples", true)) {
-        if (!samples->is_array() || samples->size() < 2) r.fail("/groups/balloon/path/samples", "expected at least two samples");
-        else
-          for (size_t i = 0; i < samples->size(); ++i) {
-            const std::string w = "/groups/balloon/path/samples/" + std::to_string(i);
-            PathSampleDesc s;
-            r.vec<3>((*samples)[i], w, "position", s.position, true);
-            r.quat((*samples)[i], w, "rotation", s.rotation);
-            out.balloon_path.push_back(s);
-          }
-      }
-    }
-  }
+}
 
-  // Everything below goes into the scene pack.
-  out.scene_json = root;
-  out.scene_json.erase("groups");
-  if (const json* lights = r.child(root, "", "lights", false)) {
-    if (!lights->is_array()) r.fail("/lights", "expected a list");
-    else
-      for (size_t i = 0; i < lights->size(); ++i) {
-        const std::string w = "/lights/" + std::to_string(i);
-        const json& j = (*lights)[i];
-        LightDesc l;
-        std::string type;
-        r.string(j, w, "name", l.name);
-        r.string(j, w, "type", type, true);
-        if (type == "sun" || type == "directional") l.type = pack::LightType::Directional;
-        else if (type == "point") l.type = pack::LightType::Point;
-        else if (type == "spot") l.type = pack::LightType::Spot;
-        else if (!type.empty()) r.fail(w + "/type", "unsupported light type '" + type + "' (sun, point or spot)");
-        r.vec<3>(j, w, "color", l.color);
-        r.number(j, w, "intensity", l.intensity, false, 0.0f, 1e6f);
-        r.vec<3>(j, w, "position", l.position, l.type != pack::LightType::Directional);
-        r.vec<3>(j, w, "direction", l.direction, l.type != pack::LightType::Point);
-        r.number(j, w, "range", l.range, false, 0.01f, 1e5f);
-        r.number(j, w, "inner_cone", l.inner_cone_deg, false, 0.0f, 90.0f);
-        r.number(j, w, "outer_cone", l.outer_cone_deg, false, 0.0f, 90.0f);
-        r.boolean(j, w, "night_only", l.night_only);
-        if (l.night_only && l.type == pack::LightType::Directional)
-          r.fail(w + "/night_only", "a sun cannot be night only (the night has its own moon)");
-        if (l.type != pack::LightType::Point && glm::length(l.direction) < 1e-6f)
-          r.fail(w + "/direction", "direction has zero length");
-        out.lights.push_back(l);
-      }
+// The list of object names at `key` of a tree prototype (at `where`), if it has one.
+void parse_object_names(Reader& r, const json& proto, const std::string& where, const char* key,
+                        std::vector<std::string>& names) {
+  const json* objs = r.child(proto, where, key, false);
+  if (!objs) return;
+  if (!objs->is_array()) return r.fail(where + "/" + key, "expected a list of object names");
+  for (const auto& o : *objs) {
+    if (o.is_string()) names.push_back(o.get<std::string>());
+    else r.fail(where + "/" + key, "expected object names");
   }
-  if (const json* tour = r.child(root, "", "tour", false)) {
-    r.number(*tour, "/tour", "speed", out.tour_speed, false, 0.01f, 1000.0f);
-    if (const json* wps = r.child(*tour, "/tour", "waypoints", true)) {
-      if (!wps->is_array() || wps->size() < 2) r.fail("/tour/waypoints", "a tour needs at least two waypoints");
-      else
-        for (size_t i = 0; i < wps->size(); ++i) {
-          const std::string w = "/tour/waypoints/" + std::to_string(i);
-          WaypointDesc d;
-          r.vec<3>((*wps)[i], w, "position", d.position, true);
-          r.vec<3>((*wps)[i], w, "target", d.target, true);
-          out.tour.push_back(d);
-        }
-    }
+}
+
+// Fills `index` with each prototype's position in out.prototypes, by name.
+void parse_tree_prototypes(Reader& r, const json& trees, SceneDesc& out, std::map<std::string, uint32_t>& index) {
+  const json* protos = r.child(trees, "/groups/trees", "prototypes", true);
+  if (!protos) return;
+  if (!protos->is_array() || protos->empty()) return r.fail("/groups/trees/prototypes", "expected a non-empty list");
+  for (size_t i = 0; i < protos->size(); ++i) {
+    const std::string w = "/groups/trees/prototypes/" + std::to_string(i);
+    const json& j = (*protos)[i];
+    TreePrototypeDesc p;
+    r.string(j, w, "name", p.name, true);
+    if (const json* src = r.child(j, w, "source", true)) p.source = r.file_path(*src, w + "/source", out.dir);
+    parse_object_names(r, j, w, "objects", p.objects);
+    parse_object_names(r, j, w, "far", p.far_objects);
+    for (const std::string& f : p.far_objects)
+      if (std::find(p.objects.begin(), p.objects.end(), f) != p.objects.end())
+        r.fail(w + "/far", "object '" + f + "' is both the tree and its far form");
+    if (index.count(p.name)) r.fail(w + "/name", "prototype '" + p.name + "' is defined twice");
+    index[p.name] = uint32_t(out.prototypes.size());
+    out.prototypes.push_back(std::move(p));
   }
-  if (const json* sky = r.child(root, "", "sky", false)) {
-    static const char* kFaces[6] = {"px", "nx", "py", "ny", "pz", "nz"};
-    for (const char* which : {"day", "night"}) {
-      const json* faces = r.child(*sky, "/sky", which, false);
-      if (!faces) continue;
-      std::array<fs::path, 6> paths;
-      for (int f = 0; f < 6; ++f)
-        if (const json* p = r.child(*faces, std::string("/sky/") + which, kFaces[f], true))
-          paths[f] = r.file_path(*p, std::string("/sky/") + which + "/" + kFaces[f], out.dir);
-      (std::string(which) == "day" ? out.sky_day : out.sky_night) = paths;
-    }
-    r.vec<3>(*sky, "/sky", "day_ambient", out.day_ambient);
-    r.vec<3>(*sky, "/sky", "night_ambient", out.night_ambient);
-    r.vec<3>(*sky, "/sky", "moon_color", out.moon_color);
-    r.boolean(*sky, "/sky", "start_at_night", out.start_at_night);
+}
+
+TreeInstanceDesc parse_tree_instance(Reader& r, const json& j, const std::string& w,
+                                     const std::map<std::string, uint32_t>& index) {
+  TreeInstanceDesc d;
+  std::string proto;
+  r.string(j, w, "prototype", proto, true);
+  if (!proto.empty()) {
+    auto it = index.find(proto);
+    if (it == index.end()) r.fail(w + "/prototype", "no prototype named '" + proto + "'");
+    else d.prototype = it->second;
   }
+  r.vec<3>(j, w, "position", d.position, true);
+  r.quat(j, w, "rotation", d.rotation);
+  if (const json* sc = r.child(j, w, "scale", false)) {
+    float s = 1;
+    if (!sc->is_number()) r.vec<3>(j, w, "scale", d.scale);
+    else if (r.to_float(*sc, w + "/scale", s)) d.scale = glm::vec3(s);
+  }
+  if (j.is_object() && j.contains("wind_phase")) {
+    float p = 0;
+    r.number(j, w, "wind_phase", p);
+    d.wind_phase = p;
+  }
+  return d;
+}
+
+void parse_trees_group(Reader& r, const json& groups, SceneDesc& out) {
+  const json* t = r.child(groups, "/groups", "trees", false);
+  if (!t) return;
+  out.trees_json = *t;
+  std::map<std::string, uint32_t> index;
+  parse_tree_prototypes(r, *t, out, index);
+  const json* inst = r.child(*t, "/groups/trees", "instances", true);
+  if (!inst) return;
+  if (!inst->is_array()) return r.fail("/groups/trees/instances", "expected a list");
+  for (size_t i = 0; i < inst->size(); ++i)
+    out.trees.push_back(parse_tree_instance(r, (*inst)[i], "/groups/trees/instances/" + std::to_string(i), index));
+}
+
+void parse_balloon_group(Reader& r, const json& groups, SceneDesc& out) {
+  const json* b = r.child(groups, "/groups", "balloon", false);
+  if (!b) return;
+  out.balloon_json = *b;
+  out.balloon_sources = r.sources(*b, "/groups/balloon", out.dir);
+  const json* path = r.child(*b, "/groups/balloon", "path", true);
+  if (!path) return;
+  r.number(*path, "/groups/balloon/path", "sample_rate", out.balloon_sample_rate, true, 0.1f, 1000.0f);
+  r.boolean(*path, "/groups/balloon/path", "loop", out.balloon_loops);
+  const json* samples = r.child(*path, "/groups/balloon/path", "samples", true);
+  if (!samples) return;
+  if (!samples->is_array() || samples->size() < 2)
+    return r.fail("/groups/balloon/path/samples", "expected at least two samples");
+  for (size_t i = 0; i < samples->size(); ++i) {
+    const std::string w = "/groups/balloon/path/samples/" + std::to_string(i);
+    PathSampleDesc s;
+    r.vec<3>((*samples)[i], w, "position", s.position, true);
+    r.quat((*samples)[i], w, "rotation", s.rotation);
+    out.balloon_path.push_back(s);
+  }
+}
+
+LightDesc parse_light(Reader& r, const json& j, const std::string& w) {
+  LightDesc l;
+  std::string type;
+  r.string(j, w, "name", l.name);
+  r.string(j, w, "type", type, true);
+  if (type == "sun" || type == "directional") l.type = pack::LightType::Directional;
+  else if (type == "point") l.type = pack::LightType::Point;
+  else if (type == "spot") l.type = pack::LightType::Spot;
+  else if (!type.empty()) r.fail(w + "/type", "unsupported light type '" + type + "' (sun, point or spot)");
+  r.vec<3>(j, w, "color", l.color);
+  r.number(j, w, "intensity", l.intensity, false, 0.0f, 1e6f);
+  r.vec<3>(j, w, "position", l.position, l.type != pack::LightType::Directional);
+  r.vec<3>(j, w, "direction", l.direction, l.type != pack::LightType::Point);
+  r.number(j, w, "range", l.range, false, 0.01f, 1e5f);
+  r.number(j, w, "inner_cone", l.inner_cone_deg, false, 0.0f, 90.0f);
+  r.number(j, w, "outer_cone", l.outer_cone_deg, false, 0.0f, 90.0f);
+  r.boolean(j, w, "night_only", l.night_only);
+  if (l.night_only && l.type == pack::LightType::Directional)
+    r.fail(w + "/night_only", "a sun cannot be night only (the night has its own moon)");
+  if (l.type != pack::LightType::Point && glm::length(l.direction) < 1e-6f)
+    r.fail(w + "/direction", "direction has zero length");
+  return l;
+}
+
+void parse_lights(Reader& r, const json& root, SceneDesc& out) {
+  const json* lights = r.child(root, "", "lights", false);
+  if (!lights) return;
+  if (!lights->is_array()) return r.fail("/lights", "expected a list");
+  for (size_t i = 0; i < lights->size(); ++i)
+    out.lights.push_back(parse_light(r, (*lights)[i], "/lights/" + std::to_string(i)));
+}
+
+void parse_tour(Reader& r, const json& root, SceneDesc& out) {
+  const json* tour = r.child(root, "", "tour", false);
+  if (!tour) return;
+  r.number(*tour, "/tour", "speed", out.tour_speed, false, 0.01f, 1000.0f);
+  const json* wps = r.child(*tour, "/tour", "waypoints", true);
+  if (!wps) return;
+  if (!wps->is_array() || wps->size() < 2) return r.fail("/tour/waypoints", "a tour needs at least two waypoints");
+  for (size_t i = 0; i < wps->size(); ++i) {
+    const std::string w = "/tour/waypoints/" + std::to_string(i);
+    WaypointDesc d;
+    r.vec<3>((*wps)[i], w, "position", d.position, true);
+    r.vec<3>((*wps)[i], w, "target", d.target, true);
+    out.tour.push_back(d);
+  }
+}
+
+void parse_sky(Reader& r, const json& root, SceneDesc& out) {
+  const json* sky = r.child(root, "", "sky", false);
+  if (!sky) return;
+  static const char* kFaces[6] = {"px", "nx", "py", "ny", "pz", "nz"};
+  for (const char* which : {"day", "night"}) {
+    const json* faces = r.child(*sky, "/sky", which, false);
+    if (!faces) continue;
+    std::array<fs::path, 6> paths;
+    for (int f = 0; f < 6; ++f)
+      if (const json* p = r.child(*faces, std::string("/sky/") + which, kFaces[f], true))
+        paths[f] = r.file_path(*p, std::string("/sky/") + which + "/" + kFaces[f], out.dir);
+    (std::string(which) == "day" ? out.sky_day : out.sky_night) = paths;
+  }
+  r.vec<3>(*sky, "/sky", "day_ambient", out.day_ambient);
+  r.vec<3>(*sky, "/sky", "night_ambient", out.night_ambient);
+  r.vec<3>(*sky, "/sky", "moon_color", out.moon_color);
+  r.boolean(*sky, "/sky", "start_at_night", out.start_at_night);
+}
+
+// Fog, haze, rain and wind.
+void parse_weather(Reader& r, const json& root, SceneDesc& out) {
   if (const json* fog = r.child(root, "", "fog", false)) {
     r.boolean(*fog, "/fog", "enabled", out.fog_enabled);
     r.number(*fog, "/fog", "density", out.fog_density, false, 0.0f, 10.0f);
@@ -372,32 +394,68 @@ bool parse_scene(const fs::path& file, SceneDesc& out, Diagnostics& diags) {
     // The trees sway by it, so their pack's key covers it.
     out.trees_json["wind"] = *wind;
   }
-  if (const json* cam = r.child(root, "", "camera", false)) {
-    r.vec<3>(*cam, "/camera", "position", out.camera_position);
-    r.vec<3>(*cam, "/camera", "target", out.camera_target);
-    r.number(*cam, "/camera", "fov_y", out.fov_y, false, 1.0f, 179.0f);
-    r.number(*cam, "/camera", "near", out.near_plane, false, 1e-4f, 1e4f);
-    r.number(*cam, "/camera", "far", out.far_plane, false, 1e-3f, 1e7f);
-    r.number(*cam, "/camera", "speed", out.move_speed, false, 0.0f, 1e4f);
-    if (out.far_plane <= out.near_plane) r.fail("/camera/far", "far must be greater than near");
-    r.number(*cam, "/camera", "clearance", out.camera_clearance, false, 0.0f, 1e4f);
-    if (const json* b = r.child(*cam, "/camera", "bounds", false)) {
-      glm::vec3 lo(0.0f), hi(0.0f);
-      const bool ok_before = r.ok();
-      r.vec<3>(*b, "/camera/bounds", "min", lo, true);
-      r.vec<3>(*b, "/camera/bounds", "max", hi, true);
-      static const char* kAxis[3] = {"x", "y", "z"};
-      bool ordered = true;
-      for (int c = 0; c < 3 && ok_before && r.ok(); ++c)
-        if (lo[c] > hi[c]) {
-          r.fail("/camera/bounds/min/" + std::to_string(c), std::string("min ") + kAxis[c] + " " + json(lo[c]).dump() +
-                                                                 " is greater than max " + kAxis[c] + " " +
-                                                                 json(hi[c]).dump());
-          ordered = false;
-        }
-      if (ok_before && r.ok() && ordered) out.camera_bounds = std::pair{lo, hi};
+}
+
+// The box the camera stays in: both corners, each axis ordered. Only checked for order when
+// everything read so far is good.
+void parse_camera_bounds(Reader& r, const json& cam, SceneDesc& out) {
+  const json* b = r.child(cam, "/camera", "bounds", false);
+  if (!b) return;
+  glm::vec3 lo(0.0f), hi(0.0f);
+  const bool ok_before = r.ok();
+  r.vec<3>(*b, "/camera/bounds", "min", lo, true);
+  r.vec<3>(*b, "/camera/bounds", "max", hi, true);
+  static const char* kAxis[3] = {"x", "y", "z"};
+  bool ordered = true;
+  for (int c = 0; c < 3 && ok_before && r.ok(); ++c)
+    if (lo[c] > hi[c]) {
+      r.fail("/camera/bounds/min/" + std::to_string(c), std::string("min ") + kAxis[c] + " " + json(lo[c]).dump() +
+                                                             " is greater than max " + kAxis[c] + " " +
+                                                             json(hi[c]).dump());
+      ordered = false;
     }
-  }
+  if (ok_before && r.ok() && ordered) out.camera_bounds = std::pair{lo, hi};
+}
+
+void parse_camera(Reader& r, const json& root, SceneDesc& out) {
+  const json* cam = r.child(root, "", "camera", false);
+  if (!cam) return;
+  r.vec<3>(*cam, "/camera", "position", out.camera_position);
+  r.vec<3>(*cam, "/camera", "target", out.camera_target);
+  r.number(*cam, "/camera", "fov_y", out.fov_y, false, 1.0f, 179.0f);
+  r.number(*cam, "/camera", "near", out.near_plane, false, 1e-4f, 1e4f);
+  r.number(*cam, "/camera", "far", out.far_plane, false, 1e-3f, 1e7f);
+  r.number(*cam, "/camera", "speed", out.move_speed, false, 0.0f, 1e4f);
+  if (out.far_plane <= out.near_plane) r.fail("/camera/far", "far must be greater than near");
+  r.number(*cam, "/camera", "clearance", out.camera_clearance, false, 0.0f, 1e4f);
+  parse_camera_bounds(r, *cam, out);
+}
+
+}  // namespace
+
+bool parse_scene(const fs::path& file, SceneDesc& out, Diagnostics& diags) {
+  json root;
+  if (!read_scene_json(file, root, diags)) return false;
+  const std::string name = file.string();  // the Reader keeps a reference to it
+  Reader r(name, diags);
+  out.file = file;
+  out.dir = file.parent_path();
+  if (!parse_header(r, root, file, out)) return false;
+
+  const json* groups = r.child(root, "", "groups", true);
+  if (!groups) return false;
+  parse_static_group(r, *groups, out);
+  parse_trees_group(r, *groups, out);
+  parse_balloon_group(r, *groups, out);
+
+  // Everything below goes into the scene pack.
+  out.scene_json = root;
+  out.scene_json.erase("groups");
+  parse_lights(r, root, out);
+  parse_tour(r, root, out);
+  parse_sky(r, root, out);
+  parse_weather(r, root, out);
+  parse_camera(r, root, out);
   return r.ok();
 }
 
