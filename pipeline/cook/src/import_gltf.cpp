@@ -173,9 +173,8 @@ glm::mat4 node_matrix(const tinygltf::Node& n) {
   return t * r * s;
 }
 
-}  // namespace
-
-bool import_gltf(const fs::path& path, SourceModel& out, Diagnostics& diags) {
+// Loads the file with tinygltf, images kept encoded, and reports why it cannot.
+bool load_model(const fs::path& path, tinygltf::Model& model, Diagnostics& diags) {
   const std::string file = path.string();
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) {
@@ -186,7 +185,6 @@ bool import_gltf(const fs::path& path, SourceModel& out, Diagnostics& diags) {
   loader.SetImageLoader(keep_encoded, nullptr);
   loader.SetFsCallbacks(tinygltf::FsCallbacks{fs_exists, fs_expand, fs_read, fs_write, nullptr});
   loader.SetStoreOriginalJSONForExtrasAndExtensions(true);
-  tinygltf::Model model;
   std::string err, warn;
   const bool binary = path.extension() == ".glb" || path.extension() == ".GLB";
   bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, file)
@@ -196,46 +194,105 @@ bool import_gltf(const fs::path& path, SourceModel& out, Diagnostics& diags) {
     diags.error(file, 0, "cannot read glTF: " + (err.empty() ? std::string("unknown error") : err));
     return false;
   }
-  out.path = path;
-  out.inputs.push_back(path);
-  for (const auto& b : model.buffers)
-    if (!b.uri.empty() && b.uri.rfind("data:", 0) != 0) out.inputs.push_back(path.parent_path() / b.uri);
+  return true;
+}
+
+// False when the model requires an extension whose meaning the cooker would lose.
+bool supported_extensions(const tinygltf::Model& model, const std::string& file, Diagnostics& diags) {
   for (const std::string& ext : model.extensionsRequired)
     if (ext != "KHR_materials_unlit" && ext != "KHR_texture_transform") {
       diags.error(file, 0, "requires extension " + ext + ", which meadow-cook does not support");
       return false;
     }
+  return true;
+}
 
-  auto texture_ref = [&](int texture_index, const char* role) {
-    TextureRef ref;
-    if (texture_index < 0) return ref;
-    if (size_t(texture_index) >= model.textures.size() || model.textures[texture_index].source < 0 ||
-        size_t(model.textures[texture_index].source) >= model.images.size()) {
-      diags.warn(file, 0, std::string(role) + " texture " + std::to_string(texture_index) +
-                              " does not exist; a checker fallback is used");
-      ref.missing = true;
-      ref.named_in = file;
-      return ref;
-    }
-    const tinygltf::Image& img = model.images[model.textures[texture_index].source];
-    ref.named_in = file;
-    if (!img.uri.empty() && img.uri.rfind("data:", 0) != 0) {
-      ref.path = (path.parent_path() / img.uri).lexically_normal();
-      if (!fs::is_regular_file(ref.path, ec)) {
-        diags.warn(file, 0, "texture '" + img.uri + "' not found; a checker fallback is used");
-        ref.missing = true;
+// A triangle list from the indices of a list, strip or fan of triangles.
+void triangulate(int mode, std::vector<uint32_t> idx, std::vector<uint32_t>& triangles) {
+  if (mode == TINYGLTF_MODE_TRIANGLES) {
+    idx.resize(idx.size() / 3 * 3);
+    triangles = std::move(idx);
+    return;
+  }
+  for (size_t k = 2; k < idx.size(); ++k) {
+    if (mode == TINYGLTF_MODE_TRIANGLE_FAN) triangles.insert(triangles.end(), {idx[0], idx[k - 1], idx[k]});
+    else if (k % 2 == 0) triangles.insert(triangles.end(), {idx[k - 2], idx[k - 1], idx[k]});
+    else triangles.insert(triangles.end(), {idx[k - 1], idx[k - 2], idx[k]});
+  }
+}
+
+// What became of one primitive.
+enum class Primitive { Mesh, Ignored, Failed };
+
+// One loaded model turned into out's materials, meshes and nodes.
+class ModelImport {
+ public:
+  ModelImport(const tinygltf::Model& model, const fs::path& path, SourceModel& out, Diagnostics& diags)
+      : model_(model), path_(path), file_(path.string()), out_(out), diags_(diags) {}
+
+  void materials() {
+    for (const tinygltf::Material& gm : model_.materials) out_.materials.push_back(material(gm));
+  }
+
+  // Every triangle primitive becomes a mesh; false on a primitive the cooker cannot read.
+  bool meshes() {
+    const uint32_t default_material = uint32_t(out_.materials.size());
+    bool used_default = false;
+    AccessorReader reader(model_, file_, diags_);
+    prims_of_.assign(model_.meshes.size(), {});
+    for (size_t mi = 0; mi < model_.meshes.size(); ++mi)
+      for (size_t pi = 0; pi < model_.meshes[mi].primitives.size(); ++pi) {
+        const tinygltf::Primitive& p = model_.meshes[mi].primitives[pi];
+        SourceMesh m;
+        const Primitive result = primitive(reader, mi, pi, m);
+        if (result == Primitive::Failed) return false;
+        if (result == Primitive::Ignored) continue;
+        if (p.material >= 0 && size_t(p.material) < default_material) {
+          m.material = uint32_t(p.material);
+        } else {
+          m.material = default_material;
+          used_default = true;
+        }
+        prims_of_[mi].push_back(uint32_t(out_.meshes.size()));
+        out_.meshes.push_back(std::move(m));
       }
-      out.inputs.push_back(ref.path);  // missing too: the cache then notices when it appears
-      ref.embedded = img.image;  // tinygltf already read it; saves a second read
-    } else {
-      ref.embedded = img.image;
-      ref.embedded_name = img.name.empty() ? "image" + std::to_string(model.textures[texture_index].source) : img.name;
-      if (ref.embedded.empty()) ref.missing = true;
+    if (used_default) {
+      SourceMaterial m;
+      m.name = "default";
+      out_.materials.push_back(m);
     }
-    return ref;
-  };
+    return true;
+  }
 
-  for (const tinygltf::Material& gm : model.materials) {
+  // Walks the scene graph: every node that holds a mesh places each of its primitives.
+  void place_nodes() {
+    std::vector<int> roots;
+    const int scene = model_.defaultScene >= 0 ? model_.defaultScene : 0;
+    if (size_t(scene) < model_.scenes.size()) roots = model_.scenes[scene].nodes;
+    else
+      for (size_t i = 0; i < model_.nodes.size(); ++i) roots.push_back(int(i));
+    std::vector<std::pair<int, glm::mat4>> stack;
+    for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.push_back({*it, glm::mat4(1.0f)});
+    std::vector<int> visits(model_.nodes.size(), 0);
+    while (!stack.empty()) {
+      auto [ni, parent] = stack.back();
+      stack.pop_back();
+      if (ni < 0 || size_t(ni) >= model_.nodes.size() || visits[ni]++ > 0) {
+        if (ni >= 0 && size_t(ni) < model_.nodes.size())
+          diags_.warn(file_, 0, "node " + std::to_string(ni) + " is reached twice; the node graph is not a tree");
+        continue;
+      }
+      const tinygltf::Node& n = model_.nodes[ni];
+      const glm::mat4 world = parent * node_matrix(n);
+      if (n.mesh >= 0 && size_t(n.mesh) < prims_of_.size())
+        for (uint32_t prim : prims_of_[n.mesh])
+          out_.nodes.push_back({n.name, n.extras_json_string, prim, world});
+      for (auto c = n.children.rbegin(); c != n.children.rend(); ++c) stack.push_back({*c, world});
+    }
+  }
+
+ private:
+  SourceMaterial material(const tinygltf::Material& gm) {
     SourceMaterial m;
     m.name = gm.name;
     const auto& pbr = gm.pbrMetallicRoughness;
@@ -255,120 +312,134 @@ bool import_gltf(const fs::path& path, SourceModel& out, Diagnostics& diags) {
     m.double_sided = gm.doubleSided;
     m.base_color_texture = texture_ref(pbr.baseColorTexture.index, "base colour");
     m.normal_texture = texture_ref(gm.normalTexture.index, "normal");
-    out.materials.push_back(std::move(m));
+    return m;
   }
-  const uint32_t default_material = uint32_t(out.materials.size());
-  bool used_default = false;
 
-  AccessorReader reader(model, file, diags);
-  // glTF mesh -> the SourceMesh indices of its primitives.
-  std::vector<std::vector<uint32_t>> prims_of(model.meshes.size());
-  for (size_t mi = 0; mi < model.meshes.size(); ++mi) {
-    const tinygltf::Mesh& gm = model.meshes[mi];
-    for (size_t pi = 0; pi < gm.primitives.size(); ++pi) {
-      const tinygltf::Primitive& p = gm.primitives[pi];
-      const std::string where = "mesh '" + gm.name + "' primitive " + std::to_string(pi);
-      if (p.extensions.count("KHR_draco_mesh_compression")) {
-        diags.error(file, 0, where + " uses KHR_draco_mesh_compression, which meadow-cook does not decode");
+  TextureRef texture_ref(int texture_index, const char* role) {
+    TextureRef ref;
+    if (texture_index < 0) return ref;
+    if (size_t(texture_index) >= model_.textures.size() || model_.textures[texture_index].source < 0 ||
+        size_t(model_.textures[texture_index].source) >= model_.images.size()) {
+      diags_.warn(file_, 0, std::string(role) + " texture " + std::to_string(texture_index) +
+                                " does not exist; a checker fallback is used");
+      ref.missing = true;
+      ref.named_in = file_;
+      return ref;
+    }
+    const tinygltf::Image& img = model_.images[model_.textures[texture_index].source];
+    ref.named_in = file_;
+    if (!img.uri.empty() && img.uri.rfind("data:", 0) != 0) {
+      ref.path = (path_.parent_path() / img.uri).lexically_normal();
+      std::error_code ec;
+      if (!fs::is_regular_file(ref.path, ec)) {
+        diags_.warn(file_, 0, "texture '" + img.uri + "' not found; a checker fallback is used");
+        ref.missing = true;
+      }
+      out_.inputs.push_back(ref.path);  // missing too: the cache then notices when it appears
+      ref.embedded = img.image;  // tinygltf already read it; saves a second read
+    } else {
+      ref.embedded = img.image;
+      ref.embedded_name = img.name.empty() ? "image" + std::to_string(model_.textures[texture_index].source) : img.name;
+      if (ref.embedded.empty()) ref.missing = true;
+    }
+    return ref;
+  }
+
+  // Primitive pi of mesh mi as m's name, attributes and triangles (its material aside).
+  Primitive primitive(AccessorReader& reader, size_t mi, size_t pi, SourceMesh& m) {
+    const tinygltf::Mesh& gm = model_.meshes[mi];
+    const tinygltf::Primitive& p = gm.primitives[pi];
+    const std::string where = "mesh '" + gm.name + "' primitive " + std::to_string(pi);
+    if (p.extensions.count("KHR_draco_mesh_compression")) {
+      diags_.error(file_, 0, where + " uses KHR_draco_mesh_compression, which meadow-cook does not decode");
+      return Primitive::Failed;
+    }
+    const int mode = p.mode < 0 ? TINYGLTF_MODE_TRIANGLES : p.mode;
+    if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+        mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+      diags_.warn(file_, 0, where + " holds points or lines; ignored");
+      return Primitive::Ignored;
+    }
+    auto pos = p.attributes.find("POSITION");
+    if (pos == p.attributes.end()) {
+      diags_.warn(file_, 0, where + " has no positions; ignored");
+      return Primitive::Ignored;
+    }
+    m.name = gm.name.empty() ? "mesh" + std::to_string(mi) : gm.name;
+    if (!attributes(reader, p, pos->second, m)) return Primitive::Failed;
+    std::vector<uint32_t> idx;
+    if (!indices(reader, p, where, m.positions.size(), idx)) return Primitive::Failed;
+    triangulate(mode, std::move(idx), m.indices);
+    return m.indices.empty() ? Primitive::Ignored : Primitive::Mesh;
+  }
+
+  // Positions, and normals and texture coordinates where there is one per position.
+  bool attributes(AccessorReader& reader, const tinygltf::Primitive& p, int positions, SourceMesh& m) {
+    std::vector<float> f;
+    if (!reader.floats(positions, 3, f, "POSITION")) return false;
+    m.positions.resize(f.size() / 3);
+    std::memcpy(m.positions.data(), f.data(), f.size() * 4);
+    if (auto n = p.attributes.find("NORMAL"); n != p.attributes.end()) {
+      if (!reader.floats(n->second, 3, f, "NORMAL")) return false;
+      if (f.size() / 3 == m.positions.size()) {
+        m.normals.resize(f.size() / 3);
+        std::memcpy(m.normals.data(), f.data(), f.size() * 4);
+      }
+    }
+    if (auto t = p.attributes.find("TEXCOORD_0"); t != p.attributes.end()) {
+      if (!reader.floats(t->second, 2, f, "TEXCOORD_0")) return false;
+      if (f.size() / 2 == m.positions.size()) {
+        m.uvs.resize(f.size() / 2);
+        std::memcpy(m.uvs.data(), f.data(), f.size() * 4);
+      }
+    }
+    return true;
+  }
+
+  // The primitive's indices (0, 1, 2... when it has none), each checked against its vertices.
+  bool indices(AccessorReader& reader, const tinygltf::Primitive& p, const std::string& where, size_t vertices,
+               std::vector<uint32_t>& idx) {
+    if (p.indices >= 0) {
+      if (!reader.indices(p.indices, idx)) return false;
+    } else {
+      idx.resize(vertices);
+      for (uint32_t i = 0; i < idx.size(); ++i) idx[i] = i;
+    }
+    for (uint32_t i : idx)
+      if (i >= vertices) {
+        diags_.error(file_, 0, where + " has index " + std::to_string(i) + " past its " +
+                                   std::to_string(vertices) + " vertices");
         return false;
       }
-      const int mode = p.mode < 0 ? TINYGLTF_MODE_TRIANGLES : p.mode;
-      if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
-          mode != TINYGLTF_MODE_TRIANGLE_FAN) {
-        diags.warn(file, 0, where + " holds points or lines; ignored");
-        continue;
-      }
-      auto pos = p.attributes.find("POSITION");
-      if (pos == p.attributes.end()) {
-        diags.warn(file, 0, where + " has no positions; ignored");
-        continue;
-      }
-      SourceMesh m;
-      m.name = gm.name.empty() ? "mesh" + std::to_string(mi) : gm.name;
-      std::vector<float> f;
-      if (!reader.floats(pos->second, 3, f, "POSITION")) return false;
-      m.positions.resize(f.size() / 3);
-      std::memcpy(m.positions.data(), f.data(), f.size() * 4);
-      if (auto n = p.attributes.find("NORMAL"); n != p.attributes.end()) {
-        if (!reader.floats(n->second, 3, f, "NORMAL")) return false;
-        if (f.size() / 3 == m.positions.size()) {
-          m.normals.resize(f.size() / 3);
-          std::memcpy(m.normals.data(), f.data(), f.size() * 4);
-        }
-      }
-      if (auto t = p.attributes.find("TEXCOORD_0"); t != p.attributes.end()) {
-        if (!reader.floats(t->second, 2, f, "TEXCOORD_0")) return false;
-        if (f.size() / 2 == m.positions.size()) {
-          m.uvs.resize(f.size() / 2);
-          std::memcpy(m.uvs.data(), f.data(), f.size() * 4);
-        }
-      }
-      std::vector<uint32_t> idx;
-      if (p.indices >= 0) {
-        if (!reader.indices(p.indices, idx)) return false;
-      } else {
-        idx.resize(m.positions.size());
-        for (uint32_t i = 0; i < idx.size(); ++i) idx[i] = i;
-      }
-      for (uint32_t i : idx)
-        if (i >= m.positions.size()) {
-          diags.error(file, 0, where + " has index " + std::to_string(i) + " past its " +
-                                   std::to_string(m.positions.size()) + " vertices");
-          return false;
-        }
-      if (mode == TINYGLTF_MODE_TRIANGLES) {
-        idx.resize(idx.size() / 3 * 3);
-        m.indices = std::move(idx);
-      } else {
-        for (size_t k = 2; k < idx.size(); ++k) {
-          if (mode == TINYGLTF_MODE_TRIANGLE_FAN) m.indices.insert(m.indices.end(), {idx[0], idx[k - 1], idx[k]});
-          else if (k % 2 == 0) m.indices.insert(m.indices.end(), {idx[k - 2], idx[k - 1], idx[k]});
-          else m.indices.insert(m.indices.end(), {idx[k - 1], idx[k - 2], idx[k]});
-        }
-      }
-      if (m.indices.empty()) continue;
-      if (p.material >= 0 && size_t(p.material) < default_material) {
-        m.material = uint32_t(p.material);
-      } else {
-        m.material = default_material;
-        used_default = true;
-      }
-      prims_of[mi].push_back(uint32_t(out.meshes.size()));
-      out.meshes.push_back(std::move(m));
-    }
-  }
-  if (used_default) {
-    SourceMaterial m;
-    m.name = "default";
-    out.materials.push_back(m);
+    return true;
   }
 
-  // Walk the scene graph: every node that holds a mesh places each of its primitives.
-  std::vector<int> roots;
-  const int scene = model.defaultScene >= 0 ? model.defaultScene : 0;
-  if (size_t(scene) < model.scenes.size()) roots = model.scenes[scene].nodes;
-  else
-    for (size_t i = 0; i < model.nodes.size(); ++i) roots.push_back(int(i));
-  std::vector<std::pair<int, glm::mat4>> stack;
-  for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.push_back({*it, glm::mat4(1.0f)});
-  std::vector<int> visits(model.nodes.size(), 0);
-  while (!stack.empty()) {
-    auto [ni, parent] = stack.back();
-    stack.pop_back();
-    if (ni < 0 || size_t(ni) >= model.nodes.size() || visits[ni]++ > 0) {
-      if (ni >= 0 && size_t(ni) < model.nodes.size())
-        diags.warn(file, 0, "node " + std::to_string(ni) + " is reached twice; the node graph is not a tree");
-      continue;
-    }
-    const tinygltf::Node& n = model.nodes[ni];
-    const glm::mat4 world = parent * node_matrix(n);
-    if (n.mesh >= 0 && size_t(n.mesh) < prims_of.size())
-      for (uint32_t prim : prims_of[n.mesh])
-        out.nodes.push_back({n.name, n.extras_json_string, prim, world});
-    for (auto c = n.children.rbegin(); c != n.children.rend(); ++c) stack.push_back({*c, world});
-  }
+  const tinygltf::Model& model_;
+  const fs::path& path_;
+  const std::string file_;
+  SourceModel& out_;
+  Diagnostics& diags_;
+  // glTF mesh -> the SourceMesh indices of its primitives.
+  std::vector<std::vector<uint32_t>> prims_of_;
+};
+
+}  // namespace
+
+bool import_gltf(const fs::path& path, SourceModel& out, Diagnostics& diags) {
+  tinygltf::Model model;
+  if (!load_model(path, model, diags)) return false;
+  out.path = path;
+  out.inputs.push_back(path);
+  for (const auto& b : model.buffers)
+    if (!b.uri.empty() && b.uri.rfind("data:", 0) != 0) out.inputs.push_back(path.parent_path() / b.uri);
+  if (!supported_extensions(model, path.string(), diags)) return false;
+
+  ModelImport importer(model, path, out, diags);
+  importer.materials();
+  if (!importer.meshes()) return false;
+  importer.place_nodes();
   if (out.meshes.empty()) {
-    diags.error(file, 0, "no triangles to cook");
+    diags.error(path.string(), 0, "no triangles to cook");
     return false;
   }
   return true;
