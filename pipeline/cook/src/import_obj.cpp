@@ -189,139 +189,303 @@ struct ObjScan {
 // Checks every face index against the vertices defined before it and that every vertex and
 // face line is whole (assimp reads a face of two corners as a line and drops it, and refuses a
 // short vertex line without saying where), and finds mtllib lines.
-bool scan_obj(const fs::path& path, ObjScan& scan, std::vector<fs::path>& inputs,
-              Diagnostics& diags) {
-  std::ifstream in(path, std::ios::binary);
-  const std::string file = path.string();
-  int64_t counts[3] = {0, 0, 0};  // v, vt, vn
-  std::string line;
-  int lineno = 0;
-  bool ok = true;
-  int errors = int(diags.items().size()), bad_indices = 0, bad_lines = 0, primitives = 0;
-  bool ended = true;  // the last line read ended with a newline
-  // False when there are too many to go on. A bad last line with no newline after it is most
-  // likely a file cut short, and is called that.
-  auto malformed = [&](const char* what, const char* need, size_t has) {
-    diags.error(file, lineno,
-                std::string(what) + " needs " + need + ", this one has " + std::to_string(has) +
-                    (ended ? "" : " (the file ends in the middle of this line: is it cut short?)"));
-    ok = false;
-    errors = int(diags.items().size());
-    if (++bad_lines < 20) return true;
-    diags.error(file, lineno, "too many malformed lines; giving up");
-    return false;
-  };
-  while (std::getline(in, line)) {
-    ++lineno;
-    ended = !in.eof();
+class ObjScanner {
+ public:
+  ObjScanner(const fs::path& path, ObjScan& scan, std::vector<fs::path>& inputs, Diagnostics& diags)
+      : path_(path), file_(path.string()), scan_(scan), inputs_(inputs), diags_(diags),
+        errors_(int(diags.items().size())) {}
+
+  bool run() {
+    std::ifstream in(path_, std::ios::binary);
+    std::string line;
+    while (std::getline(in, line)) {
+      ++lineno_;
+      ended_ = !in.eof();
+      if (!is_text(line)) return false;
+      auto [key, rest] = split_keyword(line);
+      if (key == "v" || key == "vt" || key == "vn") {
+        if (!vertex(key, rest)) return false;
+      } else if (key == "f" || key == "l" || key == "p") {
+        if (!primitive(key, rest)) return false;
+      } else if (key == "mtllib") {
+        mtllib(rest);
+      }
+    }
+    return finish(in);
+  }
+
+ private:
+  // False, with the reason, for what cannot be OBJ text at all.
+  bool is_text(const std::string& line) {
     if (const std::string_view bom = std::string_view(line).substr(0, 2);
-        lineno == 1 && (bom == "\xFE\xFF" || bom == "\xFF\xFE")) {  // a UTF-16 byte order mark
-      diags.error(file, 0, "the file is UTF-16 text; save it as UTF-8");
+        lineno_ == 1 && (bom == "\xFE\xFF" || bom == "\xFF\xFE")) {  // a UTF-16 byte order mark
+      diags_.error(file_, 0, "the file is UTF-16 text; save it as UTF-8");
       return false;
     }
     if (line.find('\0') != std::string::npos) {
       // assimp reads such a line only up to the NUL (and leaks the mesh it then refuses).
-      diags.error(file, lineno, "a NUL byte in a text file: the file is binary or damaged");
+      diags_.error(file_, lineno_, "a NUL byte in a text file: the file is binary or damaged");
       return false;
     }
-    auto [key, rest] = split_keyword(line);
-    if (key == "v" || key == "vt" || key == "vn") {
-      const int slot = key == "v" ? 0 : key == "vt" ? 1 : 2;
-      static const char* kWhat[3] = {"a vertex (v)", "a texture coordinate (vt)", "a normal (vn)"};
-      const auto numbers = tokens(rest);
-      const size_t has = numbers.size();
-      if (has < (slot == 1 ? 2u : 3u) && !malformed(kWhat[slot], slot == 1 ? "2 numbers" : "3 numbers", has))
-        return false;
-      // assimp skips what it cannot read as a number, so the vertices after it are numbered
-      // differently from the file and faces point at the wrong ones (or past the end).
-      for (size_t i = 0; i < std::min<size_t>(has, slot == 1 ? 2 : 3); ++i) {
-        std::string_view t = numbers[i];
-        if (!t.empty() && t[0] == '+') t.remove_prefix(1);
-        float value = 0;
-        // Only the start must be a number: assimp, and the files it reads ("3.1+e2"), ignore
-        // what follows one.
-        const auto [end, err] = std::from_chars(t.data(), t.data() + t.size(), value);
-        if (err == std::errc::invalid_argument || end == t.data()) {
-          diags.error(file, lineno, std::string(kWhat[slot]) + " has '" + std::string(numbers[i]) + "' where a number should be");
-          ok = false;
-          if (++bad_lines >= 20) return false;
-        }
+    return true;
+  }
+
+  // A v, vt or vn line. False when there are too many bad lines to go on.
+  bool vertex(std::string_view key, std::string_view rest) {
+    const int slot = key == "v" ? 0 : key == "vt" ? 1 : 2;
+    static const char* kWhat[3] = {"a vertex (v)", "a texture coordinate (vt)", "a normal (vn)"};
+    const auto numbers = tokens(rest);
+    const size_t has = numbers.size();
+    if (has < (slot == 1 ? 2u : 3u) && !malformed(kWhat[slot], slot == 1 ? "2 numbers" : "3 numbers", has))
+      return false;
+    // assimp skips what it cannot read as a number, so the vertices after it are numbered
+    // differently from the file and faces point at the wrong ones (or past the end).
+    for (size_t i = 0; i < std::min<size_t>(has, slot == 1 ? 2 : 3); ++i) {
+      std::string_view t = numbers[i];
+      if (!t.empty() && t[0] == '+') t.remove_prefix(1);
+      float value = 0;
+      // Only the start must be a number: assimp, and the files it reads ("3.1+e2"), ignore
+      // what follows one.
+      const auto [end, err] = std::from_chars(t.data(), t.data() + t.size(), value);
+      if (err == std::errc::invalid_argument || end == t.data()) {
+        diags_.error(file_, lineno_, std::string(kWhat[slot]) + " has '" + std::string(numbers[i]) + "' where a number should be");
+        ok_ = false;
+        if (++bad_lines_ >= 20) return false;
       }
-      ++counts[slot];
-    } else if (key == "f" || key == "l" || key == "p") {
-      ++primitives;
-      if (const size_t has = tokens(rest).size(); key == "f" && has < 3 && !malformed("a face", "at least 3 corners", has))
-        return false;
-      for (std::string_view corner : tokens(rest)) {
-        for (int slot = 0; slot < 3 && !corner.empty(); ++slot) {
-          size_t slash = corner.find('/');
-          std::string_view num = corner.substr(0, slash);
-          corner = slash == std::string_view::npos ? std::string_view{} : corner.substr(slash + 1);
-          if (num.empty()) continue;  // "1//3"
-          int64_t idx = 0;
-          auto [p, ec] = std::from_chars(num.data(), num.data() + num.size(), idx);
-          static const char* kWhat[3] = {"vertex", "texture coordinate", "normal"};
-          if (ec != std::errc() || p != num.data() + num.size()) {
-            std::string msg(1, '\'');
-            msg += num;
-            msg += "' is not a ";
-            msg += kWhat[slot];
-            diags.error(file, lineno, msg + " index");
-            ok = false;
-          } else {
-            int64_t resolved = idx < 0 ? counts[slot] + idx + 1 : idx;
-            if (idx == 0 || resolved < 1 || resolved > counts[slot]) {
-              diags.error(file, lineno,
-                          "face refers to " + std::string(kWhat[slot]) + " " + std::to_string(idx) +
-                              ", but " + std::to_string(counts[slot]) + " are defined so far");
-              ok = false;
-            }
-          }
-          if (!ok && int(diags.items().size()) > errors) {
-            errors = int(diags.items().size());
-            if (++bad_indices >= 20) {
-              diags.error(file, lineno, "too many bad face indices; giving up");
-              return false;
-            }
-          }
-        }
+    }
+    ++counts_[slot];
+    return true;
+  }
+
+  // An f, l or p line. False when there are too many bad lines or indices to go on.
+  bool primitive(std::string_view key, std::string_view rest) {
+    ++primitives_;
+    if (const size_t has = tokens(rest).size(); key == "f" && has < 3 && !malformed("a face", "at least 3 corners", has))
+      return false;
+    for (std::string_view corner : tokens(rest)) {
+      for (int slot = 0; slot < 3 && !corner.empty(); ++slot) {
+        size_t slash = corner.find('/');
+        std::string_view num = corner.substr(0, slash);
+        corner = slash == std::string_view::npos ? std::string_view{} : corner.substr(slash + 1);
+        if (num.empty()) continue;  // "1//3"
+        if (!corner_index(slot, num)) return false;
       }
-    } else if (key == "mtllib") {
-      // One name with spaces, or several names separated by spaces.
-      bool found = false;
-      fs::path whole = resolve_path(rest, path.parent_path(), found);
+    }
+    return true;
+  }
+
+  // One index of a face corner (slot 0 vertex, 1 texture coordinate, 2 normal). False when
+  // there are too many bad indices to go on.
+  bool corner_index(int slot, std::string_view num) {
+    int64_t idx = 0;
+    auto [p, ec] = std::from_chars(num.data(), num.data() + num.size(), idx);
+    static const char* kWhat[3] = {"vertex", "texture coordinate", "normal"};
+    if (ec != std::errc() || p != num.data() + num.size()) {
+      std::string msg(1, '\'');
+      msg += num;
+      msg += "' is not a ";
+      msg += kWhat[slot];
+      diags_.error(file_, lineno_, msg + " index");
+      ok_ = false;
+    } else {
+      int64_t resolved = idx < 0 ? counts_[slot] + idx + 1 : idx;
+      if (idx == 0 || resolved < 1 || resolved > counts_[slot]) {
+        diags_.error(file_, lineno_,
+                     "face refers to " + std::string(kWhat[slot]) + " " + std::to_string(idx) + ", but " +
+                         std::to_string(counts_[slot]) + " are defined so far");
+        ok_ = false;
+      }
+    }
+    if (!ok_ && int(diags_.items().size()) > errors_) {
+      errors_ = int(diags_.items().size());
+      if (++bad_indices_ >= 20) {
+        diags_.error(file_, lineno_, "too many bad face indices; giving up");
+        return false;
+      }
+    }
+    return true;
+  }
+
+  // One name with spaces, or several names separated by spaces.
+  void mtllib(std::string_view rest) {
+    bool found = false;
+    fs::path whole = resolve_path(rest, path_.parent_path(), found);
+    if (found) {
+      scan_.mtl_files.push_back(whole);
+      return;
+    }
+    for (std::string_view name : tokens(rest)) {
+      fs::path p = resolve_path(name, path_.parent_path(), found);
       if (found) {
-        scan.mtl_files.push_back(whole);
-        continue;
-      }
-      for (std::string_view name : tokens(rest)) {
-        fs::path p = resolve_path(name, path.parent_path(), found);
-        if (found) {
-          scan.mtl_files.push_back(p);
-        } else {
-          diags.warn(file, lineno,
-                     "material library '" + std::string(name) +
-                         "' not found; its materials become flat grey");
-          inputs.push_back(p);  // an input all the same: the cache notices when it appears
-        }
+        scan_.mtl_files.push_back(p);
+      } else {
+        diags_.warn(file_, lineno_,
+                    "material library '" + std::string(name) + "' not found; its materials become flat grey");
+        inputs_.push_back(p);  // an input all the same: the cache notices when it appears
       }
     }
   }
-  if (lineno == 0 && !in.eof()) {
-    diags.error(file, 0, "cannot read file");
+
+  // False when there are too many to go on. A bad last line with no newline after it is most
+  // likely a file cut short, and is called that.
+  bool malformed(const char* what, const char* need, size_t has) {
+    diags_.error(file_, lineno_,
+                 std::string(what) + " needs " + need + ", this one has " + std::to_string(has) +
+                     (ended_ ? "" : " (the file ends in the middle of this line: is it cut short?)"));
+    ok_ = false;
+    errors_ = int(diags_.items().size());
+    if (++bad_lines_ < 20) return true;
+    diags_.error(file_, lineno_, "too many malformed lines; giving up");
     return false;
   }
-  if (lineno == 0) {
-    diags.error(file, 0, "the file is empty");
-    return false;
+
+  // After the last line: a file with nothing to cook fails, the rest gives its MTL files as inputs.
+  bool finish(const std::ifstream& in) {
+    if (lineno_ == 0 && !in.eof()) {
+      diags_.error(file_, 0, "cannot read file");
+      return false;
+    }
+    if (lineno_ == 0) {
+      diags_.error(file_, 0, "the file is empty");
+      return false;
+    }
+    if (ok_ && primitives_ == 0) {
+      diags_.error(file_, 0, std::string("no faces (f lines), so nothing to cook") +
+                                 (ended_ ? "" : " (the file ends in the middle of a line: is it cut short?)"));
+      return false;
+    }
+    inputs_.insert(inputs_.end(), scan_.mtl_files.begin(), scan_.mtl_files.end());
+    return ok_;
   }
-  if (ok && primitives == 0) {
-    diags.error(file, 0, std::string("no faces (f lines), so nothing to cook") +
-                             (ended ? "" : " (the file ends in the middle of a line: is it cut short?)"));
-    return false;
+
+  const fs::path& path_;
+  const std::string file_;
+  ObjScan& scan_;
+  std::vector<fs::path>& inputs_;
+  Diagnostics& diags_;
+  int64_t counts_[3] = {0, 0, 0};  // v, vt, vn
+  int lineno_ = 0;
+  bool ok_ = true;
+  // Diagnostics when a bad index or malformed line was last counted.
+  int errors_;
+  int bad_indices_ = 0, bad_lines_ = 0, primitives_ = 0;
+  bool ended_ = true;  // the last line read ended with a newline
+};
+
+bool scan_obj(const fs::path& path, ObjScan& scan, std::vector<fs::path>& inputs, Diagnostics& diags) {
+  return ObjScanner(path, scan, inputs, diags).run();
+}
+
+// Materials that meshes use, matched by name to the MTL entries read before. (assimp adds a
+// default material to every OBJ, used or not.)
+class MaterialMatcher {
+ public:
+  MaterialMatcher(const aiScene& scene, const std::map<std::string, SourceMaterial>& library,
+                  std::vector<SourceMaterial>& materials)
+      : scene_(scene), library_(library), materials_(materials), material_of_(scene.mNumMaterials, -1) {}
+
+  // The index in `materials` of assimp's material i, added there on first use.
+  uint32_t operator()(unsigned i) {
+    if (i >= scene_.mNumMaterials) i = 0;
+    if (material_of_[i] >= 0) return uint32_t(material_of_[i]);
+    aiString name;
+    scene_.mMaterials[i]->Get(AI_MATKEY_NAME, name);
+    std::string n = name.C_Str();
+    if (auto it = by_name_.find(n); it != by_name_.end()) return uint32_t(material_of_[i] = int(it->second));
+    SourceMaterial m;
+    if (auto it = library_.find(n); it != library_.end()) {
+      m = it->second;
+    } else {
+      m.name = n.empty() || n == AI_DEFAULT_MATERIAL_NAME ? "default" : n;
+      m.base_color = glm::vec4(0.7f, 0.7f, 0.7f, 1.0f);
+    }
+    by_name_[n] = uint32_t(materials_.size());
+    material_of_[i] = int(materials_.size());
+    materials_.push_back(m);
+    return uint32_t(material_of_[i]);
   }
-  inputs.insert(inputs.end(), scan.mtl_files.begin(), scan.mtl_files.end());
-  return ok;
+
+ private:
+  const aiScene& scene_;
+  const std::map<std::string, SourceMaterial>& library_;
+  std::vector<SourceMaterial>& materials_;
+  std::vector<int> material_of_;
+  std::map<std::string, uint32_t> by_name_;
+};
+
+SourceMesh convert_mesh(const aiMesh& am, uint32_t material) {
+  SourceMesh m;
+  m.name = am.mName.C_Str();
+  m.material = material;
+  m.positions.resize(am.mNumVertices);
+  for (unsigned v = 0; v < am.mNumVertices; ++v)
+    m.positions[v] = {am.mVertices[v].x, am.mVertices[v].y, am.mVertices[v].z};
+  if (am.HasNormals()) {
+    m.normals.resize(am.mNumVertices);
+    for (unsigned v = 0; v < am.mNumVertices; ++v) m.normals[v] = {am.mNormals[v].x, am.mNormals[v].y, am.mNormals[v].z};
+  }
+  if (am.HasTextureCoords(0)) {
+    m.uvs.resize(am.mNumVertices);
+    // OBJ puts v = 0 at the bottom of the image; packs put it at the first stored row.
+    for (unsigned v = 0; v < am.mNumVertices; ++v)
+      m.uvs[v] = {am.mTextureCoords[0][v].x, 1.0f - am.mTextureCoords[0][v].y};
+  }
+  m.indices.reserve(size_t(am.mNumFaces) * 3);
+  for (unsigned f = 0; f < am.mNumFaces; ++f) {
+    const aiFace& face = am.mFaces[f];
+    if (face.mNumIndices != 3) continue;
+    m.indices.insert(m.indices.end(), {face.mIndices[0], face.mIndices[1], face.mIndices[2]});
+  }
+  return m;
+}
+
+// Every assimp mesh with triangles becomes one of out's meshes. Returns, for each assimp mesh,
+// its index in out.meshes (-1: it had none), and warns of the rest.
+std::vector<int> convert_meshes(const aiScene& scene, const std::map<std::string, SourceMaterial>& library,
+                                SourceModel& out, Diagnostics& diags) {
+  MaterialMatcher material_for(scene, library, out.materials);
+  size_t skipped = 0;
+  std::vector<int> mesh_index(scene.mNumMeshes, -1);
+  for (unsigned i = 0; i < scene.mNumMeshes; ++i) {
+    const aiMesh* am = scene.mMeshes[i];
+    if (!(am->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) || am->mNumFaces == 0) {
+      ++skipped;
+      continue;
+    }
+    const uint32_t material = material_for(am->mMaterialIndex);
+    mesh_index[i] = int(out.meshes.size());
+    out.meshes.push_back(convert_mesh(*am, material));
+  }
+  if (out.materials.empty()) {
+    SourceMaterial m;
+    m.name = "default";
+    m.base_color = glm::vec4(0.7f, 0.7f, 0.7f, 1.0f);
+    out.materials.push_back(m);
+  }
+  if (skipped)
+    diags.warn(out.path.string(), 0, std::to_string(skipped) + " point or line groups ignored (no triangles)");
+  return mesh_index;
+}
+
+// OBJ has no hierarchy worth keeping, but assimp's node transforms are honoured.
+void place_nodes(const aiScene& scene, const std::vector<int>& mesh_index, SourceModel& out) {
+  std::vector<std::pair<const aiNode*, aiMatrix4x4>> stack = {{scene.mRootNode, aiMatrix4x4()}};
+  while (!stack.empty()) {
+    auto [node, parent] = stack.back();
+    stack.pop_back();
+    aiMatrix4x4 world = parent * node->mTransformation;
+    for (unsigned k = 0; k < node->mNumMeshes; ++k) {
+      int mi = mesh_index[node->mMeshes[k]];
+      if (mi < 0) continue;
+      SourceNode n;
+      n.name = node->mName.C_Str();
+      n.mesh = uint32_t(mi);
+      for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) n.transform[c][r] = world[r][c];
+      out.nodes.push_back(n);
+    }
+    for (int c = int(node->mNumChildren) - 1; c >= 0; --c) stack.push_back({node->mChildren[c], world});
+  }
 }
 
 }  // namespace
@@ -349,92 +513,7 @@ bool import_obj_with_assimp(const fs::path& path, SourceModel& out, Diagnostics&
     diags.error(file, 0, std::string("assimp cannot read it: ") + importer.GetErrorString());
     return false;
   }
-
-  // Materials that meshes use, matched by name to the MTL entries read above. (assimp adds a
-  // default material to every OBJ, used or not.)
-  std::vector<int> material_of(scene->mNumMaterials, -1);
-  std::map<std::string, uint32_t> by_name;
-  auto material_for = [&](unsigned i) -> uint32_t {
-    if (i >= scene->mNumMaterials) i = 0;
-    if (material_of[i] >= 0) return uint32_t(material_of[i]);
-    aiString name;
-    scene->mMaterials[i]->Get(AI_MATKEY_NAME, name);
-    std::string n = name.C_Str();
-    if (auto it = by_name.find(n); it != by_name.end()) return uint32_t(material_of[i] = int(it->second));
-    SourceMaterial m;
-    if (auto it = library.find(n); it != library.end()) {
-      m = it->second;
-    } else {
-      m.name = n.empty() || n == AI_DEFAULT_MATERIAL_NAME ? "default" : n;
-      m.base_color = glm::vec4(0.7f, 0.7f, 0.7f, 1.0f);
-    }
-    by_name[n] = uint32_t(out.materials.size());
-    material_of[i] = int(out.materials.size());
-    out.materials.push_back(m);
-    return uint32_t(material_of[i]);
-  };
-
-  size_t skipped = 0;
-  std::vector<int> mesh_index(scene->mNumMeshes, -1);
-  for (unsigned i = 0; i < scene->mNumMeshes; ++i) {
-    const aiMesh* am = scene->mMeshes[i];
-    if (!(am->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) || am->mNumFaces == 0) {
-      ++skipped;
-      continue;
-    }
-    SourceMesh m;
-    m.name = am->mName.C_Str();
-    m.material = material_for(am->mMaterialIndex);
-    m.positions.resize(am->mNumVertices);
-    for (unsigned v = 0; v < am->mNumVertices; ++v)
-      m.positions[v] = {am->mVertices[v].x, am->mVertices[v].y, am->mVertices[v].z};
-    if (am->HasNormals()) {
-      m.normals.resize(am->mNumVertices);
-      for (unsigned v = 0; v < am->mNumVertices; ++v)
-        m.normals[v] = {am->mNormals[v].x, am->mNormals[v].y, am->mNormals[v].z};
-    }
-    if (am->HasTextureCoords(0)) {
-      m.uvs.resize(am->mNumVertices);
-      // OBJ puts v = 0 at the bottom of the image; packs put it at the first stored row.
-      for (unsigned v = 0; v < am->mNumVertices; ++v)
-        m.uvs[v] = {am->mTextureCoords[0][v].x, 1.0f - am->mTextureCoords[0][v].y};
-    }
-    m.indices.reserve(size_t(am->mNumFaces) * 3);
-    for (unsigned f = 0; f < am->mNumFaces; ++f) {
-      const aiFace& face = am->mFaces[f];
-      if (face.mNumIndices != 3) continue;
-      m.indices.insert(m.indices.end(), {face.mIndices[0], face.mIndices[1], face.mIndices[2]});
-    }
-    mesh_index[i] = int(out.meshes.size());
-    out.meshes.push_back(std::move(m));
-  }
-  if (out.materials.empty()) {
-    SourceMaterial m;
-    m.name = "default";
-    m.base_color = glm::vec4(0.7f, 0.7f, 0.7f, 1.0f);
-    out.materials.push_back(m);
-  }
-  if (skipped)
-    diags.warn(file, 0, std::to_string(skipped) + " point or line groups ignored (no triangles)");
-
-  // OBJ has no hierarchy worth keeping, but assimp's node transforms are honoured.
-  std::vector<std::pair<const aiNode*, aiMatrix4x4>> stack = {{scene->mRootNode, aiMatrix4x4()}};
-  while (!stack.empty()) {
-    auto [node, parent] = stack.back();
-    stack.pop_back();
-    aiMatrix4x4 world = parent * node->mTransformation;
-    for (unsigned k = 0; k < node->mNumMeshes; ++k) {
-      int mi = mesh_index[node->mMeshes[k]];
-      if (mi < 0) continue;
-      SourceNode n;
-      n.name = node->mName.C_Str();
-      n.mesh = uint32_t(mi);
-      for (int r = 0; r < 4; ++r)
-        for (int c = 0; c < 4; ++c) n.transform[c][r] = world[r][c];
-      out.nodes.push_back(n);
-    }
-    for (int c = int(node->mNumChildren) - 1; c >= 0; --c) stack.push_back({node->mChildren[c], world});
-  }
+  place_nodes(*scene, convert_meshes(*scene, library, out, diags), out);
   if (out.meshes.empty()) {
     diags.error(file, 0, "no triangles to cook");
     return false;
