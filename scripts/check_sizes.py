@@ -116,8 +116,8 @@ def main():
         print(b, file=sys.stderr)
     if breaches:
         return 1
-    print(f"check_sizes: every function within {FUNCTION_LINES} lines and file within {FILE_LINES}, "
-          f"but {len(over)} recorded before the rule, none grown")
+    rest = f", but {len(over)} recorded before the rule, none grown" if over else ""
+    print(f"check_sizes: every function within {FUNCTION_LINES} lines and file within {FILE_LINES}{rest}")
     return 0
 
 

@@ -269,6 +269,14 @@ const std::vector<Case>& cook_cases() {
          return Setup{cook_args(s, d)};
        },
        1, {"{d}/in/scene.json: error: at /groups/trees/instances/0/position/1: value 1e+39 is outside [-1e+30, 1e+30]"}},
+      {"SceneTreesGroupNotAnObjectWithWind", Program::Cook,  // once aborted on the wind's key
+       [](const fs::path& d) {
+         const fs::path s = scene_in(d);
+         replace_in(s, R"("trees": {)", R"("trees": 0, "old_trees": {)");
+         replace_in(s, R"("tour": {)", R"("wind": {"strength": 1}, "tour": {)");
+         return Setup{cook_args(s, d)};
+       },
+       1, {"{d}/in/scene.json: error: at /groups/trees: expected an object"}},
       {"SceneUnknownPrototype", Program::Cook,
        [](const fs::path& d) {
          const fs::path s = scene_in(d);

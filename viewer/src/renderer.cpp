@@ -48,6 +48,24 @@ bool Renderer::compile_programs(std::string& error) {
   return check_block_layouts(programs_.mesh.id(), error);
 }
 
+// The frame's buffers, and the stand-in textures for what has not arrived: white (no texture,
+// no forest shade) and a black cube (no sky).
+void Renderer::make_frame_objects() {
+  frame_ubo_ = gl::make_buffer(sizeof(FrameUniforms), nullptr, GL_DYNAMIC_STORAGE_BIT);
+  empty_vao_ = gl::make_vertex_array();
+  const GLuint zero = 0;
+  shaded_counter_ = gl::make_buffer(sizeof zero, &zero, GL_DYNAMIC_STORAGE_BIT);
+
+  white_ = gl::make_texture(GL_TEXTURE_2D);
+  glTextureStorage2D(white_.id(), 1, GL_RGBA8, 1, 1);
+  const uint8_t px[4] = {255, 255, 255, 255};
+  glTextureSubImage2D(white_.id(), 0, 0, 0, 1, 1, GL_RGBA, GL_UNSIGNED_BYTE, px);
+  black_cube_ = gl::make_texture(GL_TEXTURE_CUBE_MAP);
+  glTextureStorage2D(black_cube_.id(), 1, GL_RGBA8, 1, 1);
+  const uint8_t blk[4] = {0, 0, 0, 255};
+  for (int f = 0; f < 6; ++f) glTextureSubImage3D(black_cube_.id(), 0, 0, 0, f, 1, 1, 1, GL_RGBA, GL_UNSIGNED_BYTE, blk);
+}
+
 bool Renderer::init(int width, int height, const RendererSettings& settings, std::string& error) {
   // An error left by context creation or the loader is not ours to report.
   while (glGetError() != GL_NO_ERROR) {
@@ -79,19 +97,7 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
     return false;
   }
 
-  frame_ubo_ = gl::make_buffer(sizeof(FrameUniforms), nullptr, GL_DYNAMIC_STORAGE_BIT);
-  empty_vao_ = gl::make_vertex_array();
-  const GLuint zero = 0;
-  shaded_counter_ = gl::make_buffer(sizeof zero, &zero, GL_DYNAMIC_STORAGE_BIT);
-
-  white_ = gl::make_texture(GL_TEXTURE_2D);
-  glTextureStorage2D(white_.id(), 1, GL_RGBA8, 1, 1);
-  const uint8_t px[4] = {255, 255, 255, 255};
-  glTextureSubImage2D(white_.id(), 0, 0, 0, 1, 1, GL_RGBA, GL_UNSIGNED_BYTE, px);
-  black_cube_ = gl::make_texture(GL_TEXTURE_CUBE_MAP);
-  glTextureStorage2D(black_cube_.id(), 1, GL_RGBA8, 1, 1);
-  const uint8_t blk[4] = {0, 0, 0, 255};
-  for (int f = 0; f < 6; ++f) glTextureSubImage3D(black_cube_.id(), 0, 0, 0, f, 1, 1, 1, GL_RGBA, GL_UNSIGNED_BYTE, blk);
+  make_frame_objects();
 
   // Software renderers shade every sample's coverage and every shadow texel on the CPU: "auto"
   // gives them one sample per pixel and smaller shadow maps.

@@ -131,6 +131,7 @@ class Renderer {
 
 
   bool compile_programs(std::string& error);
+  void make_frame_objects();
   void fit(const FrameInput& in);
   void write_frame_uniforms(const FrameInput& in);
   void write_sky_and_rain(FrameUniforms& u, const FrameState& w, const glm::mat4& to_texture) const;

@@ -196,6 +196,7 @@ bool parse_header(Reader& r, const json& root, const fs::path& file, SceneDesc& 
 void parse_static_group(Reader& r, const json& groups, SceneDesc& out) {
   const json* s = r.child(groups, "/groups", "static", true);
   if (!s) return;
+  if (!s->is_object()) return r.fail("/groups/static", "expected an object");  // told once
   out.static_sources = r.sources(*s, "/groups/static", out.dir);
   out.static_json = *s;
   // The ground's names are part of static_json, so static.mpk's key covers them.
@@ -272,6 +273,7 @@ TreeInstanceDesc parse_tree_instance(Reader& r, const json& j, const std::string
 void parse_trees_group(Reader& r, const json& groups, SceneDesc& out) {
   const json* t = r.child(groups, "/groups", "trees", false);
   if (!t) return;
+  if (!t->is_object()) return r.fail("/groups/trees", "expected an object");  // told once
   out.trees_json = *t;
   std::map<std::string, uint32_t> index;
   parse_tree_prototypes(r, *t, out, index);
@@ -285,6 +287,7 @@ void parse_trees_group(Reader& r, const json& groups, SceneDesc& out) {
 void parse_balloon_group(Reader& r, const json& groups, SceneDesc& out) {
   const json* b = r.child(groups, "/groups", "balloon", false);
   if (!b) return;
+  if (!b->is_object()) return r.fail("/groups/balloon", "expected an object");  // told once
   out.balloon_json = *b;
   out.balloon_sources = r.sources(*b, "/groups/balloon", out.dir);
   const json* path = r.child(*b, "/groups/balloon", "path", true);
@@ -391,8 +394,9 @@ void parse_weather(Reader& r, const json& root, SceneDesc& out) {
   }
   if (const json* wind = r.child(root, "", "wind", false)) {
     r.number(*wind, "/wind", "strength", out.wind_strength, false, 0.0f, 10.0f);
-    // The trees sway by it, so their pack's key covers it.
-    out.trees_json["wind"] = *wind;
+    // The trees sway by it, so their pack's key covers it (a trees group that is not an
+    // object is an error already told).
+    if (out.trees_json.is_object() || out.trees_json.is_null()) out.trees_json["wind"] = *wind;
   }
 }
 
