@@ -1,6 +1,7 @@
 #include "gl.h"
 
 #include <algorithm>
+#include <cassert>
 #include <vector>
 
 namespace meadow::view::gl {
@@ -192,6 +193,7 @@ void StateCache::clear(const Clear& c) {
 }
 
 void StateCache::bind_texture(GLuint unit, GLuint texture) {
+  assert(unit < kUnits);
   Unit& u = units_[unit];
   if (u.texture_known && u.texture == texture) return;
   glBindTextureUnit(unit, texture);
@@ -205,6 +207,7 @@ void StateCache::bind(const TextureBinding& b) {
 }
 
 void StateCache::bind(const SamplerBinding& b) {
+  assert(b.unit < kUnits);
   Unit& u = units_[b.unit];
   if (u.sampler_known && u.sampler == b.sampler) return;
   glBindSampler(b.unit, b.sampler);

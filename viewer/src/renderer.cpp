@@ -16,12 +16,6 @@ static_assert(meadow::view::kCascades == MEADOW_CASCADES, "runtime/cascades.h an
 
 namespace meadow::view {
 
-namespace {
-
-
-
-}  // namespace
-
 Renderer::~Renderer() = default;
 
 namespace {

@@ -59,7 +59,6 @@ struct FrameInput {
   std::vector<std::string> overlay_lines;  // empty: no overlay
 };
 
-// One pass's share of a frame, when measuring.
 class Renderer {
  public:
   Renderer() = default;

@@ -72,6 +72,7 @@ void OverlayPass::run(PassContext& c, const std::vector<std::string>& lines) {
     glEnableVertexArrayAttrib(vao, 1);
   }
   glNamedBufferSubData(vbo_.id(), 0, need, verts.data());
+  c.begin({c.camera, {}, {}, {}});
   c.state.apply(resolve({.depth_compare = DepthCompare::Off, .blend = BlendMode::Alpha, .cull = CullMode::None}));
   glUseProgram(program_.id());
   glUniform2f(glGetUniformLocation(program_.id(), "u_viewport"), float(c.width()), float(c.height()));

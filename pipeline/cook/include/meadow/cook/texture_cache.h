@@ -72,7 +72,8 @@ class TextureCache {
   // (a complete key; none when an image could not be read), a hit fills `out` (marked cached)
   // and replays its cook's warnings into `diags`. Otherwise `make` cooks into `out` and
   // `diags` and says whether it made a texture; one made under a key is stored with the
-  // warnings it gave. Returns whether `out` holds a texture.
+  // warnings it gave (`diags` must be this texture's alone: all of it is stored). Returns
+  // whether `out` holds a texture.
   bool find_or_cook(std::optional<uint64_t> key, CachedTexture& out, Diagnostics& diags,
                     const std::function<bool()>& make);
   // Removes the entries (and stray temporary files) this cook neither found nor stored: the
