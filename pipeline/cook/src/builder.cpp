@@ -3,11 +3,11 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <thread>
 
+#include "meadow/cook/file_io.h"
 #include "meadow/cook/source.h"
 #include "meadow/cook/texture.h"
 
@@ -105,9 +105,7 @@ bool import_all(const std::vector<fs::path>& sources, std::vector<SourceModel>& 
     ok &= imported;
     // Scenery drawn as Blender draws it (source.h). A tree's trunk is not: the ground and its
     // crown close it, and its inside would cost every tree's back faces for nothing.
-    std::string ext = sources[i].extension().string();
-    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-    if (imported && ext == ".obj") double_side_open_surfaces(models[i]);
+    if (imported && lower_extension(sources[i]) == ".obj") double_side_open_surfaces(models[i]);
     b.inputs.insert(b.inputs.end(), models[i].inputs.begin(), models[i].inputs.end());
   }
   return ok;

@@ -5,11 +5,11 @@
 #include "meadow/cook/cook.h"
 
 #include <algorithm>
-#include <cctype>
 #include <set>
 
 #include "builder.h"
 #include "cache.h"
+#include "meadow/cook/file_io.h"
 #include "meadow/cook/texture_cache.h"
 #include "meadow/version.h"
 
@@ -23,11 +23,7 @@ namespace meadow::cook {
 // in a canonical order before optimizing), so caches from before are not trusted.
 const char* cooker_version() { return MEADOW_VERSION "+cook6"; }
 
-bool is_scene_description(const fs::path& input) {
-  std::string ext = input.extension().string();
-  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return ext == ".json";
-}
+bool is_scene_description(const fs::path& input) { return lower_extension(input) == ".json"; }
 
 namespace {
 

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 
@@ -55,6 +56,12 @@ bool read_file(const std::filesystem::path& path, std::vector<uint8_t>& out, std
 
 bool read_file(const std::filesystem::path& path, std::string& out, std::string& error) {
   return read_into(path, out, error);
+}
+
+std::string lower_extension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
 }
 
 }  // namespace meadow::cook

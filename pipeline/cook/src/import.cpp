@@ -9,6 +9,7 @@
 #include <span>
 #include <unordered_map>
 
+#include "meadow/cook/file_io.h"
 #include "meadow/cook/source.h"
 #include "obj_module.h"
 
@@ -150,8 +151,7 @@ void double_side_open_surfaces(SourceModel& model) {
 }
 
 bool import_model(const fs::path& path, SourceModel& out, Diagnostics& diags) {
-  std::string ext = path.extension().string();
-  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  const std::string ext = lower_extension(path);
   if (ext == ".obj") return import_obj(path, out, diags);
   if (ext == ".gltf" || ext == ".glb") return import_gltf(path, out, diags);
   diags.error(path.string(), 0, "unknown model format '" + ext + "' (expected .obj, .gltf or .glb)");

@@ -13,4 +13,7 @@ namespace meadow::cook {
 bool read_file(const std::filesystem::path& path, std::vector<uint8_t>& out, std::string& error);
 bool read_file(const std::filesystem::path& path, std::string& out, std::string& error);
 
+// A path's extension in lower case (".OBJ" -> ".obj"): how the cooker tells formats apart.
+std::string lower_extension(const std::filesystem::path& path);
+
 }  // namespace meadow::cook
