@@ -37,16 +37,29 @@ bool stat_file(const fs::path& p, uint64_t& size, int64_t& mtime_ns) {
   return true;
 }
 
-pack::Status write_cache(const fs::path& dir, const Cache& cache, bool sync) {
-  json description = json::array();
-  for (const InputStamp& s : cache.description) description.push_back({s.path, s.hash, s.size, s.mtime_ns});
-  json cj = {{"cooker", cooker_version()}, {"input", cache.input}, {"settings", cache.settings},
-             {"description", description}, {"packs", json::object()}};
-  for (const auto& [name, e] : cache.packs) {
-    json in = json::array();
-    for (const InputStamp& s : e.inputs) in.push_back({s.path, s.hash, s.size, s.mtime_ns});
-    cj["packs"][name] = {{"key", e.key}, {"pack_hash", e.pack_hash}, {"inputs", in}};
+// Stamps as the cache file keeps them: [path, hash, size, mtime_ns] each.
+json stamps_json(const std::vector<InputStamp>& stamps) {
+  json out = json::array();
+  for (const InputStamp& s : stamps) out.push_back({s.path, s.hash, s.size, s.mtime_ns});
+  return out;
+}
+
+std::vector<InputStamp> stamps_of(const json& j) {
+  std::vector<InputStamp> out;
+  for (const json& in : j) {
+    InputStamp s{in.at(0).get<std::string>(), in.at(1).get<std::string>()};
+    s.size = in.at(2).get<uint64_t>();
+    s.mtime_ns = in.at(3).get<int64_t>();
+    out.push_back(std::move(s));
   }
+  return out;
+}
+
+pack::Status write_cache(const fs::path& dir, const Cache& cache, bool sync) {
+  json cj = {{"cooker", cooker_version()}, {"input", cache.input}, {"settings", cache.settings},
+             {"description", stamps_json(cache.description)}, {"packs", json::object()}};
+  for (const auto& [name, e] : cache.packs)
+    cj["packs"][name] = {{"key", e.key}, {"pack_hash", e.pack_hash}, {"inputs", stamps_json(e.inputs)}};
   const std::string text = json_text(cj, 1);
   return pack::write_file_atomic(dir / kCacheFile, {reinterpret_cast<const uint8_t*>(text.data()), text.size()},
                                  {.sync = sync});
@@ -77,24 +90,10 @@ Cache load_cache(const fs::path& dir) {
     if (j.value("cooker", "") != cooker_version()) return out;
     out.input = j.value("input", "");
     out.settings = j.value("settings", "");
-    for (auto& in : j.value("description", json::array())) {
-      InputStamp s{in.at(0).get<std::string>(), in.at(1).get<std::string>()};
-      s.size = in.at(2).get<uint64_t>();
-      s.mtime_ns = in.at(3).get<int64_t>();
-      out.description.push_back(std::move(s));
-    }
-    for (auto& [name, e] : j.at("packs").items()) {
-      CacheEntry c;
-      c.key = e.at("key").get<std::string>();
-      c.pack_hash = e.at("pack_hash").get<std::string>();
-      for (auto& in : e.at("inputs")) {
-        InputStamp s{in.at(0).get<std::string>(), in.at(1).get<std::string>()};
-        s.size = in.at(2).get<uint64_t>();
-        s.mtime_ns = in.at(3).get<int64_t>();
-        c.inputs.push_back(std::move(s));
-      }
-      out.packs[name] = c;
-    }
+    out.description = stamps_of(j.value("description", json::array()));
+    for (auto& [name, e] : j.at("packs").items())
+      out.packs[name] = CacheEntry{e.at("key").get<std::string>(), e.at("pack_hash").get<std::string>(),
+                                   stamps_of(e.at("inputs"))};
   } catch (const std::exception&) {
     out = Cache{};  // a damaged cache only costs a full cook
   }
