@@ -25,5 +25,8 @@ shot --camera 22,3,10:10,2,-2 --screenshot docs/images/shadows.png
 shot --camera -2,7,-22:-14,3,2 --press "F 7 7" --frames 3 --screenshot docs/images/fog.png
 shot --press M --screenshot docs/images/shadow_maps.png
 shot --press 1 --screenshot docs/images/wireframe.png
+# The lake from its shore, mirroring the barn, the house and the trees; the valley from above.
+shot --camera -2,1.2,24:-4,1.5,5 --screenshot docs/images/lake.png
+shot --camera -2,60,40:-2,0,10 --screenshot docs/images/above.png
 cp assets_src/countryside_reference.png docs/images/blender_reference.png
 echo "refreshed docs/images/"

@@ -2,8 +2,9 @@
 # Viewer benchmark, on an optimized build: renders the default scene headless from each of
 # the tour's waypoints and prints, per view, the fragments shaded per pixel (the budget: under
 # 2), the fragment shader invocations per pixel as the driver counts them, and the median CPU
-# frame time. Then the cost of the effects: frame time with sun shadows and rain on against
-# both off, runs alternating, from the same waypoints, with the GPU time of each pass.
+# frame time. Then the cost of the effects: frame time with sun shadows, rain and the lake's
+# reflection on against all off, runs alternating, from the same waypoints, with the GPU time
+# of each pass.
 # Figures, not assertions.
 #   bash scripts/view_bench.sh [--size WxH] [--frames N] [--msaa N] [--rounds N]
 set -euo pipefail
@@ -45,11 +46,13 @@ for i, wp in enumerate(tour):
 print(f"max shaded/px {max(shaded):.2f} (budget 2.00); mean cpu frame {sum(cpu) / len(cpu):.1f} ms; "
       f"{j['renderer']}, {size}, {j['samples']} sample(s)")
 
-# The effects' cost: shadows and rain (P) on, against both off (--shadow-size 0), alternating
-# runs so that both see the same machine; frames counted after the rain has set in.
+# The effects' cost: shadows, rain (P) and the reflection on, against all off (--shadow-size 0,
+# --reflections off), alternating runs so that both see the same machine; frames counted after
+# the rain has set in.
 def run(cam, on):
     stats = f"{out}/effects.json"
-    extra = ["--press", "P", "--fixed-dt", "0.05"] if on else ["--shadow-size", "0", "--fixed-dt", "0.05"]
+    extra = (["--press", "P", "--fixed-dt", "0.05"] if on else
+             ["--shadow-size", "0", "--reflections", "off", "--fixed-dt", "0.05"])
     subprocess.run(["build/release/bin/meadow-view", "build_assets/countryside", "--headless", "--size", size,
                     "--frames", str(max(int(frames), 24)), "--msaa", msaa, "--camera", cam, "--stats", stats] + extra,
                    check=True)
@@ -66,7 +69,7 @@ for r in range(int(rounds)):
         for k, v in j["gpu_ms"].items():
             passes.setdefault(k, []).append(v)
 off, on = statistics.median(off_ms), statistics.median(on_ms)
-print(f"effects: median frame {on:.1f} ms with shadows and rain, {off:.1f} ms without: {on / off:.2f}x "
+print(f"effects: median frame {on:.1f} ms with shadows, rain and reflection, {off:.1f} ms without: {on / off:.2f}x "
       f"(waypoints {', '.join(str(i + 1) for i in views)}, {rounds} alternating rounds)")
-print("  gpu ms per pass with both on: " + ", ".join(f"{k} {statistics.median(v):.1f}" for k, v in passes.items()))
+print("  gpu ms per pass with all on: " + ", ".join(f"{k} {statistics.median(v):.1f}" for k, v in passes.items()))
 PY

@@ -19,12 +19,15 @@ float fog_height_mean(float y0, float y1) {
   return (below + (exp(-k * a) - exp(-k * b)) / k) / span;
 }
 
-// How much fog lies over a ray of `dist` metres from the camera to a point at height `y`: 0..1.
-float fog_amount(float dist, float y) {
+// How much fog lies over a ray of `dist` metres from height `from` to a point at height `y`: 0..1.
+float fog_amount_from(float from, float dist, float y) {
   if (fog_density <= 0.0) return 0.0;
-  float density = fog_density * fog_height_mean(camera_pos.y, y);
+  float density = fog_density * fog_height_mean(from, y);
   return 1.0 - clamp(exp(-pow(dist * density, 2.0)), 0.0, 1.0);
 }
+
+// The same from the camera.
+float fog_amount(float dist, float y) { return fog_amount_from(camera_pos.y, dist, y); }
 
 // The fog's colour seen along `view_dir` (from the camera): light scattered towards the eye
 // brightens it around the sun.

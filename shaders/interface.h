@@ -42,6 +42,10 @@
 #define MEADOW_TEX_SKY_OCCLUDER 5  // the sky occluder, compared (sampler2DShadow)
 #define MEADOW_TEX_SKY_HEIGHTS 6   // the same depths, read as values
 #define MEADOW_TEX_FOREST_SHADE 7  // the sky the forest's crowns leave open (runtime/canopy.h)
+#define MEADOW_TEX_REFLECTION 8    // the mirror's view (passes/reflection.h), linear light
+
+// Blinn-Phong exponents from which a level surface mirrors the world sharply (runtime/reflectors.h).
+#define MEADOW_MIRROR_SHININESS 562.0
 
 #define MEADOW_CASCADES 3
 
@@ -119,11 +123,22 @@
   FIELD(vec3, ground_bounce)             /* rgb light the ground reflects up */ \
   FIELD(int, sky_light_valid)            /* sky_sh holds the sky's light (else: ambient) */ \
   FIELD(vec2, forest_corner)             /* world x, z of the forest shade's corner */ \
-  FIELD(vec2, forest_inv_extent)         /* one over its extent in x, z (1/m); 0 without a forest */
+  FIELD(vec2, forest_inv_extent)         /* one over its extent in x, z (1/m); 0 without a forest */ \
+  FIELD(float, reflection_height)        /* the mirror's plane y (m) */ \
+  FIELD(int, reflection_on)              /* the reflection pass drew the mirror at that height */ \
+  FIELD(float, reflection_lods)          /* the reflection texture's mip levels */ \
+  FIELD(vec4, reflection_uv)             /* the frame's [0, 1] coordinates to the reflection's: */ \
+                                         /* xy scale, zw offset (it holds the mirror's part of it) */ \
+  FIELD(vec2, reflection_uv_max)         /* the most of its texture that part takes */
 
 // One view's slot of the per-view buffer, std140 (MEADOW_PASS_UNIFORMS below).
 #define MEADOW_PASS_FIELDS(FIELD, ARRAY) \
-  FIELD(mat4, pass_view_proj)            /* world to the view's clip space */
+  FIELD(mat4, pass_view_proj)            /* world to the view's clip space */ \
+  FIELD(mat4, pass_inv_view_proj)        /* and back (the sky's rays) */ \
+  FIELD(vec3, pass_eye)                  /* where the view is seen from (the mirror: the eye mirrored) */ \
+  FIELD(int, pass_mirror)                /* 1: the lake's reflection (passes/reflection.h): clipped */ \
+                                         /* at the water, linear light out, air reckoned from the water */ \
+  FIELD(vec4, pass_clip_plane)           /* world plane kept: dot(plane, (p, 1)) >= 0, when clipping */
 
 // A material, std140 (GLSL reads it as material.*: the names would clash with the shaders' own).
 #define MEADOW_MATERIAL_FIELDS(FIELD, ARRAY) \

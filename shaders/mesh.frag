@@ -7,6 +7,7 @@
 // fragment is shaded once, and nothing hidden.
 layout(early_fragment_tests) in;
 #include "frame.glsl"
+MEADOW_PASS_UNIFORMS
 MEADOW_MATERIAL_UNIFORMS
 MEADOW_COUNT_SHADED
 #include "lighting.glsl"
@@ -14,6 +15,7 @@ MEADOW_COUNT_SHADED
 #include "fog.glsl"
 #include "sky.glsl"
 #include "sky_occluder.glsl"
+#include "water.glsl"
 layout(binding = MEADOW_TEX_SKY_OCCLUDER) uniform sampler2DShadow u_sky_occluder;  // compared
 layout(binding = MEADOW_TEX_FOREST_SHADE) uniform sampler2D u_forest_shade;
 
@@ -116,7 +118,7 @@ float surface_wetness(vec3 n, float open) {
 }
 
 void main() {
-  if (count_shaded != 0) atomicCounterIncrement(shaded_fragments);
+  if (count_shaded != 0 && pass_mirror == 0) atomicCounterIncrement(shaded_fragments);
   vec4 base = material.base_color;
   if (material.textured != 0) base *= texture(u_base, v_uv);
   int mode = material.alpha_mode;
@@ -140,7 +142,7 @@ void main() {
     return;
   }
 #endif
-  vec3 to_eye = camera_pos.xyz - v_world;
+  vec3 to_eye = pass_eye - v_world;
   float dist = length(to_eye);
   vec3 v = to_eye / max(dist, 1e-4);
   float shininess = max(material.shininess, 1.0);
@@ -148,6 +150,9 @@ void main() {
   // A cutout card's flat normal stands for many leaves facing every way: a narrow lobe would
   // light whole cards at once. They get a broad sheen instead.
   if (mode == MEADOW_ALPHA_CUTOUT) shininess = min(shininess, 12.0);
+  // The lake the reflection pass mirrored: its waves light it, and it shows that mirror.
+  bool mirror = on_mirror(v_world, n, shininess);
+  if (mirror) n = water_normal(v_world.xz);
 
   // The surroundings a rough surface mirrors, as it is dry: the water film's gloss is the sun's
   // lobe below (mirroring the grey rain sky as well washed the whole wet valley out).
@@ -185,11 +190,19 @@ void main() {
     float atten = point_attenuation(r, point_lights[i].range);
     if (atten > 0.0) color += point_lights[i].color * kInvPi * atten * blinn_phong(base.rgb, n, d / max(r, 1e-4), v, shininess, spec_strength);
   }
-  color += sky_reflection(n, v, shininess, spec_strength);
+  color += mirror ? planar_reflection(v_world, n, v, shininess, spec_strength) : sky_reflection(n, v, shininess, spec_strength);
   color += mirrored * sky_seen;
   color += material.emissive;
-  // The air between: far land fades into the sky behind it, blurred (no stars in the haze).
-  if (haze_inv_distance > 0.0) color = mix(color, sky_light(-v, 4.0, false), haze_amount(dist));
-  if (fog_density > 0.0) color = mix(color, fog_color_towards(-v), fog_amount(dist, v_world.y));
-  frag = vec4(tonemap(color * exposure), mode == MEADOW_ALPHA_BLEND ? base.a : 1.0);
+  // The air between: far land fades into the sky behind it, blurred (no stars in the haze). In
+  // the mirror's view, the air between this point and the water (the water's own shading adds
+  // the rest of the way).
+  float air = dist, air_from = camera_pos.y;
+  if (pass_mirror != 0) {
+    air *= clamp((v_world.y - reflection_height) / max(v_world.y - pass_eye.y, 1e-4), 0.0, 1.0);
+    air_from = reflection_height;
+  }
+  if (haze_inv_distance > 0.0) color = mix(color, sky_light(-v, 4.0, false), haze_amount(air));
+  if (fog_density > 0.0) color = mix(color, fog_color_towards(-v), fog_amount_from(air_from, air, v_world.y));
+  // The mirror's view keeps linear light (the water it is read on takes the tone curve).
+  frag = pass_mirror != 0 ? vec4(color, 1.0) : vec4(tonemap(color * exposure), mode == MEADOW_ALPHA_BLEND ? base.a : 1.0);
 }

@@ -61,4 +61,6 @@ void main() {
   v_canopy = canopy_openness(b, p.xyz);
   v_uv = b.uv_offset + b.uv_scale * a_uv;
   gl_Position = pass_view_proj * vec4(world, 1.0);
+  // The mirror's view keeps what lies above the water (used only where the pass clips).
+  gl_ClipDistance[0] = dot(pass_clip_plane, vec4(world, 1.0));
 }

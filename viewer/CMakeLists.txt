@@ -53,7 +53,8 @@ add_custom_command(
   VERBATIM)
 
 add_library(meadow_runtime STATIC src/runtime/runtime.cpp src/runtime/frame_state.cpp src/runtime/pipeline_desc.cpp src/runtime/cascades.cpp src/runtime/sky_light.cpp
-            src/runtime/sources.cpp src/runtime/canopy.cpp)
+            src/runtime/sources.cpp src/runtime/canopy.cpp
+            src/runtime/reflectors.cpp)
 target_include_directories(meadow_runtime PUBLIC src)
 target_link_libraries(meadow_runtime PUBLIC meadow_pack glm::glm PRIVATE meadow_warnings)
 
@@ -72,6 +73,7 @@ add_library(meadow_viewer STATIC
   src/passes/overlay.cpp
   src/passes/prepass.cpp
   src/passes/rain.cpp
+  src/passes/reflection.cpp
   src/passes/scene_programs.cpp
   src/passes/shadow_view.cpp
   src/passes/shadows.cpp

@@ -193,7 +193,7 @@ struct Viewer {
 TEST(ViewerArguments, EveryOptionReachesItsSetting) {
   Viewer v({"scene_dir", "--headless", "--size", "320x180", "--frames", "7", "--screenshot", "s.png", "--capture", "cap",
             "--stats", "st.json", "--camera", "-1,2,-3.5:4,5,6", "--time", "12.5", "--fixed-dt", "0.25", "--seed", "9",
-            "--press", "N F", "--press", "7", "--hold", "W", "--vsync", "off", "--msaa", "4", "--shadow-size", "0"});
+            "--press", "N F", "--press", "7", "--hold", "W", "--vsync", "off", "--msaa", "4", "--shadow-size", "0", "--reflections", "off"});
   ASSERT_TRUE(v.ok) << v.message;
   EXPECT_FALSE(v.exit_now);
   EXPECT_EQ(v.s.scene, "scene_dir");
@@ -216,6 +216,7 @@ TEST(ViewerArguments, EveryOptionReachesItsSetting) {
   EXPECT_FALSE(v.s.vsync);
   EXPECT_EQ(v.s.msaa, 4);
   EXPECT_EQ(v.s.shadow_size, 0);
+  EXPECT_FALSE(v.s.reflections);
 }
 
 TEST(ViewerArguments, AUsageErrorSaysWhatTheOptionNeeds) {
@@ -227,6 +228,7 @@ TEST(ViewerArguments, AUsageErrorSaysWhatTheOptionNeeds) {
       {{"--hold", "W Q"}, "--hold: unknown key 'Q'"},
       {{"--msaa", "3"}, "--msaa needs 1, 2, 4, 8 or auto"},
       {{"--vsync", "maybe"}, "--vsync needs on or off"},
+      {{"--reflections", "no"}, "--reflections needs on or off"},
       {{"--shadow-size", "10"}, "--shadow-size needs 0 (no shadows), auto, or a size from 64 to 8192"},
       {{"--time", "-1"}, "--time needs a number of seconds"},
       {{"--fixed-dt", "20"}, "--fixed-dt needs a number of seconds"},

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "headless_util.h"
 
@@ -242,4 +244,81 @@ TEST(Effects, WindMovesTheTreesAndNotTheGround) {
   ASSERT_TRUE(is_shot(b, kW, kH));
   EXPECT_GT(differing(a, b, 0, 0.1f, 1, 0.6f, 8), 100) << "the trees sway";
   EXPECT_EQ(differing(a, b, 0, 0.85f, 1, 1, 0), 0) << "the ground stays";
+}
+
+// The reflection pass, on a scene made here: a pond (a level, glossy quad) on a meadow and a
+// red tower standing beyond it. Any artist's scene gets its mirror this way, not only the
+// default scene's lake.
+namespace {
+const fs::path& pond_scene() {
+  static const fs::path packs = [] {
+    const fs::path d = test_dir() / "pond";
+    fs::remove_all(d);
+    write_text(d / "src/pond.mtl",
+               "newmtl Meadow\nKd 0.25 0.45 0.2\nNs 20\nKs 0.2 0.2 0.2\n"
+               "newmtl Water\nKd 0.05 0.12 0.2\nNs 810\nKs 0.8 0.8 0.8\n"
+               "newmtl Tower\nKd 0.8 0.08 0.05\nNs 30\nKs 0.3 0.3 0.3\n");
+    // The meadow, 80 m square; the pond 12 m square at 0.1 m, its far edge at z -8; the tower
+    // 4 m wide and 8 m high, from z -12 to -10.
+    std::string obj = "mtllib pond.mtl\n";
+    obj += "v -40 0 -40\nv 40 0 -40\nv 40 0 40\nv -40 0 40\n";
+    obj += "v -6 0.1 -8\nv 6 0.1 -8\nv 6 0.1 4\nv -6 0.1 4\n";
+    const float x0 = -2, x1 = 2, y1 = 8, z0 = -12, z1 = -10;
+    for (float z : {z0, z1})
+      for (float y : {0.0f, y1})
+        for (float x : {x0, x1}) obj += "v " + std::to_string(x) + " " + std::to_string(y) + " " + std::to_string(z) + "\n";
+    obj += "vn 0 1 0\nusemtl Meadow\nf 1//1 4//1 3//1\nf 1//1 3//1 2//1\n";
+    obj += "usemtl Water\nf 5//1 8//1 7//1\nf 5//1 7//1 6//1\n";
+    // The tower's corners: 9 + (x) + 2 (y) + 4 (z); each face wound outwards.
+    obj += "usemtl Tower\n";
+    const int q[6][4] = {{13, 14, 16, 15}, {10, 9, 11, 12}, {9, 13, 15, 11}, {14, 10, 12, 16}, {11, 15, 16, 12}, {9, 10, 14, 13}};
+    for (const auto& f : q)
+      obj += "f " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) + "\nf " +
+             std::to_string(f[0]) + " " + std::to_string(f[2]) + " " + std::to_string(f[3]) + "\n";
+    write_text(d / "src/pond.obj", obj);
+    auto c = cook_dir(d / "src/pond.obj", d / "packs");
+    EXPECT_EQ(c.status, meadow::cook::CookResult::Status::Ok) << diags_text(c);
+    return d / "packs";
+  }();
+  return packs;
+}
+
+// The pond from its near side, looking across it at the tower; with `args` after.
+Image pond_frame(const std::string& args, const std::string& name, const fs::path& stats = {}) {
+  const fs::path png = test_dir() / name;
+  fs::remove(png);
+  Ran r = view(pond_scene().string() + " --headless --size 240x160 --time 2 --camera 0,2.5,14:0,1,-8 " + args +
+               (stats.empty() ? "" : " --stats " + stats.string()) + " --screenshot " + png.string());
+  EXPECT_EQ(r.rc, 0) << r.err;
+  return load_png(png);
+}
+
+float redness(glm::vec3 c) { return c.r - 0.5f * (c.g + c.b); }
+}  // namespace
+
+TEST(Effects, ThePondMirrorsTheTowerBeyondIt) {
+  const Image on = pond_frame("", "pond_on.png"), off = pond_frame("--reflections off", "pond_off.png");
+  ASSERT_TRUE(is_shot(on, kW, kH));
+  ASSERT_TRUE(is_shot(off, kW, kH));
+  // The tower stands over the middle of the frame; the pond lies from about 0.54 to 0.64 of its
+  // height. Under the tower, in the water, its mirror image is red; beside it the water
+  // mirrors the sky.
+  const float under_on = redness(on.mean(0.47f, 0.56f, 0.53f, 0.62f)), under_off = redness(off.mean(0.47f, 0.56f, 0.53f, 0.62f));
+  EXPECT_GT(under_on, under_off + 8.0f) << "the water under the tower turns red with its reflection";
+  const float beside_on = redness(on.mean(0.2f, 0.56f, 0.3f, 0.62f));
+  EXPECT_LT(beside_on, under_on - 8.0f) << "the water beside it does not";
+  // What stands above the water is as it was.
+  EXPECT_LE(differing(on, off, 0.0f, 0.0f, 1.0f, 0.5f, 2), int(0.01f * kW * kH / 2));
+}
+
+TEST(Effects, TheReflectionPassRunsOnlyWhileAMirrorIsInView) {
+  const fs::path towards = test_dir() / "pond_towards.json", away = test_dir() / "pond_away.json";
+  ASSERT_TRUE(is_shot(pond_frame("", "pond_towards.png", towards), kW, kH));
+  ASSERT_TRUE(is_shot(pond_frame("--camera 0,2.5,14:0,1,40", "pond_away.png", away), kW, kH));
+  auto passes = [](const fs::path& p) {
+    std::ifstream f(p);
+    return nlohmann::json::parse(f)["gpu_ms"];
+  };
+  EXPECT_TRUE(passes(towards).contains("reflection"));
+  EXPECT_FALSE(passes(away).contains("reflection"));
 }

@@ -70,3 +70,12 @@ TEST(PipelineDesc, SwitchesSpelledOutOverrideTheirDefaults) {
   EXPECT_FALSE(resolve({.alpha_to_coverage = Switch::Off}).alpha_to_coverage);
   EXPECT_TRUE(resolve({.depth_clamp = Switch::On}).depth_clamp);
 }
+
+TEST(PipelineDesc, AMirroredViewWindsClockwiseAndClipsAtItsPlane) {
+  EXPECT_FALSE(resolve({}).front_clockwise);
+  EXPECT_FALSE(resolve({}).clip_plane);
+  const PipelineState m = resolve({.cull = CullMode::Back, .mirrored = Switch::On});
+  EXPECT_TRUE(m.front_clockwise);
+  EXPECT_TRUE(m.clip_plane);
+  EXPECT_EQ(m.cull, CullMode::Back) << "still the back faces, which now wind the other way";
+}

@@ -162,6 +162,8 @@ void StateCache::apply(const PipelineState& s) {
     enable(GL_POLYGON_OFFSET_FILL, offset);
     if (offset) glPolygonOffset(s.slope_bias, s.constant_bias);
   }
+  if (all || s.front_clockwise != c.front_clockwise) glFrontFace(s.front_clockwise ? GL_CW : GL_CCW);
+  if (all || s.clip_plane != c.clip_plane) enable(GL_CLIP_DISTANCE0, s.clip_plane);
   current_ = s;
   known_ = true;
 }

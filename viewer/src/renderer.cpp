@@ -113,6 +113,7 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
   packs_.init(ubo_align_, anisotropy_);
 
   seed_ = settings.seed;
+  reflections_ = settings.reflections;
   // Depth textures are compared when sampled; this sampler reads their depths as values (the M
   // view, the rain's heights).
   depth_value_sampler_ = gl::make_sampler(GL_NEAREST, GL_NEAREST, GL_CLAMP_TO_EDGE);
@@ -139,6 +140,7 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
 void Renderer::resize(int width, int height) {
   width_ = std::max(1, width);
   height_ = std::max(1, height);
+  reflection_.resize(width_, height_);
   color_ = gl::make_texture(GL_TEXTURE_2D);
   glTextureStorage2D(color_.id(), 1, GL_SRGB8_ALPHA8, width_, height_);
   fbo_ = gl::make_framebuffer();
@@ -189,6 +191,7 @@ void Renderer::set_pack(const std::string& key, std::unique_ptr<LoadedPack> load
   const bool trees = loaded->pack.kind() == pack::PackKind::Trees;
   packs_.set(key, std::move(loaded));
   if (trees) update_forest_shade();
+  reflection_.update(packs_.all());
 }
 
 void Renderer::remove_pack(const std::string& key) {
@@ -197,6 +200,7 @@ void Renderer::remove_pack(const std::string& key) {
   const std::optional<pack::PackKind> kind = packs_.remove(key);
   if (kind == pack::PackKind::Static || kind == pack::PackKind::Model) sky_occluder_.invalidate();
   if (kind == pack::PackKind::Trees) update_forest_shade();
+  reflection_.update(packs_.all());
 }
 
 void Renderer::clear_packs() {
@@ -232,9 +236,15 @@ void Renderer::fit(const FrameInput& in) {
   shadows_on_ = fit_shadows(in);
   sky_occluder_on_ = sky_occluder_.fit(packs_.all(), in.camera_position, in.world.rain_radius, in.fov_y_radians);
   if (sky_occluder_on_ && sky_occluder_.redraw())
-    write_view(kViewSky, sky_occluder_.view_proj());
+    write_view(kViewSky, sky_occluder_.view_proj(), in.camera_position);
+  // The mirror is drawn only as solid: wireframe and points show the triangles, not the light.
+  reflection_on_ = reflections_ && in.mode == RenderMode::Solid && reflection_.fit(packs_.all(), view);
+  if (reflection_on_) {
+    const glm::vec4 plane = reflection_.clip_plane();
+    write_view(kViewReflection, reflection_.view_proj(), reflection_.eye(), &plane);
+  }
   write_frame_uniforms(in);
-  write_view(kViewCamera, view.view_proj);
+  write_view(kViewCamera, view.view_proj, in.camera_position);
 }
 
 void Renderer::render(const FrameInput& in) {
@@ -253,6 +263,7 @@ void Renderer::render(const FrameInput& in) {
       {MEADOW_TEX_FOREST_SHADE, forest_shade_.id() ? forest_shade_.id() : white_.id(), 0},
       {MEADOW_TEX_SKY_DAY, sky_day_, 0},
       {MEADOW_TEX_SKY_NIGHT, sky_night_, 0},
+      {MEADOW_TEX_REFLECTION, reflection_on_ ? reflection_.texture() : white_.id(), 0},
   };
   PassContext c{state_, groups_, {fbo_.id(), width_, height_}, lighting, empty_vao_.id(), stats_.draw_calls};
   if (measure_) {
@@ -281,6 +292,7 @@ void Renderer::render(const FrameInput& in) {
          bind_view(kViewSky);
          sky_occluder_.run(c, programs_);
        }},
+      {"reflection", false, reflection_on_, [&] { draw_reflection(c); }},
       {"prepass", true, true,
        [&] {
          bind_view(kViewCamera);
@@ -304,6 +316,21 @@ void Renderer::render(const FrameInput& in) {
   ++frame_;
 }
 
+// The mirror's view, drawn by the camera's own passes into the reflection's target: solid,
+// single-sampled. It reads the frame's textures but its own, which it is drawing.
+void Renderer::draw_reflection(const PassContext& c) {
+  std::vector<gl::TextureBinding> textures(c.lighting.begin(), c.lighting.end());
+  for (gl::TextureBinding& t : textures)
+    if (t.unit == MEADOW_TEX_REFLECTION) t.texture = white_.id();
+  PassContext mirror = c.for_view(reflection_.target(), textures, true);
+  bind_view(kViewReflection);
+  prepass_.run(mirror, programs_, reflection_.list(), true, 1);
+  opaque_.run(mirror, programs_, reflection_.list(), RenderMode::Solid);
+  cutout_.run(mirror, programs_, reflection_.list());
+  sky_.run(mirror);
+  reflection_.finish();
+}
+
 // The frame block's sky occluder, rain, sky light and forest shade.
 void Renderer::write_sky_and_rain(FrameUniforms& u, const FrameState& w, const glm::mat4& to_texture) const {
   u.sky_occluder_drawn = sky_occluder_on_ ? 1 : 0;
@@ -324,6 +351,11 @@ void Renderer::write_sky_and_rain(FrameUniforms& u, const FrameState& w, const g
   u.sky_light_valid = w.sky.valid ? 1 : 0;
   u.forest_corner = forest_corner_;
   u.forest_inv_extent = forest_inv_extent_;
+  u.reflection_on = reflection_on_ ? 1 : 0;
+  u.reflection_height = reflection_on_ ? reflection_.height() : 0.0f;
+  u.reflection_lods = float(ReflectionPass::kLevels);
+  u.reflection_uv = reflection_.uv_transform();
+  u.reflection_uv_max = reflection_.uv_max();
 }
 
 void Renderer::write_frame_uniforms(const FrameInput& in) {
@@ -393,9 +425,13 @@ void Renderer::write_frame_uniforms(const FrameInput& in) {
 
 GLsizeiptr Renderer::view_stride() const { return (GLsizeiptr(sizeof(PassUniforms)) + ubo_align_ - 1) / ubo_align_ * ubo_align_; }
 
-void Renderer::write_view(int slot, const glm::mat4& view_proj) {
+void Renderer::write_view(int slot, const glm::mat4& view_proj, const glm::vec3& eye, const glm::vec4* mirror_plane) {
   PassUniforms u{};
   u.pass_view_proj = view_proj;
+  u.pass_inv_view_proj = glm::inverse(view_proj);
+  u.pass_eye = eye;
+  u.pass_mirror = mirror_plane ? 1 : 0;
+  if (mirror_plane) u.pass_clip_plane = *mirror_plane;
   glNamedBufferSubData(view_ubo_.id(), GLintptr(slot) * view_stride(), sizeof u, &u);
 }
 
@@ -419,7 +455,7 @@ bool Renderer::fit_shadows(const FrameInput& in) {
   if (!shadows_.fit(packs_.all(), f, frame_, in.camera_position, in.fov_y_radians, in.balloon_transform)) return false;
   for (int k = 0; k < kCascades; ++k)
     if (shadows_.due(k))
-      write_view(kViewCascade0 + k, shadows_.cascades().cascades[size_t(k)].view_proj);
+      write_view(kViewCascade0 + k, shadows_.cascades().cascades[size_t(k)].view_proj, in.camera_position);
   return true;
 }
 

@@ -26,6 +26,7 @@
 #include "passes/overlay.h"
 #include "passes/prepass.h"
 #include "passes/rain.h"
+#include "passes/reflection.h"
 #include "passes/scene_programs.h"
 #include "passes/shadow_view.h"
 #include "passes/shadows.h"
@@ -43,6 +44,7 @@ struct RendererSettings {
   uint32_t seed = 1;     // for random effects (rain)
   int shadow_size = -1;  // texels per side of each cascade; -1: 2048 on a GPU, 1024 on a
                          // software renderer; 0: no shadows
+  bool reflections = true;  // the lake mirrors the world (passes/reflection.h)
 };
 
 struct FrameInput {
@@ -120,9 +122,11 @@ class Renderer {
   void collect_pass_stats();
 
   // Slots of the per-view uniform buffer (MEADOW_PASS_UNIFORMS).
-  enum ViewSlot { kViewCamera, kViewSky, kViewCascade0, kViewCount = kViewCascade0 + kCascades };
+  enum ViewSlot { kViewCamera, kViewSky, kViewReflection, kViewCascade0, kViewCount = kViewCascade0 + kCascades };
   void bind_view(int slot);
-  void write_view(int slot, const glm::mat4& view_proj);  // its view-projection into a slot
+  // A view's uniforms into its slot: seen from `eye` (the camera's, for a map seen from
+  // elsewhere: nothing there shades by it); the mirror's adds its plane.
+  void write_view(int slot, const glm::mat4& view_proj, const glm::vec3& eye, const glm::vec4* mirror_plane = nullptr);
   GLsizeiptr view_stride() const;
   // Fits the cascades to the camera and gathers their draw lists; false when no shadows are
   // drawn this frame.
@@ -132,6 +136,7 @@ class Renderer {
   bool compile_programs(std::string& error);
   void make_frame_objects();
   void fit(const FrameInput& in);
+  void draw_reflection(const PassContext& c);
   void write_frame_uniforms(const FrameInput& in);
   void write_sky_and_rain(FrameUniforms& u, const FrameState& w, const glm::mat4& to_texture) const;
 
@@ -167,6 +172,9 @@ class Renderer {
   uint64_t frame_ = 0;
   SkyOccluderPass sky_occluder_;  // what stops rain and the sky's light (passes/sky_occluder.h)
   bool sky_occluder_on_ = false;  // this frame
+  ReflectionPass reflection_;     // the lake's mirror (passes/reflection.h)
+  bool reflection_on_ = false;    // this frame
+  bool reflections_ = true;       // drawn at all (RendererSettings::reflections)
   // The forest's shade over the ground (runtime/canopy.h), remade when a trees pack comes or
   // goes; forest_corner_ and forest_inv_extent_ place it for the frame block (zero: no forest).
   gl::Texture forest_shade_;

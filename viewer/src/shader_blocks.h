@@ -72,10 +72,13 @@ static_assert(offsetof(FrameUniforms, haze_inv_distance) == 872);
 static_assert(offsetof(FrameUniforms, sky_sh) == 880);
 static_assert(offsetof(FrameUniforms, sky_light_valid) == 1036);
 static_assert(offsetof(FrameUniforms, forest_inv_extent) == 1048);
-static_assert(sizeof(FrameUniforms) == 1056);
+static_assert(offsetof(FrameUniforms, reflection_lods) == 1064);
+static_assert(offsetof(FrameUniforms, reflection_uv) == 1072 && offsetof(FrameUniforms, reflection_uv_max) == 1088);
+static_assert(sizeof(FrameUniforms) == 1104);
 static_assert(offsetof(MaterialUniforms, specular_strength) == 28);
 static_assert(offsetof(MaterialUniforms, textured) == 44);
-static_assert(sizeof(PassUniforms) == 64);
+static_assert(offsetof(PassUniforms, pass_mirror) == 140 && offsetof(PassUniforms, pass_clip_plane) == 144);
+static_assert(sizeof(PassUniforms) == 160);
 static_assert(sizeof(MaterialUniforms) == 48);
 // std430: the table's stride is the struct's size rounded up to its alignment (16).
 static_assert(offsetof(BatchData, uv_offset) == 32 && offsetof(BatchData, is_crown) == 60);

@@ -35,6 +35,9 @@ struct PassContext {
   std::span<const gl::TextureBinding> lighting;
   GLuint empty_vao = 0;
   uint64_t& draw_calls;
+  // The view mirrors the world (the lake's reflection): its draws wind the other way round and
+  // clip at the mirror's plane (PipelineDesc::mirrored).
+  bool mirrored = false;
 
   int width() const { return camera.width; }
   int height() const { return camera.height; }
@@ -56,7 +59,18 @@ struct PassContext {
   // Draws `list`'s groups of one alpha mode (all when `only` is empty) with `program`.
   void draw(const DrawList& list, std::optional<pack::AlphaMode> only, GLuint program, const PipelineDesc& desc,
             uint64_t settle_every = GroupDrawer::kSettleTriangles) {
-    groups.draw(state, draw_calls, list, only, program, desc, settle_every);
+    PipelineDesc d = desc;
+    if (mirrored) d.mirrored = Switch::On;
+    groups.draw(state, draw_calls, list, only, program, d, settle_every);
+  }
+  // The same frame's context for another target: its colour and depth stand for the camera's
+  // (a view drawn by the camera's passes, such as the mirror's), with its own lighting textures.
+  PassContext for_view(const gl::Target& target, std::span<const gl::TextureBinding> textures, bool mirror) const {
+    PassContext c = *this;
+    c.camera = target;
+    c.lighting = textures;
+    c.mirrored = mirror;
+    return c;
   }
 };
 

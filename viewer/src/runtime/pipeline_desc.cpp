@@ -29,6 +29,7 @@ PipelineState resolve(const PipelineDesc& d) {
   s.depth_clamp = on(d.depth_clamp, false);
   s.slope_bias = d.slope_bias;
   s.constant_bias = d.constant_bias;
+  s.front_clockwise = s.clip_plane = on(d.mirrored, false);
   return s;
 }
 

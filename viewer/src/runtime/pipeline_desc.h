@@ -40,6 +40,10 @@ struct PipelineDesc {
   Switch alpha_to_coverage = Switch::Default;  // default off
   Switch depth_clamp = Switch::Default;        // default off; shadow casters behind the near plane
   float slope_bias = 0, constant_bias = 0;     // polygon offset; both 0: none
+  // Default off. On: the view mirrors the world (the lake's reflection), so its triangles wind
+  // the other way round on screen: front faces are clockwise, and it clips away what lies past
+  // its plane (gl_ClipDistance[0], which mesh.vert writes from the pass's plane).
+  Switch mirrored = Switch::Default;
 };
 
 // Every piece of state made concrete. Two equal states need no GL call between them.
@@ -54,6 +58,8 @@ struct PipelineState {
   bool alpha_to_coverage = false;
   bool depth_clamp = false;
   float slope_bias = 0, constant_bias = 0;
+  bool front_clockwise = false;  // front faces wind clockwise on screen
+  bool clip_plane = false;       // gl_ClipDistance[0] clips
   bool operator==(const PipelineState&) const = default;
 };
 

@@ -1,0 +1,77 @@
+// Level mirrors (a lake): the reflection pass's view of the world above them (passes/
+// reflection.h), read where mesh.frag shades their surface, and the small waves that break it
+// up: wind waves travelling downwind, and in rain the rings of falling drops.
+#ifndef MEADOW_WATER_GLSL
+#define MEADOW_WATER_GLSL
+#include "frame.glsl"
+#include "lighting.glsl"
+layout(binding = MEADOW_TEX_REFLECTION) uniform sampler2D u_reflection;  // linear light
+
+// Whether a fragment lies on the mirror the reflection pass drew: glossy, facing up, at its
+// height (the pass's own view draws no mirror: it clips it away).
+bool on_mirror(vec3 world, vec3 n, float shininess) {
+  return reflection_on != 0 && shininess >= MEADOW_MIRROR_SHININESS && n.y > 0.95 &&
+         abs(world.y - reflection_height) < 0.05;
+}
+
+float water_hash(vec2 cell) {
+  return fract(sin(dot(cell, vec2(127.1, 311.7))) * 43758.5453);
+}
+
+// The surface's slope (dh/dx, dh/dz) at `xz`: four deep-water waves (speed from their length)
+// across the wind, steeper as it blows, and, while it rains, a ring spreading from a drop in
+// each 0.6 m cell, fading as it grows.
+vec2 water_slope(vec2 xz) {
+  vec2 wind = length(wind_direction) > 0.0 ? normalize(wind_direction) : vec2(0.8, 0.6);
+  const vec4 angle = vec4(0.0, 0.55, -0.7, 1.2);
+  const vec4 length_m = vec4(2.3, 1.3, 0.8, 0.45);
+  const vec4 steepness = vec4(0.011, 0.008, 0.006, 0.0045);
+  vec2 slope = vec2(0.0);
+  float rough = 0.35 + 0.65 * clamp(wind_strength, 0.0, 2.0);
+  for (int i = 0; i < 4; ++i) {
+    float c = cos(angle[i]), s = sin(angle[i]);
+    vec2 dir = vec2(c * wind.x - s * wind.y, s * wind.x + c * wind.y);
+    float k = 6.2831853 / length_m[i];
+    float omega = sqrt(9.81 * k);
+    slope += dir * (steepness[i] * rough * cos(k * dot(dir, xz) - omega * time + float(i) * 1.7));
+  }
+  if (wetness > 0.0) {
+    const float cell = 0.6, period = 1.3;
+    vec2 id = floor(xz / cell);
+    float h = water_hash(id);
+    vec2 centre = (id + 0.5 + 0.5 * (vec2(h, fract(h * 7.31)) - 0.5)) * cell;
+    float age = fract(time / period + h);
+    vec2 d = xz - centre;
+    float r = length(d), front = r - age * 0.22;
+    float ring = cos(front * 90.0) * exp(-front * front * 900.0) * (1.0 - age);
+    slope += (r > 1e-4 ? d / r : vec2(0.0)) * ring * 0.35 * wetness;
+  }
+  return slope;
+}
+
+// The surface's normal, from its slope.
+vec3 water_normal(vec2 xz) {
+  vec2 s = water_slope(xz);
+  return normalize(vec3(-s.x, 1.0, -s.y));
+}
+
+// What the mirror shows at `world` (on it) along the reflection of the view `v` off `n`, the
+// waves' normal: the reflection pass's pixel the flat water would show, moved to where the
+// bent ray meets the world some 20 m out (a ray along the flat reflection lands on the pixel
+// itself, whatever that distance), blurred as much as the water's roughness spreads the
+// lobe; weighted by Schlick's Fresnel term of Blender's specular (F0 = 0.08 s).
+vec3 planar_reflection(vec3 world, vec3 n, vec3 v, float shininess, float spec_strength) {
+  vec3 r = reflect(-v, n);
+  vec3 mirrored = vec3(r.x, -r.y, r.z);  // the bent ray, seen in the mirror's view
+  vec4 clip = view_proj * vec4(world + mirrored * 20.0, 1.0);
+  vec2 uv = clamp((clip.xy / clip.w * 0.5 + 0.5) * reflection_uv.xy + reflection_uv.zw, vec2(0.0), reflection_uv_max);
+  float alpha = exporter_roughness(shininess);
+  alpha *= alpha;  // the lobe's width, in radians
+  float lod = clamp(log2(max(alpha / (2.0 * pixel_angle), 1.0)), 0.0, reflection_lods - 1.0);
+  vec3 seen = textureLod(u_reflection, uv, lod).rgb;
+  float f0 = 0.08 * min(spec_strength, 1.0);
+  float fresnel = f0 + (1.0 - f0) * pow(1.0 - max(dot(n, v), 0.0), 5.0);
+  return seen * fresnel;
+}
+
+#endif
