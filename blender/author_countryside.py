@@ -23,6 +23,7 @@ import numpy as np
 from mathutils import Matrix, Vector
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import render_reference  # noqa: E402
 import textures  # noqa: E402
 from meadow_addon.conventions import BALLOON_RIG, PROTOTYPES, SKY_FACES, script_args, to_blender  # noqa: E402
 
@@ -859,26 +860,9 @@ FACE_VIEWS = [((1, 0, 0), (0, 1, 0)), ((-1, 0, 0), (0, 1, 0)), ((0, 1, 0), (0, 0
               ((0, -1, 0), (0, 0, 1)), ((0, 0, 1), (0, 1, 0)), ((0, 0, -1), (0, 1, 0))]
 
 
-def nishita_world(name):
-    world = bpy.data.worlds.new(name)
-    world.use_nodes = True
-    nt = world.node_tree
-    sky = nt.nodes.new("ShaderNodeTexSky")
-    sky.sky_type = "NISHITA"
-    sky.sun_elevation = math.radians(38)
-    sky.sun_rotation = math.radians(140)
-    sky.air_density = 1.2
-    sky.dust_density = 1.5
-    sky.sun_disc = False
-    bg = nt.nodes["Background"]
-    bg.inputs["Strength"].default_value = 0.22
-    nt.links.new(sky.outputs["Color"], bg.inputs["Color"])
-    return world
-
-
 def render_day_sky(sky_dir):
     scene = bpy.data.scenes.new("SkyRender")
-    scene.world = nishita_world("DaySky")
+    scene.world = render_reference.nishita_world("DaySky")
     scene.render.engine = "CYCLES"
     scene.cycles.samples = 4
     scene.cycles.use_denoising = False
@@ -951,30 +935,10 @@ def sky_empty(day, folder):
 
 
 def reference_render(scene, path):
-    scene.world = nishita_world("SceneSky")
-    scene.render.engine = "CYCLES"
-    scene.cycles.samples = 24
-    scene.cycles.use_denoising = False
-    scene.cycles.max_bounces = 3
-    scene.render.resolution_x, scene.render.resolution_y = 640, 360
-    scene.render.resolution_percentage = 100
-    scene.render.film_transparent = False
-    scene.view_settings.view_transform = "Filmic"
-    cam_data = bpy.data.cameras.new("ReferenceCam")
-    cam_data.angle_y = math.radians(60)
-    cam_data.sensor_fit = "VERTICAL"
-    cam_data.clip_end = 3000.0  # the viewer's far plane: the mountains, not Blender's 100 m default
-    cam = bpy.data.objects.new("ReferenceCam", cam_data)
-    scene.collection.objects.link(cam)
+    """Cycles' picture from the tour's first waypoint: the look's reference (render_reference.py
+    renders any other view with the same settings)."""
     pos, target = TOUR[0]
-    cam.location = to_blender(*pos)
-    cam.rotation_euler = (Vector(to_blender(*target)) - Vector(to_blender(*pos))).to_track_quat("-Z", "Y").to_euler()
-    scene.camera = cam
-    scene.frame_set(scene.frame_start)
-    scene.render.filepath = path
-    bpy.ops.render.render(write_still=True)
-    # The reference camera is not part of the scene's conventions.
-    bpy.data.objects.remove(cam)
+    render_reference.render(scene, path, pos, target)
 
 
 def parse_args(argv):
