@@ -8,8 +8,9 @@
 //   another renderer the comparison is skipped, saying so: another rasterizer's images differ
 //   in ways that say nothing about a regression.
 // - scripts/bless_goldens.sh (MEADOW_BLESS_GOLDENS=1) rewrites them after an intended change.
-// Also here: the world has no edge (DefaultWorld), and the look against Blender's own render of
-// the scene (Look), which holds on any renderer: it is a goal, not a golden.
+// Also here: the world has no edge (DefaultWorld), and the look against Blender's own renders of
+// the scene from the views of assets_src/look/views.json (Look), which holds on any renderer: it
+// is a goal, not a golden.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -320,32 +321,118 @@ double ssim7(const Luma& a, const Luma& b) {
   return total / windows;
 }
 
-// The default view, at the reference's size and with 4 samples, against Blender's own Cycles
-// render of the scene (assets_src/countryside_reference.png, made by author_countryside.py): the
-// look goal of #9, measured as ../shared/tools/fidelity.py does.
-TEST(Look, DefaultViewIsCloseToBlendersRender) {
-  const fs::path out_dir = fs::path(MEADOW_GOLDEN_OUT);
-  fs::create_directories(out_dir);
-  const fs::path actual = out_dir / "look.actual.png", log = out_dir / "look.log";
-  fs::remove(actual);
-  const std::string cmd = std::string("ASAN_OPTIONS=detect_leaks=0 timeout 300 ") + MEADOW_VIEW_EXE + " " +
-                          default_scene().string() + " --headless --size 640x360 --msaa 4 --screenshot " +
-                          actual.string() + " > " + log.string() + " 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd << "\n" << read_text(log);
-  const fs::path reference = fs::path(MEADOW_SOURCE_DIR) / "assets_src/countryside_reference.png";
-  const Rgba got = read_png(actual), want = read_png(reference);
-  ASSERT_EQ(got.w, 640) << actual << " is missing or not the size asked for";
-  ASSERT_EQ(got.h, 360) << actual;
-  ASSERT_EQ(want.w, 640) << reference << " is missing or not 640x360";
-  ASSERT_EQ(want.h, 360) << reference;
-  const double ssim = ssim7(quarter_luma(got), quarter_luma(want));
+// A view of the look (assets_src/look/views.json): a camera, a time of day, Blender's render of
+// it, and what it asserts: the goal, or its floor when it has one.
+struct LookView {
+  std::string name, camera, time;
+  fs::path reference;
+  bool has_floor = false;
+  double ssim_floor = 0, mad_ceiling = 0;
+};
+
+struct LookViews {
+  double goal_ssim = 0, goal_mad = 0;
+  std::vector<LookView> views;
+};
+
+LookViews read_look_views(const fs::path& file) {
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(file));
+  LookViews out{j.at("goal").at("ssim").get<double>(), j.at("goal").at("mad").get<double>(), {}};
+  for (const auto& v : j.at("views")) {
+    LookView view{v.at("name").get<std::string>(), v.at("camera").get<std::string>(),
+                  v.value("time", std::string("day")), file.parent_path() / v.at("reference").get<std::string>()};
+    if (v.contains("floor")) {
+      view.has_floor = true;
+      view.ssim_floor = v["floor"].at("ssim").get<double>();
+      view.mad_ceiling = v["floor"].at("mad").get<double>();
+    }
+    out.views.push_back(view);
+  }
+  return out;
+}
+
+// The viewer's options for a time of day: the day is where the viewer starts; N starts the 5 s
+// change to the night, over after 11 frames at half a second a frame (as the night golden).
+std::string time_options(const std::string& time) {
+  if (time == "day") return "";
+  if (time == "night") return "--press N --fixed-dt 0.5 --frames 12";
+  ADD_FAILURE() << "unknown time of day '" << time << "' (views.json)";
+  return "";
+}
+
+struct LookFigures {
+  double ssim = 0, mad = 0;
+};
+
+// `got` against `want` as ../shared/tools/fidelity.py measures them.
+LookFigures look_figures(const Rgba& got, const Rgba& want) {
+  LookFigures f;
+  f.ssim = ssim7(quarter_luma(got), quarter_luma(want));
   double diff = 0;
   for (size_t i = 0; i < got.px.size(); i += 4)
     for (int c = 0; c < 3; ++c) diff += std::abs(int(got.px[i + c]) - int(want.px[i + c]));
-  const double mad = diff / (double(got.px.size()) / 4 * 3);
-  std::printf("look: SSIM(1/4) %.4f (goal >= 0.88), mean abs diff %.2f/255 (goal <= 14)\n", ssim, mad);
-  EXPECT_GE(ssim, 0.88) << "the default view's structure has drifted from Blender's render: " << actual;
-  EXPECT_LE(mad, 14.0) << "the default view's colours have drifted from Blender's render: " << actual;
+  f.mad = diff / (double(got.px.size()) / 4 * 3);
+  return f;
+}
+
+// Where the viewer and the packs come from: the build's, unless MEADOW_LOOK_VIEWER or
+// MEADOW_LOOK_PACKS name others (scripts/look_views.sh measures any build so).
+std::string look_viewer() {
+  const char* v = std::getenv("MEADOW_LOOK_VIEWER");
+  return v && *v ? v : MEADOW_VIEW_EXE;
+}
+fs::path look_packs() {
+  const char* p = std::getenv("MEADOW_LOOK_PACKS");
+  return p && *p ? fs::path(p) : default_scene();
+}
+
+// Every view of assets_src/look/views.json, at the reference's size and with 4 samples, against
+// Blender's own Cycles render of it (blender/render_reference.py; the default view's is
+// author_countryside.py's assets_src/countryside_reference.png): the look goal of #9 and #26,
+// measured as ../shared/tools/fidelity.py does. Prints a line a view and the mean.
+// The default view asserts the goal. Every other view asserts only its floor from views.json:
+// a regression guard (its figures when it was added, minus 0.01 SSIM, plus 0.5 MAD), not the
+// goal; most views do not meet the goal yet (#26), and the lines say which do.
+TEST(Look, EveryViewIsCloseToBlendersRender) {
+  const fs::path out_dir = fs::path(MEADOW_GOLDEN_OUT) / "look";
+  fs::create_directories(out_dir);
+  const LookViews look = read_look_views(fs::path(MEADOW_SOURCE_DIR) / "assets_src/look/views.json");
+  ASSERT_GE(look.views.size(), 8u);
+  std::printf("look: %-14s %9s %8s  %s\n", "view", "SSIM(1/4)", "MAD/255", "asserts");
+  double ssim_sum = 0, mad_sum = 0;
+  int meet = 0;
+  for (const LookView& v : look.views) {
+    const fs::path actual = out_dir / (v.name + ".actual.png"), log = out_dir / (v.name + ".log");
+    fs::remove(actual);
+    const std::string cmd = "ASAN_OPTIONS=detect_leaks=0 timeout 300 " + look_viewer() + " " + look_packs().string() +
+                            " --headless --size 640x360 --msaa 4 --camera " + v.camera + " " + time_options(v.time) +
+                            " --screenshot " + actual.string() + " > " + log.string() + " 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd << "\n" << read_text(log);
+    const Rgba got = read_png(actual), want = read_png(v.reference);
+    ASSERT_EQ(got.w, 640) << actual << " is missing or not the size asked for";
+    ASSERT_EQ(got.h, 360) << actual;
+    ASSERT_EQ(want.w, 640) << v.reference << " is missing or not 640x360";
+    ASSERT_EQ(want.h, 360) << v.reference;
+    const LookFigures f = look_figures(got, want);
+    ssim_sum += f.ssim;
+    mad_sum += f.mad;
+    const bool goal = f.ssim >= look.goal_ssim && f.mad <= look.goal_mad;
+    meet += goal;
+    char asserts[96];
+    if (v.has_floor)
+      std::snprintf(asserts, sizeof asserts, "floor >= %.4f, <= %.2f (a guard); goal %s", v.ssim_floor, v.mad_ceiling,
+                    goal ? "met" : "not met");
+    else
+      std::snprintf(asserts, sizeof asserts, "the goal: %s", goal ? "met" : "NOT MET");
+    std::printf("look: %-14s %9.4f %8.2f  %s\n", v.name.c_str(), f.ssim, f.mad, asserts);
+    const double min_ssim = v.has_floor ? v.ssim_floor : look.goal_ssim;
+    const double max_mad = v.has_floor ? v.mad_ceiling : look.goal_mad;
+    EXPECT_GE(f.ssim, min_ssim) << v.name << ": the view's structure has drifted from Blender's render: " << actual;
+    EXPECT_LE(f.mad, max_mad) << v.name << ": the view's colours have drifted from Blender's render: " << actual;
+  }
+  const double n = double(look.views.size());
+  std::printf("look: %-14s %9.4f %8.2f  %d of %zu views meet the goal (SSIM >= %.2f, MAD <= %.0f)\n", "mean",
+              ssim_sum / n, mad_sum / n, meet, look.views.size(), look.goal_ssim, look.goal_mad);
 }
 
 }  // namespace
