@@ -28,5 +28,7 @@ shot --press 1 --screenshot docs/images/wireframe.png
 # The lake from its shore, mirroring the barn, the house and the trees; the valley from above.
 shot --camera -2,1.2,24:-4,1.5,5 --screenshot docs/images/lake.png
 shot --camera -2,60,40:-2,0,10 --screenshot docs/images/above.png
+# Snow after 20 s of it (K): settled on the roofs, the meadow and the crowns, still falling.
+shot --press K --fixed-dt 20 --frames 2 --screenshot docs/images/snow.png
 cp assets_src/countryside_reference.png docs/images/blender_reference.png
 echo "refreshed docs/images/"

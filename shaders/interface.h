@@ -129,7 +129,10 @@
   FIELD(float, reflection_lods)          /* the reflection texture's mip levels */ \
   FIELD(vec4, reflection_uv)             /* the frame's [0, 1] coordinates to the reflection's: */ \
                                          /* xy scale, zw offset (it holds the mirror's part of it) */ \
-  FIELD(vec2, reflection_uv_max)         /* the most of its texture that part takes */
+  FIELD(vec2, reflection_uv_max)         /* the most of its texture that part takes */ \
+  FIELD(float, snow_flakes)              /* how many flakes are drawn */ \
+  FIELD(float, snow_speed)               /* their mean fall (m/s) */ \
+  FIELD(float, snow_cover)               /* 0..1: how white what faces up and lies open has turned */
 
 // One view's slot of the per-view buffer, std140 (MEADOW_PASS_UNIFORMS below).
 #define MEADOW_PASS_FIELDS(FIELD, ARRAY) \

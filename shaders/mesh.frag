@@ -112,6 +112,22 @@ float forest_open() {
   return mix(1.0, s.x, under);
 }
 
+// How much snow lies here: on what faces up (the upper leaves of a crown too) and lies open to
+// the sky (not under a roof or a tree's crown: `open` says), settling in patches first (a
+// value noise of about a metre picks where) until the cover is whole. None on water.
+float snow_on(vec3 n, float open, int mode) {
+  if (snow_cover <= 0.0) return 0.0;
+  float up = smoothstep(0.45, 0.8, n.y);
+  // Leaves hold less than a roof: some green shows through even at the crown's top.
+  if (mode == MEADOW_ALPHA_CUTOUT) up = 0.8 * max(up, smoothstep(0.4, 0.8, v_canopy));
+  vec2 cell = floor(v_world.xz), f = fract(v_world.xz);
+  f = f * f * (3.0 - 2.0 * f);
+  float noise = mix(mix(water_hash(cell), water_hash(cell + vec2(1, 0)), f.x),
+                    mix(water_hash(cell + vec2(0, 1)), water_hash(cell + vec2(1, 1)), f.x), f.y);
+  float settled = clamp((snow_cover - 0.5 * noise) / 0.5, 0.0, 1.0);
+  return settled * up * open;
+}
+
 // How wet the surface is: the weather's wetness where rain reaches it, more on faces turned up.
 float surface_wetness(vec3 n, float open) {
   return wetness * open * mix(0.35, 1.0, clamp(n.y, 0.0, 1.0));
@@ -164,6 +180,11 @@ void main() {
   base.rgb *= mix(1.0, 0.55, wet);
   shininess = mix(shininess, max(shininess, 64.0), wet);
   spec_strength = mix(spec_strength, max(spec_strength, 0.5), wet);
+  // Snow covers it: white, matte.
+  float snowy = mirror || snow_cover <= 0.0 ? 0.0 : snow_on(n, open * forest_open(), mode);
+  base.rgb = mix(base.rgb, vec3(0.86, 0.88, 0.92), snowy);
+  shininess = mix(shininess, 8.0, snowy);
+  spec_strength = mix(spec_strength, 0.2, snowy);
 
   // In a tree's crown the leaves around shade the sky's light: from 0.15 of it at the crown's
   // bottom centre and about a third at its heart to a half (top) .. four fifths (upper rim) on

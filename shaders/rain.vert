@@ -7,31 +7,12 @@
 // a surface (inside the barn) there are no drops at all.
 #include "frame.glsl"
 #include "lighting.glsl"
-#include "sky_occluder.glsl"
-layout(binding = MEADOW_TEX_SKY_HEIGHTS) uniform sampler2D u_occluder;  // the same map, as depths
+#include "precipitation.glsl"
 
 out vec2 v_quad;      // x across -1..1, y along 0..1 (streak) or -1..1 (splash)
 out vec3 v_color;
 out float v_alpha;
 flat out int v_splash;
-
-uint hash(uint x) {
-  x ^= x >> 16;
-  x *= 0x7feb352du;
-  x ^= x >> 15;
-  x *= 0x846ca68bu;
-  x ^= x >> 16;
-  return x;
-}
-float random01(uint drop, uint k) { return float(hash(drop * 4u + k + hash(floatBitsToUint(rain_seed)))) / 4294967295.0; }
-
-// The height of the first surface below the sky at xz, and whether the occluder covers xz.
-float surface_height(vec2 xz, out bool known) {
-  vec3 at;
-  known = sky_occluder_at(vec3(xz.x, 0.0, xz.y), at);
-  if (!known) return -1e9;
-  return sky_occluder_top - texture(u_occluder, at.xy).r * sky_occluder_range;
-}
 
 void main() {
   const vec2 corners[6] = vec2[](vec2(-1, 0), vec2(1, 0), vec2(1, 1), vec2(-1, 0), vec2(1, 1), vec2(-1, 1));

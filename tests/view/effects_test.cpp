@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "default_scene.h"
 #include "headless_util.h"
 
 using namespace meadow;
@@ -321,4 +322,86 @@ TEST(Effects, TheReflectionPassRunsOnlyWhileAMirrorIsInView) {
   };
   EXPECT_TRUE(passes(towards).contains("reflection"));
   EXPECT_FALSE(passes(away).contains("reflection"));
+}
+
+// Snow (K), on the default scene: its house's red roof, an open meadow, and the barn's floor
+// under its roof (the barn at (-16, -12), its doors open to +x), each seen from straight above.
+namespace {
+const char* kOnTheHouse = " --camera 8,16,0.5:8,0,0.51 ";
+const char* kOnTheMeadow = " --camera 20,2.4,20:20,0,20.01 ";
+const char* kInTheBarn = " --camera -16,1.6,-12:-16,0,-11.99 ";
+
+// A frame of the default scene after `args`, as frame() makes one of the small scene.
+Image valley_frame(const std::string& args, const std::string& name) {
+  const fs::path png = test_dir() / name;
+  fs::remove(png);
+  Ran r = view(default_scene().string() + " --headless --size 240x160 --seed 7 --time 2 " + args + " --screenshot " +
+               png.string());
+  EXPECT_EQ(r.rc, 0) << r.err;
+  return load_png(png);
+}
+}  // namespace
+
+TEST(Effects, SnowWhitensTheRoofAndTheOpenMeadowOverTimeAndNotTheFloorUnderTheBarnsRoof) {
+  // 5 s, then 25 s of snow, against none over the same 25 s (the same frames without K).
+  auto after = [](const char* cam, const std::string& snow, float dt, const std::string& name) {
+    return valley_frame(std::string(cam) + snow + " --fixed-dt " + std::to_string(dt) + " --frames 5", name);
+  };
+  for (const char* cam : {kOnTheHouse, kOnTheMeadow, kInTheBarn}) {
+    const Image bare = after(cam, "", 5.0f, "snow_bare.png"), early = after(cam, "--press K", 1.0f, "snow_early.png"),
+                white = after(cam, "--press K", 5.0f, "snow_white.png");
+    for (const Image* img : {&bare, &early, &white}) ASSERT_TRUE(is_shot(*img, kW, kH));
+    const glm::vec3 b = bare.mean(0.35f, 0.35f, 0.65f, 0.65f), e = early.mean(0.35f, 0.35f, 0.65f, 0.65f),
+                    w = white.mean(0.35f, 0.35f, 0.65f, 0.65f);
+    if (cam == kInTheBarn) {
+      EXPECT_NEAR(luma(w) / luma(b), 1.0f, 0.15f) << "no snow on the barn's floor";
+      continue;
+    }
+    EXPECT_GT(luma(w), 150.0f) << cam << ": white after 25 s of snow";
+    EXPECT_GT(luma(w), luma(b) * 1.5f) << cam;
+    EXPECT_GT(luma(w), luma(e) + 10.0f) << cam << ": whiter after 25 s than after 5";
+    EXPECT_LT(std::abs(w.r - w.b), 25.0f) << cam << ": white, not the roof's red or the grass's green";
+  }
+}
+
+TEST(Effects, NoSnowFallsInTheBarn) {
+  // As NoRainFallsUnderARoof: on the barn's floor nothing moves, frame after frame; on the
+  // open meadow the flakes do.
+  const std::string snow = " --fixed-dt 0.2 --frames 12 --press K ";
+  auto frames_of = [](const std::string& args, const fs::path& dir) {
+    fs::remove_all(dir);
+    Ran r = view(default_scene().string() + " --headless --size 240x160 --seed 7 --time 2 " + args + " --capture " +
+                 dir.string());
+    EXPECT_EQ(r.rc, 0) << r.err;
+    std::vector<Image> out;
+    for (int i = 0; i < 12; ++i) {
+      char name[32];
+      std::snprintf(name, sizeof name, "frame_%05d.png", i);
+      out.push_back(load_png(dir / name));
+    }
+    return out;
+  };
+  const auto barn = frames_of(std::string(kInTheBarn) + snow, test_dir() / "snow_barn");
+  const auto open = frames_of(std::string(kOnTheMeadow) + snow, test_dir() / "snow_open");
+  for (const auto* shots : {&barn, &open})
+    for (const Image& img : *shots) ASSERT_TRUE(is_shot(img, kW, kH));
+  int moved_barn = 0, moved_open = 0;
+  for (int i = 6; i < 12; ++i) {
+    moved_barn += differing(barn[size_t(i)], barn[size_t(i - 1)], 0.2f, 0.2f, 0.8f, 0.8f, 2);
+    moved_open += differing(open[size_t(i)], open[size_t(i - 1)], 0.2f, 0.2f, 0.8f, 0.8f, 2);
+  }
+  EXPECT_EQ(moved_barn, 0) << "flakes in the barn";
+  EXPECT_GT(moved_open, 30) << "flakes over the meadow";
+}
+
+TEST(Effects, MeltedSnowGivesTheRoofItsColourBack) {
+  // 9.9 s of snow (K, then K again), then 40 s more: it has melted (a minute for a full cover);
+  // the roof is as it is after the same 50 s without snow.
+  const std::string steps = " --fixed-dt 9.9 --frames 5 ";
+  const Image melted = valley_frame(std::string(kOnTheHouse) + steps + "--press \"K K\"", "melted.png");
+  const Image never = valley_frame(std::string(kOnTheHouse) + steps, "never_snowed.png");
+  const Image snowing = valley_frame(std::string(kOnTheHouse) + steps + "--press K", "still_snowing.png");
+  for (const Image* img : {&melted, &never, &snowing}) ASSERT_TRUE(is_shot(*img, kW, kH));
+  EXPECT_EQ(differing(melted, never, 0.0f, 0.0f, 1.0f, 1.0f, 2), 0) << "the roof's colour back";
+  EXPECT_GT(differing(snowing, never, 0.35f, 0.35f, 0.65f, 0.65f, 20), int(0.09f * kW * kH * 0.5f)) << "while it snows it is white";
 }

@@ -170,6 +170,49 @@ TEST(FrameState, RainSetsInAndTheGroundWetsOverSecondsAndDriesSlower) {
   EXPECT_GT(env.wetness, 0.7f) << "but the ground dries over seconds";
 }
 
+TEST(FrameState, KAndPAreExclusiveWeathers) {
+  ViewState s;
+  Camera c;
+  press_key(Key::K, s, c);
+  EXPECT_TRUE(s.snow);
+  press_key(Key::P, s, c);
+  EXPECT_TRUE(s.rain);
+  EXPECT_FALSE(s.snow) << "rain ends the snow";
+  press_key(Key::K, s, c);
+  EXPECT_TRUE(s.snow);
+  EXPECT_FALSE(s.rain) << "snow ends the rain";
+  press_key(Key::K, s, c);
+  EXPECT_FALSE(s.snow) << "K again ends it";
+  EXPECT_FALSE(s.rain);
+}
+
+TEST(FrameState, SnowSettlesOverTwentySecondsAndMeltsOverAMinuteUnderAColderGreyerSky) {
+  SceneLook look;
+  ViewState s;
+  Environment env;
+  const FrameState clear = frame_state(look, env, s);
+  EXPECT_EQ(clear.snow_flakes, 0u);
+  EXPECT_EQ(clear.snow_cover, 0.0f);
+  s.snow = true;
+  for (int i = 0; i < 10; ++i) env.step(s, 1.0f);
+  const FrameState ten = frame_state(look, env, s);
+  EXPECT_EQ(ten.snow_flakes, look.snow_flakes) << "it has set in";
+  EXPECT_NEAR(ten.snow_cover, 0.5f, 0.01f) << "half settled after 10 s";
+  EXPECT_GT(ten.overcast, 0.3f) << "the sky greys";
+  EXPECT_LT(ten.overcast, frame_state(look, Environment{0, 1, 1}, ViewState{}).overcast) << "less than under rain";
+  EXPECT_LT(ten.light_color.r / ten.light_color.b, look.sun_color.r / look.sun_color.b) << "a colder light";
+  for (int i = 0; i < 10; ++i) env.step(s, 1.0f);
+  EXPECT_EQ(env.snow_cover, 1.0f) << "white after 20 s";
+  s.snow = false;
+  env.step(s, 3.0f);
+  EXPECT_EQ(frame_state(look, env, s).snow_flakes, 0u) << "it stops falling within seconds";
+  EXPECT_NEAR(env.snow_cover, 0.95f, 0.01f) << "and melts slowly";
+  for (int i = 0; i < 56; ++i) env.step(s, 1.0f);
+  EXPECT_GT(env.snow_cover, 0.0f) << "not gone before a minute";
+  env.step(s, 2.0f);
+  EXPECT_EQ(env.snow_cover, 0.0f) << "gone after a minute";
+}
+
 TEST(SkyLight, AnEvenSkyLightsEveryFaceAlikeAndAnUpperSkyLightsFacesThatLookUp) {
   // A constant sky of radiance L lights a white diffuse surface to L whichever way it faces.
   const SkyLight even = sky_light_from_function([](glm::vec3) { return glm::vec3(0.5f, 0.6f, 0.7f); });

@@ -52,6 +52,8 @@ const View kViews[] = {
     {"tour", "--press 0 --frames 21"},  // 10 s along the tour
     {"balloon", "--camera 44,27,7:30,23.5,0"},
     {"tree_leaves_and_shadow", "--camera 30,5,6.5:25.2,2.4,11.4"},
+    {"snow", "--press K --frames 41"},  // 20 s of snow: settled
+    {"lake", "--camera -2,1.2,24:-4,1.5,5"},  // from its shore: the barn and the house mirrored
 };
 
 // gtest prints a parameter by this: the view's name rather than its bytes.

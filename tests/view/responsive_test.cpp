@@ -208,7 +208,7 @@ TEST(Responsive, ASecondSignalEndsTheViewerAtOnce) {
 // Seeded sequences of presses of every binding, one a frame, with two movement keys held
 // throughout: each run ends by itself (the last seed's with Esc, before its frames are up).
 TEST(Responsive, RandomKeysWithMovementHeldAlwaysEnd) {
-  const std::vector<std::string> keys = {"TAB", "C", "N", "F", "L", "M", "P", "H", "0", "1", "2", "3",
+  const std::vector<std::string> keys = {"TAB", "C", "N", "F", "L", "M", "P", "K", "H", "0", "1", "2", "3",
                                          "4",   "5", "6", "7", "8", "9", "W", "A", "S", "D", "E", "R",
                                          "UP",  "DOWN", "LEFT", "RIGHT"};
   const std::vector<std::string> moves = {"W", "A", "S", "D", "E", "R", "UP", "DOWN", "LEFT", "RIGHT"};

@@ -100,6 +100,7 @@ Key glfw_key(int k) {
     case GLFW_KEY_L: return Key::L;
     case GLFW_KEY_M: return Key::M;
     case GLFW_KEY_P: return Key::P;
+    case GLFW_KEY_K: return Key::K;
     case GLFW_KEY_H: return Key::H;
     case GLFW_KEY_ESCAPE: return Key::Escape;
     default:
@@ -186,7 +187,7 @@ class WindowPlatform final : public Platform {
   GLFWwindow* window_ = nullptr;
   std::vector<std::string> dropped_;
   std::vector<Key> pending_;  // pressed while pump() read the events
-  bool held_[32] = {};
+  bool held_[int(Key::Count)] = {};
   glm::dvec2 last_mouse_{0.0};
   std::function<void(Key)> on_key_;
 };

@@ -30,6 +30,7 @@
 #include "passes/scene_programs.h"
 #include "passes/shadow_view.h"
 #include "passes/shadows.h"
+#include "passes/snow.h"
 #include "passes/sky.h"
 #include "passes/sky_occluder.h"
 #include "runtime/cascades.h"
@@ -159,6 +160,7 @@ class Renderer {
   CutoutPass cutout_;
   SkyPass sky_;
   RainPass rain_;
+  SnowPass snow_;
   ShadowViewPass shadow_view_;
   OverlayPass overlay_;
   gl::Texture white_, black_cube_;

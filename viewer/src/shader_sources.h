@@ -17,4 +17,6 @@ extern const char* const shadow_view_vert;
 extern const char* const shadow_view_frag;
 extern const char* const rain_vert;
 extern const char* const rain_frag;
+extern const char* const snow_vert;
+extern const char* const snow_frag;
 }  // namespace meadow::view::shaders

@@ -140,7 +140,7 @@ bool FrameLoop::draw() {
     fi.overlay_lines = overlay_lines(view_.state(), {recorder_.last_cpu_ms(), recorder_.last().draw_calls,
                                                      recorder_.last().triangles, recorder_.last().instances,
                                                      view_.environment().night, view_.environment().wetness,
-                                                     renderer_.shadow_size()});
+                                                     renderer_.shadow_size(), view_.environment().snow_cover});
   if (std::string notice = drops_.notice(); !notice.empty()) fi.overlay_lines.insert(fi.overlay_lines.begin(), notice);
 
   renderer_.render(fi);

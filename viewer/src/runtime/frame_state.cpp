@@ -14,6 +14,9 @@ constexpr float kDayNightSeconds = 5.0f;
 constexpr float kWettingSeconds = 4.0f;
 constexpr float kDryingSeconds = 12.0f;
 constexpr float kRainSeconds = 1.0f;
+constexpr float kSnowSeconds = 2.0f;
+constexpr float kSettlingSeconds = 20.0f;
+constexpr float kMeltingSeconds = 60.0f;
 // How far below the horizon the sun sinks (and the moon starts), in radians.
 constexpr float kBelowHorizon = 0.35f;
 // Aerial perspective under rain: the scene's haze distance times this.
@@ -73,12 +76,26 @@ SceneLook scene_look(const pack::Pack& p) {
 void Environment::snap(const ViewState& s) {
   night = s.night ? 1.0f : 0.0f;
   rain = wetness = s.rain ? 1.0f : 0.0f;
+  snow = snow_cover = s.snow ? 1.0f : 0.0f;
 }
 
 void Environment::step(const ViewState& s, float dt) {
   night = move_towards(night, s.night ? 1.0f : 0.0f, dt / kDayNightSeconds);
   rain = move_towards(rain, s.rain ? 1.0f : 0.0f, dt / kRainSeconds);
   wetness = move_towards(wetness, s.rain ? 1.0f : 0.0f, dt / (s.rain ? kWettingSeconds : kDryingSeconds));
+  snow = move_towards(snow, s.snow ? 1.0f : 0.0f, dt / kSnowSeconds);
+  snow_cover = move_towards(snow_cover, s.snow ? 1.0f : 0.0f, dt / (s.snow ? kSettlingSeconds : kMeltingSeconds));
+}
+
+// What falls and what it leaves: the rain's drops and wetness, the snow's flakes and cover.
+static void precipitation(const SceneLook& look, const Environment& env, FrameState& f) {
+  f.wetness = env.wetness;
+  f.rain_drops = uint32_t(float(look.rain_drops) * env.rain + 0.5f);
+  f.rain_speed = look.rain_speed;
+  f.rain_radius = look.rain_radius;
+  f.snow_flakes = uint32_t(float(look.snow_flakes) * env.snow + 0.5f);
+  f.snow_speed = look.snow_speed;
+  f.snow_cover = env.snow_cover;
 }
 
 FrameState frame_state(const SceneLook& look, const Environment& env, const ViewState& s) {
@@ -108,9 +125,11 @@ FrameState frame_state(const SceneLook& look, const Environment& env, const View
   };
   const bool by_sun = field(sun, sun_elevation) >= field(moon, moon_elevation);
   f.light_direction = by_sun ? (dusk == 0.0f ? sun_day : travel(ground, sun_elevation)) : travel(-ground, moon_elevation);
-  // Rain clouds dim the key light and grey the sky; the ambient light loses some colour.
-  f.overcast = smooth(env.rain) * 0.8f;
+  // Rain clouds dim the key light and grey the sky; the ambient light loses some colour. Snow
+  // clouds a little less, and their light is colder.
+  f.overcast = smooth(std::max(env.rain, 0.75f * env.snow)) * 0.8f;
   f.light_color = (by_sun ? sun : moon) * (1.0f - 0.6f * f.overcast);
+  f.light_color *= glm::mix(glm::vec3(1.0f), glm::vec3(0.88f, 0.95f, 1.08f), smooth(env.snow));
   f.light_up = glm::dot(f.light_color, glm::vec3(1.0f)) > 0.0f;
 
   // The sky's light: the day sky's, fading into the night sky's (or, without a night sky, into
@@ -143,10 +162,7 @@ FrameState frame_state(const SceneLook& look, const Environment& env, const View
   // The scene's clear air (mountains kilometres off show as blue-grey shapes); rain thickens it
   // to a fifth of that.
   f.haze_distance = look.haze_distance * glm::mix(1.0f, kRainHaze, f.overcast);
-  f.wetness = env.wetness;
-  f.rain_drops = uint32_t(float(look.rain_drops) * env.rain + 0.5f);
-  f.rain_speed = look.rain_speed;
-  f.rain_radius = look.rain_radius;
+  precipitation(look, env, f);
   f.wind_direction = glm::normalize(glm::vec2(0.8f, 0.6f));
   f.wind_strength = 1.0f;
   // L switches them all; a night-only lamp shines as much as it is night (the eased blend, so

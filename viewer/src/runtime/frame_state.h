@@ -36,6 +36,8 @@ struct SceneLook {
   uint32_t rain_drops = 6000;  // at full rain
   float rain_speed = 14.0f;    // m/s
   float rain_radius = 35.0f;   // m around the camera
+  uint32_t snow_flakes = 5000;  // in full snow, in the same cylinder as the rain
+  float snow_speed = 1.2f;      // m/s, their mean fall
   float haze_distance = 0;     // m (aerial perspective, in clear air); 0: none
 };
 
@@ -47,6 +49,8 @@ struct Environment {
   float night = 0;    // 0 full day .. 1 full night
   float rain = 0;     // 0 none .. 1 full rain (it sets in and eases off over a second)
   float wetness = 0;  // 0 dry .. 1 soaked (follows the rain over seconds)
+  float snow = 0;        // 0 none .. 1 full snow (it sets in and eases off over two seconds)
+  float snow_cover = 0;  // 0 bare .. 1 white: settles over 20 s of snow, melts over a minute
 
   // Takes the state the toggles ask for at once (start-up, a scene that starts at night).
   void snap(const ViewState& state);
@@ -76,6 +80,9 @@ struct FrameState {
   float overcast = 0;       // rain clouds: the sky greys, the sun dims
   uint32_t rain_drops = 0;  // drawn this frame; 0: no rain
   float rain_speed = 14.0f, rain_radius = 35.0f;
+  uint32_t snow_flakes = 0;  // drawn this frame; 0: no snow falling
+  float snow_speed = 1.2f;
+  float snow_cover = 0;      // how white what faces up and lies open has turned
   glm::vec2 wind_direction{1, 0};  // over the ground, unit
   float wind_strength = 1.0f;      // times each tree's own (the scene's wind, cooked into the trees)
   std::vector<PointLight> point_lights;  // those shining: switched on and, if night only, not by full day

@@ -19,7 +19,8 @@ namespace meadow::view {
 
 enum class Key {
   Unknown, W, A, S, D, E, R, Up, Down, Left, Right, Tab, C, N, F, L, M, P, H, Escape,
-  Num0, Num1, Num2, Num3, Num4, Num5, Num6, Num7, Num8, Num9,
+  Num0, Num1, Num2, Num3, Num4, Num5, Num6, Num7, Num8, Num9, K,
+  Count,  // how many there are
 };
 
 // "W", "tab", "up", "7", ... as --press and the help text write them; Unknown otherwise.
@@ -28,7 +29,7 @@ const char* key_name(Key key);
 
 // Held keys and mouse motion since the last frame, as the platform reports them.
 struct InputState {
-  bool held[32] = {};
+  bool held[int(Key::Count)] = {};
   glm::dvec2 mouse_delta{0.0};
   bool is_held(Key k) const { return held[int(k)]; }
 };
@@ -86,6 +87,7 @@ struct ViewState {
   float fog_step = 0.0025f;
   bool point_lights = true;
   bool rain = false;
+  bool snow = false;  // K; rain (P) and snow are exclusive weathers
   bool shadow_view = false;
   bool touring = false;
   float sun_angle_degrees = 0.0f;  // rotation of the sun about world up, keys 5 and 6
@@ -196,6 +198,7 @@ struct OverlayFigures {
   uint64_t draw_calls = 0, triangles = 0, instances = 0;
   float night = 0, wetness = 0;  // the environment's (0..1)
   int shadow_size = 0;           // 0: no shadows
+  float snow_cover = 0;          // the environment's (0..1)
 };
 // The overlay's text (H): the last frame's figures, every effect's state, every key.
 std::vector<std::string> overlay_lines(const ViewState& state, const OverlayFigures& figures);
