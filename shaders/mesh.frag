@@ -115,6 +115,21 @@ float surface_wetness(vec3 n, float open) {
   return wetness * open * mix(0.35, 1.0, clamp(n.y, 0.0, 1.0));
 }
 
+// The sun's highlight on a cutout card (leaves, needles, a far form), whose one normal stands for
+// many leaves facing every way. With a lobe of exponent 12 at blinn_phong's quarter of the
+// specular strength head-on, a leaf card's peak (0.2 x 0.25 x 2.5 of the sun's light over pi)
+// outshone the leaves' own green (about 0.1 in green, 0.02 in red), so every card whose normal
+// met the half vector took the sun's colour all over: the pale grey cards of forests seen from
+// above, the grey-beige patches on crowns at dusk, on front and back faces alike. Blender's
+// leaves (roughness 0.7, specular 0.2) reflect a third of that head-on (its F0 is 0.08 s, not
+// 0.25 s) over a lobe about twice as wide (a Blinn-Phong exponent of about 6); exponent 4 stands
+// for that lobe spread over the leaves' orientations around the card's. (Cycles's view from 50 m
+// over the forest's corner, SSIM(1/4) and MAD: 0.753 and 17.1 before, 0.806 and 14.9 after.)
+void cutout_sheen(inout float shininess, inout float spec_strength) {
+  shininess = min(shininess, 4.0);
+  spec_strength *= 0.32;
+}
+
 void main() {
   if (count_shaded != 0) atomicCounterIncrement(shaded_fragments);
   vec4 base = material.base_color;
@@ -146,8 +161,8 @@ void main() {
   float shininess = max(material.shininess, 1.0);
   float spec_strength = material.specular_strength;
   // A cutout card's flat normal stands for many leaves facing every way: a narrow lobe would
-  // light whole cards at once. They get a broad sheen instead.
-  if (mode == MEADOW_ALPHA_CUTOUT) shininess = min(shininess, 12.0);
+  // light whole cards at once. They get a broad, dim sheen instead (cutout_sheen).
+  if (mode == MEADOW_ALPHA_CUTOUT) cutout_sheen(shininess, spec_strength);
 
   // The surroundings a rough surface mirrors, as it is dry: the water film's gloss is the sun's
   // lobe below (mirroring the grey rain sky as well washed the whole wet valley out).
