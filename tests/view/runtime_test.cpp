@@ -235,6 +235,30 @@ TEST(Lod, CoarserWithDistanceAndNeverPastTheLast) {
   }
 }
 
+// Seen from above, a tree that would be drawn as its far form keeps half its triangles instead
+// while it is still large in the view; level with the eye, or small, it is its far form.
+TEST(Lod, ATreeSeenSteeplyFromAboveKeepsItsCrownWhileItIsLarge) {
+  const float fov = glm::radians(60.0f), radius = 5.0f;
+  const glm::vec3 tree(0.0f, 5.0f, 0.0f);
+  const auto from = [&](float distance, float degrees_down) {
+    const float a = glm::radians(degrees_down);
+    return lod_seen_from(tree + distance * glm::vec3(std::cos(a), std::sin(a), 0.0f), tree, radius, 3, fov);
+  };
+  EXPECT_EQ(from(60, 0), 2u);
+  EXPECT_EQ(from(60, 15), 2u);
+  EXPECT_EQ(from(60, 25), 1u);
+  EXPECT_EQ(from(60, 90), 1u);
+  EXPECT_EQ(from(90, 45), 1u);
+  EXPECT_EQ(from(120, 45), 2u);  // beyond twice the far form's distance: a few pixels either way
+  EXPECT_EQ(from(20, 45), 0u);   // nearer, distance decides as before
+  EXPECT_EQ(from(40, 45), 1u);
+  // From below the crown (a tree up a slope) it is its far form as from the side.
+  EXPECT_EQ(from(60, -30), 2u);
+  // A mesh with two LODs never gets a third.
+  EXPECT_EQ(lod_seen_from(tree + glm::vec3(0.0f, 60.0f, 0.0f), tree, radius, 2, fov), 1u);
+  EXPECT_EQ(lod_seen_from(tree + glm::vec3(0.0f, 60.0f, 0.0f), tree, radius, 1, fov), 0u);
+}
+
 // A tree of the default scene (a bounding sphere of about 5 m) under the viewer's 60 degree view:
 // full detail close by, then half its triangles, then from about 50 m its far form (the
 // crossed pair that LOD 2 is when the prototype has one), which is what a forest on the

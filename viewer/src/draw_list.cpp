@@ -29,7 +29,8 @@ struct Item {
 };
 
 // Every batch the view sees, placed: the meshes no instance places (where they are, or where
-// the balloon is), at LOD 0, and the instances, culled one by one with LOD by distance.
+// the balloon is), at LOD 0, and the instances, culled one by one with LOD by distance (and by
+// how steeply the eye looks down on a far form: lod_seen_from).
 std::vector<Item> collect(const std::map<std::string, GpuPack>& packs, const DrawView& view, DrawCounts& counts) {
   const Frustum frustum = Frustum::from(view.view_proj);
   const bool sweep = view.caster_sweep != glm::vec3(0.0f);
@@ -84,8 +85,7 @@ std::vector<Item> collect(const std::map<std::string, GpuPack>& packs, const Dra
       ++counts.instances;
       const pack::Mesh& mesh = p.meshes[inst.mesh];
       const glm::vec3 c = 0.5f * (lo + hi);
-      const uint32_t lod =
-          choose_lod(glm::length(c - view.eye), 0.5f * glm::length(hi - lo), mesh.lod_count, view.fov_y_radians);
+      const uint32_t lod = lod_seen_from(view.eye, c, 0.5f * glm::length(hi - lo), mesh.lod_count, view.fov_y_radians);
       ++counts.instance_lods[std::min<uint32_t>(lod, 3)];
       for (uint32_t b = mesh.first_batch; b < mesh.first_batch + mesh.batch_count; ++b) {
         const pack::Batch& batch = p.batches[b];

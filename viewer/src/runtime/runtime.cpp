@@ -299,4 +299,12 @@ uint32_t choose_lod(float distance, float radius, uint32_t lod_count, float fov_
   return std::min(lod, lod_count - 1);
 }
 
+uint32_t lod_seen_from(const glm::vec3& eye, const glm::vec3& centre, float radius, uint32_t lod_count, float fov_y) {
+  const float distance = glm::length(eye - centre);
+  const uint32_t lod = choose_lod(distance, radius, lod_count, fov_y);
+  if (lod < 2) return lod;
+  const float size = radius / (std::max(distance, 1e-3f) * std::tan(fov_y * 0.5f));
+  return eye.y - centre.y > kFarFormSteepest * distance && size > kFarFormSteepSize ? 1u : lod;
+}
+
 }  // namespace meadow::view

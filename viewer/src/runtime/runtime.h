@@ -224,4 +224,18 @@ uint32_t choose_lod(float distance, float radius, uint32_t lod_count, float fov_
 // 1.33x, against 1.27x for 48 m: `bash scripts/bench.sh world`.)
 inline constexpr float kLod0Size = 0.30f, kLod1Size = 0.18f;
 
+// The LOD an object of bounding radius `radius` centred at `centre` gets from `eye`, as
+// choose_lod() chooses it by distance, but LOD 2 (a tree's far form, a crossed pair of upright
+// cards, or a fifth of its triangles where it has none) gives way to LOD 1 where the eye looks down on it more steeply than kFarFormSteepest and
+// it is still large in the view (over kFarFormSteepSize): from above the cards show a thin cross
+// over bare ground instead of a crown. Smaller, the crown is a few pixels wide either way, and
+// a forest seen from high up keeps its far forms' cost.
+uint32_t lod_seen_from(const glm::vec3& eye, const glm::vec3& centre, float radius, uint32_t lod_count, float fov_y_radians);
+// The sine of that angle, 20 degrees, and the projected size, half of kLod1Size: to twice the
+// distance of the far form (a 5 m tree: 48 to 96 m). Blender's render from 50 m over the
+// forest's corner (the trees 20 to 70 degrees below the eye, 50 to 100 m away) against the
+// viewer's, SSIM(1/4): far forms at every angle 0.806, LOD 1 instead of every far form 0.855,
+// from 30 degrees 0.830, from 20 degrees 0.850.
+inline constexpr float kFarFormSteepest = 0.34f, kFarFormSteepSize = 0.5f * kLod1Size;
+
 }  // namespace meadow::view
