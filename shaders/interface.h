@@ -132,7 +132,10 @@
   FIELD(vec2, reflection_uv_max)         /* the most of its texture that part takes */ \
   FIELD(float, snow_flakes)              /* how many flakes are drawn */ \
   FIELD(float, snow_speed)               /* their mean fall (m/s) */ \
-  FIELD(float, snow_cover)               /* 0..1: how white what faces up and lies open has turned */
+  FIELD(float, snow_cover)               /* 0..1: how white what faces up and lies open has turned */ \
+  FIELD(vec3, flash_direction)           /* the way a lightning flash's light travels */ \
+  FIELD(float, flash)                    /* 0..1: how bright it is now; 0 none */ \
+  FIELD(vec3, flash_color)               /* linear rgb times intensity at full brightness */
 
 // One view's slot of the per-view buffer, std140 (MEADOW_PASS_UNIFORMS below).
 #define MEADOW_PASS_FIELDS(FIELD, ARRAY) \

@@ -226,6 +226,9 @@ void main() {
     float atten = point_attenuation(r, point_lights[i].range);
     if (atten > 0.0) color += point_lights[i].color * kInvPi * atten * blinn_phong(base.rgb, n, d / max(r, 1e-4), v, shininess, spec_strength);
   }
+  // A lightning flash lights the whole valley, from the bolt's side and from the lit clouds.
+  if (flash > 0.0)
+    color += flash_color * flash * kInvPi * base.rgb * (0.35 * sky_seen + 0.65 * max(dot(n, -flash_direction), 0.0));
   color += mirror ? planar_reflection(v_world, n, v, shininess, spec_strength) : sky_reflection(n, v, shininess, spec_strength);
   color += mirrored * sky_seen;
   color += material.emissive;

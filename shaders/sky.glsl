@@ -35,6 +35,8 @@ vec3 sky_light(vec3 dir, float lod, bool disc) {
     vec3 cloud = vec3(grey) * mix(0.95, 0.7, max(up, 0.0)) * vec3(0.97, 1.0, 1.03);
     color = mix(color, cloud, overcast * 0.85);
   }
+  // A lightning flash lights the clouds from within, most towards the bolt.
+  if (flash > 0.0) color += flash_color * (flash * overcast * (0.2 + 0.5 * max(dot(dir, -flash_direction), 0.0)));
   return color;
 }
 

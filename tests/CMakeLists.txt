@@ -81,7 +81,7 @@ gtest_discover_tests(view_loader_tests PROPERTIES LABELS quick DISCOVERY_TIMEOUT
 
 # The frame loop's parts that need no GL: the --stats figures and JSON, the command line's
 # script (--press, --hold, --views, the time step), PNG frames (quick).
-add_executable(view_frame_tests view/stats_log_test.cpp view/scripted_input_test.cpp view/png_file_test.cpp)
+add_executable(view_frame_tests view/stats_log_test.cpp view/scripted_input_test.cpp view/png_file_test.cpp view/storm_test.cpp)
 target_link_libraries(view_frame_tests PRIVATE meadow_viewer GTest::gtest_main nlohmann_json::nlohmann_json stb meadow_warnings)
 target_include_directories(view_frame_tests PRIVATE /usr/include/stb)
 gtest_discover_tests(view_frame_tests PROPERTIES LABELS quick DISCOVERY_TIMEOUT 30)
@@ -98,7 +98,7 @@ target_compile_definitions(view_golden_tests PRIVATE MEADOW_VIEW_EXE="$<TARGET_F
                            MEADOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}" MEADOW_GOLDEN_OUT="${CMAKE_BINARY_DIR}/golden")
 add_dependencies(view_golden_tests meadow-view)
 gtest_discover_tests(view_golden_tests PROPERTIES LABELS golden TIMEOUT 600 DISCOVERY_TIMEOUT 30)
-target_link_libraries(view_headless_tests PRIVATE meadow_cook GTest::gtest_main nlohmann_json::nlohmann_json stb meadow_warnings)
+target_link_libraries(view_headless_tests PRIVATE meadow_cook meadow_runtime GTest::gtest_main nlohmann_json::nlohmann_json stb meadow_warnings)
 target_include_directories(view_headless_tests PRIVATE /usr/include/stb)
 target_compile_definitions(view_headless_tests PRIVATE MEADOW_VIEW_EXE="$<TARGET_FILE:meadow-view>"
                            MEADOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}" MEADOW_GOLDEN_OUT="${CMAKE_BINARY_DIR}/golden")

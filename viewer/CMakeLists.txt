@@ -7,6 +7,7 @@ find_package(glm REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB_VIEW REQUIRED IMPORTED_TARGET stb)
+pkg_check_modules(OPENAL REQUIRED IMPORTED_TARGET openal)  # thunder (src/audio.cpp)
 find_package(PNG REQUIRED)  # screenshots and captured frames
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 # glad 2 generates offline only with Debian's own python3 (see DESIGN.md).
@@ -25,7 +26,7 @@ set_target_properties(meadow_glad PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Shaders: each stage is compiled by glslangValidator as GL will see it, then embedded.
 set(shader_dir ${CMAKE_SOURCE_DIR}/shaders)
 set(shader_files mesh.vert mesh.frag mesh_edges.geom depth_opaque.frag depth_cutout.frag depth_coverage.frag sky.vert sky.frag
-                 overlay.vert overlay.frag shadow_view.vert shadow_view.frag rain.vert rain.frag snow.vert snow.frag)
+                 overlay.vert overlay.frag shadow_view.vert shadow_view.frag rain.vert rain.frag snow.vert snow.frag lightning.vert lightning.frag)
 file(GLOB shader_includes CONFIGURE_DEPENDS ${shader_dir}/*.glsl)
 set(shader_paths)
 set(shader_stamps)
@@ -54,7 +55,7 @@ add_custom_command(
 
 add_library(meadow_runtime STATIC src/runtime/runtime.cpp src/runtime/frame_state.cpp src/runtime/pipeline_desc.cpp src/runtime/cascades.cpp src/runtime/sky_light.cpp
             src/runtime/sources.cpp src/runtime/canopy.cpp
-            src/runtime/reflectors.cpp)
+            src/runtime/reflectors.cpp src/runtime/storm.cpp)
 target_include_directories(meadow_runtime PUBLIC src)
 target_link_libraries(meadow_runtime PUBLIC meadow_pack glm::glm PRIVATE meadow_warnings)
 
@@ -69,6 +70,7 @@ add_library(meadow_viewer STATIC
   src/gpu_packs.cpp
   src/passes/cutout.cpp
   src/passes/groups.cpp
+  src/passes/lightning.cpp
   src/passes/opaque.cpp
   src/passes/overlay.cpp
   src/passes/prepass.cpp
@@ -86,6 +88,8 @@ add_library(meadow_viewer STATIC
   src/scripted_input.cpp
   src/shader_blocks.cpp
   src/stats_log.cpp
+  src/thunder.cpp
+  src/audio.cpp
   src/stop.cpp
   src/view_controls.cpp
   src/viewer.cpp
@@ -93,7 +97,7 @@ add_library(meadow_viewer STATIC
 target_include_directories(meadow_viewer PUBLIC src PRIVATE ${CMAKE_SOURCE_DIR}/shaders /usr/include/stb)
 target_link_libraries(meadow_viewer
   PUBLIC meadow_runtime meadow_glad meadow_cli
-  PRIVATE glfw OpenGL::EGL OpenGL::GL nlohmann_json::nlohmann_json PkgConfig::STB_VIEW PNG::PNG meadow_version meadow_warnings)
+  PRIVATE glfw OpenGL::EGL OpenGL::GL nlohmann_json::nlohmann_json PkgConfig::STB_VIEW PkgConfig::OPENAL PNG::PNG meadow_version meadow_warnings)
 
 add_executable(meadow-view src/main.cpp)
 target_link_libraries(meadow-view PRIVATE meadow_viewer meadow_warnings)

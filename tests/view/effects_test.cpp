@@ -9,8 +9,9 @@
 
 #include "default_scene.h"
 #include "headless_util.h"
+#include "runtime/storm.h"
 
-using namespace meadow;
+
 using namespace meadow::test;
 
 namespace {
@@ -404,4 +405,74 @@ TEST(Effects, MeltedSnowGivesTheRoofItsColourBack) {
   for (const Image* img : {&melted, &never, &snowing}) ASSERT_TRUE(is_shot(*img, kW, kH));
   EXPECT_EQ(differing(melted, never, 0.0f, 0.0f, 1.0f, 1.0f, 2), 0) << "the roof's colour back";
   EXPECT_GT(differing(snowing, never, 0.35f, 0.35f, 0.65f, 0.65f, 20), int(0.09f * kW * kH * 0.5f)) << "while it snows it is white";
+}
+
+// A thunderstorm (T) over the small scene: the frame at the first strike (runtime/storm.h
+// says when, for the seed) is brighter than the frames before and after it; the same seed
+// strikes the same; thunder is logged distance / 343 m/s after its flash.
+TEST(Effects, LightningFlashesAtItsStrikeTheSameForASeedAndThunderFollowsAtTheSpeedOfSound) {
+  constexpr float dt = 0.1f;
+  const meadow::view::Strike first = meadow::view::strike(7, 0);
+  // Frame k shows the storm's clock at (k + 1) dt (the weather moves on before the frame is drawn).
+  const int k = int(std::ceil(first.time / dt - 1e-4f)) - 1;
+  const int count = k + 6;
+  auto run = [&](uint32_t seed, const std::string& name) {
+    const fs::path stats = test_dir() / (name + ".json");
+    Ran r = view(cooked_scene().string() + " --headless --size 240x160 --time 2 --seed " + std::to_string(seed) +
+                 " --camera 30,6,-30:0,1,0 --press T --fixed-dt 0.1 --frames " + std::to_string(count) + " --stats " +
+                 stats.string() + " --capture " + (test_dir() / name).string());
+    EXPECT_EQ(r.rc, 0) << r.err;
+    std::ifstream f(stats);
+    return nlohmann::json::parse(f);
+  };
+  auto shot = [&](const std::string& name, int i) {
+    char file[32];
+    std::snprintf(file, sizeof file, "frame_%05d.png", i);
+    return load_png(test_dir() / name / file);
+  };
+  const nlohmann::json stats = run(7, "storm");
+  const Image before = shot("storm", k - 3), flash = shot("storm", k), after = shot("storm", k + 4);
+  for (const Image* img : {&before, &flash, &after}) ASSERT_TRUE(is_shot(*img, kW, kH));
+  // The ground in the lower part of the frame (the sky above it is bright already).
+  const float b = luma(before.mean(0, 0.6f, 1, 1)), f = luma(flash.mean(0, 0.6f, 1, 1)), a = luma(after.mean(0, 0.6f, 1, 1));
+  EXPECT_GT(f, b * 1.5f) << "the flash frame is brighter than the one before";
+  EXPECT_GT(f, a * 1.5f) << "and than the one after";
+  EXPECT_NEAR(a, b, b * 0.1f) << "the light returns";
+  // Logged: the flash when it struck, and (here, within the frames) its thunder.
+  ASSERT_TRUE(stats.contains("storm")) << stats.dump();
+  ASSERT_EQ(stats["storm"]["flashes"].size(), 1u);
+  EXPECT_NEAR(stats["storm"]["flashes"][0]["time"].get<double>(), 2.0 + first.time, 1e-3);
+  EXPECT_NEAR(stats["storm"]["flashes"][0]["distance"].get<double>(), first.distance, 1e-2);
+  for (const auto& t : stats["storm"]["thunder"])
+    EXPECT_NEAR(t["delay"].get<double>(), t["distance"].get<double>() / 343.0, 1e-3);
+  // The same seed again: the same flash frame, to the pixel; another seed strikes elsewhere, at another time.
+  run(7, "storm_again");
+  EXPECT_EQ(differing(shot("storm_again", k), flash, 0, 0, 1, 1, 0), 0) << "the same bolt";
+  const nlohmann::json other = run(8, "storm_other");
+  if (other.contains("storm")) {
+    EXPECT_NE(other["storm"]["flashes"][0]["time"].get<double>(), stats["storm"]["flashes"][0]["time"].get<double>());
+  }
+}
+
+TEST(Effects, ThunderFollowsEachFlashByItsDistanceOverTheSpeedOfSound) {
+  // A longer storm, every flash and clap in --stats (headless: silent).
+  const fs::path stats = test_dir() / "long_storm.json";
+  Ran r = view(cooked_scene().string() + " --headless --size 64x36 --seed 3 --press T --fixed-dt 0.5 --frames 80 --stats " +
+               stats.string());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  std::ifstream f(stats);
+  const nlohmann::json j = nlohmann::json::parse(f);
+  const auto& flashes = j["storm"]["flashes"];
+  const auto& thunder = j["storm"]["thunder"];
+  ASSERT_GE(flashes.size(), 3u);
+  ASSERT_GE(thunder.size(), 2u);
+  for (size_t i = 0; i < thunder.size(); ++i) {
+    EXPECT_NEAR(thunder[i]["time"].get<double>() - flashes[i]["time"].get<double>(), flashes[i]["distance"].get<double>() / 343.0, 1e-3);
+    EXPECT_EQ(thunder[i]["distance"], flashes[i]["distance"]);
+  }
+  for (size_t i = 1; i < flashes.size(); ++i) {
+    const double gap = flashes[i]["time"].get<double>() - flashes[i - 1]["time"].get<double>();
+    EXPECT_GE(gap, 3.0 - 1e-3);
+    EXPECT_LE(gap, 12.0 + 1e-3);
+  }
 }

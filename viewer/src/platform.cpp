@@ -101,6 +101,7 @@ Key glfw_key(int k) {
     case GLFW_KEY_M: return Key::M;
     case GLFW_KEY_P: return Key::P;
     case GLFW_KEY_K: return Key::K;
+    case GLFW_KEY_T: return Key::T;
     case GLFW_KEY_H: return Key::H;
     case GLFW_KEY_ESCAPE: return Key::Escape;
     default:

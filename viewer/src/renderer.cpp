@@ -29,7 +29,7 @@ void GLAD_API_PTR debug_message(GLenum, GLenum type, GLuint, GLenum severity, GL
 // a block shared with GLSL (Frame, Material, Batch) is laid out differently there.
 bool Renderer::compile_programs(std::string& error) {
   if (!programs_.init(error) || !prepass_.init(error)) return false;
-  if (!sky_.init(error) || !rain_.init(error) || !snow_.init(error) || !shadow_view_.init(error) || !overlay_.init(error)) return false;
+  if (!sky_.init(error) || !rain_.init(error) || !snow_.init(error) || !lightning_.init(error) || !shadow_view_.init(error) || !overlay_.init(error)) return false;
 
   GLint block = glGetUniformBlockIndex(programs_.mesh.id(), "Frame");
   GLint block_size = 0;
@@ -301,6 +301,8 @@ void Renderer::render(const FrameInput& in) {
       {"opaque", true, true, [&] { opaque_.run(c, programs_, camera_list_, in.mode); }},
       {"cutout", true, solid, [&] { cutout_.run(c, programs_, camera_list_); }},
       {"sky", true, true, [&] { sky_.run(c); }},
+      {"lightning", false, in.world.bolt.has_value() && solid,
+       [&] { lightning_.run(c, *in.world.bolt, in.world.bolt_age, in.camera_position, in.camera_position, in.pixel_angle); }},
       {"rain", false, in.world.rain_drops > 0 && solid, [&] { rain_.run(c, in.world.rain_drops); }},
       {"snow", false, in.world.snow_flakes > 0 && solid, [&] { snow_.run(c, in.world.snow_flakes); }},
       {"shadow_view", false, in.shadow_view && shadows_.size() > 0,
@@ -349,6 +351,9 @@ void Renderer::write_sky_and_rain(FrameUniforms& u, const FrameState& w, const g
   u.snow_flakes = float(w.snow_flakes);
   u.snow_speed = w.snow_speed;
   u.snow_cover = w.snow_cover;
+  u.flash = w.flash;
+  u.flash_direction = w.flash_direction;
+  u.flash_color = w.flash_color;
   u.haze_inv_distance = w.haze_distance > 0 ? 1.0f / w.haze_distance : 0.0f;
   for (size_t i = 0; i < 9; ++i) u.sky_sh[i] = glm::vec4(w.sky.sh[i], 0);
   u.ground_bounce = w.ground_bounce;

@@ -22,6 +22,7 @@
 #include "loader.h"
 #include "passes/cutout.h"
 #include "passes/groups.h"
+#include "passes/lightning.h"
 #include "passes/opaque.h"
 #include "passes/overlay.h"
 #include "passes/prepass.h"
@@ -161,6 +162,7 @@ class Renderer {
   SkyPass sky_;
   RainPass rain_;
   SnowPass snow_;
+  LightningPass lightning_;
   ShadowViewPass shadow_view_;
   OverlayPass overlay_;
   gl::Texture white_, black_cube_;

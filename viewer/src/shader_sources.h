@@ -19,4 +19,6 @@ extern const char* const rain_vert;
 extern const char* const rain_frag;
 extern const char* const snow_vert;
 extern const char* const snow_frag;
+extern const char* const lightning_vert;
+extern const char* const lightning_frag;
 }  // namespace meadow::view::shaders

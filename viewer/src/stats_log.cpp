@@ -82,6 +82,8 @@ nlohmann::ordered_json StatsLog::json(const StatsContext& c) const {
   const glm::vec3 p = c.camera_position, t = c.camera_target;
   j["camera"] = {{"position", {p.x, p.y, p.z}}, {"target", {t.x, t.y, t.z}}};
   // Each counted frame (with --views, one a view): its time, fragments and fills by pass.
+  // Lightning: each flash and each clap of thunder, times on the viewer's clock (s).
+  if (!storm.is_null() && !storm["flashes"].empty()) j["storm"] = storm;
   j["per_frame"] = per_frame;
   return j;
 }

@@ -37,6 +37,7 @@ struct StatsLog {
   nlohmann::ordered_json per_frame = nlohmann::ordered_json::array();  // each counted frame's figures
   double first_frame_ms = -1, loaded_ms = -1;
   uint64_t drawn = 0;  // every frame rendered, counted or not (a window draws while loading)
+  nlohmann::ordered_json storm;  // the storm's flashes and thunder (thunder.h); null: none
 
   // A counted frame: its CPU time and the renderer's figures of it.
   void record(double frame_cpu_ms, const FrameStats& s);

@@ -45,6 +45,8 @@ class ViewControls {
   const Environment& environment() const { return env_; }
   const Camera& camera() const { return camera_; }
   InputState& input() { return input_; }
+  // --seed: the storm's strikes.
+  void set_seed(uint32_t seed) { env_.seed = seed; }
 
  private:
   std::optional<std::pair<glm::vec3, glm::vec3>> given_camera_;

@@ -16,6 +16,7 @@
 #include "scene_session.h"
 #include "scripted_input.h"
 #include "stop.h"
+#include "thunder.h"
 #include "view_controls.h"
 
 namespace fs = std::filesystem;
@@ -33,7 +34,9 @@ class FrameLoop {
   FrameLoop(const ViewerSettings& st, Platform& platform, Renderer& renderer, const fs::path& scene,
             const fs::path& cache_root, Clock::time_point start)
       : st_(st), platform_(platform), renderer_(renderer), session_(scene), view_(st.camera), drops_(cache_root),
-        script_(st), recorder_(st, start), start_(start), sim_time_(st.start_time) {}
+        script_(st), recorder_(st, start), start_(start), sim_time_(st.start_time) {
+    view_.set_seed(st.seed);
+  }
 
   // Draws frames until the viewer is closed, stopped or has counted its frames, then writes
   // its outputs. The exit code.
@@ -54,6 +57,7 @@ class FrameLoop {
   DropAndCook drops_;
   ScriptedInput script_;
   FrameRecorder recorder_;
+  ThunderLog thunder_{!st_.headless};
   Clock::time_point start_;
   float sim_time_;
 };
@@ -120,6 +124,8 @@ bool FrameLoop::frame(ScenePacks& packs, Clock::time_point frame_start, float dt
   recorder_.drawn(packs.have_scene(), loaded);
   if (counting) {
     if (!recorder_.record(renderer_, script_.last_frame(recorder_.counted()), frame_start)) return false;
+    thunder_.update(view_.environment(), sim_time_ + dt);  // the weather has moved on by dt
+    recorder_.set_storm(thunder_.json());
     sim_time_ += dt;
   }
   platform_.present();

@@ -17,6 +17,7 @@ constexpr float kRainSeconds = 1.0f;
 constexpr float kSnowSeconds = 2.0f;
 constexpr float kSettlingSeconds = 20.0f;
 constexpr float kMeltingSeconds = 60.0f;
+constexpr float kStormSeconds = 2.0f;
 // How far below the horizon the sun sinks (and the moon starts), in radians.
 constexpr float kBelowHorizon = 0.35f;
 // Aerial perspective under rain: the scene's haze distance times this.
@@ -77,6 +78,8 @@ void Environment::snap(const ViewState& s) {
   night = s.night ? 1.0f : 0.0f;
   rain = wetness = s.rain ? 1.0f : 0.0f;
   snow = snow_cover = s.snow ? 1.0f : 0.0f;
+  storm = s.storm ? 1.0f : 0.0f;
+  storm_clock = 0;
 }
 
 void Environment::step(const ViewState& s, float dt) {
@@ -85,6 +88,8 @@ void Environment::step(const ViewState& s, float dt) {
   wetness = move_towards(wetness, s.rain ? 1.0f : 0.0f, dt / (s.rain ? kWettingSeconds : kDryingSeconds));
   snow = move_towards(snow, s.snow ? 1.0f : 0.0f, dt / kSnowSeconds);
   snow_cover = move_towards(snow_cover, s.snow ? 1.0f : 0.0f, dt / (s.snow ? kSettlingSeconds : kMeltingSeconds));
+  storm = move_towards(storm, s.storm ? 1.0f : 0.0f, dt / kStormSeconds);
+  storm_clock = s.storm ? storm_clock + dt : 0.0f;
 }
 
 // What falls and what it leaves: the rain's drops and wetness, the snow's flakes and cover.
@@ -96,6 +101,20 @@ static void precipitation(const SceneLook& look, const Environment& env, FrameSt
   f.snow_flakes = uint32_t(float(look.snow_flakes) * env.snow + 0.5f);
   f.snow_speed = look.snow_speed;
   f.snow_cover = env.snow_cover;
+  if (env.storm_clock <= 0.0f) return;
+  // Lightning: the flash of the last strike, from its direction and a little above.
+  if (const std::optional<Strike> last = last_strike(env.seed, env.storm_clock)) {
+    const float age = env.storm_clock - last->time;
+    f.flash = flash_brightness(age);
+    f.flash_direction = glm::normalize(glm::vec3(-std::cos(last->azimuth), -0.6f, -std::sin(last->azimuth)));
+    // Brighter than the sun for an instant; nearer strikes light the valley more (at 2.5 km,
+    // 0.4 of a strike overhead).
+    f.flash_color = glm::vec3(14.0f, 15.0f, 19.0f) * (1.0f / (1.0f + last->distance / 1500.0f));
+    if (age < kBoltSeconds) {
+      f.bolt = last;
+      f.bolt_age = age;
+    }
+  }
 }
 
 FrameState frame_state(const SceneLook& look, const Environment& env, const ViewState& s) {
@@ -127,7 +146,7 @@ FrameState frame_state(const SceneLook& look, const Environment& env, const View
   f.light_direction = by_sun ? (dusk == 0.0f ? sun_day : travel(ground, sun_elevation)) : travel(-ground, moon_elevation);
   // Rain clouds dim the key light and grey the sky; the ambient light loses some colour. Snow
   // clouds a little less, and their light is colder.
-  f.overcast = smooth(std::max(env.rain, 0.75f * env.snow)) * 0.8f;
+  f.overcast = smooth(std::max(env.rain, 0.75f * env.snow)) * 0.8f + 0.2f * smooth(env.storm);
   f.light_color = (by_sun ? sun : moon) * (1.0f - 0.6f * f.overcast);
   f.light_color *= glm::mix(glm::vec3(1.0f), glm::vec3(0.88f, 0.95f, 1.08f), smooth(env.snow));
   f.light_up = glm::dot(f.light_color, glm::vec3(1.0f)) > 0.0f;
@@ -141,7 +160,8 @@ FrameState frame_state(const SceneLook& look, const Environment& env, const View
     for (size_t i = 0; i < 9; ++i) {
       const glm::vec3 night = look.night_sky.valid ? look.night_sky.sh[i] : look.day_sky.sh[i] * night_scale;
       const glm::vec3 c = glm::mix(look.day_sky.sh[i], night, dusk);
-      f.sky.sh[i] = glm::mix(c, grey(c), 0.5f * f.overcast);
+      // A thunderstorm's clouds are darker still.
+      f.sky.sh[i] = glm::mix(c, grey(c), 0.5f * f.overcast) * (1.0f - 0.5f * smooth(env.storm));
     }
     f.ambient = f.sky.eval(glm::vec3(0, 1, 0));
     // The ground (taken as a mid green-grey of albedo 0.18) reflects the sky and the key light.
@@ -149,7 +169,7 @@ FrameState frame_state(const SceneLook& look, const Environment& env, const View
     f.ground_bounce = 0.18f * (f.ambient + f.light_color * key_on_ground * 0.31830989f) * glm::vec3(0.85f, 1.0f, 0.75f);
   } else {
     f.ambient = glm::mix(look.day_ambient, look.night_ambient, dusk);
-    f.ambient = glm::mix(f.ambient, grey(f.ambient), 0.5f * f.overcast);
+    f.ambient = glm::mix(f.ambient, grey(f.ambient), 0.5f * f.overcast) * (1.0f - 0.5f * smooth(env.storm));
   }
   f.exposure = 1.0f;
   if (s.fog) {

@@ -10,6 +10,7 @@
 #include "meadow/pack/reader.h"
 #include "runtime/runtime.h"
 #include "runtime/sky_light.h"
+#include "runtime/storm.h"
 
 namespace meadow::view {
 
@@ -51,6 +52,9 @@ struct Environment {
   float wetness = 0;  // 0 dry .. 1 soaked (follows the rain over seconds)
   float snow = 0;        // 0 none .. 1 full snow (it sets in and eases off over two seconds)
   float snow_cover = 0;  // 0 bare .. 1 white: settles over 20 s of snow, melts over a minute
+  float storm = 0;        // 0 none .. 1 a full thunderstorm (it darkens in and clears over two seconds)
+  float storm_clock = 0;  // s since T began the storm (runtime/storm.h times its strikes by it)
+  uint32_t seed = 1;      // --seed: the storm's strikes
 
   // Takes the state the toggles ask for at once (start-up, a scene that starts at night).
   void snap(const ViewState& state);
@@ -83,6 +87,13 @@ struct FrameState {
   uint32_t snow_flakes = 0;  // drawn this frame; 0: no snow falling
   float snow_speed = 1.2f;
   float snow_cover = 0;      // how white what faces up and lies open has turned
+  // Lightning: how bright the flash is (0..1), the way its light travels, its colour times
+  // intensity, and the bolt drawn this frame (while it is young).
+  float flash = 0;
+  glm::vec3 flash_direction{0, -1, 0};
+  glm::vec3 flash_color{0.0f};
+  std::optional<Strike> bolt;
+  float bolt_age = 0;
   glm::vec2 wind_direction{1, 0};  // over the ground, unit
   float wind_strength = 1.0f;      // times each tree's own (the scene's wind, cooked into the trees)
   std::vector<PointLight> point_lights;  // those shining: switched on and, if night only, not by full day

@@ -23,7 +23,7 @@ constexpr Named kNames[] = {
     {Key::P, "P"},       {Key::H, "H"},         {Key::Escape, "ESC"},  {Key::Num0, "0"},
     {Key::Num1, "1"},    {Key::Num2, "2"},      {Key::Num3, "3"},      {Key::Num4, "4"},
     {Key::Num5, "5"},    {Key::Num6, "6"},      {Key::Num7, "7"},      {Key::Num8, "8"},
-    {Key::Num9, "9"},    {Key::K, "K"},
+    {Key::Num9, "9"},    {Key::K, "K"},         {Key::T, "T"},
 };
 }  // namespace
 
@@ -95,10 +95,16 @@ KeyResult press_key(Key key, ViewState& s, const Camera& camera) {
     case Key::P:
       s.rain = !s.rain;
       if (s.rain) s.snow = false;
+      if (!s.rain) s.storm = false;  // a storm is rain, and ends with it
       break;
     case Key::K:
       s.snow = !s.snow;
-      if (s.snow) s.rain = false;
+      if (s.snow) s.rain = s.storm = false;
+      break;
+    case Key::T:
+      s.storm = !s.storm;
+      s.rain = s.storm;
+      if (s.storm) s.snow = false;
       break;
     case Key::M: s.shadow_view = !s.shadow_view; break;
     case Key::Num5: s.sun_angle_degrees -= 5.0f; break;
@@ -260,8 +266,8 @@ std::vector<std::string> overlay_lines(const ViewState& s, const OverlayFigures&
                 double(f.night) * 100.0, double(s.sun_angle_degrees),
                 f.shadow_size > 0 ? (std::to_string(f.shadow_size) + " px x 3").c_str() : "off", on(s.shadow_view));
   lines.push_back(line);
-  std::snprintf(line, sizeof line, "fog %s (density %.4f)  rain %s (wet %.0f%%)  snow %s (cover %.0f%%)  point lights %s",
-                on(s.fog), double(s.fog_density), on(s.rain), double(f.wetness) * 100.0, on(s.snow),
+  std::snprintf(line, sizeof line, "fog %s (density %.4f)  rain %s (wet %.0f%%)  storm %s  snow %s (cover %.0f%%)  point lights %s",
+                on(s.fog), double(s.fog_density), on(s.rain), double(f.wetness) * 100.0, on(s.storm), on(s.snow),
                 double(f.snow_cover) * 100.0, on(s.point_lights));
   lines.push_back(line);
   std::snprintf(line, sizeof line, "view %s  tour %s",
@@ -270,7 +276,7 @@ std::vector<std::string> overlay_lines(const ViewState& s, const OverlayFigures&
   lines.push_back(line);
   lines.push_back("WASD move  E/R up/down  arrows turn  mouse look (TAB captures)  C print camera");
   lines.push_back("1/2/3 wireframe/points/solid  N day/night  F fog  7/8 denser/thinner  L point lights");
-  lines.push_back("P rain  K snow  M shadow maps  5/6 turn the sun  0 tour  H this overlay  Esc quit");
+  lines.push_back("P rain  T storm  K snow  M shadow maps  5/6 turn the sun  0 tour  H this overlay  Esc quit");
   return lines;
 }
 

@@ -19,7 +19,7 @@ namespace meadow::view {
 
 enum class Key {
   Unknown, W, A, S, D, E, R, Up, Down, Left, Right, Tab, C, N, F, L, M, P, H, Escape,
-  Num0, Num1, Num2, Num3, Num4, Num5, Num6, Num7, Num8, Num9, K,
+  Num0, Num1, Num2, Num3, Num4, Num5, Num6, Num7, Num8, Num9, K, T,
   Count,  // how many there are
 };
 
@@ -88,6 +88,7 @@ struct ViewState {
   bool point_lights = true;
   bool rain = false;
   bool snow = false;  // K; rain (P) and snow are exclusive weathers
+  bool storm = false;  // T: rain, a darker sky, lightning and thunder
   bool shadow_view = false;
   bool touring = false;
   float sun_angle_degrees = 0.0f;  // rotation of the sun about world up, keys 5 and 6

@@ -1,0 +1,36 @@
+// The storm's flashes and their thunder as the run meets them: each flash when the storm's
+// clock passes its strike (runtime/storm.h), each clap distance / 343 m/s later. Both are
+// logged for --stats ("storm": {"flashes", "thunder"}: time on the viewer's clock, distance,
+// and for thunder its delay); the claps are heard where the viewer has audio (audio.h).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "audio.h"
+#include "runtime/frame_state.h"
+
+namespace meadow::view {
+
+class ThunderLog {
+ public:
+  // `audible`: play the claps (a window; headless runs are silent).
+  explicit ThunderLog(bool audible) : audible_(audible) {}
+
+  // After a counted frame whose world is `env`, drawn at `now` on the viewer's clock.
+  void update(const Environment& env, float now);
+  const nlohmann::ordered_json& json() const { return json_; }
+
+ private:
+  struct Clap {
+    float time, distance, flash_time;
+    uint32_t seed;
+  };
+  bool audible_;
+  int logged_ = -1;  // the last strike of this storm logged
+  std::vector<Clap> coming_;
+  nlohmann::ordered_json json_ = {{"flashes", nlohmann::ordered_json::array()}, {"thunder", nlohmann::ordered_json::array()}};
+  ThunderAudio audio_;
+};
+
+}  // namespace meadow::view
