@@ -103,6 +103,23 @@ float open_sky(vec3 p) {
                  texture(u_sky_occluder, vec3(c.xy + vec2(-d.x, -d.y), ref)));
 }
 
+// How much a roof close overhead hides of the sky a wall looks out at: 1 where the first surface
+// from straight above, a third of a metre out in front of the face, lies 0.1 to 0.6 m over the
+// point (the top of a wall under its eaves), falling to 0 where it lies 1.4 m or more over it or
+// nothing does. The sky a wall sees past an overhang grows with the depth below it; face_open,
+// judged a metre out (past a 0.5 m overhang), does not see the overhang at all. Each comparison
+// is a hardware 2x2 one; the three heights keep a roof's sloping edge, which the map holds in
+// texels, from showing as steps on a gable.
+float eaves_cover(vec3 p, vec3 out_dir) {
+  vec3 c;
+  if (!sky_occluder_at(p + out_dir * 0.33, c)) return 0.0;
+  float m = 1.0 / sky_occluder_range;  // a metre, in the map's depth
+  float over = 1.0 - texture(u_sky_occluder, vec3(c.xy, c.z - 0.1 * m));  // 1: something over it
+  float below = (texture(u_sky_occluder, vec3(c.xy, c.z - 0.6 * m)) + texture(u_sky_occluder, vec3(c.xy, c.z - 1.0 * m)) +
+                 texture(u_sky_occluder, vec3(c.xy, c.z - 1.4 * m))) / 3.0;  // 1: nothing that far over it
+  return clamp(over + below - 1.0, 0.0, 1.0);
+}
+
 // How much of the sky the forest's crowns leave open over this point (runtime/canopy.h,
 // forest_shade): what reaches the ground under them, fading to all of it at the canopy's top.
 float forest_open() {
@@ -173,9 +190,14 @@ void main() {
   float canopy = mix(0.15, 1.0, v_canopy);
   float sun_canopy = mix(canopy, 1.0, shadow_maps_reach(v_world));
   // Under a roof the sky's light comes in only from the sides.
-  // A face sees the sky over the ground a metre out in front of it: a wall under the eaves sees
-  // past them (they hide only sky its own face turns from), one inside a barn sees the roof.
-  float face_open = open_sky(v_world + vec3(n.x, 0.0, n.z));
+  // A face sees the sky over the ground a metre out in front of it: one inside a barn sees the
+  // roof. A metre out is past the eaves, though: close under them a wall gets 0.4 of its sky
+  // (Cycles: 84/255 there against 135 lower on the house's east face, both in the sun's
+  // shadow). Only faces that stand up: on the ground the step out is short and the slope beside
+  // a point would count as a roof.
+  vec3 out_dir = vec3(n.x, 0.0, n.z);
+  float face_open = open_sky(v_world + out_dir);
+  if (abs(n.y) < 0.5) face_open *= 1.0 - 0.8 * eaves_cover(v_world, normalize(out_dir));
   float sky_seen = mix(0.25, 1.0, face_open) * canopy * forest_open();
   vec3 color = ambient_light(n) * sky_seen * base.rgb * principled_diffuse_ambient(clamp(abs(dot(n, v)), 0.0, 1.0), shininess);
   if (sun_up != 0) {
