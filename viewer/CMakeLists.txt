@@ -74,12 +74,11 @@ add_library(meadow_viewer STATIC
   src/passes/opaque.cpp
   src/passes/overlay.cpp
   src/passes/prepass.cpp
-  src/passes/rain.cpp
+  src/passes/precipitation.cpp
   src/passes/reflection.cpp
   src/passes/scene_programs.cpp
   src/passes/shadow_view.cpp
   src/passes/shadows.cpp
-  src/passes/snow.cpp
   src/passes/sky.cpp
   src/passes/sky_occluder.cpp
   src/png_file.cpp

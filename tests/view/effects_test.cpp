@@ -136,12 +136,12 @@ TEST(Effects, RainAddsStreaks) {
   EXPECT_LT(streaks, a.w * a.h * 35 / 100 / 4) << "streaks, not a veil";
 }
 
-// Frames of the small scene after `args`, written to `dir` (--capture); the caller asserts
-// is_shot on each.
-std::vector<Image> frames(const std::string& args, const fs::path& dir, int count) {
+// Frames of the small scene (or `scene`) after `args`, written to `dir` (--capture); the caller
+// asserts is_shot on each.
+std::vector<Image> frames(const std::string& args, const fs::path& dir, int count, const fs::path& scene = {}) {
   fs::remove_all(dir);
-  Ran r = view(cooked_scene().string() + " --headless --size 240x160 --seed 7 --time 2 " + args + " --capture " +
-               dir.string());
+  Ran r = view((scene.empty() ? cooked_scene() : scene).string() + " --headless --size 240x160 --seed 7 --time 2 " +
+               args + " --capture " + dir.string());
   EXPECT_EQ(r.rc, 0) << r.err;
   std::vector<Image> out;
   for (int i = 0; i < count; ++i) {
@@ -369,21 +369,8 @@ TEST(Effects, NoSnowFallsInTheBarn) {
   // As NoRainFallsUnderARoof: on the barn's floor nothing moves, frame after frame; on the
   // open meadow the flakes do.
   const std::string snow = " --fixed-dt 0.2 --frames 12 --press K ";
-  auto frames_of = [](const std::string& args, const fs::path& dir) {
-    fs::remove_all(dir);
-    Ran r = view(default_scene().string() + " --headless --size 240x160 --seed 7 --time 2 " + args + " --capture " +
-                 dir.string());
-    EXPECT_EQ(r.rc, 0) << r.err;
-    std::vector<Image> out;
-    for (int i = 0; i < 12; ++i) {
-      char name[32];
-      std::snprintf(name, sizeof name, "frame_%05d.png", i);
-      out.push_back(load_png(dir / name));
-    }
-    return out;
-  };
-  const auto barn = frames_of(std::string(kInTheBarn) + snow, test_dir() / "snow_barn");
-  const auto open = frames_of(std::string(kOnTheMeadow) + snow, test_dir() / "snow_open");
+  const auto barn = frames(std::string(kInTheBarn) + snow, test_dir() / "snow_barn", 12, default_scene());
+  const auto open = frames(std::string(kOnTheMeadow) + snow, test_dir() / "snow_open", 12, default_scene());
   for (const auto* shots : {&barn, &open})
     for (const Image& img : *shots) ASSERT_TRUE(is_shot(img, kW, kH));
   int moved_barn = 0, moved_open = 0;

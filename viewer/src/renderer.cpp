@@ -29,7 +29,8 @@ void GLAD_API_PTR debug_message(GLenum, GLenum type, GLuint, GLenum severity, GL
 // a block shared with GLSL (Frame, Material, Batch) is laid out differently there.
 bool Renderer::compile_programs(std::string& error) {
   if (!programs_.init(error) || !prepass_.init(error)) return false;
-  if (!sky_.init(error) || !rain_.init(error) || !snow_.init(error) || !lightning_.init(error) || !shadow_view_.init(error) || !overlay_.init(error)) return false;
+  if (!sky_.init(error) || !rain_.init(shaders::rain_vert, shaders::rain_frag, "rain", error) ||
+      !snow_.init(shaders::snow_vert, shaders::snow_frag, "snow", error) || !lightning_.init(error) || !shadow_view_.init(error) || !overlay_.init(error)) return false;
 
   GLint block = glGetUniformBlockIndex(programs_.mesh.id(), "Frame");
   GLint block_size = 0;

@@ -26,12 +26,11 @@
 #include "passes/opaque.h"
 #include "passes/overlay.h"
 #include "passes/prepass.h"
-#include "passes/rain.h"
+#include "passes/precipitation.h"
 #include "passes/reflection.h"
 #include "passes/scene_programs.h"
 #include "passes/shadow_view.h"
 #include "passes/shadows.h"
-#include "passes/snow.h"
 #include "passes/sky.h"
 #include "passes/sky_occluder.h"
 #include "runtime/cascades.h"
@@ -160,8 +159,7 @@ class Renderer {
   OpaquePass opaque_;
   CutoutPass cutout_;
   SkyPass sky_;
-  RainPass rain_;
-  SnowPass snow_;
+  PrecipitationPass rain_, snow_;
   LightningPass lightning_;
   ShadowViewPass shadow_view_;
   OverlayPass overlay_;
