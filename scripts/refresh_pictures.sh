@@ -28,9 +28,10 @@ shot --press 1 --screenshot docs/images/wireframe.png
 # The lake from its shore, mirroring the barn, the house and the trees; the valley from above.
 shot --camera -2,1.2,24:-4,1.5,5 --screenshot docs/images/lake.png
 shot --camera -2,60,40:-2,0,10 --screenshot docs/images/above.png
-# Snow after 20 s of it (K): settled on the roofs, the meadow and the crowns, still falling.
-shot --press K --fixed-dt 20 --frames 2 --screenshot docs/images/snow.png
-# A storm's first strike (seed 3: 3.55 s in, 1.9 km off), in its flash, looking its way.
-shot --press T --fixed-dt 0.05 --frames 72 --camera 27,8,-3.5:-50,60,66 --screenshot docs/images/lightning.png
+# Snow after 21 s of it (K): settled on the roofs, the meadow and the crowns, still falling.
+shot --press K --fixed-dt 7 --frames 3 --screenshot docs/images/snow.png
+# A storm's first strike (seed 1: 3.07 s in, 1.1 km off, in front of the mountains), in its
+# flash, looking its way.
+shot --seed 1 --press T --fixed-dt 0.05 --frames 62 --camera 27,8,-3.5:-40,40,71.5 --screenshot docs/images/lightning.png
 cp assets_src/countryside_reference.png docs/images/blender_reference.png
 echo "refreshed docs/images/"
