@@ -213,7 +213,9 @@ void main() {
   shininess = mix(shininess, max(shininess, 64.0), wet);
   spec_strength = mix(spec_strength, max(spec_strength, 0.5), wet);
   // Snow covers it: white, matte.
-  float snowy = mirror || snow_cover <= 0.0 ? 0.0 : snow_on(n, open * forest_open(), mode);
+  // None on water, whether or not the reflection pass mirrors it this frame.
+  bool water = material.shininess >= MEADOW_MIRROR_SHININESS && mode == MEADOW_ALPHA_OPAQUE && normalize(v_normal).y > 0.95;
+  float snowy = water || snow_cover <= 0.0 ? 0.0 : snow_on(n, open * forest_open(), mode);
   base.rgb = mix(base.rgb, vec3(0.86, 0.88, 0.92), snowy);
   shininess = mix(shininess, 8.0, snowy);
   spec_strength = mix(spec_strength, 0.2, snowy);
@@ -265,5 +267,6 @@ void main() {
   if (haze_inv_distance > 0.0) color = mix(color, sky_light(-v, 4.0, false), haze_amount(air));
   if (fog_density > 0.0) color = mix(color, fog_color_towards(-v), fog_amount_from(air_from, air, v_world.y));
   // The mirror's view keeps linear light (the water it is read on takes the tone curve).
-  frag = pass_mirror != 0 ? vec4(color, 1.0) : vec4(tonemap(color * exposure), mode == MEADOW_ALPHA_BLEND ? base.a : 1.0);
+  float alpha = mode == MEADOW_ALPHA_BLEND ? base.a : 1.0;
+  frag = pass_mirror != 0 ? vec4(color, alpha) : vec4(tonemap(color * exposure), alpha);
 }

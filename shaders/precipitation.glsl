@@ -16,6 +16,8 @@ uint hash(uint x) {
   return x;
 }
 float random01(uint drop, uint k) { return float(hash(drop * 4u + k + hash(floatBitsToUint(rain_seed)))) / 4294967295.0; }
+// Four more numbers a drop (k 0..3), apart from random01's (whose k 4 and 5 are the next drop's 0 and 1).
+float random01_more(uint drop, uint k) { return random01(hash(drop ^ 0x68e31da4u), k); }
 
 // The height of the first surface below the sky at xz, and whether the occluder covers xz.
 float surface_height(vec2 xz, out bool known) {

@@ -30,7 +30,7 @@ void main() {
                vec3(radius, column, radius);
   vec3 p = start + velocity * t;
   // Tumbling: a loop of a few decimetres, at each flake's own pace.
-  float phase = random01(id, 4u) * 6.2831853, loop = 0.15 + 0.25 * random01(id, 5u);
+  float phase = random01_more(id, 0u) * 6.2831853, loop = 0.15 + 0.25 * random01_more(id, 1u);
   p.xz += loop * vec2(sin(t * 1.7 + phase), cos(t * 1.3 + phase * 1.7));
   p.xz = camera_pos.xz + mod(p.xz - camera_pos.xz + radius, 2.0 * radius) - radius;
   p.y = camera_pos.y + mod(p.y - camera_pos.y + 0.5 * column, column) - 0.5 * column;

@@ -248,7 +248,7 @@ TEST(ViewerArguments, HelpListsEveryKey) {
   EXPECT_TRUE(v.ok);
   EXPECT_TRUE(v.exit_now);
   for (const char* key : {"W/A/S/D", "TAB", " C ", "1 wireframe", "2 points", "3 solid", "N day/night", "F fog", "7/8",
-                          "L point lights", "5/6", "P rain", "K snow", "M the shadow", "0 tour", "H overlay", "Esc"})
+                          "L point lights", "5/6", "P rain", "T storm", "K snow", "M the shadow", "0 tour", "H overlay", "Esc"})
     EXPECT_NE(v.message.find(key), std::string::npos) << key;
   Viewer version({"--version"});
   EXPECT_TRUE(version.exit_now);

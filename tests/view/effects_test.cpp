@@ -402,7 +402,8 @@ TEST(Effects, LightningFlashesAtItsStrikeTheSameForASeedAndThunderFollowsAtTheSp
   const meadow::view::Strike first = meadow::view::strike(7, 0);
   // Frame k shows the storm's clock at (k + 1) dt (the weather moves on before the frame is drawn).
   const int k = int(std::ceil(first.time / dt - 1e-4f)) - 1;
-  const int count = k + 6;
+  // On until the first strike's thunder has come.
+  const int count = k + 6 + int(std::ceil(first.distance / 343.0f / dt));
   auto run = [&](uint32_t seed, const std::string& name) {
     const fs::path stats = test_dir() / (name + ".json");
     Ran r = view(cooked_scene().string() + " --headless --size 240x160 --time 2 --seed " + std::to_string(seed) +
@@ -430,15 +431,17 @@ TEST(Effects, LightningFlashesAtItsStrikeTheSameForASeedAndThunderFollowsAtTheSp
   ASSERT_EQ(stats["storm"]["flashes"].size(), 1u);
   EXPECT_NEAR(stats["storm"]["flashes"][0]["time"].get<double>(), 2.0 + first.time, 1e-3);
   EXPECT_NEAR(stats["storm"]["flashes"][0]["distance"].get<double>(), first.distance, 1e-2);
-  for (const auto& t : stats["storm"]["thunder"])
-    EXPECT_NEAR(t["delay"].get<double>(), t["distance"].get<double>() / 343.0, 1e-3);
+  ASSERT_GE(stats["storm"]["thunder"].size(), 1u) << stats["storm"].dump();
+  const auto& clap = stats["storm"]["thunder"][0];
+  EXPECT_EQ(clap["flash"], 0);
+  EXPECT_NEAR(clap["delay"].get<double>(), first.distance / 343.0, 1e-3);
+  EXPECT_NEAR(clap["time"].get<double>(), 2.0 + first.time + first.distance / 343.0, 1e-3);
   // The same seed again: the same flash frame, to the pixel; another seed strikes elsewhere, at another time.
   run(7, "storm_again");
   EXPECT_EQ(differing(shot("storm_again", k), flash, 0, 0, 1, 1, 0), 0) << "the same bolt";
   const nlohmann::json other = run(8, "storm_other");
-  if (other.contains("storm")) {
-    EXPECT_NE(other["storm"]["flashes"][0]["time"].get<double>(), stats["storm"]["flashes"][0]["time"].get<double>());
-  }
+  ASSERT_TRUE(other.contains("storm")) << "seed 8 strikes within the run too";
+  EXPECT_NE(other["storm"]["flashes"][0]["time"].get<double>(), stats["storm"]["flashes"][0]["time"].get<double>());
 }
 
 TEST(Effects, ThunderFollowsEachFlashByItsDistanceOverTheSpeedOfSound) {
@@ -453,13 +456,27 @@ TEST(Effects, ThunderFollowsEachFlashByItsDistanceOverTheSpeedOfSound) {
   const auto& thunder = j["storm"]["thunder"];
   ASSERT_GE(flashes.size(), 3u);
   ASSERT_GE(thunder.size(), 2u);
-  for (size_t i = 0; i < thunder.size(); ++i) {
-    EXPECT_NEAR(thunder[i]["time"].get<double>() - flashes[i]["time"].get<double>(), flashes[i]["distance"].get<double>() / 343.0, 1e-3);
-    EXPECT_EQ(thunder[i]["distance"], flashes[i]["distance"]);
+  for (const auto& clap : thunder) {
+    const auto& flash = flashes[clap["flash"].get<size_t>()];
+    EXPECT_NEAR(clap["time"].get<double>() - flash["time"].get<double>(), flash["distance"].get<double>() / 343.0, 1e-3);
+    EXPECT_EQ(clap["distance"], flash["distance"]);
   }
   for (size_t i = 1; i < flashes.size(); ++i) {
     const double gap = flashes[i]["time"].get<double>() - flashes[i - 1]["time"].get<double>();
     EXPECT_GE(gap, 3.0 - 1e-3);
     EXPECT_LE(gap, 12.0 + 1e-3);
+  }
+}
+
+TEST(Effects, NoSnowSettlesOnTheLakeWhetherOrNotItIsMirrored) {
+  // Straight down at the lake's middle (-2, 17) after 25 s of snow, with and without the
+  // reflection pass: water, not snow.
+  for (const char* mirror : {"on", "off"}) {
+    const Image img = valley_frame(std::string(" --camera -2,10,17:-2,0,17.01 --press K --fixed-dt 5 --frames 5 --reflections ") +
+                                       mirror,
+                                   std::string("lake_in_snow_") + mirror + ".png");
+    ASSERT_TRUE(is_shot(img, kW, kH));
+    const glm::vec3 c = img.mean(0.4f, 0.4f, 0.6f, 0.6f);
+    EXPECT_GT(c.b, c.r + 20.0f) << "reflections " << mirror << ": the lake stays blue";
   }
 }

@@ -54,7 +54,7 @@ const char* kHelpText =
     "\n"
     "keys: W/A/S/D move, E up, R down, arrows turn, mouse looks while captured (TAB),\n"
     "      C prints the camera, 1 wireframe, 2 points, 3 solid, N day/night, F fog,\n"
-    "      7/8 fog density up/down, L point lights, 5/6 turn the sun, P rain, K snow,\n"
+    "      7/8 fog density up/down, L point lights, 5/6 turn the sun, P rain, T storm, K snow,\n"
     "      M the shadow cascades' depth maps, 0 tour, H overlay, Esc quits\n"
     "\n"
     "exit codes: 0 ok, 1 a pack could not be used (headless) or a GL error, 2 usage,\n"

@@ -13,7 +13,7 @@ void ThunderLog::update(const Environment& env, float now) {
       // When it flashed on the viewer's clock: the frame's time less how long ago it struck.
       const float at = now - (env.storm_clock - s.time);
       json_["flashes"].push_back({{"time", at}, {"distance", s.distance}, {"azimuth", s.azimuth}});
-      coming_.push_back({at + s.distance / kSpeedOfSound, s.distance, at, s.bolt_seed});
+      coming_.push_back({at + s.distance / kSpeedOfSound, s.distance, at, s.bolt_seed, json_["flashes"].size() - 1});
     }
     logged_ = last->index;
   }
@@ -21,7 +21,8 @@ void ThunderLog::update(const Environment& env, float now) {
   while (!coming_.empty() && coming_.front().time <= now) {
     const Clap c = coming_.front();
     coming_.erase(coming_.begin());
-    json_["thunder"].push_back({{"time", c.time}, {"distance", c.distance}, {"delay", c.time - c.flash_time}});
+    json_["thunder"].push_back(
+        {{"time", c.time}, {"distance", c.distance}, {"delay", c.time - c.flash_time}, {"flash", c.flash}});
     if (audible_) audio_.play(c.distance, c.seed);
   }
 }

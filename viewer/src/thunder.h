@@ -1,7 +1,10 @@
 // The storm's flashes and their thunder as the run meets them: each flash when the storm's
 // clock passes its strike (runtime/storm.h), each clap distance / 343 m/s later. Both are
 // logged for --stats ("storm": {"flashes", "thunder"}: time on the viewer's clock, distance,
-// and for thunder its delay); the claps are heard where the viewer has audio (audio.h).
+// and for thunder its delay and its flash's place in the list: a near strike's clap can come
+// before a far one's); the claps are heard where the viewer has audio (audio.h). Times are the
+// weather's: it is moved on before a frame is drawn, so it runs one step ahead of the frame's
+// own --time, and a flash logged at t first shows in the frame drawn less than a step before t.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -25,6 +28,7 @@ class ThunderLog {
   struct Clap {
     float time, distance, flash_time;
     uint32_t seed;
+    size_t flash;  // its flash's place in json_["flashes"]
   };
   bool audible_;
   int logged_ = -1;  // the last strike of this storm logged

@@ -18,7 +18,8 @@ class LightningPass {
 
   bool init(std::string& error);
   // Draws `strike`'s bolt, `age` seconds old, seen from `eye`; the storm's centre is `centre`
-  // (where the camera was: the strike's distance is from there).
+  // (the renderer gives the camera's position: in the bolt's 0.15 s the camera moves a few
+  // metres at most, against a strike's 250 m or more).
   void run(PassContext& c, const Strike& strike, float age, const glm::vec3& eye, const glm::vec3& centre,
            float pixel_angle);
 

@@ -62,8 +62,10 @@ glm::mat4 ReflectionPass::crop(const glm::mat4& camera_view_proj) {
     lo = glm::min(lo, glm::vec2(c) / c.w);
     hi = glm::max(hi, glm::vec2(c) / c.w);
   }
-  // A texel's margin around it: the waves bend lookups a little past the water's own pixels.
-  const glm::vec2 margin = 4.0f / glm::vec2(width_, height_);
+  // A margin of the coarsest mip's texel (8 of the target's) around it: the waves bend lookups a
+  // little past the water's own pixels, and rough water's blur reaches that far; past the drawn
+  // rectangle the target holds nothing of this frame.
+  const glm::vec2 margin = 2.0f * float(1 << (kLevels - 1)) / glm::vec2(width_, height_);
   lo = behind ? glm::vec2(-1.0f) : glm::clamp(lo - margin, glm::vec2(-1.0f), glm::vec2(1.0f));
   hi = behind ? glm::vec2(1.0f) : glm::clamp(hi + margin, glm::vec2(-1.0f), glm::vec2(1.0f));
   hi = glm::max(hi, lo + 1e-3f);

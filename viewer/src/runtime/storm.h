@@ -21,7 +21,7 @@ struct Strike {
   int index = 0;
   float time = 0;       // s on the storm's clock: the first 3 to 12 s after it began, each next 3 to 12 s after the last
   float azimuth = 0;    // radians about world up, from +x towards +z
-  float distance = 0;   // m from the storm's centre (the camera when it struck), 250 to 2500
+  float distance = 0;   // m from the storm's centre (the camera, as the bolt is drawn), 250 to 2500
   uint32_t bolt_seed = 0;
   // Where it strikes the ground, seen from `centre`.
   glm::vec3 ground(const glm::vec3& centre) const;
