@@ -199,7 +199,8 @@ void main() {
   // light whole cards at once. They get a broad, dim sheen instead (cutout_sheen).
   if (mode == MEADOW_ALPHA_CUTOUT) cutout_sheen(shininess, spec_strength);
   // The lake the reflection pass mirrored: its waves light it, and it shows that mirror.
-  bool mirror = on_mirror(v_world, n, shininess);
+  bool water = is_water(material.shininess, mode, n);
+  bool mirror = water && on_mirror(v_world);
   if (mirror) n = water_normal(v_world.xz);
 
   // The surroundings a rough surface mirrors, as it is dry: the water film's gloss is the sun's
@@ -214,7 +215,6 @@ void main() {
   spec_strength = mix(spec_strength, max(spec_strength, 0.5), wet);
   // Snow covers it: white, matte.
   // None on water, whether or not the reflection pass mirrors it this frame.
-  bool water = material.shininess >= MEADOW_MIRROR_SHININESS && mode == MEADOW_ALPHA_OPAQUE && normalize(v_normal).y > 0.95;
   float snowy = water || snow_cover <= 0.0 ? 0.0 : snow_on(n, open * forest_open(), mode);
   base.rgb = mix(base.rgb, vec3(0.86, 0.88, 0.92), snowy);
   shininess = mix(shininess, 8.0, snowy);

@@ -7,11 +7,15 @@
 #include "lighting.glsl"
 layout(binding = MEADOW_TEX_REFLECTION) uniform sampler2D u_reflection;  // linear light
 
-// Whether a fragment lies on the mirror the reflection pass drew: glossy, facing up, at its
-// height (the pass's own view draws no mirror: it clips it away).
-bool on_mirror(vec3 world, vec3 n, float shininess) {
-  return reflection_on != 0 && shininess >= MEADOW_MIRROR_SHININESS && n.y > 0.95 &&
-         abs(world.y - reflection_height) < 0.05;
+// Whether a surface is water (a mirror of runtime/reflectors.h): opaque, glossy, facing up.
+bool is_water(float shininess, int alpha_mode, vec3 n) {
+  return shininess >= MEADOW_MIRROR_SHININESS && alpha_mode == MEADOW_ALPHA_OPAQUE && n.y > 0.95;
+}
+
+// Whether water at `world` lies on the mirror the reflection pass drew: at its height (the
+// pass's own view draws no mirror: it clips it away).
+bool on_mirror(vec3 world) {
+  return reflection_on != 0 && abs(world.y - reflection_height) < 0.05;
 }
 
 float water_hash(vec2 cell) {

@@ -16,15 +16,15 @@ using namespace meadow::test;
 
 namespace {
 
-// One frame of the small scene: `args` after the scene, fixed time and seed, 240x160 (the
-// caller asserts is_shot on it).
+// One frame of the small scene (or `scene`): `args` after the scene, fixed time and seed,
+// 240x160 (the caller asserts is_shot on it).
 constexpr int kW = 240, kH = 160;
-Image frame(const std::string& args, const std::string& name) {
+Image frame(const std::string& args, const std::string& name, const fs::path& scene = {}) {
   const fs::path png = test_dir() / name;
   fs::create_directories(test_dir());
   fs::remove(png);  // a picture left by an earlier run is not this one
-  Ran r = view(cooked_scene().string() + " --headless --size 240x160 --seed 7 --time 2 " + args + " --screenshot " +
-               png.string());
+  Ran r = view((scene.empty() ? cooked_scene() : scene).string() + " --headless --size 240x160 --seed 7 --time 2 " +
+               args + " --screenshot " + png.string());
   EXPECT_EQ(r.rc, 0) << r.err;
   return load_png(png);
 }
@@ -136,6 +136,14 @@ TEST(Effects, RainAddsStreaks) {
   EXPECT_LT(streaks, a.w * a.h * 35 / 100 / 4) << "streaks, not a veil";
 }
 
+// Pixels of the middle of the frames that change from each frame to the next, from frame
+// `from` on (what moves: rain, flakes).
+int moved(const std::vector<Image>& shots, size_t from) {
+  int n = 0;
+  for (size_t i = std::max<size_t>(from, 1); i < shots.size(); ++i) n += differing(shots[i], shots[i - 1], 0.2f, 0.2f, 0.8f, 0.8f, 2);
+  return n;
+}
+
 // Frames of the small scene (or `scene`) after `args`, written to `dir` (--capture); the caller
 // asserts is_shot on each.
 std::vector<Image> frames(const std::string& args, const fs::path& dir, int count, const fs::path& scene = {}) {
@@ -163,13 +171,8 @@ TEST(Effects, NoRainFallsUnderARoof) {
   ASSERT_EQ(open.size(), 36u);
   for (const auto* shots : {&under, &open})
     for (const Image& img : *shots) ASSERT_TRUE(is_shot(img, kW, kH));
-  int moved_under = 0, moved_open = 0;
-  for (int i = 26; i < 36; ++i) {
-    moved_under += differing(under[size_t(i)], under[size_t(i - 1)], 0.2f, 0.2f, 0.8f, 0.8f, 2);
-    moved_open += differing(open[size_t(i)], open[size_t(i - 1)], 0.2f, 0.2f, 0.8f, 0.8f, 2);
-  }
-  EXPECT_EQ(moved_under, 0) << "rain under the roof";
-  EXPECT_GT(moved_open, 30) << "rain in the open";
+  EXPECT_EQ(moved(under, 26), 0) << "rain under the roof";
+  EXPECT_GT(moved(open, 26), 30) << "rain in the open";
   // The ground stays dry under the roof: in the roof's shadow (ambient light only, which rain
   // hardly changes) it keeps its brightness, where wet ground in the open turns darker.
   const Image dry = frame(" --camera -20,2.4,-18:-20,0,-17.99 ", "under_dry.png");
@@ -332,21 +335,12 @@ const char* kOnTheHouse = " --camera 8,16,0.5:8,0,0.51 ";
 const char* kOnTheMeadow = " --camera 20,2.4,20:20,0,20.01 ";
 const char* kInTheBarn = " --camera -16,1.6,-12:-16,0,-11.99 ";
 
-// A frame of the default scene after `args`, as frame() makes one of the small scene.
-Image valley_frame(const std::string& args, const std::string& name) {
-  const fs::path png = test_dir() / name;
-  fs::remove(png);
-  Ran r = view(default_scene().string() + " --headless --size 240x160 --seed 7 --time 2 " + args + " --screenshot " +
-               png.string());
-  EXPECT_EQ(r.rc, 0) << r.err;
-  return load_png(png);
-}
 }  // namespace
 
 TEST(Effects, SnowWhitensTheRoofAndTheOpenMeadowOverTimeAndNotTheFloorUnderTheBarnsRoof) {
   // 5 s, then 25 s of snow, against none over the same 25 s (the same frames without K).
   auto after = [](const char* cam, const std::string& snow, float dt, const std::string& name) {
-    return valley_frame(std::string(cam) + snow + " --fixed-dt " + std::to_string(dt) + " --frames 5", name);
+    return frame(std::string(cam) + snow + " --fixed-dt " + std::to_string(dt) + " --frames 5", name, default_scene());
   };
   for (const char* cam : {kOnTheHouse, kOnTheMeadow, kInTheBarn}) {
     const Image bare = after(cam, "", 5.0f, "snow_bare.png"), early = after(cam, "--press K", 1.0f, "snow_early.png"),
@@ -373,22 +367,17 @@ TEST(Effects, NoSnowFallsInTheBarn) {
   const auto open = frames(std::string(kOnTheMeadow) + snow, test_dir() / "snow_open", 12, default_scene());
   for (const auto* shots : {&barn, &open})
     for (const Image& img : *shots) ASSERT_TRUE(is_shot(img, kW, kH));
-  int moved_barn = 0, moved_open = 0;
-  for (int i = 6; i < 12; ++i) {
-    moved_barn += differing(barn[size_t(i)], barn[size_t(i - 1)], 0.2f, 0.2f, 0.8f, 0.8f, 2);
-    moved_open += differing(open[size_t(i)], open[size_t(i - 1)], 0.2f, 0.2f, 0.8f, 0.8f, 2);
-  }
-  EXPECT_EQ(moved_barn, 0) << "flakes in the barn";
-  EXPECT_GT(moved_open, 30) << "flakes over the meadow";
+  EXPECT_EQ(moved(barn, 6), 0) << "flakes in the barn";
+  EXPECT_GT(moved(open, 6), 30) << "flakes over the meadow";
 }
 
 TEST(Effects, MeltedSnowGivesTheRoofItsColourBack) {
   // 9.9 s of snow (K, then K again), then 40 s more: it has melted (a minute for a full cover);
   // the roof is as it is after the same 50 s without snow.
   const std::string steps = " --fixed-dt 9.9 --frames 5 ";
-  const Image melted = valley_frame(std::string(kOnTheHouse) + steps + "--press \"K K\"", "melted.png");
-  const Image never = valley_frame(std::string(kOnTheHouse) + steps, "never_snowed.png");
-  const Image snowing = valley_frame(std::string(kOnTheHouse) + steps + "--press K", "still_snowing.png");
+  const Image melted = frame(std::string(kOnTheHouse) + steps + "--press \"K K\"", "melted.png", default_scene());
+  const Image never = frame(std::string(kOnTheHouse) + steps, "never_snowed.png", default_scene());
+  const Image snowing = frame(std::string(kOnTheHouse) + steps + "--press K", "still_snowing.png", default_scene());
   for (const Image* img : {&melted, &never, &snowing}) ASSERT_TRUE(is_shot(*img, kW, kH));
   EXPECT_EQ(differing(melted, never, 0.0f, 0.0f, 1.0f, 1.0f, 2), 0) << "the roof's colour back";
   EXPECT_GT(differing(snowing, never, 0.35f, 0.35f, 0.65f, 0.65f, 20), int(0.09f * kW * kH * 0.5f)) << "while it snows it is white";
@@ -472,9 +461,8 @@ TEST(Effects, NoSnowSettlesOnTheLakeWhetherOrNotItIsMirrored) {
   // Straight down at the lake's middle (-2, 17) after 25 s of snow, with and without the
   // reflection pass: water, not snow.
   for (const char* mirror : {"on", "off"}) {
-    const Image img = valley_frame(std::string(" --camera -2,10,17:-2,0,17.01 --press K --fixed-dt 5 --frames 5 --reflections ") +
-                                       mirror,
-                                   std::string("lake_in_snow_") + mirror + ".png");
+    const Image img = frame(std::string(" --camera -2,10,17:-2,0,17.01 --press K --fixed-dt 5 --frames 5 --reflections ") + mirror,
+                            std::string("lake_in_snow_") + mirror + ".png", default_scene());
     ASSERT_TRUE(is_shot(img, kW, kH));
     const glm::vec3 c = img.mean(0.4f, 0.4f, 0.6f, 0.6f);
     EXPECT_GT(c.b, c.r + 20.0f) << "reflections " << mirror << ": the lake stays blue";

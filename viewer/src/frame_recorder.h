@@ -38,7 +38,7 @@ class FrameRecorder {
   // The last counted frame's CPU time (0: none yet) and figures, for the overlay.
   double last_cpu_ms() const { return log_.cpu_ms.empty() ? 0.0 : log_.cpu_ms.back(); }
   const FrameStats& last() const { return log_.last; }
-  // The storm's flashes and thunder so far, for --stats.
+  // The storm's flashes and thunder, for --stats (once the frame loop has ended).
   void set_storm(const nlohmann::ordered_json& events) { log_.storm = events; }
 
  private:

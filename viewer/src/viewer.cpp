@@ -125,7 +125,6 @@ bool FrameLoop::frame(ScenePacks& packs, Clock::time_point frame_start, float dt
   if (counting) {
     if (!recorder_.record(renderer_, script_.last_frame(recorder_.counted()), frame_start)) return false;
     thunder_.update(view_.environment(), sim_time_ + dt);  // the weather has moved on by dt
-    recorder_.set_storm(thunder_.json());
     sim_time_ += dt;
   }
   platform_.present();
@@ -173,6 +172,7 @@ int FrameLoop::finish() {
                  session_.scene_file().c_str());
     return kFailed;
   }
+  recorder_.set_storm(thunder_.json());
   if (!recorder_.write_outputs(renderer_, view_.camera())) return kFailed;
   return session_.packs().failed() && st_.headless ? kFailed : kOk;
 }

@@ -26,23 +26,38 @@ glm::vec3 Strike::ground(const glm::vec3& centre) const {
   return glm::vec3(centre.x + std::cos(azimuth) * distance, 0.0f, centre.z + std::sin(azimuth) * distance);
 }
 
-Strike strike(uint32_t seed, int index) {
+namespace {
+// The seconds from strike `index` - 1 (or the storm's start) to strike `index`.
+float gap(uint32_t seed, int index) { return 3.0f + 9.0f * random01(seed, uint32_t(index), 0); }
+
+// Strike `index`, which falls at `time`.
+Strike strike_at(uint32_t seed, int index, float time) {
   Strike s;
   s.index = index;
-  for (int i = 0; i <= index; ++i) s.time += 3.0f + 9.0f * random01(seed, uint32_t(i), 0);
+  s.time = time;
   s.azimuth = 6.2831853f * random01(seed, uint32_t(index), 1);
   s.distance = 250.0f + 2250.0f * random01(seed, uint32_t(index), 2);
   s.bolt_seed = mix(seed ^ mix(uint32_t(index) + 0x51ed27u));
   return s;
 }
+}  // namespace
 
+Strike strike(uint32_t seed, int index) {
+  float time = 0;
+  for (int i = 0; i <= index; ++i) time += gap(seed, i);
+  return strike_at(seed, index, time);
+}
+
+// Every frame of a storm asks this: one pass over the strikes so far, the times summed as it goes.
 std::optional<Strike> last_strike(uint32_t seed, float clock) {
-  std::optional<Strike> last;
-  for (int i = 0;; ++i) {
-    const Strike s = strike(seed, i);
-    if (s.time > clock) return last;
-    last = s;
+  float time = gap(seed, 0);
+  if (time > clock) return std::nullopt;
+  int index = 0;
+  for (float next = time + gap(seed, 1); next <= clock; next += gap(seed, index + 1)) {
+    time = next;
+    ++index;
   }
+  return strike_at(seed, index, time);
 }
 
 float flash_brightness(float age) {
