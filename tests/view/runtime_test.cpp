@@ -284,8 +284,10 @@ TEST(Lod, ATreeTurnsToItsFarFormAtAFewDozenMetres) {
 #include "runtime/sources.h"
 
 namespace {
+// A folder of the running test's own: ctest runs the tests of this file side by side.
 std::filesystem::path sources_dir() {
-  const auto d = std::filesystem::path(::testing::TempDir()) / "meadow_sources_test";
+  const auto d = std::filesystem::path(::testing::TempDir()) /
+                 (std::string("meadow_sources_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d / "packs");
   std::filesystem::create_directories(d / "export");
