@@ -43,6 +43,7 @@
 #define MEADOW_TEX_SKY_HEIGHTS 6   // the same depths, read as values
 #define MEADOW_TEX_FOREST_SHADE 7  // the sky the forest's crowns leave open (runtime/canopy.h)
 #define MEADOW_TEX_REFLECTION 8    // the mirror's view (passes/reflection.h), linear light
+#define MEADOW_TEX_LAMP_SHADOWS 9  // the lamps' cube maps, compared (samplerCubeArrayShadow)
 
 // Blinn-Phong exponents from which a level surface mirrors the world sharply (runtime/reflectors.h).
 #define MEADOW_MIRROR_SHININESS 562.0
@@ -50,6 +51,13 @@
 #define MEADOW_CASCADES 3
 
 #define MEADOW_MAX_POINT_LIGHTS 8
+
+// Lamps (point lights) that cast shadows at once (passes/lamp_shadows.h), and the metres about a
+// lamp that are its own fixture (its glass, its cap, the top of its post): nothing nearer casts
+// a shadow of it. Blender's lamps are spheres (the countryside's are 0.15 m across), whose light
+// passes round a post thinner than they are; a point's would not.
+#define MEADOW_LAMP_SHADOWS 4
+#define MEADOW_LAMP_FIXTURE 0.5
 
 // Alpha modes (pack::AlphaMode).
 #define MEADOW_ALPHA_OPAQUE 0
@@ -69,7 +77,8 @@
 #define MEADOW_POINT_LIGHT_FIELDS(FIELD, ARRAY) \
   FIELD(vec3, position) \
   FIELD(float, range)   /* m: the light reaches exactly zero there */ \
-  FIELD(vec3, color)    /* linear rgb times intensity (irradiance at 1 m) */
+  FIELD(vec3, color)    /* linear rgb times intensity (irradiance at 1 m) */ \
+  FIELD(int, shadow_map) /* its layer of the lamps' shadow maps; -1: it casts none */
 
 // The per-frame uniform block, std140.
 #define MEADOW_FRAME_FIELDS(FIELD, ARRAY) \
@@ -135,7 +144,8 @@
   FIELD(float, snow_cover)               /* 0..1: how white what faces up and lies open has turned */ \
   FIELD(vec3, flash_direction)           /* the way a lightning flash's light travels */ \
   FIELD(float, flash)                    /* 0..1: how bright it is now; 0 none */ \
-  FIELD(vec3, flash_color)               /* linear rgb times intensity at full brightness */
+  FIELD(vec3, flash_color)               /* linear rgb times intensity at full brightness */ \
+  FIELD(float, lamp_shadow_texel)        /* 1 / a lamp shadow map's side in texels */
 
 // One view's slot of the per-view buffer, std140 (MEADOW_PASS_UNIFORMS below).
 #define MEADOW_PASS_FIELDS(FIELD, ARRAY) \
@@ -144,7 +154,9 @@
   FIELD(vec3, pass_eye)                  /* where the view is seen from (the mirror: the eye mirrored) */ \
   FIELD(int, pass_mirror)                /* 1: the lake's reflection (passes/reflection.h): clipped */ \
                                          /* at the water, linear light out, air reckoned from the water */ \
-  FIELD(vec4, pass_clip_plane)           /* world plane kept: dot(plane, (p, 1)) >= 0, when clipping */
+  FIELD(vec4, pass_clip_plane)           /* world plane kept: dot(plane, (p, 1)) >= 0, when clipping */ \
+  FIELD(float, pass_lamp_range)          /* a lamp's shadow view: its range (m), which its depth */ \
+                                         /* is the distance over; 0 for any other view */
 
 // A material, std140 (GLSL reads it as material.*: the names would clash with the shaders' own).
 #define MEADOW_MATERIAL_FIELDS(FIELD, ARRAY) \

@@ -12,6 +12,7 @@ MEADOW_MATERIAL_UNIFORMS
 MEADOW_COUNT_SHADED
 #include "lighting.glsl"
 #include "shadows.glsl"
+#include "lamp_shadows.glsl"
 #include "fog.glsl"
 #include "sky.glsl"
 #include "sky_occluder.glsl"
@@ -248,7 +249,11 @@ void main() {
     vec3 d = point_lights[i].position - v_world;
     float r = length(d);
     float atten = point_attenuation(r, point_lights[i].range);
-    if (atten > 0.0) color += point_lights[i].color * kInvPi * atten * blinn_phong(base.rgb, n, d / max(r, 1e-4), v, shininess, spec_strength);
+    if (atten <= 0.0) continue;
+    vec3 l = d / max(r, 1e-4);
+    float ndl = dot(n, l);
+    if (ndl > 0.0)
+      color += point_lights[i].color * kInvPi * atten * lamp_shadow(i, v_world, n, ndl) * blinn_phong(base.rgb, n, l, v, shininess, spec_strength);
   }
   // A lightning flash lights the whole valley, from the bolt's side and from the lit clouds.
   if (flash > 0.0)

@@ -26,7 +26,8 @@ set_target_properties(meadow_glad PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Shaders: each stage is compiled by glslangValidator as GL will see it, then embedded.
 set(shader_dir ${CMAKE_SOURCE_DIR}/shaders)
 set(shader_files mesh.vert mesh.frag mesh_edges.geom depth_opaque.frag depth_cutout.frag depth_coverage.frag sky.vert sky.frag
-                 overlay.vert overlay.frag shadow_view.vert shadow_view.frag rain.vert rain.frag snow.vert snow.frag lightning.vert lightning.frag)
+                 overlay.vert overlay.frag shadow_view.vert shadow_view.frag rain.vert rain.frag snow.vert snow.frag lightning.vert lightning.frag
+                 lamp_depth.frag)
 file(GLOB shader_includes CONFIGURE_DEPENDS ${shader_dir}/*.glsl)
 set(shader_paths)
 set(shader_stamps)
@@ -55,7 +56,7 @@ add_custom_command(
 
 add_library(meadow_runtime STATIC src/runtime/runtime.cpp src/runtime/frame_state.cpp src/runtime/pipeline_desc.cpp src/runtime/cascades.cpp src/runtime/sky_light.cpp
             src/runtime/sources.cpp src/runtime/canopy.cpp
-            src/runtime/reflectors.cpp src/runtime/storm.cpp)
+            src/runtime/reflectors.cpp src/runtime/storm.cpp src/runtime/lamp_shadows.cpp)
 target_include_directories(meadow_runtime PUBLIC src)
 target_link_libraries(meadow_runtime PUBLIC meadow_pack glm::glm PRIVATE meadow_warnings)
 
@@ -76,6 +77,7 @@ add_library(meadow_viewer STATIC
   src/passes/prepass.cpp
   src/passes/precipitation.cpp
   src/passes/reflection.cpp
+  src/passes/lamp_shadows.cpp
   src/passes/scene_programs.cpp
   src/passes/shadow_view.cpp
   src/passes/shadows.cpp

@@ -468,3 +468,30 @@ TEST(Effects, NoSnowSettlesOnTheLakeWhetherOrNotItIsMirrored) {
     EXPECT_GT(c.b, c.r + 20.0f) << "reflections " << mirror << ": the lake stays blue";
   }
 }
+
+// Lamp shadows, on the default scene at night (N's change over: 12 frames of half a second),
+// each place seen from straight above with the lamps' shadows and without.
+TEST(Effects, AtNightTheBarnsWallsKeepItsLanternInAndTheHouseShadowsTheStreetLamps) {
+  const std::string night = " --press N --fixed-dt 0.5 --frames 12 ";
+  auto both = [&](const char* cam, const std::string& name) {
+    std::pair<Image, Image> p{frame(std::string(cam) + night, name + "_on.png", default_scene()),
+                              frame(std::string(cam) + night + "--lamp-shadows off", name + "_off.png", default_scene())};
+    EXPECT_TRUE(is_shot(p.first, kW, kH));
+    EXPECT_TRUE(is_shot(p.second, kW, kH));
+    return p;
+  };
+  auto centre = [](const Image& img) { return luma(img.mean(0.25f, 0.25f, 0.75f, 0.75f)); };
+  // The meadow outside the barn's south wall, 5 to 9 m from the lantern that hangs inside.
+  const auto [outside_on, outside_off] = both(" --camera -16,4,-4.5:-16,0,-4.49 ", "lamps_outside_barn");
+  EXPECT_LT(centre(outside_on), 0.8f * centre(outside_off)) << "the lantern no longer lights the meadow through the walls";
+  // Inside, the floor it lights is as lit as without shadows: nothing shadows itself.
+  const auto [inside_on, inside_off] = both(kInTheBarn, "lamps_in_barn");
+  EXPECT_NEAR(centre(inside_on) / centre(inside_off), 1.0f, 0.05f);
+  // North of the house, where the house stands between the ground and the southern street lamp
+  // (the northern one still reaches it along the house's north wall): the house's shadow covers
+  // a part of the picture. The lamps' range ends a few metres past the house, so what the
+  // shadow takes is their faint outer light.
+  const auto [behind_on, behind_off] = both(" --camera 10,3,-4.2:10,0,-4.19 ", "lamps_behind_house");
+  EXPECT_LT(luma(behind_on.mean(0, 0, 1, 1)), luma(behind_off.mean(0, 0, 1, 1)) - 0.5f);
+  EXPECT_GT(differing(behind_on, behind_off, 0, 0, 1, 1, 2), kW * kH / 8) << "the house's shadow from the street lamp";
+}

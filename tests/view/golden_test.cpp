@@ -42,6 +42,8 @@ const View kViews[] = {
     {"day", ""},
     {"night", "--press N --frames 12"},
     {"night_lights_off", "--press \"N L\" --frames 13"},
+    // The barn's lantern at night, its light kept in by the walls but for the open doors.
+    {"night_barn", "--press N --frames 12 --camera -1,3.5,-5:-14,1,-12"},
     {"dusk", "--press N --frames 6"},  // 2.5 s into the change: the sky half way
     {"fog_low", "--press F --frames 2"},
     {"fog_high", "--press \"F 7 7 7 7 7 7\" --frames 8"},

@@ -13,6 +13,9 @@
 #include "shader_sources.h"
 
 static_assert(meadow::view::kCascades == MEADOW_CASCADES, "runtime/cascades.h and shaders/interface.h agree");
+static_assert(meadow::view::kLampShadows == MEADOW_LAMP_SHADOWS && meadow::view::kMaxLamps == MEADOW_MAX_POINT_LIGHTS &&
+                  meadow::view::kLampFixture == float(MEADOW_LAMP_FIXTURE),
+              "runtime/lamp_shadows.h and shaders/interface.h agree");
 
 namespace meadow::view {
 
@@ -129,6 +132,9 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
   int auto_shadow = 256;
   while (auto_shadow < std::max(width, height) && auto_shadow < (software_ ? 1024 : 2048)) auto_shadow *= 2;
   shadows_.init(std::min(settings.shadow_size >= 0 ? settings.shadow_size : auto_shadow, int(max_texture)));
+  // A lamp's range is a dozen metres: 256 texels a face are 4 to 8 cm there; a GPU draws twice
+  // as fine.
+  if (!lamp_shadows_.init(settings.lamp_shadows ? (software_ ? 256 : 512) : 0, error)) return false;
   resize(width, height);
   const std::string e = gl::error_string();
   if (!e.empty()) {
@@ -198,6 +204,7 @@ void Renderer::set_pack(const std::string& key, std::unique_ptr<LoadedPack> load
 void Renderer::remove_pack(const std::string& key) {
   // What casts shadows changed, and what covers the ground if the pack is static.
   shadows_.invalidate();
+  lamp_shadows_.invalidate();
   const std::optional<pack::PackKind> kind = packs_.remove(key);
   if (kind == pack::PackKind::Static || kind == pack::PackKind::Model) sky_occluder_.invalidate();
   if (kind == pack::PackKind::Trees) update_forest_shade();
@@ -213,6 +220,7 @@ uint64_t Renderer::upload(uint64_t budget) {
   // Cutout casters test their texture's alpha: maps drawn before a finer mip arrived are stale.
   if (spent > 0) {
     shadows_.invalidate();
+    lamp_shadows_.invalidate();
     sky_occluder_.invalidate();
   }
   return spent;
@@ -235,6 +243,7 @@ void Renderer::fit(const FrameInput& in) {
   stats_.culled = counts.culled;
   stats_.instance_lods = counts.instance_lods;
   shadows_on_ = fit_shadows(in);
+  fit_lamp_shadows(in, view.view_proj);
   sky_occluder_on_ = sky_occluder_.fit(packs_.all(), in.camera_position, in.world.rain_radius, in.fov_y_radians);
   if (sky_occluder_on_ && sky_occluder_.redraw())
     write_view(kViewSky, sky_occluder_.view_proj(), in.camera_position);
@@ -265,6 +274,7 @@ void Renderer::render(const FrameInput& in) {
       {MEADOW_TEX_SKY_DAY, sky_day_, 0},
       {MEADOW_TEX_SKY_NIGHT, sky_night_, 0},
       {MEADOW_TEX_REFLECTION, reflection_on_ ? reflection_.texture() : white_.id(), 0},
+      {MEADOW_TEX_LAMP_SHADOWS, lamp_shadows_.maps(), 0},
   };
   PassContext c{state_, groups_, {fbo_.id(), width_, height_}, lighting, empty_vao_.id(), stats_.draw_calls};
   if (measure_) {
@@ -288,6 +298,8 @@ void Renderer::render(const FrameInput& in) {
   } frame[] = {
       {"shadow", false, shadows_on_,
        [&] { shadows_.run(c, programs_, [&](int k) { bind_view(kViewCascade0 + k); }); }},
+      {"lamp_shadow", false, lamp_shadows_.any_due(),
+       [&] { lamp_shadows_.run(c, programs_, [&](int k, int f) { bind_view(kViewLamp0 + 6 * k + f); }); }},
       {"sky_occluder", false, sky_occluder_on_ && sky_occluder_.redraw(),
        [&] {
          bind_view(kViewSky);
@@ -387,7 +399,9 @@ void Renderer::write_frame_uniforms(const FrameInput& in) {
     u.point_lights[i].position = w.point_lights[i].position;
     u.point_lights[i].range = w.point_lights[i].range;
     u.point_lights[i].color = w.point_lights[i].color;
+    u.point_lights[i].shadow_map = lamp_shadows_.layer_of(i);
   }
+  u.lamp_shadow_texel = 1.0f / float(std::max(lamp_shadows_.size(), 1));
   u.point_light_count = int(lights);
   u.count_shaded = measure_ ? 1 : 0;
   u.wind_direction = w.wind_direction;
@@ -435,13 +449,15 @@ void Renderer::write_frame_uniforms(const FrameInput& in) {
 
 GLsizeiptr Renderer::view_stride() const { return (GLsizeiptr(sizeof(PassUniforms)) + ubo_align_ - 1) / ubo_align_ * ubo_align_; }
 
-void Renderer::write_view(int slot, const glm::mat4& view_proj, const glm::vec3& eye, const glm::vec4* mirror_plane) {
+void Renderer::write_view(int slot, const glm::mat4& view_proj, const glm::vec3& eye, const glm::vec4* mirror_plane,
+                          float lamp_range) {
   PassUniforms u{};
   u.pass_view_proj = view_proj;
   u.pass_inv_view_proj = glm::inverse(view_proj);
   u.pass_eye = eye;
   u.pass_mirror = mirror_plane ? 1 : 0;
   if (mirror_plane) u.pass_clip_plane = *mirror_plane;
+  u.pass_lamp_range = lamp_range;
   glNamedBufferSubData(view_ubo_.id(), GLintptr(slot) * view_stride(), sizeof u, &u);
 }
 
@@ -467,6 +483,17 @@ bool Renderer::fit_shadows(const FrameInput& in) {
     if (shadows_.due(k))
       write_view(kViewCascade0 + k, shadows_.cascades().cascades[size_t(k)].view_proj, in.camera_position);
   return true;
+}
+
+// The lamps that cast shadows this frame, and the views of the faces due.
+void Renderer::fit_lamp_shadows(const FrameInput& in, const glm::mat4& camera) {
+  lamp_shadows_.fit(packs_.all(), in.world.point_lights, camera, in.camera_position, in.world.wind_strength,
+                    in.balloon_transform, frame_);
+  for (int k = 0; k < kLampShadows; ++k)
+    if (lamp_shadows_.due(k))
+      for (int f = 0; f < 6; ++f)
+        write_view(kViewLamp0 + 6 * k + f, lamp_shadows_.face_view(k, f), lamp_shadows_.lamp_position(k), nullptr,
+                   lamp_shadows_.lamp_range(k));
 }
 
 // ---- Pass timing -----------------------------------------------------------------------------

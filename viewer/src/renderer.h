@@ -22,6 +22,7 @@
 #include "loader.h"
 #include "passes/cutout.h"
 #include "passes/groups.h"
+#include "passes/lamp_shadows.h"
 #include "passes/lightning.h"
 #include "passes/opaque.h"
 #include "passes/overlay.h"
@@ -46,6 +47,7 @@ struct RendererSettings {
   int shadow_size = -1;  // texels per side of each cascade; -1: 2048 on a GPU, 1024 on a
                          // software renderer; 0: no shadows
   bool reflections = true;  // the lake mirrors the world (passes/reflection.h)
+  bool lamp_shadows = true;  // the lamps cast shadows (passes/lamp_shadows.h)
 };
 
 struct FrameInput {
@@ -123,11 +125,19 @@ class Renderer {
   void collect_pass_stats();
 
   // Slots of the per-view uniform buffer (MEADOW_PASS_UNIFORMS).
-  enum ViewSlot { kViewCamera, kViewSky, kViewReflection, kViewCascade0, kViewCount = kViewCascade0 + kCascades };
+  enum ViewSlot {
+    kViewCamera,
+    kViewSky,
+    kViewReflection,
+    kViewCascade0,
+    kViewLamp0 = kViewCascade0 + kCascades,  // then each lamp layer's six faces
+    kViewCount = kViewLamp0 + 6 * kLampShadows
+  };
   void bind_view(int slot);
   // A view's uniforms into its slot: seen from `eye` (the camera's, for a map seen from
   // elsewhere: nothing there shades by it); the mirror's adds its plane.
-  void write_view(int slot, const glm::mat4& view_proj, const glm::vec3& eye, const glm::vec4* mirror_plane = nullptr);
+  void write_view(int slot, const glm::mat4& view_proj, const glm::vec3& eye, const glm::vec4* mirror_plane = nullptr,
+                  float lamp_range = 0);
   GLsizeiptr view_stride() const;
   // Fits the cascades to the camera and gathers their draw lists; false when no shadows are
   // drawn this frame.
@@ -171,6 +181,8 @@ class Renderer {
   gl::Buffer view_ubo_;  // kViewCount slots of ubo_align_ bytes
   ShadowsPass shadows_;  // the sun's cascades (passes/shadows.h)
   bool shadows_on_ = false;         // this frame
+  LampShadowsPass lamp_shadows_;    // the lamps' cube maps (passes/lamp_shadows.h)
+  void fit_lamp_shadows(const FrameInput& in, const glm::mat4& camera);
   uint64_t frame_ = 0;
   SkyOccluderPass sky_occluder_;  // what stops rain and the sky's light (passes/sky_occluder.h)
   bool sky_occluder_on_ = false;  // this frame

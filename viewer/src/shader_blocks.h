@@ -60,7 +60,7 @@ struct BatchData {
 // the two sides would lay out differently fails here.
 static_assert(sizeof(PointLight) == 32);
 static_assert(offsetof(PointLight, range) == 12);
-static_assert(offsetof(PointLight, color) == 16);
+static_assert(offsetof(PointLight, color) == 16 && offsetof(PointLight, shadow_map) == 28);
 static_assert(offsetof(FrameUniforms, time) == 140 && offsetof(FrameUniforms, point_lights) == 208);
 static_assert(offsetof(FrameUniforms, point_light_count) == 464);
 static_assert(offsetof(FrameUniforms, wind_strength) == 488);
@@ -76,11 +76,12 @@ static_assert(offsetof(FrameUniforms, reflection_lods) == 1064);
 static_assert(offsetof(FrameUniforms, reflection_uv) == 1072 && offsetof(FrameUniforms, reflection_uv_max) == 1088);
 static_assert(offsetof(FrameUniforms, snow_cover) == 1104);
 static_assert(offsetof(FrameUniforms, flash_direction) == 1120 && offsetof(FrameUniforms, flash) == 1132);
-static_assert(offsetof(FrameUniforms, flash_color) == 1136 && sizeof(FrameUniforms) == 1152);
+static_assert(offsetof(FrameUniforms, flash_color) == 1136 && offsetof(FrameUniforms, lamp_shadow_texel) == 1148);
+static_assert(sizeof(FrameUniforms) == 1152);
 static_assert(offsetof(MaterialUniforms, specular_strength) == 28);
 static_assert(offsetof(MaterialUniforms, textured) == 44);
 static_assert(offsetof(PassUniforms, pass_mirror) == 140 && offsetof(PassUniforms, pass_clip_plane) == 144);
-static_assert(sizeof(PassUniforms) == 160);
+static_assert(offsetof(PassUniforms, pass_lamp_range) == 160 && sizeof(PassUniforms) == 176);
 static_assert(sizeof(MaterialUniforms) == 48);
 // std430: the table's stride is the struct's size rounded up to its alignment (16).
 static_assert(offsetof(BatchData, uv_offset) == 32 && offsetof(BatchData, is_crown) == 60);

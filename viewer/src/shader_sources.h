@@ -21,4 +21,5 @@ extern const char* const snow_vert;
 extern const char* const snow_frag;
 extern const char* const lightning_vert;
 extern const char* const lightning_frag;
+extern const char* const lamp_depth_frag;
 }  // namespace meadow::view::shaders

@@ -1,0 +1,134 @@
+#include "passes/lamp_shadows.h"
+
+#include <glm/gtc/type_ptr.hpp>
+#include <limits>
+
+#include "interface.h"
+#include "shader_sources.h"
+
+namespace meadow::view {
+
+bool LampShadowsPass::init(int size, std::string& error) {
+  size_ = size;
+  opaque_ = gl::make_program(shaders::mesh_vert, shaders::lamp_depth_frag, "lamp_depth", error);
+  if (!opaque_) return false;
+  cutout_ = gl::make_program(
+      {.vertex = shaders::mesh_vert, .fragment = shaders::lamp_depth_frag, .defines = "#define MEADOW_CUTOUT 1\n"},
+      "lamp_depth_cutout", error);
+  if (!cutout_) return false;
+  // Off, the maps are one texel a face, so that the unit the shading declares holds a complete
+  // texture of its kind; no lamp names a layer of it.
+  const int side = std::max(size_, 1);
+  maps_ = gl::make_texture(GL_TEXTURE_CUBE_MAP_ARRAY);
+  glTextureStorage3D(maps_.id(), 1, GL_DEPTH_COMPONENT32F, side, side, 6 * kLampShadows);
+  glTextureParameteri(maps_.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTextureParameteri(maps_.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTextureParameteri(maps_.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTextureParameteri(maps_.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glTextureParameteri(maps_.id(), GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+  glTextureParameteri(maps_.id(), GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+  if (size_ <= 0) return true;
+  // A layer-face of a cube map array is layer 6 * cube + face.
+  for (int i = 0; i < 6 * kLampShadows; ++i) {
+    fbos_[size_t(i)] = gl::make_framebuffer();
+    glNamedFramebufferTextureLayer(fbos_[size_t(i)].id(), GL_DEPTH_ATTACHMENT, maps_.id(), 0, i);
+    glNamedFramebufferDrawBuffer(fbos_[size_t(i)].id(), GL_NONE);
+  }
+  return true;
+}
+
+void LampShadowsPass::invalidate() {
+  for (LampLayer& l : layers_) l.drawn = false;
+}
+
+bool LampShadowsPass::any_due() const {
+  for (bool d : plan_.due)
+    if (d) return true;
+  return false;
+}
+
+namespace {
+// Where a rig's meshes are: their modelled box's centre placed by `place`, with the box's
+// reach around it (whatever way `place` turns it).
+std::pair<glm::vec3, glm::vec3> rig_box(const GpuPack& p, const glm::mat4& place) {
+  glm::vec3 lo(1e30f), hi(-1e30f);
+  for (const pack::Batch& b : p.batches) {
+    lo = glm::min(lo, glm::make_vec3(b.bounds.min));
+    hi = glm::max(hi, glm::make_vec3(b.bounds.max));
+  }
+  if (lo.x > hi.x) return {lo, hi};
+  const glm::vec3 c = glm::vec3(place * glm::vec4(0.5f * (lo + hi), 1.0f));
+  const glm::vec3 reach(0.5f * glm::length(hi - lo));
+  return {c - reach, c + reach};
+}
+
+// What the plan needs to know of each lamp: whether a rig near it moved, whether trees near
+// it sway.
+std::vector<LampInView> lamps_in_view(const std::map<std::string, GpuPack>& packs, std::span<const PointLight> lamps,
+                                      float wind, const glm::mat4& balloon, const glm::mat4& last_balloon) {
+  std::vector<LampInView> out;
+  for (const PointLight& l : lamps) {
+    LampInView v{l.position, l.range, false, false};
+    for (const auto& [key, p] : packs) {
+      if (p.kind == pack::PackKind::Balloon && balloon != last_balloon) {
+        const auto [lo, hi] = rig_box(p, balloon);
+        const auto [was_lo, was_hi] = rig_box(p, last_balloon);
+        v.moved = v.moved || in_lamp_range(lo, hi, l.position, l.range) || in_lamp_range(was_lo, was_hi, l.position, l.range);
+      }
+      if (p.kind == pack::PackKind::Trees && wind > 0 && !v.sways)
+        for (const pack::Instance& in : p.instances)
+          if (in_lamp_range(glm::make_vec3(in.bounds.min), glm::make_vec3(in.bounds.max), l.position, l.range)) {
+            v.sways = true;
+            break;
+          }
+    }
+    out.push_back(v);
+  }
+  return out;
+}
+}  // namespace
+
+void LampShadowsPass::fit(const std::map<std::string, GpuPack>& packs, std::span<const PointLight> lamps,
+                          const glm::mat4& camera, const glm::vec3& eye, float wind, const glm::mat4& balloon,
+                          uint64_t frame) {
+  plan_ = LampShadowPlan{};
+  if (size_ <= 0) return;
+  const std::vector<LampInView> seen = lamps_in_view(packs, lamps, wind, balloon, last_balloon_);
+  last_balloon_ = balloon;
+  plan_ = plan_lamp_shadows(seen, Frustum::from(camera), eye, layers_, frame);
+  for (int k = 0; k < kLampShadows; ++k) {
+    if (!plan_.due[size_t(k)]) continue;
+    views_[size_t(k)] = lamp_cube_views(layers_[size_t(k)].position, layers_[size_t(k)].range);
+    for (int f = 0; f < 6; ++f) {
+      DrawView v;
+      v.view_proj = views_[size_t(k)][size_t(f)];
+      v.eye = layers_[size_t(k)].position;  // LODs as the lamp sees them: its map is the camera's whatever moves
+      v.balloon = balloon;
+      lists_[size_t(6 * k + f)].gather(packs, v);
+    }
+  }
+}
+
+// Each due face: the distance to what the lamp sees, opaque casters then cutout ones. No
+// polygon offset (the depth is written by the shader); the shading pushes its points off their
+// surfaces instead (lamp_shadows.glsl).
+void LampShadowsPass::run(PassContext& c, const ScenePrograms& programs, const std::function<void(int, int)>& bind_view) {
+  const PipelineDesc opaque{.depth_order = DepthOrder::Standard};
+  PipelineDesc cutout = opaque;
+  cutout.cull = CullMode::None;
+  const uint64_t whole = std::numeric_limits<uint64_t>::max();
+  for (int k = 0; k < kLampShadows; ++k) {
+    if (!plan_.due[size_t(k)]) continue;
+    for (int f = 0; f < 6; ++f) {
+      const size_t i = size_t(6 * k + f);
+      c.begin({{fbos_[i].id(), size_, size_}, {.depth = true, .depth_value = far_depth(DepthOrder::Standard)}, {},
+               {{MEADOW_TEX_BASE, programs.caster.id()}}});
+      bind_view(k, f);
+      c.draw(lists_[i], pack::AlphaMode::Opaque, opaque_.id(), opaque, whole);
+      c.draw(lists_[i], pack::AlphaMode::Cutout, cutout_.id(), cutout, whole);
+    }
+    c.groups.settle();
+  }
+}
+
+}  // namespace meadow::view
