@@ -74,22 +74,28 @@ print(f"effects: median frame {on:.1f} ms with shadows, rain and reflection, {of
 print("  gpu ms per pass with all on: " + ", ".join(f"{k} {statistics.median(v):.1f}" for k, v in passes.items()))
 
 # The weathers against each other: rain (P), snow (K, its cover settled) and a storm (T), the
-# same views and frames, alternating; and the reflection's own cost (rain with it and without).
+# same views and frames, alternating; the reflection's own cost (rain with it and without); the
+# night (N, over after 5 of the frames) with the lamps' shadows and without; and the heaviest
+# the valley gets, a storm at night with everything on.
 def weather(cam, keys, extra=()):
     stats = f"{out}/weather.json"
     subprocess.run(["build/release/bin/meadow-view", "build_assets/countryside", "--headless", "--size", size,
                     "--frames", str(max(int(frames), 24)), "--msaa", msaa, "--camera", cam, "--stats", stats,
                     "--press", keys, "--fixed-dt", "1.0", *extra], check=True)
     return json.load(open(stats))["cpu_frame_ms"]["median"]
-runs = {"rain": [], "snow": [], "storm": [], "rain, no reflection": []}
+runs = {"rain": [], "snow": [], "storm": [], "rain, no reflection": [], "night": [], "night, no lamp shadows": [],
+        "storm at night": []}
 for r in range(int(rounds)):
     for i in views:
         wp = tour[i]
         cam = ",".join(map(str, wp["position"])) + ":" + ",".join(map(str, wp["target"]))
-        order = [("rain", "P", ()), ("snow", "K", ()), ("storm", "T", ()), ("rain, no reflection", "P", ("--reflections", "off"))]
+        order = [("rain", "P", ()), ("snow", "K", ()), ("storm", "T", ()), ("rain, no reflection", "P", ("--reflections", "off")),
+                 ("night", "N", ()), ("night, no lamp shadows", "N", ("--lamp-shadows", "off")), ("storm at night", "T N", ())]
         for name, keys, extra in (order if r % 2 == 0 else order[::-1]):
             runs[name].append(weather(cam, keys, extra))
 rain = statistics.median(runs["rain"])
 print("weathers: median frame " + ", ".join(f"{k} {statistics.median(v):.1f} ms ({statistics.median(v) / rain:.2f}x rain)"
                                             for k, v in runs.items()))
+night = statistics.median(runs["night, no lamp shadows"])
+print(f"lamp shadows: night {statistics.median(runs['night']) / night:.2f}x the night without them")
 PY
