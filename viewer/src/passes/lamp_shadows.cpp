@@ -1,6 +1,7 @@
 #include "passes/lamp_shadows.h"
 
 #include <glm/gtc/type_ptr.hpp>
+#include <algorithm>
 #include <limits>
 
 #include "interface.h"
@@ -39,6 +40,7 @@ bool LampShadowsPass::init(int size, std::string& error) {
 
 void LampShadowsPass::invalidate() {
   for (LampLayer& l : layers_) l.drawn = false;
+  trees_known_ = false;
 }
 
 bool LampShadowsPass::any_due() const {
@@ -62,29 +64,26 @@ std::pair<glm::vec3, glm::vec3> rig_box(const GpuPack& p, const glm::mat4& place
   return {c - reach, c + reach};
 }
 
-// What the plan needs to know of each lamp: whether a rig near it moved, whether trees near
-// it sway.
-std::vector<LampInView> lamps_in_view(const std::map<std::string, GpuPack>& packs, std::span<const PointLight> lamps,
-                                      float wind, const glm::mat4& balloon, const glm::mat4& last_balloon) {
-  std::vector<LampInView> out;
-  for (const PointLight& l : lamps) {
-    LampInView v{l.position, l.range, false, false};
-    for (const auto& [key, p] : packs) {
-      if (p.kind == pack::PackKind::Balloon && balloon != last_balloon) {
-        const auto [lo, hi] = rig_box(p, balloon);
-        const auto [was_lo, was_hi] = rig_box(p, last_balloon);
-        v.moved = v.moved || in_lamp_range(lo, hi, l.position, l.range) || in_lamp_range(was_lo, was_hi, l.position, l.range);
-      }
-      if (p.kind == pack::PackKind::Trees && wind > 0 && !v.sways)
-        for (const pack::Instance& in : p.instances)
-          if (in_lamp_range(glm::make_vec3(in.bounds.min), glm::make_vec3(in.bounds.max), l.position, l.range)) {
-            v.sways = true;
-            break;
-          }
-    }
-    out.push_back(v);
+// Whether trees stand in a lamp's range.
+bool trees_near(const std::map<std::string, GpuPack>& packs, const PointLight& l) {
+  for (const auto& [key, p] : packs)
+    if (p.kind == pack::PackKind::Trees)
+      for (const pack::Instance& in : p.instances)
+        if (in_lamp_range(glm::make_vec3(in.bounds.min), glm::make_vec3(in.bounds.max), l.position, l.range)) return true;
+  return false;
+}
+
+// Whether a rig near a lamp (now or last frame) moved.
+bool rig_moved_near(const std::map<std::string, GpuPack>& packs, const PointLight& l, const glm::mat4& balloon,
+                    const glm::mat4& last_balloon) {
+  if (balloon == last_balloon) return false;
+  for (const auto& [key, p] : packs) {
+    if (p.kind != pack::PackKind::Balloon) continue;
+    const auto [lo, hi] = rig_box(p, balloon);
+    const auto [was_lo, was_hi] = rig_box(p, last_balloon);
+    if (in_lamp_range(lo, hi, l.position, l.range) || in_lamp_range(was_lo, was_hi, l.position, l.range)) return true;
   }
-  return out;
+  return false;
 }
 }  // namespace
 
@@ -93,7 +92,20 @@ void LampShadowsPass::fit(const std::map<std::string, GpuPack>& packs, std::span
                           uint64_t frame) {
   plan_ = LampShadowPlan{};
   if (size_ <= 0) return;
-  const std::vector<LampInView> seen = lamps_in_view(packs, lamps, wind, balloon, last_balloon_);
+  // Trees do not move about: which lamps have some in range is found again only when the packs
+  // or the lamps change.
+  if (!trees_known_ || trees_of_.size() != lamps.size() ||
+      !std::equal(lamps.begin(), lamps.end(), trees_of_.begin(),
+                  [](const PointLight& l, const LampInView& t) { return l.position == t.position && l.range == t.range; })) {
+    trees_of_.clear();
+    for (const PointLight& l : lamps) trees_of_.push_back({l.position, l.range, false, trees_near(packs, l)});
+    trees_known_ = true;
+  }
+  std::vector<LampInView> seen = trees_of_;
+  for (size_t i = 0; i < lamps.size(); ++i) {
+    seen[i].sways = seen[i].sways && wind > 0;
+    seen[i].moved = rig_moved_near(packs, lamps[i], balloon, last_balloon_);
+  }
   last_balloon_ = balloon;
   plan_ = plan_lamp_shadows(seen, Frustum::from(camera), eye, layers_, frame);
   for (int k = 0; k < kLampShadows; ++k) {

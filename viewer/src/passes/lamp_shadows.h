@@ -12,6 +12,7 @@
 #include <map>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "passes/pass.h"
 #include "passes/scene_programs.h"
@@ -54,6 +55,9 @@ class LampShadowsPass {
   std::array<std::array<glm::mat4, 6>, kLampShadows> views_{};
   LampShadowPlan plan_;
   glm::mat4 last_balloon_{1.0f};
+  // Each lamp as last planned, `sways` saying whether trees stand in its range (wind aside).
+  std::vector<LampInView> trees_of_;
+  bool trees_known_ = false;
 };
 
 }  // namespace meadow::view
