@@ -13,8 +13,10 @@ using namespace meadow::view;
 namespace {
 
 // A camera at the origin looking down -z, out to 200 m.
-const Frustum kView = Frustum::from(glm::perspectiveRH_ZO(glm::radians(60.0f), 16.0f / 9.0f, 0.1f, 200.0f) *
+const Frustum kCamera = Frustum::from(glm::perspectiveRH_ZO(glm::radians(60.0f), 16.0f / 9.0f, 0.1f, 200.0f) *
                                     glm::lookAt(glm::vec3(0), glm::vec3(0, 0, -1), glm::vec3(0, 1, 0)));
+
+const std::span<const Frustum> kView(&kCamera, 1);
 
 LampInView lamp(float x, float z, float range = 10.0f) { return {glm::vec3(x, 3, z), range, false, false}; }
 
@@ -106,9 +108,9 @@ TEST(LampShadows, ALampThatLeavesTheViewKeepsItsMapUntilAnotherNeedsTheLayer) {
   const int first = plan_lamp_shadows(lamps, kView, glm::vec3(0), layers, 1).layer[0];
   ASSERT_GE(first, 0);
   // Turned round: the first lamp is behind, the second ahead.
-  const Frustum back = Frustum::from(glm::perspectiveRH_ZO(glm::radians(60.0f), 16.0f / 9.0f, 0.1f, 200.0f) *
+  const Frustum turned = Frustum::from(glm::perspectiveRH_ZO(glm::radians(60.0f), 16.0f / 9.0f, 0.1f, 200.0f) *
                                      glm::lookAt(glm::vec3(0), glm::vec3(0, 0, 1), glm::vec3(0, 1, 0)));
-  const LampShadowPlan p = plan_lamp_shadows(lamps, back, glm::vec3(0), layers, 2);
+  const LampShadowPlan p = plan_lamp_shadows(lamps, std::span<const Frustum>(&turned, 1), glm::vec3(0), layers, 2);
   EXPECT_EQ(p.layer[0], -1);
   EXPECT_GE(p.layer[1], 0);
   EXPECT_NE(p.layer[1], first) << "a free layer, not the one holding the first lamp's map";
@@ -122,4 +124,43 @@ TEST(LampShadows, ABoxMeetsALampsRangeByItsNearestPoint) {
   EXPECT_TRUE(in_lamp_range({9, 0, -1}, {12, 1, 1}, glm::vec3(0, 0.5f, 0), 10.0f));
   EXPECT_FALSE(in_lamp_range({7.2f, 7.2f, -1}, {9, 9, 1}, glm::vec3(0, 0, 0), 10.0f)) << "the box's corner is 10.2 m off";
   EXPECT_TRUE(in_lamp_range({-1, -1, -1}, {1, 1, 1}, glm::vec3(0), 0.5f)) << "the lamp inside it";
+}
+
+TEST(LampShadows, ARigThatMovesByALampOutOfViewGetsItsMapRedrawnWhenTheLampIsBack) {
+  std::array<LampLayer, kLampShadows> layers{};
+  std::vector<LampInView> lamps = {lamp(0, -20), lamp(0, 40)};
+  const int first = plan_lamp_shadows(lamps, kView, glm::vec3(0), layers, 1).layer[0];
+  const Frustum turned = Frustum::from(glm::perspectiveRH_ZO(glm::radians(60.0f), 16.0f / 9.0f, 0.1f, 200.0f) *
+                                       glm::lookAt(glm::vec3(0), glm::vec3(0, 0, 1), glm::vec3(0, 1, 0)));
+  lamps[0].moved = true;  // the balloon passes the first lamp while the camera looks away
+  plan_lamp_shadows(lamps, std::span<const Frustum>(&turned, 1), glm::vec3(0), layers, 2);
+  lamps[0].moved = false;
+  const LampShadowPlan back = plan_lamp_shadows(lamps, kView, glm::vec3(0), layers, 3);
+  EXPECT_EQ(back.layer[0], first);
+  EXPECT_TRUE(back.due[size_t(first)]) << "its drawing showed the balloon where it was";
+}
+
+TEST(LampShadows, TheSameLampsInAnotherOrderKeepTheirLayersAndNeedNoDrawing) {
+  std::array<LampLayer, kLampShadows> layers{};
+  std::vector<LampInView> lamps = {lamp(0, -20), lamp(5, -30), lamp(-5, -25)};
+  const LampShadowPlan p = plan_lamp_shadows(lamps, kView, glm::vec3(0), layers, 1);
+  // Dusk: a night-only lamp joins the list at its front.
+  std::vector<LampInView> more = {lamp(3, -35), lamps[2], lamps[0], lamps[1]};
+  const LampShadowPlan q = plan_lamp_shadows(more, kView, glm::vec3(0), layers, 2);
+  EXPECT_EQ(q.layer[1], p.layer[2]);
+  EXPECT_EQ(q.layer[2], p.layer[0]);
+  EXPECT_EQ(q.layer[3], p.layer[1]);
+  EXPECT_GE(q.layer[0], 0);
+  EXPECT_EQ(due_count(q), 1) << "only the new lamp's map is drawn";
+  EXPECT_TRUE(q.due[size_t(q.layer[0])]);
+}
+
+TEST(LampShadows, ALampSeenOnlyInTheMirrorCastsShadowsThere) {
+  std::array<LampLayer, kLampShadows> layers{};
+  std::vector<LampInView> lamps = {lamp(0, 40)};  // behind the camera
+  const Frustum mirror = Frustum::from(glm::perspectiveRH_ZO(glm::radians(60.0f), 16.0f / 9.0f, 0.1f, 200.0f) *
+                                       glm::lookAt(glm::vec3(0), glm::vec3(0, 0, 1), glm::vec3(0, 1, 0)));
+  const Frustum both[] = {kCamera, mirror};
+  EXPECT_EQ(plan_lamp_shadows(lamps, kView, glm::vec3(0), layers, 1).layer[0], -1);
+  EXPECT_GE(plan_lamp_shadows(lamps, both, glm::vec3(0), layers, 2).layer[0], 0);
 }

@@ -204,7 +204,7 @@ void Renderer::set_pack(const std::string& key, std::unique_ptr<LoadedPack> load
 void Renderer::remove_pack(const std::string& key) {
   // What casts shadows changed, and what covers the ground if the pack is static.
   shadows_.invalidate();
-  lamp_shadows_.invalidate();
+  lamp_shadows_.invalidate(true);
   const std::optional<pack::PackKind> kind = packs_.remove(key);
   if (kind == pack::PackKind::Static || kind == pack::PackKind::Model) sky_occluder_.invalidate();
   if (kind == pack::PackKind::Trees) update_forest_shade();
@@ -220,7 +220,7 @@ uint64_t Renderer::upload(uint64_t budget) {
   // Cutout casters test their texture's alpha: maps drawn before a finer mip arrived are stale.
   if (spent > 0) {
     shadows_.invalidate();
-    lamp_shadows_.invalidate();
+    lamp_shadows_.invalidate(false);
     sky_occluder_.invalidate();
   }
   return spent;
@@ -243,7 +243,6 @@ void Renderer::fit(const FrameInput& in) {
   stats_.culled = counts.culled;
   stats_.instance_lods = counts.instance_lods;
   shadows_on_ = fit_shadows(in);
-  fit_lamp_shadows(in, view.view_proj);
   sky_occluder_on_ = sky_occluder_.fit(packs_.all(), in.camera_position, in.world.rain_radius, in.fov_y_radians);
   if (sky_occluder_on_ && sky_occluder_.redraw())
     write_view(kViewSky, sky_occluder_.view_proj(), in.camera_position);
@@ -253,6 +252,7 @@ void Renderer::fit(const FrameInput& in) {
     const glm::vec4 plane = reflection_.clip_plane();
     write_view(kViewReflection, reflection_.view_proj(), reflection_.eye(), &plane);
   }
+  fit_lamp_shadows(in, view.view_proj);
   write_frame_uniforms(in);
   write_view(kViewCamera, view.view_proj, in.camera_position);
 }
@@ -487,8 +487,11 @@ bool Renderer::fit_shadows(const FrameInput& in) {
 
 // The lamps that cast shadows this frame, and the views of the faces due.
 void Renderer::fit_lamp_shadows(const FrameInput& in, const glm::mat4& camera) {
-  lamp_shadows_.fit(packs_.all(), in.world.point_lights, camera, in.camera_position, in.world.wind_strength,
-                    in.balloon_transform, frame_);
+  // Lamps the lake mirrors are shadowed in its reflection too.
+  std::vector<glm::mat4> views{camera};
+  if (reflection_on_) views.push_back(reflection_.view_proj());
+  lamp_shadows_.fit(packs_.all(), in.world.point_lights, views, in.camera_position, in.fov_y_radians,
+                    in.world.wind_strength, in.balloon_transform, frame_);
   for (int k = 0; k < kLampShadows; ++k)
     if (lamp_shadows_.due(k))
       for (int f = 0; f < 6; ++f)

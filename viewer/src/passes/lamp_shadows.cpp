@@ -28,6 +28,8 @@ bool LampShadowsPass::init(int size, std::string& error) {
   glTextureParameteri(maps_.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   glTextureParameteri(maps_.id(), GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
   glTextureParameteri(maps_.id(), GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+  // A soft edge that crosses from one face to the next filters across the seam.
+  glTextureParameteri(maps_.id(), GL_TEXTURE_CUBE_MAP_SEAMLESS, GL_TRUE);
   if (size_ <= 0) return true;
   // A layer-face of a cube map array is layer 6 * cube + face.
   for (int i = 0; i < 6 * kLampShadows; ++i) {
@@ -38,9 +40,9 @@ bool LampShadowsPass::init(int size, std::string& error) {
   return true;
 }
 
-void LampShadowsPass::invalidate() {
+void LampShadowsPass::invalidate(bool packs) {
   for (LampLayer& l : layers_) l.drawn = false;
-  trees_known_ = false;
+  if (packs) trees_known_ = false;
 }
 
 bool LampShadowsPass::any_due() const {
@@ -88,8 +90,8 @@ bool rig_moved_near(const std::map<std::string, GpuPack>& packs, const PointLigh
 }  // namespace
 
 void LampShadowsPass::fit(const std::map<std::string, GpuPack>& packs, std::span<const PointLight> lamps,
-                          const glm::mat4& camera, const glm::vec3& eye, float wind, const glm::mat4& balloon,
-                          uint64_t frame) {
+                          std::span<const glm::mat4> views, const glm::vec3& eye, float fov_y_radians, float wind,
+                          const glm::mat4& balloon, uint64_t frame) {
   plan_ = LampShadowPlan{};
   if (size_ <= 0) return;
   // Trees do not move about: which lamps have some in range is found again only when the packs
@@ -107,14 +109,20 @@ void LampShadowsPass::fit(const std::map<std::string, GpuPack>& packs, std::span
     seen[i].moved = rig_moved_near(packs, lamps[i], balloon, last_balloon_);
   }
   last_balloon_ = balloon;
-  plan_ = plan_lamp_shadows(seen, Frustum::from(camera), eye, layers_, frame);
+  std::vector<Frustum> frustums;
+  for (const glm::mat4& v : views) frustums.push_back(Frustum::from(v));
+  plan_ = plan_lamp_shadows(seen, frustums, eye, layers_, frame);
   for (int k = 0; k < kLampShadows; ++k) {
     if (!plan_.due[size_t(k)]) continue;
     views_[size_t(k)] = lamp_cube_views(layers_[size_t(k)].position, layers_[size_t(k)].range);
     for (int f = 0; f < 6; ++f) {
       DrawView v;
       v.view_proj = views_[size_t(k)][size_t(f)];
-      v.eye = layers_[size_t(k)].position;  // LODs as the lamp sees them: its map is the camera's whatever moves
+      // The camera's LODs, so that a tree is shadowed by the form it is drawn in. A map drawn
+      // with others stays while the camera moves; the trees in a lamp's range sway, so its map
+      // is redrawn within a few frames (the static meshes have no LODs).
+      v.eye = eye;
+      v.fov_y_radians = fov_y_radians;
       v.balloon = balloon;
       lists_[size_t(6 * k + f)].gather(packs, v);
     }

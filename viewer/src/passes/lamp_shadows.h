@@ -28,13 +28,16 @@ class LampShadowsPass {
   bool init(int size, std::string& error);
   int size() const { return size_; }
   GLuint maps() const { return maps_.id(); }
-  // What casts shadows changed (a pack came or went, a finer mip arrived): redraw every map.
-  void invalidate();
-  // Plans the frame for `lamps` (the frame's point lights) seen through `camera` (its frustum)
-  // from `eye`, and gathers the lists of the faces due; the balloon is where `balloon` puts it,
-  // and the trees sway when `wind` > 0.
-  void fit(const std::map<std::string, GpuPack>& packs, std::span<const PointLight> lamps, const glm::mat4& camera,
-           const glm::vec3& eye, float wind, const glm::mat4& balloon, uint64_t frame);
+  // What casts shadows changed: redraw every map. `packs`: a pack came or went (which lamps have
+  // trees in range is found again); else a finer mip arrived (cutout casters test its alpha).
+  void invalidate(bool packs);
+  // Plans the frame for `lamps` (the frame's point lights) seen through `views` (the camera's
+  // frustum, and the mirror's while it is drawn) from `eye`, and gathers the lists of the faces
+  // due, with the LODs the camera sees; the balloon is where `balloon` puts it, and the trees
+  // sway when `wind` > 0.
+  void fit(const std::map<std::string, GpuPack>& packs, std::span<const PointLight> lamps,
+           std::span<const glm::mat4> views, const glm::vec3& eye, float fov_y_radians, float wind,
+           const glm::mat4& balloon, uint64_t frame);
   // Each lamp's layer this frame; -1: it casts none.
   int layer_of(size_t lamp) const { return lamp < plan_.layer.size() ? plan_.layer[lamp] : -1; }
   bool any_due() const;

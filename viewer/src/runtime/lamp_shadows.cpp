@@ -29,11 +29,13 @@ bool holds(const LampLayer& l, const LampInView& lamp) {
 
 // The lamps whose range meets the view, nearest first (by the nearest point of their range),
 // kLampShadows at most.
-std::vector<int> lamps_seen(std::span<const LampInView> lamps, const Frustum& view, const glm::vec3& eye) {
+std::vector<int> lamps_seen(std::span<const LampInView> lamps, std::span<const Frustum> views, const glm::vec3& eye) {
   std::vector<std::pair<float, int>> seen;
   for (size_t i = 0; i < lamps.size() && i < size_t(kMaxLamps); ++i) {
     const LampInView& l = lamps[i];
-    if (l.range <= 0 || !view.intersects(l.position - glm::vec3(l.range), l.position + glm::vec3(l.range))) continue;
+    const glm::vec3 lo = l.position - glm::vec3(l.range), hi = l.position + glm::vec3(l.range);
+    if (l.range <= 0 || std::none_of(views.begin(), views.end(), [&](const Frustum& v) { return v.intersects(lo, hi); }))
+      continue;
     seen.push_back({std::max(0.0f, glm::length(l.position - eye) - l.range), int(i)});
   }
   std::sort(seen.begin(), seen.end());
@@ -43,10 +45,15 @@ std::vector<int> lamps_seen(std::span<const LampInView> lamps, const Frustum& vi
 }
 }  // namespace
 
-LampShadowPlan plan_lamp_shadows(std::span<const LampInView> lamps, const Frustum& view, const glm::vec3& eye,
+LampShadowPlan plan_lamp_shadows(std::span<const LampInView> lamps, std::span<const Frustum> views, const glm::vec3& eye,
                                  std::array<LampLayer, kLampShadows>& layers, uint64_t frame) {
   LampShadowPlan plan;
-  const std::vector<int> chosen = lamps_seen(lamps, view, eye);
+  // A rig moved by a lamp: its drawing is stale, whether or not the lamp is in view now.
+  for (const LampInView& lamp : lamps)
+    if (lamp.moved)
+      for (LampLayer& l : layers)
+        if (holds(l, lamp)) l.drawn = false;
+  const std::vector<int> chosen = lamps_seen(lamps, views, eye);
   std::array<bool, kLampShadows> taken{};
   // Lamps that hold a layer keep it; the rest take the layers no chosen lamp holds.
   for (int i : chosen)
@@ -77,7 +84,7 @@ LampShadowPlan plan_lamp_shadows(std::span<const LampInView> lamps, const Frustu
   for (int i : chosen) {
     const int k = plan.layer[size_t(i)];
     const LampLayer& l = layers[size_t(k)];
-    if (!l.drawn || lamps[size_t(i)].moved) {
+    if (!l.drawn) {
       plan.due[size_t(k)] = true;
     } else if (lamps[size_t(i)].sways && (stalest < 0 || l.drawn_frame < layers[size_t(stalest)].drawn_frame)) {
       stalest = k;

@@ -53,12 +53,13 @@ struct LampShadowPlan {
   LampShadowPlan() { layer.fill(-1); }
 };
 
-// Gives layers to the lamps whose range meets `view` (the camera's frustum), nearest to `eye`
-// first, kLampShadows at most; a lamp keeps the layer it had. A layer is due when its lamp is
-// new to it or the layer is not drawn (the scene changed: invalidate by clearing `drawn`),
-// when its lamp's rig moved, and (one a frame) when its lamp's trees sway. Updates `layers`
-// as if the due ones were drawn at `frame`.
-LampShadowPlan plan_lamp_shadows(std::span<const LampInView> lamps, const Frustum& view, const glm::vec3& eye,
+// Gives layers to the lamps whose range meets one of `views` (the camera's frustum, and the
+// lake's mirrored one while it is drawn), nearest to `eye` first, kLampShadows at most; a lamp
+// keeps the layer it had. A layer is due when its lamp is new to it or the layer is not drawn
+// (the scene changed: invalidate by clearing `drawn`), when its lamp's rig moved, and (one a
+// frame) when its lamp's trees sway. A layer whose lamp is out of view when its rig moves is
+// redrawn when the lamp comes back. Updates `layers` as if the due ones were drawn at `frame`.
+LampShadowPlan plan_lamp_shadows(std::span<const LampInView> lamps, std::span<const Frustum> views, const glm::vec3& eye,
                                  std::array<LampLayer, kLampShadows>& layers, uint64_t frame);
 
 // Whether a box meets a lamp's range (its sphere).
