@@ -12,6 +12,7 @@
 #include "platform.h"
 #include "renderer.h"  // FrameInput
 #include "runtime/frame_state.h"
+#include "runtime/panel.h"
 #include "runtime/runtime.h"
 
 namespace meadow::view {
@@ -39,6 +40,10 @@ class ViewControls {
   void move(float dt, bool counting, const std::pair<glm::vec3, glm::vec3>* view);
   // The frame's camera, projection and world for a `width` x `height` picture at `time`.
   FrameInput frame_input(int width, int height, float time, const pack::Pack* balloon) const;
+
+  // The window's panel: what it shows, and what its widgets made of that (runtime/panel.h).
+  PanelValues panel_values() const { return meadow::view::panel_values(state_, env_, motion_); }
+  void edit(const PanelValues& edited) { apply_panel(edited, state_, env_, motion_); }
 
   bool quit() const { return state_.quit; }
   const ViewState& state() const { return state_; }

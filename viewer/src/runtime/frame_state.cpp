@@ -75,7 +75,7 @@ SceneLook scene_look(const pack::Pack& p) {
 }
 
 void Environment::snap(const ViewState& s) {
-  night = s.night ? 1.0f : 0.0f;
+  night = s.night_goal();
   rain = wetness = s.rain ? 1.0f : 0.0f;
   snow = snow_cover = s.snow ? 1.0f : 0.0f;
   storm = s.storm ? 1.0f : 0.0f;
@@ -83,7 +83,7 @@ void Environment::snap(const ViewState& s) {
 }
 
 void Environment::step(const ViewState& s, float dt) {
-  night = move_towards(night, s.night ? 1.0f : 0.0f, dt / kDayNightSeconds);
+  night = move_towards(night, s.night_goal(), dt / kDayNightSeconds);
   rain = move_towards(rain, s.rain ? 1.0f : 0.0f, dt / kRainSeconds);
   wetness = move_towards(wetness, s.rain ? 1.0f : 0.0f, dt / (s.rain ? kWettingSeconds : kDryingSeconds));
   snow = move_towards(snow, s.snow ? 1.0f : 0.0f, dt / kSnowSeconds);

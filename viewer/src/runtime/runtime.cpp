@@ -23,7 +23,7 @@ constexpr Named kNames[] = {
     {Key::P, "P"},       {Key::H, "H"},         {Key::Escape, "ESC"},  {Key::Num0, "0"},
     {Key::Num1, "1"},    {Key::Num2, "2"},      {Key::Num3, "3"},      {Key::Num4, "4"},
     {Key::Num5, "5"},    {Key::Num6, "6"},      {Key::Num7, "7"},      {Key::Num8, "8"},
-    {Key::Num9, "9"},    {Key::K, "K"},         {Key::T, "T"},
+    {Key::Num9, "9"},    {Key::K, "K"},         {Key::T, "T"},         {Key::F1, "F1"},
 };
 }  // namespace
 
@@ -80,6 +80,20 @@ glm::mat4 camera_projection(float fov_y_radians, float aspect, float near_plane,
   return m;
 }
 
+Weather weather(const ViewState& s) {
+  return s.storm ? Weather::Storm : s.rain ? Weather::Rain : s.snow ? Weather::Snow : Weather::Clear;
+}
+
+void set_weather(ViewState& s, Weather w) {
+  s.storm = w == Weather::Storm;
+  s.rain = w == Weather::Rain || s.storm;
+  s.snow = w == Weather::Snow;
+}
+
+void set_fog_density(ViewState& s, float density) {
+  s.fog_density = std::max(density > s.fog_density ? std::min(density, kMaxFogDensity) : density, 0.0f);
+}
+
 KeyResult press_key(Key key, ViewState& s, const Camera& camera) {
   KeyResult r;
   r.handled = true;
@@ -87,25 +101,17 @@ KeyResult press_key(Key key, ViewState& s, const Camera& camera) {
     case Key::Num1: s.mode = RenderMode::Wireframe; break;
     case Key::Num2: s.mode = RenderMode::Points; break;
     case Key::Num3: s.mode = RenderMode::Solid; break;
-    case Key::N: s.night = !s.night; break;
+    case Key::N:
+      s.night = !s.night;
+      s.night_level.reset();  // all the way, from wherever the panel left it
+      break;
     case Key::F: s.fog = !s.fog; break;
-    case Key::Num7: s.fog_density = std::min(s.fog_density + s.fog_step, kMaxFogDensity); break;
-    case Key::Num8: s.fog_density = std::max(s.fog_density - s.fog_step, 0.0f); break;
+    case Key::Num7: set_fog_density(s, s.fog_density + s.fog_step); break;
+    case Key::Num8: set_fog_density(s, s.fog_density - s.fog_step); break;
     case Key::L: s.point_lights = !s.point_lights; break;
-    case Key::P:
-      s.rain = !s.rain;
-      if (s.rain) s.snow = false;
-      if (!s.rain) s.storm = false;  // a storm is rain, and ends with it
-      break;
-    case Key::K:
-      s.snow = !s.snow;
-      if (s.snow) s.rain = s.storm = false;
-      break;
-    case Key::T:
-      s.storm = !s.storm;
-      s.rain = s.storm;
-      if (s.storm) s.snow = false;
-      break;
+    case Key::P: set_weather(s, s.rain ? Weather::Clear : Weather::Rain); break;  // a storm ends with its rain
+    case Key::K: set_weather(s, s.snow ? Weather::Clear : Weather::Snow); break;
+    case Key::T: set_weather(s, s.storm ? Weather::Clear : Weather::Storm); break;
     case Key::M: s.shadow_view = !s.shadow_view; break;
     case Key::Num5: s.sun_angle_degrees -= 5.0f; break;
     case Key::Num6: s.sun_angle_degrees += 5.0f; break;
@@ -115,6 +121,7 @@ KeyResult press_key(Key key, ViewState& s, const Camera& camera) {
       break;
     case Key::Tab: s.mouse_captured = !s.mouse_captured; break;
     case Key::H: s.overlay = !s.overlay; break;
+    case Key::F1: s.panel = !s.panel; break;
     case Key::Escape: s.quit = true; break;
     case Key::C: {
       const glm::vec3 p = camera.position(), t = camera.position() + camera.front();
@@ -276,7 +283,7 @@ std::vector<std::string> overlay_lines(const ViewState& s, const OverlayFigures&
   lines.push_back(line);
   lines.push_back("WASD move  E/R up/down  arrows turn  mouse look (TAB captures)  C print camera");
   lines.push_back("1/2/3 wireframe/points/solid  N day/night  F fog  7/8 denser/thinner  L point lights");
-  lines.push_back("P rain  T storm  K snow  M shadow maps  5/6 turn the sun  0 tour  H this overlay  Esc quit");
+  lines.push_back("P rain  T storm  K snow  M shadow maps  5/6 turn the sun  0 tour  H this overlay  F1 panel  Esc quit");
   return lines;
 }
 

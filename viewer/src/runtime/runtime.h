@@ -19,7 +19,7 @@ namespace meadow::view {
 
 enum class Key {
   Unknown, W, A, S, D, E, R, Up, Down, Left, Right, Tab, C, N, F, L, M, P, H, Escape,
-  Num0, Num1, Num2, Num3, Num4, Num5, Num6, Num7, Num8, Num9, K, T,
+  Num0, Num1, Num2, Num3, Num4, Num5, Num6, Num7, Num8, Num9, K, T, F1,
   Count,  // how many there are
 };
 
@@ -80,8 +80,12 @@ enum class RenderMode { Solid, Wireframe, Points };
 struct ViewState {
   RenderMode mode = RenderMode::Solid;
   bool overlay = false;
+  bool panel = true;  // F1: the window's panel (a window only: headless has none)
   bool mouse_captured = false;
   bool night = false;
+  // The panel's time of day: how far towards night (0 day .. 1 night) the world goes, where N
+  // goes all the way; N forgets it. None: N's.
+  std::optional<float> night_level;
   bool fog = false;
   float fog_density = 0.015f;
   float fog_step = 0.0025f;
@@ -93,12 +97,23 @@ struct ViewState {
   bool touring = false;
   float sun_angle_degrees = 0.0f;  // rotation of the sun about world up, keys 5 and 6
   bool quit = false;
+
+  // How far towards night the world is headed: the panel's level, else all the way or none.
+  float night_goal() const { return night_level ? *night_level : night ? 1.0f : 0.0f; }
 };
 
 
 // The densest fog 7 makes: at 0.12 per metre, a thing 10 m away is three-quarters hidden; more
 // would hide the valley from the camera.
 inline constexpr float kMaxFogDensity = 0.12f;
+
+// The weathers, one at a time: P, T and K switch them, the panel chooses one.
+enum class Weather { Clear, Rain, Storm, Snow };
+Weather weather(const ViewState& state);
+// A storm is rain too; rain and snow end each other.
+void set_weather(ViewState& state, Weather weather);
+// The fog's density as 7 and 8 set it: denser stops at kMaxFogDensity, thinner at none.
+void set_fog_density(ViewState& state, float density);
 
 // What a key press did, for the viewer to print or act on.
 struct KeyResult {
@@ -107,12 +122,13 @@ struct KeyResult {
   bool tour_toggled = false;
 };
 
-// The discrete bindings of the original (N F L 1 2 3 0 M P 5 6 7 8 C TAB H, Escape).
+// The discrete bindings of the original (N F L 1 2 3 0 M P 5 6 7 8 C TAB H, Escape), and
+// this viewer's (K snow, T storm, F1 the panel).
 KeyResult press_key(Key key, ViewState& state, const Camera& camera);
 
 // The continuous bindings: movement and arrow-key rotation, independent of frame rate.
 struct MotionSettings {
-  float move_speed = 6.0f;       // metres per second
+  float move_speed = 6.0f;       // metres per second (the scene's, or the panel's)
   float turn_speed = 90.0f;      // degrees per second for the arrow keys
   float mouse_degrees = 0.1f;    // per pixel of mouse motion while captured
 };
