@@ -10,7 +10,8 @@ pack=(libxxhash-dev libmeshoptimizer-dev)
 cook=(libassimp-dev libtinygltf-dev nlohmann-json3-dev libstb-dev libsquish-dev)
 viewer=(libglfw3-dev libglm-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libpng-dev
         python3-glad glslang-tools
-        libopenal-dev)  # OpenAL Soft: the storms' thunder (viewer/src/audio.cpp)
+        libopenal-dev   # OpenAL Soft: the storms' thunder (viewer/src/audio.cpp)
+        libimgui-dev)   # Dear ImGui and its GLFW and OpenGL 3 backends: the window's panel (viewer/src/panel.cpp)
 cli=(libcli11-dev)  # the three programs' command lines (pipeline/cli)
 tests=(libgtest-dev libgmock-dev libbenchmark-dev assimp-testmodels gltfpack assimp-utils
        xvfb xauth universal-ctags)  # ctags: scripts/check_sizes.py measures functions

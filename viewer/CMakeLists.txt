@@ -8,6 +8,9 @@ find_package(nlohmann_json REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB_VIEW REQUIRED IMPORTED_TARGET stb)
 pkg_check_modules(OPENAL REQUIRED IMPORTED_TARGET openal)  # thunder (src/audio.cpp)
+# The window's panel (src/panel.cpp): Debian's static Dear ImGui with its GLFW and OpenGL 3
+# backends; an imported target, so its headers are system headers (no -Werror on them).
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 find_package(PNG REQUIRED)  # screenshots and captured frames
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 # glad 2 generates offline only with Debian's own python3 (see DESIGN.md).
@@ -73,6 +76,7 @@ add_library(meadow_viewer STATIC
   src/passes/lightning.cpp
   src/passes/opaque.cpp
   src/passes/overlay.cpp
+  src/passes/panel.cpp
   src/passes/prepass.cpp
   src/passes/precipitation.cpp
   src/passes/reflection.cpp
@@ -81,6 +85,7 @@ add_library(meadow_viewer STATIC
   src/passes/shadows.cpp
   src/passes/sky.cpp
   src/passes/sky_occluder.cpp
+  src/panel.cpp
   src/png_file.cpp
   src/renderer.cpp
   src/scene_session.cpp
@@ -96,7 +101,7 @@ add_library(meadow_viewer STATIC
 target_include_directories(meadow_viewer PUBLIC src PRIVATE ${CMAKE_SOURCE_DIR}/shaders /usr/include/stb)
 target_link_libraries(meadow_viewer
   PUBLIC meadow_runtime meadow_glad meadow_cli
-  PRIVATE glfw OpenGL::EGL OpenGL::GL nlohmann_json::nlohmann_json PkgConfig::STB_VIEW PkgConfig::OPENAL PNG::PNG meadow_version meadow_warnings)
+  PRIVATE PkgConfig::IMGUI glfw OpenGL::EGL OpenGL::GL nlohmann_json::nlohmann_json PkgConfig::STB_VIEW PkgConfig::OPENAL PNG::PNG meadow_version meadow_warnings)
 
 add_executable(meadow-view src/main.cpp)
 target_link_libraries(meadow-view PRIVATE meadow_viewer meadow_warnings)

@@ -104,6 +104,7 @@ Key glfw_key(int k) {
     case GLFW_KEY_T: return Key::T;
     case GLFW_KEY_H: return Key::H;
     case GLFW_KEY_ESCAPE: return Key::Escape;
+    case GLFW_KEY_F1: return Key::F1;
     default:
       if (k >= GLFW_KEY_0 && k <= GLFW_KEY_9) return Key(int(Key::Num0) + (k - GLFW_KEY_0));
       if (k >= GLFW_KEY_KP_0 && k <= GLFW_KEY_KP_9) return Key(int(Key::Num0) + (k - GLFW_KEY_KP_0));
@@ -183,6 +184,7 @@ class WindowPlatform final : public Platform {
   void drawable_size(int& w, int& h) const override { glfwGetFramebufferSize(window_, &w, &h); }
   void present() override { glfwSwapBuffers(window_); }
   std::vector<std::string> take_dropped() override { return std::exchange(dropped_, {}); }
+  GLFWwindow* glfw_window() const override { return window_; }
 
  private:
   GLFWwindow* window_ = nullptr;

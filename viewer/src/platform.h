@@ -10,6 +10,8 @@
 
 #include "runtime/runtime.h"
 
+struct GLFWwindow;
+
 namespace meadow::view {
 
 struct PlatformSettings {
@@ -39,6 +41,8 @@ class Platform {
   virtual void present() = 0;
   // Paths dropped on the window since the last call (none headless).
   virtual std::vector<std::string> take_dropped() { return {}; }
+  // The window, for the panel's ImGui backend (panel.h) to share; null headless.
+  virtual GLFWwindow* glfw_window() const { return nullptr; }
 };
 
 }  // namespace meadow::view

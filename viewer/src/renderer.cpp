@@ -278,7 +278,8 @@ void Renderer::render(const FrameInput& in) {
   // camera's frame), then shades exactly that with depth test EQUAL; wireframe and points light
   // only the visible triangles' edges or corners and give the rest of each a dim flat colour (a
   // hidden-line drawing at the cost of solid shading). The sky comes after the geometry, so it
-  // is shaded only where nothing covers it; rain, the shadow view (M) and the overlay (H) last.
+  // is shaded only where nothing covers it; rain, the shadow view (M), the overlay (H) and the
+  // window's panel (F1) last.
   // `picture`: the pass draws the picture's surfaces, whose fragments --stats counts.
   const bool solid = in.mode == RenderMode::Solid;
   const struct {
@@ -309,6 +310,7 @@ void Renderer::render(const FrameInput& in) {
       {"shadow_view", false, in.shadow_view && shadows_.size() > 0,
        [&] { shadow_view_.run(c, shadows_.maps(), depth_value_sampler_.id()); }},
       {"overlay", false, !in.overlay_lines.empty(), [&] { overlay_.run(c, in.overlay_lines); }},
+      {"panel", false, in.panel != nullptr, [&] { panel_.run(c, in.panel); }},
   };
   for (const auto& p : frame)
     if (p.runs) pass(p.name, p.picture, p.run);

@@ -25,6 +25,7 @@
 #include "passes/lightning.h"
 #include "passes/opaque.h"
 #include "passes/overlay.h"
+#include "passes/panel.h"
 #include "passes/prepass.h"
 #include "passes/precipitation.h"
 #include "passes/reflection.h"
@@ -60,6 +61,7 @@ struct FrameInput {
   FrameState world;  // light, sky, fog, weather
   glm::mat4 balloon_transform{1.0f};
   std::vector<std::string> overlay_lines;  // empty: no overlay
+  ImDrawData* panel = nullptr;  // the window's panel (F1, panel.h) this frame; null: none
 };
 
 class Renderer {
@@ -163,6 +165,7 @@ class Renderer {
   LightningPass lightning_;
   ShadowViewPass shadow_view_;
   OverlayPass overlay_;
+  PanelPass panel_;
   gl::Texture white_, black_cube_;
   GLuint sky_day_ = 0, sky_night_ = 0;  // this frame's cubemaps
   gl::Sampler depth_value_sampler_;

@@ -10,6 +10,7 @@
 
 #include "drop_cook.h"
 #include "frame_recorder.h"
+#include "panel.h"
 #include "platform.h"
 #include "renderer.h"
 #include "runtime/sources.h"
@@ -31,9 +32,9 @@ using Clock = std::chrono::steady_clock;
 // One run's frames, from the first to the outputs written after the last.
 class FrameLoop {
  public:
-  FrameLoop(const ViewerSettings& st, Platform& platform, Renderer& renderer, const fs::path& scene,
+  FrameLoop(const ViewerSettings& st, Platform& platform, Renderer& renderer, Panel* panel, const fs::path& scene,
             const fs::path& cache_root, Clock::time_point start)
-      : st_(st), platform_(platform), renderer_(renderer), session_(scene), view_(st.camera), drops_(cache_root),
+      : st_(st), platform_(platform), renderer_(renderer), panel_(panel), session_(scene), view_(st.camera), drops_(cache_root),
         script_(st), recorder_(st, start), start_(start), sim_time_(st.start_time) {
     view_.set_seed(st.seed);
   }
@@ -52,6 +53,7 @@ class FrameLoop {
   const ViewerSettings& st_;
   Platform& platform_;
   Renderer& renderer_;
+  Panel* panel_;  // the window's (F1); null headless
   SceneSession session_;
   ViewControls view_;
   DropAndCook drops_;
@@ -60,6 +62,7 @@ class FrameLoop {
   ThunderLog thunder_{!st_.headless};
   Clock::time_point start_;
   float sim_time_;
+  float real_dt_ = 0;  // s since the frame before, for the panel's plot
 };
 
 int FrameLoop::run() {
@@ -67,9 +70,9 @@ int FrameLoop::run() {
   auto last_frame = Clock::now();
   while (!view_.quit() && !platform_.should_close() && !stop::requested()) {
     const auto frame_start = Clock::now();
-    const float real_dt = std::chrono::duration<float>(frame_start - last_frame).count();
+    real_dt_ = std::chrono::duration<float>(frame_start - last_frame).count();
     last_frame = frame_start;
-    const float dt = script_.step(real_dt);
+    const float dt = script_.step(real_dt_);
 
     // In a window, one pack joins the scene a frame: the scene pack (sky, camera) shows at
     // once, and each other pack's uploads and first draw (which a software rasterizer
@@ -109,8 +112,11 @@ FrameLoop::Gate FrameLoop::headless_gate(ScenePacks& packs) {
 // One frame: input, the camera, drawing, and what the frame leaves behind. False when the run
 // has failed (said on stderr).
 bool FrameLoop::frame(ScenePacks& packs, Clock::time_point frame_start, float dt) {
-  // Input: the platform's keys, then one scripted key per counted frame.
-  platform_.poll(view_.input(), [this](Key k) { view_.press(k, platform_); });
+  // Input: the platform's keys (those the panel leaves), then one scripted key per counted frame.
+  platform_.poll(view_.input(), [this](Key k) {
+    if (!panel_ || panel_->passes_keys()) view_.press(k, platform_);
+  });
+  if (panel_) panel_->filter(view_.input());
   if (auto next = drops_.update(platform_.take_dropped())) session_.open_next(*next);
   const bool loaded = packs.settled() && !renderer_.uploads_pending();
   const bool counting = loaded || !st_.headless;
@@ -139,6 +145,8 @@ bool FrameLoop::draw() {
   platform_.drawable_size(w, h);
   if ((w != renderer_.width() || h != renderer_.height()) && w > 0 && h > 0) renderer_.resize(w, h);
 
+  // The panel first: what its widgets change shows in this frame.
+  ImDrawData* panel = panel_ ? panel_->build(view_, real_dt_ * 1000.0f) : nullptr;
   const pack::Pack* balloon = renderer_.pack_of(pack::pack_file_name(pack::PackKind::Balloon));
   FrameInput fi = view_.frame_input(renderer_.width(), renderer_.height(), sim_time_, balloon);
   if (view_.state().overlay)
@@ -147,6 +155,7 @@ bool FrameLoop::draw() {
                                                      view_.environment().night, view_.environment().wetness,
                                                      renderer_.shadow_size(), view_.environment().snow_cover});
   if (std::string notice = drops_.notice(); !notice.empty()) fi.overlay_lines.insert(fi.overlay_lines.begin(), notice);
+  fi.panel = panel;
 
   renderer_.render(fi);
   const std::string gl_error = gl::error_string();
@@ -200,7 +209,9 @@ int run(const ViewerSettings& st) {
   }
   renderer.set_measure(!st.stats.empty());
   if (!st.capture_dir.empty()) fs::create_directories(st.capture_dir);
-  FrameLoop loop(st, *platform, renderer, *scene, cache_root, start);
+  // The panel (F1) in a window only: headless frames stay as they were.
+  const std::unique_ptr<Panel> panel = Panel::create(*platform);
+  FrameLoop loop(st, *platform, renderer, panel.get(), *scene, cache_root, start);
 
   // SIGINT and SIGTERM end the frame loop between frames, so a headless run still writes its
   // screenshot and stats; within a frame that runs long, stop.h's watchdog ends the process.
