@@ -33,5 +33,9 @@ shot --press K --fixed-dt 7 --frames 3 --screenshot docs/images/snow.png
 # A storm's first strike (seed 1: 3.07 s in, 1.1 km off, in front of the mountains), in its
 # flash, looking its way.
 shot --seed 1 --press T --fixed-dt 0.05 --frames 62 --camera 27,8,-3.5:-40,40,71.5 --screenshot docs/images/lightning.png
+# The window's panel (F1) at dusk, in a window under Xvfb, the only place it is drawn. A window
+# counts its frames from the first, while the packs stream in: 40 of them, 3 s into the dusk.
+xvfb-run -a -s "-screen 0 1280x720x24" $view $scene --size 960x540 --seed 3 --press N --fixed-dt 0.075 --frames 40 \
+  --screenshot docs/images/panel.png
 cp assets_src/countryside_reference.png docs/images/blender_reference.png
 echo "refreshed docs/images/"

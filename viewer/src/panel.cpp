@@ -117,8 +117,11 @@ ImDrawData* Panel::build(ViewControls& view, float frame_ms) {
   ImGui_ImplGlfw_NewFrame();
   ImGui::NewFrame();
   if (view.state().panel) {
-    // The top right corner: the text overlay (H) has the top left.
-    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 8.0f, 8.0f), ImGuiCond_Always, ImVec2(1.0f, 0.0f));
+    // The top right corner; the bottom right while the text overlay (H) is up, whose lines
+    // reach across most of the top.
+    const bool low = view.state().overlay;
+    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 8.0f, low ? io.DisplaySize.y - 8.0f : 8.0f), ImGuiCond_Always,
+                            ImVec2(1.0f, low ? 1.0f : 0.0f));
     ImGui::SetNextWindowBgAlpha(0.8f);
     ImGui::Begin("Meadow  (F1 hides)", nullptr,
                  ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoMove);
