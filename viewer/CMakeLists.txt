@@ -8,6 +8,9 @@ find_package(nlohmann_json REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB_VIEW REQUIRED IMPORTED_TARGET stb)
 pkg_check_modules(OPENAL REQUIRED IMPORTED_TARGET openal)  # thunder (src/audio.cpp)
+# The window's panel (src/panel.cpp): Debian's static Dear ImGui with its GLFW and OpenGL 3
+# backends; an imported target, so its headers are system headers (no -Werror on them).
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 find_package(PNG REQUIRED)  # screenshots and captured frames
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 # glad 2 generates offline only with Debian's own python3 (see DESIGN.md).
@@ -56,7 +59,7 @@ add_custom_command(
 
 add_library(meadow_runtime STATIC src/runtime/runtime.cpp src/runtime/frame_state.cpp src/runtime/pipeline_desc.cpp src/runtime/cascades.cpp src/runtime/sky_light.cpp
             src/runtime/sources.cpp src/runtime/canopy.cpp
-            src/runtime/reflectors.cpp src/runtime/storm.cpp src/runtime/lamp_shadows.cpp)
+            src/runtime/reflectors.cpp src/runtime/storm.cpp src/runtime/lamp_shadows.cpp src/runtime/panel.cpp)
 target_include_directories(meadow_runtime PUBLIC src)
 target_link_libraries(meadow_runtime PUBLIC meadow_pack glm::glm PRIVATE meadow_warnings)
 
@@ -74,6 +77,7 @@ add_library(meadow_viewer STATIC
   src/passes/lightning.cpp
   src/passes/opaque.cpp
   src/passes/overlay.cpp
+  src/passes/panel.cpp
   src/passes/prepass.cpp
   src/passes/precipitation.cpp
   src/passes/reflection.cpp
@@ -83,6 +87,7 @@ add_library(meadow_viewer STATIC
   src/passes/shadows.cpp
   src/passes/sky.cpp
   src/passes/sky_occluder.cpp
+  src/panel.cpp
   src/png_file.cpp
   src/renderer.cpp
   src/scene_session.cpp
@@ -98,7 +103,7 @@ add_library(meadow_viewer STATIC
 target_include_directories(meadow_viewer PUBLIC src PRIVATE ${CMAKE_SOURCE_DIR}/shaders /usr/include/stb)
 target_link_libraries(meadow_viewer
   PUBLIC meadow_runtime meadow_glad meadow_cli
-  PRIVATE glfw OpenGL::EGL OpenGL::GL nlohmann_json::nlohmann_json PkgConfig::STB_VIEW PkgConfig::OPENAL PNG::PNG meadow_version meadow_warnings)
+  PRIVATE PkgConfig::IMGUI glfw OpenGL::EGL OpenGL::GL nlohmann_json::nlohmann_json PkgConfig::STB_VIEW PkgConfig::OPENAL PNG::PNG meadow_version meadow_warnings)
 
 add_executable(meadow-view src/main.cpp)
 target_link_libraries(meadow-view PRIVATE meadow_viewer meadow_warnings)
