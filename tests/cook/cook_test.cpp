@@ -1290,3 +1290,61 @@ TEST(Sidedness, AnObjsOpenSheetCooksDoubleSidedAndAClosedBoxDoesNot) {
   EXPECT_TRUE(noted("material 'Roof': drawn double-sided (an open surface uses it)"));
   EXPECT_FALSE(noted("material 'Box': drawn double-sided (an open surface uses it)"));
 }
+
+// Smoke and fire: scene.json's emitters reach the scene pack, in an optional chunk (a reader
+// from before them skips it); a scene without them has none.
+TEST_F(SmallScene, EmittersTravelToTheScenePackInAnOptionalChunk) {
+  ASSERT_EQ(cook_dir(scene_, out_).status, CookResult::Status::Ok);
+  {
+    pack::Pack plain = open_pack(out_ / "scene.mpk");
+    EXPECT_TRUE(plain.table<pack::Emitter>().empty());
+    for (const pack::ChunkEntry& e : plain.chunks()) EXPECT_NE(e.kind, uint32_t(pack::ChunkKind::Emitters));
+  }
+  nlohmann::json j = read_json(scene_);
+  j["emitters"] = nlohmann::json::parse(R"([
+    {"name": "Chimney", "kind": "smoke", "position": [11, 4, 3]},
+    {"name": "Campfire", "kind": "fire", "position": [-12, 0.1, -4], "rate": 2, "size": 0.5}])");
+  write_json(scene_, j);
+  ASSERT_EQ(cook_dir(scene_, out_).status, CookResult::Status::Ok);
+  pack::Pack sc = open_pack(out_ / "scene.mpk");
+  auto emitters = sc.table<pack::Emitter>();
+  ASSERT_EQ(emitters.size(), 2u);
+  EXPECT_EQ(sc.string(emitters[0].name), "Chimney");
+  EXPECT_EQ(emitters[0].kind, uint8_t(pack::EmitterKind::Smoke));
+  EXPECT_EQ(glm::vec3(emitters[0].position[0], emitters[0].position[1], emitters[0].position[2]), glm::vec3(11, 4, 3));
+  EXPECT_EQ(emitters[0].rate, 1.0f);
+  EXPECT_EQ(emitters[0].size, 1.0f);
+  EXPECT_EQ(sc.string(emitters[1].name), "Campfire");
+  EXPECT_EQ(emitters[1].kind, uint8_t(pack::EmitterKind::Fire));
+  EXPECT_EQ(emitters[1].rate, 2.0f);
+  EXPECT_EQ(emitters[1].size, 0.5f);
+  for (const pack::ChunkEntry& e : sc.chunks()) {
+    if (e.kind == uint32_t(pack::ChunkKind::Emitters)) {
+      EXPECT_EQ(e.flags & pack::kChunkRequired, 0u) << "optional";
+    }
+  }
+}
+
+TEST(SceneDescription, BadEmittersNameTheEmitterAndThePlace) {
+  fs::path d = test_dir();
+  fs::remove_all(d);
+  write_text(d / "obj.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  write_text(d / "emit.json", R"({"format": "meadow-scene", "version": 1, "groups": {"static": {"sources": ["obj.obj"]}},
+    "emitters": [{"name": "Kettle", "kind": "steam", "position": [0, 1, 0]},
+                 {"name": "Chimney", "kind": "smoke"},
+                 {"name": "Pyre", "kind": "fire", "position": [0, 0, 0], "rate": 0},
+                 {"name": "Torch", "kind": "fire", "position": [0, 0, 0], "size": "big"}]})");
+  CookResult r = cook_dir(d / "emit.json", d / "out");
+  EXPECT_EQ(r.status, CookResult::Status::BadInput);
+  const std::string t = diags_text(r);
+  EXPECT_NE(t.find("emit.json: error: at /emitters/0/kind: emitter 'Kettle': unsupported kind 'steam' (smoke or fire)"),
+            std::string::npos) << t;
+  EXPECT_NE(t.find("at /emitters/1: missing \"position\""), std::string::npos) << t;
+  EXPECT_NE(t.find("at /emitters/2/rate:"), std::string::npos) << t;
+  EXPECT_NE(t.find("at /emitters/3/size:"), std::string::npos) << t;
+
+  write_text(d / "list.json", R"({"format": "meadow-scene", "version": 1, "groups": {"static": {"sources": ["obj.obj"]}},
+    "emitters": {"kind": "smoke"}})");
+  r = cook_dir(d / "list.json", d / "out");
+  EXPECT_NE(diags_text(r).find("at /emitters: expected a list"), std::string::npos) << diags_text(r);
+}

@@ -339,6 +339,30 @@ void parse_lights(Reader& r, const json& root, SceneDesc& out) {
     out.lights.push_back(parse_light(r, (*lights)[i], "/lights/" + std::to_string(i)));
 }
 
+EmitterDesc parse_emitter(Reader& r, const json& j, const std::string& w) {
+  EmitterDesc e;
+  std::string kind;
+  r.string(j, w, "name", e.name);
+  r.string(j, w, "kind", kind, true);
+  if (kind == "smoke") e.kind = pack::EmitterKind::Smoke;
+  else if (kind == "fire") e.kind = pack::EmitterKind::Fire;
+  else if (!kind.empty())
+    r.fail(w + "/kind", "emitter '" + e.name + "': unsupported kind '" + kind + "' (smoke or fire)");
+  r.vec<3>(j, w, "position", e.position, true);
+  r.number(j, w, "rate", e.rate, false, 0.01f, pack::kMaxEmitterRate);
+  r.number(j, w, "size", e.size, false, 0.01f, pack::kMaxEmitterSize);
+  return e;
+}
+
+// Smoke and fire: optional, a scene without them has none.
+void parse_emitters(Reader& r, const json& root, SceneDesc& out) {
+  const json* emitters = r.child(root, "", "emitters", false);
+  if (!emitters) return;
+  if (!emitters->is_array()) return r.fail("/emitters", "expected a list");
+  for (size_t i = 0; i < emitters->size(); ++i)
+    out.emitters.push_back(parse_emitter(r, (*emitters)[i], "/emitters/" + std::to_string(i)));
+}
+
 void parse_tour(Reader& r, const json& root, SceneDesc& out) {
   const json* tour = r.child(root, "", "tour", false);
   if (!tour) return;
@@ -456,6 +480,7 @@ bool parse_scene(const fs::path& file, SceneDesc& out, Diagnostics& diags) {
   out.scene_json = root;
   out.scene_json.erase("groups");
   parse_lights(r, root, out);
+  parse_emitters(r, root, out);
   parse_tour(r, root, out);
   parse_sky(r, root, out);
   parse_weather(r, root, out);

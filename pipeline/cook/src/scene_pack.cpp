@@ -38,6 +38,21 @@ void write_lights(const SceneDesc& scene, pack::PackBuilder& pack, Built& b) {
   b.report.lights = lights.size();
 }
 
+// Smoke and fire, as an optional chunk: a pack without emitters is the same bytes as before.
+void write_emitters(const SceneDesc& scene, pack::PackBuilder& pack) {
+  std::vector<pack::Emitter> emitters;
+  for (const EmitterDesc& d : scene.emitters) {
+    pack::Emitter e{};
+    e.name = pack.add_string(d.name);
+    e.kind = uint8_t(d.kind);
+    for (int c = 0; c < 3; ++c) e.position[c] = d.position[c];
+    e.rate = d.rate;
+    e.size = d.size;
+    emitters.push_back(e);
+  }
+  if (!emitters.empty()) pack.add_table<pack::Emitter>(emitters, 0);
+}
+
 void write_tour(const SceneDesc& scene, pack::PackBuilder& pack, Built& b) {
   Stage s(b.report, "tour");
   // Half-metre spacing, coarser for very long tours (a model in millimetres).
@@ -180,6 +195,7 @@ Built build_scene_pack(const SceneDesc& scene, const std::vector<PackReport>& ot
   b.report.file = pack::pack_file_name(pack::PackKind::Scene);
   pack::PackBuilder pack(pack::PackKind::Scene);
   write_lights(scene, pack, b);
+  write_emitters(scene, pack);
   write_tour(scene, pack, b);
   write_sky(scene, st, pack, b);
   write_settings(scene, pack);

@@ -27,6 +27,7 @@ const char* chunk_kind_name(uint32_t kind) {
     case ChunkKind::CameraBounds: return "CameraBounds";
     case ChunkKind::GroundGrid: return "GroundGrid";
     case ChunkKind::GroundHeights: return "GroundHeights";
+    case ChunkKind::Emitters: return "Emitters";
   }
   return nullptr;
 }

@@ -55,6 +55,7 @@ uint32_t table_stride(uint32_t kind) {
     case ChunkKind::CameraBounds: return sizeof(CameraBounds);
     case ChunkKind::GroundGrid: return sizeof(GroundGrid);
     case ChunkKind::GroundHeights: return sizeof(float);
+    case ChunkKind::Emitters: return sizeof(Emitter);
     default: return 0;
   }
 }

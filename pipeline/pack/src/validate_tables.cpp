@@ -62,6 +62,7 @@ Status Validator::tables() {
       &Validator::check_texture_mips_complete,
       &Validator::check_instances,
       &Validator::check_lights,
+      &Validator::check_emitters,
       &Validator::check_tour,
       &Validator::check_path_samples,
       &Validator::check_paths,
@@ -350,6 +351,23 @@ Status Validator::check_lights() {
                  "unknown light flags " + std::to_string(l.flags & ~kLightFlagsKnown));
     MEADOW_CHECK(l.reserved1 == 0 && l.reserved2[0] == 0 && l.reserved2[1] == 0 && l.reserved2[2] == 0,
                  BadValue, Light, K, r, reserved1, "reserved field is not zero");
+  }
+  return {};
+}
+
+Status Validator::check_emitters() {
+  const auto emitters = rows<Emitter>(ChunkKind::Emitters);
+  for (size_t r = 0; r < emitters.size(); ++r) {
+    const Emitter& e = emitters[r];
+    constexpr auto K = ChunkKind::Emitters;
+    MEADOW_CHECK(string_ok(e.name), BadString, Emitter, K, r, name, "name is not a string");
+    MEADOW_CHECK(e.kind <= kEmitterKindMax, BadEnum, Emitter, K, r, kind,
+                 "unknown emitter kind " + std::to_string(e.kind));
+    MEADOW_CHECK(finite(e.position, 3), BadValue, Emitter, K, r, position, "position is not finite");
+    MEADOW_CHECK(e.rate > 0 && e.rate <= kMaxEmitterRate && e.size > 0 && e.size <= kMaxEmitterSize, BadValue,
+                 Emitter, K, r, rate, "rate or size out of range");
+    MEADOW_CHECK(e.reserved0[0] == 0 && e.reserved0[1] == 0 && e.reserved0[2] == 0 && e.reserved1 == 0, BadValue,
+                 Emitter, K, r, reserved0, "reserved field is not zero");
   }
   return {};
 }

@@ -89,6 +89,7 @@ class Validator {
   Status check_texture_mips_complete();
   Status check_instances();
   Status check_lights();
+  Status check_emitters();
   Status check_tour();
   Status check_path_samples();
   Status check_paths();

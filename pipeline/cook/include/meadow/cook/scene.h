@@ -53,6 +53,15 @@ struct LightDesc {
   bool night_only = false;  // dark by day (pack::kLightNightOnly)
 };
 
+// A place that gives off smoke or fire (an empty with the custom property "emitter" in Blender).
+struct EmitterDesc {
+  std::string name;
+  pack::EmitterKind kind = pack::EmitterKind::Smoke;
+  glm::vec3 position{0.0f};
+  float rate = 1.0f;  // times the kind's own number of particles
+  float size = 1.0f;  // times the kind's own particle size
+};
+
 struct WaypointDesc {
   glm::vec3 position{0.0f};
   glm::vec3 target{0.0f};
@@ -74,6 +83,7 @@ struct SceneDesc {
   std::vector<PathSampleDesc> balloon_path;
 
   std::vector<LightDesc> lights;
+  std::vector<EmitterDesc> emitters;
   std::vector<WaypointDesc> tour;
   float tour_speed = 4.0f;
 

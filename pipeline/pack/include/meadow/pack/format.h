@@ -34,6 +34,8 @@ inline constexpr char kMagic[8] = {'M', 'E', 'A', 'D', 'O', 'W', 'P', 'K'};
 // Version 3: where the free-flight camera may go: a scene pack's CameraBounds, and a static
 // pack's ground as a heightfield (GroundGrid and GroundHeights).
 // Version 4: a light's flags (kLightNightOnly: street lamps that are dark by day).
+// Still version 4: a scene pack's Emitters (smoke and fire), an optional chunk, which readers
+// from before it skip.
 inline constexpr uint32_t kFormatVersion = 4;
 
 inline constexpr uint32_t kPayloadAlignment = 64;
@@ -116,6 +118,7 @@ enum class ChunkKind : uint32_t {
   GroundGrid = fourcc('G', 'R', 'N', 'D'),     // GroundGrid (one), with GroundHeights
   GroundHeights = fourcc('G', 'H', 'G', 'T'),  // float[columns * rows] of the GroundGrid, row
                                                // by row: a height, or kNoGround
+  Emitters = fourcc('E', 'M', 'I', 'T'),       // Emitter[] (optional: older readers skip it)
 };
 
 enum class Codec : uint16_t {
@@ -363,6 +366,24 @@ struct Light {
 };
 static_assert(sizeof(Light) == 72);
 
+// What an emitter gives off: smoke (a plume rising and drifting downwind) or fire (flames and
+// sparks, with smoke of its own above them).
+enum class EmitterKind : uint8_t { Smoke = 0, Fire = 1 };
+inline constexpr uint8_t kEmitterKindMax = 1;
+
+struct Emitter {
+  StringRef name;
+  uint8_t kind;  // EmitterKind
+  uint8_t reserved0[3];
+  float position[3];  // where the particles start: a chimney's top, a fire's base
+  float rate;         // how many particles, times the kind's own number (0 < rate <= kMaxEmitterRate)
+  float size;         // how large they grow, times the kind's own size (0 < size <= kMaxEmitterSize)
+  uint32_t reserved1;
+};
+static_assert(sizeof(Emitter) == 32);
+inline constexpr float kMaxEmitterRate = 4.0f;
+inline constexpr float kMaxEmitterSize = 10.0f;
+
 struct TourSample {
   float position[3];
   float arc_length;  // metres from the start, non-decreasing
@@ -485,6 +506,7 @@ template <> struct TableKind<Sky> { static constexpr ChunkKind value = ChunkKind
 template <> struct TableKind<SceneSettings> { static constexpr ChunkKind value = ChunkKind::Settings; };
 template <> struct TableKind<PackRef> { static constexpr ChunkKind value = ChunkKind::PackRefs; };
 template <> struct TableKind<CameraBounds> { static constexpr ChunkKind value = ChunkKind::CameraBounds; };
+template <> struct TableKind<Emitter> { static constexpr ChunkKind value = ChunkKind::Emitters; };
 template <> struct TableKind<GroundGrid> { static constexpr ChunkKind value = ChunkKind::GroundGrid; };
 
 template <class T>
