@@ -840,6 +840,26 @@ def lights():
         coll("Lights").objects.link(o)
 
 
+def effects():
+    """Smoke from the house's chimney and the campfire's flames, sparks and smoke: empties in
+    the collection Effects, each with the custom property emitter (the exporter's convention)."""
+    effects_coll = bpy.data.collections.new("Effects")
+    bpy.context.scene.collection.children.link(effects_coll)
+    hx, hz = HOUSE
+    cx, cz = CAMPFIRE
+    # The chimney's top (house(): a 2 m box centred 5.8 m over the house's floor), and the
+    # campfire's embers (props()).
+    emitters = [("ChimneySmoke", "smoke", (hx + 1.5, height(hx, hz) - 0.2 + 6.85, hz - 1.6)),
+                ("CampfireFire", "fire", (cx, height(cx, cz) + 0.15, cz))]
+    for name, kind, pos in emitters:
+        e = bpy.data.objects.new(name, None)
+        e.location = to_blender(*pos)
+        e.empty_display_type = "CONE"
+        e.empty_display_size = 0.4
+        e["emitter"] = kind
+        effects_coll.objects.link(e)
+
+
 def tour():
     for i, (pos, target) in enumerate(TOUR):
         e = bpy.data.objects.new("Tour.%02d" % i, None)
@@ -981,6 +1001,7 @@ def build(scene, folder, render):
     count = forest(protos, rng)
     balloon(mats)
     lights()
+    effects()
     tour()
     sky_empty(render, os.path.basename(folder))
     for key, value in SCENE_SETTINGS.items():

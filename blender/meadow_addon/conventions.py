@@ -8,6 +8,12 @@ viewer point (x, y, z) is Blender's (x, -z, y).
 import sys
 
 COLLECTIONS = ("Static", "Trees", "Balloon", "Lights", "Tour", "Sky")
+# Smoke and fire: an optional collection of empties, each with the custom property EMITTER
+# (one of EMITTER_KINDS) and optionally "rate" and "size" (times the kind's own, > 0). A scene
+# without it has no smoke or fire.
+EFFECTS = "Effects"
+EMITTER = "emitter"
+EMITTER_KINDS = ("smoke", "fire")
 PROTOTYPES = "Prototypes"  # child collection of Trees: one collection per tree kind
 FAR_SUFFIX = "_far"  # a prototype's mesh named so is its far form, the coarsest LOD
 BALLOON_RIG = "BalloonRig"  # the animated empty the balloon's meshes hang from

@@ -9,6 +9,9 @@ Collections:
   Lights   one sun and point (or spot) lights; a light's custom property "range" (metres)
            sets where it fades out, "night_only" (true) keeps it dark by day (street lamps)
   Tour     empties Tour.NN (waypoint positions, in order) and Tour.NN.target (look targets)
+  Effects  (optional) empties whose custom property "emitter" is "smoke" or "fire": a chimney's
+           smoke, a campfire's flames, sparks and smoke; "rate" and "size" (> 0, default 1)
+           scale the number of particles and their size
   Sky      an empty Sky whose custom properties day_px ... night_nz name the cube faces
            (relative to the .blend) and give day_ambient, night_ambient, moon_color
 
@@ -32,8 +35,9 @@ import shutil
 import bpy
 from mathutils import Euler, Matrix, Quaternion, Vector
 
-from .conventions import (BALLOON_RIG, CAMERA_BOUNDS_MAX, CAMERA_BOUNDS_MIN, CAMERA_CLEARANCE, COLLECTIONS, FAR_SUFFIX,
-                          GROUND, PROTOTYPES, SCHEMA_VERSION, SKY_FACES, fail, to_viewer)
+from .conventions import (BALLOON_RIG, CAMERA_BOUNDS_MAX, CAMERA_BOUNDS_MIN, CAMERA_CLEARANCE, COLLECTIONS, EFFECTS,
+                          EMITTER, EMITTER_KINDS, FAR_SUFFIX, GROUND, PROTOTYPES, SCHEMA_VERSION, SKY_FACES, fail,
+                          to_viewer)
 
 # The record of what each group was exported from (.meadow-export.json in the export folder);
 # a new version here exports every group again.
@@ -392,8 +396,9 @@ def _check_collections(run):
         if name not in bpy.data.collections:
             fail("the scene has no collection '%s' (expected: %s)" % (name, ", ".join(COLLECTIONS)))
     inside = set()
-    for name in COLLECTIONS:
-        inside.update(o.name for o in bpy.data.collections[name].all_objects)
+    for name in COLLECTIONS + (EFFECTS,):
+        if name in bpy.data.collections:
+            inside.update(o.name for o in bpy.data.collections[name].all_objects)
     for o in sorted(run.scene.objects, key=lambda o: o.name):
         # Cameras are never exported (the tour and the camera settings are), so they may be anywhere.
         if o.name not in inside and o.type != "CAMERA":
@@ -604,6 +609,35 @@ def _export_lights(run):
     run.summary.append("Lights: %d" % len(lights))
 
 
+def _emitter(o):
+    """One emitter of 'Effects' as scene.json's entry."""
+    if o.type != "EMPTY":
+        fail("object '%s' in '%s' is not an empty (an emitter is an empty with the custom property '%s')"
+             % (o.name, EFFECTS, EMITTER))
+    kind = o.get(EMITTER)
+    if kind not in EMITTER_KINDS:
+        fail("emitter '%s': custom property '%s' is %r; expected one of %s"
+             % (o.name, EMITTER, kind, ", ".join(EMITTER_KINDS)))
+    entry = {"name": o.name, "kind": kind, "position": r3(to_viewer(o.matrix_world.translation))}
+    for key in ("rate", "size"):
+        if key in o:
+            value = o[key]
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0:
+                fail("emitter '%s': custom property '%s' is %r; expected a number above 0" % (o.name, key, value))
+            entry[key] = round(float(value), 4)
+    return entry
+
+
+def _export_emitters(run):
+    """Smoke and fire, when the scene has an 'Effects' collection."""
+    if EFFECTS not in bpy.data.collections:
+        return
+    emitters = [_emitter(o) for o in sorted(bpy.data.collections[EFFECTS].all_objects, key=lambda o: o.name)]
+    if emitters:
+        run.doc["emitters"] = emitters
+        run.summary.append("Emitters: %d" % len(emitters))
+
+
 def _export_tour(run):
     """The tour's waypoints, in order; returns them (the first is where the camera starts)."""
     tour = bpy.data.collections["Tour"]
@@ -700,6 +734,7 @@ def _export(out, fmt, restore, summary):
     _export_trees(run, rendered)
     _export_balloon(run)
     _export_lights(run)
+    _export_emitters(run)
     first = _export_tour(run)[0]
     _export_sky(run)
     _scene_settings(run, first, limits)

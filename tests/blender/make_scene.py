@@ -7,6 +7,8 @@ CASE: valid | tree_without_prototype | tour_without_waypoints | area_light | no_
       | camera_bounds (valid, with Ground as meadow_ground, the camera's box and clearance, and
         meadow_ground on loose_thing, which is in no collection the export reads)
       | camera_bounds_inverted (min y above max y) | camera_bounds_half (a min without a max)
+      | emitters (valid, with an Effects collection: a chimney's smoke, rate 2, and a fire, size 0.5)
+      | emitter_bad_kind (an emitter whose kind is "steam") | emitter_not_empty (a mesh in Effects)
 """
 
 import os
@@ -101,4 +103,16 @@ if case.startswith("camera_bounds"):
     if case != "camera_bounds_half":
         scene["camera_bounds_max"] = [15.0, -5.0 if case == "camera_bounds_inverted" else 30.0, 12.0]
     scene["camera_clearance"] = 2.0
+if case.startswith("emitter"):
+    effects = bpy.data.collections.new("Effects")
+    scene.collection.children.link(effects)
+    for name, kind, pos in (("Chimney", "smoke", (1, 4, 1)), ("Fire", "fire", (3, 0.1, -2))):
+        e = bpy.data.objects.new(name, None)
+        e.location = to_blender(*pos)
+        e["emitter"] = "steam" if case == "emitter_bad_kind" and name == "Chimney" else kind
+        effects.objects.link(e)
+    bpy.data.objects["Chimney"]["rate"] = 2
+    bpy.data.objects["Fire"]["size"] = 0.5
+    if case == "emitter_not_empty":
+        box("Kettle", (0, 1, 0), (0.3, 0.3, 0.3), effects)
 bpy.ops.wm.save_as_mainfile(filepath=os.path.abspath(out))

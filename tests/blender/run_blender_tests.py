@@ -2,7 +2,7 @@
 """The Blender side, with real Blender: run by ctest as
   run_blender_tests.py SOURCE_DIR BUILD_BIN_DIR TEST
 TEST: export_reproduces_committed | broken_conventions | moved_tree | author_deterministic | addon |
-      export_only_what_changed | export_warnings | camera_bounds
+      export_only_what_changed | export_warnings | camera_bounds | balloon_flight | emitters
 """
 
 import json
@@ -118,6 +118,10 @@ def export_reproduces_committed():
               and all(close(x["position"], y["position"]) and close(x["target"], y["target"])
                       for x, y in zip(a["tour"]["waypoints"], b["tour"]["waypoints"])),
               "the ten waypoints")
+        check([(e["name"], e["kind"]) for e in a.get("emitters", [])] == [(e["name"], e["kind"]) for e in b.get("emitters", [])]
+              == [("CampfireFire", "fire"), ("ChimneySmoke", "smoke")]
+              and all(close(x["position"], y["position"]) for x, y in zip(a["emitters"], b["emitters"])),
+              "the same emitters: the campfire's fire and the chimney's smoke")
         check(len(a["groups"]["balloon"]["path"]["samples"]) == len(b["groups"]["balloon"]["path"]["samples"]) > 0,
               "same balloon path samples")
         for name in ("static.obj", "trees.obj", "balloon.obj"):
@@ -135,6 +139,8 @@ def broken_conventions():
         "no_lights_collection": "the scene has no collection 'Lights'",
         "camera_bounds_inverted": "scene property camera_bounds_min's y (-2) is above camera_bounds_max's (-5)",
         "camera_bounds_half": "scene property 'camera_bounds_min' is set but 'camera_bounds_max' is not",
+        "emitter_bad_kind": "emitter 'Chimney': custom property 'emitter' is 'steam'; expected one of smoke, fire",
+        "emitter_not_empty": "object 'Kettle' in 'Effects' is not an empty",
     }
     with tempfile.TemporaryDirectory() as tmp:
         for case, message in cases.items():
@@ -511,6 +517,34 @@ def camera_bounds():
             cam = struct.unpack_from("<7fI", scene["CAMB"][0])
             check(close(list(cam[:7]), [-15, -2, -12, 15, 30, 12, 2]) and cam[7] == 1,
                   "%s: scene.mpk holds the camera's box and clearance (%s)" % (fmt, cam))
+
+
+def emitters():
+    """Smoke and fire: the empties of the optional collection Effects become scene.json's
+    emitters, which the cooker puts into the scene pack; a scene without it has none."""
+    with tempfile.TemporaryDirectory() as tmp:
+        for case in ("valid", "emitters"):
+            blend = os.path.join(tmp, case + ".blend")
+            blender("--factory-startup", "--python", os.path.join(SRC, "tests", "blender", "make_scene.py"), "--", case, blend)
+            out = os.path.join(tmp, case)
+            r = blender(blend, "--python", os.path.join(SRC, "blender", "export.py"), "--", "--out", out)
+            doc = json.load(open(os.path.join(out, "scene.json")))
+            packs = os.path.join(tmp, case + "_packs")
+            cook(os.path.join(out, "scene.json"), packs)
+            chunks = pack_chunks(os.path.join(packs, "scene.mpk"))
+            if case == "valid":
+                check("emitters" not in doc and "EMIT" not in chunks, "a scene without 'Effects' has no emitters")
+                continue
+            check(doc.get("emitters") == [
+                {"name": "Chimney", "kind": "smoke", "position": [1.0, 4.0, 1.0], "rate": 2.0},
+                {"name": "Fire", "kind": "fire", "position": [3.0, 0.1, -2.0], "size": 0.5}],
+                "the empties' custom properties reach scene.json (%s)" % doc.get("emitters"))
+            check("Effects" not in r.stderr, "no warning for the emitters (%s)" % r.stderr.strip()[-300:])
+            payload, count = chunks.get("EMIT", (b"", 0))
+            rows = [struct.unpack_from("<IB3x3f2fI", payload, 32 * k) for k in range(count)]
+            check(count == 2 and [row[1] for row in rows] == [0, 1]
+                  and close(list(rows[0][2:7]), [1, 4, 1, 2, 1]) and close(list(rows[1][2:7]), [3, 0.1, -2, 1, 0.5]),
+                  "scene.mpk holds the emitters (%s)" % rows)
 
 
 globals()[TEST]()
