@@ -33,5 +33,9 @@ shot --press K --fixed-dt 7 --frames 3 --screenshot docs/images/snow.png
 # A storm's first strike (seed 1: 3.07 s in, 1.1 km off, in front of the mountains), in its
 # flash, looking its way.
 shot --seed 1 --press T --fixed-dt 0.05 --frames 62 --camera 27,8,-3.5:-40,40,71.5 --screenshot docs/images/lightning.png
+# Smoke from the house's chimney, drifting downwind; the campfire at night: flames, sparks and
+# smoke, lit by its flickering light.
+shot --camera 24,5,-12:9.5,9,-1.1 --screenshot docs/images/smoke.png
+shot --camera -11,2.2,-2:-17,0.8,2 --press N --fixed-dt 6 --screenshot docs/images/campfire.png
 cp assets_src/countryside_reference.png docs/images/blender_reference.png
 echo "refreshed docs/images/"

@@ -4,7 +4,7 @@
 # 2), the fragment shader invocations per pixel as the driver counts them, and the median CPU
 # frame time. Then the cost of the effects: frame time with sun shadows, rain and the lake's
 # reflection on against all off, runs alternating, from the same waypoints, with the GPU time
-# of each pass.
+# of each pass. Then the weathers against each other, and smoke and fire on against off.
 # Figures, not assertions.
 #   bash scripts/view_bench.sh [--size WxH] [--frames N] [--msaa N] [--rounds N]
 set -euo pipefail
@@ -92,4 +92,29 @@ for r in range(int(rounds)):
 rain = statistics.median(runs["rain"])
 print("weathers: median frame " + ", ".join(f"{k} {statistics.median(v):.1f} ms ({statistics.median(v) / rain:.2f}x rain)"
                                             for k, v in runs.items()))
+
+# Smoke and fire (the chimney's and the campfire's emitters) against the same frames without
+# them (--smoke off), alternating: from the default camera, close to the chimney, and at the
+# campfire by night.
+def smoke(cam, on, night):
+    stats = f"{out}/smoke.json"
+    extra = ["--press", "N", "--fixed-dt", "6"] if night else ["--fixed-dt", "0.05"]
+    subprocess.run(["build/release/bin/meadow-view", "build_assets/countryside", "--headless", "--size", size,
+                    "--frames", str(max(int(frames), 24)), "--msaa", msaa, "--camera", cam, "--stats", stats,
+                    "--smoke", "on" if on else "off", *extra], check=True)
+    j = json.load(open(stats))
+    return j["cpu_frame_ms"]["median"], j["gpu_ms"].get("smoke", 0.0)
+smoke_views = {"default": ("27,8,-3.5:0,2,0", False), "chimney": ("24,5,-12:9.5,9,-1.1", False),
+               "campfire, night": ("-11,2.2,-2:-17,0.8,2", True)}
+for name, (cam, night) in smoke_views.items():
+    on_ms, off_ms, pass_ms = [], [], []
+    for r in range(int(rounds)):
+        for on in ((True, False) if r % 2 == 0 else (False, True)):
+            ms, gpu = smoke(cam, on, night)
+            (on_ms if on else off_ms).append(ms)
+            if on:
+                pass_ms.append(gpu)
+    on, off = statistics.median(on_ms), statistics.median(off_ms)
+    print(f"smoke, {name}: median frame {on:.1f} ms with smoke and fire, {off:.1f} ms without: {on / off:.2f}x "
+          f"(the smoke pass {statistics.median(pass_ms):.2f} ms gpu; {rounds} alternating rounds)")
 PY

@@ -43,6 +43,7 @@
 #define MEADOW_TEX_SKY_HEIGHTS 6   // the same depths, read as values
 #define MEADOW_TEX_FOREST_SHADE 7  // the sky the forest's crowns leave open (runtime/canopy.h)
 #define MEADOW_TEX_REFLECTION 8    // the mirror's view (passes/reflection.h), linear light
+#define MEADOW_TEX_SCENE_DEPTH 9   // a copy of the frame's depth, single-sampled (passes/smoke.h)
 
 // Blinn-Phong exponents from which a level surface mirrors the world sharply (runtime/reflectors.h).
 #define MEADOW_MIRROR_SHININESS 562.0
@@ -50,6 +51,13 @@
 #define MEADOW_CASCADES 3
 
 #define MEADOW_MAX_POINT_LIGHTS 8
+
+// Smoke and fire (passes/smoke.h): the emitters one draw takes, and the particles each has.
+#define MEADOW_MAX_EMITTERS 16
+#define MEADOW_EMITTER_SLOTS 160
+// The smoke program's uniforms: per emitter, position and kind (xyz, w), then rate and size (xy).
+#define MEADOW_LOC_EMITTERS 0
+#define MEADOW_LOC_EMITTER_COUNT (MEADOW_LOC_EMITTERS + 2 * MEADOW_MAX_EMITTERS)
 
 // Alpha modes (pack::AlphaMode).
 #define MEADOW_ALPHA_OPAQUE 0

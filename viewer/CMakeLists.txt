@@ -26,7 +26,8 @@ set_target_properties(meadow_glad PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Shaders: each stage is compiled by glslangValidator as GL will see it, then embedded.
 set(shader_dir ${CMAKE_SOURCE_DIR}/shaders)
 set(shader_files mesh.vert mesh.frag mesh_edges.geom depth_opaque.frag depth_cutout.frag depth_coverage.frag sky.vert sky.frag
-                 overlay.vert overlay.frag shadow_view.vert shadow_view.frag rain.vert rain.frag snow.vert snow.frag lightning.vert lightning.frag)
+                 overlay.vert overlay.frag shadow_view.vert shadow_view.frag rain.vert rain.frag snow.vert snow.frag lightning.vert lightning.frag
+                 smoke.vert smoke.frag)
 file(GLOB shader_includes CONFIGURE_DEPENDS ${shader_dir}/*.glsl)
 set(shader_paths)
 set(shader_stamps)
@@ -77,6 +78,7 @@ add_library(meadow_viewer STATIC
   src/passes/precipitation.cpp
   src/passes/reflection.cpp
   src/passes/scene_programs.cpp
+  src/passes/smoke.cpp
   src/passes/shadow_view.cpp
   src/passes/shadows.cpp
   src/passes/sky.cpp

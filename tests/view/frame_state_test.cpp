@@ -1,6 +1,8 @@
 // The frame's state as a function of the scene's look, the environment and the toggles.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "runtime/frame_state.h"
 #include "runtime/runtime.h"
 
@@ -246,4 +248,30 @@ TEST(SkyLight, ACubemapLightsFromAboveTheHorizonOnlyWhateverItShowsBelow) {
   // Faces of the wrong size are no sky light.
   faces[3].resize(4);
   EXPECT_FALSE(sky_light_from_faces(faces, size, false).valid);
+}
+
+// A fire's light flickers (deterministically in time, so a fixed clock gives the same frame);
+// the other lights do not.
+TEST(FrameState, AFiresLightFlickersAndTheLampsDoNot) {
+  SceneLook look;
+  look.point_lights.push_back({{-12, 0.5f, -4}, {6, 3, 0.9f}, 10, false, true});  // a campfire's
+  look.point_lights.push_back({{6, 4, 8}, {5, 5, 5}, 12});                        // a lamp
+  ViewState s;
+  Environment env;
+  float lo = 1e9f, hi = 0;
+  for (int i = 0; i < 200; ++i) {
+    const float t = 0.05f * float(i);
+    const FrameState f = frame_state(look, env, s);
+    ASSERT_EQ(f.point_lights.size(), 2u);
+    EXPECT_TRUE(f.point_lights[0].flickers);
+    EXPECT_EQ(flicker(f.point_lights[1], t), 1.0f) << "a lamp does not flicker";
+    const float k = flicker(f.point_lights[0], t);
+    EXPECT_EQ(k, fire_flicker(t, 0.37f * -12.0f + 0.61f * -4.0f));
+    EXPECT_EQ(k, flicker(f.point_lights[0], t)) << "the same at the same time";
+    lo = std::min(lo, k);
+    hi = std::max(hi, k);
+  }
+  EXPECT_GT(lo, 0.6f);
+  EXPECT_LT(hi, 1.35f);
+  EXPECT_GT(hi - lo, 0.2f) << "it visibly flickers";
 }

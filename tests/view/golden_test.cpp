@@ -56,6 +56,10 @@ const View kViews[] = {
     {"lake", "--camera -2,1.2,24:-4,1.5,5"},  // from its shore: the barn and the house mirrored
     // A storm's first strike (seed 1: 3.07 s in, 1.1 km off), in its flash, looking its way.
     {"storm_flash", "--press T --fixed-dt 0.05 --frames 62 --camera 27,8,-3.5:-40,40,71.5"},
+    // The house's chimney smoking, from the east (the wind blows it towards the camera's left).
+    {"smoke", "--camera 24,5,-12:9.5,9,-1.1"},
+    // The campfire at night: its flames, sparks and smoke, lit by its flickering light.
+    {"campfire_night", "--press N --frames 12 --camera -11,2.2,-2:-17,0.8,2"},
 };
 
 // gtest prints a parameter by this: the view's name rather than its bytes.
@@ -409,7 +413,8 @@ TEST(Look, EveryViewIsCloseToBlendersRender) {
     const fs::path actual = out_dir / (v.name + ".actual.png"), log = out_dir / (v.name + ".log");
     fs::remove(actual);
     const std::string cmd = "ASAN_OPTIONS=detect_leaks=0 timeout 300 " + look_viewer() + " " + look_packs().string() +
-                            " --headless --size 640x360 --msaa 4 --camera " + v.camera + " " + time_options(v.time) +
+                            // Blender renders no smoke or fire (its emitters are empties): none here either.
+                            " --headless --size 640x360 --msaa 4 --smoke off --camera " + v.camera + " " + time_options(v.time) +
                             " --screenshot " + actual.string() + " > " + log.string() + " 2>&1";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd << "\n" << read_text(log);
     const Rgba got = read_png(actual), want = read_png(v.reference);

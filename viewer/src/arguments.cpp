@@ -23,6 +23,7 @@ const char* kUsageText =
     "                   [--camera X,Y,Z:TX,TY,TZ] [--views FILE] [--time SECONDS] [--fixed-dt S]\n"
     "                   [--seed N] [--press KEYS] [--hold KEYS] [--vsync on|off] [--msaa N|auto]\n"
     "                   [--shadow-size N|auto] [--reflections on|off]\n"
+    "                   [--smoke on|off]\n"
     "       meadow-view --help | --version\n";
 
 const char* kHelpText =
@@ -51,6 +52,7 @@ const char* kHelpText =
     "                       at most the starting frame's larger side as a power of two, at\n"
     "                       least 256)\n"
     "  --reflections on|off the lake mirrors the world around it (default on)\n"
+    "  --smoke on|off       the scene's chimneys smoke and its fires burn (default on)\n"
     "\n"
     "keys: W/A/S/D move, E up, R down, arrows turn, mouse looks while captured (TAB),\n"
     "      C prints the camera, 1 wireframe, 2 points, 3 solid, N day/night, F fog,\n"
@@ -195,7 +197,7 @@ void scripted_options(cli::Args& args, ViewerSettings& s) {
   }
 }
 
-// How the GL draws: --vsync, --msaa, --shadow-size, --reflections.
+// How the GL draws: --vsync, --msaa, --shadow-size, --reflections, --smoke.
 void rendering_options(cli::Args& args, ViewerSettings& s) {
   auto on_off = [](const std::string& flag, bool& into) {
     return [flag, &into](const std::string& v) {
@@ -206,6 +208,7 @@ void rendering_options(cli::Args& args, ViewerSettings& s) {
   };
   option(args, "--vsync", on_off("--vsync", s.vsync));
   option(args, "--reflections", on_off("--reflections", s.reflections));
+  option(args, "--smoke", on_off("--smoke", s.smoke));
   option(args, "--msaa", [&](const std::string& v) {
     if (v == "auto") s.msaa = 0;
     else if (v == "1" || v == "2" || v == "4" || v == "8") s.msaa = std::stoi(v);

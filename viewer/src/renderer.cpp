@@ -30,7 +30,7 @@ void GLAD_API_PTR debug_message(GLenum, GLenum type, GLuint, GLenum severity, GL
 bool Renderer::compile_programs(std::string& error) {
   if (!programs_.init(error) || !prepass_.init(error)) return false;
   if (!sky_.init(error) || !rain_.init(shaders::rain_vert, shaders::rain_frag, "rain", error) ||
-      !snow_.init(shaders::snow_vert, shaders::snow_frag, "snow", error) || !lightning_.init(error) || !shadow_view_.init(error) || !overlay_.init(error)) return false;
+      !snow_.init(shaders::snow_vert, shaders::snow_frag, "snow", error) || !lightning_.init(error) || !smoke_.init(error) || !shadow_view_.init(error) || !overlay_.init(error)) return false;
 
   GLint block = glGetUniformBlockIndex(programs_.mesh.id(), "Frame");
   GLint block_size = 0;
@@ -115,6 +115,7 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
 
   seed_ = settings.seed;
   reflections_ = settings.reflections;
+  smoke_on_ = settings.smoke;
   // Depth textures are compared when sampled; this sampler reads their depths as values (the M
   // view, the rain's heights).
   depth_value_sampler_ = gl::make_sampler(GL_NEAREST, GL_NEAREST, GL_CLAMP_TO_EDGE);
@@ -142,6 +143,7 @@ void Renderer::resize(int width, int height) {
   width_ = std::max(1, width);
   height_ = std::max(1, height);
   reflection_.resize(width_, height_);
+  smoke_.resize(width_, height_);
   color_ = gl::make_texture(GL_TEXTURE_2D);
   glTextureStorage2D(color_.id(), 1, GL_SRGB8_ALPHA8, width_, height_);
   fbo_ = gl::make_framebuffer();
@@ -278,7 +280,8 @@ void Renderer::render(const FrameInput& in) {
   // camera's frame), then shades exactly that with depth test EQUAL; wireframe and points light
   // only the visible triangles' edges or corners and give the rest of each a dim flat colour (a
   // hidden-line drawing at the cost of solid shading). The sky comes after the geometry, so it
-  // is shaded only where nothing covers it; rain, the shadow view (M) and the overlay (H) last.
+  // is shaded only where nothing covers it; smoke and fire, rain, the shadow view (M) and the
+  // overlay (H) last.
   // `picture`: the pass draws the picture's surfaces, whose fragments --stats counts.
   const bool solid = in.mode == RenderMode::Solid;
   const struct {
@@ -304,6 +307,7 @@ void Renderer::render(const FrameInput& in) {
       {"sky", true, true, [&] { sky_.run(c); }},
       {"lightning", false, in.world.bolt.has_value() && solid,
        [&] { lightning_.run(c, *in.world.bolt, in.world.bolt_age, in.camera_position, in.camera_position, in.pixel_angle); }},
+      {"smoke", false, smoke_on_ && !in.world.emitters.empty() && solid, [&] { smoke_.run(c, in.world.emitters); }},
       {"rain", false, in.world.rain_drops > 0 && solid, [&] { rain_.run(c, in.world.rain_drops); }},
       {"snow", false, in.world.snow_flakes > 0 && solid, [&] { snow_.run(c, in.world.snow_flakes); }},
       {"shadow_view", false, in.shadow_view && shadows_.size() > 0,
@@ -386,7 +390,8 @@ void Renderer::write_frame_uniforms(const FrameInput& in) {
   for (size_t i = 0; i < lights; ++i) {
     u.point_lights[i].position = w.point_lights[i].position;
     u.point_lights[i].range = w.point_lights[i].range;
-    u.point_lights[i].color = w.point_lights[i].color;
+    // A fire's light flickers with it (and burns steadily where the fires are not drawn).
+    u.point_lights[i].color = w.point_lights[i].color * (smoke_on_ ? flicker(w.point_lights[i], in.time) : 1.0f);
   }
   u.point_light_count = int(lights);
   u.count_shaded = measure_ ? 1 : 0;

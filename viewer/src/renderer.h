@@ -33,6 +33,7 @@
 #include "passes/shadows.h"
 #include "passes/sky.h"
 #include "passes/sky_occluder.h"
+#include "passes/smoke.h"
 #include "runtime/cascades.h"
 #include "runtime/frame_state.h"
 #include "runtime/runtime.h"
@@ -46,6 +47,7 @@ struct RendererSettings {
   int shadow_size = -1;  // texels per side of each cascade; -1: 2048 on a GPU, 1024 on a
                          // software renderer; 0: no shadows
   bool reflections = true;  // the lake mirrors the world (passes/reflection.h)
+  bool smoke = true;        // the scene's emitters give off smoke and fire (passes/smoke.h)
 };
 
 struct FrameInput {
@@ -161,6 +163,8 @@ class Renderer {
   SkyPass sky_;
   PrecipitationPass rain_, snow_;
   LightningPass lightning_;
+  SmokePass smoke_;
+  bool smoke_on_ = true;  // drawn at all (RendererSettings::smoke)
   ShadowViewPass shadow_view_;
   OverlayPass overlay_;
   gl::Texture white_, black_cube_;

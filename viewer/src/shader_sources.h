@@ -21,4 +21,6 @@ extern const char* const snow_vert;
 extern const char* const snow_frag;
 extern const char* const lightning_vert;
 extern const char* const lightning_frag;
+extern const char* const smoke_vert;
+extern const char* const smoke_frag;
 }  // namespace meadow::view::shaders

@@ -30,6 +30,7 @@ struct ViewerSettings {
   int msaa = 0;  // samples per pixel; 0: auto (4 on a GPU, 1 on a software renderer)
   int shadow_size = -1;  // texels per cascade side; -1: auto (2048 on a GPU, 1024 software); 0: off
   bool reflections = true;  // the lake's mirror (passes/reflection.h)
+  bool smoke = true;        // smoke and fire (passes/smoke.h)
 };
 
 // Parses argv into settings. Returns false with a message on a usage error; sets `exit_now`

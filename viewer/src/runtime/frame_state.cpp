@@ -57,6 +57,11 @@ SceneLook scene_look(const pack::Pack& p) {
     if (l.type != uint8_t(pack::LightType::Directional))
       look.point_lights.push_back({glm::make_vec3(l.position), glm::make_vec3(l.color) * l.intensity, l.range,
                                    (l.flags & pack::kLightNightOnly) != 0});
+  for (const pack::Emitter& e : p.table<pack::Emitter>())
+    look.emitters.push_back({glm::make_vec3(e.position), pack::EmitterKind(e.kind), e.rate, e.size});
+  for (PointLight& l : look.point_lights)
+    for (const Emitter& e : look.emitters)
+      if (e.kind == pack::EmitterKind::Fire && glm::distance(l.position, e.position) < kFireLightReach) l.flickers = true;
   if (const auto* sky = p.single<pack::Sky>()) {
     look.day_ambient = glm::make_vec3(sky->day_ambient);
     look.night_ambient = glm::make_vec3(sky->night_ambient);
@@ -192,7 +197,18 @@ FrameState frame_state(const SceneLook& look, const Environment& env, const View
       if (l.night_only) l.color *= dusk;
       if (l.color != glm::vec3(0.0f)) f.point_lights.push_back(l);
     }
+  f.emitters = look.emitters;
   return f;
+}
+
+float fire_flicker(float time, float p) {
+  const float waver = 0.08f * std::sin(time * 2.3f + p) + 0.06f * std::sin(time * 3.7f + 2.1f * p) * std::sin(time * 0.9f + p);
+  const float flutter = 0.05f * std::sin(time * 11.0f + 0.7f * p) + 0.035f * std::sin(time * 17.3f + 1.3f * p);
+  return 0.95f + waver + flutter;
+}
+
+float flicker(const PointLight& l, float time) {
+  return l.flickers ? fire_flicker(time, 0.37f * l.position.x + 0.61f * l.position.z) : 1.0f;
 }
 
 }  // namespace meadow::view

@@ -19,7 +19,19 @@ struct PointLight {
   glm::vec3 color;  // times intensity
   float range;
   bool night_only = false;  // a street lamp: dark by day, fading in as night falls
+  bool flickers = false;    // a fire's light (a fire emitter lies within kFireLightReach)
 };
+
+// A place that gives off smoke or fire (the scene pack's Emitters; passes/smoke.h draws them).
+struct Emitter {
+  glm::vec3 position{0.0f};
+  pack::EmitterKind kind = pack::EmitterKind::Smoke;
+  float rate = 1.0f;  // times the kind's own number of particles
+  float size = 1.0f;  // times the kind's own particle size
+};
+
+// A point light this close (m) to a fire emitter is the fire's own: it flickers with it.
+inline constexpr float kFireLightReach = 2.5f;
 
 // What a scene pack says about light, sky and weather; a scene without a scene pack (or with
 // parts missing) gets these defaults.
@@ -34,6 +46,7 @@ struct SceneLook {
   // colours above light everything instead.
   SkyLight day_sky, night_sky;
   std::vector<PointLight> point_lights;
+  std::vector<Emitter> emitters;
   uint32_t rain_drops = 6000;  // at full rain
   float rain_speed = 14.0f;    // m/s
   float rain_radius = 35.0f;   // m around the camera
@@ -97,8 +110,17 @@ struct FrameState {
   glm::vec2 wind_direction{1, 0};  // over the ground, unit
   float wind_strength = 1.0f;      // times each tree's own (the scene's wind, cooked into the trees)
   std::vector<PointLight> point_lights;  // those shining: switched on and, if night only, not by full day
+  std::vector<Emitter> emitters;         // the smoke and fire drawn
 };
 
 FrameState frame_state(const SceneLook& look, const Environment& env, const ViewState& state);
+
+// How bright a fire's light is at `time` (s), about 1: a few unrelated wavers and quick
+// flutters, the same at the same time (goldens and --fixed-dt stay reproducible). `phase`
+// gives each fire its own (flicker takes it from the light's place).
+float fire_flicker(float time, float phase);
+// What a light's colour is scaled by at `time`: fire_flicker for a fire's light
+// (PointLight::flickers), else 1. The renderer applies it while it draws the fires (--smoke).
+float flicker(const PointLight& light, float time);
 
 }  // namespace meadow::view
