@@ -37,5 +37,9 @@ shot --seed 1 --press T --fixed-dt 0.05 --frames 62 --camera 27,8,-3.5:-40,40,71
 # counts its frames from the first, while the packs stream in: 40 of them, 3 s into the dusk.
 xvfb-run -a -s "-screen 0 1280x720x24" $view $scene --size 960x540 --seed 3 --press N --fixed-dt 0.075 --frames 40 \
   --screenshot docs/images/panel.png
+# Smoke from the house's chimney, drifting downwind; the campfire at night: flames, sparks and
+# smoke, lit by its flickering light.
+shot --camera 24,5,-12:9.5,9,-1.1 --screenshot docs/images/smoke.png
+shot --camera -11,2.2,-2:-17,0.8,2 --press N --fixed-dt 6 --screenshot docs/images/campfire.png
 cp assets_src/countryside_reference.png docs/images/blender_reference.png
 echo "refreshed docs/images/"

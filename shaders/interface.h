@@ -44,6 +44,7 @@
 #define MEADOW_TEX_FOREST_SHADE 7  // the sky the forest's crowns leave open (runtime/canopy.h)
 #define MEADOW_TEX_REFLECTION 8    // the mirror's view (passes/reflection.h), linear light
 #define MEADOW_TEX_LAMP_SHADOWS 9  // the lamps' cube maps, compared (samplerCubeArrayShadow)
+#define MEADOW_TEX_SCENE_DEPTH 10  // a copy of the frame's depth, single-sampled (passes/smoke.h)
 
 // Blinn-Phong exponents from which a level surface mirrors the world sharply (runtime/reflectors.h).
 #define MEADOW_MIRROR_SHININESS 562.0
@@ -58,6 +59,12 @@
 // passes round a post thinner than they are; a point's would not.
 #define MEADOW_LAMP_SHADOWS 4
 #define MEADOW_LAMP_FIXTURE 0.5
+// Smoke and fire (passes/smoke.h): the emitters one draw takes, and the particles each has.
+#define MEADOW_MAX_EMITTERS 16
+#define MEADOW_EMITTER_SLOTS 160
+// The smoke program's uniforms: per emitter, position and kind (xyz, w), then rate and size (xy).
+#define MEADOW_LOC_EMITTERS 0
+#define MEADOW_LOC_EMITTER_COUNT (MEADOW_LOC_EMITTERS + 2 * MEADOW_MAX_EMITTERS)
 
 // Alpha modes (pack::AlphaMode).
 #define MEADOW_ALPHA_OPAQUE 0

@@ -35,6 +35,7 @@
 #include "passes/shadows.h"
 #include "passes/sky.h"
 #include "passes/sky_occluder.h"
+#include "passes/smoke.h"
 #include "runtime/cascades.h"
 #include "runtime/frame_state.h"
 #include "runtime/runtime.h"
@@ -49,6 +50,7 @@ struct RendererSettings {
                          // software renderer; 0: no shadows
   bool reflections = true;  // the lake mirrors the world (passes/reflection.h)
   bool lamp_shadows = true;  // the lamps cast shadows (passes/lamp_shadows.h)
+  bool smoke = true;        // the scene's emitters give off smoke and fire (passes/smoke.h)
 };
 
 struct FrameInput {
@@ -173,6 +175,8 @@ class Renderer {
   SkyPass sky_;
   PrecipitationPass rain_, snow_;
   LightningPass lightning_;
+  SmokePass smoke_;
+  bool smoke_on_ = true;  // drawn at all (RendererSettings::smoke)
   ShadowViewPass shadow_view_;
   OverlayPass overlay_;
   PanelPass panel_;

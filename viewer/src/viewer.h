@@ -31,6 +31,7 @@ struct ViewerSettings {
   int shadow_size = -1;  // texels per cascade side; -1: auto (2048 on a GPU, 1024 software); 0: off
   bool reflections = true;  // the lake's mirror (passes/reflection.h)
   bool lamp_shadows = true;  // the lamps' shadows (passes/lamp_shadows.h)
+  bool smoke = true;        // smoke and fire (passes/smoke.h)
 };
 
 // Parses argv into settings. Returns false with a message on a usage error; sets `exit_now`
