@@ -29,8 +29,9 @@ const char* kUsageText =
 const char* kHelpText =
     "Cook a scene description (scene.json) or one model into Meadow packs.\n"
     "\n"
-    "A scene gives static.mpk, trees.mpk, balloon.mpk (each when the scene has that group) and\n"
-    "scene.mpk; a model gives model.mpk and a scene.mpk that frames it.\n"
+    "A scene gives static.mpk, trees.mpk, balloon.mpk (each when the scene has that group;\n"
+    "balloon.mpk holds every rig: the balloon, boats) and scene.mpk; a model gives model.mpk\n"
+    "and a scene.mpk that frames it.\n"
     "\n"
     "options:\n"
     "  -o, --out DIR        output folder (created when missing)\n"

@@ -9,7 +9,7 @@ set(_fuzz_dir ${CMAKE_CURRENT_SOURCE_DIR})
 set(_obj ${CMAKE_SOURCE_DIR}/pipeline/cook/src/import_obj.cpp ${CMAKE_SOURCE_DIR}/pipeline/cook/src/diagnostics.cpp)
 set(_models /usr/share/assimp/models)
 
-set(seeds_pack_reader ${CMAKE_SOURCE_DIR}/tests/fixtures/sample_v4.mpk)
+set(seeds_pack_reader ${CMAKE_SOURCE_DIR}/tests/fixtures/sample_v5.mpk)
 set(seeds_obj_import ${CMAKE_SOURCE_DIR}/assets_src/countryside/trees.obj ${CMAKE_SOURCE_DIR}/assets_src/countryside/balloon.obj
     ${_models}/OBJ/box.obj ${_models}/OBJ/cube_usemtl.obj ${_models}/OBJ/number_formats.obj)
 set(seeds_gltf_import ${_models}/glTF2/BoxTextured-glTF-Embedded/BoxTextured.gltf

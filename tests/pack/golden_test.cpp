@@ -13,7 +13,7 @@ using namespace meadow::pack;
 using namespace meadow::test;
 
 namespace {
-const char* kFixture = MEADOW_FIXTURE_DIR "/sample_v4.mpk";
+const char* kFixture = MEADOW_FIXTURE_DIR "/sample_v5.mpk";
 
 std::vector<uint8_t> slurp(const char* p) {
   std::ifstream f(p, std::ios::binary);
@@ -41,7 +41,7 @@ TEST(PackGolden, CommittedFixtureReadsBackWithKnownLayout) {
   ASSERT_TRUE(r.ok()) << r.error().describe();
   const FileHeader& h = r->header();
   EXPECT_EQ(std::string(h.magic, 8), "MEADOWPK");
-  EXPECT_EQ(h.version, 4u);
+  EXPECT_EQ(h.version, 5u);
   EXPECT_EQ(h.kind, uint16_t(PackKind::Model));
   EXPECT_EQ(h.toc_offset, 64u);
   EXPECT_EQ(h.toc_count, 35u);

@@ -162,7 +162,7 @@ PackBuilder make_sample_builder(PackKind kind) {
     s.rotation[3] = 1;
     samples.push_back(s);
   }
-  AnimationPath path{b.add_string("balloon_flight"), 0, 8, 2.0f, kPathLoops, 0, {0, 0}};
+  AnimationPath path{b.add_string("balloon_flight"), 0, 8, 2.0f, kPathLoops | kPathSways, 0, {0, 0}};
   b.add_row(path);
   b.add_table<PathSample>(samples);
 

@@ -29,7 +29,7 @@ struct Item {
 };
 
 // Every batch the view sees, placed: the meshes no instance places (where they are, or where
-// the balloon is), at LOD 0, and the instances, culled one by one with LOD by distance (and by
+// their rig is), at LOD 0, and the instances, culled one by one with LOD by distance (and by
 // how steeply the eye looks down on a far form: lod_seen_from).
 std::vector<Item> collect(const std::map<std::string, GpuPack>& packs, const DrawView& view, DrawCounts& counts) {
   const Frustum frustum = Frustum::from(view.view_proj);
@@ -46,7 +46,6 @@ std::vector<Item> collect(const std::map<std::string, GpuPack>& packs, const Dra
   };
   const float identity[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
   float place[12];
-  row_major_3x4(view.balloon, place);
   std::vector<Item> items;
   uint32_t pack_index = 0;
   for (const auto& [key, p] : packs) {
@@ -55,12 +54,15 @@ std::vector<Item> collect(const std::map<std::string, GpuPack>& packs, const Dra
     const bool balloon = p.kind == pack::PackKind::Balloon;
     for (size_t m = 0; m < p.meshes.size(); ++m) {
       if (p.mesh_instanced[m]) continue;
+      // A rig's mesh moves with its path; every other mesh stays where it was modelled.
+      const bool moves = balloon && m < view.rigs.size();
+      if (moves) row_major_3x4(view.rigs[m], place);
       for (uint32_t b = p.meshes[m].first_batch; b < p.meshes[m].first_batch + p.meshes[m].batch_count; ++b) {
         const pack::Batch& batch = p.batches[b];
         if (batch.lod != 0) continue;
         glm::vec3 lo = glm::make_vec3(batch.bounds.min), hi = glm::make_vec3(batch.bounds.max);
-        if (balloon) {
-          const glm::vec3 c = glm::vec3(view.balloon * glm::vec4(0.5f * (lo + hi), 1.0f));
+        if (moves) {
+          const glm::vec3 c = glm::vec3(view.rigs[m] * glm::vec4(0.5f * (lo + hi), 1.0f));
           const glm::vec3 e = glm::vec3(glm::length(hi - lo) * 0.5f);
           lo = c - e;
           hi = c + e;
@@ -71,7 +73,7 @@ std::vector<Item> collect(const std::map<std::string, GpuPack>& packs, const Dra
         }
         Item it{index, &p, batch.index_chunk, batch.material, b, pack::AlphaMode(p.materials[batch.material].alpha_mode),
                 distance_to(lo, hi), 0, 0, {}};
-        std::memcpy(it.record.xform, balloon ? place : identity, sizeof identity);
+        std::memcpy(it.record.xform, moves ? place : identity, sizeof identity);
         it.record.batch = b;
         items.push_back(it);
       }

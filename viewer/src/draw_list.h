@@ -8,6 +8,7 @@
 #include <cmath>
 #include <glm/glm.hpp>
 #include <map>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -46,7 +47,7 @@ struct DrawView {
   // Instances farther than this from the eye are left out (a shadow view: distant trees' shadows
   // are a few texels of the coarsest cascade, and their alpha-tested fill its largest cost).
   float instance_distance = INFINITY;
-  glm::mat4 balloon{1.0f};    // where the balloon's meshes are this frame
+  std::span<const glm::mat4> rigs;  // where each mesh of the balloon pack is this frame (none: as modelled)
   // Pack kinds the list takes, as bits (1 << PackKind); all by default.
   uint32_t pack_kinds = ~0u;
   bool takes(pack::PackKind k) const { return pack_kinds & (1u << unsigned(k)); }

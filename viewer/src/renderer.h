@@ -58,7 +58,7 @@ struct FrameInput {
   float time = 0;
   RenderMode mode = RenderMode::Solid;
   FrameState world;  // light, sky, fog, weather
-  glm::mat4 balloon_transform{1.0f};
+  std::vector<glm::mat4> rig_transforms;  // where each mesh of the balloon pack is (rig_transforms)
   std::vector<std::string> overlay_lines;  // empty: no overlay
 };
 

@@ -86,7 +86,7 @@ void ViewControls::move(float dt, bool counting, const std::pair<glm::vec3, glm:
   if (counting) env_.step(state_, dt);
 }
 
-FrameInput ViewControls::frame_input(int width, int height, float time, const pack::Pack* balloon) const {
+FrameInput ViewControls::frame_input(int width, int height, float time, const pack::Pack* rigs) const {
   FrameInput fi;
   const float aspect = float(width) / float(std::max(height, 1));
   const float fov = glm::radians(have_settings_ ? settings_.fov_y_degrees : 60.0f);
@@ -100,7 +100,7 @@ FrameInput ViewControls::frame_input(int width, int height, float time, const pa
   fi.time = time;
   fi.mode = state_.mode;
   fi.world = frame_state(look_, env_, state_);
-  if (balloon) fi.balloon_transform = balloon_transform(*balloon, time);
+  if (rigs) fi.rig_transforms = rig_transforms(*rigs, time);
   return fi;
 }
 

@@ -38,7 +38,7 @@ class ViewControls {
   // free flight, kept in the world. In a counted frame the weather and time of day move on too.
   void move(float dt, bool counting, const std::pair<glm::vec3, glm::vec3>* view);
   // The frame's camera, projection and world for a `width` x `height` picture at `time`.
-  FrameInput frame_input(int width, int height, float time, const pack::Pack* balloon) const;
+  FrameInput frame_input(int width, int height, float time, const pack::Pack* rigs) const;
 
   bool quit() const { return state_.quit; }
   const ViewState& state() const { return state_; }

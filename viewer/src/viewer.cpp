@@ -139,8 +139,8 @@ bool FrameLoop::draw() {
   platform_.drawable_size(w, h);
   if ((w != renderer_.width() || h != renderer_.height()) && w > 0 && h > 0) renderer_.resize(w, h);
 
-  const pack::Pack* balloon = renderer_.pack_of(pack::pack_file_name(pack::PackKind::Balloon));
-  FrameInput fi = view_.frame_input(renderer_.width(), renderer_.height(), sim_time_, balloon);
+  const pack::Pack* rigs = renderer_.pack_of(pack::pack_file_name(pack::PackKind::Balloon));
+  FrameInput fi = view_.frame_input(renderer_.width(), renderer_.height(), sim_time_, rigs);
   if (view_.state().overlay)
     fi.overlay_lines = overlay_lines(view_.state(), {recorder_.last_cpu_ms(), recorder_.last().draw_calls,
                                                      recorder_.last().triangles, recorder_.last().instances,

@@ -1,5 +1,6 @@
-// The balloon pack: the balloon's meshes, merged as one tile (it moves as one), and its flight
-// path as Blender keyframed it.
+// The balloon pack: every rig (animated object: the balloon, boats), each its meshes merged as
+// one mesh (it moves as one) and its path as Blender keyframed it, the path naming its mesh.
+#include <algorithm>
 #include <limits>
 
 #include "builder.h"
@@ -10,33 +11,49 @@ namespace meadow::cook {
 
 namespace {
 
+pack::PathSample path_sample(const PathSampleDesc& d) {
+  pack::PathSample s{};
+  for (int c = 0; c < 3; ++c) s.position[c] = d.position[c];
+  s.rotation[0] = d.rotation.x;
+  s.rotation[1] = d.rotation.y;
+  s.rotation[2] = d.rotation.z;
+  s.rotation[3] = d.rotation.w;
+  return s;
+}
+
 Built build_balloon(const SceneDesc& scene, const CookSettings& st) {
   Built b;
   b.report.file = pack::pack_file_name(pack::PackKind::Balloon);
+  std::vector<std::filesystem::path> sources;
+  std::vector<std::string> model_rigs;  // each source's rig
+  for (const RigDesc& rig : scene.rigs) {
+    sources.insert(sources.end(), rig.sources.begin(), rig.sources.end());
+    model_rigs.resize(sources.size(), rig.name);
+  }
   std::vector<SourceModel> models;
   {
     Stage s(b.report, "import");
-    if (!import_all(scene.balloon_sources, models, b)) {
+    if (!import_all(sources, models, b)) {
       b.ok = false;
       return b;
     }
   }
   pack::PackBuilder pack(pack::PackKind::Balloon);
-  // One tile for the whole balloon: it moves as one.
-  build_merged(models, std::numeric_limits<float>::max(), st, pack, b);
+  // One mesh a rig, untiled: each moves as one.
+  const std::vector<std::string> meshes =
+      build_merged(models, std::numeric_limits<float>::max(), st, pack, b, model_rigs);
   std::vector<pack::PathSample> samples;
-  for (const PathSampleDesc& d : scene.balloon_path) {
-    pack::PathSample s{};
-    for (int c = 0; c < 3; ++c) s.position[c] = d.position[c];
-    s.rotation[0] = d.rotation.x;
-    s.rotation[1] = d.rotation.y;
-    s.rotation[2] = d.rotation.z;
-    s.rotation[3] = d.rotation.w;
-    samples.push_back(s);
+  std::vector<pack::AnimationPath> paths;
+  for (const RigDesc& rig : scene.rigs) {
+    const auto m = std::find(meshes.begin(), meshes.end(), rig.name);
+    // A rig whose triangles were all dropped keeps its path, moving nothing.
+    const uint32_t mesh = m == meshes.end() ? pack::kNone : uint32_t(m - meshes.begin());
+    const uint32_t flags = (rig.loops ? pack::kPathLoops : 0u) | (rig.sways ? pack::kPathSways : 0u);
+    paths.push_back({pack.add_string(rig.name), uint32_t(samples.size()), uint32_t(rig.path.size()), rig.sample_rate,
+                     flags, mesh, {0, 0}});
+    for (const PathSampleDesc& d : rig.path) samples.push_back(path_sample(d));
   }
-  pack::AnimationPath path{pack.add_string("balloon"), 0, uint32_t(samples.size()), scene.balloon_sample_rate,
-                           scene.balloon_loops ? pack::kPathLoops : 0u, 0, {0, 0}};
-  pack.add_row(path);
+  pack.add_table<pack::AnimationPath>(paths);
   pack.add_table<pack::PathSample>(samples);
   b.report.path_samples = samples.size();
   finish(pack, b);
@@ -45,11 +62,14 @@ Built build_balloon(const SceneDesc& scene, const CookSettings& st) {
 
 }  // namespace
 
-// A scene's balloon group: its sources, sample rate, looping and path.
+// A scene's rigs: their sources, sample rates, looping, swaying and paths.
 const PackBuilderSpec kBalloonPack{
     pack::PackKind::Balloon,
-    [](const SceneDesc* scene) { return scene != nullptr && !scene->balloon_sources.empty(); },
-    [](const SceneDesc* scene, const CookSettings&) { return scene->balloon_json; },
+    [](const SceneDesc* scene) {
+      return scene != nullptr &&
+             std::any_of(scene->rigs.begin(), scene->rigs.end(), [](const RigDesc& r) { return !r.sources.empty(); });
+    },
+    [](const SceneDesc* scene, const CookSettings&) { return scene->rigs_json; },
     [](const SceneDesc* scene, const CookSettings& st) { return build_balloon(*scene, st); }};
 
 }  // namespace meadow::cook

@@ -88,9 +88,12 @@ ProcessOptions process_options(const CookSettings& st, pack::AlphaMode mode);
 // Static-like geometry into `pack` (materials, batches, instances): a mesh placed by one node
 // is baked into world space, merged per material and split into tiles of `tile` metres (0: a
 // model, sized and tiled automatically); a mesh placed by several nodes stays one mesh with an
-// instance per node (merged.cpp).
-void build_merged(const std::vector<SourceModel>& models, float tile, const CookSettings& st, pack::PackBuilder& pack,
-                  Built& b);
+// instance per node (merged.cpp). `model_meshes`: when not empty, a name for each model, and
+// each model's triangles go, untiled and unshared, into the one mesh of its name (the rigs: each
+// moves as one). Returns the meshes' names in the pack's order (empty on an error).
+std::vector<std::string> build_merged(const std::vector<SourceModel>& models, float tile, const CookSettings& st,
+                                      pack::PackBuilder& pack, Built& b,
+                                      const std::vector<std::string>& model_meshes = {});
 
 // A geometry pack kind a cook can make, declared beside its builder.
 struct PackBuilderSpec {

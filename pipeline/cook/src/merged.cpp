@@ -39,14 +39,21 @@ std::string tile_name(const TileKey& k) {
 // each optimized, then written as batches (and instances of the shared meshes).
 class Merger {
  public:
-  Merger(const std::vector<SourceModel>& models, float tile, const CookSettings& st, Built& b)
-      : models_(models), tile_(tile), st_(st), b_(b), materials_(b, st) {}
+  Merger(const std::vector<SourceModel>& models, float tile, const CookSettings& st, Built& b,
+         const std::vector<std::string>& model_meshes)
+      : models_(models), tile_(tile), st_(st), b_(b), materials_(b, st), model_meshes_(model_meshes) {}
 
-  void run(pack::PackBuilder& pack) {
+  // The meshes' names, in the pack's order.
+  std::vector<std::string> run(pack::PackBuilder& pack) {
     {
       Stage s(b_.report, "merge");
       if (tile_ <= 0) size_model();
-      for (const SourceModel& m : models_) collect(m);
+      for (size_t i = 0; i < models_.size(); ++i) {
+        // A named model's mesh: the first of its name's, at a tile of its own (x: its index).
+        if (!model_meshes_.empty())
+          group_ = int(std::find(model_meshes_.begin(), model_meshes_.end(), model_meshes_[i]) - model_meshes_.begin());
+        collect(models_[i]);
+      }
     }
     {
       // Textures before geometry: cutout inferred from a texture's alpha decides how that
@@ -58,7 +65,7 @@ class Merger {
       Stage s(b_.report, "optimize");
       optimize();
     }
-    if (!make_groups()) return;
+    if (!make_groups()) return {};
     {
       Stage s(b_.report, "encode");
       b_.report.geometry = write_geometry(pack, std::move(groups_), mesh_names_, st_.compress, max_step_);
@@ -67,6 +74,7 @@ class Merger {
     }
     Stage s(b_.report, "textures");
     materials_.write(pack);
+    return mesh_names_;
   }
 
  private:
@@ -110,10 +118,11 @@ class Merger {
     }
     std::vector<std::vector<const SourceNode*>> users(m.meshes.size());
     for (const SourceNode& node : m.nodes) users[node.mesh].push_back(&node);
-    for (uint32_t mi = 0; mi < m.meshes.size(); ++mi)
+    // A named model's meshes all move with it: none is shared by instances.
+    for (uint32_t mi = 0; mi < m.meshes.size() && model_meshes_.empty(); ++mi)
       if (users[mi].size() >= 2) shared_.push_back({&m, mi, remap[m.meshes[mi].material], users[mi]});
     for (const SourceNode& node : m.nodes)
-      if (users[node.mesh].size() < 2) bucket(m, node, remap[m.meshes[node.mesh].material]);
+      if (users[node.mesh].size() < 2 || !model_meshes_.empty()) bucket(m, node, remap[m.meshes[node.mesh].material]);
   }
 
   // A node placed once: its world-space triangles into the buckets of their tiles.
@@ -135,7 +144,7 @@ class Merger {
     for (size_t t = 0; t + 2 < tri.indices.size(); t += 3) {
       glm::vec3 c = (tri.vertices[tri.indices[t]].position + tri.vertices[tri.indices[t + 1]].position +
                      tri.vertices[tri.indices[t + 2]].position) / 3.0f;
-      tiles[t / 3] = tiled_ ? tile_of(c, tile_) : TileKey{0, 0, 0};
+      tiles[t / 3] = tiled_ ? tile_of(c, tile_) : TileKey{0, group_, 0};
       one_tile = one_tile && tiles[t / 3] == tiles[0];
     }
     if (tiles.empty()) return;
@@ -207,7 +216,7 @@ class Merger {
       const auto& [key, mat] = keys_[i];
       if (processed_[i].empty() || processed_[i][0].indices.empty()) continue;  // all degenerate
       auto [it, fresh] = tile_mesh.emplace(key, uint32_t(mesh_names_.size()));
-      if (fresh) mesh_names_.push_back(tile_name(key));
+      if (fresh) mesh_names_.push_back(model_meshes_.empty() ? tile_name(key) : model_meshes_[size_t(key.x)]);
       add_groups(processed_[i], it->second, mat, key.level);
     }
     for (size_t k = 0; k < shared_.size(); ++k) add_shared(shared_[k], processed_[keys_.size() + k]);
@@ -249,6 +258,8 @@ class Merger {
   MaterialTable materials_;
   // Fixed before size_model() can change tile_ and max_step_ (a model: not tiled).
   const bool tiled_ = tile_ > 0 && tile_ < 1e30f;
+  const std::vector<std::string>& model_meshes_;  // one name a model, or empty
+  int group_ = 0;  // the model being collected's tile x, when its models are named
   float max_step_ = 0.001f;  // metres
   const float base_step_ = std::exp2(std::floor(std::log2(max_step_)));
   std::map<std::string, uint32_t> material_index_;
@@ -263,9 +274,9 @@ class Merger {
 
 }  // namespace
 
-void build_merged(const std::vector<SourceModel>& models, float tile, const CookSettings& st, pack::PackBuilder& pack,
-                  Built& b) {
-  Merger(models, tile, st, b).run(pack);
+std::vector<std::string> build_merged(const std::vector<SourceModel>& models, float tile, const CookSettings& st,
+                                      pack::PackBuilder& pack, Built& b, const std::vector<std::string>& model_meshes) {
+  return Merger(models, tile, st, b, model_meshes).run(pack);
 }
 
 }  // namespace meadow::cook

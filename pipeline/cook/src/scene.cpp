@@ -284,27 +284,56 @@ void parse_trees_group(Reader& r, const json& groups, SceneDesc& out) {
     out.trees.push_back(parse_tree_instance(r, (*inst)[i], "/groups/trees/instances/" + std::to_string(i), index));
 }
 
-void parse_balloon_group(Reader& r, const json& groups, SceneDesc& out) {
+// One rig's sources and path; `w`: where it is in the document.
+void parse_rig(Reader& r, const json& j, const std::string& w, const fs::path& dir, RigDesc& rig) {
+  rig.sources = r.sources(j, w, dir);
+  r.boolean(j, w, "sway", rig.sways);
+  const json* path = r.child(j, w, "path", true);
+  if (!path) return;
+  r.number(*path, w + "/path", "sample_rate", rig.sample_rate, true, 0.1f, 1000.0f);
+  r.boolean(*path, w + "/path", "loop", rig.loops);
+  const json* samples = r.child(*path, w + "/path", "samples", true);
+  if (!samples) return;
+  if (!samples->is_array() || samples->size() < 2) return r.fail(w + "/path/samples", "expected at least two samples");
+  for (size_t i = 0; i < samples->size(); ++i) {
+    const std::string at = w + "/path/samples/" + std::to_string(i);
+    PathSampleDesc s;
+    r.vec<3>((*samples)[i], at, "position", s.position, true);
+    r.quat((*samples)[i], at, "rotation", s.rotation);
+    rig.path.push_back(s);
+  }
+}
+
+// The rigs list, then an older scene's balloon group: one rig named balloon that sways.
+void parse_rigs(Reader& r, const json& groups, SceneDesc& out) {
+  if (const json* rigs = r.child(groups, "/groups", "rigs", false)) {
+    out.rigs_json["rigs"] = *rigs;
+    if (!rigs->is_array()) return r.fail("/groups/rigs", "expected a list");  // told once
+    for (size_t i = 0; i < rigs->size(); ++i) {
+      const std::string w = "/groups/rigs/" + std::to_string(i);
+      if (!(*rigs)[i].is_object()) {
+        r.fail(w, "expected an object");
+        continue;
+      }
+      RigDesc rig;
+      r.string((*rigs)[i], w, "name", rig.name, true);
+      for (const RigDesc& other : out.rigs)
+        if (!rig.name.empty() && other.name == rig.name) r.fail(w + "/name", "a second rig named '" + rig.name + "'");
+      parse_rig(r, (*rigs)[i], w, out.dir, rig);
+      out.rigs.push_back(std::move(rig));
+    }
+  }
   const json* b = r.child(groups, "/groups", "balloon", false);
   if (!b) return;
+  out.rigs_json["balloon"] = *b;
   if (!b->is_object()) return r.fail("/groups/balloon", "expected an object");  // told once
-  out.balloon_json = *b;
-  out.balloon_sources = r.sources(*b, "/groups/balloon", out.dir);
-  const json* path = r.child(*b, "/groups/balloon", "path", true);
-  if (!path) return;
-  r.number(*path, "/groups/balloon/path", "sample_rate", out.balloon_sample_rate, true, 0.1f, 1000.0f);
-  r.boolean(*path, "/groups/balloon/path", "loop", out.balloon_loops);
-  const json* samples = r.child(*path, "/groups/balloon/path", "samples", true);
-  if (!samples) return;
-  if (!samples->is_array() || samples->size() < 2)
-    return r.fail("/groups/balloon/path/samples", "expected at least two samples");
-  for (size_t i = 0; i < samples->size(); ++i) {
-    const std::string w = "/groups/balloon/path/samples/" + std::to_string(i);
-    PathSampleDesc s;
-    r.vec<3>((*samples)[i], w, "position", s.position, true);
-    r.quat((*samples)[i], w, "rotation", s.rotation);
-    out.balloon_path.push_back(s);
-  }
+  RigDesc rig;
+  rig.name = "balloon";
+  rig.sways = true;
+  for (const RigDesc& other : out.rigs)
+    if (other.name == rig.name) r.fail("/groups/balloon", "a rig is named 'balloon' too");
+  parse_rig(r, *b, "/groups/balloon", out.dir, rig);
+  out.rigs.push_back(std::move(rig));
 }
 
 LightDesc parse_light(Reader& r, const json& j, const std::string& w) {
@@ -450,7 +479,7 @@ bool parse_scene(const fs::path& file, SceneDesc& out, Diagnostics& diags) {
   if (!groups) return false;
   parse_static_group(r, *groups, out);
   parse_trees_group(r, *groups, out);
-  parse_balloon_group(r, *groups, out);
+  parse_rigs(r, *groups, out);
 
   // Everything below goes into the scene pack.
   out.scene_json = root;

@@ -8,6 +8,7 @@
 #include <functional>
 #include <glm/glm.hpp>
 #include <map>
+#include <span>
 #include <string>
 
 #include "passes/pass.h"
@@ -31,7 +32,7 @@ class ShadowsPass {
   // lists of those it draws, with the camera's LODs (from `camera`, `fov_y_radians`); false
   // when there is nothing to cast or receive.
   bool fit(const std::map<std::string, GpuPack>& packs, ShadowFrame f, uint64_t frame, const glm::vec3& camera,
-           float fov_y_radians, const glm::mat4& balloon);
+           float fov_y_radians, std::span<const glm::mat4> rigs);
   bool due(int k) const { return due_[size_t(k)]; }
   const CascadeSet& cascades() const { return cascades_; }
   // Draws the cascades due this frame; `bind_view(k)` binds cascade k's matrix.

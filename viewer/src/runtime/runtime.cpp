@@ -239,18 +239,25 @@ Pose sample_path(std::span<const pack::PathSample> s, float rate, bool loops, fl
   return p;
 }
 
-glm::mat4 balloon_transform(const pack::Pack& b, float t) {
-  const auto paths = b.table<pack::AnimationPath>();
-  if (paths.empty()) return glm::mat4(1.0f);
-  const auto all = b.table<pack::PathSample>();
-  const Pose pose = sample_path(all.subspan(paths[0].first_sample, paths[0].sample_count), paths[0].sample_rate,
-                                paths[0].flags & pack::kPathLoops, t);
-  // On top of the baked flight, it bobs and sways gently, like a balloon in moving air: slow,
-  // incommensurate periods so the motion never visibly repeats.
-  const glm::vec3 bob(0.0f, 0.35f * std::sin(t * 0.71f) + 0.12f * std::sin(t * 1.93f + 1.0f), 0.0f);
-  const glm::quat sway = glm::angleAxis(glm::radians(2.2f * std::sin(t * 0.53f)), glm::vec3(1, 0, 0)) *
-                         glm::angleAxis(glm::radians(1.8f * std::sin(t * 0.67f + 2.0f)), glm::vec3(0, 0, 1));
-  return glm::translate(glm::mat4(1.0f), pose.position + bob) * glm::mat4_cast(pose.rotation * sway);
+std::vector<glm::mat4> rig_transforms(const pack::Pack& rigs, float t) {
+  std::vector<glm::mat4> placed(rigs.table<pack::Mesh>().size(), glm::mat4(1.0f));
+  const auto all = rigs.table<pack::PathSample>();
+  for (const pack::AnimationPath& path : rigs.table<pack::AnimationPath>()) {
+    if (path.mesh >= placed.size()) continue;  // kNone: it moves nothing
+    const Pose pose = sample_path(all.subspan(path.first_sample, path.sample_count), path.sample_rate,
+                                  path.flags & pack::kPathLoops, t);
+    glm::vec3 bob(0.0f);
+    glm::quat sway(1, 0, 0, 0);
+    if (path.flags & pack::kPathSways) {
+      // On top of the baked flight, it bobs and sways gently, like a balloon in moving air:
+      // slow, incommensurate periods so the motion never visibly repeats.
+      bob.y = 0.35f * std::sin(t * 0.71f) + 0.12f * std::sin(t * 1.93f + 1.0f);
+      sway = glm::angleAxis(glm::radians(2.2f * std::sin(t * 0.53f)), glm::vec3(1, 0, 0)) *
+             glm::angleAxis(glm::radians(1.8f * std::sin(t * 0.67f + 2.0f)), glm::vec3(0, 0, 1));
+    }
+    placed[path.mesh] = glm::translate(glm::mat4(1.0f), pose.position + bob) * glm::mat4_cast(pose.rotation * sway);
+  }
+  return placed;
 }
 
 std::vector<std::string> overlay_lines(const ViewState& s, const OverlayFigures& f) {

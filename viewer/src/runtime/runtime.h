@@ -189,8 +189,9 @@ struct Pose {
 // A sampled animation path at time t (seconds); loops when the path says so, else holds.
 Pose sample_path(std::span<const pack::PathSample> samples, float sample_rate, bool loops, float t);
 
-// Where the balloon is at time t: its pack's first path, or where it was modelled without one.
-glm::mat4 balloon_transform(const pack::Pack& balloon, float t);
+// Where each rig of a balloon pack is at time t, by mesh: its path's pose, with a balloon's bob
+// and sway where the path sways (kPathSways); a mesh no path moves stays where it was modelled.
+std::vector<glm::mat4> rig_transforms(const pack::Pack& rigs, float t);
 
 // ---- Overlay -------------------------------------------------------------------------------
 

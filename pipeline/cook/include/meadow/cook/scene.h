@@ -41,6 +41,16 @@ struct PathSampleDesc {
   glm::quat rotation{1, 0, 0, 0};
 };
 
+// An animated object: its meshes, which move as one, and the path Blender keyframed for it.
+struct RigDesc {
+  std::string name;  // unique in the scene; an older scene's balloon group is "balloon"
+  std::vector<std::filesystem::path> sources;
+  float sample_rate = 24.0f;
+  bool loops = true;
+  bool sways = false;  // the viewer adds a balloon's bob and sway (pack::kPathSways)
+  std::vector<PathSampleDesc> path;
+};
+
 struct LightDesc {
   std::string name;
   pack::LightType type = pack::LightType::Point;
@@ -68,10 +78,8 @@ struct SceneDesc {
   std::vector<std::string> ground_objects;
   std::vector<TreePrototypeDesc> prototypes;
   std::vector<TreeInstanceDesc> trees;
-  std::vector<std::filesystem::path> balloon_sources;
-  float balloon_sample_rate = 24.0f;
-  bool balloon_loops = true;
-  std::vector<PathSampleDesc> balloon_path;
+  // The groups' rigs, then an older scene's balloon group (one rig that sways).
+  std::vector<RigDesc> rigs;
 
   std::vector<LightDesc> lights;
   std::vector<WaypointDesc> tour;
@@ -99,7 +107,7 @@ struct SceneDesc {
   float camera_clearance = 1.0f;
 
   // The JSON each pack is cooked from, for the incremental cache's keys.
-  nlohmann::json static_json, trees_json, balloon_json, scene_json;
+  nlohmann::json static_json, trees_json, rigs_json, scene_json;
 };
 
 bool parse_scene(const std::filesystem::path& file, SceneDesc& out, Diagnostics& diags);

@@ -34,7 +34,9 @@ inline constexpr char kMagic[8] = {'M', 'E', 'A', 'D', 'O', 'W', 'P', 'K'};
 // Version 3: where the free-flight camera may go: a scene pack's CameraBounds, and a static
 // pack's ground as a heightfield (GroundGrid and GroundHeights).
 // Version 4: a light's flags (kLightNightOnly: street lamps that are dark by day).
-inline constexpr uint32_t kFormatVersion = 4;
+// Version 5: a balloon pack holds every rig (animated object): a mesh and a path each, the path
+// naming its mesh; a path's kPathSways flag.
+inline constexpr uint32_t kFormatVersion = 5;
 
 inline constexpr uint32_t kPayloadAlignment = 64;
 inline constexpr uint32_t kLargePayloadAlignment = 4096;
@@ -57,7 +59,7 @@ inline constexpr uint64_t kMaxCodecExpansionSlack = 4096;
 enum class PackKind : uint16_t {
   Static = 1,   // terrain, buildings: merged, spatially chunked geometry
   Trees = 2,    // tree prototypes with LODs and their instances
-  Balloon = 3,  // the balloon mesh and its flight path
+  Balloon = 3,  // the rigs (animated objects: the balloon, boats): a mesh and a path each
   Scene = 4,    // lights, tour, sky, settings, references to the other packs
   Model = 5,    // one arbitrary model cooked for viewing
 };
@@ -372,7 +374,9 @@ struct TourSample {
 static_assert(sizeof(TourSample) == 32);
 
 inline constexpr uint32_t kPathLoops = 1u << 0;  // path flag
-inline constexpr uint32_t kKnownPathFlags = kPathLoops;
+// The viewer adds a gentle bob and sway to the baked path, as of a balloon in moving air.
+inline constexpr uint32_t kPathSways = 1u << 1;
+inline constexpr uint32_t kKnownPathFlags = kPathLoops | kPathSways;
 
 struct AnimationPath {
   StringRef name;
@@ -380,7 +384,7 @@ struct AnimationPath {
   uint32_t sample_count;
   float sample_rate;  // samples per second
   uint32_t flags;     // kPath* bits
-  uint32_t mesh;      // the mesh it moves, or kNone
+  uint32_t mesh;      // the mesh it moves (a balloon pack: its rig's), or kNone
   uint32_t reserved[2];
 };
 static_assert(sizeof(AnimationPath) == 32);
