@@ -172,7 +172,7 @@ def reset():
     scene.render.fps = 24
     scene.frame_start = 1
     scene.frame_end = 24 * 48  # the balloon's loop: 48 s
-    for name in ("Static", "Trees", "Balloon", "Lights", "Tour", "Sky"):
+    for name in ("Static", "Trees", "Rigs", "Lights", "Tour", "Sky"):
         scene.collection.children.link(bpy.data.collections.new(name))
     protos = bpy.data.collections.new(PROTOTYPES)
     bpy.data.collections["Trees"].children.link(protos)
@@ -766,7 +766,8 @@ def forest_stands(protos):
 
 def balloon(mats):
     rig = bpy.data.objects.new(BALLOON_RIG, None)
-    coll("Balloon").objects.link(rig)
+    rig["sway"] = True  # the viewer adds a balloon's bob and sway in moving air
+    coll("Rigs").objects.link(rig)
     env = Builder()
     rings, segs = 14, 24
     for j in range(rings):
@@ -780,16 +781,16 @@ def balloon(mats):
             env.quad(p(j + 1, i), p(j + 1, i + 1), p(j, i + 1), p(j, i),
                      ((i / segs, (j + 1) / rings), ((i + 1) / segs, (j + 1) / rings), ((i + 1) / segs, j / rings),
                       (i / segs, j / rings)))
-    o = env.make("Envelope", mats["fabric"], coll("Balloon"), smooth=True)
+    o = env.make("Envelope", mats["fabric"], coll("Rigs"), smooth=True)
     o.parent = rig
     b = Builder()
     b.box((0, 0.5, 0), (1.4, 1.0, 1.4), tile=0.7)
-    ob = b.make("Basket", mats["wood"], coll("Balloon"))
+    ob = b.make("Basket", mats["wood"], coll("Rigs"))
     ob.parent = rig
     ropes = Builder()
     for sx, sz in ((-0.65, -0.65), (0.65, -0.65), (0.65, 0.65), (-0.65, 0.65)):
         ropes.box((sx * 1.6, 1.9, sz * 1.6), (0.04, 2.8, 0.04), tile=1.0)
-    oc = ropes.make("Ropes", mats["rope"], coll("Balloon"))
+    oc = ropes.make("Ropes", mats["rope"], coll("Rigs"))
     oc.parent = rig
     # The flight: a slow loop over the valley, rising and sinking.
     scene = bpy.context.scene
@@ -807,6 +808,107 @@ def balloon(mats):
         fc.modifiers.new("CYCLES")
         for kp in fc.keyframe_points:
             kp.interpolation = "BEZIER"
+
+
+# ---- Boats on the lake ---------------------------------------------------------------------------
+
+WATER_Y = -0.55  # the lake's surface (viewer y)
+# Each boat: its name, the radius of its circle round the lake's centre, turns a loop (+1
+# anticlockwise seen from above, -1 clockwise) and where on its circle it starts (radians).
+BOATS = (("Boat1", 5.0, 1, 0.0), ("Boat2", 3.3, -1, 2.6))
+
+
+def _facing(builder, pts, uv, outward):
+    """A quad wound to face `outward` (a direction)."""
+    a, b, c = (Vector(p) for p in pts[:3])
+    if (b - a).cross(c - a).dot(Vector(outward)) < 0:
+        pts, uv = pts[::-1], uv[::-1]
+    builder.quad(*pts, uv)
+
+
+def boat_hull(outside, inside):
+    """A rowing boat's open hull, 2.8 m long along x (bow at +x), its waterline at y = 0: the
+    planks outside, the bare wood inside (inset 4 cm), a transom at the stern and a rim."""
+    xs = [-1.3 + 2.7 * k / 8 for k in range(9)]
+
+    def section(x, inset):
+        t = (x + 1.3) / 2.7  # 0 at the stern, 1 at the bow
+        w = max(0.03, 0.55 * math.sin(math.pi * min(1.0, 0.35 + 0.75 * t)) - inset)
+        keel = -0.14 + 0.2 * t ** 3 + inset
+        gunwale = 0.32 + 0.12 * t ** 2
+        return [(x, gunwale, -w), (x, keel + 0.1, -0.8 * w), (x, keel, 0.0), (x, keel + 0.1, 0.8 * w), (x, gunwale, w)]
+    for builder, inset, sign in ((outside, 0.0, 1), (inside, 0.04, -1)):
+        rows = [section(x, inset) for x in xs]
+        for i in range(len(xs) - 1):
+            for j in range(4):
+                pts = [rows[i][j], rows[i + 1][j], rows[i + 1][j + 1], rows[i][j + 1]]
+                mid = [sum(p[k] for p in pts) / 4 for k in range(3)]
+                out = (0.0, mid[1] - 0.25, mid[2]) if sign > 0 else (0.0, 0.25 - mid[1], -mid[2])
+                _facing(builder, pts, [(p[0], p[1] + p[2]) for p in pts], out)
+        stern = rows[0]
+        for j in range(4):
+            pts = [stern[j], stern[j + 1], (xs[0], stern[j + 1][1], 0.0), (xs[0], stern[j][1], 0.0)]
+            _facing(builder, pts, [(p[2], p[1]) for p in pts], (-sign, 0.0, 0.0))
+    # The rim: outer gunwale to inner, facing up.
+    outer, inner = [section(x, 0.0) for x in xs], [section(x, 0.04) for x in xs]
+    for i in range(len(xs) - 1):
+        for j in (0, 4):
+            pts = [outer[i][j], outer[i + 1][j], inner[i + 1][j], inner[i][j]]
+            _facing(inside, pts, [(p[0], p[2]) for p in pts], (0.0, 1.0, 0.0))
+
+
+def boat_fittings(wood):
+    """Two thwarts across the hull and a pair of oars resting in the rowlocks."""
+    for x in (-0.55, 0.35):
+        wood.box((x, 0.2, 0.0), (0.24, 0.04, 0.96), tile=1.0)
+    for side in (-1, 1):
+        # Shipped across the gunwale: 2.3 m from the handle inboard, the blade outboard.
+        yaw = side * 0.2
+        cx, cz = -0.1, side * 0.95
+        wood.box((cx, 0.38, cz), (0.06, 0.05, 2.3), tile=1.0, rot_y=yaw)
+        wood.box((cx + side * math.sin(yaw), 0.37, cz + side * math.cos(yaw)), (0.16, 0.02, 0.45), tile=1.0, rot_y=yaw)
+
+
+def boat_path(rig, radius, turns, phase):
+    """Round the lake once in the scene's loop, on the water: bobbing a few centimetres and
+    rolling and pitching a degree or two, on periods that divide the loop."""
+    scene = bpy.context.scene
+    cx, cz, _ = LAKE
+    span = scene.frame_end - scene.frame_start
+    seconds = span / scene.render.fps
+    steps = 192  # a key every quarter second
+    heading = None
+    for k in range(steps + 1):
+        t = seconds * k / steps
+        a = phase + turns * 2 * math.pi * k / steps
+        x, z = cx + radius * math.cos(a), cz + radius * math.sin(a)
+        tx, tz = -turns * math.sin(a), turns * math.cos(a)  # the way it goes (viewer)
+        h = math.atan2(-tz, tx)  # Blender's yaw of the boat's +x
+        if heading is not None:  # unwrapped, so the yaw turns smoothly
+            h += 2 * math.pi * round((heading - h) / (2 * math.pi))
+        heading = h
+        y = WATER_Y + 0.03 * math.sin(2 * math.pi * t / 4 + phase)
+        rig.location = to_blender(x, y, z)
+        rig.rotation_euler = (math.radians(2.5) * math.sin(2 * math.pi * t / 3 + phase),
+                              math.radians(1.2) * math.sin(2 * math.pi * t / 4 + 1.0 + phase), h)
+        frame = scene.frame_start + span * k / steps
+        rig.keyframe_insert("location", frame=frame)
+        rig.keyframe_insert("rotation_euler", frame=frame)
+    for fc in rig.animation_data.action.fcurves:
+        fc.modifiers.new("CYCLES")
+
+
+def boats(mats):
+    """Rowing boats circling the lake, each a rig of 'Rigs' with its meshes parented to it."""
+    for name, radius, turns, phase in BOATS:
+        rig = bpy.data.objects.new(name + "Rig", None)
+        coll("Rigs").objects.link(rig)
+        outside, inside, wood = Builder(), Builder(), Builder()
+        boat_hull(outside, inside)
+        boat_fittings(wood)
+        for part, builder, mat in (("Hull", outside, "planks"), ("Inside", inside, "wood"), ("Oars", wood, "wood")):
+            builder.make(name + part, mats[mat], coll("Rigs")).parent = rig
+        boat_path(rig, radius, turns, phase)
 
 
 def lights():
@@ -980,6 +1082,7 @@ def build(scene, folder, render):
     protos = tree_prototypes(mats, rng, pixels, tex_dir)
     count = forest(protos, rng)
     balloon(mats)
+    boats(mats)
     lights()
     tour()
     sky_empty(render, os.path.basename(folder))

@@ -28,6 +28,8 @@ shot --press 1 --screenshot docs/images/wireframe.png
 # The lake from its shore, mirroring the barn, the house and the trees; the valley from above.
 shot --camera -2,1.2,24:-4,1.5,5 --screenshot docs/images/lake.png
 shot --camera -2,60,40:-2,0,10 --screenshot docs/images/above.png
+# Two rowing boats rounding the lake, 6 s into their loop, bobbing on the water.
+shot --camera 4,1.6,24:-2,-0.6,16 --fixed-dt 6 --screenshot docs/images/boats.png
 # Snow after 21 s of it (K): settled on the roofs, the meadow and the crowns, still falling.
 shot --press K --fixed-dt 7 --frames 3 --screenshot docs/images/snow.png
 # A storm's first strike (seed 1: 3.07 s in, 1.1 km off, in front of the mountains), in its

@@ -89,7 +89,7 @@ gtest_discover_tests(view_frame_tests PROPERTIES LABELS quick DISCOVERY_TIMEOUT 
 
 # The viewer itself, headless on llvmpipe, on scenes cooked by the tests.
 add_executable(view_headless_tests view/headless_test.cpp view/effects_test.cpp view/reload_test.cpp view/responsive_test.cpp
-               view/headless_util.cpp view/default_scene.cpp cook/cook_fixture.cpp)
+               view/headless_util.cpp view/default_scene.cpp cook/cook_fixture.cpp view/boats_test.cpp)
 
 # Golden images of the default scene (see view/golden_test.cpp; scripts/bless_goldens.sh).
 add_executable(view_golden_tests view/golden_test.cpp view/default_scene.cpp cook/cook_fixture.cpp)
@@ -110,7 +110,7 @@ gtest_discover_tests(view_headless_tests PROPERTIES LABELS headless TIMEOUT 600 
 find_program(MEADOW_BLENDER blender)
 if(MEADOW_BLENDER)
   foreach(t export_reproduces_committed broken_conventions moved_tree author_deterministic addon
-            export_only_what_changed export_warnings camera_bounds balloon_flight)
+            export_only_what_changed export_warnings camera_bounds balloon_flight rigs)
     add_test(NAME blender.${t}
              COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/blender/run_blender_tests.py
                      ${CMAKE_SOURCE_DIR} $<TARGET_FILE_DIR:meadow-cook> ${t})

@@ -7,7 +7,13 @@ viewer point (x, y, z) is Blender's (x, -z, y).
 
 import sys
 
-COLLECTIONS = ("Static", "Trees", "Balloon", "Lights", "Tour", "Sky")
+COLLECTIONS = ("Static", "Trees", "Lights", "Tour", "Sky")
+# Optional collections of animated objects: Rigs, one empty a rig (keyframed, its meshes parented
+# to it); or, in older scenes, Balloon with the one empty BALLOON_RIG. A rig whose custom
+# property RIG_SWAY is true bobs and sways in the viewer like a balloon in moving air.
+RIG_COLLECTIONS = ("Rigs", "Balloon")
+RIG_SWAY = "sway"
+RIG_SAMPLE_RATE = 12.0  # path samples a second
 PROTOTYPES = "Prototypes"  # child collection of Trees: one collection per tree kind
 FAR_SUFFIX = "_far"  # a prototype's mesh named so is its far form, the coarsest LOD
 BALLOON_RIG = "BalloonRig"  # the animated empty the balloon's meshes hang from

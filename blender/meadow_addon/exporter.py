@@ -5,7 +5,10 @@ Collections:
   Static   meshes baked and merged by the cooker (terrain, buildings, paths, props)
   Trees    a child collection Prototypes holding one collection per tree kind (its meshes at
            the origin), and empties that instance those collections (the trees)
-  Balloon  an empty named BalloonRig, animated, with the balloon's meshes parented to it
+  Rigs     (optional) animated objects: each empty is a rig, keyframed, with its meshes
+           parented to it; its custom property "sway" (true) adds a balloon's bob and sway
+  Balloon  (optional, older scenes) an empty named BalloonRig, animated, with the balloon's
+           meshes parented to it: one rig named balloon that sways
   Lights   one sun and point (or spot) lights; a light's custom property "range" (metres)
            sets where it fades out, "night_only" (true) keeps it dark by day (street lamps)
   Tour     empties Tour.NN (waypoint positions, in order) and Tour.NN.target (look targets)
@@ -33,7 +36,8 @@ import bpy
 from mathutils import Euler, Matrix, Quaternion, Vector
 
 from .conventions import (BALLOON_RIG, CAMERA_BOUNDS_MAX, CAMERA_BOUNDS_MIN, CAMERA_CLEARANCE, COLLECTIONS, FAR_SUFFIX,
-                          GROUND, PROTOTYPES, SCHEMA_VERSION, SKY_FACES, fail, to_viewer)
+                          GROUND, PROTOTYPES, RIG_COLLECTIONS, RIG_SAMPLE_RATE, RIG_SWAY, SCHEMA_VERSION, SKY_FACES,
+                          fail, to_viewer)
 
 # The record of what each group was exported from (.meadow-export.json in the export folder);
 # a new version here exports every group again.
@@ -392,7 +396,7 @@ def _check_collections(run):
         if name not in bpy.data.collections:
             fail("the scene has no collection '%s' (expected: %s)" % (name, ", ".join(COLLECTIONS)))
     inside = set()
-    for name in COLLECTIONS:
+    for name in COLLECTIONS + tuple(c for c in RIG_COLLECTIONS if c in bpy.data.collections):
         inside.update(o.name for o in bpy.data.collections[name].all_objects)
     for o in sorted(run.scene.objects, key=lambda o: o.name):
         # Cameras are never exported (the tour and the camera settings are), so they may be anywhere.
@@ -542,7 +546,10 @@ def _balloon_path(scene, rig, rate):
 
 
 def _export_balloon(run):
-    balloon = bpy.data.collections["Balloon"]
+    """An older scene's Balloon collection: scene.json's balloon group, as it always was."""
+    balloon = bpy.data.collections.get("Balloon")
+    if balloon is None:
+        return
     balloon_meshes = meshes_of(balloon)
     if not balloon_meshes:
         return
@@ -552,7 +559,7 @@ def _export_balloon(run):
     for o in balloon_meshes:
         if o.parent != rig:
             fail("balloon mesh '%s' is not parented to '%s'" % (o.name, BALLOON_RIG))
-    rate = 12.0
+    rate = RIG_SAMPLE_RATE
     samples = _balloon_path(run.scene, rig, rate)
     # The meshes in the rig's own space: judged relative to the rig, and exported with the
     # rig moved to the origin (two evaluations of the whole scene, so only when they changed).
@@ -563,6 +570,62 @@ def _export_balloon(run):
     run.doc["groups"]["balloon"] = {"sources": [name], "path": {"sample_rate": rate, "loop": True, "samples": samples}}
     run.summary.append("Balloon: %d meshes, %d path samples%s" % (len(balloon_meshes), len(samples),
                                                                   run.unchanged(exported)))
+
+
+def rig_name(o):
+    """A rig's name in scene.json: its empty's, less a trailing 'Rig', lower case, with '_' for
+    anything but letters and digits ('BalloonRig' is 'balloon', 'BoatRig.001' 'boat_001')."""
+    base, _, number = o.name.partition(".")
+    if base.endswith("Rig") and len(base) > 3:
+        base = base[:-3]
+    name = "".join(c if c.isalnum() else "_" for c in (base + ("_" + number if number else "")).lower())
+    return name
+
+
+def _rigs_of(collection):
+    """The Rigs collection's rigs: (name, empty, meshes) by name; each mesh must hang from an
+    empty of the collection."""
+    objects = sorted(collection.all_objects, key=lambda o: o.name)
+    rigs = {o.name: [] for o in objects if o.type == "EMPTY"}
+    for o in objects:
+        if o.type == "MESH":
+            if o.parent is None or o.parent.name not in rigs:
+                fail("mesh '%s' in 'Rigs' is not parented to an empty of 'Rigs' (its rig)" % o.name)
+            rigs[o.parent.name].append(o)
+        elif o.type != "EMPTY":
+            fail("object '%s' in 'Rigs' is neither an empty (a rig) nor a mesh parented to one" % o.name)
+    out, names = [], {"balloon"} if "Balloon" in bpy.data.collections else set()
+    for empty_name, meshes in rigs.items():
+        if not meshes:
+            continue  # an empty with nothing to move: a helper, not a rig
+        empty = bpy.data.objects[empty_name]
+        name = rig_name(empty)
+        if name in names:
+            fail("rig '%s' is named '%s' in scene.json, as another rig is: rename one" % (empty_name, name))
+        names.add(name)
+        out.append((name, empty, meshes))
+    return out
+
+
+def _export_rigs(run):
+    """The Rigs collection: scene.json's rigs, each its meshes in its own space (exported with
+    the rig at the origin, judged relative to it) and its path sampled like the balloon's."""
+    collection = bpy.data.collections.get("Rigs")
+    if collection is None:
+        return
+    entries = []
+    for name, rig, meshes in _rigs_of(collection):
+        samples = _balloon_path(run.scene, rig, RIG_SAMPLE_RATE)
+        copy_textures(meshes, run.out, run.restore, run.warnings)
+        source, path = run.source("rig_" + name)
+        exported = export_group(meshes, path, run.fmt, run.fingerprints,
+                                frame=rig.matrix_world.inverted_safe(), staging=_rig_at_origin(rig))
+        entries.append({"name": name, "sources": [source], "sway": bool(rig.get(RIG_SWAY, False)),
+                        "path": {"sample_rate": RIG_SAMPLE_RATE, "loop": True, "samples": samples}})
+        run.summary.append("Rig %s: %d meshes, %d path samples%s" % (name, len(meshes), len(samples),
+                                                                   run.unchanged(exported)))
+    if entries:
+        run.doc["groups"]["rigs"] = entries
 
 
 def _light(o):
@@ -699,6 +762,7 @@ def _export(out, fmt, restore, summary):
     _export_static(run)
     _export_trees(run, rendered)
     _export_balloon(run)
+    _export_rigs(run)
     _export_lights(run)
     first = _export_tour(run)[0]
     _export_sky(run)

@@ -90,7 +90,8 @@ def main():
     out["pack_bytes"] = {"block_compressed": dir_bytes(packs), "rgba8": dir_bytes(raw_packs)}
 
     # ---- Load: the default scene minus the tiny model, at 64x36 (a frame costs next to nothing).
-    sources = [os.path.join(a.scene, f) for f in ("static.obj", "trees.obj", "balloon.obj")]
+    sources = [os.path.join(a.scene, f) for f in sorted(os.listdir(a.scene))
+               if f in ("static.obj", "trees.obj", "balloon.obj") or (f.startswith("rig_") and f.endswith(".obj"))]
     textures = sorted(os.path.join(a.scene, "textures", f) for f in os.listdir(os.path.join(a.scene, "textures")))
     shot = os.path.join(a.work, "shot.png")
     small, large = "64x36", "960x540"

@@ -7,6 +7,10 @@ CASE: valid | tree_without_prototype | tour_without_waypoints | area_light | no_
       | camera_bounds (valid, with Ground as meadow_ground, the camera's box and clearance, and
         meadow_ground on loose_thing, which is in no collection the export reads)
       | camera_bounds_inverted (min y above max y) | camera_bounds_half (a min without a max)
+      | rigs (valid, with a Rigs collection: two boats, each an empty keyframed round a pond at
+        y 0, a box parented to it; the Balloon collection as it was)
+      | rig_loose_mesh (rigs, with a mesh in Rigs parented to no rig)
+      | no_rigs (valid, with neither a Balloon nor a Rigs collection: a scene from scratch)
 """
 
 import os
@@ -24,6 +28,10 @@ scene = bpy.context.scene
 names = ["Static", "Trees", "Balloon", "Lights", "Tour", "Sky"]
 if case == "no_lights_collection":
     names.remove("Lights")
+if case == "no_rigs":
+    names.remove("Balloon")
+if case.startswith("rig"):
+    names.append("Rigs")
 C = {}
 for n in names:
     C[n] = bpy.data.collections.new(n)
@@ -66,14 +74,29 @@ if case == "tree_without_prototype":
     e.instance_type = "COLLECTION"
     e.instance_collection = loose
     C["Trees"].objects.link(e)
-rig = bpy.data.objects.new(BALLOON_RIG, None)
-C["Balloon"].objects.link(rig)
-b = box("Envelope", (0, 2, 0), (2, 3, 2), C["Balloon"])
-b.parent = rig
-for f, x in ((1, 0.0), (49, 10.0)):
-    rig.location = to_blender(x, 20, 0)
-    rig.keyframe_insert("location", frame=f)
+if "Balloon" in C:
+    rig = bpy.data.objects.new(BALLOON_RIG, None)
+    C["Balloon"].objects.link(rig)
+    b = box("Envelope", (0, 2, 0), (2, 3, 2), C["Balloon"])
+    b.parent = rig
+    for f, x in ((1, 0.0), (49, 10.0)):
+        rig.location = to_blender(x, 20, 0)
+        rig.keyframe_insert("location", frame=f)
 scene.frame_start, scene.frame_end = 1, 48
+if "Rigs" in C:
+    import math
+    for k, (name, radius) in enumerate((("Boat1Rig", 6.0), ("Boat2Rig.001", 3.0))):
+        rig = bpy.data.objects.new(name, None)
+        C["Rigs"].objects.link(rig)
+        box("Hull%d" % k, (0, 0.2, 0), (2.5, 0.5, 1), C["Rigs"]).parent = rig
+        for f in range(1, 50, 4):  # once round the pond in the scene's 48 frames
+            a = 2 * math.pi * (f - 1) / 48
+            rig.location = to_blender(radius * math.cos(a), 0.0, radius * math.sin(a))
+            rig.rotation_euler = (0.0, 0.0, -a)
+            rig.keyframe_insert("location", frame=f)
+            rig.keyframe_insert("rotation_euler", frame=f)
+    if case == "rig_loose_mesh":
+        box("Driftwood", (1, 0, 1), (1, 0.2, 0.2), C["Rigs"])
 if "Lights" in C:
     sun = bpy.data.objects.new("Sun", bpy.data.lights.new("Sun", "SUN"))
     C["Lights"].objects.link(sun)

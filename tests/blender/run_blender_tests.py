@@ -118,9 +118,10 @@ def export_reproduces_committed():
               and all(close(x["position"], y["position"]) and close(x["target"], y["target"])
                       for x, y in zip(a["tour"]["waypoints"], b["tour"]["waypoints"])),
               "the ten waypoints")
-        check(len(a["groups"]["balloon"]["path"]["samples"]) == len(b["groups"]["balloon"]["path"]["samples"]) > 0,
-              "same balloon path samples")
-        for name in ("static.obj", "trees.obj", "balloon.obj"):
+        rigs = lambda doc: [(r["name"], len(r["path"]["samples"]), r["sway"]) for r in doc["groups"]["rigs"]]
+        check(rigs(a) == rigs(b) and rigs(b)[0] == ("balloon", 576, True) and len(rigs(b)) == 3,
+              "the same rigs and path samples: the balloon, which sways, and two boats (%s)" % rigs(b))
+        for name in ("static.obj", "trees.obj", "rig_balloon.obj", "rig_boat1.obj", "rig_boat2.obj"):
             ta, loa, hia = obj_stats(os.path.join(committed, name))
             tb, lob, hib = obj_stats(os.path.join(out, name))
             check(ta == tb and close(loa, lob) and close(hia, hib), "%s: %d triangles, same bounds" % (name, tb))
@@ -133,6 +134,7 @@ def broken_conventions():
         "area_light": "light 'AreaLamp' is of type AREA",
         "night_only_sun": "light 'Sun': a sun cannot be night only",
         "no_lights_collection": "the scene has no collection 'Lights'",
+        "rig_loose_mesh": "mesh 'Driftwood' in 'Rigs' is not parented to an empty of 'Rigs' (its rig)",
         "camera_bounds_inverted": "scene property camera_bounds_min's y (-2) is above camera_bounds_max's (-5)",
         "camera_bounds_half": "scene property 'camera_bounds_min' is set but 'camera_bounds_max' is not",
     }
@@ -511,6 +513,41 @@ def camera_bounds():
             cam = struct.unpack_from("<7fI", scene["CAMB"][0])
             check(close(list(cam[:7]), [-15, -2, -12, 15, 30, 12, 2]) and cam[7] == 1,
                   "%s: scene.mpk holds the camera's box and clearance (%s)" % (fmt, cam))
+
+
+def rigs():
+    """Each empty of a Rigs collection with meshes is a rig: exported in its own space, its path
+    sampled at 12 Hz, cooked into a mesh and a path of the balloon pack beside an older scene's
+    Balloon; a scene with neither collection exports and cooks without them."""
+    with tempfile.TemporaryDirectory() as tmp:
+        for case in ("rigs", "no_rigs"):
+            blend = os.path.join(tmp, case + ".blend")
+            blender("--factory-startup", "--python", os.path.join(SRC, "tests", "blender", "make_scene.py"), "--", case, blend)
+            for fmt in ("obj", "glb"):
+                out = os.path.join(tmp, case + "_" + fmt)
+                blender(blend, "--python", os.path.join(SRC, "blender", "export.py"), "--", "--out", out, "--format", fmt)
+                cook(os.path.join(out, "scene.json"), os.path.join(out, "packs"))
+        for fmt in ("obj", "glb"):
+            doc = json.load(open(os.path.join(tmp, "rigs_" + fmt, "scene.json")))
+            rigs = doc["groups"].get("rigs", [])
+            check([(r["name"], r["sources"], r["sway"]) for r in rigs] ==
+                  [("boat1", ["rig_boat1." + fmt], False), ("boat2_001", ["rig_boat2_001." + fmt], False)]
+                  and "balloon" in doc["groups"], "%s: two rigs, named for their empties, beside the balloon (%s)" % (fmt, [r["name"] for r in rigs]))
+            for r, radius in zip(rigs, (6.0, 3.0)):
+                s = r["path"]["samples"]
+                xz = [math.hypot(p["position"][0], p["position"][2]) for p in s]
+                check(r["path"]["sample_rate"] == 12.0 and len(s) == 24 and all(abs(p["position"][1]) < 1e-4 for p in s)
+                      and all(abs(d - radius) < 0.3 for d in xz) and not close(s[0]["position"], s[6]["position"]),
+                      "%s: %s goes round its circle at y 0, sampled at 12 Hz (%d samples)" % (fmt, r["name"], len(s)))
+            chunks = pack_chunks(os.path.join(tmp, "rigs_" + fmt, "packs", "balloon.mpk"))
+            paths = [struct.unpack_from("<IIIfIIII", chunks["PATH"][0], 32 * k) for k in range(chunks["PATH"][1])]
+            check(len(paths) == 3 and sorted(p[5] for p in paths) == [0, 1, 2] and [p[4] for p in paths] == [1, 1, 3],
+                  "%s: balloon.mpk holds three paths, each moving a mesh of its own; only the balloon sways (%s)" % (fmt, paths))
+            doc = json.load(open(os.path.join(tmp, "no_rigs_" + fmt, "scene.json")))
+            check("rigs" not in doc["groups"] and "balloon" not in doc["groups"]
+                  and not os.path.exists(os.path.join(tmp, "no_rigs_" + fmt, "packs", "balloon.mpk"))
+                  and os.path.isfile(os.path.join(tmp, "no_rigs_" + fmt, "packs", "scene.mpk")),
+                  "%s: a scene with neither Balloon nor Rigs exports and cooks without them" % fmt)
 
 
 globals()[TEST]()

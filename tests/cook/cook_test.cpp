@@ -989,8 +989,8 @@ TEST(ModelCook, TheBalloonsPackDoesNotDependOnTheOrderOfItsFaces) {
   const fs::path src = fs::path(MEADOW_SOURCE_DIR) / "assets_src/countryside";
   std::vector<std::string> lines;
   {
-    std::ifstream in(src / "balloon.obj");
-    ASSERT_TRUE(in) << src / "balloon.obj";
+    std::ifstream in(src / "rig_balloon.obj");
+    ASSERT_TRUE(in) << src / "rig_balloon.obj";
     for (std::string l; std::getline(in, l);) lines.push_back(l);
   }
   std::mt19937 rng(7);
@@ -1021,15 +1021,15 @@ TEST(ModelCook, TheBalloonsPackDoesNotDependOnTheOrderOfItsFaces) {
   ASSERT_NE(shuffled, lines);
   for (const char* dir : {"a", "b"}) {
     fs::create_directories(d / dir);
-    fs::copy(src / "balloon.mtl", d / dir / "balloon.mtl");
+    fs::copy(src / "rig_balloon.mtl", d / dir / "rig_balloon.mtl");
     fs::copy(src / "textures", d / dir / "textures", fs::copy_options::recursive);
   }
   std::string a, b;
   for (const std::string& l : lines) a += l + "\n";
   for (const std::string& l : shuffled) b += l + "\n";
-  write_text(d / "a/balloon.obj", a);
-  write_text(d / "b/balloon.obj", b);
-  const CookResult ra = cook_dir(d / "a/balloon.obj", d / "a/out"), rb = cook_dir(d / "b/balloon.obj", d / "b/out");
+  write_text(d / "a/rig_balloon.obj", a);
+  write_text(d / "b/rig_balloon.obj", b);
+  const CookResult ra = cook_dir(d / "a/rig_balloon.obj", d / "a/out"), rb = cook_dir(d / "b/rig_balloon.obj", d / "b/out");
   ASSERT_EQ(ra.status, CookResult::Status::Ok) << diags_text(ra);
   ASSERT_EQ(rb.status, CookResult::Status::Ok) << diags_text(rb);
   EXPECT_EQ(read_bytes(d / "a/out/model.mpk"), read_bytes(d / "b/out/model.mpk"));

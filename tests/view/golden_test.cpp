@@ -54,6 +54,7 @@ const View kViews[] = {
     {"tree_leaves_and_shadow", "--camera 30,5,6.5:25.2,2.4,11.4"},
     {"snow", "--press K --frames 41"},  // 20 s of snow: settled
     {"lake", "--camera -2,1.2,24:-4,1.5,5"},  // from its shore: the barn and the house mirrored
+    {"boats", "--camera 4,1.6,24:-2,-0.6,16 --frames 13"},  // two rowing boats on the lake, 6 s round it
     // A storm's first strike (seed 1: 3.07 s in, 1.1 km off), in its flash, looking its way.
     {"storm_flash", "--press T --fixed-dt 0.05 --frames 62 --camera 27,8,-3.5:-40,40,71.5"},
 };
