@@ -41,7 +41,7 @@ struct GpuPack {
   std::span<const pack::Mesh> meshes;
   std::span<const pack::Material> materials;
   std::span<const pack::Instance> instances;
-  // World bounds of everything the pack can draw (the balloon's over its whole flight);
+  // World bounds of everything the pack can draw (a balloon pack: its rigs over their whole paths);
   // empty (lo > hi) for a pack that draws nothing.
   glm::vec3 bounds_lo{1e30f}, bounds_hi{-1e30f};
 

@@ -193,7 +193,7 @@ void GpuPacks::look_up(GpuPack& g, const pack::Pack& p) {
       grow(glm::make_vec3(g.batches[b].bounds.min), glm::make_vec3(g.batches[b].bounds.max));
   }
   if (g.kind == pack::PackKind::Balloon && g.bounds_lo.x <= g.bounds_hi.x) {
-    // The balloon flies: its modelled bounds' reach around every point of its path.
+    // The rigs move: the largest rig's modelled reach around every point of every path.
     const float reach = glm::length(glm::max(glm::abs(g.bounds_lo), glm::abs(g.bounds_hi)));
     glm::vec3 lo(1e30f), hi(-1e30f);
     for (const pack::PathSample& ps : p.table<pack::PathSample>()) {

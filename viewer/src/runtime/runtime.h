@@ -1,5 +1,5 @@
-// The viewer's runtime scene as plain C++: input, camera, toggles, tour, balloon, culling and
-// LOD choice. No OpenGL here, so tests drive it directly.
+// The viewer's runtime scene as plain C++: input, camera, toggles, tour, rigs (the balloon,
+// boats), culling and LOD choice. No OpenGL here, so tests drive it directly.
 #pragma once
 
 #include <cstdint>
