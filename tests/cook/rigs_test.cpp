@@ -20,10 +20,11 @@ namespace {
 void write_boat(const fs::path& dir, const std::string& name, const char* material) {
   std::string obj = "mtllib " + name + ".mtl\no Hull\n";
   for (int i = 0; i < 8; ++i)
-    obj += "v " + std::to_string(i & 1 ? 1.5 : -1.5) + " " + std::to_string(i & 2 ? 0.4 : -0.1) + " " +
-           std::to_string(i & 4 ? 0.5 : -0.5) + "\n";
+    obj += "v " + std::to_string(i & 1 ? 1.5 : -1.5) + " " + std::to_string(i & 2 ? 0.4 : -0.1) +
+           " " + std::to_string(i & 4 ? 0.5 : -0.5) + "\n";
   obj += std::string("usemtl ") + material + "\n";
-  for (const char* f : {"1 3 4 2", "5 6 8 7", "1 2 6 5", "3 7 8 4", "1 5 7 3", "2 4 8 6"}) obj += std::string("f ") + f + "\n";
+  for (const char* f : {"1 3 4 2", "5 6 8 7", "1 2 6 5", "3 7 8 4", "1 5 7 3", "2 4 8 6"})
+    obj += std::string("f ") + f + "\n";
   write_text(dir / (name + ".obj"), obj);
   write_text(dir / (name + ".mtl"), std::string("newmtl ") + material + "\nKd 0.5 0.3 0.2\n");
 }
@@ -36,7 +37,8 @@ json boat_rig(const std::string& name, float radius) {
     samples.push_back({{"position", {radius * std::cos(a), -0.55f, 17.0f + radius * std::sin(a)}},
                        {"rotation", {0.0f, std::sin(-0.5f * a), 0.0f, std::cos(-0.5f * a)}}});
   }
-  return {{"name", name}, {"sources", {name + ".obj"}},
+  return {{"name", name},
+          {"sources", {name + ".obj"}},
           {"path", {{"sample_rate", 1}, {"loop", true}, {"samples", samples}}}};
 }
 
@@ -85,7 +87,8 @@ TEST_F(Rigs, EachRigGetsItsOwnMeshAndPath) {
   for (size_t i = 0; i < 3; ++i) {
     EXPECT_EQ(p.string(paths[i].name), names[i]);
     ASSERT_LT(paths[i].mesh, meshes.size());
-    EXPECT_EQ(p.string(meshes[paths[i].mesh].name), names[i]) << "path " << i << " moves its own rig's mesh";
+    EXPECT_EQ(p.string(meshes[paths[i].mesh].name), names[i])
+        << "path " << i << " moves its own rig's mesh";
     EXPECT_EQ(paths[i].sample_count, 4u);
     EXPECT_EQ(paths[i].first_sample, 4u * i);
   }
@@ -115,7 +118,9 @@ TEST_F(Rigs, TwoRigsOfOneNameAreAnError) {
   edit([](json& g) { g["rigs"] = {boat_rig("boat1", 5.0f), boat_rig("boat1", 3.0f)}; });
   CookResult r = cook_dir(scene_, out_);
   EXPECT_NE(r.status, CookResult::Status::Ok);
-  EXPECT_NE(diags_text(r).find("at /groups/rigs/1/name: a second rig named 'boat1'"), std::string::npos) << diags_text(r);
+  EXPECT_NE(diags_text(r).find("at /groups/rigs/1/name: a second rig named 'boat1'"),
+            std::string::npos)
+      << diags_text(r);
 }
 
 TEST_F(Rigs, ARigNamedBalloonBesideABalloonGroupIsAnError) {

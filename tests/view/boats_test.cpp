@@ -30,14 +30,17 @@ TEST(Boats, CircleTheLakeOnItsWaterFacingTheWayTheyGo) {
     ASSERT_LT(mesh, p.table<pack::Mesh>().size());
     float travelled = 0, lowest = 1e9f, highest = -1e9f;
     for (float t = 0; t < 48.0f; t += 0.5f) {
-      const glm::mat4 now = view::rig_transforms(p, t)[mesh], next = view::rig_transforms(p, t + 0.5f)[mesh];
+      const glm::mat4 now = view::rig_transforms(p, t)[mesh],
+                      next = view::rig_transforms(p, t + 0.5f)[mesh];
       const glm::vec3 at(now[3]), step = glm::vec3(next[3]) - at;
       lowest = std::min(lowest, at.y);
       highest = std::max(highest, at.y);
-      EXPECT_LT(std::hypot(at.x - kLakeX, at.z - kLakeZ), kLakeRadius - 1.5f) << "t " << t << ": on the lake, clear of its shore";
+      EXPECT_LT(std::hypot(at.x - kLakeX, at.z - kLakeZ), kLakeRadius - 1.5f)
+          << "t " << t << ": on the lake, clear of its shore";
       travelled += glm::length(step);
       // The bow (+x, as modelled) leads; the boat sits level within a few degrees.
-      const glm::vec3 bow = glm::normalize(glm::vec3(now[0])), up = glm::normalize(glm::vec3(now[1]));
+      const glm::vec3 bow = glm::normalize(glm::vec3(now[0])),
+                      up = glm::normalize(glm::vec3(now[1]));
       EXPECT_GT(glm::dot(bow, glm::normalize(step)), 0.95f) << "t " << t;
       EXPECT_GT(up.y, std::cos(glm::radians(5.0f))) << "t " << t;
     }

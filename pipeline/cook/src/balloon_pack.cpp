@@ -48,9 +48,15 @@ Built build_balloon(const SceneDesc& scene, const CookSettings& st) {
     const auto m = std::find(meshes.begin(), meshes.end(), rig.name);
     // A rig whose triangles were all dropped keeps its path, moving nothing.
     const uint32_t mesh = m == meshes.end() ? pack::kNone : uint32_t(m - meshes.begin());
-    const uint32_t flags = (rig.loops ? pack::kPathLoops : 0u) | (rig.sways ? pack::kPathSways : 0u);
-    paths.push_back({pack.add_string(rig.name), uint32_t(samples.size()), uint32_t(rig.path.size()), rig.sample_rate,
-                     flags, mesh, {0, 0}});
+    const uint32_t flags =
+        (rig.loops ? pack::kPathLoops : 0u) | (rig.sways ? pack::kPathSways : 0u);
+    paths.push_back({pack.add_string(rig.name),
+                     uint32_t(samples.size()),
+                     uint32_t(rig.path.size()),
+                     rig.sample_rate,
+                     flags,
+                     mesh,
+                     {0, 0}});
     for (const PathSampleDesc& d : rig.path) samples.push_back(path_sample(d));
   }
   pack.add_table<pack::AnimationPath>(paths);
@@ -66,8 +72,8 @@ Built build_balloon(const SceneDesc& scene, const CookSettings& st) {
 const PackBuilderSpec kBalloonPack{
     pack::PackKind::Balloon,
     [](const SceneDesc* scene) {
-      return scene != nullptr &&
-             std::any_of(scene->rigs.begin(), scene->rigs.end(), [](const RigDesc& r) { return !r.sources.empty(); });
+      return scene != nullptr && std::any_of(scene->rigs.begin(), scene->rigs.end(),
+                                             [](const RigDesc& r) { return !r.sources.empty(); });
     },
     [](const SceneDesc* scene, const CookSettings&) { return scene->rigs_json; },
     [](const SceneDesc* scene, const CookSettings& st) { return build_balloon(*scene, st); }};
