@@ -237,7 +237,7 @@ void Renderer::fit(const FrameInput& in) {
   view.view_proj = in.proj * in.view;
   view.eye = in.camera_position;
   view.fov_y_radians = in.fov_y_radians;
-  view.balloon = in.balloon_transform;
+  view.rigs = in.rig_transforms;
   camera_list_.gather(packs_.all(), view);
   const DrawCounts& counts = camera_list_.counts();
   stats_.triangles = counts.triangles;
@@ -484,7 +484,7 @@ bool Renderer::fit_shadows(const FrameInput& in) {
   f.aspect = float(width_) / float(height_);
   f.near_plane = in.near_plane;
   f.light_direction = in.world.light_direction;
-  if (!shadows_.fit(packs_.all(), f, frame_, in.camera_position, in.fov_y_radians, in.balloon_transform)) return false;
+  if (!shadows_.fit(packs_.all(), f, frame_, in.camera_position, in.fov_y_radians, in.rig_transforms)) return false;
   for (int k = 0; k < kCascades; ++k)
     if (shadows_.due(k))
       write_view(kViewCascade0 + k, shadows_.cascades().cascades[size_t(k)].view_proj, in.camera_position);
@@ -497,7 +497,7 @@ void Renderer::fit_lamp_shadows(const FrameInput& in, const glm::mat4& camera) {
   std::vector<glm::mat4> views{camera};
   if (reflection_on_) views.push_back(reflection_.view_proj());
   lamp_shadows_.fit(packs_.all(), in.world.point_lights, views, in.camera_position, in.fov_y_radians,
-                    in.world.wind_strength, in.balloon_transform, frame_);
+                    in.world.wind_strength, in.rig_transforms, frame_);
   for (int k = 0; k < kLampShadows; ++k)
     if (lamp_shadows_.due(k))
       for (int f = 0; f < 6; ++f)

@@ -39,7 +39,7 @@ class ViewControls {
   // free flight, kept in the world. In a counted frame the weather and time of day move on too.
   void move(float dt, bool counting, const std::pair<glm::vec3, glm::vec3>* view);
   // The frame's camera, projection and world for a `width` x `height` picture at `time`.
-  FrameInput frame_input(int width, int height, float time, const pack::Pack* balloon) const;
+  FrameInput frame_input(int width, int height, float time, const pack::Pack* rigs) const;
 
   // The window's panel: what it shows, and what its widgets made of that (runtime/panel.h).
   PanelValues panel_values() const { return meadow::view::panel_values(state_, env_, motion_); }

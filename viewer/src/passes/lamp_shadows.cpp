@@ -52,13 +52,13 @@ bool LampShadowsPass::any_due() const {
 }
 
 namespace {
-// Where a rig's meshes are: their modelled box's centre placed by `place`, with the box's
+// Where mesh `m` of a rigs pack is: its modelled box's centre placed by `place`, with the box's
 // reach around it (whatever way `place` turns it).
-std::pair<glm::vec3, glm::vec3> rig_box(const GpuPack& p, const glm::mat4& place) {
+std::pair<glm::vec3, glm::vec3> rig_box(const GpuPack& p, size_t m, const glm::mat4& place) {
   glm::vec3 lo(1e30f), hi(-1e30f);
-  for (const pack::Batch& b : p.batches) {
-    lo = glm::min(lo, glm::make_vec3(b.bounds.min));
-    hi = glm::max(hi, glm::make_vec3(b.bounds.max));
+  for (uint32_t b = p.meshes[m].first_batch; b < p.meshes[m].first_batch + p.meshes[m].batch_count; ++b) {
+    lo = glm::min(lo, glm::make_vec3(p.batches[b].bounds.min));
+    hi = glm::max(hi, glm::make_vec3(p.batches[b].bounds.max));
   }
   if (lo.x > hi.x) return {lo, hi};
   const glm::vec3 c = glm::vec3(place * glm::vec4(0.5f * (lo + hi), 1.0f));
@@ -76,14 +76,17 @@ bool trees_near(const std::map<std::string, GpuPack>& packs, const PointLight& l
 }
 
 // Whether a rig near a lamp (now or last frame) moved.
-bool rig_moved_near(const std::map<std::string, GpuPack>& packs, const PointLight& l, const glm::mat4& balloon,
-                    const glm::mat4& last_balloon) {
-  if (balloon == last_balloon) return false;
+bool rig_moved_near(const std::map<std::string, GpuPack>& packs, const PointLight& l, std::span<const glm::mat4> rigs,
+                    std::span<const glm::mat4> last_rigs) {
   for (const auto& [key, p] : packs) {
     if (p.kind != pack::PackKind::Balloon) continue;
-    const auto [lo, hi] = rig_box(p, balloon);
-    const auto [was_lo, was_hi] = rig_box(p, last_balloon);
-    if (in_lamp_range(lo, hi, l.position, l.range) || in_lamp_range(was_lo, was_hi, l.position, l.range)) return true;
+    for (size_t m = 0; m < p.meshes.size() && m < rigs.size(); ++m) {
+      const glm::mat4 was = m < last_rigs.size() ? last_rigs[m] : glm::mat4(1.0f);
+      if (rigs[m] == was) continue;
+      const auto [lo, hi] = rig_box(p, m, rigs[m]);
+      const auto [was_lo, was_hi] = rig_box(p, m, was);
+      if (in_lamp_range(lo, hi, l.position, l.range) || in_lamp_range(was_lo, was_hi, l.position, l.range)) return true;
+    }
   }
   return false;
 }
@@ -91,7 +94,7 @@ bool rig_moved_near(const std::map<std::string, GpuPack>& packs, const PointLigh
 
 void LampShadowsPass::fit(const std::map<std::string, GpuPack>& packs, std::span<const PointLight> lamps,
                           std::span<const glm::mat4> views, const glm::vec3& eye, float fov_y_radians, float wind,
-                          const glm::mat4& balloon, uint64_t frame) {
+                          std::span<const glm::mat4> rigs, uint64_t frame) {
   plan_ = LampShadowPlan{};
   if (size_ <= 0) return;
   // Trees do not move about: which lamps have some in range is found again only when the packs
@@ -106,9 +109,9 @@ void LampShadowsPass::fit(const std::map<std::string, GpuPack>& packs, std::span
   std::vector<LampInView> seen = trees_of_;
   for (size_t i = 0; i < lamps.size(); ++i) {
     seen[i].sways = seen[i].sways && wind > 0;
-    seen[i].moved = rig_moved_near(packs, lamps[i], balloon, last_balloon_);
+    seen[i].moved = rig_moved_near(packs, lamps[i], rigs, last_rigs_);
   }
-  last_balloon_ = balloon;
+  last_rigs_.assign(rigs.begin(), rigs.end());
   std::vector<Frustum> frustums;
   for (const glm::mat4& v : views) frustums.push_back(Frustum::from(v));
   plan_ = plan_lamp_shadows(seen, frustums, eye, layers_, frame);
@@ -123,7 +126,7 @@ void LampShadowsPass::fit(const std::map<std::string, GpuPack>& packs, std::span
       // is redrawn within a few frames (the static meshes have no LODs).
       v.eye = eye;
       v.fov_y_radians = fov_y_radians;
-      v.balloon = balloon;
+      v.rigs = rigs;
       lists_[size_t(6 * k + f)].gather(packs, v);
     }
   }

@@ -33,11 +33,11 @@ class LampShadowsPass {
   void invalidate(bool packs);
   // Plans the frame for `lamps` (the frame's point lights) seen through `views` (the camera's
   // frustum, and the mirror's while it is drawn) from `eye`, and gathers the lists of the faces
-  // due, with the LODs the camera sees; the balloon is where `balloon` puts it, and the trees
+  // due, with the LODs the camera sees; each rig's mesh is where `rigs` puts it, and the trees
   // sway when `wind` > 0.
   void fit(const std::map<std::string, GpuPack>& packs, std::span<const PointLight> lamps,
            std::span<const glm::mat4> views, const glm::vec3& eye, float fov_y_radians, float wind,
-           const glm::mat4& balloon, uint64_t frame);
+           std::span<const glm::mat4> rigs, uint64_t frame);
   // Each lamp's layer this frame; -1: it casts none.
   int layer_of(size_t lamp) const { return lamp < plan_.layer.size() ? plan_.layer[lamp] : -1; }
   bool any_due() const;
@@ -57,7 +57,7 @@ class LampShadowsPass {
   std::array<LampLayer, kLampShadows> layers_{};
   std::array<std::array<glm::mat4, 6>, kLampShadows> views_{};
   LampShadowPlan plan_;
-  glm::mat4 last_balloon_{1.0f};
+  std::vector<glm::mat4> last_rigs_;  // last frame's places of the rigs' meshes
   // Each lamp as last planned, `sways` saying whether trees stand in its range (wind aside).
   std::vector<LampInView> trees_of_;
   bool trees_known_ = false;

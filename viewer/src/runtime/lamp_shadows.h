@@ -3,7 +3,7 @@
 //
 // A lamp's map is a cube of six 90-degree views from the lamp, each holding the distance to
 // the nearest caster over the lamp's range (shaders/lamp_depth.frag). A map is drawn when its
-// lamp takes a layer and then only when something in its range moves: a rig (the balloon)
+// lamp takes a layer and then only when something in its range moves: a rig (the balloon, a boat)
 // that is or was in range and moved, or, while the wind blows, the trees in range. Their
 // sway is the coarser update: of the maps that hold swaying trees, one is redrawn a frame,
 // the one drawn longest ago.
