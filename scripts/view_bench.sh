@@ -84,13 +84,14 @@ def weather(cam, keys, extra=()):
                     "--press", keys, "--fixed-dt", "1.0", *extra], check=True)
     return json.load(open(stats))["cpu_frame_ms"]["median"]
 runs = {"rain": [], "snow": [], "storm": [], "rain, no reflection": [], "night": [], "night, no lamp shadows": [],
-        "storm at night": []}
+        "storm at night": [], "rain, no lamp shadows or smoke": []}
 for r in range(int(rounds)):
     for i in views:
         wp = tour[i]
         cam = ",".join(map(str, wp["position"])) + ":" + ",".join(map(str, wp["target"]))
         order = [("rain", "P", ()), ("snow", "K", ()), ("storm", "T", ()), ("rain, no reflection", "P", ("--reflections", "off")),
-                 ("night", "N", ()), ("night, no lamp shadows", "N", ("--lamp-shadows", "off")), ("storm at night", "T N", ())]
+                 ("night", "N", ()), ("night, no lamp shadows", "N", ("--lamp-shadows", "off")), ("storm at night", "T N", ()),
+                 ("rain, no lamp shadows or smoke", "P", ("--lamp-shadows", "off", "--smoke", "off"))]
         for name, keys, extra in (order if r % 2 == 0 else order[::-1]):
             runs[name].append(weather(cam, keys, extra))
 rain = statistics.median(runs["rain"])
@@ -98,6 +99,12 @@ print("weathers: median frame " + ", ".join(f"{k} {statistics.median(v):.1f} ms 
                                             for k, v in runs.items()))
 night = statistics.median(runs["night, no lamp shadows"])
 print(f"lamp shadows: night {statistics.median(runs['night']) / night:.2f}x the night without them")
+# #27's budget: the heaviest the valley gets (a storm at night, with lamp shadows, smoke and fire
+# and the boats) against the frame with sun shadows and rain from before them (the boats' few
+# hundred triangles stay in both).
+before = statistics.median(runs["rain, no lamp shadows or smoke"])
+print(f"heaviest: storm at night {statistics.median(runs['storm at night']) / before:.2f}x rain without lamp shadows "
+      f"and smoke (budget 1.30x)")
 
 # Smoke and fire (the chimney's and the campfire's emitters) against the same frames without
 # them (--smoke off), alternating: from the default camera, close to the chimney, and at the
