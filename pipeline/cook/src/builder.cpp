@@ -139,7 +139,7 @@ pack::Instance place_instance(uint32_t mesh, const glm::mat4& m, const glm::vec3
 ProcessOptions process_options(const CookSettings& st, pack::AlphaMode mode) {
   ProcessOptions o;
   o.overdraw_threshold = mode == pack::AlphaMode::Opaque ? 1.0f : st.overdraw_threshold;
-  o.measure_overdraw = st.analyze_overdraw;
+  o.measure_report = st.analyze_overdraw;
   return o;
 }
 

@@ -55,16 +55,14 @@ void compute_normals(std::vector<Vertex>& v, const std::vector<uint32_t>& idx) {
   }
 }
 
-MeshStats analyze(const std::vector<uint32_t>& idx, const std::vector<Vertex>& v, bool overdraw) {
+// A mesh's vertex cache and overdraw figures (in the *_after fields).
+MeshStats analyze(const std::vector<uint32_t>& idx, const std::vector<Vertex>& v) {
   MeshStats s;
   if (idx.empty()) return s;
   auto vc = meshopt_analyzeVertexCache(idx.data(), idx.size(), v.size(), kCacheSize, 0, 0);
   s.acmr_after = vc.acmr;
   s.atvr_after = vc.atvr;
-  if (overdraw) {
-    auto od = meshopt_analyzeOverdraw(idx.data(), idx.size(), &v[0].position.x, v.size(), sizeof(Vertex));
-    s.overdraw_after = od.overdraw;
-  }
+  s.overdraw_after = meshopt_analyzeOverdraw(idx.data(), idx.size(), &v[0].position.x, v.size(), sizeof(Vertex)).overdraw;
   return s;
 }
 
@@ -288,23 +286,28 @@ std::vector<uint32_t> weld(const Triangles& in, ProcessedMesh& out) {
 // cache the figures are measured with; each then goes through the overdraw optimizer, and
 // the one that keeps the lower ACMR is kept (the general one on a tie). Neither wins
 // everywhere: the FIFO order is better on the grid-like terrain, the general one on most
-// models.
+// models. `stats` gets the kept order's figures (the fetch order that follows renumbers the
+// vertices, which changes no cache hit).
 std::vector<uint32_t> best_order(const std::vector<uint32_t>& idx, const std::vector<Vertex>& vertices,
-                                 float overdraw_threshold) {
+                                 float overdraw_threshold, meshopt_VertexCacheStatistics& stats) {
   const size_t nv = vertices.size();
+  std::vector<uint32_t> cache(idx.size());
   auto ordered = [&](bool fifo) {
-    std::vector<uint32_t> cache(idx.size()), result(idx.size());
+    std::vector<uint32_t> result(idx.size());
     if (fifo) meshopt_optimizeVertexCacheFifo(cache.data(), idx.data(), idx.size(), nv, kCacheSize);
     else meshopt_optimizeVertexCache(cache.data(), idx.data(), idx.size(), nv);
     meshopt_optimizeOverdraw(result.data(), cache.data(), cache.size(), &vertices[0].position.x, nv, sizeof(Vertex),
                              overdraw_threshold);
     return result;
   };
-  auto acmr = [&](const std::vector<uint32_t>& order) {
-    return meshopt_analyzeVertexCache(order.data(), order.size(), nv, kCacheSize, 0, 0).acmr;
+  auto analyzed = [&](const std::vector<uint32_t>& order) {
+    return meshopt_analyzeVertexCache(order.data(), order.size(), nv, kCacheSize, 0, 0);
   };
   std::vector<uint32_t> general = ordered(false), fifo = ordered(true);
-  return acmr(fifo) < acmr(general) ? std::move(fifo) : std::move(general);
+  const meshopt_VertexCacheStatistics of_general = analyzed(general), of_fifo = analyzed(fifo);
+  const bool fifo_wins = of_fifo.acmr < of_general.acmr;
+  stats = fifo_wins ? of_fifo : of_general;
+  return fifo_wins ? std::move(fifo) : std::move(general);
 }
 
 }  // namespace
@@ -321,8 +324,15 @@ ProcessedMesh process_mesh(Triangles in, const ProcessOptions& options) {
     out.vertices.clear();
     return out;
   }
-  MeshStats before = analyze(idx, out.vertices, options.measure_overdraw);
-  idx = best_order(idx, out.vertices, options.overdraw_threshold);
+  // The figures before optimizing are only the report's.
+  if (options.measure_report) {
+    const MeshStats before = analyze(idx, out.vertices);
+    out.stats.acmr_before = before.acmr_after;
+    out.stats.atvr_before = before.atvr_after;
+    out.stats.overdraw_before = before.overdraw_after;
+  }
+  meshopt_VertexCacheStatistics cache{};
+  idx = best_order(idx, out.vertices, options.overdraw_threshold, cache);
   std::vector<Vertex> fetched(out.vertices.size());
   const size_t used = meshopt_optimizeVertexFetch(fetched.data(), idx.data(), idx.size(), out.vertices.data(),
                                                   out.vertices.size(), sizeof(Vertex));
@@ -330,15 +340,14 @@ ProcessedMesh process_mesh(Triangles in, const ProcessOptions& options) {
   out.vertices = std::move(fetched);
   out.indices = std::move(idx);
 
-  MeshStats after = analyze(out.indices, out.vertices, options.measure_overdraw);
   out.stats.vertices = out.vertices.size();
   out.stats.triangles = out.indices.size() / 3;
-  out.stats.acmr_before = before.acmr_after;
-  out.stats.atvr_before = before.atvr_after;
-  out.stats.overdraw_before = before.overdraw_after;
-  out.stats.acmr_after = after.acmr_after;
-  out.stats.atvr_after = after.atvr_after;
-  out.stats.overdraw_after = after.overdraw_after;
+  // As meshopt_analyzeVertexCache would give them for the fetched vertices.
+  out.stats.acmr_after = cache.acmr;
+  out.stats.atvr_after = float(cache.vertices_transformed) / float(used);
+  if (options.measure_report)
+    out.stats.overdraw_after = meshopt_analyzeOverdraw(out.indices.data(), out.indices.size(), &out.vertices[0].position.x,
+                                                       out.vertices.size(), sizeof(Vertex)).overdraw;
   return out;
 }
 

@@ -46,7 +46,8 @@ struct ProcessedMesh {
 
 struct ProcessOptions {
   float overdraw_threshold = 1.05f;
-  bool measure_overdraw = true;
+  // The figures only the report shows: overdraw before and after, ACMR and ATVR before.
+  bool measure_report = true;
   // When > 0, attributes are first snapped to the grid they will be stored on (positions at
   // this coarsest step): vertices that would be stored alike are welded before optimizing.
   float position_step = 0.001f;
