@@ -123,6 +123,43 @@ void snap_to_storage(std::vector<Vertex>& verts, float max_step, bool world_grid
   }
 }
 
+// The order of two vertices by their bytes, as memcmp gives it (negative, zero or positive).
+int vertex_order(const std::vector<Vertex>& v, uint32_t a, uint32_t b) {
+  return a == b ? 0 : std::memcmp(&v[a], &v[b], sizeof(Vertex));
+}
+
+// The order of two triangles' corners compared in turn, each starting at its rotation ra / rb.
+int corners_order(const std::vector<Vertex>& v, const uint32_t* a, int ra, const uint32_t* b, int rb) {
+  for (int k = 0; k < 3; ++k)
+    if (const int c = vertex_order(v, a[(ra + k) % 3], b[(rb + k) % 3])) return c;
+  return 0;
+}
+
+// Which of a triangle's three rotations is the least, its corners compared in turn (so that
+// two equal corners, as in a triangle that welding will drop, still give one answer).
+int least_rotation(const std::vector<Vertex>& v, const uint32_t* c) {
+  int best = 0;
+  for (int r = 1; r < 3; ++r)
+    if (corners_order(v, c, r, c, best) < 0) best = r;
+  return best;
+}
+
+// The triangles' places ordered by their codes (30 bits), each code's in the order given: a
+// radix sort, three passes of 10 bits (the same order as sorting (code, place) pairs).
+std::vector<uint32_t> sorted_by_code(const std::vector<uint32_t>& codes) {
+  const size_t n = codes.size();
+  std::vector<uint32_t> order(n), next(n);
+  std::iota(order.begin(), order.end(), 0u);
+  for (int shift = 0; shift < 30; shift += 10) {
+    std::vector<uint32_t> start(1025, 0);
+    for (uint32_t c : codes) ++start[((c >> shift) & 0x3ff) + 1];
+    for (size_t d = 1; d < start.size(); ++d) start[d] += start[d - 1];
+    for (uint32_t t : order) next[start[(codes[t] >> shift) & 0x3ff]++] = t;
+    order.swap(next);
+  }
+  return order;
+}
+
 // Orders a mesh's triangles by what they are, not by where a source lists them: Blender's OBJ
 // writer lists the same faces (and their normals) in another order from one export of a scene
 // to the next, and every step after this one (welding, computed normals, the cache, overdraw and
@@ -134,25 +171,6 @@ void snap_to_storage(std::vector<Vertex>& verts, float max_step, bool world_grid
 void canonical_order(Triangles& in) {
   const size_t n = in.indices.size() / 3;
   if (n < 2) return;
-  auto corner_less = [&](uint32_t a, uint32_t b) {
-    return std::memcmp(&in.vertices[a], &in.vertices[b], sizeof(Vertex)) < 0;
-  };
-  // Which of a triangle's three rotations is the least, its corners compared in turn (so that
-  // two equal corners, as in a triangle that welding will drop, still give one answer).
-  auto least_rotation = [&](const uint32_t* c) {
-    auto rotation_less = [&](int a, int b) {
-      for (int k = 0; k < 3; ++k) {
-        const uint32_t ca = c[(a + k) % 3], cb = c[(b + k) % 3];
-        if (corner_less(ca, cb)) return true;
-        if (corner_less(cb, ca)) return false;
-      }
-      return false;
-    };
-    int best = 0;
-    for (int r = 1; r < 3; ++r)
-      if (rotation_less(r, best)) best = r;
-    return best;
-  };
   glm::vec3 lo(INFINITY), hi(-INFINITY);
   for (uint32_t i : in.indices) {
     lo = glm::min(lo, in.vertices[i].position);
@@ -170,36 +188,27 @@ void canonical_order(Triangles& in) {
     v = (v | (v << 2)) & 0x09249249;
     return v;
   };
-  // Sorted as 64-bit keys (Morton code, then the input's place), then each run of one Morton code
-  // by its corners: only that second sort decides among neighbours, so the input's place in the
-  // key never shows in the result.
-  std::vector<uint64_t> keyed(n);
+  std::vector<uint32_t> codes(n);
   for (size_t t = 0; t < n; ++t) {
     uint32_t* c = &in.indices[3 * t];
-    std::rotate(c, c + least_rotation(c), c + 3);
+    std::rotate(c, c + least_rotation(in.vertices, c), c + 3);
     const glm::vec3 centre = (in.vertices[c[0]].position + in.vertices[c[1]].position + in.vertices[c[2]].position) / 3.0f;
     const glm::uvec3 q = boxed ? glm::uvec3(glm::clamp((centre - lo) * scale, glm::vec3(0.0f), glm::vec3(1023.0f)))
                                : glm::uvec3(0);
-    keyed[t] = uint64_t(spread(q.x) | (spread(q.y) << 1) | (spread(q.z) << 2)) << 32 | uint64_t(t);
+    codes[t] = spread(q.x) | (spread(q.y) << 1) | (spread(q.z) << 2);
   }
-  std::sort(keyed.begin(), keyed.end());
-  auto tri_less = [&](uint64_t a, uint64_t b) {
-    const uint32_t ta = uint32_t(a), tb = uint32_t(b);
-    for (int k = 0; k < 3; ++k) {
-      const uint32_t ca = in.indices[3 * size_t(ta) + k], cb = in.indices[3 * size_t(tb) + k];
-      if (corner_less(ca, cb)) return true;
-      if (corner_less(cb, ca)) return false;
-    }
-    return false;
+  // Ordered by Morton code, then each run of one code by its corners: only that second sort
+  // decides among neighbours, so the input's place never shows in the result.
+  std::vector<uint32_t> order = sorted_by_code(codes);
+  auto tri_less = [&](uint32_t a, uint32_t b) {
+    return corners_order(in.vertices, &in.indices[3 * size_t(a)], 0, &in.indices[3 * size_t(b)], 0) < 0;
   };
   for (size_t a = 0; a < n;) {
     size_t b = a + 1;
-    while (b < n && (keyed[b] >> 32) == (keyed[a] >> 32)) ++b;
-    if (b - a > 1) std::sort(keyed.begin() + long(a), keyed.begin() + long(b), tri_less);
+    while (b < n && codes[order[b]] == codes[order[a]]) ++b;
+    if (b - a > 1) std::sort(order.begin() + long(a), order.begin() + long(b), tri_less);
     a = b;
   }
-  std::vector<uint32_t> order(n);
-  for (size_t t = 0; t < n; ++t) order[t] = uint32_t(keyed[t]);
   std::vector<uint32_t> sorted(in.indices.size());
   for (size_t t = 0; t < n; ++t)
     for (int k = 0; k < 3; ++k) sorted[3 * t + k] = in.indices[3 * order[t] + k];
