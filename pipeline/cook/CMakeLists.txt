@@ -20,6 +20,7 @@ add_library(meadow_cook STATIC
   src/balloon_pack.cpp
   src/builder.cpp
   src/cache.cpp
+  src/canonical_order.cpp
   src/cook.cpp
   src/diagnostics.cpp
   src/file_io.cpp
