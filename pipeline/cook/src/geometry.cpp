@@ -24,10 +24,20 @@ int bits_for(float extent, float step, int lo) {
   return bits;
 }
 
+// std::lround's result (halves away from zero) without its library call, which every stored
+// attribute of every vertex pays twice: below 2^23 a float's difference from its truncation is
+// exact. (Checked against std::lround for every float within 65536.)
+long round_half_away(float x) {
+  if (!(std::abs(x) < 8388608.0f)) return std::lround(x);
+  const long t = long(x);
+  const float f = x - float(t);
+  return t + (f >= 0.5f) - (f <= -0.5f);
+}
+
 // A value in [0, 1] on the low `bits` bits of a 16-bit unorm.
 uint16_t quantize(float t, int bits) {
   const uint32_t maxq = (1u << bits) - 1;
-  return uint16_t(std::lround(std::clamp(t, 0.0f, 1.0f) * float(maxq)));
+  return uint16_t(round_half_away(std::clamp(t, 0.0f, 1.0f) * float(maxq)));
 }
 
 // The scale that turns a `bits`-bit value stored by quantize(), read as a unorm16, back into
@@ -69,7 +79,7 @@ MeshStats analyze(const std::vector<uint32_t>& idx, const std::vector<Vertex>& v
 }
 
 
-int8_t snorm8(float x) { return int8_t(std::lround(std::clamp(x, -1.0f, 1.0f) * 127.0f)); }
+int8_t snorm8(float x) { return int8_t(round_half_away(std::clamp(x, -1.0f, 1.0f) * 127.0f)); }
 
 void oct_encode(glm::vec3 n, int8_t out[2]) {
   n /= (std::abs(n.x) + std::abs(n.y) + std::abs(n.z) + 1e-20f);
