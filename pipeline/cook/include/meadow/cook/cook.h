@@ -33,7 +33,7 @@ struct CookSettings {
   // How much ACMR the overdraw optimizer may trade away on cutout and blended geometry; opaque
   // geometry keeps its vertex cache order (see process_options in cook.cpp).
   float overdraw_threshold = 1.05f;
-  bool analyze_overdraw = true;      // measure overdraw before and after (for the report)
+  bool analyze_overdraw = true;      // the report's figures: overdraw, and ACMR and ATVR before optimizing
   // fsync each pack before it replaces the old one. Off by default, as build tools do: a pack
   // replaced by rename is whole for every reader whatever happens to the cooker, and one a
   // machine crash left empty or stale fails the cache's content-hash check and is cooked again.
