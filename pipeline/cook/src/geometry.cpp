@@ -1,5 +1,7 @@
 #include "meadow/cook/geometry.h"
 
+#include "canonical_order.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -22,10 +24,20 @@ int bits_for(float extent, float step, int lo) {
   return bits;
 }
 
+// std::lround's result (halves away from zero) without its library call, which every stored
+// attribute of every vertex pays twice: below 2^23 a float's difference from its truncation is
+// exact. (Checked against std::lround for every float within 65536.)
+long round_half_away(float x) {
+  if (!(std::abs(x) < 8388608.0f)) return std::lround(x);
+  const long t = long(x);
+  const float f = x - float(t);
+  return t + (f >= 0.5f) - (f <= -0.5f);
+}
+
 // A value in [0, 1] on the low `bits` bits of a 16-bit unorm.
 uint16_t quantize(float t, int bits) {
   const uint32_t maxq = (1u << bits) - 1;
-  return uint16_t(std::lround(std::clamp(t, 0.0f, 1.0f) * float(maxq)));
+  return uint16_t(round_half_away(std::clamp(t, 0.0f, 1.0f) * float(maxq)));
 }
 
 // The scale that turns a `bits`-bit value stored by quantize(), read as a unorm16, back into
@@ -55,21 +67,19 @@ void compute_normals(std::vector<Vertex>& v, const std::vector<uint32_t>& idx) {
   }
 }
 
-MeshStats analyze(const std::vector<uint32_t>& idx, const std::vector<Vertex>& v, bool overdraw) {
+// A mesh's vertex cache and overdraw figures (in the *_after fields).
+MeshStats analyze(const std::vector<uint32_t>& idx, const std::vector<Vertex>& v) {
   MeshStats s;
   if (idx.empty()) return s;
   auto vc = meshopt_analyzeVertexCache(idx.data(), idx.size(), v.size(), kCacheSize, 0, 0);
   s.acmr_after = vc.acmr;
   s.atvr_after = vc.atvr;
-  if (overdraw) {
-    auto od = meshopt_analyzeOverdraw(idx.data(), idx.size(), &v[0].position.x, v.size(), sizeof(Vertex));
-    s.overdraw_after = od.overdraw;
-  }
+  s.overdraw_after = meshopt_analyzeOverdraw(idx.data(), idx.size(), &v[0].position.x, v.size(), sizeof(Vertex)).overdraw;
   return s;
 }
 
 
-int8_t snorm8(float x) { return int8_t(std::lround(std::clamp(x, -1.0f, 1.0f) * 127.0f)); }
+int8_t snorm8(float x) { return int8_t(round_half_away(std::clamp(x, -1.0f, 1.0f) * 127.0f)); }
 
 void oct_encode(glm::vec3 n, int8_t out[2]) {
   n /= (std::abs(n.x) + std::abs(n.y) + std::abs(n.z) + 1e-20f);
@@ -123,89 +133,6 @@ void snap_to_storage(std::vector<Vertex>& verts, float max_step, bool world_grid
     oct_encode(v.normal, n);
     v.normal = oct_decode(n);
   }
-}
-
-// Orders a mesh's triangles by what they are, not by where a source lists them: Blender's OBJ
-// writer lists the same faces (and their normals) in another order from one export of a scene
-// to the next, and every step after this one (welding, computed normals, the cache, overdraw and
-// fetch optimizers) follows the order it is given, so the pack would differ. Each triangle
-// starts where its corners, compared in turn, are least (the winding kept); triangles go in the Morton order of their
-// centres over the mesh's box (the optimizers then start from neighbours, not from a scatter),
-// ties broken by their corners' bytes. Triangles identical in every corner are interchangeable.
-// Needs finite positions.
-void canonical_order(Triangles& in) {
-  const size_t n = in.indices.size() / 3;
-  if (n < 2) return;
-  auto corner_less = [&](uint32_t a, uint32_t b) {
-    return std::memcmp(&in.vertices[a], &in.vertices[b], sizeof(Vertex)) < 0;
-  };
-  // Which of a triangle's three rotations is the least, its corners compared in turn (so that
-  // two equal corners, as in a triangle that welding will drop, still give one answer).
-  auto least_rotation = [&](const uint32_t* c) {
-    auto rotation_less = [&](int a, int b) {
-      for (int k = 0; k < 3; ++k) {
-        const uint32_t ca = c[(a + k) % 3], cb = c[(b + k) % 3];
-        if (corner_less(ca, cb)) return true;
-        if (corner_less(cb, ca)) return false;
-      }
-      return false;
-    };
-    int best = 0;
-    for (int r = 1; r < 3; ++r)
-      if (rotation_less(r, best)) best = r;
-    return best;
-  };
-  glm::vec3 lo(INFINITY), hi(-INFINITY);
-  for (uint32_t i : in.indices) {
-    lo = glm::min(lo, in.vertices[i].position);
-    hi = glm::max(hi, in.vertices[i].position);
-  }
-  // (Positions past 1e30 are not a scene: their extent overflows; everything is then one cell.)
-  const glm::vec3 extent = hi - lo;
-  const bool boxed = glm::all(glm::lessThan(extent, glm::vec3(1e30f)));
-  const glm::vec3 scale = boxed ? 1023.0f / glm::max(extent, glm::vec3(1e-30f)) : glm::vec3(0.0f);
-  auto spread = [](uint32_t v) {  // 10 bits to every third of 30
-    v &= 0x3ff;
-    v = (v | (v << 16)) & 0x030000ff;
-    v = (v | (v << 8)) & 0x0300f00f;
-    v = (v | (v << 4)) & 0x030c30c3;
-    v = (v | (v << 2)) & 0x09249249;
-    return v;
-  };
-  // Sorted as 64-bit keys (Morton code, then the input's place), then each run of one Morton code
-  // by its corners: only that second sort decides among neighbours, so the input's place in the
-  // key never shows in the result.
-  std::vector<uint64_t> keyed(n);
-  for (size_t t = 0; t < n; ++t) {
-    uint32_t* c = &in.indices[3 * t];
-    std::rotate(c, c + least_rotation(c), c + 3);
-    const glm::vec3 centre = (in.vertices[c[0]].position + in.vertices[c[1]].position + in.vertices[c[2]].position) / 3.0f;
-    const glm::uvec3 q = boxed ? glm::uvec3(glm::clamp((centre - lo) * scale, glm::vec3(0.0f), glm::vec3(1023.0f)))
-                               : glm::uvec3(0);
-    keyed[t] = uint64_t(spread(q.x) | (spread(q.y) << 1) | (spread(q.z) << 2)) << 32 | uint64_t(t);
-  }
-  std::sort(keyed.begin(), keyed.end());
-  auto tri_less = [&](uint64_t a, uint64_t b) {
-    const uint32_t ta = uint32_t(a), tb = uint32_t(b);
-    for (int k = 0; k < 3; ++k) {
-      const uint32_t ca = in.indices[3 * size_t(ta) + k], cb = in.indices[3 * size_t(tb) + k];
-      if (corner_less(ca, cb)) return true;
-      if (corner_less(cb, ca)) return false;
-    }
-    return false;
-  };
-  for (size_t a = 0; a < n;) {
-    size_t b = a + 1;
-    while (b < n && (keyed[b] >> 32) == (keyed[a] >> 32)) ++b;
-    if (b - a > 1) std::sort(keyed.begin() + long(a), keyed.begin() + long(b), tri_less);
-    a = b;
-  }
-  std::vector<uint32_t> order(n);
-  for (size_t t = 0; t < n; ++t) order[t] = uint32_t(keyed[t]);
-  std::vector<uint32_t> sorted(in.indices.size());
-  for (size_t t = 0; t < n; ++t)
-    for (int k = 0; k < 3; ++k) sorted[3 * t + k] = in.indices[3 * order[t] + k];
-  in.indices = std::move(sorted);
 }
 
 }  // namespace
@@ -288,23 +215,28 @@ std::vector<uint32_t> weld(const Triangles& in, ProcessedMesh& out) {
 // cache the figures are measured with; each then goes through the overdraw optimizer, and
 // the one that keeps the lower ACMR is kept (the general one on a tie). Neither wins
 // everywhere: the FIFO order is better on the grid-like terrain, the general one on most
-// models.
+// models. `stats` gets the kept order's figures (the fetch order that follows renumbers the
+// vertices, which changes no cache hit).
 std::vector<uint32_t> best_order(const std::vector<uint32_t>& idx, const std::vector<Vertex>& vertices,
-                                 float overdraw_threshold) {
+                                 float overdraw_threshold, meshopt_VertexCacheStatistics& stats) {
   const size_t nv = vertices.size();
+  std::vector<uint32_t> cache(idx.size());
   auto ordered = [&](bool fifo) {
-    std::vector<uint32_t> cache(idx.size()), result(idx.size());
+    std::vector<uint32_t> result(idx.size());
     if (fifo) meshopt_optimizeVertexCacheFifo(cache.data(), idx.data(), idx.size(), nv, kCacheSize);
     else meshopt_optimizeVertexCache(cache.data(), idx.data(), idx.size(), nv);
     meshopt_optimizeOverdraw(result.data(), cache.data(), cache.size(), &vertices[0].position.x, nv, sizeof(Vertex),
                              overdraw_threshold);
     return result;
   };
-  auto acmr = [&](const std::vector<uint32_t>& order) {
-    return meshopt_analyzeVertexCache(order.data(), order.size(), nv, kCacheSize, 0, 0).acmr;
+  auto analyzed = [&](const std::vector<uint32_t>& order) {
+    return meshopt_analyzeVertexCache(order.data(), order.size(), nv, kCacheSize, 0, 0);
   };
   std::vector<uint32_t> general = ordered(false), fifo = ordered(true);
-  return acmr(fifo) < acmr(general) ? std::move(fifo) : std::move(general);
+  const meshopt_VertexCacheStatistics of_general = analyzed(general), of_fifo = analyzed(fifo);
+  const bool fifo_wins = of_fifo.acmr < of_general.acmr;
+  stats = fifo_wins ? of_fifo : of_general;
+  return fifo_wins ? std::move(fifo) : std::move(general);
 }
 
 }  // namespace
@@ -321,8 +253,15 @@ ProcessedMesh process_mesh(Triangles in, const ProcessOptions& options) {
     out.vertices.clear();
     return out;
   }
-  MeshStats before = analyze(idx, out.vertices, options.measure_overdraw);
-  idx = best_order(idx, out.vertices, options.overdraw_threshold);
+  // The figures before optimizing are only the report's.
+  if (options.measure_report) {
+    const MeshStats before = analyze(idx, out.vertices);
+    out.stats.acmr_before = before.acmr_after;
+    out.stats.atvr_before = before.atvr_after;
+    out.stats.overdraw_before = before.overdraw_after;
+  }
+  meshopt_VertexCacheStatistics cache{};
+  idx = best_order(idx, out.vertices, options.overdraw_threshold, cache);
   std::vector<Vertex> fetched(out.vertices.size());
   const size_t used = meshopt_optimizeVertexFetch(fetched.data(), idx.data(), idx.size(), out.vertices.data(),
                                                   out.vertices.size(), sizeof(Vertex));
@@ -330,15 +269,14 @@ ProcessedMesh process_mesh(Triangles in, const ProcessOptions& options) {
   out.vertices = std::move(fetched);
   out.indices = std::move(idx);
 
-  MeshStats after = analyze(out.indices, out.vertices, options.measure_overdraw);
   out.stats.vertices = out.vertices.size();
   out.stats.triangles = out.indices.size() / 3;
-  out.stats.acmr_before = before.acmr_after;
-  out.stats.atvr_before = before.atvr_after;
-  out.stats.overdraw_before = before.overdraw_after;
-  out.stats.acmr_after = after.acmr_after;
-  out.stats.atvr_after = after.atvr_after;
-  out.stats.overdraw_after = after.overdraw_after;
+  // As meshopt_analyzeVertexCache would give them for the fetched vertices.
+  out.stats.acmr_after = cache.acmr;
+  out.stats.atvr_after = float(cache.vertices_transformed) / float(used);
+  if (options.measure_report)
+    out.stats.overdraw_after = meshopt_analyzeOverdraw(out.indices.data(), out.indices.size(), &out.vertices[0].position.x,
+                                                       out.vertices.size(), sizeof(Vertex)).overdraw;
   return out;
 }
 
