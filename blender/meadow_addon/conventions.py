@@ -20,6 +20,7 @@ RIG_SAMPLE_RATE = 12.0  # path samples a second
 EFFECTS = "Effects"
 EMITTER = "emitter"
 EMITTER_KINDS = ("smoke", "fire")
+EMITTER_MOST = {"rate": 4.0, "size": 10.0}  # the cooker's bounds (from 0.01)
 PROTOTYPES = "Prototypes"  # child collection of Trees: one collection per tree kind
 FAR_SUFFIX = "_far"  # a prototype's mesh named so is its far form, the coarsest LOD
 BALLOON_RIG = "BalloonRig"  # the animated empty the balloon's meshes hang from

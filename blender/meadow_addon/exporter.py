@@ -39,7 +39,7 @@ import bpy
 from mathutils import Euler, Matrix, Quaternion, Vector
 
 from .conventions import (BALLOON_RIG, CAMERA_BOUNDS_MAX, CAMERA_BOUNDS_MIN, CAMERA_CLEARANCE, COLLECTIONS, EFFECTS,
-                          EMITTER, EMITTER_KINDS, FAR_SUFFIX, GROUND, PROTOTYPES, RIG_COLLECTIONS, RIG_SAMPLE_RATE,
+                          EMITTER, EMITTER_KINDS, EMITTER_MOST, FAR_SUFFIX, GROUND, PROTOTYPES, RIG_COLLECTIONS, RIG_SAMPLE_RATE,
                           RIG_SWAY, SCHEMA_VERSION, SKY_FACES, fail, to_viewer)
 
 # The record of what each group was exported from (.meadow-export.json in the export folder);
@@ -684,8 +684,9 @@ def _emitter(o):
     for key in ("rate", "size"):
         if key in o:
             value = o[key]
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0:
-                fail("emitter '%s': custom property '%s' is %r; expected a number above 0" % (o.name, key, value))
+            most = EMITTER_MOST[key]
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0.01 <= value <= most:
+                fail("emitter '%s': custom property '%s' is %r; expected a number from 0.01 to %g" % (o.name, key, value, most))
             entry[key] = round(float(value), 4)
     return entry
 

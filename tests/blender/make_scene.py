@@ -9,6 +9,7 @@ CASE: valid | tree_without_prototype | tour_without_waypoints | area_light | no_
       | camera_bounds_inverted (min y above max y) | camera_bounds_half (a min without a max)
       | emitters (valid, with an Effects collection: a chimney's smoke, rate 2, and a fire, size 0.5)
       | emitter_bad_kind (an emitter whose kind is "steam") | emitter_not_empty (a mesh in Effects)
+      | emitter_bad_rate (an emitter whose rate, 5, is past the cooker's 4)
       | rigs (valid, with a Rigs collection: two boats, each an empty keyframed round a pond at
         y 0, a box parented to it; the Balloon collection as it was)
       | rig_loose_mesh (rigs, with a mesh in Rigs parented to no rig)
@@ -134,7 +135,7 @@ if case.startswith("emitter"):
         e.location = to_blender(*pos)
         e["emitter"] = "steam" if case == "emitter_bad_kind" and name == "Chimney" else kind
         effects.objects.link(e)
-    bpy.data.objects["Chimney"]["rate"] = 2
+    bpy.data.objects["Chimney"]["rate"] = 5 if case == "emitter_bad_rate" else 2
     bpy.data.objects["Fire"]["size"] = 0.5
     if case == "emitter_not_empty":
         box("Kettle", (0, 1, 0), (0.3, 0.3, 0.3), effects)

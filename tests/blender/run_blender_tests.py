@@ -143,6 +143,7 @@ def broken_conventions():
         "camera_bounds_half": "scene property 'camera_bounds_min' is set but 'camera_bounds_max' is not",
         "emitter_bad_kind": "emitter 'Chimney': custom property 'emitter' is 'steam'; expected one of smoke, fire",
         "emitter_not_empty": "object 'Kettle' in 'Effects' is not an empty",
+        "emitter_bad_rate": "emitter 'Chimney': custom property 'rate' is 5; expected a number from 0.01 to 4",
     }
     with tempfile.TemporaryDirectory() as tmp:
         for case, message in cases.items():

@@ -1347,4 +1347,13 @@ TEST(SceneDescription, BadEmittersNameTheEmitterAndThePlace) {
     "emitters": {"kind": "smoke"}})");
   r = cook_dir(d / "list.json", d / "out");
   EXPECT_NE(diags_text(r).find("at /emitters: expected a list"), std::string::npos) << diags_text(r);
+
+  std::string many;
+  for (int i = 0; i < 17; ++i)
+    many += std::string(i ? "," : "") + R"({"name": "E)" + std::to_string(i) + R"(", "kind": "smoke", "position": [0, 0, 0]})";
+  write_text(d / "many.json", R"({"format": "meadow-scene", "version": 1, "groups": {"static": {"sources": ["obj.obj"]}},
+    "emitters": [)" + many + "]}");
+  r = cook_dir(d / "many.json", d / "out");
+  EXPECT_EQ(r.status, CookResult::Status::BadInput);
+  EXPECT_NE(diags_text(r).find("at /emitters: 17 emitters; a scene has at most 16"), std::string::npos) << diags_text(r);
 }

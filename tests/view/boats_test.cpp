@@ -52,6 +52,7 @@ TEST(Boats, CircleTheLakeOnItsWaterFacingTheWayTheyGo) {
   // The balloon, beside them, still flies (and sways).
   for (const pack::AnimationPath& path : p.table<pack::AnimationPath>())
     if (path.flags & pack::kPathSways) {
+      ASSERT_LT(path.mesh, p.table<pack::Mesh>().size());
       EXPECT_GT(view::rig_transforms(p, 3.0f)[path.mesh][3].y, 15.0f);
     }
 }

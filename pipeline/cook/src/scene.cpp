@@ -388,6 +388,9 @@ void parse_emitters(Reader& r, const json& root, SceneDesc& out) {
   const json* emitters = r.child(root, "", "emitters", false);
   if (!emitters) return;
   if (!emitters->is_array()) return r.fail("/emitters", "expected a list");
+  if (emitters->size() > pack::kMaxEmitters)
+    return r.fail("/emitters", std::to_string(emitters->size()) + " emitters; a scene has at most " +
+                                   std::to_string(pack::kMaxEmitters) + " (the viewer draws them in one draw)");
   for (size_t i = 0; i < emitters->size(); ++i)
     out.emitters.push_back(parse_emitter(r, (*emitters)[i], "/emitters/" + std::to_string(i)));
 }

@@ -384,6 +384,8 @@ struct Emitter {
 static_assert(sizeof(Emitter) == 32);
 inline constexpr float kMaxEmitterRate = 4.0f;
 inline constexpr float kMaxEmitterSize = 10.0f;
+// The most emitters a scene has: the viewer draws them all in one draw (MEADOW_MAX_EMITTERS).
+inline constexpr uint32_t kMaxEmitters = 16;
 
 struct TourSample {
   float position[3];
