@@ -96,7 +96,6 @@ double mean_abs_diff(const Image& a, const Image& b) {
   return s / double(a.px.size());
 }
 
-namespace {
 // The shell command that runs meadow-view with `args`, under timeout(1) as a last resort.
 std::string view_command(const std::string& args) {
   // Under the asan preset, Mesa's EGL and llvmpipe leave a few small allocations at exit that
@@ -107,6 +106,7 @@ std::string view_command(const std::string& args) {
          std::string(MEADOW_VIEW_EXE) + " " + args;
 }
 
+namespace {
 std::string slurp(const fs::path& p) {
   std::ifstream f(p);
   std::stringstream s;

@@ -44,6 +44,9 @@ struct Ran {
 };
 // Runs meadow-view with `args`, capturing its output.
 Ran view(const std::string& args);
+// The shell command view() runs: meadow-view with `args`, under timeout(1), with LeakSanitizer
+// off in its process (Mesa's allocations at exit; see headless_util.cpp).
+std::string view_command(const std::string& args);
 
 // meadow-view running in the background while the test goes on (to replace its packs, say),
 // its stdout and stderr in `log`. Waits are on events (a line of output, the process's exit),

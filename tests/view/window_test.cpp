@@ -23,7 +23,7 @@ Image shot(bool window, const std::string& press, const std::string& name) {
   fs::remove(png);  // a picture left by an earlier run is not this one
   const std::string args = cooked_scene().string() + " --size 640x360 --frames 12 --fixed-dt 0.02 --seed 3" + kCamera +
                            (press.empty() ? "" : " --press \"" + press + "\"") + " --screenshot " + png.string();
-  const std::string view = "timeout 300 " + std::string(MEADOW_VIEW_EXE) + " " + args;
+  const std::string view = view_command(args);
   const std::string cmd = (window ? "xvfb-run -a -s '-screen 0 1280x720x24' " + view : view + " --headless") + " >" +
                           (test_dir() / (name + ".log")).string() + " 2>&1";
   const int status = std::system(cmd.c_str());
