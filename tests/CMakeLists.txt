@@ -67,7 +67,8 @@ target_include_directories(cook_bench PRIVATE /usr/include/nlohmann /usr/include
 
 # The viewer's runtime scene, without GL (quick).
 add_executable(view_runtime_tests view/runtime_test.cpp view/reflectors_test.cpp view/lamp_shadows_test.cpp view/pipeline_desc_test.cpp view/frame_state_test.cpp
-               view/cascades_test.cpp view/camera_limits_test.cpp view/canopy_test.cpp view/panel_test.cpp)
+               view/cascades_test.cpp view/camera_limits_test.cpp view/canopy_test.cpp view/panel_test.cpp
+               view/thinning_test.cpp)
 target_link_libraries(view_runtime_tests PRIVATE meadow_runtime GTest::gtest_main meadow_warnings)
 gtest_discover_tests(view_runtime_tests PROPERTIES LABELS quick DISCOVERY_TIMEOUT 30)
 

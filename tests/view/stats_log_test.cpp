@@ -73,7 +73,7 @@ TEST(StatsLog, JsonHasEveryFieldInTheFilesOrder) {
   const std::vector<std::string> expected{
       "renderer", "size", "samples", "frames", "frames_drawn", "time_to_first_frame_ms",
       "time_to_fully_loaded_ms", "cpu_frame_ms", "gpu_ms", "pass_cpu_ms", "pass_fragments", "draw_calls",
-      "pass_draw_calls", "triangles", "instances_drawn", "instance_lods", "culled", "fragments",
+      "pass_draw_calls", "triangles", "instances_drawn", "instance_lods", "culled", "thinned", "fragments",
       "bytes_uploaded", "peak_rss_bytes", "camera", "per_frame"};
   EXPECT_EQ(keys, expected);
 

@@ -23,7 +23,7 @@ const char* kUsageText =
     "                   [--camera X,Y,Z:TX,TY,TZ] [--views FILE] [--time SECONDS] [--fixed-dt S]\n"
     "                   [--seed N] [--press KEYS] [--hold KEYS] [--vsync on|off] [--msaa N|auto]\n"
     "                   [--shadow-size N|auto] [--reflections on|off]\n"
-    "                   [--lamp-shadows on|off] [--smoke on|off]\n"
+    "                   [--lamp-shadows on|off] [--smoke on|off] [--thinning on|off]\n"
     "       meadow-view --help | --version\n";
 
 const char* kHelpText =
@@ -54,6 +54,7 @@ const char* kHelpText =
     "  --reflections on|off the lake mirrors the world around it (default on)\n"
     "  --lamp-shadows on|off the lamps and the campfire cast shadows (default on)\n"
     "  --smoke on|off       the scene's chimneys smoke and its fires burn (default on)\n"
+    "  --thinning on|off    a dense forest draws fewer of its crowded trees far away (default on)\n"
     "\n"
     "keys: W/A/S/D move, E up, R down, arrows turn, mouse looks while captured (TAB),\n"
     "      C prints the camera, 1 wireframe, 2 points, 3 solid, N day/night, F fog,\n"
@@ -199,7 +200,8 @@ void scripted_options(cli::Args& args, ViewerSettings& s) {
   }
 }
 
-// How the GL draws: --vsync, --msaa, --shadow-size, --reflections, --lamp-shadows, --smoke.
+// How the GL draws: --vsync, --msaa, --shadow-size, --reflections, --lamp-shadows, --smoke,
+// --thinning.
 void rendering_options(cli::Args& args, ViewerSettings& s) {
   auto on_off = [](const std::string& flag, bool& into) {
     return [flag, &into](const std::string& v) {
@@ -212,6 +214,7 @@ void rendering_options(cli::Args& args, ViewerSettings& s) {
   option(args, "--reflections", on_off("--reflections", s.reflections));
   option(args, "--lamp-shadows", on_off("--lamp-shadows", s.lamp_shadows));
   option(args, "--smoke", on_off("--smoke", s.smoke));
+  option(args, "--thinning", on_off("--thinning", s.thinning));
   option(args, "--msaa", [&](const std::string& v) {
     if (v == "auto") s.msaa = 0;
     else if (v == "1" || v == "2" || v == "4" || v == "8") s.msaa = std::stoi(v);

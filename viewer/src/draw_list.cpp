@@ -1,5 +1,7 @@
 #include "draw_list.h"
 
+#include "runtime/thinning.h"
+
 #include <algorithm>
 #include <cstring>
 #include <glm/gtc/type_ptr.hpp>
@@ -84,10 +86,15 @@ std::vector<Item> collect(const std::map<std::string, GpuPack>& packs, const Dra
         ++counts.culled;
         continue;
       }
-      ++counts.instances;
       const pack::Mesh& mesh = p.meshes[inst.mesh];
       const glm::vec3 c = 0.5f * (lo + hi);
       const uint32_t lod = lod_seen_from(view.eye, c, 0.5f * glm::length(hi - lo), mesh.lod_count, view.fov_y_radians);
+      const uint8_t ranks = std::min(ranks_drawn(lod), view.thinning_cap);
+      if (!p.instance_rank.empty() && p.instance_rank[size_t(&inst - p.instances.data())] > ranks) {
+        ++counts.thinned;
+        continue;
+      }
+      ++counts.instances;
       ++counts.instance_lods[std::min<uint32_t>(lod, 3)];
       for (uint32_t b = mesh.first_batch; b < mesh.first_batch + mesh.batch_count; ++b) {
         const pack::Batch& batch = p.batches[b];

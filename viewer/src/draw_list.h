@@ -48,6 +48,9 @@ struct DrawView {
   // are a few texels of the coarsest cascade, and their alpha-tested fill its largest cost).
   float instance_distance = INFINITY;
   std::span<const glm::mat4> rigs;  // where each mesh of the balloon pack is this frame (none: as modelled)
+  // A dense forest's thinning (runtime/thinning.h): the highest rank drawn at any LOD (a shadow
+  // view takes fewer of a crowd's trees than the camera sees: their shadows merge).
+  uint8_t thinning_cap = 255;
   // Pack kinds the list takes, as bits (1 << PackKind); all by default.
   uint32_t pack_kinds = ~0u;
   bool takes(pack::PackKind k) const { return pack_kinds & (1u << unsigned(k)); }
@@ -56,6 +59,7 @@ struct DrawView {
 struct DrawCounts {
   uint64_t triangles = 0, instances = 0;
   uint64_t culled = 0;  // batches and instances outside the view
+  uint64_t thinned = 0;  // instances in the view left out of a dense forest (runtime/thinning.h)
   std::array<uint64_t, 4> instance_lods{};  // instances drawn at LOD 0, 1, 2, 3 or coarser
 };
 

@@ -21,6 +21,7 @@ struct FrameStats {
   uint64_t triangles = 0;
   uint64_t instances = 0;
   uint64_t culled = 0;  // batches and instances outside the view
+  uint64_t thinned = 0;   // instances in the view left out of a dense forest far away (runtime/thinning.h)
   std::array<uint64_t, 4> instance_lods{};  // of those drawn: at LOD 0, 1, 2, 3 or coarser
   // Fragment shader invocations of the passes that draw the camera's picture (pipeline
   // statistics; 0 if unknown), and the part of them in the depth prepass. What a driver counts

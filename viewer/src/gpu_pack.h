@@ -41,6 +41,8 @@ struct GpuPack {
   std::span<const pack::Mesh> meshes;
   std::span<const pack::Material> materials;
   std::span<const pack::Instance> instances;
+  // A trees pack's instances' thinning ranks (runtime/thinning.h); empty for other packs.
+  std::vector<uint8_t> instance_rank;
   // World bounds of everything the pack can draw (a balloon pack: its rigs over their whole paths);
   // empty (lo > hi) for a pack that draws nothing.
   glm::vec3 bounds_lo{1e30f}, bounds_hi{-1e30f};

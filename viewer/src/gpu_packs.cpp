@@ -7,6 +7,7 @@
 #include "draw_list.h"
 #include "interface.h"
 #include "runtime/canopy.h"
+#include "runtime/thinning.h"
 #include "shader_sources.h"
 
 namespace meadow::view {
@@ -175,13 +176,15 @@ void GpuPacks::make_textures(GpuPack& g, const pack::Pack& p, const std::string&
 }
 
 // The tables the draw lists read for every draw, and the pack's bounds.
-void GpuPacks::look_up(GpuPack& g, const pack::Pack& p) {
+void GpuPacks::look_up(GpuPack& g, const pack::Pack& p) const {
   g.batches = p.table<pack::Batch>();
   g.meshes = p.table<pack::Mesh>();
   g.materials = p.table<pack::Material>();
   g.instances = p.table<pack::Instance>();
   g.mesh_instanced.assign(g.meshes.size(), false);
   for (const pack::Instance& in : g.instances) g.mesh_instanced[in.mesh] = true;
+  g.instance_rank.clear();
+  if (g.kind == pack::PackKind::Trees && thinning_) g.instance_rank = thinning_ranks(g.instances);
   auto grow = [&](const glm::vec3& lo, const glm::vec3& hi) {
     g.bounds_lo = glm::min(g.bounds_lo, lo);
     g.bounds_hi = glm::max(g.bounds_hi, hi);

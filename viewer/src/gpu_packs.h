@@ -17,10 +17,12 @@ namespace meadow::view {
 class GpuPacks {
  public:
   // The GL's limits the packs are built for: the uniform buffer offset alignment (each
-  // material's slot in its pack's buffer) and the anisotropy textures are made with (1: none).
-  void init(GLint ubo_align, float anisotropy) {
+  // material's slot in its pack's buffer) and the anisotropy textures are made with (1: none);
+  // `thinning`: trees packs rank their instances for thinning (runtime/thinning.h).
+  void init(GLint ubo_align, float anisotropy, bool thinning) {
     ubo_align_ = ubo_align;
     anisotropy_ = anisotropy;
+    thinning_ = thinning;
   }
   // Builds `loaded` on the GPU under `key`, replacing any pack of that key. Geometry and tables
   // are uploaded now; texture mips are queued.
@@ -50,11 +52,12 @@ class GpuPacks {
   void make_geometry(GpuPack& g, LoadedPack& source);
   void make_tables(GpuPack& g, const pack::Pack& p);
   void make_textures(GpuPack& g, const pack::Pack& p, const std::string& key);
-  static void look_up(GpuPack& g, const pack::Pack& p);
+  void look_up(GpuPack& g, const pack::Pack& p) const;
   void upload_mip(GpuPack& p, uint32_t t, uint32_t mip);
 
   GLint ubo_align_ = 256;
   float anisotropy_ = 1.0f;
+  bool thinning_ = true;
   std::map<std::string, GpuPack> packs_;
   std::vector<MipJob> mip_jobs_;  // smallest first
   uint64_t bytes_uploaded_ = 0;

@@ -114,7 +114,7 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
   // hills' texture seen from 40 m up over the valley took 4.8 s of a 160x90 frame, at any
   // anisotropy from 2 to 8, and 0.05 s without it.
   if (software_) anisotropy_ = 1.0f;
-  packs_.init(ubo_align_, anisotropy_);
+  packs_.init(ubo_align_, anisotropy_, settings.thinning);
 
   seed_ = settings.seed;
   reflections_ = settings.reflections;
@@ -243,6 +243,7 @@ void Renderer::fit(const FrameInput& in) {
   stats_.triangles = counts.triangles;
   stats_.instances = counts.instances;
   stats_.culled = counts.culled;
+  stats_.thinned = counts.thinned;
   stats_.instance_lods = counts.instance_lods;
   shadows_on_ = fit_shadows(in);
   sky_occluder_on_ = sky_occluder_.fit(packs_.all(), in.camera_position, in.world.rain_radius, in.fov_y_radians);

@@ -51,6 +51,7 @@ struct RendererSettings {
   bool reflections = true;  // the lake mirrors the world (passes/reflection.h)
   bool lamp_shadows = true;  // the lamps cast shadows (passes/lamp_shadows.h)
   bool smoke = true;        // the scene's emitters give off smoke and fire (passes/smoke.h)
+  bool thinning = true;     // dense forests thin out with distance (runtime/thinning.h)
 };
 
 struct FrameInput {

@@ -67,6 +67,7 @@ nlohmann::ordered_json StatsLog::json(const StatsContext& c) const {
   j["instances_drawn"] = last.instances;
   j["instance_lods"] = last.instance_lods;  // the last frame's instances by LOD (0 = full detail)
   j["culled"] = last.culled;
+  j["thinned"] = last.thinned;  // the last frame's instances left out of dense forests (runtime/thinning.h)
   const double pixels_in_frame = double(c.width) * double(c.height);
   // Shaded: the lighting and sky shaders' own count (what the budget is about). Invocations:
   // the pipeline statistic, prepass included, as the driver counts it (see FrameStats).

@@ -203,7 +203,7 @@ int run(const ViewerSettings& st) {
   int fw = st.width, fh = st.height;
   platform->drawable_size(fw, fh);
   Renderer renderer;
-  if (!renderer.init(fw, fh, {st.msaa, st.seed, st.shadow_size, st.reflections, st.lamp_shadows, st.smoke}, error)) {
+  if (!renderer.init(fw, fh, {st.msaa, st.seed, st.shadow_size, st.reflections, st.lamp_shadows, st.smoke, st.thinning}, error)) {
     std::fprintf(stderr, "meadow-view: error: %s\n", error.c_str());
     return kFailed;
   }

@@ -32,6 +32,7 @@ struct ViewerSettings {
   bool reflections = true;  // the lake's mirror (passes/reflection.h)
   bool lamp_shadows = true;  // the lamps' shadows (passes/lamp_shadows.h)
   bool smoke = true;        // smoke and fire (passes/smoke.h)
+  bool thinning = true;     // dense forests thin out with distance (runtime/thinning.h)
 };
 
 // Parses argv into settings. Returns false with a message on a usage error; sets `exit_now`

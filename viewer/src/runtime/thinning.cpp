@@ -1,0 +1,85 @@
+#include "runtime/thinning.h"
+
+#include <algorithm>
+#include <cmath>
+#include <glm/glm.hpp>
+#include <unordered_map>
+
+namespace meadow::view {
+
+namespace {
+
+struct Tree {
+  glm::vec2 ground;  // the trunk's place (x, z)
+  float radius;      // the crown's
+};
+
+// The instances' places and crowns.
+std::vector<Tree> trees_of(std::span<const pack::Instance> instances) {
+  std::vector<Tree> trees;
+  trees.reserve(instances.size());
+  for (const pack::Instance& in : instances) {
+    const float w = std::max(in.bounds.max[0] - in.bounds.min[0], in.bounds.max[2] - in.bounds.min[2]);
+    trees.push_back({{in.transform[3], in.transform[11]}, 0.5f * w});
+  }
+  return trees;
+}
+
+// A uniform grid over the ground of the trees accepted so far, `cell` metres a side: a tree's
+// close neighbours are in the 3 x 3 cells about it when `cell` is the largest spacing.
+class Grid {
+ public:
+  explicit Grid(float cell) : cell_(cell) {}
+  void add(uint32_t i, glm::vec2 p) { cells_[key(cell_of(p))].push_back(i); }
+  // Whether `keep` accepted trees already stand nearer to `t` than kThinReach times their mean
+  // crown radius.
+  bool crowded(const Tree& t, uint32_t keep, const std::vector<Tree>& trees) const {
+    const glm::ivec2 c = cell_of(t.ground);
+    uint32_t near_count = 0;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const auto it = cells_.find(key(c + glm::ivec2(dx, dy)));
+        if (it == cells_.end()) continue;
+        for (uint32_t j : it->second) {
+          const float near = kThinReach * 0.5f * (t.radius + trees[j].radius);
+          const glm::vec2 d = trees[j].ground - t.ground;
+          if (glm::dot(d, d) < near * near && ++near_count >= keep) return true;
+        }
+      }
+    return false;
+  }
+
+ private:
+  float cell_;
+  std::unordered_map<uint64_t, std::vector<uint32_t>> cells_;
+  glm::ivec2 cell_of(glm::vec2 p) const { return glm::ivec2(glm::floor(p / cell_)); }
+  static uint64_t key(glm::ivec2 c) { return (uint64_t(uint32_t(c.x)) << 32) | uint32_t(c.y); }
+};
+
+}  // namespace
+
+std::vector<uint8_t> thinning_ranks(std::span<const pack::Instance> instances) {
+  const std::vector<Tree> trees = trees_of(instances);
+  std::vector<uint8_t> rank(trees.size(), kThinRanks - 1);
+  float widest = 0;
+  for (const Tree& t : trees) widest = std::max(widest, t.radius);
+  if (trees.empty() || widest <= 0) {
+    std::fill(rank.begin(), rank.end(), uint8_t(0));
+    return rank;
+  }
+  // Rank r keeps kThinKeep[r] trees about each; the grid's cell is the widest reach, so that
+  // a tree's close neighbours are always in the cells about it.
+  Grid grid(std::max(kThinReach * widest, 1e-3f));
+  for (uint8_t r = 0; r + 1 < kThinRanks; ++r) {
+    const uint32_t keep = kThinKeep[r];
+    for (uint32_t i = 0; i < trees.size(); ++i) {
+      if (rank[i] < r) continue;
+      if (grid.crowded(trees[i], keep, trees)) continue;
+      rank[i] = r;
+      grid.add(i, trees[i].ground);
+    }
+  }
+  return rank;
+}
+
+}  // namespace meadow::view
