@@ -91,7 +91,7 @@ gtest_discover_tests(view_frame_tests PROPERTIES LABELS quick DISCOVERY_TIMEOUT 
 # The viewer itself, headless on llvmpipe, on scenes cooked by the tests.
 # And in a window under Xvfb (view/window_test.cpp): the panel (F1) is drawn there alone.
 add_executable(view_headless_tests view/headless_test.cpp view/effects_test.cpp view/reload_test.cpp view/responsive_test.cpp
-               view/window_test.cpp view/smoke_test.cpp view/boats_test.cpp
+               view/window_test.cpp view/smoke_test.cpp view/boats_test.cpp view/thinning_view_test.cpp
                view/headless_util.cpp view/default_scene.cpp cook/cook_fixture.cpp)
 
 # Golden images of the default scene (see view/golden_test.cpp; scripts/bless_goldens.sh).

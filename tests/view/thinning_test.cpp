@@ -48,9 +48,19 @@ TEST(Thinning, ACrowdKeepsAFewTreesPerRankAndTheFirstListedFirst) {
     EXPECT_EQ(total, kThinKeep[r]) << "rank " << r;
   }
   EXPECT_EQ(count_rank(ranks, kThinRanks - 1), crowd.size() - total);
-  // The ranks follow the order listed: the first are kept the farthest.
+  // Among crowns of one size the ranks follow the order listed: the first are kept the farthest.
   for (size_t i = 0; i < kThinKeep[0]; ++i) EXPECT_EQ(ranks[i], 0) << i;
   EXPECT_TRUE(std::is_sorted(ranks.begin(), ranks.end()));
+}
+
+TEST(Thinning, ACrowdKeepsItsLargestCrownsFarthest) {
+  // 40 trees at one spot, every fifth (as many as rank 0 keeps) with a crown twice the others'.
+  static_assert(kThinKeep[0] == 8);
+  std::vector<pack::Instance> crowd;
+  for (int i = 0; i < 40; ++i) crowd.push_back(tree_at(0.01f * float(i), 0, i % 5 == 4 ? 4.0f : 2.0f));
+  const auto ranks = thinning_ranks(crowd);
+  for (int i = 4; i < 40; i += 5) EXPECT_EQ(ranks[size_t(i)], 0) << "the large crown " << i;
+  EXPECT_EQ(count_rank(ranks, 0), kThinKeep[0]);
 }
 
 TEST(Thinning, ClosenessIsMeasuredInTheCrownsOwnSize) {

@@ -70,9 +70,13 @@ std::vector<uint8_t> thinning_ranks(std::span<const pack::Instance> instances) {
   // Rank r keeps kThinKeep[r] trees about each; the grid's cell is the widest reach, so that
   // a tree's close neighbours are always in the cells about it.
   Grid grid(std::max(kThinReach * widest, 1e-3f));
+  // The largest crowns first (they make a crowd's outline), then in the pack's order.
+  std::vector<uint32_t> order(trees.size());
+  for (uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return trees[a].radius > trees[b].radius; });
   for (uint8_t r = 0; r + 1 < kThinRanks; ++r) {
     const uint32_t keep = kThinKeep[r];
-    for (uint32_t i = 0; i < trees.size(); ++i) {
+    for (uint32_t i : order) {
       if (rank[i] < r) continue;
       if (grid.crowded(trees[i], keep, trees)) continue;
       rank[i] = r;

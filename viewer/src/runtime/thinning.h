@@ -1,9 +1,9 @@
 // Thinning a dense forest with distance: far away, a tree in a crowd of trees that stand
 // within a crown's radius of each other adds little to the picture but its cost. Each trees
-// pack's instances get a rank once, when the pack arrives (in the order the pack lists them,
-// so the choice is deterministic and a tree pops only where its LOD changes): a crowd keeps its
-// first kThinKeep[0] trees at rank 0, kThinKeep[1] at rank 1 or lower, and so on; the last
-// rank takes the rest. The camera draws every rank of whole trees, fewer at half detail and
+// pack's instances get a rank once, when the pack arrives (the largest crowns first, which
+// make a crowd's outline, then in the order the pack lists them: the choice is deterministic
+// and a tree pops only where its LOD changes): a crowd keeps kThinKeep[0] of its trees at
+// rank 0, kThinKeep[1] at rank 1 or lower, and so on; the last rank takes the rest. The camera draws every rank of whole trees, fewer at half detail and
 // fewest as far forms (ranks_drawn); shadow views draw rank 0 only, whose shadows merge with
 // the crowd's anyway. So a far forest costs about what a crowd of kThinKeep trees costs,
 // however many stand in it.

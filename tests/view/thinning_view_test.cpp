@@ -1,0 +1,101 @@
+// Dense forests thin out with distance (runtime/thinning.h), in the real viewer: a crowded stand
+// seen from far away draws a few of its trees and still reads as the same stand; near, it is
+// whole; with --thinning off every tree is drawn; the default scene thins nothing it shows.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+
+#include "default_scene.h"
+#include "headless_util.h"
+
+using namespace meadow;
+using namespace meadow::test;
+
+namespace {
+
+// The small scene with its 60 trees crowded into a stand 1.5 m across at (-20, 0, -20).
+const fs::path& crowded_stand() {
+  static const fs::path packs = [] {
+    const fs::path root = test_dir() / "thinning";
+    const fs::path scene = write_small_scene(root / "src", 60);  // its scene.json
+    nlohmann::json j;
+    {
+      std::ifstream in(scene);
+      j = nlohmann::json::parse(in);
+    }
+    int i = 0;
+    for (auto& t : j["groups"]["trees"]["instances"]) {
+      const float a = 2.4f * float(i), r = 0.75f * std::sqrt(float(i++) / 60.0f);
+      t["position"] = {-20.0f + r * std::cos(a), 0.0f, -20.0f + r * std::sin(a)};
+    }
+    std::ofstream(scene) << j.dump(1);
+    const fs::path out = root / "packs";
+    EXPECT_EQ(cook_dir(scene, out).status, meadow::cook::CookResult::Status::Ok);
+    return out;
+  }();
+  return packs;
+}
+
+struct Seen {
+  int instances = 0, thinned = 0;
+  Image shot;
+};
+
+Seen look(const fs::path& packs, const std::string& camera, const std::string& extra, const std::string& name) {
+  const fs::path shot = test_dir() / "thinning" / (name + ".png"), stats = test_dir() / "thinning" / (name + ".json");
+  fs::remove(shot);
+  fs::remove(stats);
+  Ran r = view(packs.string() + " --headless --size 320x180 --camera " + camera + " --screenshot " + shot.string() +
+               " --stats " + stats.string() + extra);
+  EXPECT_EQ(r.rc, 0) << r.err;
+  std::ifstream f(stats);
+  const auto j = nlohmann::json::parse(f);
+  return {j["instances_drawn"].get<int>(), j.value("thinned", -1), load_png(shot)};
+}
+
+}  // namespace
+
+TEST(Thinning, ACrowdedStandFarAwayDrawsAFewTreesAndReadsTheSame) {
+  // From 60 m off and low, the stand's crowns against the sky: far forms.
+  const std::string far = "40,1,-20:-20,4,-20";
+  const Seen thin = look(crowded_stand(), far, "", "far");
+  const Seen whole = look(crowded_stand(), far, " --thinning off", "far_whole");
+  ASSERT_TRUE(is_shot(thin.shot, 320, 180));
+  ASSERT_TRUE(is_shot(whole.shot, 320, 180));
+  EXPECT_EQ(whole.instances, 60);
+  EXPECT_EQ(whole.thinned, 0);
+  EXPECT_EQ(thin.thinned, 60 - thin.instances);
+  EXPECT_LE(thin.instances, 16) << "a far crowd draws about a dozen of its trees";
+  EXPECT_GE(thin.instances, 8);
+  // Above the horizon in the middle of the view (the house and the balloon are to the left),
+  // what is not sky is the stand: as large either way, and where it is.
+  const int x0 = thin.shot.w * 2 / 5, x1 = thin.shot.w * 3 / 5, y1 = thin.shot.h / 2 + 4;
+  auto crowns = [&](const Image& img) {
+    int n = 0;
+    for (int y = 0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x) n += img.at(x, y).b < 150;
+    return n;
+  };
+  int apart = 0;  // pixels that are sky in one picture and crown in the other
+  for (int y = 0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) apart += (thin.shot.at(x, y).b < 150) != (whole.shot.at(x, y).b < 150);
+  const int a = crowns(thin.shot), b = crowns(whole.shot);
+  EXPECT_GT(b, 150) << "the stand stands against the sky";
+  EXPECT_NEAR(double(a), double(b), 0.05 * double(b)) << "crown pixels: thinned " << a << ", whole " << b;
+  EXPECT_LT(apart, b / 10) << "the thinned stand covers the same sky";
+}
+
+TEST(Thinning, ACrowdedStandNearIsWhole) {
+  const Seen near = look(crowded_stand(), "-20,6,-6:-20,4,-20", "", "near");  // 14 m off: whole trees
+  EXPECT_EQ(near.thinned, 0);
+  EXPECT_EQ(near.instances, 60);
+}
+
+TEST(Thinning, TheDefaultSceneThinsNothingItsCameraShows) {
+  fs::create_directories(test_dir() / "thinning");
+  const Seen seen = look(default_scene(), "0,12,40:0,4,0", "", "default");
+  EXPECT_EQ(seen.thinned, 0);
+  EXPECT_GT(seen.instances, 100);
+}
