@@ -54,12 +54,12 @@ TEST(Thinning, ACrowdKeepsAFewTreesPerRankAndTheFirstListedFirst) {
 }
 
 TEST(Thinning, ACrowdKeepsItsLargestCrownsFarthest) {
-  // 40 trees at one spot, every fifth (as many as rank 0 keeps) with a crown twice the others'.
-  static_assert(kThinKeep[0] == 8);
+  // Trees at one spot, as many with a crown twice the others' as rank 0 keeps, among them.
+  const size_t every = 5, count = every * kThinKeep[0];
   std::vector<pack::Instance> crowd;
-  for (int i = 0; i < 40; ++i) crowd.push_back(tree_at(0.01f * float(i), 0, i % 5 == 4 ? 4.0f : 2.0f));
+  for (size_t i = 0; i < count; ++i) crowd.push_back(tree_at(0.01f * float(i), 0, i % every == every - 1 ? 4.0f : 2.0f));
   const auto ranks = thinning_ranks(crowd);
-  for (int i = 4; i < 40; i += 5) EXPECT_EQ(ranks[size_t(i)], 0) << "the large crown " << i;
+  for (size_t i = every - 1; i < count; i += every) EXPECT_EQ(ranks[i], 0) << "the large crown " << i;
   EXPECT_EQ(count_rank(ranks, 0), kThinKeep[0]);
 }
 
