@@ -3,14 +3,15 @@
 // pack's instances get a rank once, when the pack arrives (the largest crowns first, which
 // make a crowd's outline, then in the order the pack lists them: the choice is deterministic
 // and a tree pops only where its LOD changes): a crowd keeps kThinKeep[0] of its trees at
-// rank 0, kThinKeep[1] at rank 1 or lower, and so on; the last rank takes the rest. The camera draws every rank of whole trees, fewer at half detail and
-// fewest as far forms (ranks_drawn); shadow views draw rank 0 only, whose shadows merge with
-// the crowd's anyway. So a far forest costs about what a crowd of kThinKeep trees costs,
-// however many stand in it.
+// rank 0, kThinKeep[1] at rank 1 or lower, and so on; the last rank takes the rest. The camera
+// draws every rank of whole trees, ranks 0 and 1 at half detail and rank 0 as far forms
+// (ranks_drawn); shadow views draw rank 0 only, whose shadows merge with the crowd's anyway.
+// So a far crowd costs what kThinKeep[0] of its trees cost, however many stand in it.
 //
-// The counts are set above the default scene's densest stands: its camera draws every tree it
-// drew before (the stats' "thinned" is 0 there), and its shadows differ only inside its one
-// or two densest stands, within the goldens' tolerance (docs/rendering.md, "Dense forests").
+// The counts are set above the default scene's densest stands (up to a dozen trees within a
+// crown's radius): its pictures are the same with thinning as without (the goldens, and the
+// default view to the byte; docs/rendering.md, "Dense forests"). Fewer (4 for far forms or
+// shadows) change its far stands beyond the goldens' tolerance.
 #pragma once
 
 #include <array>
@@ -35,6 +36,6 @@ inline constexpr uint8_t kThinShadowRank = 0;
 
 // The highest rank the camera draws at a LOD (0: whole tree; 1: half its triangles; 2 and on:
 // far form).
-inline uint8_t ranks_drawn(uint32_t lod) { return lod == 0 ? 3 : lod == 1 ? 2 : 1; }
+inline uint8_t ranks_drawn(uint32_t lod) { return lod == 0 ? 3 : lod == 1 ? 1 : 0; }
 
 }  // namespace meadow::view
