@@ -1,11 +1,11 @@
 #include "draw_list.h"
 
-#include "runtime/thinning.h"
-
 #include <algorithm>
 #include <cstring>
 #include <glm/gtc/type_ptr.hpp>
 #include <tuple>
+
+#include "runtime/thinning.h"
 
 namespace meadow::view {
 

@@ -1,6 +1,7 @@
 #include "runtime/thinning.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <glm/glm.hpp>
 #include <unordered_map>
@@ -25,17 +26,18 @@ std::vector<Tree> trees_of(std::span<const pack::Instance> instances) {
   return trees;
 }
 
-// A uniform grid over the ground of the trees accepted so far, `cell` metres a side: a tree's
-// close neighbours are in the 3 x 3 cells about it when `cell` is the largest spacing.
+// A uniform grid over the ground of the trees ranked so far (but the last rank), `cell` metres
+// a side: a tree's close neighbours are in the 3 x 3 cells about it when `cell` is the widest
+// reach.
 class Grid {
  public:
   explicit Grid(float cell) : cell_(cell) {}
   void add(uint32_t i, glm::vec2 p) { cells_[key(cell_of(p))].push_back(i); }
-  // Whether `keep` accepted trees already stand nearer to `t` than kThinReach times their mean
-  // crown radius.
-  bool crowded(const Tree& t, uint32_t keep, const std::vector<Tree>& trees) const {
+  // The rank `t` takes: the lowest r whose crowd about it (the ranked trees nearer than
+  // kThinReach times their mean crown radius, of rank r or lower) has fewer than kThinKeep[r].
+  uint8_t rank_for(const Tree& t, const std::vector<Tree>& trees, const std::vector<uint8_t>& rank) const {
+    std::array<uint32_t, kThinKeep.size()> crowd{};  // of rank r or lower
     const glm::ivec2 c = cell_of(t.ground);
-    uint32_t near_count = 0;
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx) {
         const auto it = cells_.find(key(c + glm::ivec2(dx, dy)));
@@ -43,10 +45,18 @@ class Grid {
         for (uint32_t j : it->second) {
           const float near = kThinReach * 0.5f * (t.radius + trees[j].radius);
           const glm::vec2 d = trees[j].ground - t.ground;
-          if (glm::dot(d, d) < near * near && ++near_count >= keep) return true;
+          if (glm::dot(d, d) >= near * near) continue;
+          bool full = true;
+          for (size_t r = 0; r < crowd.size(); ++r) {
+            if (r >= rank[j]) ++crowd[r];
+            full = full && crowd[r] >= kThinKeep[r];
+          }
+          if (full) return kThinRanks - 1;  // every rank's crowd about it is full
         }
       }
-    return false;
+    for (size_t r = 0; r < crowd.size(); ++r)
+      if (crowd[r] < kThinKeep[r]) return uint8_t(r);
+    return kThinRanks - 1;
   }
 
  private:
@@ -67,21 +77,16 @@ std::vector<uint8_t> thinning_ranks(std::span<const pack::Instance> instances) {
     std::fill(rank.begin(), rank.end(), uint8_t(0));
     return rank;
   }
-  // Rank r keeps kThinKeep[r] trees about each; the grid's cell is the widest reach, so that
-  // a tree's close neighbours are always in the cells about it.
+  // The grid's cell is the widest reach, so that a tree's close neighbours are always in the
+  // cells about it. The last rank is never counted, so it is not kept in the grid.
   Grid grid(std::max(kThinReach * widest, 1e-3f));
   // The largest crowns first (they make a crowd's outline), then in the pack's order.
   std::vector<uint32_t> order(trees.size());
   for (uint32_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return trees[a].radius > trees[b].radius; });
-  for (uint8_t r = 0; r + 1 < kThinRanks; ++r) {
-    const uint32_t keep = kThinKeep[r];
-    for (uint32_t i : order) {
-      if (rank[i] < r) continue;
-      if (grid.crowded(trees[i], keep, trees)) continue;
-      rank[i] = r;
-      grid.add(i, trees[i].ground);
-    }
+  for (uint32_t i : order) {
+    rank[i] = grid.rank_for(trees[i], trees, rank);
+    if (rank[i] + 1 < kThinRanks) grid.add(i, trees[i].ground);
   }
   return rank;
 }
