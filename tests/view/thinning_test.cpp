@@ -37,30 +37,26 @@ TEST(Thinning, TreesThatStandApartAreAllKept) {
   EXPECT_EQ(count_rank(ranks, 0), forest.size());
 }
 
-TEST(Thinning, ACrowdKeepsAFewTreesPerRankAndTheFirstListedFirst) {
+TEST(Thinning, ACrowdKeepsAFewTreesTheFirstListedFirst) {
   // 100 trees within 0.5 m of one spot: every one is close to every other.
   std::vector<pack::Instance> crowd;
   for (int i = 0; i < 100; ++i) crowd.push_back(tree_at(0.05f * float(i % 10), 0.05f * float(i / 10)));
   const auto ranks = thinning_ranks(crowd);
-  size_t total = 0;  // of rank r or lower: kThinKeep[r] of the crowd
-  for (size_t r = 0; r < kThinKeep.size(); ++r) {
-    total += count_rank(ranks, uint8_t(r));
-    EXPECT_EQ(total, kThinKeep[r]) << "rank " << r;
-  }
-  EXPECT_EQ(count_rank(ranks, kThinRanks - 1), crowd.size() - total);
-  // Among crowns of one size the ranks follow the order listed: the first are kept the farthest.
-  for (size_t i = 0; i < kThinKeep[0]; ++i) EXPECT_EQ(ranks[i], 0) << i;
+  EXPECT_EQ(count_rank(ranks, 0), kThinKeep);
+  EXPECT_EQ(count_rank(ranks, 1), crowd.size() - kThinKeep);
+  // Among crowns of one size the order listed decides: the first are kept.
+  for (size_t i = 0; i < kThinKeep; ++i) EXPECT_EQ(ranks[i], 0) << i;
   EXPECT_TRUE(std::is_sorted(ranks.begin(), ranks.end()));
 }
 
-TEST(Thinning, ACrowdKeepsItsLargestCrownsFarthest) {
-  // Trees at one spot, as many with a crown twice the others' as rank 0 keeps, among them.
-  const size_t every = 5, count = every * kThinKeep[0];
+TEST(Thinning, ACrowdKeepsItsLargestCrowns) {
+  // Trees at one spot, as many with a crown twice the others' as a crowd keeps, among them.
+  const size_t every = 5, count = every * kThinKeep;
   std::vector<pack::Instance> crowd;
   for (size_t i = 0; i < count; ++i) crowd.push_back(tree_at(0.01f * float(i), 0, i % every == every - 1 ? 4.0f : 2.0f));
   const auto ranks = thinning_ranks(crowd);
   for (size_t i = every - 1; i < count; i += every) EXPECT_EQ(ranks[i], 0) << "the large crown " << i;
-  EXPECT_EQ(count_rank(ranks, 0), kThinKeep[0]);
+  EXPECT_EQ(count_rank(ranks, 0), kThinKeep);
 }
 
 TEST(Thinning, ClosenessIsMeasuredInTheCrownsOwnSize) {
@@ -71,15 +67,53 @@ TEST(Thinning, ClosenessIsMeasuredInTheCrownsOwnSize) {
     big.push_back(tree_at(float(i), 0, 20.0f));
   }
   EXPECT_EQ(count_rank(thinning_ranks(small), 0), small.size());
-  EXPECT_EQ(count_rank(thinning_ranks(big), 0), kThinKeep[0]);
+  EXPECT_EQ(count_rank(thinning_ranks(big), 0), kThinKeep);
 }
 
-TEST(Thinning, NearTreesAreAllDrawnAndFarFormsOnlyTheSpreadOutOnes) {
-  EXPECT_EQ(ranks_drawn(0), kThinRanks - 1);  // whole trees: every rank
-  EXPECT_LT(ranks_drawn(1), ranks_drawn(0));
-  EXPECT_LT(ranks_drawn(2), ranks_drawn(1));
-  EXPECT_EQ(ranks_drawn(3), ranks_drawn(2));
-  EXPECT_LE(kThinShadowRank, ranks_drawn(2));  // shadows take no more of a crowd than far forms
+TEST(Thinning, RanksAreThoseOfTheRuleTreeByTreeInAScatteredForest) {
+  // A seeded scatter over 80 m with crowns of 0.5 to 6 m, denser in one corner, its neighbours
+  // in many grid cells, against the rule applied to every pair: largest crowns first (then in
+  // order), a tree is rank 1 once kThinKeep rank 0 trees stand within the reach of it.
+  uint32_t seed = 7;
+  auto rand = [&] {
+    seed = seed * 1664525u + 1013904223u;
+    return float(seed >> 8) / float(1u << 24);
+  };
+  std::vector<pack::Instance> forest;
+  for (int i = 0; i < 1500; ++i) {
+    const float spread = i % 3 == 0 ? 10.0f : 80.0f;
+    forest.push_back(tree_at(spread * rand() - 40.0f, spread * rand() - 40.0f, 0.5f + 5.5f * rand() * rand()));
+  }
+  const auto ranks = thinning_ranks(forest);
+  std::vector<size_t> order(forest.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  auto radius = [&](size_t i) { return 0.5f * std::max(forest[i].bounds.max[0] - forest[i].bounds.min[0], forest[i].bounds.max[2] - forest[i].bounds.min[2]); };
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return radius(a) > radius(b); });
+  std::vector<size_t> kept;
+  std::vector<uint8_t> want(forest.size(), 1);
+  for (size_t i : order) {
+    uint32_t close = 0;
+    for (size_t j : kept) {
+      const float dx = forest[i].transform[3] - forest[j].transform[3], dz = forest[i].transform[11] - forest[j].transform[11];
+      const float reach = kThinReach * 0.5f * (radius(i) + radius(j));
+      close += dx * dx + dz * dz < reach * reach;
+    }
+    if (close < kThinKeep) {
+      want[i] = 0;
+      kept.push_back(i);
+    }
+  }
+  EXPECT_EQ(ranks, want);
+  EXPECT_GT(count_rank(want, 1), 50u) << "the dense corner thins";
+  EXPECT_GT(count_rank(want, 0), 500u);
+}
+
+TEST(Thinning, WholeTreesAreAllDrawnAndFartherOnlyTheKeptOnes) {
+  EXPECT_EQ(drawn_rank(0), 1);  // whole trees: every rank
+  EXPECT_EQ(drawn_rank(1), 0);  // half detail
+  EXPECT_EQ(drawn_rank(2), 0);  // far forms
+  EXPECT_EQ(drawn_rank(3), 0);
+  EXPECT_EQ(drawn_rank(0, true), 0);  // a view that thins whole trees too
 }
 
 TEST(Thinning, NoTreesAndSizelessTreesAreHandled) {

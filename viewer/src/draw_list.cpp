@@ -89,8 +89,8 @@ std::vector<Item> collect(const std::map<std::string, GpuPack>& packs, const Dra
       const pack::Mesh& mesh = p.meshes[inst.mesh];
       const glm::vec3 c = 0.5f * (lo + hi);
       const uint32_t lod = lod_seen_from(view.eye, c, 0.5f * glm::length(hi - lo), mesh.lod_count, view.fov_y_radians);
-      const uint8_t ranks = std::min(ranks_drawn(lod), view.thinning_cap);
-      if (!p.instance_rank.empty() && p.instance_rank[size_t(&inst - p.instances.data())] > ranks) {
+      if (!p.instance_rank.empty() &&
+          p.instance_rank[size_t(&inst - p.instances.data())] > drawn_rank(lod, view.thin_whole_trees)) {
         ++counts.thinned;
         continue;
       }

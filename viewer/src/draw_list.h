@@ -48,9 +48,9 @@ struct DrawView {
   // are a few texels of the coarsest cascade, and their alpha-tested fill its largest cost).
   float instance_distance = INFINITY;
   std::span<const glm::mat4> rigs;  // where each mesh of the balloon pack is this frame (none: as modelled)
-  // A dense forest's thinning (runtime/thinning.h): the highest rank drawn at any LOD (a shadow
-  // view takes fewer of a crowd's trees than the camera sees: their shadows merge).
-  uint8_t thinning_cap = 255;
+  // A dense forest's thinning (runtime/thinning.h) leaves out a crowd's whole trees too (the
+  // shadow views), not only its far ones.
+  bool thin_whole_trees = false;
   // Pack kinds the list takes, as bits (1 << PackKind); all by default.
   uint32_t pack_kinds = ~0u;
   bool takes(pack::PackKind k) const { return pack_kinds & (1u << unsigned(k)); }

@@ -37,7 +37,7 @@ bool ShadowsPass::fit(const std::map<std::string, GpuPack>& packs, ShadowFrame f
     DrawView v;
     v.view_proj = cascades_.cascades[size_t(k)].view_proj;
     v.eye = camera;  // the camera's LODs, so shadows match what is seen
-    v.thinning_cap = kThinShadowRank;
+    v.thin_whole_trees = kThinShadowsWhole;
     v.receivers_view_proj = plan.receivers[size_t(k)];
     v.caster_sweep = plan.caster_sweep;
     v.instance_distance = kInstanceDistance;

@@ -1,7 +1,6 @@
 #include "runtime/thinning.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <glm/glm.hpp>
 #include <unordered_map>
@@ -26,17 +25,17 @@ std::vector<Tree> trees_of(std::span<const pack::Instance> instances) {
   return trees;
 }
 
-// A uniform grid over the ground of the trees ranked so far (but the last rank), `cell` metres
+// A uniform grid over the ground of the rank 0 trees so far, `cell` metres
 // a side: a tree's close neighbours are in the 3 x 3 cells about it when `cell` is the widest
 // reach.
 class Grid {
  public:
   explicit Grid(float cell) : cell_(cell) {}
   void add(uint32_t i, glm::vec2 p) { cells_[key(cell_of(p))].push_back(i); }
-  // The rank `t` takes: the lowest r whose crowd about it (the ranked trees nearer than
-  // kThinReach times their mean crown radius, of rank r or lower) has fewer than kThinKeep[r].
-  uint8_t rank_for(const Tree& t, const std::vector<Tree>& trees, const std::vector<uint8_t>& rank) const {
-    std::array<uint32_t, kThinKeep.size()> crowd{};  // of rank r or lower
+  // The rank `t` takes: 0 while fewer than kThinKeep ranked trees stand nearer to it than
+  // kThinReach times their mean crown radius, 1 once that many do.
+  uint8_t rank_for(const Tree& t, const std::vector<Tree>& trees) const {
+    uint32_t crowd = 0;
     const glm::ivec2 c = cell_of(t.ground);
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx) {
@@ -45,18 +44,10 @@ class Grid {
         for (uint32_t j : it->second) {
           const float near = kThinReach * 0.5f * (t.radius + trees[j].radius);
           const glm::vec2 d = trees[j].ground - t.ground;
-          if (glm::dot(d, d) >= near * near) continue;
-          bool full = true;
-          for (size_t r = 0; r < crowd.size(); ++r) {
-            if (r >= rank[j]) ++crowd[r];
-            full = full && crowd[r] >= kThinKeep[r];
-          }
-          if (full) return kThinRanks - 1;  // every rank's crowd about it is full
+          if (glm::dot(d, d) < near * near && ++crowd >= kThinKeep) return 1;
         }
       }
-    for (size_t r = 0; r < crowd.size(); ++r)
-      if (crowd[r] < kThinKeep[r]) return uint8_t(r);
-    return kThinRanks - 1;
+    return 0;
   }
 
  private:
@@ -70,7 +61,7 @@ class Grid {
 
 std::vector<uint8_t> thinning_ranks(std::span<const pack::Instance> instances) {
   const std::vector<Tree> trees = trees_of(instances);
-  std::vector<uint8_t> rank(trees.size(), kThinRanks - 1);
+  std::vector<uint8_t> rank(trees.size(), 1);
   float widest = 0;
   for (const Tree& t : trees) widest = std::max(widest, t.radius);
   if (trees.empty() || widest <= 0) {
@@ -78,15 +69,15 @@ std::vector<uint8_t> thinning_ranks(std::span<const pack::Instance> instances) {
     return rank;
   }
   // The grid's cell is the widest reach, so that a tree's close neighbours are always in the
-  // cells about it. The last rank is never counted, so it is not kept in the grid.
+  // cells about it.
   Grid grid(std::max(kThinReach * widest, 1e-3f));
   // The largest crowns first (they make a crowd's outline), then in the pack's order.
   std::vector<uint32_t> order(trees.size());
   for (uint32_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return trees[a].radius > trees[b].radius; });
   for (uint32_t i : order) {
-    rank[i] = grid.rank_for(trees[i], trees, rank);
-    if (rank[i] + 1 < kThinRanks) grid.add(i, trees[i].ground);
+    rank[i] = grid.rank_for(trees[i], trees);
+    if (rank[i] == 0) grid.add(i, trees[i].ground);
   }
   return rank;
 }

@@ -1,20 +1,18 @@
-// Thinning a dense forest with distance: far away, a tree in a crowd of trees that stand
-// within a crown's radius of each other adds little to the picture but its cost. Each trees
-// pack's instances get a rank once, when the pack arrives (the largest crowns first, which
-// make a crowd's outline, then in the order the pack lists them: the choice is deterministic
-// and a tree pops only where its LOD changes): a crowd keeps kThinKeep[0] of its trees at
-// rank 0, kThinKeep[1] at rank 1 or lower, and so on; the last rank takes the rest. The camera
-// draws every rank of whole trees, ranks 0 and 1 at half detail and rank 0 as far forms
-// (ranks_drawn); shadow views draw rank 0 only, whose shadows merge with the crowd's anyway.
-// So a far crowd costs what kThinKeep[0] of its trees cost, however many stand in it.
+// Thinning a dense forest with distance: away from the eye, a tree in a crowd of trees that
+// stand within a crown's radius of each other adds little to the picture but its cost. Each
+// trees pack's instances are ranked once, when the pack arrives: a crowd keeps kThinKeep of its
+// trees at rank 0, the largest crowns first (they make the crowd's outline), then in the order
+// the pack lists them, so the choice is deterministic and no tree pops but where its LOD
+// changes; the rest are rank 1. The camera draws every whole tree (LOD 0), and at half detail
+// and as far forms only rank 0 (drawn_rank); shadows take rank 0 only. So a crowd past
+// whole-tree distance costs what kThinKeep of its trees cost, however many stand in it.
 //
-// The counts are set above the default scene's densest stands (up to a dozen trees within a
-// crown's radius): its pictures are the same with thinning as without (the goldens, and the
-// default view to the byte; docs/rendering.md, "Dense forests"). Fewer (4 for far forms or
-// shadows) change its far stands beyond the goldens' tolerance.
+// kThinKeep stands above the default scene's densest stands (up to about a dozen trees within
+// a crown's reach of one, fewer within each other's): its pictures are the same with thinning as
+// without (every golden, and the default view to the byte; docs/rendering.md, "Dense forests").
+// Keeping 4 changed its far stands beyond the goldens' tolerance.
 #pragma once
 
-#include <array>
 #include <cstdint>
 #include <meadow/pack/format.h>
 #include <span>
@@ -23,19 +21,21 @@
 namespace meadow::view {
 
 // Trunks nearer than this times their crowns' mean radius (half the wider side of each box)
-// stand close; a crowd of close trees keeps kThinKeep[r] of them at rank r or lower (the first
-// listed), the last rank the rest.
+// stand close; a crowd of close trees keeps kThinKeep of them at rank 0.
 inline constexpr float kThinReach = 1.0f;
-inline constexpr std::array<uint32_t, 3> kThinKeep{8, 12, 24};
-inline constexpr uint8_t kThinRanks = uint8_t(kThinKeep.size() + 1);
+inline constexpr uint32_t kThinKeep = 8;
 
+// Each instance's rank: 0 kept at every distance, 1 drawn only whole (near).
 std::vector<uint8_t> thinning_ranks(std::span<const pack::Instance> instances);
 
-// The highest rank the shadow views (the sun's cascades, the lamps' maps) draw, at any LOD.
-inline constexpr uint8_t kThinShadowRank = 0;
+// The shadow views (the sun's cascades, the lamps' maps) thin whole trees too: a crowd's trees
+// past its first kThinKeep cast no shadow of their own, and stand in the shade of those that
+// do. At 50x the default scene's trees, casting every whole tree made the frame 3.6x the 1x
+// scene's against 2.3x (the sun's shadow pass 728 against 296 ms).
+inline constexpr bool kThinShadowsWhole = true;
 
-// The highest rank the camera draws at a LOD (0: whole tree; 1: half its triangles; 2 and on:
-// far form).
-inline uint8_t ranks_drawn(uint32_t lod) { return lod == 0 ? 3 : lod == 1 ? 1 : 0; }
+// The highest rank drawn at a LOD (0: whole tree; 1: half its triangles; 2 and on: far form);
+// `whole_too`: in a view that thins whole trees as well.
+inline uint8_t drawn_rank(uint32_t lod, bool whole_too = false) { return lod == 0 && !whole_too ? 1 : 0; }
 
 }  // namespace meadow::view
