@@ -94,6 +94,38 @@ TEST(PackWriter, RejectsIndicesAtOrAboveTheVertexCount) {
   EXPECT_EQ(r.error().kind, ErrorKind::InvalidArgument);
 }
 
+TEST(PackWriter, IndicesEncodedApartMakeTheSameChunkAsAddIndices) {
+  SampleGeometry g = make_grid(8);
+  const std::span<const uint8_t> bytes{reinterpret_cast<const uint8_t*>(g.vertices.data()),
+                                       g.vertices.size() * sizeof(SampleVertex)};
+  for (Codec codec : {Codec::Raw, Codec::MeshoptIndex}) {
+    PackBuilder direct(PackKind::Model), apart(PackKind::Model);
+    const uint32_t v1 = direct.add_vertices(bytes, sizeof(SampleVertex), 0, Codec::Raw).value();
+    const uint32_t v2 = apart.add_vertices(bytes, sizeof(SampleVertex), 0, Codec::Raw).value();
+    ASSERT_TRUE(direct.add_indices(g.indices, 2, v1, codec).ok());
+    auto encoded = encode_indices(g.indices, 2, g.vertices.size(), codec);
+    ASSERT_TRUE(encoded.ok());
+    ASSERT_TRUE(apart.add_indices(std::move(*encoded), v2).ok());
+    EXPECT_EQ(direct.serialize(), apart.serialize());
+  }
+}
+
+TEST(PackWriter, IndicesEncodedForAnotherVertexCountAreRefused) {
+  PackBuilder b(PackKind::Model);
+  SampleGeometry g = make_grid(2);
+  auto v = b.add_vertices({reinterpret_cast<const uint8_t*>(g.vertices.data()),
+                           g.vertices.size() * sizeof(SampleVertex)},
+                          sizeof(SampleVertex), 0, Codec::Raw);
+  ASSERT_TRUE(v.ok());
+  auto encoded = encode_indices(g.indices, 2, g.vertices.size() + 1, Codec::Raw);
+  ASSERT_TRUE(encoded.ok());
+  auto r = b.add_indices(std::move(*encoded), *v);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().kind, ErrorKind::InvalidArgument);
+  const uint32_t beyond[] = {0, 1, uint32_t(g.vertices.size())};
+  EXPECT_FALSE(encode_indices(beyond, 2, g.vertices.size(), Codec::MeshoptIndex).ok());
+}
+
 TEST(PackWriter, RejectsAVertexStrideTheMeshoptCodecCannotTake) {
   PackBuilder b(PackKind::Model);
   std::vector<uint8_t> v(18 * 3);

@@ -105,16 +105,12 @@ Result<uint32_t> PackBuilder::add_vertices(std::span<const uint8_t> vertices, ui
                    vertices.size(), count, stride, layout, 0);
 }
 
-Result<uint32_t> PackBuilder::add_indices(std::span<const uint32_t> indices, uint32_t index_size,
-                                          uint32_t vertex_chunk, Codec codec) {
-  if (vertex_chunk >= chunks_.size() ||
-      chunks_[vertex_chunk].entry.kind != uint32_t(ChunkKind::Vertices))
-    return Error{ErrorKind::InvalidArgument, "indices must refer to a Vertices chunk"};
+Result<EncodedIndices> encode_indices(std::span<const uint32_t> indices, uint32_t index_size,
+                                      uint64_t vertex_count, Codec codec) {
   if (index_size != 2 && index_size != 4)
     return Error{ErrorKind::InvalidArgument, "index size must be 2 or 4"};
   if (indices.size() % 3 != 0)
     return Error{ErrorKind::InvalidArgument, "indices must form a triangle list"};
-  const uint64_t vertex_count = chunks_[vertex_chunk].entry.count;
   for (uint32_t i : indices) {
     if (i >= vertex_count)
       return Error{ErrorKind::InvalidArgument, "index " + std::to_string(i) +
@@ -123,29 +119,53 @@ Result<uint32_t> PackBuilder::add_indices(std::span<const uint32_t> indices, uin
     if (index_size == 2 && i > 0xFFFF)
       return Error{ErrorKind::InvalidArgument, "index does not fit in 16 bits"};
   }
-  std::vector<uint8_t> stored;
+  EncodedIndices e;
+  e.count = indices.size();
+  e.vertex_count = vertex_count;
+  e.index_size = index_size;
+  e.codec = codec;
   if (codec == Codec::Raw) {
-    stored.resize(indices.size() * index_size);
+    e.stored.resize(indices.size() * index_size);
     for (size_t k = 0; k < indices.size(); ++k) {
       if (index_size == 2) {
         uint16_t v = uint16_t(indices[k]);
-        std::memcpy(stored.data() + 2 * k, &v, 2);
+        std::memcpy(e.stored.data() + 2 * k, &v, 2);
       } else {
-        std::memcpy(stored.data() + 4 * k, &indices[k], 4);
+        std::memcpy(e.stored.data() + 4 * k, &indices[k], 4);
       }
     }
   } else if (codec == Codec::MeshoptIndex) {
     pin_meshopt_versions();
-    stored.resize(meshopt_encodeIndexBufferBound(indices.size(), vertex_count));
-    size_t n = meshopt_encodeIndexBuffer(stored.data(), stored.size(), indices.data(),
+    e.stored.resize(meshopt_encodeIndexBufferBound(indices.size(), vertex_count));
+    size_t n = meshopt_encodeIndexBuffer(e.stored.data(), e.stored.size(), indices.data(),
                                          indices.size());
     if (n == 0) return Error{ErrorKind::InvalidArgument, "meshopt index encoding failed"};
-    stored.resize(n);
+    e.stored.resize(n);
   } else {
     return Error{ErrorKind::InvalidArgument, "indices take the raw or meshopt index codec"};
   }
-  return add_chunk(uint32_t(ChunkKind::Indices), codec, kChunkRequired, std::move(stored),
-                   uint64_t(indices.size()) * index_size, indices.size(), index_size,
+  return e;
+}
+
+Result<uint32_t> PackBuilder::add_indices(std::span<const uint32_t> indices, uint32_t index_size,
+                                          uint32_t vertex_chunk, Codec codec) {
+  if (vertex_chunk >= chunks_.size() ||
+      chunks_[vertex_chunk].entry.kind != uint32_t(ChunkKind::Vertices))
+    return Error{ErrorKind::InvalidArgument, "indices must refer to a Vertices chunk"};
+  auto encoded = encode_indices(indices, index_size, chunks_[vertex_chunk].entry.count, codec);
+  if (!encoded) return encoded.error();
+  return add_indices(std::move(*encoded), vertex_chunk);
+}
+
+Result<uint32_t> PackBuilder::add_indices(EncodedIndices encoded, uint32_t vertex_chunk) {
+  if (vertex_chunk >= chunks_.size() ||
+      chunks_[vertex_chunk].entry.kind != uint32_t(ChunkKind::Vertices))
+    return Error{ErrorKind::InvalidArgument, "indices must refer to a Vertices chunk"};
+  if (chunks_[vertex_chunk].entry.count != encoded.vertex_count)
+    return Error{ErrorKind::InvalidArgument, "the indices were encoded for another vertex count"};
+  const uint64_t raw_size = encoded.count * encoded.index_size;
+  return add_chunk(uint32_t(ChunkKind::Indices), encoded.codec, kChunkRequired,
+                   std::move(encoded.stored), raw_size, encoded.count, encoded.index_size,
                    vertex_chunk, 0);
 }
 

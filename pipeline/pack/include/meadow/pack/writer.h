@@ -16,6 +16,20 @@
 
 namespace meadow::pack {
 
+// The stored bytes of an Indices chunk, encoded apart from any builder (encode_indices), so
+// that they can be encoded on one thread while a builder encodes the vertices on another.
+struct EncodedIndices {
+  std::vector<uint8_t> stored;
+  uint64_t count = 0, vertex_count = 0;
+  uint32_t index_size = 0;
+  Codec codec = Codec::Raw;
+};
+
+// A triangle list over `vertex_count` vertices, checked and encoded as add_indices stores it:
+// 2- or 4-byte indices, every one below vertex_count.
+Result<EncodedIndices> encode_indices(std::span<const uint32_t> indices, uint32_t index_size,
+                                      uint64_t vertex_count, Codec codec);
+
 class PackBuilder {
  public:
   explicit PackBuilder(PackKind kind);
@@ -49,6 +63,9 @@ class PackBuilder {
   // stored with 2- or 4-byte indices. Every index must be below that chunk's vertex count.
   Result<uint32_t> add_indices(std::span<const uint32_t> indices, uint32_t index_size,
                                uint32_t vertex_chunk, Codec codec);
+  // The same chunk from indices encode_indices encoded; `vertex_chunk` must hold the vertex
+  // count they were encoded against.
+  Result<uint32_t> add_indices(EncodedIndices encoded, uint32_t vertex_chunk);
 
   // One mip level of one face of texture `texture` (an index into the Textures table), as
   // blocks of `block_bytes` (texture_block_bytes of the texture's format).
