@@ -82,18 +82,22 @@ void append_node(const SourceModel& m, const SourceNode& node, const glm::mat4& 
   const glm::mat3 nxf = glm::transpose(glm::inverse(glm::mat3(xf)));
   const bool flip = glm::determinant(glm::mat3(xf)) < 0;
   const uint32_t base = uint32_t(out.vertices.size());
+  // Grown once (resize grows the capacity geometrically), then written in place.
+  out.vertices.resize(base + mesh.positions.size());
+  Vertex* vx = out.vertices.data() + base;
   for (size_t v = 0; v < mesh.positions.size(); ++v) {
-    Vertex vx;
-    vx.position = glm::vec3(xf * glm::vec4(mesh.positions[v], 1.0f));
-    vx.normal = mesh.normals.empty() ? glm::vec3(0) : nxf * mesh.normals[v];
-    vx.uv = mesh.uvs.empty() ? glm::vec2(0) : mesh.uvs[v];
-    out.vertices.push_back(vx);
+    vx[v].position = glm::vec3(xf * glm::vec4(mesh.positions[v], 1.0f));
+    vx[v].normal = mesh.normals.empty() ? glm::vec3(0) : nxf * mesh.normals[v];
+    vx[v].uv = mesh.uvs.empty() ? glm::vec2(0) : mesh.uvs[v];
   }
   if (mesh.normals.empty()) out.has_normals = false;
-  for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
-    out.indices.push_back(base + mesh.indices[t]);
-    out.indices.push_back(base + mesh.indices[t + (flip ? 2 : 1)]);
-    out.indices.push_back(base + mesh.indices[t + (flip ? 1 : 2)]);
+  const size_t first = out.indices.size(), triangles = mesh.indices.size() / 3;
+  out.indices.resize(first + 3 * triangles);
+  uint32_t* idx = out.indices.data() + first;
+  for (size_t t = 0; t < triangles; ++t) {
+    idx[3 * t] = base + mesh.indices[3 * t];
+    idx[3 * t + 1] = base + mesh.indices[3 * t + (flip ? 2 : 1)];
+    idx[3 * t + 2] = base + mesh.indices[3 * t + (flip ? 1 : 2)];
   }
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numeric>
 
 #include "builder.h"
 #include "materials.h"
@@ -127,24 +128,29 @@ class Merger {
 
   // A node placed once: its world-space triangles into the buckets of their tiles.
   void bucket(const SourceModel& m, const SourceNode& node, uint32_t mat) {
+    if (!tiled_) {
+      // One tile (a model, the balloon): the node goes into it as it is, straight from the
+      // source (a node without a triangle adds nothing). It must not be cut at the origin by
+      // floor(-x / huge) == -1.
+      if (m.meshes[node.mesh].indices.size() >= 3) append_node(m, node, glm::mat4(1.0f), buckets_[{{0, group_, 0}, mat}]);
+      return;
+    }
     Triangles tri;
     append_node(m, node, glm::mat4(1.0f), tri);
     // Tiles store positions on the world's grid of their level (see level_step): each
     // vertex goes onto the grid one level coarser than its own place, so that it is exactly
     // representable in every tile that may hold a triangle of it, and tiles meet seamlessly.
-    if (tiled_)
-      for (Vertex& v : tri.vertices) {
-        const float grid = level_step(tile_of(v.position, tile_).level + 1);
-        v.position = glm::round(v.position / grid) * grid;
-      }
-    // Each triangle goes to the tile of its centre. One tile (a model, the balloon) must not
-    // be cut at the origin by floor(-x / huge) == -1.
+    for (Vertex& v : tri.vertices) {
+      const float grid = level_step(tile_of(v.position, tile_).level + 1);
+      v.position = glm::round(v.position / grid) * grid;
+    }
+    // Each triangle goes to the tile of its centre.
     std::vector<TileKey> tiles(tri.indices.size() / 3);
     bool one_tile = true;
     for (size_t t = 0; t + 2 < tri.indices.size(); t += 3) {
       glm::vec3 c = (tri.vertices[tri.indices[t]].position + tri.vertices[tri.indices[t + 1]].position +
                      tri.vertices[tri.indices[t + 2]].position) / 3.0f;
-      tiles[t / 3] = tiled_ ? tile_of(c, tile_) : TileKey{0, group_, 0};
+      tiles[t / 3] = tile_of(c, tile_);
       one_tile = one_tile && tiles[t / 3] == tiles[0];
     }
     if (tiles.empty()) return;
@@ -179,7 +185,17 @@ class Merger {
   void optimize() {
     for (auto& [k, v] : buckets_) keys_.push_back(k);
     processed_.resize(keys_.size() + shared_.size());
-    parallel_for(processed_.size(), st_.jobs, [&](size_t i) {
+    // The largest meshes first, so that no thread is left with a large one while the others
+    // have finished (results go by index: the order changes no byte).
+    std::vector<size_t> corners(processed_.size()), order(processed_.size());
+    for (size_t i = 0; i < processed_.size(); ++i) {
+      const Shared* sh = i < keys_.size() ? nullptr : &shared_[i - keys_.size()];
+      corners[i] = sh ? sh->model->meshes[sh->mesh].indices.size() : buckets_[keys_[i]].indices.size();
+    }
+    std::iota(order.begin(), order.end(), size_t(0));
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return corners[a] > corners[b]; });
+    parallel_for(order.size(), st_.jobs, [&](size_t k) {
+      const size_t i = order[k];
       if (i < keys_.size()) {
         processed_[i] = split_mesh(process_mesh(std::move(buckets_[keys_[i]]), options(keys_[i].second, keys_[i].first.level)));
       } else {
