@@ -24,6 +24,7 @@
 #include <squish.h>
 
 #include <cmath>
+#include <cstring>
 
 using namespace meadow;
 using namespace meadow::test;
@@ -180,6 +181,89 @@ TEST(MeshProcessing, VerticesNoTriangleUsesAreDroppedEvenWhenNormalsAreComputed)
   ASSERT_EQ(out.indices.size(), 6u);
   EXPECT_EQ(out.vertices.size(), 4u);
   for (const cook::Vertex& v : out.vertices) EXPECT_NEAR(std::abs(v.normal.y), 1.0f, 1e-5f);
+}
+
+namespace {
+
+// A bumpy grid of `n` x `n` quads, its corners unwelded (one vertex a corner, as an OBJ gives
+// them), with normals and UVs.
+cook::Triangles bumpy_grid(int n) {
+  cook::Triangles in;
+  auto corner = [&](int x, int z) {
+    const float h = 0.3f * std::sin(float(x) * 0.7f) * std::cos(float(z) * 0.4f);
+    in.vertices.push_back({glm::vec3(float(x), h, float(z)), glm::normalize(glm::vec3(-h, 1.0f, h)),
+                           glm::vec2(float(x) / float(n), float(z) / float(n))});
+  };
+  for (int z = 0; z < n; ++z)
+    for (int x = 0; x < n; ++x) {
+      const uint32_t base = uint32_t(in.vertices.size());
+      corner(x, z), corner(x + 1, z), corner(x + 1, z + 1), corner(x, z + 1);
+      for (uint32_t k : {0u, 2u, 1u, 0u, 3u, 2u}) in.indices.push_back(base + k);
+    }
+  return in;
+}
+
+// Triangles between random nearby vertices of a strip: irregular valences and no grid, where
+// the general vertex cache order wins (on the grid the FIFO one does).
+cook::Triangles random_strip(int triangles) {
+  cook::Triangles in;
+  std::mt19937 rng(7);
+  const int n = triangles / 2;
+  for (int i = 0; i < n; ++i)
+    in.vertices.push_back({glm::vec3(float(i) * 0.01f, float(rng() % 100) * 0.01f, float(rng() % 7) * 0.1f),
+                           glm::vec3(0, 1, 0), glm::vec2(float(i) / float(n), 0.5f)});
+  for (int t = 0; t < triangles; ++t) {
+    const uint32_t a = uint32_t(rng() % uint32_t(n - 40));
+    for (uint32_t k : {a, a + 1 + uint32_t(rng() % 19), a + 20 + uint32_t(rng() % 19)}) in.indices.push_back(k);
+  }
+  return in;
+}
+
+}  // namespace
+
+TEST(MeshProcessing, TwoJobsMakeTheSameMeshAsOne) {
+  // 8,192 triangles each: the two candidate orders are made side by side.
+  for (const cook::Triangles& in : {bumpy_grid(64), random_strip(8192)}) {
+    for (float threshold : {1.0f, 1.05f}) {
+      cook::ProcessOptions one, two;
+      one.overdraw_threshold = two.overdraw_threshold = threshold;
+      one.jobs = 1;
+      two.jobs = 2;
+      const cook::ProcessedMesh a = cook::process_mesh(in, one), b = cook::process_mesh(in, two);
+      ASSERT_EQ(a.indices.size(), 8192u * 3);
+      EXPECT_EQ(a.indices, b.indices);
+      ASSERT_EQ(a.vertices.size(), b.vertices.size());
+      EXPECT_EQ(std::memcmp(a.vertices.data(), b.vertices.data(), a.vertices.size() * sizeof(cook::Vertex)), 0);
+      EXPECT_EQ(a.stats.acmr_after, b.stats.acmr_after);
+      EXPECT_EQ(a.stats.atvr_after, b.stats.atvr_after);
+    }
+  }
+}
+
+TEST(MeshProcessing, GeometryWrittenWithTwoJobsHasTheSameBytesAsWithOne) {
+  // Groups of two meshes, the largest split into pieces of at most 2,000 vertices.
+  std::vector<cook::BatchGroup> groups;
+  for (int n : {64, 8, 100, 3}) {
+    for (cook::ProcessedMesh& piece : cook::split_mesh(cook::process_mesh(bumpy_grid(n)), 2000)) {
+      cook::BatchGroup g;
+      g.mesh = n == 64 || n == 3 ? 0u : 1u;
+      g.material = uint32_t(groups.size() % 2);
+      g.vertices = std::move(piece.vertices);
+      g.lods.push_back({std::move(piece.indices), 0.0f, false});
+      groups.push_back(std::move(g));
+    }
+  }
+  ASSERT_GT(groups.size(), 8u) << "the large grids are split";
+  const std::vector<std::string> names = {"a", "b"};
+  for (bool compress : {true, false}) {
+    pack::PackBuilder one(pack::PackKind::Model), two(pack::PackKind::Model);
+    const cook::GeometryStats s1 = cook::write_geometry(one, groups, names, compress, 1);
+    const cook::GeometryStats s2 = cook::write_geometry(two, groups, names, compress, 2);
+    EXPECT_EQ(one.serialize(), two.serialize());
+    EXPECT_EQ(s1.acmr, s2.acmr);
+    EXPECT_EQ(s1.atvr, s2.atvr);
+    EXPECT_EQ(s1.vertices, s2.vertices);
+  }
 }
 
 TEST(TextureCook, UnseenTexelsTakeTheColourOfTheSeenOnesSoEdgesDoNotDarken) {

@@ -1,5 +1,6 @@
 #include "meadow/cook/geometry.h"
 
+#include "builder.h"
 #include "canonical_order.h"
 
 #include <algorithm>
@@ -7,6 +8,8 @@
 #include <cstring>
 #include <meshoptimizer.h>
 #include <numeric>
+#include <optional>
+#include <thread>
 
 namespace meadow::cook {
 
@@ -211,32 +214,55 @@ std::vector<uint32_t> weld(const Triangles& in, ProcessedMesh& out) {
   return idx;
 }
 
+// Below this many triangles a mesh's two candidate orders take less time than starting a
+// thread for one of them.
+constexpr size_t kParallelOrderTriangles = 4096;
+
+// A candidate order and its vertex cache figures.
+struct Candidate {
+  std::vector<uint32_t> indices;
+  meshopt_VertexCacheStatistics stats{};
+};
+
+// One vertex cache order (meshopt's general one, or Tipsify's for a 16-entry FIFO), then
+// through the overdraw optimizer.
+Candidate candidate_order(const std::vector<uint32_t>& idx, const std::vector<Vertex>& vertices, bool fifo,
+                          float overdraw_threshold) {
+  const size_t nv = vertices.size();
+  std::vector<uint32_t> cache(idx.size());
+  if (fifo) meshopt_optimizeVertexCacheFifo(cache.data(), idx.data(), idx.size(), nv, kCacheSize);
+  else meshopt_optimizeVertexCache(cache.data(), idx.data(), idx.size(), nv);
+  Candidate c;
+  c.indices.resize(idx.size());
+  meshopt_optimizeOverdraw(c.indices.data(), cache.data(), cache.size(), &vertices[0].position.x, nv, sizeof(Vertex),
+                           overdraw_threshold);
+  c.stats = meshopt_analyzeVertexCache(c.indices.data(), c.indices.size(), nv, kCacheSize, 0, 0);
+  return c;
+}
+
 // Two vertex cache orders: meshopt's general one, and Tipsify's for a 16-entry FIFO, the
 // cache the figures are measured with; each then goes through the overdraw optimizer, and
 // the one that keeps the lower ACMR is kept (the general one on a tie). Neither wins
 // everywhere: the FIFO order is better on the grid-like terrain, the general one on most
-// models. `stats` gets the kept order's figures (the fetch order that follows renumbers the
-// vertices, which changes no cache hit).
+// models. With `jobs` of 2 or more a large mesh computes the FIFO one on a thread of its own
+// while this one computes the general one: the same two orders, the same choice. `stats`
+// gets the kept order's figures (the fetch order that follows renumbers the vertices, which
+// changes no cache hit).
 std::vector<uint32_t> best_order(const std::vector<uint32_t>& idx, const std::vector<Vertex>& vertices,
-                                 float overdraw_threshold, meshopt_VertexCacheStatistics& stats) {
-  const size_t nv = vertices.size();
-  std::vector<uint32_t> cache(idx.size());
-  auto ordered = [&](bool fifo) {
-    std::vector<uint32_t> result(idx.size());
-    if (fifo) meshopt_optimizeVertexCacheFifo(cache.data(), idx.data(), idx.size(), nv, kCacheSize);
-    else meshopt_optimizeVertexCache(cache.data(), idx.data(), idx.size(), nv);
-    meshopt_optimizeOverdraw(result.data(), cache.data(), cache.size(), &vertices[0].position.x, nv, sizeof(Vertex),
-                             overdraw_threshold);
-    return result;
-  };
-  auto analyzed = [&](const std::vector<uint32_t>& order) {
-    return meshopt_analyzeVertexCache(order.data(), order.size(), nv, kCacheSize, 0, 0);
-  };
-  std::vector<uint32_t> general = ordered(false), fifo = ordered(true);
-  const meshopt_VertexCacheStatistics of_general = analyzed(general), of_fifo = analyzed(fifo);
-  const bool fifo_wins = of_fifo.acmr < of_general.acmr;
-  stats = fifo_wins ? of_fifo : of_general;
-  return fifo_wins ? std::move(fifo) : std::move(general);
+                                 float overdraw_threshold, unsigned jobs, meshopt_VertexCacheStatistics& stats) {
+  Candidate general, fifo;
+  auto make_fifo = [&] { fifo = candidate_order(idx, vertices, true, overdraw_threshold); };
+  if (jobs > 1 && idx.size() / 3 >= kParallelOrderTriangles) {
+    std::thread other(make_fifo);
+    general = candidate_order(idx, vertices, false, overdraw_threshold);
+    other.join();
+  } else {
+    general = candidate_order(idx, vertices, false, overdraw_threshold);
+    make_fifo();
+  }
+  const bool fifo_wins = fifo.stats.acmr < general.stats.acmr;
+  stats = fifo_wins ? fifo.stats : general.stats;
+  return fifo_wins ? std::move(fifo.indices) : std::move(general.indices);
 }
 
 }  // namespace
@@ -261,7 +287,7 @@ ProcessedMesh process_mesh(Triangles in, const ProcessOptions& options) {
     out.stats.overdraw_before = before.overdraw_after;
   }
   meshopt_VertexCacheStatistics cache{};
-  idx = best_order(idx, out.vertices, options.overdraw_threshold, cache);
+  idx = best_order(idx, out.vertices, options.overdraw_threshold, options.jobs, cache);
   std::vector<Vertex> fetched(out.vertices.size());
   const size_t used = meshopt_optimizeVertexFetch(fetched.data(), idx.data(), idx.size(), out.vertices.data(),
                                                   out.vertices.size(), sizeof(Vertex));
@@ -280,8 +306,12 @@ ProcessedMesh process_mesh(Triangles in, const ProcessOptions& options) {
   return out;
 }
 
-std::vector<ProcessedMesh> split_mesh(const ProcessedMesh& mesh, size_t max_vertices) {
-  if (mesh.vertices.size() <= max_vertices) return {mesh};
+std::vector<ProcessedMesh> split_mesh(ProcessedMesh mesh, size_t max_vertices) {
+  if (mesh.vertices.size() <= max_vertices) {
+    std::vector<ProcessedMesh> whole;
+    whole.push_back(std::move(mesh));
+    return whole;
+  }
   std::vector<ProcessedMesh> pieces;
   std::vector<uint32_t> local(mesh.vertices.size(), UINT32_MAX);
   std::vector<uint32_t> touched;
@@ -354,8 +384,8 @@ namespace {
 class GeometryWriter {
  public:
   GeometryWriter(pack::PackBuilder& pack, std::vector<BatchGroup> groups, const std::vector<std::string>& mesh_names,
-                 float max_step)
-      : pack_(pack), groups_(std::move(groups)), mesh_names_(mesh_names), max_step_(max_step) {}
+                 float max_step, unsigned jobs)
+      : pack_(pack), groups_(std::move(groups)), mesh_names_(mesh_names), max_step_(max_step), jobs_(jobs) {}
 
   GeometryStats write(bool compress) {
     // Batches are ordered mesh by mesh, then LOD by LOD, as the Meshes table requires.
@@ -365,8 +395,7 @@ class GeometryWriter {
     stats_.quantized_positions = !floats_;
     layout_ = vertex_layout(floats_);
     pack_.add_row(layout_);
-    vbytes_.reserve(total_vertices_ * layout_.stride);
-    for (size_t g = 0; g < groups_.size(); ++g) encode_group(g);
+    encode_groups();
     make_batches();
     write_chunks(compress);
     return stats_;
@@ -377,6 +406,12 @@ class GeometryWriter {
     glm::vec3 lo{INFINITY}, hi{-INFINITY};  // the range positions are quantized over
     glm::vec2 uvlo{INFINITY}, uvhi{-INFINITY};
     glm::vec3 tight_lo{0}, tight_hi{0};  // the positions' own box, for culling
+  };
+  // A group's vertices as stored, and its LOD 0's vertex cache figures.
+  struct Encoded {
+    std::vector<uint8_t> bytes;
+    size_t count = 0;
+    meshopt_VertexCacheStatistics cache{};
   };
   // A LOD's indices in the index chunk, before batches are sorted.
   struct Pending {
@@ -490,26 +525,44 @@ class GeometryWriter {
     return count;
   }
 
-  // Group g's vertices into the vertex bytes and its LODs into the indices.
-  void encode_group(size_t g) {
+  // Group g's vertices in the layout's bytes, welded, and its LOD 0's figures. Groups are
+  // independent: each may be encoded on a thread of its own.
+  Encoded encode_group(size_t g) {
     BatchGroup& grp = groups_[g];
-    std::vector<uint8_t> q = encode_vertices(g);
-    const size_t count = weld(grp, q);
+    Encoded e;
+    e.bytes = encode_vertices(g);
+    e.count = weld(grp, e.bytes);
     if (!grp.lods.empty() && !grp.lods[0].indices.empty()) {
       const auto& base = grp.lods[0].indices;
-      auto vc = meshopt_analyzeVertexCache(base.data(), base.size(), count, kCacheSize, 0, 0);
-      acmr_sum_ += vc.acmr * double(base.size() / 3);
-      atvr_sum_ += vc.atvr * double(count);
-      tri_sum_ += double(base.size() / 3);
-      vert_sum_ += double(count);
+      e.cache = meshopt_analyzeVertexCache(base.data(), base.size(), e.count, kCacheSize, 0, 0);
     }
-    vbytes_.insert(vbytes_.end(), q.begin(), q.end());
-    for (uint32_t l = 0; l < grp.lods.size(); ++l) {
-      if (grp.lods[l].indices.empty()) continue;  // a far form has no LOD 0; nothing to draw there
-      pending_.push_back({g, l, uint32_t(indices_.size()), uint32_t(grp.lods[l].indices.size()), uint32_t(vcursor_)});
-      indices_.insert(indices_.end(), grp.lods[l].indices.begin(), grp.lods[l].indices.end());
+    return e;
+  }
+
+  // Every group encoded (on up to jobs_ threads), then, in group order, its vertices into the
+  // vertex bytes, its LODs into the indices and its figures into the sums.
+  void encode_groups() {
+    std::vector<Encoded> encoded(groups_.size());
+    parallel_for(groups_.size(), jobs_, [&](size_t g) { encoded[g] = encode_group(g); });
+    vbytes_.reserve(total_vertices_ * layout_.stride);
+    for (size_t g = 0; g < groups_.size(); ++g) {
+      const BatchGroup& grp = groups_[g];
+      const Encoded& e = encoded[g];
+      if (!grp.lods.empty() && !grp.lods[0].indices.empty()) {
+        const double triangles = double(grp.lods[0].indices.size() / 3);
+        acmr_sum_ += e.cache.acmr * triangles;
+        atvr_sum_ += e.cache.atvr * double(e.count);
+        tri_sum_ += triangles;
+        vert_sum_ += double(e.count);
+      }
+      vbytes_.insert(vbytes_.end(), e.bytes.begin(), e.bytes.end());
+      for (uint32_t l = 0; l < grp.lods.size(); ++l) {
+        if (grp.lods[l].indices.empty()) continue;  // a far form has no LOD 0; nothing to draw there
+        pending_.push_back({g, l, uint32_t(indices_.size()), uint32_t(grp.lods[l].indices.size()), uint32_t(vcursor_)});
+        indices_.insert(indices_.end(), grp.lods[l].indices.begin(), grp.lods[l].indices.end());
+      }
+      vcursor_ += e.count;
     }
-    vcursor_ += count;
   }
 
   pack::Batch batch_of(const Pending& p) const {
@@ -566,10 +619,17 @@ class GeometryWriter {
     using pack::Codec;
     const Codec vcodec = compress ? Codec::MeshoptVertex : Codec::Raw;
     const Codec icodec = compress ? Codec::MeshoptIndex : Codec::Raw;
-    const uint32_t vchunk = pack_.add_vertices(vbytes_, layout_.stride, 0, vcodec).value();
     // Indices are relative to each batch's base vertex; the chunk-level check is against the
-    // whole vertex chunk, which relative indices always satisfy.
-    const uint32_t ichunk = pack_.add_indices(indices_, stats_.index32 ? 4 : 2, vchunk, icodec).value();
+    // whole vertex chunk, which relative indices always satisfy. With two jobs or more they are
+    // encoded on a thread of their own while the vertices are encoded here.
+    std::optional<pack::Result<pack::EncodedIndices>> encoded;
+    auto encode_indices = [&] { encoded = pack::encode_indices(indices_, stats_.index32 ? 4 : 2, vcursor_, icodec); };
+    std::thread indices_thread;
+    if (jobs_ > 1) indices_thread = std::thread(encode_indices);
+    const uint32_t vchunk = pack_.add_vertices(vbytes_, layout_.stride, 0, vcodec).value();
+    if (indices_thread.joinable()) indices_thread.join();
+    else encode_indices();
+    const uint32_t ichunk = pack_.add_indices(std::move(encoded->value()), vchunk).value();
     for (pack::Batch& b : batches_) b.index_chunk = ichunk;
     pack_.add_table<pack::Batch>(batches_);
     for (pack::Mesh& m : meshes_)
@@ -591,6 +651,7 @@ class GeometryWriter {
   std::vector<BatchGroup> groups_;
   const std::vector<std::string>& mesh_names_;
   const float max_step_;
+  const unsigned jobs_;
   GeometryStats stats_;
   std::vector<Bounds> bounds_;
   std::vector<int> pos_bits_, uv_bits_;
@@ -609,8 +670,9 @@ class GeometryWriter {
 }  // namespace
 
 GeometryStats write_geometry(pack::PackBuilder& pack, std::vector<BatchGroup> groups,
-                             const std::vector<std::string>& mesh_names, bool compress, float max_step) {
-  return GeometryWriter(pack, std::move(groups), mesh_names, max_step).write(compress);
+                             const std::vector<std::string>& mesh_names, bool compress, unsigned jobs,
+                             float max_step) {
+  return GeometryWriter(pack, std::move(groups), mesh_names, max_step, jobs).write(compress);
 }
 
 }  // namespace meadow::cook

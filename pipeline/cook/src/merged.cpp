@@ -69,7 +69,7 @@ class Merger {
     if (!make_groups()) return {};
     {
       Stage s(b_.report, "encode");
-      b_.report.geometry = write_geometry(pack, std::move(groups_), mesh_names_, st_.compress, max_step_);
+      b_.report.geometry = write_geometry(pack, std::move(groups_), mesh_names_, st_.compress, st_.jobs, max_step_);
       if (!instances_.empty()) pack.add_table<pack::Instance>(instances_);
       b_.report.instances = instances_.size();
     }

@@ -60,7 +60,7 @@ class TreesBuilder {
     }
     {
       Stage s(b_.report, "encode");
-      b_.report.geometry = write_geometry(pack, std::move(groups), names, st_.compress);
+      b_.report.geometry = write_geometry(pack, std::move(groups), names, st_.compress, st_.jobs);
     }
     {
       Stage s(b_.report, "instances");

@@ -55,6 +55,9 @@ struct ProcessOptions {
   // fitted to this mesh's box: tiles that share an edge then store its vertices alike, so no
   // crack opens between them. (Vertices are on that grid already: cook snaps them.)
   bool world_grid = false;
+  // Threads the mesh may use: with 2 or more, a large mesh computes its two candidate triangle
+  // orders at once (the result does not depend on it).
+  unsigned jobs = 1;
 };
 
 // Welds identical corners, computes missing normals, then optimizes for the vertex cache,
@@ -62,8 +65,8 @@ struct ProcessOptions {
 ProcessedMesh process_mesh(Triangles in, const ProcessOptions& options = {});
 
 // Splits a mesh into pieces of at most `max_vertices` vertices each (for 16-bit indices),
-// keeping the optimized triangle order.
-std::vector<ProcessedMesh> split_mesh(const ProcessedMesh& mesh, size_t max_vertices = 65535);
+// keeping the optimized triangle order. A mesh that needs no split is moved into the result.
+std::vector<ProcessedMesh> split_mesh(ProcessedMesh mesh, size_t max_vertices = 65535);
 
 struct Lod {
   std::vector<uint32_t> indices;  // into the LOD 0 vertices
@@ -100,9 +103,10 @@ struct GeometryStats {
 // bounds unless a group is too large for millimetre precision; normals oct-encoded 8-bit;
 // UVs 16-bit within each group's UV range. `mesh_names` gives the Meshes table.
 // `max_step` is the coarsest position quantization step allowed (metres for scenes; a model in
-// unknown units passes a fraction of its own size).
+// unknown units passes a fraction of its own size). Groups are encoded on up to `jobs` threads;
+// the bytes do not depend on it.
 GeometryStats write_geometry(pack::PackBuilder& pack, std::vector<BatchGroup> groups,
-                             const std::vector<std::string>& mesh_names, bool compress,
+                             const std::vector<std::string>& mesh_names, bool compress, unsigned jobs = 1,
                              float max_step = 0.001f);
 
 }  // namespace meadow::cook
