@@ -203,42 +203,7 @@ cook::Triangles bumpy_grid(int n) {
   return in;
 }
 
-// Triangles between random nearby vertices of a strip: irregular valences and no grid, where
-// the general vertex cache order wins (on the grid the FIFO one does).
-cook::Triangles random_strip(int triangles) {
-  cook::Triangles in;
-  std::mt19937 rng(7);
-  const int n = triangles / 2;
-  for (int i = 0; i < n; ++i)
-    in.vertices.push_back({glm::vec3(float(i) * 0.01f, float(rng() % 100) * 0.01f, float(rng() % 7) * 0.1f),
-                           glm::vec3(0, 1, 0), glm::vec2(float(i) / float(n), 0.5f)});
-  for (int t = 0; t < triangles; ++t) {
-    const uint32_t a = uint32_t(rng() % uint32_t(n - 40));
-    for (uint32_t k : {a, a + 1 + uint32_t(rng() % 19), a + 20 + uint32_t(rng() % 19)}) in.indices.push_back(k);
-  }
-  return in;
-}
-
 }  // namespace
-
-TEST(MeshProcessing, TwoJobsMakeTheSameMeshAsOne) {
-  // 8,192 triangles each: the two candidate orders are made side by side.
-  for (const cook::Triangles& in : {bumpy_grid(64), random_strip(8192)}) {
-    for (float threshold : {1.0f, 1.05f}) {
-      cook::ProcessOptions one, two;
-      one.overdraw_threshold = two.overdraw_threshold = threshold;
-      one.jobs = 1;
-      two.jobs = 2;
-      const cook::ProcessedMesh a = cook::process_mesh(in, one), b = cook::process_mesh(in, two);
-      ASSERT_EQ(a.indices.size(), 8192u * 3);
-      EXPECT_EQ(a.indices, b.indices);
-      ASSERT_EQ(a.vertices.size(), b.vertices.size());
-      EXPECT_EQ(std::memcmp(a.vertices.data(), b.vertices.data(), a.vertices.size() * sizeof(cook::Vertex)), 0);
-      EXPECT_EQ(a.stats.acmr_after, b.stats.acmr_after);
-      EXPECT_EQ(a.stats.atvr_after, b.stats.atvr_after);
-    }
-  }
-}
 
 TEST(MeshProcessing, GeometryWrittenWithTwoJobsHasTheSameBytesAsWithOne) {
   // Groups of two meshes, the largest split into pieces of at most 2,000 vertices.

@@ -144,7 +144,6 @@ ProcessOptions process_options(const CookSettings& st, pack::AlphaMode mode) {
   ProcessOptions o;
   o.overdraw_threshold = mode == pack::AlphaMode::Opaque ? 1.0f : st.overdraw_threshold;
   o.measure_report = st.analyze_overdraw;
-  o.jobs = st.jobs;
   return o;
 }
 

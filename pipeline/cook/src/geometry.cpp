@@ -214,10 +214,6 @@ std::vector<uint32_t> weld(const Triangles& in, ProcessedMesh& out) {
   return idx;
 }
 
-// Below this many triangles a mesh's two candidate orders take less time than starting a
-// thread for one of them.
-constexpr size_t kParallelOrderTriangles = 4096;
-
 // A candidate order and its vertex cache figures.
 struct Candidate {
   std::vector<uint32_t> indices;
@@ -244,22 +240,13 @@ Candidate candidate_order(const std::vector<uint32_t>& idx, const std::vector<Ve
 // cache the figures are measured with; each then goes through the overdraw optimizer, and
 // the one that keeps the lower ACMR is kept (the general one on a tie). Neither wins
 // everywhere: the FIFO order is better on the grid-like terrain, the general one on most
-// models. With `jobs` of 2 or more a large mesh computes the FIFO one on a thread of its own
-// while this one computes the general one: the same two orders, the same choice. `stats`
-// gets the kept order's figures (the fetch order that follows renumbers the vertices, which
-// changes no cache hit).
+// models. `stats` gets the kept order's figures (the fetch order that follows renumbers the
+// vertices, which changes no cache hit). (Making the two on two threads gained nothing
+// measurable on 2CylinderEngine: the other meshes keep the second core busy meanwhile.)
 std::vector<uint32_t> best_order(const std::vector<uint32_t>& idx, const std::vector<Vertex>& vertices,
-                                 float overdraw_threshold, unsigned jobs, meshopt_VertexCacheStatistics& stats) {
-  Candidate general, fifo;
-  auto make_fifo = [&] { fifo = candidate_order(idx, vertices, true, overdraw_threshold); };
-  if (jobs > 1 && idx.size() / 3 >= kParallelOrderTriangles) {
-    std::thread other(make_fifo);
-    general = candidate_order(idx, vertices, false, overdraw_threshold);
-    other.join();
-  } else {
-    general = candidate_order(idx, vertices, false, overdraw_threshold);
-    make_fifo();
-  }
+                                 float overdraw_threshold, meshopt_VertexCacheStatistics& stats) {
+  Candidate general = candidate_order(idx, vertices, false, overdraw_threshold);
+  Candidate fifo = candidate_order(idx, vertices, true, overdraw_threshold);
   const bool fifo_wins = fifo.stats.acmr < general.stats.acmr;
   stats = fifo_wins ? fifo.stats : general.stats;
   return fifo_wins ? std::move(fifo.indices) : std::move(general.indices);
@@ -287,7 +274,7 @@ ProcessedMesh process_mesh(Triangles in, const ProcessOptions& options) {
     out.stats.overdraw_before = before.overdraw_after;
   }
   meshopt_VertexCacheStatistics cache{};
-  idx = best_order(idx, out.vertices, options.overdraw_threshold, options.jobs, cache);
+  idx = best_order(idx, out.vertices, options.overdraw_threshold, cache);
   std::vector<Vertex> fetched(out.vertices.size());
   const size_t used = meshopt_optimizeVertexFetch(fetched.data(), idx.data(), idx.size(), out.vertices.data(),
                                                   out.vertices.size(), sizeof(Vertex));

@@ -55,9 +55,6 @@ struct ProcessOptions {
   // fitted to this mesh's box: tiles that share an edge then store its vertices alike, so no
   // crack opens between them. (Vertices are on that grid already: cook snaps them.)
   bool world_grid = false;
-  // Threads the mesh may use: with 2 or more, a large mesh computes its two candidate triangle
-  // orders at once (the result does not depend on it).
-  unsigned jobs = 1;
 };
 
 // Welds identical corners, computes missing normals, then optimizes for the vertex cache,
