@@ -20,6 +20,7 @@ import json
 import math
 import os
 import statistics
+import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -74,8 +75,10 @@ def main():
 
     factors = [int(x) for x in a.factors.split(",")]
     modes = {"thinning on": [], "thinning off": ["--thinning", "off"]}
-    if a.modes == "on":
-        modes.pop("thinning off")
+    # A viewer from before the thinning (MEADOW_VIEW) has no --thinning: it is measured as it is.
+    knows = "--thinning" in subprocess.run([view, "--help"], capture_output=True, text=True).stdout
+    if a.modes == "on" or not knows:
+        modes = {"thinning on" if knows else "as built": []}
     scenes = {}
     for k in factors:
         d = os.path.join(a.work, f"forest_{k}x")
@@ -90,9 +93,11 @@ def main():
                               "frame": [], "first": [], "rss": []}
 
     stats_path = os.path.join(a.work, "stats.json")
-    for _ in range(a.rounds):
+    for round_index in range(a.rounds):
         for k in factors:
-            for m, extra in modes.items():
+            # The modes' order turns round by round, so neither always runs first.
+            order = list(modes.items())
+            for m, extra in order if round_index % 2 == 0 else order[::-1]:
                 s = scenes[(k, m)]
                 _, rss = run([view, s["packs"], "--headless", "--size", a.size, "--frames", str(a.frames),
                               "--stats", stats_path] + extra)
