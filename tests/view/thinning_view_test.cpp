@@ -1,14 +1,17 @@
 // Dense forests thin out with distance (runtime/thinning.h), in the real viewer: a crowded stand
 // seen from far away draws a few of its trees and still reads as the same stand; near, it is
-// whole; with --thinning off every tree is drawn; the default scene thins nothing it shows.
+// whole; with --thinning off every tree is drawn; the default scene keeps every tree.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
 #include "default_scene.h"
 #include "headless_util.h"
+#include "meadow/pack/reader.h"
+#include "runtime/thinning.h"
 
 using namespace meadow;
 using namespace meadow::test;
@@ -47,7 +50,7 @@ Seen look(const fs::path& packs, const std::string& camera, const std::string& e
   const fs::path shot = test_dir() / "thinning" / (name + ".png"), stats = test_dir() / "thinning" / (name + ".json");
   fs::remove(shot);
   fs::remove(stats);
-  Ran r = view(packs.string() + " --headless --size 320x180 --camera " + camera + " --screenshot " + shot.string() +
+  Ran r = meadow::test::view(packs.string() + " --headless --size 320x180 --camera " + camera + " --screenshot " + shot.string() +
                " --stats " + stats.string() + extra);
   EXPECT_EQ(r.rc, 0) << r.err;
   std::ifstream f(stats);
@@ -93,9 +96,22 @@ TEST(Thinning, ACrowdedStandNearIsWhole) {
   EXPECT_EQ(near.instances, 60);
 }
 
-TEST(Thinning, TheDefaultSceneThinsNothingItsCameraShows) {
+TEST(Thinning, TheDefaultSceneKeepsEveryTreeAndItsCameraThinsNothing) {
+  // Every tree of the default scene is rank 0, so no view of it, shadows included, leaves one out.
+  auto r = pack::Pack::open(default_scene() / "trees.mpk");
+  ASSERT_TRUE(r.ok()) << r.error().describe();
+  const auto instances = r->table<pack::Instance>();
+  ASSERT_GT(instances.size(), 1000u);
+  const auto ranks = meadow::view::thinning_ranks(instances);
+  EXPECT_EQ(std::count(ranks.begin(), ranks.end(), uint8_t(0)), std::ptrdiff_t(instances.size()));
+  // And the viewer, from the scene's own camera, draws what it drew before.
   fs::create_directories(test_dir() / "thinning");
-  const Seen seen = look(default_scene(), "0,12,40:0,4,0", "", "default");
-  EXPECT_EQ(seen.thinned, 0);
-  EXPECT_GT(seen.instances, 100);
+  const fs::path stats = test_dir() / "thinning" / "default.json";
+  fs::remove(stats);
+  Ran run = meadow::test::view(default_scene().string() + " --headless --size 320x180 --stats " + stats.string());
+  ASSERT_EQ(run.rc, 0) << run.err;
+  std::ifstream f(stats);
+  const auto j = nlohmann::json::parse(f);
+  EXPECT_EQ(j.value("thinned", -1), 0);
+  EXPECT_GT(j["instances_drawn"].get<int>(), 100);
 }
