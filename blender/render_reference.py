@@ -22,7 +22,11 @@ Times of day (--time, a view's "time"):
 - night: the viewer's full night (N, the change over): the Sky empty's night cube faces as the
   world (their linear values, as the viewer lights with them), the sun lamp turned into the moon
   as the viewer places it (the sun's direction turned half way round about the vertical, at the
-  sun's height; the Sky empty's moon_color), every lamp on.
+  sun's height; the Sky empty's moon_color), every lamp on, shining out of its fixture: a mesh
+  with a vertex within FIXTURE metres of a point light (a street lamp's post, cap and glass, the
+  barn lantern) casts no shadow, as the viewer's lamps shine out of theirs (MEADOW_LAMP_FIXTURE
+  in shaders/interface.h). In the scene the street lamps' lights sit inside their opaque glass
+  and posts, so Cycles showed almost none of their light.
 Each render sets its time's world and key light, so day and night views mix in one run.
 """
 
@@ -44,6 +48,7 @@ SAMPLES = 24
 BOUNCES = 3
 VERTICAL_FOV_DEGREES = 60.0
 CLIP_END = 3000.0  # the viewer's far plane: the mountains, not Blender's 100 m default
+FIXTURE = 0.5  # metres: what lies this near a lamp is its fixture (the viewer's MEADOW_LAMP_FIXTURE)
 TIMES = ("day", "night")
 
 
@@ -187,6 +192,27 @@ def set_time(scene, time, worlds):
     return world
 
 
+def lamp_fixtures(scene):
+    """The mesh objects with a vertex within FIXTURE metres of a point light: the lamps'
+    fixtures, each with whether it casts shadows as the scene has it."""
+    lights = [o.matrix_world.translation for o in scene.objects if o.type == "LIGHT" and o.data.type == "POINT"]
+    out = []
+    for o in scene.objects:
+        if o.type != "MESH" or not lights:
+            continue
+        m = o.matrix_world
+        if any((m @ v.co - p).length < FIXTURE for v in o.data.vertices for p in lights):
+            out.append((o, o.visible_shadow))
+    return out
+
+
+def set_fixtures_cast(fixtures, night):
+    """At night the lamps' fixtures cast no shadow (the lamps shine out of them); by day they
+    cast as the scene has them."""
+    for o, cast in fixtures:
+        o.visible_shadow = cast and not night
+
+
 def read_views(path):
     """The views of a views file: dicts with name, camera, time and reference (a path relative
     to the file, made absolute here)."""
@@ -244,9 +270,11 @@ def main():
         os._exit(2)
     scene = bpy.context.scene
     worlds = {}
+    fixtures = lamp_fixtures(scene) if any(v.get("time", "day") == "night" for v in jobs) else []
     for v in jobs:
         time = v.get("time", "day")
         world = set_time(scene, time, worlds)
+        set_fixtures_cast(fixtures, time == "night")
         pos, target = parse_camera(v["camera"])
         os.makedirs(os.path.dirname(v["reference"]), exist_ok=True)
         render(scene, v["reference"], pos, target, world)

@@ -113,7 +113,7 @@ gtest_discover_tests(view_headless_tests PROPERTIES LABELS headless TIMEOUT 600 
 find_program(MEADOW_BLENDER blender)
 if(MEADOW_BLENDER)
   foreach(t export_reproduces_committed broken_conventions moved_tree author_deterministic addon
-            export_only_what_changed export_warnings camera_bounds balloon_flight emitters rigs)
+            export_only_what_changed export_warnings camera_bounds balloon_flight emitters rigs lamp_fixtures)
     add_test(NAME blender.${t}
              COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/blender/run_blender_tests.py
                      ${CMAKE_SOURCE_DIR} $<TARGET_FILE_DIR:meadow-cook> ${t})

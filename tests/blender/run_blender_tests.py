@@ -2,7 +2,8 @@
 """The Blender side, with real Blender: run by ctest as
   run_blender_tests.py SOURCE_DIR BUILD_BIN_DIR TEST
 TEST: export_reproduces_committed | broken_conventions | moved_tree | author_deterministic | addon |
-      export_only_what_changed | export_warnings | camera_bounds | balloon_flight | emitters
+      export_only_what_changed | export_warnings | camera_bounds | balloon_flight | emitters | rigs |
+      lamp_fixtures
 """
 
 import json
@@ -583,6 +584,30 @@ def rigs():
                   and not os.path.exists(os.path.join(tmp, "no_rigs_" + fmt, "packs", "balloon.mpk"))
                   and os.path.isfile(os.path.join(tmp, "no_rigs_" + fmt, "packs", "scene.mpk")),
                   "%s: a scene with neither Balloon nor Rigs exports and cooks without them" % fmt)
+
+
+def lamp_fixtures():
+    """render_reference.py's night renders let the lamps shine out of their fixtures: in the
+    committed scene those are the street lamps' posts and glass and the barn's lantern (whose
+    lights sit inside them), not the buildings around them; a fixture casts no shadow at night
+    and casts again by day."""
+    probe = (
+        "import sys, json, bpy\n"
+        "sys.path.insert(0, %r)\n"
+        "import render_reference as rr\n"
+        "f = rr.lamp_fixtures(bpy.context.scene)\n"
+        "rr.set_fixtures_cast(f, True)\n"
+        "night = [o.visible_shadow for o, _ in f]\n"
+        "rr.set_fixtures_cast(f, False)\n"
+        "print('FIXTURES ' + json.dumps({'names': sorted(o.name for o, _ in f), 'night': night,"
+        " 'day': [o.visible_shadow for o, _ in f]}))\n" % os.path.join(SRC, "blender"))
+    r = blender(os.path.join(SRC, "assets_src", "countryside.blend"), "--python-expr", probe)
+    lines = [l for l in r.stdout.splitlines() if l.startswith("FIXTURES ")]
+    check(len(lines) == 1, "the probe printed its FIXTURES line (%s)" % r.stderr.strip()[-500:])
+    got = json.loads(lines[0][9:])
+    check(got["names"] == ["BarnLantern", "BarnLanternFrame", "StreetLampGlass", "StreetLamps"],
+          "the lamps' fixtures, and nothing else near a lamp (%s)" % got["names"])
+    check(not any(got["night"]) and all(got["day"]), "no fixture casts a shadow at night; by day they cast again")
 
 
 globals()[TEST]()
