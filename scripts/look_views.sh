@@ -7,6 +7,8 @@
 # the old build's viewer and the new one's.
 #   bash scripts/look_views.sh [VIEWER] [PACKDIR]
 # VIEWER: default build/dev/bin/meadow-view; PACKDIR: default build_assets/countryside.
+# MEADOW_LOOK_ARGS adds viewer options to every view, e.g. "--shadow-size 2048": the shadow maps
+# a GPU gets by default (a software renderer gets 1024, which the Look test measures).
 # Exit 0 when every view holds what it asserts (the goal or its floor), 1 when one does not.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,7 +27,7 @@ if ! grep -q '^look: mean' "$log"; then
   echo "look_views.sh: the Look test did not measure every view (above)" >&2
   exit 2
 fi
-echo "viewer $viewer, packs $packs"
+echo "viewer $viewer, packs $packs${MEADOW_LOOK_ARGS:+, options $MEADOW_LOOK_ARGS}"
 sed -n 's/^look: //p' "$log"
 if [[ $status -ne 0 ]]; then
   echo "some views fall below what they assert:"

@@ -392,6 +392,12 @@ std::string look_viewer() {
   const char* v = std::getenv("MEADOW_LOOK_VIEWER");
   return v && *v ? v : MEADOW_VIEW_EXE;
 }
+// Options added to every view's command line (MEADOW_LOOK_ARGS): the look under other settings,
+// such as the shadow maps a GPU gets (--shadow-size 2048) rather than the software renderer's.
+std::string look_args() {
+  const char* a = std::getenv("MEADOW_LOOK_ARGS");
+  return a && *a ? std::string(" ") + a : std::string();
+}
 fs::path look_packs() {
   const char* p = std::getenv("MEADOW_LOOK_PACKS");
   return p && *p ? fs::path(p) : default_scene();
@@ -417,7 +423,7 @@ TEST(Look, EveryViewIsCloseToBlendersRender) {
     fs::remove(actual);
     const std::string cmd = "ASAN_OPTIONS=detect_leaks=0 timeout 300 " + look_viewer() + " " + look_packs().string() +
                             // Blender renders no smoke or fire (its emitters are empties): none here either.
-                            " --headless --size 640x360 --msaa 4 --smoke off --camera " + v.camera + " " + time_options(v.time) +
+                            " --headless --size 640x360 --msaa 4 --smoke off --camera " + v.camera + " " + time_options(v.time) + look_args() +
                             " --screenshot " + actual.string() + " > " + log.string() + " 2>&1";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd << "\n" << read_text(log);
     const Rgba got = read_png(actual), want = read_png(v.reference);
