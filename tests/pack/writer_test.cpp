@@ -81,15 +81,22 @@ TEST(PackWriter, InternsEachStringOnce) {
   EXPECT_EQ(b.add_string("").offset, 0u);
 }
 
+namespace {
+// A grid's vertices as a raw Vertices chunk of `b`; its index.
+uint32_t add_grid_vertices(PackBuilder& b, const SampleGeometry& g) {
+  auto v = b.add_vertices({reinterpret_cast<const uint8_t*>(g.vertices.data()), g.vertices.size() * sizeof(SampleVertex)},
+                          sizeof(SampleVertex), 0, Codec::Raw);
+  EXPECT_TRUE(v.ok());
+  return v.ok() ? *v : 0;
+}
+}  // namespace
+
 TEST(PackWriter, RejectsIndicesAtOrAboveTheVertexCount) {
   PackBuilder b(PackKind::Model);
   SampleGeometry g = make_grid(2);
-  auto v = b.add_vertices({reinterpret_cast<const uint8_t*>(g.vertices.data()),
-                           g.vertices.size() * sizeof(SampleVertex)},
-                          sizeof(SampleVertex), 0, Codec::Raw);
-  ASSERT_TRUE(v.ok());
+  const uint32_t v = add_grid_vertices(b, g);
   const uint32_t bad[] = {0, 1, 4};
-  auto r = b.add_indices(bad, 2, *v, Codec::Raw);
+  auto r = b.add_indices(bad, 2, v, Codec::Raw);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().kind, ErrorKind::InvalidArgument);
 }
@@ -113,13 +120,10 @@ TEST(PackWriter, IndicesEncodedApartMakeTheSameChunkAsAddIndices) {
 TEST(PackWriter, IndicesEncodedForAnotherVertexCountAreRefused) {
   PackBuilder b(PackKind::Model);
   SampleGeometry g = make_grid(2);
-  auto v = b.add_vertices({reinterpret_cast<const uint8_t*>(g.vertices.data()),
-                           g.vertices.size() * sizeof(SampleVertex)},
-                          sizeof(SampleVertex), 0, Codec::Raw);
-  ASSERT_TRUE(v.ok());
+  const uint32_t v = add_grid_vertices(b, g);
   auto encoded = encode_indices(g.indices, 2, g.vertices.size() + 1, Codec::Raw);
   ASSERT_TRUE(encoded.ok());
-  auto r = b.add_indices(std::move(*encoded), *v);
+  auto r = b.add_indices(std::move(*encoded), v);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().kind, ErrorKind::InvalidArgument);
   const uint32_t beyond[] = {0, 1, uint32_t(g.vertices.size())};
