@@ -18,13 +18,16 @@ bool ScenePrograms::init(std::string& error) {
     *p.program = gl::make_program(shaders::mesh_vert, p.fragment, p.name, error);
     if (!*p.program) return false;
   }
-  // Casters seen from the light (shadow maps, the sky occluder) test their texture's alpha at
-  // the map's resolution, where a texel of the mip it picks is about a texel of the map: one
-  // mip, bilinear, is enough. Blending two mips (trilinear) or anisotropic filtering there
-  // multiplies texel fetches (block decodes, on a software rasterizer) for an edge the shadow
-  // filter blurs anyway; on llvmpipe the shadow pass of the default scene takes a third less
-  // time with one mip.
-  caster = gl::make_sampler(GL_LINEAR_MIPMAP_NEAREST, GL_LINEAR, GL_REPEAT);
+  // Casters seen from the light (shadow maps, lamp maps, the sky occluder) test their
+  // texture's alpha at the map's resolution, where a texel of the mip it picks is about a texel
+  // of the map: one texel of one mip is enough. Blending two mips (trilinear), four texels
+  // (bilinear) or anisotropic filtering there multiplies texel fetches (block decodes, on a
+  // software rasterizer) for an edge the shadow filter blurs anyway. On llvmpipe the shadow
+  // pass of the default scene took a third less time with one mip; one texel instead of four
+  // takes another 11 % off it at 1024 texels a side and 36 % at 2048 (960x540, the default
+  // camera: 91 to 81 ms, 212 to 136 ms), with the same look (the Look table's mean SSIM(1/4)
+  // 0.8594 against 0.8596).
+  caster = gl::make_sampler(GL_NEAREST_MIPMAP_NEAREST, GL_NEAREST, GL_REPEAT);
   edges = gl::make_program({.vertex = shaders::mesh_vert,
                             .geometry = shaders::mesh_edges_geom,
                             .fragment = shaders::mesh_frag,
