@@ -25,7 +25,7 @@ Times of day (--time, a view's "time"):
   sun's height; the Sky empty's moon_color), every lamp on, shining out of its fixture: a mesh
   with a vertex within FIXTURE metres of a point light (a street lamp's post, cap and glass, the
   barn lantern) casts no shadow, as the viewer's lamps shine out of theirs (MEADOW_LAMP_FIXTURE
-  in shaders/interface.h). In the scene the street lamps' lights sit inside their opaque glass
+  in shaders/interface.h; whole objects, of every light: lamp_fixtures). In the scene the street lamps' lights sit inside their opaque glass
   and posts, so Cycles showed almost none of their light.
 Each render sets its time's world and key light, so day and night views mix in one run.
 """
@@ -193,12 +193,19 @@ def set_time(scene, time, worlds):
 
 
 def lamp_fixtures(scene):
-    """The mesh objects with a vertex within FIXTURE metres of a point light: the lamps'
-    fixtures, each with whether it casts shadows as the scene has it."""
-    lights = [o.matrix_world.translation for o in scene.objects if o.type == "LIGHT" and o.data.type == "POINT"]
+    """The rendered mesh objects with a vertex within FIXTURE metres of a point light, at the
+    frame the renders show: the lamps' fixtures, each with whether it casts shadows as the scene
+    has it. Whole objects: Blender 3.4 has no per-light shadow linking, so a fixture that is one
+    mesh with more (the street lamps' posts and caps, the lantern's chain) casts no shadow of any
+    light at night, the moon's and the other lamps' too, where the viewer drops only what lies
+    within 0.5 m of each lamp from that lamp's own map. Objects placed by collection instances
+    are not looked into."""
+    scene.frame_set(scene.frame_start)
+    lights = [o.matrix_world.translation for o in scene.objects
+              if o.type == "LIGHT" and o.data.type == "POINT" and not o.hide_render]
     out = []
     for o in scene.objects:
-        if o.type != "MESH" or not lights:
+        if o.type != "MESH" or o.hide_render or not lights:
             continue
         m = o.matrix_world
         if any((m @ v.co - p).length < FIXTURE for v in o.data.vertices for p in lights):
@@ -211,6 +218,23 @@ def set_fixtures_cast(fixtures, night):
     cast as the scene has them."""
     for o, cast in fixtures:
         o.visible_shadow = cast and not night
+
+
+def render_views(scene, jobs, render_one=None):
+    """Renders each job (name, camera, time, reference) at its time of day: by render() unless
+    `render_one(scene, path, pos, target, world)` is given (the tests record what each render
+    would see)."""
+    render_one = render_one or render
+    worlds = {}
+    fixtures = lamp_fixtures(scene) if any(v.get("time", "day") == "night" for v in jobs) else []
+    for v in jobs:
+        time = v.get("time", "day")
+        world = set_time(scene, time, worlds)
+        set_fixtures_cast(fixtures, time == "night")
+        pos, target = parse_camera(v["camera"])
+        os.makedirs(os.path.dirname(v["reference"]), exist_ok=True)
+        render_one(scene, v["reference"], pos, target, world)
+        print("render_reference: %s (%s, %s) -> %s" % (v["name"], v["camera"], time, v["reference"]))
 
 
 def read_views(path):
@@ -268,17 +292,7 @@ def main():
         print("render_reference.py: error: %s" % e, file=sys.stderr)
         sys.stderr.flush()
         os._exit(2)
-    scene = bpy.context.scene
-    worlds = {}
-    fixtures = lamp_fixtures(scene) if any(v.get("time", "day") == "night" for v in jobs) else []
-    for v in jobs:
-        time = v.get("time", "day")
-        world = set_time(scene, time, worlds)
-        set_fixtures_cast(fixtures, time == "night")
-        pos, target = parse_camera(v["camera"])
-        os.makedirs(os.path.dirname(v["reference"]), exist_ok=True)
-        render(scene, v["reference"], pos, target, world)
-        print("render_reference: %s (%s, %s) -> %s" % (v["name"], v["camera"], time, v["reference"]))
+    render_views(bpy.context.scene, jobs)
     if not jobs:
         print("render_reference: every view has its picture (--all or --only renders them again)")
 

@@ -589,25 +589,34 @@ def rigs():
 def lamp_fixtures():
     """render_reference.py's night renders let the lamps shine out of their fixtures: in the
     committed scene those are the street lamps' posts and glass and the barn's lantern (whose
-    lights sit inside them), not the buildings around them; a fixture casts no shadow at night
-    and casts again by day."""
+    lights sit inside them), not the buildings around them. Through its own render loop (each
+    render recorded, not made): at night no fixture casts a shadow, by day each casts as the
+    scene has it (one set not to cast beforehand stays so)."""
     probe = (
         "import sys, json, bpy\n"
         "sys.path.insert(0, %r)\n"
         "import render_reference as rr\n"
-        "f = rr.lamp_fixtures(bpy.context.scene)\n"
-        "rr.set_fixtures_cast(f, True)\n"
-        "night = [o.visible_shadow for o, _ in f]\n"
-        "rr.set_fixtures_cast(f, False)\n"
-        "print('FIXTURES ' + json.dumps({'names': sorted(o.name for o, _ in f), 'night': night,"
-        " 'day': [o.visible_shadow for o, _ in f]}))\n" % os.path.join(SRC, "blender"))
+        "scene = bpy.context.scene\n"
+        "names = sorted(o.name for o, _ in rr.lamp_fixtures(scene))\n"
+        "bpy.data.objects['BarnLanternFrame'].visible_shadow = False\n"
+        "seen = []\n"
+        "def record(scene, path, pos, target, world):\n"
+        "    seen.append({n: bpy.data.objects[n].visible_shadow for n in names + ['House']})\n"
+        "jobs = [dict(name=t, camera='27,8,-3.5:0,2,0', time=t, reference='/tmp/unused_' + t + '.png')\n"
+        "        for t in ('day', 'night', 'day')]\n"
+        "rr.render_views(scene, jobs, record)\n"
+        "print('FIXTURES ' + json.dumps({'names': names, 'seen': seen}))\n" % os.path.join(SRC, "blender"))
     r = blender(os.path.join(SRC, "assets_src", "countryside.blend"), "--python-expr", probe)
     lines = [l for l in r.stdout.splitlines() if l.startswith("FIXTURES ")]
     check(len(lines) == 1, "the probe printed its FIXTURES line (%s)" % r.stderr.strip()[-500:])
     got = json.loads(lines[0][9:])
     check(got["names"] == ["BarnLantern", "BarnLanternFrame", "StreetLampGlass", "StreetLamps"],
           "the lamps' fixtures, and nothing else near a lamp (%s)" % got["names"])
-    check(not any(got["night"]) and all(got["day"]), "no fixture casts a shadow at night; by day they cast again")
+    day = {"BarnLantern": True, "BarnLanternFrame": False, "StreetLampGlass": True, "StreetLamps": True, "House": True}
+    night = dict(day, BarnLantern=False, StreetLampGlass=False, StreetLamps=False)
+    check(got["seen"] == [day, night, day],
+          "day, night, day: no fixture casts at night, each casts by day as the scene has it, the house always (%s)"
+          % got["seen"])
 
 
 globals()[TEST]()

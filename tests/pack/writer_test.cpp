@@ -33,6 +33,14 @@ size_t entries_in(const fs::path& d) {
   return size_t(std::distance(fs::directory_iterator(d), fs::directory_iterator()));
 }
 
+// A grid's vertices as a raw Vertices chunk of `b`; its index.
+uint32_t add_grid_vertices(PackBuilder& b, const SampleGeometry& g) {
+  auto v = b.add_vertices({reinterpret_cast<const uint8_t*>(g.vertices.data()), g.vertices.size() * sizeof(SampleVertex)},
+                          sizeof(SampleVertex), 0, Codec::Raw);
+  EXPECT_TRUE(v.ok());
+  return v.ok() ? *v : 0;
+}
+
 }  // namespace
 
 TEST(PackWriter, TwoSerializationsOfTheSameContentAreByteIdentical) {
@@ -80,16 +88,6 @@ TEST(PackWriter, InternsEachStringOnce) {
   EXPECT_NE(a.offset, c.offset);
   EXPECT_EQ(b.add_string("").offset, 0u);
 }
-
-namespace {
-// A grid's vertices as a raw Vertices chunk of `b`; its index.
-uint32_t add_grid_vertices(PackBuilder& b, const SampleGeometry& g) {
-  auto v = b.add_vertices({reinterpret_cast<const uint8_t*>(g.vertices.data()), g.vertices.size() * sizeof(SampleVertex)},
-                          sizeof(SampleVertex), 0, Codec::Raw);
-  EXPECT_TRUE(v.ok());
-  return v.ok() ? *v : 0;
-}
-}  // namespace
 
 TEST(PackWriter, RejectsIndicesAtOrAboveTheVertexCount) {
   PackBuilder b(PackKind::Model);

@@ -415,6 +415,7 @@ TEST(Look, EveryViewIsCloseToBlendersRender) {
   fs::create_directories(out_dir);
   const LookViews look = read_look_views(fs::path(MEADOW_SOURCE_DIR) / "assets_src/look/views.json");
   ASSERT_GE(look.views.size(), 8u);
+  if (!look_args().empty()) std::printf("look: viewer options%s (MEADOW_LOOK_ARGS)\n", look_args().c_str());
   std::printf("look: %-14s %9s %8s  %s\n", "view", "SSIM(1/4)", "MAD/255", "asserts");
   double ssim_sum = 0, mad_sum = 0;
   int meet = 0;

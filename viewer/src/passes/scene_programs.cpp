@@ -25,9 +25,11 @@ bool ScenePrograms::init(std::string& error) {
   // software rasterizer) for an edge the shadow filter blurs anyway. On llvmpipe the shadow
   // pass of the default scene took a third less time with one mip; one texel instead of four
   // takes another 11 % off it at 1024 texels a side and 36 % at 2048 (960x540, the default
-  // camera: 91 to 81 ms, 212 to 136 ms), with the same look (the Look table's mean SSIM(1/4)
-  // 0.8594 against 0.8596).
-  caster = gl::make_sampler(GL_NEAREST_MIPMAP_NEAREST, GL_NEAREST, GL_REPEAT);
+  // camera, one quiet run of 3 rounds: 91 to 81 ms, 212 to 136 ms), with the same look (the
+  // Look table's mean SSIM(1/4) 0.8594 against 0.8597). Where a texture is magnified instead
+  // (a near cascade of 4096 texels, a lamp's map close to a tree) it stays bilinear, so leaf
+  // shadows do not turn blocky and jump in the wind; that costs nothing where it is shrunk.
+  caster = gl::make_sampler(GL_NEAREST_MIPMAP_NEAREST, GL_LINEAR, GL_REPEAT);
   edges = gl::make_program({.vertex = shaders::mesh_vert,
                             .geometry = shaders::mesh_edges_geom,
                             .fragment = shaders::mesh_frag,

@@ -14,7 +14,7 @@ namespace meadow::view {
 
 struct ScenePrograms {
   gl::Program mesh, depth_opaque, depth_cutout, depth_coverage, edges;
-  gl::Sampler caster;  // base textures as seen from the light: no anisotropy, one texel of one mip
+  gl::Sampler caster;  // base textures as seen from the light: no anisotropy, one texel of one mip (bilinear when magnified)
   bool init(std::string& error);
 };
 
