@@ -147,21 +147,25 @@ Result<EncodedIndices> encode_indices(std::span<const uint32_t> indices, uint32_
   return e;
 }
 
+Result<uint64_t> PackBuilder::vertex_count_of(uint32_t chunk) const {
+  if (chunk >= chunks_.size() || chunks_[chunk].entry.kind != uint32_t(ChunkKind::Vertices))
+    return Error{ErrorKind::InvalidArgument, "indices must refer to a Vertices chunk"};
+  return chunks_[chunk].entry.count;
+}
+
 Result<uint32_t> PackBuilder::add_indices(std::span<const uint32_t> indices, uint32_t index_size,
                                           uint32_t vertex_chunk, Codec codec) {
-  if (vertex_chunk >= chunks_.size() ||
-      chunks_[vertex_chunk].entry.kind != uint32_t(ChunkKind::Vertices))
-    return Error{ErrorKind::InvalidArgument, "indices must refer to a Vertices chunk"};
-  auto encoded = encode_indices(indices, index_size, chunks_[vertex_chunk].entry.count, codec);
+  const auto vertex_count = vertex_count_of(vertex_chunk);
+  if (!vertex_count) return vertex_count.error();
+  auto encoded = encode_indices(indices, index_size, *vertex_count, codec);
   if (!encoded) return encoded.error();
   return add_indices(std::move(*encoded), vertex_chunk);
 }
 
 Result<uint32_t> PackBuilder::add_indices(EncodedIndices encoded, uint32_t vertex_chunk) {
-  if (vertex_chunk >= chunks_.size() ||
-      chunks_[vertex_chunk].entry.kind != uint32_t(ChunkKind::Vertices))
-    return Error{ErrorKind::InvalidArgument, "indices must refer to a Vertices chunk"};
-  if (chunks_[vertex_chunk].entry.count != encoded.vertex_count)
+  const auto vertex_count = vertex_count_of(vertex_chunk);
+  if (!vertex_count) return vertex_count.error();
+  if (*vertex_count != encoded.vertex_count)
     return Error{ErrorKind::InvalidArgument, "the indices were encoded for another vertex count"};
   const uint64_t raw_size = encoded.count * encoded.index_size;
   return add_chunk(uint32_t(ChunkKind::Indices), encoded.codec, kChunkRequired,

@@ -95,6 +95,9 @@ class PackBuilder {
     std::vector<uint8_t> stored;
   };
 
+  // The vertex count of Vertices chunk `chunk`, or why indices cannot refer to it.
+  Result<uint64_t> vertex_count_of(uint32_t chunk) const;
+
   PackKind kind_;
   std::vector<Pending> chunks_;
   std::vector<char> strings_{'\0'};
