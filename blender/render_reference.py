@@ -25,8 +25,9 @@ Times of day (--time, a view's "time"):
   sun's height; the Sky empty's moon_color), every lamp on, shining out of its fixture: a mesh
   with a vertex within FIXTURE metres of a point light (a street lamp's post, cap and glass, the
   barn lantern) casts no shadow, as the viewer's lamps shine out of theirs (MEADOW_LAMP_FIXTURE
-  in shaders/interface.h; whole objects, of every light: lamp_fixtures). In the scene the street lamps' lights sit inside their opaque glass
-  and posts, so Cycles showed almost none of their light.
+  in shaders/interface.h; whole objects, of every light: lamp_fixtures). In the scene the
+  street lamps' lights sit inside their opaque glass and posts, so Cycles showed almost none
+  of their light.
 Each render sets its time's world and key light, so day and night views mix in one run.
 """
 

@@ -25,9 +25,8 @@ std::vector<Tree> trees_of(std::span<const pack::Instance> instances) {
   return trees;
 }
 
-// A uniform grid over the ground of the rank 0 trees so far, `cell` metres
-// a side: a tree's close neighbours are in the 3 x 3 cells about it when `cell` is the widest
-// reach.
+// A uniform grid over the ground of the rank 0 trees so far, `cell` metres a side: a tree's
+// close neighbours are in the 3 x 3 cells about it when `cell` is the widest reach.
 class Grid {
  public:
   explicit Grid(float cell) : cell_(cell) {}
