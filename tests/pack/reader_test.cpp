@@ -529,6 +529,25 @@ TEST(PackReader, RejectsACorruptMeshoptPayloadWithValidChecksums) {
   EXPECT_EQ(err.chunk, kSampleVertices);
 }
 
+TEST(PackReader, DecodesPayloadsOnSeveralThreadsWithTheSameVerdict) {
+  ReadOptions threads;
+  threads.payload_jobs = 4;
+  EXPECT_TRUE(Pack::from_bytes(make_sample_pack(), threads).ok());
+  // Two corrupt payloads: on one thread or on several, the first in the file is the one named.
+  auto b = make_sample_pack();
+  b[entry(b, kSampleVertices).offset] = 0x00;  // the vertex codec's header byte
+  b[entry(b, kSampleIndices).offset] = 0x00;   // the index codec's
+  reseal(b);
+  for (unsigned jobs : {1u, 2u, 4u, 64u}) {
+    ReadOptions o;
+    o.payload_jobs = jobs;
+    auto r = Pack::from_bytes(b, o);
+    ASSERT_FALSE(r.ok()) << jobs << " threads";
+    EXPECT_EQ(r.error().kind, ErrorKind::DecodeFailed) << jobs << " threads: " << r.error().describe();
+    EXPECT_EQ(r.error().chunk, kSampleVertices) << jobs << " threads";
+  }
+}
+
 TEST(PackReader, RejectsReferencesToMissingRows) {
   auto b = make_sample_pack();
   ChunkEntry e = entry(b, kSampleBatches);

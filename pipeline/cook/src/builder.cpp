@@ -46,13 +46,14 @@ Stage::~Stage() {
   r_.stage_seconds.emplace_back(name_, sec);
 }
 
-void finish(pack::PackBuilder& pack, Built& b) {
+void finish(pack::PackBuilder& pack, Built& b, unsigned jobs) {
   Stage s(b.report, "validate");
   b.bytes = pack.serialize();
   // The writer computed every checksum a moment ago: the self-check is of structure,
   // references and payloads, without copying the pack or hashing it again.
   pack::ReadOptions options;
   options.verify_checksums = false;
+  options.payload_jobs = jobs;
   auto check = pack::Pack::view(b.bytes, options);
   if (!check) {
     // The cooker produced a pack its own reader refuses: a bug, reported as one.

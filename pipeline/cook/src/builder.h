@@ -68,7 +68,7 @@ class Stage {
 
 // Serializes `pack` into b.bytes and checks it with the pack reader; fills the report's size,
 // content hash and the meshes' bounds.
-void finish(pack::PackBuilder& pack, Built& b);
+void finish(pack::PackBuilder& pack, Built& b, unsigned jobs = 1);
 
 // The box around every mesh of a pack (zero when it has none).
 void mesh_bounds(const pack::Pack& p, glm::vec3& lo, glm::vec3& hi);

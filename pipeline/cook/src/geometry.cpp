@@ -214,26 +214,33 @@ std::vector<uint32_t> weld(const Triangles& in, ProcessedMesh& out) {
   return idx;
 }
 
-// A candidate order and its vertex cache figures.
+// An order and its vertex cache figures.
 struct Candidate {
   std::vector<uint32_t> indices;
   meshopt_VertexCacheStatistics stats{};
 };
 
-// One vertex cache order (meshopt's general one, or Tipsify's for a 16-entry FIFO), then
-// through the overdraw optimizer.
-Candidate candidate_order(const std::vector<uint32_t>& idx, const std::vector<Vertex>& vertices, bool fifo,
-                          float overdraw_threshold) {
-  const size_t nv = vertices.size();
-  std::vector<uint32_t> cache(idx.size());
-  if (fifo) meshopt_optimizeVertexCacheFifo(cache.data(), idx.data(), idx.size(), nv, kCacheSize);
-  else meshopt_optimizeVertexCache(cache.data(), idx.data(), idx.size(), nv);
+Candidate analyzed(std::vector<uint32_t> indices, size_t vertex_count) {
   Candidate c;
-  c.indices.resize(idx.size());
-  meshopt_optimizeOverdraw(c.indices.data(), cache.data(), cache.size(), &vertices[0].position.x, nv, sizeof(Vertex),
-                           overdraw_threshold);
-  c.stats = meshopt_analyzeVertexCache(c.indices.data(), c.indices.size(), nv, kCacheSize, 0, 0);
+  c.stats = meshopt_analyzeVertexCache(indices.data(), indices.size(), vertex_count, kCacheSize, 0, 0);
+  c.indices = std::move(indices);
   return c;
+}
+
+// One vertex cache order: meshopt's general one, or Tipsify's for a 16-entry FIFO.
+Candidate cache_order(const std::vector<uint32_t>& idx, size_t vertex_count, bool fifo) {
+  std::vector<uint32_t> order(idx.size());
+  if (fifo) meshopt_optimizeVertexCacheFifo(order.data(), idx.data(), idx.size(), vertex_count, kCacheSize);
+  else meshopt_optimizeVertexCache(order.data(), idx.data(), idx.size(), vertex_count);
+  return analyzed(std::move(order), vertex_count);
+}
+
+// A cache order through the overdraw optimizer (which keeps its ACMR within the threshold).
+Candidate overdraw_order(const Candidate& cache, const std::vector<Vertex>& vertices, float overdraw_threshold) {
+  std::vector<uint32_t> order(cache.indices.size());
+  meshopt_optimizeOverdraw(order.data(), cache.indices.data(), cache.indices.size(), &vertices[0].position.x,
+                           vertices.size(), sizeof(Vertex), overdraw_threshold);
+  return analyzed(std::move(order), vertices.size());
 }
 
 // Two vertex cache orders: meshopt's general one, and Tipsify's for a 16-entry FIFO, the
@@ -241,12 +248,25 @@ Candidate candidate_order(const std::vector<uint32_t>& idx, const std::vector<Ve
 // the one that keeps the lower ACMR is kept (the general one on a tie). Neither wins
 // everywhere: the FIFO order is better on the grid-like terrain, the general one on most
 // models. `stats` gets the kept order's figures (the fetch order that follows renumbers the
-// vertices, which changes no cache hit). (Making the two on two threads gained nothing
-// measurable on 2CylinderEngine: the other meshes keep the second core busy meanwhile.)
+// vertices, which changes no cache hit).
+//
+// A FIFO order whose ACMR is already no lower than the general one's after the overdraw
+// optimizer loses: the optimizer reorders whole clusters, and over the default scene and
+// 2CylinderEngine (418 meshes) it lowered an order's ACMR 20 times, never by enough to change
+// the choice. Such an order skips the optimizer (366 of those meshes). With `parallel`, the
+// FIFO order is made on a thread of its own meanwhile: for the mesh that bounds the whole
+// optimize stage (a model's largest), the other threads have finished the smaller meshes by then.
 std::vector<uint32_t> best_order(const std::vector<uint32_t>& idx, const std::vector<Vertex>& vertices,
-                                 float overdraw_threshold, meshopt_VertexCacheStatistics& stats) {
-  Candidate general = candidate_order(idx, vertices, false, overdraw_threshold);
-  Candidate fifo = candidate_order(idx, vertices, true, overdraw_threshold);
+                                 float overdraw_threshold, bool parallel, meshopt_VertexCacheStatistics& stats) {
+  const size_t nv = vertices.size();
+  Candidate fifo;
+  auto make_fifo = [&] { fifo = cache_order(idx, nv, true); };
+  std::thread fifo_thread;
+  if (parallel) fifo_thread = std::thread(make_fifo);
+  Candidate general = overdraw_order(cache_order(idx, nv, false), vertices, overdraw_threshold);
+  if (fifo_thread.joinable()) fifo_thread.join();
+  else make_fifo();
+  if (fifo.stats.acmr < general.stats.acmr) fifo = overdraw_order(fifo, vertices, overdraw_threshold);
   const bool fifo_wins = fifo.stats.acmr < general.stats.acmr;
   stats = fifo_wins ? fifo.stats : general.stats;
   return fifo_wins ? std::move(fifo.indices) : std::move(general.indices);
@@ -274,7 +294,7 @@ ProcessedMesh process_mesh(Triangles in, const ProcessOptions& options) {
     out.stats.overdraw_before = before.overdraw_after;
   }
   meshopt_VertexCacheStatistics cache{};
-  idx = best_order(idx, out.vertices, options.overdraw_threshold, cache);
+  idx = best_order(idx, out.vertices, options.overdraw_threshold, options.parallel_orders, cache);
   std::vector<Vertex> fetched(out.vertices.size());
   const size_t used = meshopt_optimizeVertexFetch(fetched.data(), idx.data(), idx.size(), out.vertices.data(),
                                                   out.vertices.size(), sizeof(Vertex));

@@ -194,19 +194,36 @@ class Merger {
     }
     std::iota(order.begin(), order.end(), size_t(0));
     std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return corners[a] > corners[b]; });
+    const bool parallel_largest = largest_bounds_stage(corners, order);
     parallel_for(order.size(), st_.jobs, [&](size_t k) {
       const size_t i = order[k];
       if (i < keys_.size()) {
-        processed_[i] = split_mesh(process_mesh(std::move(buckets_[keys_[i]]), options(keys_[i].second, keys_[i].first.level)));
+        ProcessOptions o = options(keys_[i].second, keys_[i].first.level);
+        o.parallel_orders = k == 0 && parallel_largest;
+        processed_[i] = split_mesh(process_mesh(std::move(buckets_[keys_[i]]), o));
       } else {
         const Shared& sh = shared_[i - keys_.size()];
         SourceNode local;
         local.mesh = sh.mesh;
         Triangles tri;
         append_node(*sh.model, local, glm::mat4(1.0f), tri);
-        processed_[i] = split_mesh(process_mesh(std::move(tri), options(sh.material, 0)));
+        ProcessOptions o = options(sh.material, 0);
+        o.parallel_orders = k == 0 && parallel_largest;
+        processed_[i] = split_mesh(process_mesh(std::move(tri), o));
       }
     });
+  }
+
+  // Whether the largest mesh (order[0]) alone outlasts the other threads' share of the rest,
+  // and is large enough that a thread of its own for one candidate order pays: then it makes
+  // its two orders on two threads (2CylinderEngine's largest mesh holds 59% of its corners).
+  bool largest_bounds_stage(const std::vector<size_t>& corners, const std::vector<size_t>& order) const {
+    if (st_.jobs < 2 || order.empty()) return false;
+    constexpr size_t kMinCorners = 3 * 16384;
+    const size_t largest = corners[order[0]];
+    size_t rest = 0;
+    for (size_t k = 1; k < order.size(); ++k) rest += corners[order[k]];
+    return largest >= kMinCorners && largest * (st_.jobs - 1) > rest;
   }
 
   void add_groups(std::vector<ProcessedMesh>& pieces, uint32_t mesh, uint32_t mat, int level) {

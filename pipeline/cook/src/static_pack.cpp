@@ -72,7 +72,7 @@ Built build_static(const std::vector<fs::path>& sources, const CookSettings& st,
     if (!b.ok) return b;
   }
   build_merged(models, tile, st, pack, b);
-  finish(pack, b);
+  finish(pack, b, st.jobs);
   return b;
 }
 

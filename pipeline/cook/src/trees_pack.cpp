@@ -70,7 +70,7 @@ class TreesBuilder {
       Stage s(b_.report, "textures");
       materials_.write(pack);
     }
-    finish(pack, b_);
+    finish(pack, b_, st_.jobs);
   }
 
  private:

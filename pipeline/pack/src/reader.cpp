@@ -9,6 +9,9 @@
 #include <cstddef>
 #include <cstring>
 #include <meshoptimizer.h>
+#include <atomic>
+#include <thread>
+#include <vector>
 #include <string>
 
 #include "validator.h"  // the checks validate() runs
@@ -104,17 +107,34 @@ Result<Pack> Pack::validate(Pack pack, const ReadOptions& options) {
   if (Status s = v.tables(); !s) return s.error();
   pack.mip_chunks_ = v.take_mips();
 
-  if (options.verify_payloads) {
-    std::vector<uint8_t> scratch;
-    for (uint32_t i = 0; i < pack.toc_.size(); ++i) {
-      const ChunkEntry& e = pack.toc_[i];
-      const bool coded = e.codec != uint16_t(Codec::Raw);
-      if (!coded && e.kind != uint32_t(ChunkKind::Indices)) continue;
-      scratch.resize(e.raw_size);
-      if (Status s = pack.decode(i, scratch); !s) return s.error();
-    }
-  }
+  if (options.verify_payloads)
+    if (Status s = pack.decode_payloads(options.payload_jobs); !s) return s.error();
   return pack;
+}
+
+Status Pack::decode_payloads(unsigned jobs) const {
+  std::vector<uint32_t> chunks;
+  for (uint32_t i = 0; i < toc_.size(); ++i) {
+    const ChunkEntry& e = toc_[i];
+    if (e.codec != uint16_t(Codec::Raw) || e.kind == uint32_t(ChunkKind::Indices)) chunks.push_back(i);
+  }
+  // Each chunk's status in its place, so that the first failing chunk is reported.
+  std::vector<Status> status(chunks.size());
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    std::vector<uint8_t> scratch;
+    for (size_t k; (k = next++) < chunks.size();) {
+      scratch.resize(toc_[chunks[k]].raw_size);
+      status[k] = decode(chunks[k], scratch);
+    }
+  };
+  std::vector<std::thread> helpers;
+  for (unsigned t = 1; t < std::min<size_t>(jobs, chunks.size()); ++t) helpers.emplace_back(work);
+  work();
+  for (std::thread& t : helpers) t.join();
+  for (Status& s : status)
+    if (!s) return s;
+  return {};
 }
 
 Result<Pack> Pack::open(const std::filesystem::path& path, const ReadOptions& options) {

@@ -55,6 +55,9 @@ struct ProcessOptions {
   // fitted to this mesh's box: tiles that share an edge then store its vertices alike, so no
   // crack opens between them. (Vertices are on that grid already: cook snaps them.)
   bool world_grid = false;
+  // Make the two candidate vertex cache orders on two threads (for a mesh whose optimizing
+  // would otherwise leave other threads idle); the result is the same.
+  bool parallel_orders = false;
 };
 
 // Welds identical corners, computes missing normals, then optimizes for the vertex cache,

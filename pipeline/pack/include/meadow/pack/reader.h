@@ -21,6 +21,9 @@ struct ReadOptions {
   // Decode every meshopt chunk into scratch memory and check every vertex index. A loader that
   // decodes every chunk anyway may turn this off: decode() checks the same things.
   bool verify_payloads = true;
+  // Threads that decode the payloads (each chunk on one); an error is always the first
+  // failing chunk's, whatever the number.
+  unsigned payload_jobs = 1;
 };
 
 class Pack {
@@ -85,6 +88,8 @@ class Pack {
   void release(uint32_t chunk) const;
 
  private:
+  // validate()'s payload check: every coded chunk and every Indices chunk decoded.
+  Status decode_payloads(unsigned jobs) const;
   struct Mapping;
   Pack() = default;
   static Result<Pack> validate(Pack pack, const ReadOptions& options);
