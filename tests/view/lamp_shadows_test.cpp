@@ -164,3 +164,25 @@ TEST(LampShadows, ALampSeenOnlyInTheMirrorCastsShadowsThere) {
   EXPECT_EQ(plan_lamp_shadows(lamps, kView, glm::vec3(0), layers, 1).layer[0], -1);
   EXPECT_GE(plan_lamp_shadows(lamps, both, glm::vec3(0), layers, 2).layer[0], 0);
 }
+
+TEST(LampShadows, OnlyTreesTheMapsDrawMakeALampsMapFollowTheWind) {
+  auto tree_at = [](float x, float z) {
+    meadow::pack::Instance in{};
+    for (int c = 0; c < 3; ++c) {
+      in.bounds.min[c] = (c == 0 ? x : c == 2 ? z : 0.0f) - 1.0f;
+      in.bounds.max[c] = (c == 0 ? x : c == 2 ? z : 6.0f) + 1.0f;
+    }
+    return in;
+  };
+  const std::vector<meadow::pack::Instance> trees = {tree_at(30, 0), tree_at(4, 0), tree_at(-40, 5)};
+  const glm::vec3 at(0, 3, 0);
+  // Thinning off (no ranks): the tree 4 m away counts; out of range, none does.
+  EXPECT_TRUE(casting_trees_in_range(trees, {}, at, 10.0f));
+  EXPECT_FALSE(casting_trees_in_range(trees, {}, at, 2.0f));
+  // The near tree at rank 1: no shadow view draws it, so it sways in no lamp's map.
+  const std::vector<uint8_t> near_thinned = {0, 1, 0}, far_thinned = {1, 0, 1};
+  EXPECT_FALSE(casting_trees_in_range(trees, near_thinned, at, 10.0f));
+  EXPECT_TRUE(casting_trees_in_range(trees, far_thinned, at, 10.0f));
+  // A wider range reaches a tree at rank 0 again.
+  EXPECT_TRUE(casting_trees_in_range(trees, near_thinned, at, 30.0f));
+}

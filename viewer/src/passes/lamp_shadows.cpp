@@ -67,12 +67,11 @@ std::pair<glm::vec3, glm::vec3> rig_box(const GpuPack& p, size_t m, const glm::m
   return {c - reach, c + reach};
 }
 
-// Whether trees stand in a lamp's range.
+// Whether trees a lamp's map draws stand in its range.
 bool trees_near(const std::map<std::string, GpuPack>& packs, const PointLight& l) {
   for (const auto& [key, p] : packs)
-    if (p.kind == pack::PackKind::Trees)
-      for (const pack::Instance& in : p.instances)
-        if (in_lamp_range(glm::make_vec3(in.bounds.min), glm::make_vec3(in.bounds.max), l.position, l.range)) return true;
+    if (p.kind == pack::PackKind::Trees && casting_trees_in_range(p.instances, p.instance_rank, l.position, l.range))
+      return true;
   return false;
 }
 

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
 #include <vector>
+
+#include "runtime/thinning.h"
 
 namespace meadow::view {
 
@@ -20,6 +23,16 @@ std::array<glm::mat4, 6> lamp_cube_views(const glm::vec3& position, float range)
 bool in_lamp_range(const glm::vec3& lo, const glm::vec3& hi, const glm::vec3& lamp, float range) {
   const glm::vec3 nearest = glm::clamp(lamp, lo, hi);
   return glm::length(nearest - lamp) <= range;
+}
+
+bool casting_trees_in_range(std::span<const pack::Instance> instances, std::span<const uint8_t> ranks,
+                            const glm::vec3& lamp, float range) {
+  for (size_t i = 0; i < instances.size(); ++i) {
+    if (i < ranks.size() && ranks[i] > drawn_rank(0, kThinShadowsWhole)) continue;
+    if (in_lamp_range(glm::make_vec3(instances[i].bounds.min), glm::make_vec3(instances[i].bounds.max), lamp, range))
+      return true;
+  }
+  return false;
 }
 
 namespace {

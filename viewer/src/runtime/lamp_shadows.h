@@ -14,6 +14,8 @@
 #include <glm/glm.hpp>
 #include <span>
 
+#include <meadow/pack/format.h>
+
 #include "runtime/runtime.h"
 
 namespace meadow::view {
@@ -64,5 +66,11 @@ LampShadowPlan plan_lamp_shadows(std::span<const LampInView> lamps, std::span<co
 
 // Whether a box meets a lamp's range (its sphere).
 bool in_lamp_range(const glm::vec3& lo, const glm::vec3& hi, const glm::vec3& lamp, float range);
+
+// Whether a trees pack's instances put a tree that a lamp's map draws in its range: not one a
+// dense forest's thinning leaves out of every shadow view (runtime/thinning.h, by `ranks`; empty
+// when thinning is off), which casts nothing there however its crown sways.
+bool casting_trees_in_range(std::span<const pack::Instance> instances, std::span<const uint8_t> ranks,
+                            const glm::vec3& lamp, float range);
 
 }  // namespace meadow::view
