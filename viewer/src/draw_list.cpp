@@ -23,7 +23,7 @@ struct Item {
   uint32_t material;
   uint32_t batch;
   pack::AlphaMode mode;  // the material's
-  float distance;        // from the eye to the nearest point of its bounds
+  float distance;        // its place near to far: from the eye to the nearest point of its bounds (order_of)
   float group_near = 0;  // the nearest distance of its group (pack, geometry, material)
   float batch_near = 0;  // the nearest distance of its batch within the group
   InstanceRecord record;
@@ -45,6 +45,17 @@ std::vector<Item> collect(const std::map<std::string, GpuPack>& packs, const Dra
   };
   auto distance_to = [&](const glm::vec3& lo, const glm::vec3& hi) {
     return glm::length(glm::clamp(view.eye, lo, hi) - view.eye);
+  };
+  // Where an item stands in the list's near-to-far order (distance_to, unless the view orders
+  // from its light): along the sun's light, the box's corner it reaches first.
+  const bool along = view.order_along != glm::vec3(0.0f);
+  auto order_of = [&](const glm::vec3& lo, const glm::vec3& hi) {
+    if (along) {
+      const glm::vec3 d = view.order_along;
+      return std::min(lo.x * d.x, hi.x * d.x) + std::min(lo.y * d.y, hi.y * d.y) + std::min(lo.z * d.z, hi.z * d.z);
+    }
+    if (view.order_from) return glm::length(glm::clamp(*view.order_from, lo, hi) - *view.order_from);
+    return distance_to(lo, hi);
   };
   const float identity[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
   float place[12];
@@ -74,7 +85,7 @@ std::vector<Item> collect(const std::map<std::string, GpuPack>& packs, const Dra
           continue;
         }
         Item it{index, &p, batch.index_chunk, batch.material, b, pack::AlphaMode(p.materials[batch.material].alpha_mode),
-                distance_to(lo, hi), 0, 0, {}};
+                order_of(lo, hi), 0, 0, {}};
         std::memcpy(it.record.xform, moves ? place : identity, sizeof identity);
         it.record.batch = b;
         items.push_back(it);
@@ -100,7 +111,7 @@ std::vector<Item> collect(const std::map<std::string, GpuPack>& packs, const Dra
         const pack::Batch& batch = p.batches[b];
         if (batch.lod != lod) continue;
         Item it{index, &p, batch.index_chunk, batch.material, b, pack::AlphaMode(p.materials[batch.material].alpha_mode),
-                distance_to(lo, hi), 0, 0, {}};
+                order_of(lo, hi), 0, 0, {}};
         std::memcpy(it.record.xform, inst.transform, sizeof inst.transform);
         it.record.batch = b;
         it.record.wind_phase = inst.params[0];

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <glm/glm.hpp>
 #include <map>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -51,6 +52,12 @@ struct DrawView {
   // A dense forest's thinning (runtime/thinning.h) leaves out a crowd's whole trees too (the
   // shadow views), not only its far ones.
   bool thin_whole_trees = false;
+  // What orders the list near to far, so that the depth test rejects hidden fragments before
+  // their alpha test: the eye by default; a shadow view orders from its light, whose depth it
+  // draws: the sun's along the unit direction its light travels (order_along), a lamp's out
+  // from its place (order_from). Neither changes what the view draws.
+  glm::vec3 order_along{0.0f};
+  std::optional<glm::vec3> order_from;
   // Pack kinds the list takes, as bits (1 << PackKind); all by default.
   uint32_t pack_kinds = ~0u;
   bool takes(pack::PackKind k) const { return pack_kinds & (1u << unsigned(k)); }

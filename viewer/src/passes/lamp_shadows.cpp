@@ -122,6 +122,7 @@ void LampShadowsPass::fit(const std::map<std::string, GpuPack>& packs, std::span
       DrawView v;
       v.view_proj = views_[size_t(k)][size_t(f)];
       v.thin_whole_trees = kThinShadowsWhole;
+      v.order_from = layers_[size_t(k)].position;  // nearest the lamp first
       // The camera's LODs, so that a tree is shadowed by the form it is drawn in. A map drawn
       // with others stays while the camera moves; the trees in a lamp's range sway, so its map
       // is redrawn within a few frames (the static meshes have no LODs).

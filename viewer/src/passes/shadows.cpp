@@ -40,6 +40,9 @@ bool ShadowsPass::fit(const std::map<std::string, GpuPack>& packs, ShadowFrame f
     v.thin_whole_trees = kThinShadowsWhole;
     v.receivers_view_proj = plan.receivers[size_t(k)];
     v.caster_sweep = plan.caster_sweep;
+    // Nearest the sun first: a leaf hidden behind one already drawn fails the depth test before
+    // its alpha test (the caster's sweep runs along the light).
+    if (plan.caster_sweep != glm::vec3(0.0f)) v.order_along = glm::normalize(plan.caster_sweep);
     v.instance_distance = kInstanceDistance;
     v.fov_y_radians = fov_y_radians;
     v.rigs = rigs;
