@@ -228,18 +228,19 @@ Candidate analyzed(std::vector<uint32_t> indices, size_t vertex_count) {
 }
 
 // One vertex cache order: meshopt's general one, or Tipsify's for a 16-entry FIFO.
-Candidate cache_order(const std::vector<uint32_t>& idx, size_t vertex_count, bool fifo) {
+std::vector<uint32_t> cache_order(const std::vector<uint32_t>& idx, size_t vertex_count, bool fifo) {
   std::vector<uint32_t> order(idx.size());
   if (fifo) meshopt_optimizeVertexCacheFifo(order.data(), idx.data(), idx.size(), vertex_count, kCacheSize);
   else meshopt_optimizeVertexCache(order.data(), idx.data(), idx.size(), vertex_count);
-  return analyzed(std::move(order), vertex_count);
+  return order;
 }
 
 // A cache order through the overdraw optimizer (which keeps its ACMR within the threshold).
-Candidate overdraw_order(const Candidate& cache, const std::vector<Vertex>& vertices, float overdraw_threshold) {
-  std::vector<uint32_t> order(cache.indices.size());
-  meshopt_optimizeOverdraw(order.data(), cache.indices.data(), cache.indices.size(), &vertices[0].position.x,
-                           vertices.size(), sizeof(Vertex), overdraw_threshold);
+Candidate overdraw_order(const std::vector<uint32_t>& cache, const std::vector<Vertex>& vertices,
+                         float overdraw_threshold) {
+  std::vector<uint32_t> order(cache.size());
+  meshopt_optimizeOverdraw(order.data(), cache.data(), cache.size(), &vertices[0].position.x, vertices.size(),
+                           sizeof(Vertex), overdraw_threshold);
   return analyzed(std::move(order), vertices.size());
 }
 
@@ -260,13 +261,13 @@ std::vector<uint32_t> best_order(const std::vector<uint32_t>& idx, const std::ve
                                  float overdraw_threshold, bool parallel, meshopt_VertexCacheStatistics& stats) {
   const size_t nv = vertices.size();
   Candidate fifo;
-  auto make_fifo = [&] { fifo = cache_order(idx, nv, true); };
+  auto make_fifo = [&] { fifo = analyzed(cache_order(idx, nv, true), nv); };
   std::thread fifo_thread;
   if (parallel) fifo_thread = std::thread(make_fifo);
   Candidate general = overdraw_order(cache_order(idx, nv, false), vertices, overdraw_threshold);
   if (fifo_thread.joinable()) fifo_thread.join();
   else make_fifo();
-  if (fifo.stats.acmr < general.stats.acmr) fifo = overdraw_order(fifo, vertices, overdraw_threshold);
+  if (fifo.stats.acmr < general.stats.acmr) fifo = overdraw_order(fifo.indices, vertices, overdraw_threshold);
   const bool fifo_wins = fifo.stats.acmr < general.stats.acmr;
   stats = fifo_wins ? fifo.stats : general.stats;
   return fifo_wins ? std::move(fifo.indices) : std::move(general.indices);
