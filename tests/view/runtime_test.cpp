@@ -341,3 +341,24 @@ TEST(Sources, TheDropHandlerOpensTheFirstDroppedPathItCan) {
   EXPECT_FALSE(dropped_target({(d / "notes.txt").string()}, d / "cache"));
   EXPECT_FALSE(dropped_target({}, d / "cache"));
 }
+
+// The shadow views' draw order (draw_list.cpp): nearest the light first. Along a light that
+// travels down and to -x, a box higher up (or farther +x) is reached first, by its corner the
+// light meets first; from a lamp, by the distance to the box's nearest point.
+TEST(DrawOrder, AlongALightTheBoxItReachesFirstComesFirstAndFromAPointTheNearest) {
+  const glm::vec3 down = glm::normalize(glm::vec3(-1.0f, -2.0f, 0.0f));
+  const glm::vec3 lo(0.0f), hi(1.0f, 1.0f, 1.0f);
+  EXPECT_LT(first_along(down, lo + glm::vec3(0, 5, 0), hi + glm::vec3(0, 5, 0)), first_along(down, lo, hi));
+  EXPECT_LT(first_along(down, lo + glm::vec3(3, 0, 0), hi + glm::vec3(3, 0, 0)), first_along(down, lo, hi));
+  // The corner reached first: the top one on the +x side, whatever the box's size below it.
+  EXPECT_FLOAT_EQ(first_along(down, lo, hi), glm::dot(down, glm::vec3(1, 1, 0)));
+  EXPECT_FLOAT_EQ(first_along(down, glm::vec3(0, -10, 0), hi), first_along(down, lo, hi));
+  // A light with every component negative, and one along +z.
+  const glm::vec3 d = glm::normalize(glm::vec3(-1.0f, -1.0f, -1.0f));
+  EXPECT_FLOAT_EQ(first_along(d, lo, hi), glm::dot(d, hi));
+  EXPECT_FLOAT_EQ(first_along(glm::vec3(0, 0, 1), lo, hi), 0.0f);
+
+  EXPECT_FLOAT_EQ(distance_to_box(glm::vec3(0.5f), lo, hi), 0.0f);
+  EXPECT_FLOAT_EQ(distance_to_box(glm::vec3(4.0f, 0.5f, 0.5f), lo, hi), 3.0f);
+  EXPECT_FLOAT_EQ(distance_to_box(glm::vec3(4.0f, 5.0f, 0.5f), lo, hi), 5.0f);
+}

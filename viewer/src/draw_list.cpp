@@ -23,40 +23,40 @@ struct Item {
   uint32_t material;
   uint32_t batch;
   pack::AlphaMode mode;  // the material's
-  float distance;        // its place near to far: from the eye to the nearest point of its bounds (order_of)
+  float distance;        // its place near to far in the view's order (ViewTests::order)
   float group_near = 0;  // the nearest distance of its group (pack, geometry, material)
   float batch_near = 0;  // the nearest distance of its batch within the group
   InstanceRecord record;
   auto group() const { return std::tuple{pack, geometry, material}; }
 };
 
-// Every batch the view sees, placed: the meshes no instance places (where they are, or where
-// their rig is), at LOD 0, and the instances, culled one by one with LOD by distance (and by
-// how steeply the eye looks down on a far form: lod_seen_from).
-std::vector<Item> collect(const std::map<std::string, GpuPack>& packs, const DrawView& view, DrawCounts& counts) {
-  const Frustum frustum = Frustum::from(view.view_proj);
-  const bool sweep = view.caster_sweep != glm::vec3(0.0f);
-  const Frustum receivers = Frustum::from(view.receivers_view_proj);
+// What a view keeps of a box, and where the box stands in the list's order.
+struct ViewTests {
+  const DrawView& view;
+  Frustum frustum, receivers;
+  bool sweep, along;
+  explicit ViewTests(const DrawView& v)
+      : view(v), frustum(Frustum::from(v.view_proj)), receivers(Frustum::from(v.receivers_view_proj)),
+        sweep(v.caster_sweep != glm::vec3(0.0f)), along(v.order_along != glm::vec3(0.0f)) {}
   // In this view, and (for a shadow view) casting where the receivers are.
-  auto visible = [&](const glm::vec3& lo, const glm::vec3& hi) {
+  bool visible(const glm::vec3& lo, const glm::vec3& hi) const {
     if (!frustum.intersects(lo, hi)) return false;
-    if (!sweep) return true;
-    return receivers.intersects(glm::min(lo, lo + view.caster_sweep), glm::max(hi, hi + view.caster_sweep));
-  };
-  auto distance_to = [&](const glm::vec3& lo, const glm::vec3& hi) {
-    return glm::length(glm::clamp(view.eye, lo, hi) - view.eye);
-  };
-  // Where an item stands in the list's near-to-far order (distance_to, unless the view orders
-  // from its light): along the sun's light, the box's corner it reaches first.
-  const bool along = view.order_along != glm::vec3(0.0f);
-  auto order_of = [&](const glm::vec3& lo, const glm::vec3& hi) {
-    if (along) {
-      const glm::vec3 d = view.order_along;
-      return std::min(lo.x * d.x, hi.x * d.x) + std::min(lo.y * d.y, hi.y * d.y) + std::min(lo.z * d.z, hi.z * d.z);
-    }
-    if (view.order_from) return glm::length(glm::clamp(*view.order_from, lo, hi) - *view.order_from);
-    return distance_to(lo, hi);
-  };
+    return !sweep || receivers.intersects(glm::min(lo, lo + view.caster_sweep), glm::max(hi, hi + view.caster_sweep));
+  }
+  float from_eye(const glm::vec3& lo, const glm::vec3& hi) const { return distance_to_box(view.eye, lo, hi); }
+  // Near to far from the eye, unless the view orders from its light (DrawView::order_along,
+  // order_from).
+  float order(const glm::vec3& lo, const glm::vec3& hi) const {
+    if (along) return first_along(view.order_along, lo, hi);
+    return distance_to_box(view.order_from.value_or(view.eye), lo, hi);
+  }
+};
+
+// Every batch the view sees, placed: the meshes no instance places (where they are, or where
+// their rig is), at LOD 0, and the instances, culled one by one with LOD by distance from the
+// eye (and by how steeply the eye looks down on a far form: lod_seen_from).
+std::vector<Item> collect(const std::map<std::string, GpuPack>& packs, const DrawView& view, DrawCounts& counts) {
+  const ViewTests seen(view);
   const float identity[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
   float place[12];
   std::vector<Item> items;
@@ -80,12 +80,12 @@ std::vector<Item> collect(const std::map<std::string, GpuPack>& packs, const Dra
           lo = c - e;
           hi = c + e;
         }
-        if (!visible(lo, hi)) {
+        if (!seen.visible(lo, hi)) {
           ++counts.culled;
           continue;
         }
         Item it{index, &p, batch.index_chunk, batch.material, b, pack::AlphaMode(p.materials[batch.material].alpha_mode),
-                order_of(lo, hi), 0, 0, {}};
+                seen.order(lo, hi), 0, 0, {}};
         std::memcpy(it.record.xform, moves ? place : identity, sizeof identity);
         it.record.batch = b;
         items.push_back(it);
@@ -93,7 +93,7 @@ std::vector<Item> collect(const std::map<std::string, GpuPack>& packs, const Dra
     }
     for (const pack::Instance& inst : p.instances) {
       const glm::vec3 lo = glm::make_vec3(inst.bounds.min), hi = glm::make_vec3(inst.bounds.max);
-      if (!visible(lo, hi) || distance_to(lo, hi) > view.instance_distance) {
+      if (!seen.visible(lo, hi) || seen.from_eye(lo, hi) > view.instance_distance) {
         ++counts.culled;
         continue;
       }
@@ -111,7 +111,7 @@ std::vector<Item> collect(const std::map<std::string, GpuPack>& packs, const Dra
         const pack::Batch& batch = p.batches[b];
         if (batch.lod != lod) continue;
         Item it{index, &p, batch.index_chunk, batch.material, b, pack::AlphaMode(p.materials[batch.material].alpha_mode),
-                order_of(lo, hi), 0, 0, {}};
+                seen.order(lo, hi), 0, 0, {}};
         std::memcpy(it.record.xform, inst.transform, sizeof inst.transform);
         it.record.batch = b;
         it.record.wind_phase = inst.params[0];

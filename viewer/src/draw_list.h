@@ -38,7 +38,7 @@ struct DrawCommand {
 // Where a list is seen from and what it takes.
 struct DrawView {
   glm::mat4 view_proj{1.0f};  // culls against this frustum
-  glm::vec3 eye{0.0f};        // picks LODs and orders near to far (the camera's, for every list)
+  glm::vec3 eye{0.0f};        // picks LODs (the camera's, for every list) and, by default, orders near to far
   float fov_y_radians = 1.0f;
   // A shadow view takes only casters whose shadow can fall where the camera looks: each
   // object's box, swept along `caster_sweep` (the light's direction times the longest shadow
@@ -54,8 +54,9 @@ struct DrawView {
   bool thin_whole_trees = false;
   // What orders the list near to far, so that the depth test rejects hidden fragments before
   // their alpha test: the eye by default; a shadow view orders from its light, whose depth it
-  // draws: the sun's along the unit direction its light travels (order_along), a lamp's out
-  // from its place (order_from). Neither changes what the view draws.
+  // draws: the sun's along the unit direction its light travels (order_along, which wins when
+  // both are set), a lamp's out from its place (order_from). Neither changes what the view
+  // draws: culling, the instance distance and LODs go by the eye.
   glm::vec3 order_along{0.0f};
   std::optional<glm::vec3> order_from;
   // Pack kinds the list takes, as bits (1 << PackKind); all by default.

@@ -327,6 +327,15 @@ uint32_t choose_lod(float distance, float radius, uint32_t lod_count, float fov_
   return std::min(lod, lod_count - 1);
 }
 
+float distance_to_box(const glm::vec3& from, const glm::vec3& lo, const glm::vec3& hi) {
+  return glm::length(glm::clamp(from, lo, hi) - from);
+}
+
+float first_along(const glm::vec3& along, const glm::vec3& lo, const glm::vec3& hi) {
+  const glm::vec3 a = lo * along, b = hi * along;
+  return std::min(a.x, b.x) + std::min(a.y, b.y) + std::min(a.z, b.z);
+}
+
 uint32_t lod_seen_from(const glm::vec3& eye, const glm::vec3& centre, float radius, uint32_t lod_count, float fov_y) {
   const float distance = glm::length(eye - centre);
   const uint32_t lod = choose_lod(distance, radius, lod_count, fov_y);

@@ -231,6 +231,13 @@ struct Frustum {
   bool intersects(const glm::vec3& lo, const glm::vec3& hi) const;
 };
 
+// Where a box stands in a near-to-far order. From a point: the distance to the box's nearest
+// point (0 inside it). Along the unit direction `along` a light travels (the sun's shadow views):
+// the box's corner the light reaches first, as its place along that direction (smaller: nearer
+// the light).
+float distance_to_box(const glm::vec3& from, const glm::vec3& lo, const glm::vec3& hi);
+float first_along(const glm::vec3& along, const glm::vec3& lo, const glm::vec3& hi);
+
 // LOD for an object of bounding radius `radius` at `distance`: 0 while it covers much of the
 // view, coarser as it shrinks. Thresholds on the projected size keep the choice independent
 // of the object's own size.
