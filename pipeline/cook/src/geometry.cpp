@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <exception>
 #include <meshoptimizer.h>
 #include <numeric>
 #include <optional>
@@ -245,28 +246,39 @@ Candidate overdraw_order(const std::vector<uint32_t>& cache, const std::vector<V
 }
 
 // Two vertex cache orders: meshopt's general one, and Tipsify's for a 16-entry FIFO, the
-// cache the figures are measured with; each then goes through the overdraw optimizer, and
-// the one that keeps the lower ACMR is kept (the general one on a tie). Neither wins
-// everywhere: the FIFO order is better on the grid-like terrain, the general one on most
-// models. `stats` gets the kept order's figures (the fetch order that follows renumbers the
-// vertices, which changes no cache hit).
+// cache the figures are measured with. The general one goes through the overdraw optimizer,
+// the FIFO one too unless it is taken to lose already (below), and the one that keeps the
+// lower ACMR is kept (the general one on a tie). Neither wins everywhere: the FIFO order is
+// better on the grid-like terrain, the general one on most models. `stats` gets the kept
+// order's figures (the fetch order that follows renumbers the vertices, which changes no cache
+// hit).
 //
 // A FIFO order whose ACMR is already no lower than the general one's after the overdraw
-// optimizer loses: the optimizer reorders whole clusters, and over the default scene and
-// 2CylinderEngine (418 meshes) it lowered an order's ACMR 20 times, never by enough to change
-// the choice. Such an order skips the optimizer (366 of those meshes). With `parallel`, the
-// FIFO order is made on a thread of its own meanwhile: for the mesh that bounds the whole
-// optimize stage (a model's largest), the other threads have finished the smaller meshes by then.
+// optimizer is taken to lose, and skips the optimizer (366 of the 418 meshes of the default
+// scene and 2CylinderEngine). A rule of thumb, not a proof: the optimizer reorders whole
+// clusters and can lower an order's ACMR (it did 20 times over those meshes, never by enough to
+// change the choice, so their packs are what optimizing both made); another model's pack may
+// differ from that, though never between runs or --jobs. With `parallel`, the FIFO order is
+// made on a thread of its own meanwhile: for the mesh that bounds the whole optimize stage (a
+// model's largest), the other threads have finished the smaller meshes by then.
 std::vector<uint32_t> best_order(const std::vector<uint32_t>& idx, const std::vector<Vertex>& vertices,
                                  float overdraw_threshold, bool parallel, meshopt_VertexCacheStatistics& stats) {
   const size_t nv = vertices.size();
   Candidate fifo;
-  auto make_fifo = [&] { fifo = analyzed(cache_order(idx, nv, true), nv); };
-  std::thread fifo_thread;
-  if (parallel) fifo_thread = std::thread(make_fifo);
+  std::exception_ptr thrown;  // what the thread threw (out of memory), rethrown after it ended
+  auto make_fifo = [&] {
+    try {
+      fifo = analyzed(cache_order(idx, nv, true), nv);
+    } catch (...) {
+      thrown = std::current_exception();
+    }
+  };
+  std::jthread fifo_thread;  // joined when it goes, also if the general order throws
+  if (parallel) fifo_thread = std::jthread(make_fifo);
   Candidate general = overdraw_order(cache_order(idx, nv, false), vertices, overdraw_threshold);
   if (fifo_thread.joinable()) fifo_thread.join();
   else make_fifo();
+  if (thrown) std::rethrow_exception(thrown);
   if (fifo.stats.acmr < general.stats.acmr) fifo = overdraw_order(fifo.indices, vertices, overdraw_threshold);
   const bool fifo_wins = fifo.stats.acmr < general.stats.acmr;
   stats = fifo_wins ? fifo.stats : general.stats;

@@ -5,11 +5,14 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstddef>
 #include <cstring>
 #include <meshoptimizer.h>
 #include <atomic>
+#include <exception>
+#include <mutex>
 #include <thread>
 #include <vector>
 #include <string>
@@ -118,20 +121,35 @@ Status Pack::decode_payloads(unsigned jobs) const {
     const ChunkEntry& e = toc_[i];
     if (e.codec != uint16_t(Codec::Raw) || e.kind == uint32_t(ChunkKind::Indices)) chunks.push_back(i);
   }
-  // Each chunk's status in its place, so that the first failing chunk is reported.
+  // Each chunk's status in its place, so that the first failing chunk is reported: chunks past
+  // one that failed are not decoded (nothing there changes the verdict), those before it all are.
   std::vector<Status> status(chunks.size());
-  std::atomic<size_t> next{0};
+  std::atomic<size_t> next{0}, first_bad{chunks.size()};
+  std::mutex thrown_lock;
+  std::exception_ptr thrown;  // what a thread threw (out of memory), rethrown once all have ended
   auto work = [&] {
-    std::vector<uint8_t> scratch;
-    for (size_t k; (k = next++) < chunks.size();) {
-      scratch.resize(toc_[chunks[k]].raw_size);
-      status[k] = decode(chunks[k], scratch);
+    try {
+      std::vector<uint8_t> scratch;
+      for (size_t k; (k = next++) < chunks.size() && k < first_bad.load();) {
+        scratch.resize(toc_[chunks[k]].raw_size);
+        status[k] = decode(chunks[k], scratch);
+        if (status[k]) continue;
+        size_t was = first_bad.load();
+        while (k < was && !first_bad.compare_exchange_weak(was, k)) {
+        }
+      }
+    } catch (...) {
+      const std::lock_guard<std::mutex> hold(thrown_lock);
+      if (!thrown) thrown = std::current_exception();
+      next = chunks.size();
     }
   };
-  std::vector<std::thread> helpers;
-  for (unsigned t = 1; t < std::min<size_t>(jobs, chunks.size()); ++t) helpers.emplace_back(work);
-  work();
-  for (std::thread& t : helpers) t.join();
+  {
+    std::vector<std::jthread> helpers;  // joined on leaving the block
+    for (unsigned t = 1; t < std::min<size_t>(jobs, chunks.size()); ++t) helpers.emplace_back(work);
+    work();
+  }
+  if (thrown) std::rethrow_exception(thrown);
   for (Status& s : status)
     if (!s) return s;
   return {};
