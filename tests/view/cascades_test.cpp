@@ -181,3 +181,17 @@ TEST(ShadowSchedule, ACasterOnlyReachesTheCascadesWhoseSliceItsShadowFallsOn) {
   low.light_direction = glm::normalize(glm::vec3(-0.9f, -0.2f, 0.0f));
   EXPECT_GT(glm::length(plan_shadows(low, CascadeSet{}, false, 0).caster_sweep), 2.0f * glm::length(p.caster_sweep));
 }
+
+// --shadow-size auto: a GPU's maps do not shrink with the frame (a cascade spans far more than
+// the frame shows near the eye); a software renderer's are 1024 at most and follow a small frame.
+TEST(Cascades, AutoMapSizeIs2048OnAGpuAtAnyFrameSizeAndFollowsASmallFrameOnASoftwareRenderer) {
+  EXPECT_EQ(auto_shadow_size(false, 640, 360), 2048);
+  EXPECT_EQ(auto_shadow_size(false, 160, 90), 2048);
+  EXPECT_EQ(auto_shadow_size(false, 3840, 2160), 2048);
+  EXPECT_EQ(auto_shadow_size(true, 1920, 1080), 1024);
+  EXPECT_EQ(auto_shadow_size(true, 640, 360), 1024);
+  EXPECT_EQ(auto_shadow_size(true, 480, 270), 512);
+  EXPECT_EQ(auto_shadow_size(true, 90, 512), 512);
+  EXPECT_EQ(auto_shadow_size(true, 160, 90), 256);
+  EXPECT_EQ(auto_shadow_size(true, 1, 1), 256);
+}

@@ -127,11 +127,8 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
   view_ubo_ = gl::make_buffer(GLsizeiptr(kViewCount) * view_stride(), nullptr, GL_DYNAMIC_STORAGE_BIT);
   GLint max_texture = 1024;
   glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_texture);
-  // "auto": 2048 on a GPU, 1024 on a software renderer, and no finer than the frame can show: a
-  // cascade's map spans about the frame, so texels past its larger side (as a power of two, at
-  // least 256) are never seen. Set from the starting size; a thumbnail draws small maps.
-  int auto_shadow = 256;
-  while (auto_shadow < std::max(width, height) && auto_shadow < (software_ ? 1024 : 2048)) auto_shadow *= 2;
+  // "auto" (runtime/cascades.h), from the starting size.
+  const int auto_shadow = auto_shadow_size(software_, width, height);
   shadows_.init(std::min(settings.shadow_size >= 0 ? settings.shadow_size : auto_shadow, int(max_texture)));
   // A lamp's range is a dozen metres: 256 texels a face are 4 to 8 cm there; a GPU draws twice
   // as fine.

@@ -25,6 +25,13 @@ bool cascade_covers(const Cascade& kept, const Cascade& fresh) {
          glm::length(fresh.centre - kept.centre) + fresh.slice_radius <= kept.radius;
 }
 
+int auto_shadow_size(bool software, int frame_width, int frame_height) {
+  if (!software) return 2048;
+  int size = 256;
+  while (size < std::max(frame_width, frame_height) && size < 1024) size *= 2;
+  return size;
+}
+
 CascadeSet fit_cascades(const CascadeInput& in) {
   CascadeSet out;
   const glm::vec3 fwd = glm::normalize(in.forward);

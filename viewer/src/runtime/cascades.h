@@ -53,6 +53,15 @@ std::array<float, kCascades> cascade_splits(float near_plane, float distance, fl
 
 CascadeSet fit_cascades(const CascadeInput& in);
 
+// The cascades' map size for `--shadow-size auto`. A cascade's slice reaches far past what the
+// frame shows near the eye (the first one's map spans some 57 m of the default scene's view), so
+// its texels are coarser than the frame's pixels over most of what it shades at any frame size:
+// the Look views at 640x360 gain from 1024 to 2048 texels and again to 4096. A GPU gets 2048
+// whatever the frame's size. A software renderer pays frame time for every texel its casters
+// cover: 1024 at most, and no more than the frame's larger side as a power of two (at least 256),
+// so that a thumbnail's frame stays cheap.
+int auto_shadow_size(bool software, int frame_width, int frame_height);
+
 // ---- The schedule: which cascades a frame draws, and which casters each takes --------------
 
 // Metres: the height of the tallest caster whose shadow is swept along the light to see whether
