@@ -232,22 +232,14 @@ TEST(MeshProcessing, GeometryWrittenWithTwoJobsHasTheSameBytesAsWithOne) {
 }
 
 TEST(MeshProcessing, CandidateOrdersMadeOnTwoThreadsGiveTheSameMesh) {
-  // The grid (where the FIFO order wins) and a ring of bumpy strips (a model-like mesh).
-  cook::Triangles ring;
-  for (int s = 0; s < 12; ++s) {
-    cook::Triangles strip = bumpy_grid(24);
-    const float a = float(s) * 0.5236f;
-    const uint32_t base = uint32_t(ring.vertices.size());
-    for (cook::Vertex v : strip.vertices) {
-      v.position = glm::vec3(std::cos(a) * (30.0f + v.position.y), v.position.x, std::sin(a) * (30.0f + v.position.z));
-      ring.vertices.push_back(v);
-    }
-    for (uint32_t i : strip.indices) ring.indices.push_back(base + i);
-  }
-  for (const cook::Triangles& mesh : {bumpy_grid(80), ring}) {
+  // Both ways the choice goes: a large grid keeps the FIFO order, a small one meshopt's general
+  // order (which a 16-entry FIFO order beats only on larger grid-like meshes).
+  for (const auto& [mesh, fifo] : {std::pair{bumpy_grid(80), true}, std::pair{bumpy_grid(24), false}}) {
     cook::ProcessOptions serial, parallel;
     parallel.parallel_orders = true;
     const cook::ProcessedMesh a = cook::process_mesh(mesh, serial), b = cook::process_mesh(mesh, parallel);
+    EXPECT_EQ(a.fifo_order, fifo) << "the candidate kept (each kind of mesh takes its own path)";
+    EXPECT_EQ(b.fifo_order, fifo);
     EXPECT_EQ(a.indices, b.indices);
     ASSERT_EQ(a.vertices.size(), b.vertices.size());
     EXPECT_EQ(std::memcmp(a.vertices.data(), b.vertices.data(), a.vertices.size() * sizeof(cook::Vertex)), 0);

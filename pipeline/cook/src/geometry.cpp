@@ -262,7 +262,8 @@ Candidate overdraw_order(const std::vector<uint32_t>& cache, const std::vector<V
 // made on a thread of its own meanwhile: for the mesh that bounds the whole optimize stage (a
 // model's largest), the other threads have finished the smaller meshes by then.
 std::vector<uint32_t> best_order(const std::vector<uint32_t>& idx, const std::vector<Vertex>& vertices,
-                                 float overdraw_threshold, bool parallel, meshopt_VertexCacheStatistics& stats) {
+                                 float overdraw_threshold, bool parallel, meshopt_VertexCacheStatistics& stats,
+                                 bool& fifo_kept) {
   const size_t nv = vertices.size();
   Candidate fifo;
   std::exception_ptr thrown;  // what the thread threw (out of memory), rethrown after it ended
@@ -280,9 +281,9 @@ std::vector<uint32_t> best_order(const std::vector<uint32_t>& idx, const std::ve
   else make_fifo();
   if (thrown) std::rethrow_exception(thrown);
   if (fifo.stats.acmr < general.stats.acmr) fifo = overdraw_order(fifo.indices, vertices, overdraw_threshold);
-  const bool fifo_wins = fifo.stats.acmr < general.stats.acmr;
-  stats = fifo_wins ? fifo.stats : general.stats;
-  return fifo_wins ? std::move(fifo.indices) : std::move(general.indices);
+  fifo_kept = fifo.stats.acmr < general.stats.acmr;
+  stats = fifo_kept ? fifo.stats : general.stats;
+  return fifo_kept ? std::move(fifo.indices) : std::move(general.indices);
 }
 
 }  // namespace
@@ -307,7 +308,7 @@ ProcessedMesh process_mesh(Triangles in, const ProcessOptions& options) {
     out.stats.overdraw_before = before.overdraw_after;
   }
   meshopt_VertexCacheStatistics cache{};
-  idx = best_order(idx, out.vertices, options.overdraw_threshold, options.parallel_orders, cache);
+  idx = best_order(idx, out.vertices, options.overdraw_threshold, options.parallel_orders, cache, out.fifo_order);
   std::vector<Vertex> fetched(out.vertices.size());
   const size_t used = meshopt_optimizeVertexFetch(fetched.data(), idx.data(), idx.size(), out.vertices.data(),
                                                   out.vertices.size(), sizeof(Vertex));

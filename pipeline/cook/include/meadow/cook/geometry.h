@@ -42,6 +42,7 @@ struct ProcessedMesh {
   std::vector<Vertex> vertices;
   std::vector<uint32_t> indices;
   MeshStats stats;
+  bool fifo_order = false;  // the kept vertex cache order is the 16-entry FIFO candidate's, not meshopt's general one
 };
 
 struct ProcessOptions {
