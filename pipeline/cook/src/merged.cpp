@@ -197,19 +197,19 @@ class Merger {
     const bool parallel_largest = largest_bounds_stage(corners, order);
     parallel_for(order.size(), st_.jobs, [&](size_t k) {
       const size_t i = order[k];
-      if (i < keys_.size()) {
-        ProcessOptions o = options(keys_[i].second, keys_[i].first.level);
+      auto process = [&](Triangles tri, ProcessOptions o) {
         o.parallel_orders = k == 0 && parallel_largest;
-        processed_[i] = split_mesh(process_mesh(std::move(buckets_[keys_[i]]), o));
+        processed_[i] = split_mesh(process_mesh(std::move(tri), o));
+      };
+      if (i < keys_.size()) {
+        process(std::move(buckets_[keys_[i]]), options(keys_[i].second, keys_[i].first.level));
       } else {
         const Shared& sh = shared_[i - keys_.size()];
         SourceNode local;
         local.mesh = sh.mesh;
         Triangles tri;
         append_node(*sh.model, local, glm::mat4(1.0f), tri);
-        ProcessOptions o = options(sh.material, 0);
-        o.parallel_orders = k == 0 && parallel_largest;
-        processed_[i] = split_mesh(process_mesh(std::move(tri), o));
+        process(std::move(tri), options(sh.material, 0));
       }
     });
   }

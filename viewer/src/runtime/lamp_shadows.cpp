@@ -21,8 +21,7 @@ std::array<glm::mat4, 6> lamp_cube_views(const glm::vec3& position, float range)
 }
 
 bool in_lamp_range(const glm::vec3& lo, const glm::vec3& hi, const glm::vec3& lamp, float range) {
-  const glm::vec3 nearest = glm::clamp(lamp, lo, hi);
-  return glm::length(nearest - lamp) <= range;
+  return distance_to_box(lamp, lo, hi) <= range;
 }
 
 bool casting_trees_in_range(std::span<const pack::Instance> instances, std::span<const uint8_t> ranks,
