@@ -38,9 +38,10 @@ TEST(Thinning, TreesThatStandApartAreAllKept) {
 }
 
 TEST(Thinning, ACrowdKeepsAFewTreesTheFirstListedFirst) {
-  // 100 trees within 0.5 m of one spot: every one is close to every other.
+  // kDenseStand trees within 0.5 m of one spot: every one is close to every other, and each
+  // has one fewer than kDenseStand others near it, as in the default scene's densest stand.
   std::vector<pack::Instance> crowd;
-  for (int i = 0; i < 100; ++i) crowd.push_back(tree_at(0.05f * float(i % 10), 0.05f * float(i / 10)));
+  for (uint32_t i = 0; i < kDenseStand; ++i) crowd.push_back(tree_at(0.05f * float(i % 4), 0.05f * float(i / 4)));
   const auto ranks = thinning_ranks(crowd);
   EXPECT_EQ(count_rank(ranks, 0), kThinKeep);
   EXPECT_EQ(count_rank(ranks, 1), crowd.size() - kThinKeep);
@@ -49,18 +50,41 @@ TEST(Thinning, ACrowdKeepsAFewTreesTheFirstListedFirst) {
   EXPECT_TRUE(std::is_sorted(ranks.begin(), ranks.end()));
 }
 
+TEST(Thinning, AStandDenserThanTheDefaultScenesKeepsFewerOfACrowd) {
+  // One tree more: each has kDenseStand others near it, and the crowd keeps kThinKeepDense.
+  std::vector<pack::Instance> crowd;
+  for (uint32_t i = 0; i <= kDenseStand; ++i) crowd.push_back(tree_at(0.05f * float(i % 4), 0.05f * float(i / 4)));
+  auto ranks = thinning_ranks(crowd);
+  EXPECT_EQ(count_rank(ranks, 0), kThinKeepDense);
+  for (size_t i = 0; i < kThinKeepDense; ++i) EXPECT_EQ(ranks[i], 0) << i;
+  EXPECT_TRUE(std::is_sorted(ranks.begin(), ranks.end()));
+  // 100 at one spot: the same few.
+  crowd.clear();
+  for (int i = 0; i < 100; ++i) crowd.push_back(tree_at(0.05f * float(i % 10), 0.05f * float(i / 10)));
+  ranks = thinning_ranks(crowd);
+  EXPECT_EQ(count_rank(ranks, 0), kThinKeepDense);
+  // Two dense stands 3 m apart, beyond the 2 m reach of their crowns: each its own crowd.
+  crowd.clear();
+  for (int i = 0; i < 20; ++i) crowd.push_back(tree_at(0.01f * float(i), 0, 2.0f));  // dense: 19 others each
+  for (int i = 0; i < 20; ++i) crowd.push_back(tree_at(3.0f + 0.01f * float(i), 0, 2.0f));
+  ranks = thinning_ranks(crowd);
+  EXPECT_EQ(count_rank(ranks, 0), 2 * kThinKeepDense);
+}
+
 TEST(Thinning, ACrowdKeepsItsLargestCrowns) {
-  // Trees at one spot, as many with a crown twice the others' as a crowd keeps, among them.
-  const size_t every = 5, count = every * kThinKeep;
+  // Trees at one spot (a dense stand), as many with a crown twice the others' as a crowd keeps,
+  // among them.
+  const size_t every = 5, count = every * kThinKeepDense;
   std::vector<pack::Instance> crowd;
   for (size_t i = 0; i < count; ++i) crowd.push_back(tree_at(0.01f * float(i), 0, i % every == every - 1 ? 4.0f : 2.0f));
   const auto ranks = thinning_ranks(crowd);
   for (size_t i = every - 1; i < count; i += every) EXPECT_EQ(ranks[i], 0) << "the large crown " << i;
-  EXPECT_EQ(count_rank(ranks, 0), kThinKeep);
+  EXPECT_EQ(count_rank(ranks, 0), kThinKeepDense);
 }
 
 TEST(Thinning, ClosenessIsMeasuredInTheCrownsOwnSize) {
-  // Twelve trees 1 m apart in a row: small crowns (0.5 m) stand apart, big ones (20 m) crowd.
+  // Twelve trees 1 m apart in a row: small crowns (0.5 m) stand apart, big ones (20 m) crowd
+  // (each with 11 others near it: not a dense stand).
   std::vector<pack::Instance> small, big;
   for (int i = 0; i < 12; ++i) {
     small.push_back(tree_at(float(i), 0, 0.5f));
@@ -73,7 +97,8 @@ TEST(Thinning, ClosenessIsMeasuredInTheCrownsOwnSize) {
 TEST(Thinning, RanksAreThoseOfTheRuleTreeByTreeInAScatteredForest) {
   // A seeded scatter over 80 m with crowns of 0.5 to 6 m, denser in one corner, its neighbours
   // in many grid cells, against the rule applied to every pair: largest crowns first (then in
-  // order), a tree is rank 1 once kThinKeep rank 0 trees stand within the reach of it.
+  // order), a tree is rank 1 once kThinKeep rank 0 trees stand within the reach of it, or
+  // kThinKeepDense where kDenseStand trees of any rank do.
   uint32_t seed = 7;
   auto rand = [&] {
     seed = seed * 1664525u + 1013904223u;
@@ -89,21 +114,27 @@ TEST(Thinning, RanksAreThoseOfTheRuleTreeByTreeInAScatteredForest) {
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
   auto radius = [&](size_t i) { return 0.5f * std::max(forest[i].bounds.max[0] - forest[i].bounds.min[0], forest[i].bounds.max[2] - forest[i].bounds.min[2]); };
   std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return radius(a) > radius(b); });
+  auto near = [&](size_t i, size_t j) {
+    const float dx = forest[i].transform[3] - forest[j].transform[3], dz = forest[i].transform[11] - forest[j].transform[11];
+    const float reach = kThinReach * 0.5f * (radius(i) + radius(j));
+    return dx * dx + dz * dz < reach * reach;
+  };
   std::vector<size_t> kept;
   std::vector<uint8_t> want(forest.size(), 1);
+  size_t dense = 0;
   for (size_t i : order) {
-    uint32_t close = 0;
-    for (size_t j : kept) {
-      const float dx = forest[i].transform[3] - forest[j].transform[3], dz = forest[i].transform[11] - forest[j].transform[11];
-      const float reach = kThinReach * 0.5f * (radius(i) + radius(j));
-      close += dx * dx + dz * dz < reach * reach;
-    }
-    if (close < kThinKeep) {
+    uint32_t around = 0, close = 0;
+    for (size_t j = 0; j < forest.size(); ++j) around += j != i && near(i, j);
+    for (size_t j : kept) close += near(i, j);
+    dense += around >= kDenseStand;
+    if (close < (around >= kDenseStand ? kThinKeepDense : kThinKeep)) {
       want[i] = 0;
       kept.push_back(i);
     }
   }
   EXPECT_EQ(ranks, want);
+  EXPECT_GT(dense, 100u) << "the corner is a dense stand";
+  EXPECT_LT(dense, 1000u) << "the rest is not";
   EXPECT_GT(count_rank(want, 1), 50u) << "the dense corner thins";
   EXPECT_GT(count_rank(want, 0), 500u);
 }

@@ -31,10 +31,10 @@ class Grid {
  public:
   explicit Grid(float cell) : cell_(cell) {}
   void add(uint32_t i, glm::vec2 p) { cells_[key(cell_of(p))].push_back(i); }
-  // The rank `t` takes: 0 while fewer than kThinKeep ranked trees stand nearer to it than
-  // kThinReach times their mean crown radius, 1 once that many do.
-  uint8_t rank_for(const Tree& t, const std::vector<Tree>& trees) const {
-    uint32_t crowd = 0;
+  // How many of the trees in the grid, `t` itself aside, stand nearer to it than kThinReach
+  // times their mean crown radius; counting stops at `enough`.
+  uint32_t close_to(const Tree& t, const std::vector<Tree>& trees, uint32_t enough) const {
+    uint32_t close = 0;
     const glm::ivec2 c = cell_of(t.ground);
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx) {
@@ -43,10 +43,10 @@ class Grid {
         for (uint32_t j : it->second) {
           const float near = kThinReach * 0.5f * (t.radius + trees[j].radius);
           const glm::vec2 d = trees[j].ground - t.ground;
-          if (glm::dot(d, d) < near * near && ++crowd >= kThinKeep) return 1;
+          if (&trees[j] != &t && glm::dot(d, d) < near * near && ++close >= enough) return close;
         }
       }
-    return 0;
+    return close;
   }
 
  private:
@@ -68,14 +68,19 @@ std::vector<uint8_t> thinning_ranks(std::span<const pack::Instance> instances) {
     return rank;
   }
   // The grid's cell is the widest reach, so that a tree's close neighbours are always in the
-  // cells about it.
-  Grid grid(std::max(kThinReach * widest, 1e-3f));
+  // cells about it. One grid holds every tree (how dense a tree's stand is), the other the rank
+  // 0 trees so far.
+  const float cell = std::max(kThinReach * widest, 1e-3f);
+  Grid all(cell), grid(cell);
+  for (uint32_t i = 0; i < trees.size(); ++i) all.add(i, trees[i].ground);
   // The largest crowns first (they make a crowd's outline), then in the pack's order.
   std::vector<uint32_t> order(trees.size());
   for (uint32_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return trees[a].radius > trees[b].radius; });
+  // A tree is rank 0 while fewer rank 0 trees stand close to it than its crowd keeps.
   for (uint32_t i : order) {
-    rank[i] = grid.rank_for(trees[i], trees);
+    const uint32_t keep = all.close_to(trees[i], trees, kDenseStand) >= kDenseStand ? kThinKeepDense : kThinKeep;
+    rank[i] = grid.close_to(trees[i], trees, keep) >= keep ? 1 : 0;
     if (rank[i] == 0) grid.add(i, trees[i].ground);
   }
   return rank;

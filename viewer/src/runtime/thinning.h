@@ -11,6 +11,15 @@
 // a crown's reach of one, fewer within each other's): its pictures are the same with thinning as
 // without (every golden, and the default view to the byte; docs/rendering.md, "Dense forests").
 // Keeping 4 changed its far stands beyond the goldens' tolerance.
+//
+// A tree with kDenseStand or more others within its reach stands in a stand denser than any of
+// the default scene's (whose most crowded tree has 11): there a crowd keeps kThinKeepDense. Such
+// a stand reads as one canopy, which its largest crowns outline; the shadow views' share of
+// it, which grows with every tree they cast, is what this cuts most (at 10x the default
+// scene's trees, the sun's shadow pass took 166 ms with 8 kept and about 110 with 4). Keeping
+// 4 outlined a 60-tree stand against the sky with 8 % fewer pixels than all of it; 5 keeps
+// within the 5 % the view test allows. The default scene has no such tree: its ranks, and so
+// its pictures, are as before (docs/rendering.md, "Dense forests").
 #pragma once
 
 #include <cstdint>
@@ -24,6 +33,7 @@ namespace meadow::view {
 // stand close; a crowd of close trees keeps kThinKeep of them at rank 0.
 inline constexpr float kThinReach = 1.0f;
 inline constexpr uint32_t kThinKeep = 8;
+inline constexpr uint32_t kDenseStand = 12, kThinKeepDense = 5;
 
 // Each instance's rank: 0 kept at every distance, 1 drawn only whole (near).
 std::vector<uint8_t> thinning_ranks(std::span<const pack::Instance> instances);
