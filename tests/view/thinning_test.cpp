@@ -39,7 +39,8 @@ TEST(Thinning, TreesThatStandApartAreAllKept) {
 
 TEST(Thinning, ACrowdKeepsAFewTreesTheFirstListedFirst) {
   // kDenseStand trees within 0.5 m of one spot: every one is close to every other, and each
-  // has one fewer than kDenseStand others near it, as in the default scene's densest stand.
+  // has one fewer than kDenseStand others near it (the default scene's most crowded tree has
+  // 11): not a dense stand.
   std::vector<pack::Instance> crowd;
   for (uint32_t i = 0; i < kDenseStand; ++i) crowd.push_back(tree_at(0.05f * float(i % 4), 0.05f * float(i / 4)));
   const auto ranks = thinning_ranks(crowd);
@@ -69,6 +70,27 @@ TEST(Thinning, AStandDenserThanTheDefaultScenesKeepsFewerOfACrowd) {
   for (int i = 0; i < 20; ++i) crowd.push_back(tree_at(3.0f + 0.01f * float(i), 0, 2.0f));
   ranks = thinning_ranks(crowd);
   EXPECT_EQ(count_rank(ranks, 0), 2 * kThinKeepDense);
+}
+
+TEST(Thinning, TheTreeThatMakesAStandDenseMayStandInTheNextCellAtTheEdgeOfItsReach) {
+  // kDenseStand trees at one spot (crowns 2 m: a reach of 2 m, the grid's cell), and one more,
+  // listed last, 1.9 m off across a cell's edge: each tree at the spot has kDenseStand others
+  // within its reach, the far one among them, so the spot keeps kThinKeepDense, and the far
+  // one, close to those, is thinned too. 2.1 m off, beyond the reach, each at the spot has one
+  // fewer: the spot keeps kThinKeep and the far tree stands apart.
+  for (const float off : {1.9f, 2.1f}) {
+    std::vector<pack::Instance> stand;
+    for (uint32_t i = 0; i < kDenseStand; ++i) stand.push_back(tree_at(0.05f + 0.001f * float(i), 0.05f, 2.0f));
+    stand.push_back(tree_at(0.05f - off, 0.05f, 2.0f));
+    const auto ranks = thinning_ranks(stand);
+    if (off < 2.0f) {
+      EXPECT_EQ(count_rank(ranks, 0), kThinKeepDense) << off;
+      EXPECT_EQ(ranks.back(), 1) << off;
+    } else {
+      EXPECT_EQ(count_rank(ranks, 0), kThinKeep + 1) << off;
+      EXPECT_EQ(ranks.back(), 0) << off;
+    }
+  }
 }
 
 TEST(Thinning, ACrowdKeepsItsLargestCrowns) {

@@ -70,10 +70,9 @@ TEST(Thinning, ACrowdedStandFarAwayDrawsAFewTreesAndReadsTheSame) {
   EXPECT_EQ(whole.instances, 60);
   EXPECT_EQ(whole.thinned, 0);
   EXPECT_EQ(thin.thinned, 60 - thin.instances);
-  // The stand is denser than any of the default scene's (runtime/thinning.h): its crowd keeps
-  // kThinKeepDense, and a few trees at its edge that fewer kept ones stand near.
-  EXPECT_LE(thin.instances, 16) << "a far crowd draws a few of its trees";
-  EXPECT_GE(thin.instances, int(meadow::view::kThinKeepDense));
+  // Every tree of the stand has the other 59 within its reach: a stand denser than any of the
+  // default scene's (runtime/thinning.h), whose crowd keeps kThinKeepDense.
+  EXPECT_EQ(thin.instances, int(meadow::view::kThinKeepDense)) << "a far crowd draws a few of its trees";
   // Above the horizon in the middle of the view (the house and the balloon are to the left),
   // what is not sky is the stand: as large either way, and where it is.
   const int x0 = thin.shot.w * 2 / 5, x1 = thin.shot.w * 3 / 5, y1 = thin.shot.h / 2 + 4;

@@ -25,27 +25,30 @@ std::vector<Tree> trees_of(std::span<const pack::Instance> instances) {
   return trees;
 }
 
-// A uniform grid over the ground of the rank 0 trees so far, `cell` metres a side: a tree's
-// close neighbours are in the 3 x 3 cells about it when `cell` is the widest reach.
+// A uniform grid over the ground of some of the trees (every tree, or the rank 0 trees so far),
+// `cell` metres a side: a tree's close neighbours are in the 3 x 3 cells about it when `cell`
+// is the widest reach.
 class Grid {
  public:
   explicit Grid(float cell) : cell_(cell) {}
   void add(uint32_t i, glm::vec2 p) { cells_[key(cell_of(p))].push_back(i); }
-  // How many of the trees in the grid, `t` itself aside, stand nearer to it than kThinReach
-  // times their mean crown radius; counting stops at `enough`.
-  uint32_t close_to(const Tree& t, const std::vector<Tree>& trees, uint32_t enough) const {
+  // How many of the trees in the grid, tree `self` aside, stand nearer to `t` (tree `self`)
+  // than kThinReach times their mean crown radius; counting stops at `enough`. Its own cell
+  // first, where a dense stand reaches `enough` soonest.
+  uint32_t close_to(uint32_t self, const std::vector<Tree>& trees, uint32_t enough) const {
+    static constexpr glm::ivec2 kCells[9] = {{0, 0}, {-1, -1}, {0, -1}, {1, -1}, {-1, 0}, {1, 0}, {-1, 1}, {0, 1}, {1, 1}};
+    const Tree& t = trees[self];
     uint32_t close = 0;
     const glm::ivec2 c = cell_of(t.ground);
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        const auto it = cells_.find(key(c + glm::ivec2(dx, dy)));
-        if (it == cells_.end()) continue;
-        for (uint32_t j : it->second) {
-          const float near = kThinReach * 0.5f * (t.radius + trees[j].radius);
-          const glm::vec2 d = trees[j].ground - t.ground;
-          if (&trees[j] != &t && glm::dot(d, d) < near * near && ++close >= enough) return close;
-        }
+    for (const glm::ivec2& offset : kCells) {
+      const auto it = cells_.find(key(c + offset));
+      if (it == cells_.end()) continue;
+      for (uint32_t j : it->second) {
+        const float near = kThinReach * 0.5f * (t.radius + trees[j].radius);
+        const glm::vec2 d = trees[j].ground - t.ground;
+        if (j != self && glm::dot(d, d) < near * near && ++close >= enough) return close;
       }
+    }
     return close;
   }
 
@@ -77,10 +80,13 @@ std::vector<uint8_t> thinning_ranks(std::span<const pack::Instance> instances) {
   std::vector<uint32_t> order(trees.size());
   for (uint32_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return trees[a].radius > trees[b].radius; });
-  // A tree is rank 0 while fewer rank 0 trees stand close to it than its crowd keeps.
+  // A tree is rank 0 while fewer rank 0 trees stand close to it than its crowd keeps: kThinKeep,
+  // or kThinKeepDense in a dense stand (counted only where it decides the rank).
+  static_assert(kThinKeepDense <= kThinKeep);
   for (uint32_t i : order) {
-    const uint32_t keep = all.close_to(trees[i], trees, kDenseStand) >= kDenseStand ? kThinKeepDense : kThinKeep;
-    rank[i] = grid.close_to(trees[i], trees, keep) >= keep ? 1 : 0;
+    const uint32_t kept = grid.close_to(i, trees, kThinKeep);
+    const bool dense = kept >= kThinKeepDense && kept < kThinKeep && all.close_to(i, trees, kDenseStand) >= kDenseStand;
+    rank[i] = kept >= kThinKeep || dense ? 1 : 0;
     if (rank[i] == 0) grid.add(i, trees[i].ground);
   }
   return rank;
