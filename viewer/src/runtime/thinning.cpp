@@ -32,9 +32,9 @@ class Grid {
  public:
   explicit Grid(float cell) : cell_(cell) {}
   void add(uint32_t i, glm::vec2 p) { cells_[key(cell_of(p))].push_back(i); }
-  // How many of the trees in the grid, tree `self` aside, stand nearer to `t` (tree `self`)
-  // than kThinReach times their mean crown radius; counting stops at `enough`. Its own cell
-  // first, where a dense stand reaches `enough` soonest.
+  // How many of the trees in the grid, tree `self` aside, stand nearer to tree `self` than
+  // kThinReach times their mean crown radius; counting stops at `enough`. Its own cell first,
+  // where a dense stand reaches `enough` soonest.
   uint32_t close_to(uint32_t self, const std::vector<Tree>& trees, uint32_t enough) const {
     static constexpr glm::ivec2 kCells[9] = {{0, 0}, {-1, -1}, {0, -1}, {1, -1}, {-1, 0}, {1, 0}, {-1, 1}, {0, 1}, {1, 1}};
     const Tree& t = trees[self];
