@@ -17,8 +17,8 @@
 // denser than any of the default scene's (whose most crowded tree has 11): it is rank 1 once
 // kThinKeepDense rank 0 trees stand close to it. Such a stand reads as one canopy, which its
 // largest crowns outline. At 10x and 50x the default scene's trees this made the frame 0.89x
-// and 0.85x of keeping 8 (the sun's shadow pass 140 against 162 ms at 10x, 159 against 208
-// at 50x; `bash scripts/bench.sh forest`, docs/rendering.md "Dense forests"). Keeping 4
+// and 0.87x of keeping 8 (the sun's shadow pass 141 against 167 ms at 10x, 163 against 216
+// at 50x; the two builds alternating in one run, docs/rendering.md "Dense forests"). Keeping 4
 // outlined a 60-tree stand against the sky with 8 % fewer pixels than all of it; 5 keeps
 // within the 5 % the view test allows. The default scene has no such tree: its ranks, and so
 // its pictures, are as before.
