@@ -27,7 +27,8 @@ add_executable(cook_tests
   cook/crash_test.cpp
   cook/cli_test.cpp
   cook/ground_test.cpp
-  cook/rigs_test.cpp)
+  cook/rigs_test.cpp
+  cook/heap_test.cpp)
 target_link_libraries(cook_tests PRIVATE meadow_cook meadow_squish GTest::gtest_main nlohmann_json::nlohmann_json meadow_warnings)
 target_include_directories(cook_tests PRIVATE /usr/include/stb)
 target_link_libraries(cook_tests PRIVATE stb)
