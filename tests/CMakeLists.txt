@@ -27,8 +27,7 @@ add_executable(cook_tests
   cook/crash_test.cpp
   cook/cli_test.cpp
   cook/ground_test.cpp
-  cook/rigs_test.cpp
-  cook/heap_test.cpp)
+  cook/rigs_test.cpp)
 target_link_libraries(cook_tests PRIVATE meadow_cook meadow_squish GTest::gtest_main nlohmann_json::nlohmann_json meadow_warnings)
 target_include_directories(cook_tests PRIVATE /usr/include/stb)
 target_link_libraries(cook_tests PRIVATE stb)
@@ -74,7 +73,7 @@ target_link_libraries(view_runtime_tests PRIVATE meadow_runtime GTest::gtest_mai
 gtest_discover_tests(view_runtime_tests PROPERTIES LABELS quick DISCOVERY_TIMEOUT 30)
 
 # The viewer's loader (its thread, watching packs), without GL (quick).
-add_executable(cli_tests cli/args_test.cpp)
+add_executable(cli_tests cli/args_test.cpp cli/heap_test.cpp)
 target_link_libraries(cli_tests PRIVATE meadow_cli meadow_viewer GTest::gtest_main meadow_warnings)
 gtest_discover_tests(cli_tests PROPERTIES LABELS quick DISCOVERY_TIMEOUT 30)
 

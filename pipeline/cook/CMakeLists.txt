@@ -24,7 +24,6 @@ add_library(meadow_cook STATIC
   src/cook.cpp
   src/diagnostics.cpp
   src/file_io.cpp
-  src/heap.cpp
   src/geometry.cpp
   src/ground.cpp
   src/import.cpp

@@ -14,8 +14,8 @@
 #include <algorithm>
 
 #include "meadow/cli/args.h"
+#include "meadow/cli/heap.h"
 #include "meadow/cook/cook.h"
-#include "meadow/cook/heap.h"
 #include "meadow/pack/format.h"
 #include "meadow/version.h"
 
@@ -208,7 +208,7 @@ int write_outputs(const Request& request, const meadow::cook::CookResult& result
 }  // namespace
 
 int main(int argc, char** argv) {
-  meadow::cook::tune_heap();
+  meadow::cli::tune_heap(meadow::cli::Arenas::One);
   Request request;
   meadow::cli::Args args("meadow-cook");
   if (std::string e = parse(argc, argv, request, args); !e.empty()) return usage_error(e);

@@ -1,9 +1,11 @@
 // meadow-view: maps arguments to settings and runs the viewer.
 #include <cstdio>
 
+#include "meadow/cli/heap.h"
 #include "viewer.h"
 
 int main(int argc, char** argv) {
+  meadow::cli::tune_heap(meadow::cli::Arenas::PerThread);
   meadow::view::ViewerSettings settings;
   std::string message;
   bool exit_now = false;

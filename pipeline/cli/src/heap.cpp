@@ -1,4 +1,4 @@
-#include "meadow/cook/heap.h"
+#include "meadow/cli/heap.h"
 
 #include <malloc.h>
 #include <sys/mman.h>
@@ -9,7 +9,7 @@
 #include <fstream>
 #include <string>
 
-namespace meadow::cook {
+namespace meadow::cli {
 
 namespace {
 
@@ -23,10 +23,8 @@ bool huge_pages_on_request() {
 
 }  // namespace
 
-void tune_heap() {
-  // One arena for every thread, so that what one worker frees another reuses; the cooker's
-  // threads allocate coarse buffers, not small objects, so they hardly contend for it.
-  ::mallopt(M_ARENA_MAX, 1);
+void tune_heap(Arenas arenas) {
+  if (arenas == Arenas::One) ::mallopt(M_ARENA_MAX, 1);
   // Freed memory stays with the process and blocks up to 32 MiB (the most glibc allows) come
   // from the heap too, so a buffer freed by one stage is reused by the next instead of being
   // faulted in afresh.
@@ -64,4 +62,4 @@ void tune_heap() {
   if (from - begin > 64) below_huge = std::malloc(from - begin - 32);
 }
 
-}  // namespace meadow::cook
+}  // namespace meadow::cli
