@@ -72,7 +72,7 @@ add_executable(view_runtime_tests view/runtime_test.cpp view/reflectors_test.cpp
 target_link_libraries(view_runtime_tests PRIVATE meadow_runtime GTest::gtest_main meadow_warnings)
 gtest_discover_tests(view_runtime_tests PROPERTIES LABELS quick DISCOVERY_TIMEOUT 30)
 
-# The viewer's loader (its thread, watching packs), without GL (quick).
+# The programs' command lines and their heap (quick).
 add_executable(cli_tests cli/args_test.cpp cli/heap_test.cpp)
 target_link_libraries(cli_tests PRIVATE meadow_cli meadow_viewer GTest::gtest_main meadow_warnings)
 gtest_discover_tests(cli_tests PROPERTIES LABELS quick DISCOVERY_TIMEOUT 30)

@@ -176,7 +176,8 @@ int main(int argc, char** argv) {
           if (stage == "textures" || stage == "sky") tex += sec.get<double>();
       ours_geometry.push_back(with_report - tex);
       if (scene_json) continue;  // a whole scene: gltfpack has no equivalent
-      // gltfpack as shipped (glibc's default heap), and with the huge-page heap meadow-cook uses.
+      // gltfpack as shipped (glibc's default heap), and with glibc's own huge-page heap
+      // (glibc.malloc.hugetlb=1: like meadow-cook's tune_heap, though it faults more).
       const std::string cmd = gltfpack + " -i '" + model.string() + "' -o '" + (work / "gp.glb").string() + "' -c >/dev/null 2>&1";
       const std::string shipped = "env -u GLIBC_TUNABLES " + cmd;
       const std::string huge = "env GLIBC_TUNABLES=glibc.malloc.hugetlb=1 " + cmd;
@@ -226,7 +227,7 @@ int main(int argc, char** argv) {
   }
   std::printf("(meadow-cook with --jobs %u, overdraw threshold %.2f)\n", jobs, double(threshold));
   std::printf("(medians of %d runs; ratios are meadow-cook / gltfpack; time ratio uses the time without the\n"
-              " texture stage, both from one cook with --report, whose overdraw analysis it includes; /THP compares with gltfpack given the huge-page heap meadow-cook asks for\n"
+              " texture stage, both from one cook with --report, whose overdraw analysis it includes; /THP compares with gltfpack given glibc's huge-page heap (hugetlb=1)\n"
               " (gltfpack copies images unprocessed); geometry bytes are vertex + index\n"
               " streams, gltfpack's its non-image buffer views as compressed; recook is a cook with nothing\n"
               " changed, over the full cook)\n", runs);
