@@ -749,6 +749,28 @@ TEST_F(SmallScene, InputsAreReadAgainOnlyWhenTheirSizeOrTimeChanged) {
   for (const auto& p : stamped.packs) EXPECT_FALSE(p.cooked) << p.file;
 }
 
+// A source written while a cook runs may have been read before or after the write, so what
+// the pack holds is not known: its pack is cooked again next time, whatever its bytes are
+// then. (A time later than the cook's start is what such a write leaves; the file's bytes do
+// not change here, so only the rule can make the second cook cook.)
+TEST_F(SmallScene, AnInputWrittenWhileTheCookRanHasItsPackCookedAgain) {
+  const auto hour_ago = fs::file_time_type::clock::now() - std::chrono::hours(1);
+  for (const auto& e : fs::recursive_directory_iterator(dir_ / "src"))
+    if (e.is_regular_file()) fs::last_write_time(e.path(), hour_ago);
+  const fs::path leaves = dir_ / "src/textures/leaves.png";
+  fs::last_write_time(leaves, fs::file_time_type::clock::now() + std::chrono::seconds(30));
+  ASSERT_EQ(cook_dir(scene_, out_, 1, true).status, CookResult::Status::Ok);
+  fs::last_write_time(leaves, hour_ago + std::chrono::minutes(5));  // the write is over
+  CookResult after = cook_dir(scene_, out_);
+  ASSERT_EQ(after.status, CookResult::Status::Ok) << diags_text(after);
+  EXPECT_TRUE(pack_report(after, "trees.mpk").cooked) << "a pack cooked while its input was written was trusted";
+  EXPECT_FALSE(pack_report(after, "static.mpk").cooked) << "a pack whose inputs held still was cooked again";
+  // That cook's stamp is of bytes that held still: the next has nothing to do.
+  CookResult settled = cook_dir(scene_, out_);
+  ASSERT_EQ(settled.status, CookResult::Status::Ok);
+  for (const auto& p : settled.packs) EXPECT_FALSE(p.cooked) << p.file;
+}
+
 TEST_F(SmallScene, APackCutShortIsCookedAgain) {
   // What an unsynced write may leave after a machine crash: the header, not the rest.
   ASSERT_EQ(cook_dir(scene_, out_).status, CookResult::Status::Ok);

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -118,7 +119,13 @@ pack::Status update_cache(const fs::path& dir, const Cache& mine, const std::set
   return status;
 }
 
-std::vector<InputStamp> hash_inputs(std::vector<fs::path> files) {
+int64_t files_clock_now_ns() {
+  timespec t{};
+  ::clock_gettime(CLOCK_REALTIME, &t);
+  return int64_t(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
+}
+
+std::vector<InputStamp> hash_inputs(std::vector<fs::path> files, int64_t written_since_ns) {
   std::sort(files.begin(), files.end());
   files.erase(std::unique(files.begin(), files.end()), files.end());
   std::vector<InputStamp> out;
@@ -127,6 +134,11 @@ std::vector<InputStamp> hash_inputs(std::vector<fs::path> files) {
     uint64_t size = 0;
     int64_t mtime = 0;
     const bool statted = stat_file(f, size, mtime);
+    if (statted && mtime > written_since_ns) {
+      s.hash = kNotWhatWasRead;
+      out.push_back(std::move(s));
+      continue;
+    }
     bool exists = false;
     const uint64_t h = hash_file(f, exists);
     if (exists) {

@@ -56,8 +56,20 @@ Cache load_cache(const std::filesystem::path& dir);
 pack::Status update_cache(const std::filesystem::path& dir, const Cache& mine, const std::set<std::string>& owns,
                           bool sync);
 
-// Stamps of `files` (sorted, once each).
-std::vector<InputStamp> hash_inputs(std::vector<std::filesystem::path> files);
+// Now, on the clock files' times are on (real time, in ns). A file written before now has an
+// earlier time; one written after has a later time, unless the kernel stamped it with its
+// coarse clock within a tick (a few milliseconds) of now.
+int64_t files_clock_now_ns();
+
+// What a stamp's hash is when the file may not hold what the cook read: no file's hash is this,
+// so the next cook cooks its pack again.
+inline constexpr const char* kNotWhatWasRead = "written during the cook";
+
+// Stamps of `files` (sorted, once each). A file whose time is later than `written_since_ns` (the
+// cook's start, files_clock_now_ns) was written while the cook ran, maybe after the cook read
+// it: its stamp gets kNotWhatWasRead, not the hash of bytes the pack may not hold.
+std::vector<InputStamp> hash_inputs(std::vector<std::filesystem::path> files,
+                                    int64_t written_since_ns = INT64_MAX);
 
 // Whether every recorded input still has the content it was hashed with. An input hashed
 // again and found unchanged gets a fresh stamp (and `*restamped` is set).

@@ -42,7 +42,8 @@ struct Job {
 class Cook {
  public:
   Cook(const CookSettings& st, const PackCallback& on_pack)
-      : st_(st), on_pack_(on_pack), t0_(Clock::now()), model_(!is_scene_description(st.input)),
+      : st_(st), on_pack_(on_pack), t0_(Clock::now()), started_ns_(files_clock_now_ns()),
+        model_(!is_scene_description(st.input)),
         input_id_(fs::absolute(st.input).lexically_normal().string()) {}
 
   CookResult run() {
@@ -261,7 +262,7 @@ class Cook {
         result_.diags.error(path.string(), 0, s.error().message);
         return false;
       }
-    next_.packs[b.report.file] = CacheEntry{key, hex(b.report.content_hash), hash_inputs(b.inputs)};
+    next_.packs[b.report.file] = CacheEntry{key, hex(b.report.content_hash), hash_inputs(b.inputs, started_ns_)};
     return true;
   }
 
@@ -296,6 +297,9 @@ class Cook {
   const CookSettings& st_;
   const PackCallback& on_pack_;
   const Clock::time_point t0_;
+  // When the cook began, on the clock files' times are read from: an input written since may
+  // not be what the cook read (hash_inputs).
+  const int64_t started_ns_;
   const bool model_;  // a single model, not a scene description
   const std::string input_id_;
   CookResult result_;
