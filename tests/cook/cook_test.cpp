@@ -25,6 +25,7 @@
 
 #include <cmath>
 #include <cstring>
+#include "../../pipeline/cook/src/cache.h"  // the cache's stamps, tested directly
 
 using namespace meadow;
 using namespace meadow::test;
@@ -750,25 +751,53 @@ TEST_F(SmallScene, InputsAreReadAgainOnlyWhenTheirSizeOrTimeChanged) {
 }
 
 // A source written while a cook runs may have been read before or after the write, so what
-// the pack holds is not known: its pack is cooked again next time, whatever its bytes are
-// then. (A time later than the cook's start is what such a write leaves; the file's bytes do
-// not change here, so only the rule can make the second cook cook.)
-TEST_F(SmallScene, AnInputWrittenWhileTheCookRanHasItsPackCookedAgain) {
+// its pack holds is not known: its stamp matches no file, and the next cook cooks the pack
+// again whatever the file's bytes are then. What decides is the inode's change time, which a
+// write sets to when it happened even where the modification time is kept (cp -p, rsync -a).
+TEST(CookCache, AnInputWrittenAfterTheCookBeganIsStampedAsNotWhatWasRead) {
+  const fs::path dir = test_dir();
+  fs::create_directories(dir);
+  const auto hour_ago = fs::file_time_type::clock::now() - std::chrono::hours(1);
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name, std::ios::binary) << text;
+    return dir / name;
+  };
+  const fs::path before = write("before.obj", "v 0 0 0\n");
+  fs::last_write_time(before, hour_ago);
+  const fs::path future = write("future.obj", "v 1 0 0\n");
+  fs::last_write_time(future, fs::file_time_type::clock::now() + std::chrono::hours(1));  // touch -d
+  const int64_t start = cook::files_clock_now_ns();
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));  // past a coarse clock's tick
+  const fs::path during = write("during.obj", "v 2 0 0\n");
+  const fs::path kept_time = write("kept_time.obj", "v 3 0 0\n");
+  fs::last_write_time(kept_time, hour_ago);  // a copy that keeps its source's time
+  std::vector<cook::InputStamp> stamps = cook::hash_inputs({before, future, during, kept_time}, start);
+  ASSERT_EQ(stamps.size(), 4u);
+  std::map<std::string, std::string> hash;
+  for (const auto& s : stamps) hash[fs::path(s.path).filename().string()] = s.hash;
+  EXPECT_EQ(hash["during.obj"], cook::kNotWhatWasRead);
+  EXPECT_EQ(hash["kept_time.obj"], cook::kNotWhatWasRead);
+  EXPECT_NE(hash["before.obj"], cook::kNotWhatWasRead);
+  EXPECT_NE(hash["future.obj"], cook::kNotWhatWasRead) << "a time set into the future is no write during the cook";
+  EXPECT_FALSE(hash["before.obj"].empty());
+  // Such a stamp holds for no file: the next cook's check finds its pack out of date.
+  for (auto& s : stamps) {
+    std::vector<cook::InputStamp> one{s};
+    EXPECT_EQ(cook::inputs_unchanged(one, nullptr), s.hash != cook::kNotWhatWasRead) << s.path;
+  }
+}
+
+// And in a whole cook: sources written before it began, even one whose time is in the future,
+// leave nothing to cook the next time.
+TEST_F(SmallScene, SourcesWrittenBeforeTheCookBeganAreTrustedByTheNext) {
   const auto hour_ago = fs::file_time_type::clock::now() - std::chrono::hours(1);
   for (const auto& e : fs::recursive_directory_iterator(dir_ / "src"))
     if (e.is_regular_file()) fs::last_write_time(e.path(), hour_ago);
-  const fs::path leaves = dir_ / "src/textures/leaves.png";
-  fs::last_write_time(leaves, fs::file_time_type::clock::now() + std::chrono::seconds(30));
+  fs::last_write_time(dir_ / "src/textures/leaves.png", fs::file_time_type::clock::now() + std::chrono::hours(1));
   ASSERT_EQ(cook_dir(scene_, out_, 1, true).status, CookResult::Status::Ok);
-  fs::last_write_time(leaves, hour_ago + std::chrono::minutes(5));  // the write is over
-  CookResult after = cook_dir(scene_, out_);
-  ASSERT_EQ(after.status, CookResult::Status::Ok) << diags_text(after);
-  EXPECT_TRUE(pack_report(after, "trees.mpk").cooked) << "a pack cooked while its input was written was trusted";
-  EXPECT_FALSE(pack_report(after, "static.mpk").cooked) << "a pack whose inputs held still was cooked again";
-  // That cook's stamp is of bytes that held still: the next has nothing to do.
-  CookResult settled = cook_dir(scene_, out_);
-  ASSERT_EQ(settled.status, CookResult::Status::Ok);
-  for (const auto& p : settled.packs) EXPECT_FALSE(p.cooked) << p.file;
+  CookResult next = cook_dir(scene_, out_);
+  ASSERT_EQ(next.status, CookResult::Status::Ok) << diags_text(next);
+  for (const auto& p : next.packs) EXPECT_FALSE(p.cooked) << p.file;
 }
 
 TEST_F(SmallScene, APackCutShortIsCookedAgain) {

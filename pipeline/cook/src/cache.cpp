@@ -30,11 +30,14 @@ uint64_t hash_file(const fs::path& p, bool& exists) {
   return exists ? pack::hash_bytes(bytes) : 0;
 }
 
-bool stat_file(const fs::path& p, uint64_t& size, int64_t& mtime_ns) {
+// Its size and modification time, and (`ctime_ns`) when its inode last changed: a write, a
+// rename into place or a time set by hand all set that to the time they happened.
+bool stat_file(const fs::path& p, uint64_t& size, int64_t& mtime_ns, int64_t* ctime_ns = nullptr) {
   struct stat st {};
   if (::stat(p.c_str(), &st) != 0) return false;
   size = uint64_t(st.st_size);
   mtime_ns = int64_t(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec;
+  if (ctime_ns) *ctime_ns = int64_t(st.st_ctim.tv_sec) * 1000000000 + st.st_ctim.tv_nsec;
   return true;
 }
 
@@ -129,12 +132,14 @@ std::vector<InputStamp> hash_inputs(std::vector<fs::path> files, int64_t written
   std::sort(files.begin(), files.end());
   files.erase(std::unique(files.begin(), files.end()), files.end());
   std::vector<InputStamp> out;
+  const int64_t now = files_clock_now_ns();
   for (const fs::path& f : files) {
     InputStamp s{f.string(), ""};
     uint64_t size = 0;
-    int64_t mtime = 0;
-    const bool statted = stat_file(f, size, mtime);
-    if (statted && mtime > written_since_ns) {
+    int64_t mtime = 0, changed = 0;
+    const bool statted = stat_file(f, size, mtime, &changed);
+    // (A change time after now is a clock set back, not a write during the cook.)
+    if (statted && changed > written_since_ns && changed <= now) {
       s.hash = kNotWhatWasRead;
       out.push_back(std::move(s));
       continue;

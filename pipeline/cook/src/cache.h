@@ -18,11 +18,12 @@ namespace meadow::cook {
 
 inline constexpr const char* kCacheFile = ".meadow-cook-cache.json";
 
-// An input as the cache last saw it: its content hash ("" if it was missing), and its size and
-// modification time. A file whose size and time are unchanged is taken as unchanged, as make
-// and git do; any other file is hashed again, so a touched but identical file costs a hash and
-// no cook. A time too close to the moment it was hashed is not trusted (mtime_ns 0): a write in
-// the same clock tick would not change it.
+// An input as the cache last saw it: its content hash ("" if it was missing, kNotWhatWasRead if
+// it was written while its pack cooked), and its size and modification time. A file whose size
+// and time are unchanged is taken as unchanged, as make and git do; any other file is hashed
+// again, so a touched but identical file costs a hash and no cook. A time too close to the
+// moment it was hashed is not trusted (mtime_ns 0): a write in the same clock tick would not
+// change it.
 struct InputStamp {
   std::string path, hash;
   uint64_t size = 0;
@@ -56,18 +57,21 @@ Cache load_cache(const std::filesystem::path& dir);
 pack::Status update_cache(const std::filesystem::path& dir, const Cache& mine, const std::set<std::string>& owns,
                           bool sync);
 
-// Now, on the clock files' times are on (real time, in ns). A file written before now has an
-// earlier time; one written after has a later time, unless the kernel stamped it with its
-// coarse clock within a tick (a few milliseconds) of now.
+// Now, on the clock files' times are on (real time, in ns). A file whose inode changes (a write,
+// a rename into place, its times set) after now gets a later change time, unless the kernel
+// stamps with its coarse clock and the change comes within a tick (a few milliseconds) of now,
+// or the filesystem keeps coarse times (FAT: 2 s) or another machine's clock (a network share).
 int64_t files_clock_now_ns();
 
 // What a stamp's hash is when the file may not hold what the cook read: no file's hash is this,
 // so the next cook cooks its pack again.
 inline constexpr const char* kNotWhatWasRead = "written during the cook";
 
-// Stamps of `files` (sorted, once each). A file whose time is later than `written_since_ns` (the
+// Stamps of `files` (sorted, once each). A file whose inode changed after `written_since_ns` (the
 // cook's start, files_clock_now_ns) was written while the cook ran, maybe after the cook read
-// it: its stamp gets kNotWhatWasRead, not the hash of bytes the pack may not hold.
+// it: its stamp gets kNotWhatWasRead, not the hash of bytes the pack may not hold. The change
+// time, not the modification time, decides: a copy that keeps its source's times (cp -p,
+// rsync -a, tar) or a time set into the future says nothing of when the file was written.
 std::vector<InputStamp> hash_inputs(std::vector<std::filesystem::path> files,
                                     int64_t written_since_ns = INT64_MAX);
 
