@@ -164,17 +164,17 @@ int main(int argc, char** argv) {
       }
       recooks.push_back(seconds_of([&] { return std::system(base.c_str()) == 0; }, ok));
       // The time without the texture stage: gltfpack copies images as they are; meadow-cook
-      // decodes, mipmaps and block-compresses them. Both figures come from one run, a cook with
-      // a report (which also measures overdraw, so this is, if anything, slower than ours).
-      double with_report = seconds_of([&] { return std::system((base + " --force --report '" + report + "'").c_str()) == 0; }, ok);
-      if (!ok) return 1;
+      // decodes, mipmaps and block-compresses them. The round's cook less its texture stages'
+      // seconds, which a cook with a report gives (that cook's own time is not used: its report
+      // measures ACMR and overdraw, which cost a model without textures half as much again).
+      if (std::system((base + " --force --report '" + report + "'").c_str()) != 0) return 1;
       std::ifstream rf(report);
       last = nlohmann::json::parse(rf);
       double tex = 0;
       for (const auto& p : last["packs"])
         for (const auto& [stage, sec] : p["stage_seconds"].items())
           if (stage == "textures" || stage == "sky") tex += sec.get<double>();
-      ours_geometry.push_back(with_report - tex);
+      ours_geometry.push_back(ours.back() - tex);
       if (scene_json) continue;  // a whole scene: gltfpack has no equivalent
       // gltfpack as shipped (glibc's default heap), and with glibc's own huge-page heap
       // (glibc.malloc.hugetlb=1: like meadow-cook's tune_heap, though it faults more).
@@ -227,7 +227,8 @@ int main(int argc, char** argv) {
   }
   std::printf("(meadow-cook with --jobs %u, overdraw threshold %.2f)\n", jobs, double(threshold));
   std::printf("(medians of %d runs; ratios are meadow-cook / gltfpack; time ratio uses the time without the\n"
-              " texture stage, both from one cook with --report, whose overdraw analysis it includes; /THP compares with gltfpack given glibc's huge-page heap (hugetlb=1)\n"
+              " texture stage (the cook's time less the texture stages' seconds that a cook with --report gives);\n"
+              " /THP compares with gltfpack given glibc's huge-page heap (hugetlb=1)\n"
               " (gltfpack copies images unprocessed); geometry bytes are vertex + index\n"
               " streams, gltfpack's its non-image buffer views as compressed; recook is a cook with nothing\n"
               " changed, over the full cook)\n", runs);
