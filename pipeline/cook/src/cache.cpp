@@ -132,14 +132,14 @@ std::vector<InputStamp> hash_inputs(std::vector<fs::path> files, int64_t written
   std::sort(files.begin(), files.end());
   files.erase(std::unique(files.begin(), files.end()), files.end());
   std::vector<InputStamp> out;
-  const int64_t now = files_clock_now_ns();
   for (const fs::path& f : files) {
     InputStamp s{f.string(), ""};
     uint64_t size = 0;
     int64_t mtime = 0, changed = 0;
     const bool statted = stat_file(f, size, mtime, &changed);
-    // (A change time after now is a clock set back, not a write during the cook.)
-    if (statted && changed > written_since_ns && changed <= now) {
+    // (A change time later than now, read after the stat, is a clock set back since, not a
+    // write during the cook.)
+    if (statted && changed > written_since_ns && changed <= files_clock_now_ns()) {
       s.hash = kNotWhatWasRead;
       out.push_back(std::move(s));
       continue;
