@@ -33,13 +33,6 @@ long minor_faults() {
   return r.ru_minflt;
 }
 
-bool thp_on_request() {
-  std::ifstream f("/sys/kernel/mm/transparent_hugepage/enabled");
-  std::string modes;
-  std::getline(f, modes);
-  return modes.find("[madvise]") != std::string::npos;
-}
-
 // The machine's count of huge-page faults that fell back to 4 KiB pages (no free 2 MiB block).
 long long thp_fallbacks() {
   std::ifstream f("/proc/vmstat");
@@ -103,7 +96,7 @@ TEST(ProgramHeap, FreshMemoryIsBackedByHugePagesFromItsFirstMegabytes) {
 #if defined(MEADOW_TEST_ASAN)
   GTEST_SKIP() << "the sanitizer's allocator is not glibc's heap";
 #endif
-  if (!thp_on_request()) GTEST_SKIP() << "transparent huge pages are not in madvise mode here";
+  if (!meadow::cli::huge_pages_on_request()) GTEST_SKIP() << "transparent huge pages are not in madvise mode here";
   if (std::getenv("MEADOW_SMALL_PAGES")) GTEST_SKIP() << "MEADOW_SMALL_PAGES is set";
   GTEST_FLAG_SET(death_test_style, "threadsafe");
   // The cooker's way (one arena) and the viewer's (glibc's arenas): the main thread's memory.
@@ -116,7 +109,7 @@ TEST(ProgramHeap, WithoutTuningTheSameMemoryFaultsPageByPage) {
 #if defined(MEADOW_TEST_ASAN)
   GTEST_SKIP() << "the sanitizer's allocator is not glibc's heap";
 #endif
-  if (!thp_on_request()) GTEST_SKIP() << "transparent huge pages are not in madvise mode here";
+  if (!meadow::cli::huge_pages_on_request()) GTEST_SKIP() << "transparent huge pages are not in madvise mode here";
   GTEST_FLAG_SET(death_test_style, "threadsafe");
   EXPECT_EXIT(touch_after_tuning(false, meadow::cli::Arenas::One), testing::ExitedWithCode(1), "faults: ");
 }

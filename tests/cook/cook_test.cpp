@@ -756,20 +756,17 @@ TEST_F(SmallScene, InputsAreReadAgainOnlyWhenTheirSizeOrTimeChanged) {
 // write sets to when it happened even where the modification time is kept (cp -p, rsync -a).
 TEST(CookCache, AnInputWrittenAfterTheCookBeganIsStampedAsNotWhatWasRead) {
   const fs::path dir = test_dir();
-  fs::create_directories(dir);
   const auto hour_ago = fs::file_time_type::clock::now() - std::chrono::hours(1);
-  auto write = [&](const std::string& name, const std::string& text) {
-    std::ofstream(dir / name, std::ios::binary) << text;
-    return dir / name;
-  };
-  const fs::path before = write("before.obj", "v 0 0 0\n");
+  const fs::path before = dir / "before.obj", future = dir / "future.obj", during = dir / "during.obj",
+                 kept_time = dir / "kept_time.obj";
+  write_text(before, "v 0 0 0\n");
   fs::last_write_time(before, hour_ago);
-  const fs::path future = write("future.obj", "v 1 0 0\n");
+  write_text(future, "v 1 0 0\n");
   fs::last_write_time(future, fs::file_time_type::clock::now() + std::chrono::hours(1));  // touch -d
   const int64_t start = cook::files_clock_now_ns();
   std::this_thread::sleep_for(std::chrono::milliseconds(20));  // past a coarse clock's tick
-  const fs::path during = write("during.obj", "v 2 0 0\n");
-  const fs::path kept_time = write("kept_time.obj", "v 3 0 0\n");
+  write_text(during, "v 2 0 0\n");
+  write_text(kept_time, "v 3 0 0\n");
   fs::last_write_time(kept_time, hour_ago);  // a copy that keeps its source's time
   std::vector<cook::InputStamp> stamps = cook::hash_inputs({before, future, during, kept_time}, start);
   ASSERT_EQ(stamps.size(), 4u);

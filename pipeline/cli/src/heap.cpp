@@ -11,17 +11,13 @@
 
 namespace meadow::cli {
 
-namespace {
-
-// THP's mode, as the kernel shows it: "always [madvise] never" has the chosen one bracketed.
 bool huge_pages_on_request() {
+  // As the kernel shows it: "always [madvise] never" has the chosen mode bracketed.
   std::ifstream f("/sys/kernel/mm/transparent_hugepage/enabled");
   std::string modes;
   std::getline(f, modes);
   return modes.find("[madvise]") != std::string::npos;
 }
-
-}  // namespace
 
 bool tune_heap(Arenas arenas) {
   if (arenas == Arenas::One) ::mallopt(M_ARENA_MAX, 1);

@@ -25,6 +25,9 @@ enum class Arenas {
   PerThread,
 };
 
+// Whether transparent huge pages are in "madvise" mode here: given to memory that asks.
+bool huge_pages_on_request();
+
 // Call first thing in main(), before any thread starts. True when the heap was marked for huge
 // pages; false where THP is not in "madvise" mode, MEADOW_SMALL_PAGES is set, or malloc is not
 // glibc's own brk heap (a sanitizer's or valgrind's allocator).
