@@ -194,7 +194,7 @@ TEST(ViewerArguments, EveryOptionReachesItsSetting) {
   Viewer v({"scene_dir", "--headless", "--size", "320x180", "--frames", "7", "--screenshot", "s.png", "--capture", "cap",
             "--stats", "st.json", "--camera", "-1,2,-3.5:4,5,6", "--time", "12.5", "--fixed-dt", "0.25", "--seed", "9",
             "--press", "N F", "--press", "7", "--hold", "W", "--vsync", "off", "--msaa", "4", "--shadow-size", "0", "--reflections", "off",
-            "--smoke", "off"});
+            "--smoke", "off", "--wind", "0.5"});
   ASSERT_TRUE(v.ok) << v.message;
   EXPECT_FALSE(v.exit_now);
   EXPECT_EQ(v.s.scene, "scene_dir");
@@ -219,6 +219,7 @@ TEST(ViewerArguments, EveryOptionReachesItsSetting) {
   EXPECT_EQ(v.s.shadow_size, 0);
   EXPECT_FALSE(v.s.reflections);
   EXPECT_FALSE(v.s.smoke);
+  EXPECT_EQ(v.s.wind, 0.5f);
 }
 
 TEST(ViewerArguments, AUsageErrorSaysWhatTheOptionNeeds) {
@@ -232,6 +233,9 @@ TEST(ViewerArguments, AUsageErrorSaysWhatTheOptionNeeds) {
       {{"--vsync", "maybe"}, "--vsync needs on or off"},
       {{"--reflections", "no"}, "--reflections needs on or off"},
       {{"--smoke", "thick"}, "--smoke needs on or off"},
+      {{"--wind", "5"}, "--wind needs a number from 0 (calm) to 4"},
+      {{"--wind", "-0.5"}, "--wind needs a number from 0 (calm) to 4"},
+      {{"--wind", "calm"}, "--wind needs a number from 0 (calm) to 4"},
       {{"--shadow-size", "10"}, "--shadow-size needs 0 (no shadows), auto, or a size from 64 to 8192"},
       {{"--time", "-1"}, "--time needs a number of seconds"},
       {{"--fixed-dt", "20"}, "--fixed-dt needs a number of seconds"},

@@ -424,7 +424,9 @@ TEST(Look, EveryViewIsCloseToBlendersRender) {
     fs::remove(actual);
     const std::string cmd = "ASAN_OPTIONS=detect_leaks=0 timeout 300 " + look_viewer() + " " + look_packs().string() +
                             // Blender renders no smoke or fire (its emitters are empties): none here either.
-                            " --headless --size 640x360 --msaa 4 --smoke off --camera " + v.camera + " " + time_options(v.time) + look_args() +
+                            // And its trees stand at rest: the wind's sway moves a crown a few metres off
+                            // by several pixels (forest_edge: SSIM 0.78 in the wind, 0.86 calm).
+                            " --headless --size 640x360 --msaa 4 --smoke off --wind 0 --camera " + v.camera + " " + time_options(v.time) + look_args() +
                             " --screenshot " + actual.string() + " > " + log.string() + " 2>&1";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd << "\n" << read_text(log);
     const Rgba got = read_png(actual), want = read_png(v.reference);

@@ -80,6 +80,34 @@ TEST(HeadlessView, TreesAreDrawnWhereTheyStand) {
   EXPECT_GT(leafy, n / 3) << "the crown is green and fills the middle of the view";
 }
 
+// --wind scales the scene's wind: at 0 the trees stand at rest, so two moments look the same
+// (as in Blender's still render); with the scene's own wind the crowns move between them.
+TEST(HeadlessView, WindZeroHoldsTheTreesStillAndTheScenesWindMovesThem) {
+  fs::create_directories(test_dir());
+  auto tree_at = [](const std::string& time, const std::string& wind) {
+    const fs::path shot = test_dir() / ("wind_" + wind + "_t" + time + ".png");
+    fs::remove(shot);
+    Ran r = view(cooked_scene().string() + " --headless" + kSize + "--camera -30,4,26:-30,4,20 --time " + time +
+                 (wind.empty() ? "" : " --wind " + wind) + " --screenshot " + shot.string());
+    EXPECT_EQ(r.rc, 0) << r.err;
+    return load_png(shot);
+  };
+  // The oak's crown fills the middle of the view (the balloon's shadow crosses the ground
+  // beside it as the balloon flies on, wind or none).
+  auto crown_diff = [](const Image& a, const Image& b) {
+    double sum = 0;
+    int n = 0;
+    for (int y = int(a.h * 0.35); y < int(a.h * 0.85); ++y)
+      for (int x = int(a.w * 0.36); x < int(a.w * 0.64); ++x, ++n) sum += glm::length(glm::vec3(a.at(x, y) - b.at(x, y)));
+    return sum / n;
+  };
+  const Image calm0 = tree_at("0", "0"), calm3 = tree_at("3", "0"), windy0 = tree_at("0", ""), windy3 = tree_at("3", "");
+  for (const Image* img : {&calm0, &calm3, &windy0, &windy3}) ASSERT_TRUE(is_shot(*img, 320, 180));
+  EXPECT_EQ(crown_diff(calm0, calm3), 0.0) << "without wind the crown stands still";
+  EXPECT_GT(crown_diff(windy0, windy3), 0.5) << "the scene's wind sways the crown";
+  EXPECT_GT(crown_diff(calm0, windy0), 0.5) << "at rest the crown stands elsewhere than in the wind";
+}
+
 TEST(HeadlessView, DrawCallsDoNotGrowWithTheNumberOfTrees) {
   const fs::path root = test_dir();
   fs::remove_all(root);

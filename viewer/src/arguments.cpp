@@ -23,7 +23,7 @@ const char* kUsageText =
     "                   [--camera X,Y,Z:TX,TY,TZ] [--views FILE] [--time SECONDS] [--fixed-dt S]\n"
     "                   [--seed N] [--press KEYS] [--hold KEYS] [--vsync on|off] [--msaa N|auto]\n"
     "                   [--shadow-size N|auto] [--reflections on|off]\n"
-    "                   [--lamp-shadows on|off] [--smoke on|off] [--thinning on|off]\n"
+    "                   [--lamp-shadows on|off] [--smoke on|off] [--thinning on|off] [--wind S]\n"
     "       meadow-view --help | --version\n";
 
 const char* kHelpText =
@@ -55,6 +55,8 @@ const char* kHelpText =
     "  --lamp-shadows on|off the lamps and the campfire cast shadows (default on)\n"
     "  --smoke on|off       the scene's chimneys smoke and its fires burn (default on)\n"
     "  --thinning on|off    a dense forest draws fewer of its crowded trees far away (default on)\n"
+    "  --wind S             the scene's wind times S, 0 to 4: 0 is calm, the trees at rest and\n"
+    "                       the smoke rising straight, as Blender renders them (default 1)\n"
     "\n"
     "keys: W/A/S/D move, E up, R down, arrows turn, mouse looks while captured (TAB),\n"
     "      C prints the camera, 1 wireframe, 2 points, 3 solid, N day/night, F fog,\n"
@@ -201,7 +203,7 @@ void scripted_options(cli::Args& args, ViewerSettings& s) {
 }
 
 // How the GL draws: --vsync, --msaa, --shadow-size, --reflections, --lamp-shadows, --smoke,
-// --thinning.
+// --thinning; and the wind it shows (--wind).
 void rendering_options(cli::Args& args, ViewerSettings& s) {
   auto on_off = [](const std::string& flag, bool& into) {
     return [flag, &into](const std::string& v) {
@@ -231,6 +233,13 @@ void rendering_options(cli::Args& args, ViewerSettings& s) {
     if (*end || v.empty() || !(n == 0 || (n >= 64 && n <= 8192)))
       return std::string("--shadow-size needs 0 (no shadows), auto, or a size from 64 to 8192");
     s.shadow_size = int(n);
+    return std::string();
+  });
+  option(args, "--wind", [&](const std::string& v) {
+    char* end = nullptr;
+    const float f = std::strtof(v.c_str(), &end);
+    if (v.empty() || *end || !(f >= 0.0f && f <= kMaxWind)) return std::string("--wind needs a number from 0 (calm) to 4");
+    s.wind = f;
     return std::string();
   });
 }

@@ -52,6 +52,8 @@ class ViewControls {
   InputState& input() { return input_; }
   // --seed: the storm's strikes.
   void set_seed(uint32_t seed) { env_.seed = seed; }
+  // --wind: the scene's wind times `times`.
+  void set_wind(float times) { state_.wind = times; }
 
  private:
   std::optional<std::pair<glm::vec3, glm::vec3>> given_camera_;

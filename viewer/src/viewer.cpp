@@ -37,6 +37,7 @@ class FrameLoop {
       : st_(st), platform_(platform), renderer_(renderer), panel_(panel), session_(scene), view_(st.camera), drops_(cache_root),
         script_(st), recorder_(st, start), start_(start), sim_time_(st.start_time) {
     view_.set_seed(st.seed);
+    view_.set_wind(st.wind);
   }
 
   // Draws frames until the viewer is closed, stopped or has counted its frames, then writes

@@ -189,7 +189,7 @@ FrameState frame_state(const SceneLook& look, const Environment& env, const View
   f.haze_distance = look.haze_distance * glm::mix(1.0f, kRainHaze, f.overcast);
   precipitation(look, env, f);
   f.wind_direction = glm::normalize(glm::vec2(0.8f, 0.6f));
-  f.wind_strength = 1.0f;
+  f.wind_strength = s.wind;
   // L switches them all; a night-only lamp shines as much as it is night (the eased blend, so
   // the lamps come up with the dusk and go out with the dawn), and not at all by full day.
   if (s.point_lights)

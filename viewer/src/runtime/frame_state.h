@@ -108,7 +108,7 @@ struct FrameState {
   std::optional<Strike> bolt;
   float bolt_age = 0;
   glm::vec2 wind_direction{1, 0};  // over the ground, unit
-  float wind_strength = 1.0f;      // times each tree's own (the scene's wind, cooked into the trees)
+  float wind_strength = 1.0f;      // times each tree's own (the scene's wind, cooked into the trees): --wind
   std::vector<PointLight> point_lights;  // those shining: switched on and, if night only, not by full day
   std::vector<Emitter> emitters;         // the smoke and fire drawn
 };

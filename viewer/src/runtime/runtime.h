@@ -96,6 +96,7 @@ struct ViewState {
   bool shadow_view = false;
   bool touring = false;
   float sun_angle_degrees = 0.0f;  // rotation of the sun about world up, keys 5 and 6
+  float wind = 1.0f;  // --wind: the scene's wind times this (0 calm .. kMaxWind)
   bool quit = false;
 
   // How far towards night the world is headed: the panel's level, else all the way or none.
@@ -106,6 +107,8 @@ struct ViewState {
 // The densest fog 7 makes: at 0.12 per metre, a thing 10 m away is three-quarters hidden; more
 // would hide the valley from the camera.
 inline constexpr float kMaxFogDensity = 0.12f;
+// The strongest wind --wind asks for, times the scene's: a gale that bends the crowns a metre.
+inline constexpr float kMaxWind = 4.0f;
 
 // The weathers, one at a time: P, T and K switch them, the panel chooses one.
 enum class Weather { Clear, Rain, Storm, Snow };
