@@ -71,6 +71,13 @@
 #define MEADOW_ALPHA_CUTOUT 1
 #define MEADOW_ALPHA_BLEND 2
 
+// A batch's part in a tree's crown (runtime/canopy.h CrownPart; the batch table's is_crown).
+#define MEADOW_CROWN_LEAVES 1
+#define MEADOW_CROWN_TRUNK 2
+// mesh.vert hands mesh.frag a trunk's height in its crown's box (-1 bottom .. 1 top) less this,
+// a negative value that tells it from a leaf's openness (0 .. 1).
+#define MEADOW_TRUNK_CANOPY 16.0
+
 // The blocks C++ and GLSL share, each declared once: a list macro names its members as
 // FIELD(type, name) and ARRAY(type, name, count), and each side expands the list with its own
 // field macros (GLSL below; C++ in viewer/src/shader_blocks.h, as structs of glm types aligned
@@ -182,7 +189,7 @@
   FIELD(vec2, uv_offset) \
   FIELD(vec2, uv_scale) \
   FIELD(vec3, canopy_center)             /* a tree's crown: its box's centre in model space */ \
-  FIELD(int, is_crown)                   /* the batch is a tree's crown (runtime/canopy.h) */ \
+  FIELD(int, is_crown)                   /* 0, or MEADOW_CROWN_*: a crown's leaves or a trunk in it (runtime/canopy.h) */ \
   FIELD(vec2, canopy_inv_extent)         /* one over its horizontal and vertical half extents */
 
 #define MEADOW_GLSL_FIELD(type, name) type name;

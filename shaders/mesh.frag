@@ -121,6 +121,16 @@ float eaves_cover(vec3 p, vec3 out_dir) {
   return clamp(over + below - 1.0, 0.0, 1.0);
 }
 
+// How open this point is in its tree's crown (0 .. 1; 1 for anything not in one): a leaf's is
+// mesh.vert's canopy_openness. A trunk where it stands in the crown is as open as the leaves on
+// the crown's axis at its height; below the crown it sees the sky around (forest_open shades what
+// the crowns overhead take), the change over the crown's lowest fifth of a half height.
+float crown_openness() {
+  if (v_canopy >= 0.0) return v_canopy;
+  float y = v_canopy + MEADOW_TRUNK_CANOPY;
+  return mix(0.45 * (0.5 + 0.5 * clamp(y, -1.0, 1.0)), 1.0, 1.0 - smoothstep(-1.2, -0.8, y));
+}
+
 // How much of the sky the forest's crowns leave open over this point (runtime/canopy.h,
 // forest_shade): what reaches the ground under them, fading to all of it at the canopy's top.
 float forest_open() {
@@ -226,7 +236,7 @@ void main() {
   // its outside (mesh.vert's canopy_openness). They shade the sun too, but that the shadow maps
   // do, leaf by leaf (their casters are alpha-tested): the same term again made forests a quarter
   // darker than Cycles's. It stands in for them only where they do not reach.
-  float canopy = mix(0.15, 1.0, v_canopy);
+  float canopy = mix(0.15, 1.0, crown_openness());
   float sun_canopy = mix(canopy, 1.0, shadow_maps_reach(v_world));
   // Under a roof the sky's light comes in only from the sides.
   // A face sees the sky over the ground a metre out in front of it: one inside a barn sees the

@@ -33,9 +33,13 @@ layout(location = MEADOW_VARY_CANOPY) out float v_canopy;  // how open a leaf is
 // whose forest Cycles shades this deep, when the term darkened the sun everywhere too; with the
 // sun left to the shadow maps, a floor of 0 or 0.30 for the sky's share instead of mesh.frag's
 // 0.15 moved the figure by under 0.001.)
+// A trunk standing in the crown hands on its height in the box instead (less
+// MEADOW_TRUNK_CANOPY): that is linear in the vertex, so it interpolates exactly along a trunk's
+// few long triangles, and mesh.frag's crown_openness finishes it per pixel.
 float canopy_openness(BatchData b, vec3 local) {
   if (b.is_crown == 0) return 1.0;
   vec3 c = (local - b.canopy_center.xyz) * b.canopy_inv_extent.xyx;
+  if (b.is_crown == MEADOW_CROWN_TRUNK) return clamp(c.y, -8.0, 8.0) - MEADOW_TRUNK_CANOPY;
   return clamp(0.35 * length(c.xz) + 0.45 * (0.5 + 0.5 * c.y), 0.0, 1.0);
 }
 

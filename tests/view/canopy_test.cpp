@@ -145,3 +145,43 @@ TEST(ForestShade, AStandIsDarkerThanOneTreeAndTheGridStaysBounded) {
   EXPECT_GT(w.cell, 20.0f);
   EXPECT_TRUE(forest_shade({}, 1.0f).empty());
 }
+
+TEST(Canopy, ATrunkStandsInItsLevelsCrownAndNothingElseDoes) {
+  OneTree tree;
+  // A second trunk at LOD 1, where the far card is the only cutout.
+  tree.batches.push_back(batch_with_bounds({-0.2f, 0, -0.2f}, {0.2f, 4, 0.2f}));
+  tree.batches[3].lod = 1;
+  tree.meshes[0].batch_count = 4;
+  const auto parts = batch_crowns(pack::PackKind::Trees, tree.meshes, tree.batches, tree.materials);
+  ASSERT_EQ(parts.size(), 4u);
+  // The LOD 0 trunk takes the LOD 0 leaves' box (3..7 m, 2 m round), not the far card's.
+  EXPECT_EQ(parts[0].part, CrownPart::Trunk);
+  EXPECT_FLOAT_EQ(parts[0].box.center.y, 5.0f);
+  EXPECT_FLOAT_EQ(parts[0].box.inv_radius, 0.5f);
+  EXPECT_FLOAT_EQ(parts[0].box.inv_half_height, 0.5f);
+  // The leaves and the far card keep their own boxes.
+  EXPECT_EQ(parts[1].part, CrownPart::Leaves);
+  EXPECT_FLOAT_EQ(parts[1].box.center.y, 5.0f);
+  EXPECT_EQ(parts[2].part, CrownPart::Leaves);
+  EXPECT_FLOAT_EQ(parts[2].box.center.y, 3.5f);
+  // The LOD 1 trunk takes the far card's box (its level's only crown batch).
+  EXPECT_EQ(parts[3].part, CrownPart::Trunk);
+  EXPECT_FLOAT_EQ(parts[3].box.center.y, 3.5f);
+  // The static scenery and the balloon have no crowns and no trunks.
+  for (const pack::PackKind kind : {pack::PackKind::Static, pack::PackKind::Balloon})
+    for (const BatchCrown& c : batch_crowns(kind, tree.meshes, tree.batches, tree.materials)) EXPECT_EQ(c.part, CrownPart::None);
+}
+
+TEST(Canopy, AMeshWithoutLeavesHasNoTrunkAndABadMaterialIsNeither) {
+  OneTree tree;
+  tree.batches[1].material = tree.batches[2].material = 0;  // all opaque: a post, not a tree
+  for (const BatchCrown& c : batch_crowns(pack::PackKind::Trees, tree.meshes, tree.batches, tree.materials))
+    EXPECT_EQ(c.part, CrownPart::None);
+  OneTree bad;
+  bad.batches[0].material = 9;  // no such material
+  bad.meshes[0].batch_count = 99;  // past the batches
+  const auto parts = batch_crowns(pack::PackKind::Trees, bad.meshes, bad.batches, bad.materials);
+  ASSERT_EQ(parts.size(), 3u);
+  EXPECT_EQ(parts[0].part, CrownPart::None);
+  EXPECT_EQ(parts[1].part, CrownPart::Leaves);
+}

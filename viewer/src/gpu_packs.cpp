@@ -108,17 +108,18 @@ void GpuPacks::make_tables(GpuPack& g, const pack::Pack& p) {
   const auto batches = p.table<pack::Batch>();
   const auto materials = p.table<pack::Material>();
   std::vector<BatchData> bd(std::max<size_t>(batches.size(), 1));
+  // The reader has checked every batch's material index.
+  const std::vector<BatchCrown> crowns = batch_crowns(g.kind, p.table<pack::Mesh>(), batches, materials);
   for (size_t b = 0; b < batches.size(); ++b) {
     const pack::Batch& s = batches[b];
     bd[b].quant_offset = glm::make_vec3(s.quant_offset);
     bd[b].quant_scale = glm::make_vec3(s.quant_scale);
     bd[b].uv_offset = glm::make_vec2(s.uv_offset);
     bd[b].uv_scale = glm::make_vec2(s.uv_scale);
-    // The reader has checked every batch's material index.
-    if (const auto crown = canopy_of(g.kind, s, pack::AlphaMode(materials[s.material].alpha_mode))) {
-      bd[b].canopy_center = crown->center;
-      bd[b].is_crown = 1;
-      bd[b].canopy_inv_extent = glm::vec2(crown->inv_radius, crown->inv_half_height);
+    if (crowns[b].part != CrownPart::None) {
+      bd[b].canopy_center = crowns[b].box.center;
+      bd[b].is_crown = int(crowns[b].part);
+      bd[b].canopy_inv_extent = glm::vec2(crowns[b].box.inv_radius, crowns[b].box.inv_half_height);
     }
   }
   g.batch_data = gl::make_buffer(GLsizeiptr(bd.size() * sizeof(BatchData)), bd.data(), 0);

@@ -17,6 +17,33 @@ std::optional<Canopy> canopy_of(pack::PackKind kind, const pack::Batch& batch, p
   return Canopy{0.5f * (lo + hi), 1.0f / radius, 1.0f / half.y};
 }
 
+std::vector<BatchCrown> batch_crowns(pack::PackKind kind, std::span<const pack::Mesh> meshes,
+                                     std::span<const pack::Batch> batches, std::span<const pack::Material> materials) {
+  std::vector<BatchCrown> out(batches.size());
+  auto alpha = [&](const pack::Batch& b) {
+    return b.material < materials.size() ? pack::AlphaMode(materials[b.material].alpha_mode) : pack::AlphaMode::Blend;
+  };
+  for (size_t b = 0; b < batches.size(); ++b)
+    if (const auto crown = canopy_of(kind, batches[b], alpha(batches[b]))) out[b] = {CrownPart::Leaves, *crown};
+  for (const pack::Mesh& mesh : meshes) {
+    const size_t first = std::min<size_t>(mesh.first_batch, batches.size());
+    const size_t end = std::min<size_t>(first + mesh.batch_count, batches.size());
+    for (size_t t = first; t < end; ++t) {
+      if (alpha(batches[t]) != pack::AlphaMode::Opaque || out[t].part != CrownPart::None) continue;
+      glm::vec3 lo(1e30f), hi(-1e30f);
+      for (size_t c = first; c < end; ++c)
+        if (out[c].part == CrownPart::Leaves && batches[c].lod == batches[t].lod) {
+          lo = glm::min(lo, glm::vec3(batches[c].bounds.min[0], batches[c].bounds.min[1], batches[c].bounds.min[2]));
+          hi = glm::max(hi, glm::vec3(batches[c].bounds.max[0], batches[c].bounds.max[1], batches[c].bounds.max[2]));
+        }
+      if (lo.x > hi.x) continue;
+      const glm::vec3 half = 0.5f * (hi - lo);
+      out[t] = {CrownPart::Trunk, Canopy{0.5f * (lo + hi), 1.0f / std::max(half.x, half.z), 1.0f / half.y}};
+    }
+  }
+  return out;
+}
+
 }  // namespace meadow::view
 
 namespace meadow::view {

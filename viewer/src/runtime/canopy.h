@@ -23,6 +23,21 @@ struct Canopy {
 // trunks, the static scenery's cutouts (grass blades) and flat or empty boxes are not.
 std::optional<Canopy> canopy_of(pack::PackKind kind, const pack::Batch& batch, pack::AlphaMode material_alpha);
 
+// What a batch of a pack is to a tree's crown.
+enum class CrownPart : int { None = 0, Leaves = 1, Trunk = 2 };  // the batch table's is_crown
+struct BatchCrown {
+  CrownPart part = CrownPart::None;
+  Canopy box;  // Leaves: its own box (canopy_of); Trunk: its level's crown batches' box together
+};
+
+// Every batch's part in a crown: a crown batch (canopy_of) is Leaves; an opaque batch of a tree
+// mesh whose level (batch lod) has crown batches is a Trunk standing in their box, which shades
+// it where it stands inside (mesh.vert): a pine's trunk deep in its needles sees as little of the
+// sky as they do, as in Cycles (forest_edge: 24/255 of red against Cycles's 7, the sky through
+// the needles). A level without crown batches (a far form's card alone) has no trunk.
+std::vector<BatchCrown> batch_crowns(pack::PackKind kind, std::span<const pack::Mesh> meshes,
+                                     std::span<const pack::Batch> batches, std::span<const pack::Material> materials);
+
 }  // namespace meadow::view
 
 namespace meadow::view {
