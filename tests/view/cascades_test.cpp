@@ -65,7 +65,12 @@ TEST(Cascades, EachSliceOfTheViewLiesInsideItsCascade) {
           EXPECT_GE(q.z, 0.0f);  // clip z runs 0..1 (the renderer's clip control)
           EXPECT_LE(q.z, 1.0f);
         }
-    EXPECT_NEAR(c.texel_world, 2 * c.radius / float(in.map_size), 1e-6f);
+    // The map spans the slice's rectangle across the light, whole texels of at most the
+    // sphere's square's (they are finer, and need not be square).
+    const glm::vec2 span = c.map_hi - c.map_lo;
+    EXPECT_NEAR(c.texel_world, std::max(span.x, span.y) / float(in.map_size), 1e-6f);
+    EXPECT_LE(c.texel_world, (2 * c.radius + 4 * c.radius / float(in.map_size)) / float(in.map_size));
+    EXPECT_LT(std::min(span.x, span.y), 2 * c.radius * 0.9f) << "the rectangle is tighter than the sphere's square";
     near_d = c.split_far;
   }
 }
@@ -78,6 +83,10 @@ TEST(Cascades, AMoveOfLessThanATexelLeavesTheTexelGridWhereItWas) {
   for (int i = 0; i < kCascades; ++i) {
     const Cascade &ca = sa.cascades[size_t(i)], &cb = sb.cascades[size_t(i)];
     ASSERT_EQ(ca.radius, cb.radius);
+    // A move does not change the map's extents (the slice's rectangle across the light is the
+    // same shape wherever the eye is), so its texels keep their size.
+    EXPECT_NEAR((ca.map_hi - ca.map_lo).x, (cb.map_hi - cb.map_lo).x, 1e-4f) << "cascade " << i;
+    EXPECT_NEAR((ca.map_hi - ca.map_lo).y, (cb.map_hi - cb.map_lo).y, 1e-4f) << "cascade " << i;
     // A world point lands on the same place within its texel in both (the grid moved by whole
     // texels, if at all), so the shadow sampled there is the same.
     for (const glm::vec3 p : {glm::vec3(3, 1, 2), glm::vec3(-7, 0.5f, 11), glm::vec3(12, 2, -6)}) {

@@ -22,7 +22,7 @@ std::array<float, kCascades> cascade_splits(float n, float f, float lambda) {
 
 bool cascade_covers(const Cascade& kept, const Cascade& fresh) {
   return glm::dot(kept.light_direction, fresh.light_direction) > 0.99999f &&
-         glm::length(fresh.centre - kept.centre) + fresh.slice_radius <= kept.radius;
+         glm::all(glm::greaterThanEqual(fresh.slice_lo, kept.map_lo)) && glm::all(glm::lessThanEqual(fresh.slice_hi, kept.map_hi));
 }
 
 int auto_shadow_size(bool software, int frame_width, int frame_height) {
@@ -66,15 +66,26 @@ CascadeSet fit_cascades(const CascadeInput& in) {
     }
     float radius = 0;
     for (const glm::vec3& c : corners) radius = std::max(radius, glm::length(c - centre));
-    const float slice_radius = radius;
     radius = std::ceil(radius * in.margin * 16.0f) / 16.0f;
-    const glm::vec3 world_centre = in.eye + centre;
+    const glm::vec3 lc = glm::vec3(light_view * glm::vec4(in.eye + centre, 1.0f));
 
-    // Light space: x, y across the light; the centre snapped to whole texels.
-    const float texel = 2.0f * radius / float(in.map_size);
-    glm::vec3 lc = glm::vec3(light_view * glm::vec4(world_centre, 1.0f));
-    lc.x = std::floor(lc.x / texel) * texel;
-    lc.y = std::floor(lc.y / texel) * texel;
+    // Across the light (x, y): the slice's rectangle, widened by the margin and a texel a side
+    // (the snapping below moves it by up to one) and rounded up to steps of a sixteenth of the
+    // sphere's diameter, no wider than the sphere's square (as the camera turns, the rectangle
+    // changes now and then, by a step; a move alone does not change it), its corner snapped to
+    // whole texels. Against the sphere's square, the texels are 1.07x to 1.78x finer along
+    // one side and 1.14x to 2.67x along the other from the Look views' day cameras, and the
+    // casters outside the rectangle are left out.
+    glm::vec2 lo(1e30f), hi(-1e30f);
+    for (const glm::vec3& c : corners) {
+      const glm::vec2 q = glm::vec2(light_view * glm::vec4(in.eye + c, 1.0f));
+      lo = glm::min(lo, q);
+      hi = glm::max(hi, q);
+    }
+    const float step = 2.0f * radius / 16.0f, slack = 2.0f * (2.0f * radius / float(in.map_size));
+    const glm::vec2 extent = glm::min(glm::ceil(((hi - lo) * in.margin + slack) / step) * step, glm::vec2(2.0f * radius + slack));
+    const glm::vec2 texel = extent / float(in.map_size);
+    const glm::vec2 corner = glm::floor((0.5f * (lo + hi - extent)) / texel) * texel;
     // Depth: from the caster nearest the light (or the sphere, if nearer; but no farther out
     // than caster_reach, so that a world kilometres wide keeps the maps' depths spread over what
     // can cast here) to the sphere's far side; nothing beyond it is seen in this slice.
@@ -82,14 +93,16 @@ CascadeSet fit_cascades(const CascadeInput& in) {
     // renderer's clip control has it (standard depth: 0 at the light).
     const float near_d = std::max(std::min(-zmax, -lc.z - radius), -lc.z - radius - in.caster_reach) - 1.0f;
     const float far_d = -lc.z + radius + 1.0f;
-    const glm::mat4 proj = glm::orthoRH_ZO(lc.x - radius, lc.x + radius, lc.y - radius, lc.y + radius, near_d, far_d);
+    const glm::mat4 proj = glm::orthoRH_ZO(corner.x, corner.x + extent.x, corner.y, corner.y + extent.y, near_d, far_d);
     Cascade& k = out.cascades[size_t(i)];
     k.view_proj = proj * light_view;
     k.split_far = slice_far;
-    k.texel_world = texel;
+    k.texel_world = std::max(texel.x, texel.y);
     k.radius = radius;
-    k.slice_radius = slice_radius;
-    k.centre = world_centre;
+    k.map_lo = corner;
+    k.map_hi = corner + extent;
+    k.slice_lo = lo;
+    k.slice_hi = hi;
     k.light_direction = L;
     slice_near = slice_far;
   }
@@ -114,7 +127,7 @@ ShadowPlan plan_shadows(const ShadowFrame& f, const CascadeSet& kept, bool kept_
   // Shadows over the distance the view looks at in this scene, within its bounds.
   c.shadow_distance = std::clamp(glm::length(f.scene_max - f.scene_min) * 0.5f, 4.0f * c.near_plane + 1.0f, 150.0f);
   // A cascade not drawn this frame keeps the matrix it was drawn with, so what it holds is
-  // sampled where it was drawn; its sphere has a margin for the frame the camera moves
+  // sampled where it was drawn; its rectangle has a margin for the frame the camera moves
   // meanwhile, and it is drawn anyway when the view left it or the light turned (a jump, a
   // flick, 5 or 6, the moon taking over).
   c.margin = 1.08f;

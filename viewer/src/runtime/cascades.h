@@ -1,7 +1,8 @@
 // Cascaded shadow maps for the key light, fitted without GL: the camera's view split into
-// cascades by the practical split scheme, each cascade's slice enclosed by a sphere (so its size
-// does not change as the camera turns) and its light-space origin snapped to whole texels (so a
-// moving camera does not make shadow edges crawl).
+// cascades by the practical split scheme, each cascade's map spanning its slice's rectangle across
+// the light (its extents rounded up to steps of a sixteenth of the slice's bounding sphere, so that
+// they change only now and then as the camera turns, never as it moves) and its light-space
+// origin snapped to whole texels (so a moving camera does not make shadow edges crawl).
 #pragma once
 
 #include <array>
@@ -26,22 +27,23 @@ struct CascadeInput {
   // near plane). Infinite: to the scene's farthest caster.
   float caster_reach = INFINITY;
   int map_size = 1024;  // texels per side of each cascade's map
-  float margin = 1.0f;  // the bounding spheres' radius times this (room for a camera that moves
-                        // while a cascade is not redrawn)
+  float margin = 1.0f;  // the maps' rectangles (and the spheres that bound their depth) times this:
+                        // room for a camera that moves while a cascade is not redrawn
 };
 
 struct Cascade {
   glm::mat4 view_proj{1.0f};  // world to the cascade's clip space (depth 0..1 after the bias below)
   float split_far = 0;        // view depth where the cascade ends
-  float texel_world = 0;      // world size of one texel
+  float texel_world = 0;      // world size of one texel (the longer side: texels need not be square)
   float radius = 0;           // of the slice's bounding sphere, margin included
-  float slice_radius = 0;     // of the slice's bounding sphere alone
-  glm::vec3 centre{0.0f};     // of the sphere, in the world
+  // Rectangles across the light, in the light's view space (which depends on its direction alone):
+  glm::vec2 map_lo{0.0f}, map_hi{0.0f};      // what the map spans
+  glm::vec2 slice_lo{0.0f}, slice_hi{0.0f};  // the slice's own bounds
   glm::vec3 light_direction{0.0f, -1.0f, 0.0f};
 };
 
 // Whether `kept`, drawn earlier, still serves where `fresh` is needed: same light, and the
-// slice `fresh` bounds inside `kept`'s sphere.
+// slice `fresh` bounds inside the rectangle `kept`'s map spans.
 bool cascade_covers(const Cascade& kept, const Cascade& fresh);
 
 struct CascadeSet {
