@@ -252,8 +252,10 @@ void main() {
   if (sun_up != 0) {
     vec3 l = normalize(-sun_dir);
     float ndl = dot(n, l);
-    if (ndl > 0.0)
-      color += sun_canopy * sun_color * kInvPi * sun_shadow(v_world, n, ndl) * blinn_phong(base.rgb, n, l, v, shininess, spec_strength);
+    if (ndl > 0.0) {
+      vec3 lit = water ? water_sun(base.rgb, n, l, v, shininess, spec_strength) : blinn_phong(base.rgb, n, l, v, shininess, spec_strength);
+      color += sun_canopy * sun_color * kInvPi * sun_shadow(v_world, n, ndl) * lit;
+    }
   }
   for (int i = 0; i < point_light_count; ++i) {
     vec3 d = point_lights[i].position - v_world;

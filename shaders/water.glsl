@@ -59,6 +59,32 @@ vec3 water_normal(vec2 xz) {
   return normalize(vec3(-s.x, 1.0, -s.y));
 }
 
+// What the key light gives water, per unit of irradiance / pi: blinn_phong's diffuse, and the
+// specular lobe as Blender's Principled BSDF has it, GGX with alpha = roughness^2 (Smith's
+// shadowing, Schlick's Fresnel from F0 = 0.08 s). The water's lobe is narrow (roughness 0.1:
+// alpha 0.01) but has a long tail, which the capped Blinn-Phong lobe of the same exponent lacked:
+// from 60 m over the valley's corner, with the sun some degrees off the lake's mirror direction,
+// Cycles shows the whole lake nearly white (190/255) and the viewer showed it blue.
+vec3 water_sun(vec3 base, vec3 n, vec3 l, vec3 v, float shininess, float spec_strength) {
+  float ndl = max(dot(n, l), 0.0);
+  if (ndl <= 0.0) return vec3(0.0);
+  float ndv = max(dot(n, v), 1e-3);
+  vec3 h = normalize(l + v);
+  float ndh = max(dot(n, h), 0.0);
+  float r = exporter_roughness(shininess);
+  float alpha = max(r * r, 1e-3), a2 = alpha * alpha;
+  float d = ndh * ndh * (a2 - 1.0) + 1.0;
+  float distribution = a2 / (3.14159265 * d * d);
+  float g1l = 2.0 * ndl / (ndl + sqrt(a2 + (1.0 - a2) * ndl * ndl));
+  float g1v = 2.0 * ndv / (ndv + sqrt(a2 + (1.0 - a2) * ndv * ndv));
+  float f0 = 0.08 * min(spec_strength, 1.0);
+  float fresnel = f0 + (1.0 - f0) * pow(1.0 - max(dot(v, h), 0.0), 5.0);
+  // The BRDF times n.l, times pi (irradiance / pi is what the caller multiplies by).
+  float specular = 3.14159265 * distribution * g1l * g1v * fresnel / (4.0 * ndv);
+  float diffuse = principled_diffuse(ndl, ndv, max(dot(l, h), 0.0), shininess);
+  return ndl * base * diffuse + vec3(specular);
+}
+
 // What the mirror shows at `world` (on it) along the reflection of the view `v` off `n`, the
 // waves' normal: the reflection pass's pixel the flat water would show, moved to where the
 // bent ray meets the world some 20 m out (a ray along the flat reflection lands on the pixel
