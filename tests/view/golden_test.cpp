@@ -18,6 +18,7 @@
 #include <glm/glm.hpp>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "../cook/cook_fixture.h"
@@ -343,12 +344,19 @@ struct LookView {
 
 struct LookViews {
   double goal_ssim = 0, goal_mad = 0;
+  // A night view's goal (#26: report its figures, aim for this MAD; no SSIM asked): none, the day's.
+  std::optional<double> night_goal_mad;
   std::vector<LookView> views;
+  bool meets_goal(const LookView& v, double ssim, double mad) const {
+    if (v.time == "night" && night_goal_mad) return mad <= *night_goal_mad;
+    return ssim >= goal_ssim && mad <= goal_mad;
+  }
 };
 
 LookViews read_look_views(const fs::path& file) {
   const nlohmann::json j = nlohmann::json::parse(std::ifstream(file));
-  LookViews out{j.at("goal").at("ssim").get<double>(), j.at("goal").at("mad").get<double>(), {}};
+  LookViews out{j.at("goal").at("ssim").get<double>(), j.at("goal").at("mad").get<double>(), {}, {}};
+  if (j.contains("night_goal")) out.night_goal_mad = j["night_goal"].at("mad").get<double>();
   for (const auto& v : j.at("views")) {
     LookView view{v.at("name").get<std::string>(), v.at("camera").get<std::string>(),
                   v.value("time", std::string("day")), file.parent_path() / v.at("reference").get<std::string>()};
@@ -437,7 +445,7 @@ TEST(Look, EveryViewIsCloseToBlendersRender) {
     const LookFigures f = look_figures(got, want);
     ssim_sum += f.ssim;
     mad_sum += f.mad;
-    const bool goal = f.ssim >= look.goal_ssim && f.mad <= look.goal_mad;
+    const bool goal = look.meets_goal(v, f.ssim, f.mad);
     meet += goal;
     char asserts[96];
     if (v.has_floor)
@@ -452,8 +460,10 @@ TEST(Look, EveryViewIsCloseToBlendersRender) {
     EXPECT_LE(f.mad, max_mad) << v.name << ": the view's colours have drifted from Blender's render: " << actual;
   }
   const double n = double(look.views.size());
-  std::printf("look: %-14s %9.4f %8.2f  %d of %zu views meet the goal (SSIM >= %.2f, MAD <= %.0f)\n", "mean",
-              ssim_sum / n, mad_sum / n, meet, look.views.size(), look.goal_ssim, look.goal_mad);
+  char night[48] = "";
+  if (look.night_goal_mad) std::snprintf(night, sizeof night, "; at night MAD <= %.0f", *look.night_goal_mad);
+  std::printf("look: %-14s %9.4f %8.2f  %d of %zu views meet the goal (SSIM >= %.2f, MAD <= %.0f%s)\n", "mean",
+              ssim_sum / n, mad_sum / n, meet, look.views.size(), look.goal_ssim, look.goal_mad, night);
 }
 
 }  // namespace
