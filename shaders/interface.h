@@ -49,7 +49,7 @@
 // Blinn-Phong exponents from which a level surface mirrors the world sharply (runtime/reflectors.h).
 #define MEADOW_MIRROR_SHININESS 562.0
 
-#define MEADOW_CASCADES 3
+#define MEADOW_CASCADES 4
 
 #define MEADOW_MAX_POINT_LIGHTS 8
 
@@ -117,9 +117,9 @@
   FIELD(vec3, camera_forward)            /* the camera's view direction */ \
   FIELD(float, tree_shadow_distance)     /* m out to which trees cast sun shadows; 0: none */ \
   ARRAY(mat4, shadow_matrix, MEADOW_CASCADES) /* world to each cascade's map: xy texture, z depth */ \
-  FIELD(vec3, cascade_end)               /* the view depth where each cascade ends */ \
+  FIELD(vec4, cascade_end)               /* the view depth where each cascade ends */ \
+  FIELD(vec4, cascade_texel)             /* the world size of a texel of each cascade */ \
   FIELD(float, cascade_band)             /* the blend band, a fraction of a cascade's far end */ \
-  FIELD(vec3, cascade_texel)             /* the world size of a texel of each cascade */ \
   FIELD(float, shadow_map_texel)         /* 1 / a cascade map's size in texels */ \
   FIELD(float, fog_falloff)              /* the fog's height falloff (1/m); 0 none */ \
   FIELD(float, fog_base)                 /* the height of the fog's base (m) */ \

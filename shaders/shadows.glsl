@@ -37,7 +37,7 @@ float cascade_blend(int c, float depth) {
 float sun_shadow(vec3 world, vec3 n, float ndl) {
   if (tree_shadow_distance == 0.0) return 1.0;
   float depth = dot(world - camera_pos.xyz, camera_forward);
-  int c = depth < cascade_end.x ? 0 : depth < cascade_end.y ? 1 : 2;
+  int c = depth < cascade_end.x ? 0 : depth < cascade_end.y ? 1 : depth < cascade_end.z ? 2 : 3;
   if (depth > cascade_end[c]) return 1.0;
   float s = shadow_in_cascade(c, world, n, ndl);
   float into_band = cascade_blend(c, depth);

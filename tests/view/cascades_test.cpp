@@ -37,8 +37,8 @@ glm::vec3 clip_of(const Cascade& c, glm::vec3 p) {
 TEST(Cascades, PracticalSplitsLieBetweenUniformAndLogarithmic) {
   const auto uniform = cascade_splits(0.1f, 90, 0.0f), logarithmic = cascade_splits(0.1f, 90, 1.0f),
              practical = cascade_splits(0.1f, 90, 0.6f);
-  EXPECT_NEAR(uniform[0], 0.1f + 89.9f / 3, 1e-3f);
-  EXPECT_NEAR(logarithmic[0], 0.1f * std::pow(900.0f, 1.0f / 3), 1e-3f);
+  EXPECT_NEAR(uniform[0], 0.1f + 89.9f / kCascades, 1e-3f);
+  EXPECT_NEAR(logarithmic[0], 0.1f * std::pow(900.0f, 1.0f / kCascades), 1e-3f);
   for (int i = 0; i < kCascades - 1; ++i) {
     EXPECT_LT(logarithmic[size_t(i)], practical[size_t(i)]);
     EXPECT_LT(practical[size_t(i)], uniform[size_t(i)]);
@@ -145,29 +145,28 @@ TEST(ShadowSchedule, TheNearCascadeEveryFrameTheFarOnesInTurn) {
   for (uint64_t frame = 1; frame <= 6; ++frame) {
     const ShadowPlan p = plan_shadows(f, kept, true, frame);
     EXPECT_TRUE(p.due[0]);
-    EXPECT_NE(p.due[1], p.due[2]) << "frame " << frame << ": one far cascade a frame";
+    EXPECT_EQ(int(p.due[1]) + int(p.due[2]) + int(p.due[3]), 1) << "frame " << frame << ": one far cascade a frame";
     for (int k = 0; k < kCascades; ++k) drawn[k] += p.due[size_t(k)];
     kept = p.cascades;
   }
   EXPECT_EQ(drawn[0], 6);
-  EXPECT_EQ(drawn[1], 3);
-  EXPECT_EQ(drawn[2], 3);
+  for (int k = 1; k < kCascades; ++k) EXPECT_EQ(drawn[k], 2) << "cascade " << k << ": every third frame";
 }
 
 TEST(ShadowSchedule, AKeptCascadeIsRedrawnWhenTheViewLeavesIt) {
   const ShadowFrame f = valley_frame();
   const CascadeSet kept = plan_shadows(f, CascadeSet{}, false, 0).cascades;
-  // An even frame draws cascade 1 and keeps 2; a half-turn leaves cascade 2's sphere.
-  const ShadowPlan still = plan_shadows(f, kept, true, 2);
+  // Frame 3 draws cascade 1 and keeps 2 and 3; a half-turn leaves cascade 2's rectangle.
+  const ShadowPlan still = plan_shadows(f, kept, true, 3);
   EXPECT_FALSE(still.due[2]);
   EXPECT_EQ(still.cascades.cascades[2].view_proj, kept.cascades[2].view_proj) << "kept as drawn";
-  const ShadowPlan turned = plan_shadows(valley_frame({27, 8, -3.5f}, {54, 2, -7}), kept, true, 2);
+  const ShadowPlan turned = plan_shadows(valley_frame({27, 8, -3.5f}, {54, 2, -7}), kept, true, 3);
   EXPECT_TRUE(turned.due[2]);
   EXPECT_NE(turned.cascades.cascades[2].view_proj, kept.cascades[2].view_proj);
   // A turned sun, too.
   ShadowFrame dusk = f;
   dusk.light_direction = glm::normalize(glm::vec3(0.8f, -0.3f, 0.1f));
-  EXPECT_TRUE(plan_shadows(dusk, kept, true, 2).due[2]);
+  EXPECT_TRUE(plan_shadows(dusk, kept, true, 3).due[2]);
 }
 
 TEST(ShadowSchedule, ACasterOnlyReachesTheCascadesWhoseSliceItsShadowFallsOn) {
@@ -181,10 +180,11 @@ TEST(ShadowSchedule, ACasterOnlyReachesTheCascadesWhoseSliceItsShadowFallsOn) {
   // A tree 3 m ahead shades the near slice, not the last one; one 120 m ahead the reverse.
   const glm::vec3 near_tree = f.eye + 3.0f * f.forward - glm::vec3(0, 6, 0);
   const glm::vec3 far_tree = f.eye + 120.0f * glm::normalize(glm::vec3(f.forward.x, 0, f.forward.z)) - glm::vec3(0, 8, 0);
+  const int last = kCascades - 1;
   EXPECT_TRUE(receives(0, near_tree));
-  EXPECT_FALSE(receives(2, near_tree));
+  EXPECT_FALSE(receives(last, near_tree));
   EXPECT_FALSE(receives(0, far_tree));
-  EXPECT_TRUE(receives(2, far_tree));
+  EXPECT_TRUE(receives(last, far_tree));
   // The lower the sun, the longer the sweep: a shadow reaches farther.
   ShadowFrame low = f;
   low.light_direction = glm::normalize(glm::vec3(-0.9f, -0.2f, 0.0f));

@@ -47,7 +47,7 @@ const char* kHelpText =
     "  --msaa N|auto        samples per pixel, 1 (off), 2, 4 or 8; alpha-cut leaves use\n"
     "                       alpha to coverage when N > 1 (default auto: 4 on a GPU, 1 on\n"
     "                       a software renderer such as llvmpipe)\n"
-    "  --shadow-size N|auto texels per side of each of the 3 sun shadow cascades; 0 draws\n"
+    "  --shadow-size N|auto texels per side of each of the 4 sun shadow cascades; 0 draws\n"
     "                       no shadows (default auto: 2048 on a GPU; on a software renderer\n"
     "                       1024, at most the starting frame's larger side as a power of two,\n"
     "                       at least 256)\n"

@@ -144,8 +144,8 @@ ShadowPlan plan_shadows(const ShadowFrame& f, const CascadeSet& kept, bool kept_
   // Where each cascade's shadows are received: the slice of the camera's view that samples it
   // (from the blend band at the previous cascade's end to its own end), widened in angle (tan of
   // the half angles 1/0.7) and in depth (a quarter nearer, a tenth farther, and a metre), since
-  // the outer cascades are redrawn every other frame and the camera may have moved or turned
-  // meanwhile (as far as cascade_covers lets a kept cascade serve: about 9 degrees; a turn
+  // the outer cascades are redrawn every third frame and the camera may have moved or turned
+  // meanwhile (as far as cascade_covers lets a kept cascade serve: a few degrees; a turn
   // brings the slice's near corners nearer along the new view). A caster whose shadow falls
   // only on nearer or farther slices is left out of this cascade: a near tree's shadow is drawn
   // in the near cascade alone, not again in the coarse ones.
@@ -157,7 +157,8 @@ ShadowPlan plan_shadows(const ShadowFrame& f, const CascadeSet& kept, bool kept_
     slice[0][0] *= 0.7f;
     slice[1][1] *= 0.7f;
     plan.receivers[i] = slice * f.view;
-    plan.due[i] = !kept_valid || k == 0 || int(frame % 2) == k - 1 || !cascade_covers(kept.cascades[i], fresh.cascades[i]);
+    plan.due[i] = !kept_valid || k == 0 || int(frame % (kCascades - 1)) == k - 1 ||
+                  !cascade_covers(kept.cascades[i], fresh.cascades[i]);
     if (plan.due[i]) plan.cascades.cascades[i] = fresh.cascades[i];
   }
   return plan;

@@ -12,14 +12,14 @@
 
 namespace meadow::view {
 
-inline constexpr int kCascades = 3;
+inline constexpr int kCascades = 4;
 
 struct CascadeInput {
   glm::vec3 eye{0.0f}, forward{0, 0, -1}, up{0, 1, 0};
   float fov_y_radians = 1.0f, aspect = 16.0f / 9.0f;
   float near_plane = 0.1f;
   float shadow_distance = 100.0f;  // the far end of the last cascade, along the view
-  float lambda = 0.6f;             // 0 uniform splits .. 1 logarithmic
+  float lambda = 0.7f;             // 0 uniform splits .. 1 logarithmic (the Look's views, below)
   glm::vec3 light_direction{0, -1, 0};  // the way the light travels
   glm::vec3 scene_min{-1.0f}, scene_max{1.0f};  // everything that may cast a shadow
   // Metres towards the light beyond a slice's sphere from which casters can still shade it;
@@ -94,8 +94,10 @@ struct ShadowPlan {
   glm::vec3 caster_sweep{0.0f};
 };
 
-// Plans the frame's cascades. The nearest is drawn every frame; the two far ones, whose texels
-// are large and whose casters move little on screen, take turns (`frame` counts frames); a
+// Plans the frame's cascades. The nearest is drawn every frame; the three far ones, whose texels
+// are larger and whose casters move less on screen, take turns, one a frame (`frame` counts
+// frames), so a moving caster's shadow there (a swaying crown's, the balloon's) is up to two
+// frames old; a
 // cascade not drawn keeps `kept`'s matrix, and is drawn anyway when it no longer covers the
 // view (cascade_covers) or `kept_valid` is false (the first frame, another scene, a finer mip).
 ShadowPlan plan_shadows(const ShadowFrame& f, const CascadeSet& kept, bool kept_valid, uint64_t frame);
