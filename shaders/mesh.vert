@@ -39,7 +39,7 @@ layout(location = MEADOW_VARY_CANOPY) out float v_canopy;  // how open a leaf is
 float canopy_openness(BatchData b, vec3 local) {
   if (b.is_crown == 0) return 1.0;
   vec3 c = (local - b.canopy_center.xyz) * b.canopy_inv_extent.xyx;
-  if (b.is_crown == MEADOW_CROWN_TRUNK) return clamp(c.y, -8.0, 8.0) - MEADOW_TRUNK_CANOPY;
+  if (b.is_crown == MEADOW_CROWN_TRUNK) return min(c.y, 8.0) - MEADOW_TRUNK_CANOPY;  // < 0 whatever the height
   return clamp(0.35 * length(c.xz) + 0.45 * (0.5 + 0.5 * c.y), 0.0, 1.0);
 }
 

@@ -164,9 +164,9 @@ TEST(Canopy, ATrunkStandsInItsLevelsCrownAndNothingElseDoes) {
   EXPECT_FLOAT_EQ(parts[1].box.center.y, 5.0f);
   EXPECT_EQ(parts[2].part, CrownPart::Leaves);
   EXPECT_FLOAT_EQ(parts[2].box.center.y, 3.5f);
-  // The LOD 1 trunk takes the far card's box (its level's only crown batch).
+  // The LOD 1 trunk takes the finest crown's box too, not the far card's (the whole tree).
   EXPECT_EQ(parts[3].part, CrownPart::Trunk);
-  EXPECT_FLOAT_EQ(parts[3].box.center.y, 3.5f);
+  EXPECT_FLOAT_EQ(parts[3].box.center.y, 5.0f);
   // The static scenery and the balloon have no crowns and no trunks.
   for (const pack::PackKind kind : {pack::PackKind::Static, pack::PackKind::Balloon})
     for (const BatchCrown& c : batch_crowns(kind, tree.meshes, tree.batches, tree.materials)) EXPECT_EQ(c.part, CrownPart::None);
@@ -180,8 +180,13 @@ TEST(Canopy, AMeshWithoutLeavesHasNoTrunkAndABadMaterialIsNeither) {
   OneTree bad;
   bad.batches[0].material = 9;  // no such material
   bad.meshes[0].batch_count = 99;  // past the batches
+  pack::Mesh beyond{};
+  beyond.first_batch = 50;  // wholly past them
+  beyond.batch_count = 2;
+  bad.meshes.push_back(beyond);
   const auto parts = batch_crowns(pack::PackKind::Trees, bad.meshes, bad.batches, bad.materials);
   ASSERT_EQ(parts.size(), 3u);
   EXPECT_EQ(parts[0].part, CrownPart::None);
   EXPECT_EQ(parts[1].part, CrownPart::Leaves);
+  EXPECT_EQ(parts[2].part, CrownPart::Leaves);
 }

@@ -55,7 +55,9 @@ TEST(Cascades, EachSliceOfTheViewLiesInsideItsCascade) {
   float near_d = in.near_plane;
   for (const Cascade& c : set.cascades) {
     const float ty = std::tan(in.fov_y_radians / 2), tx = ty * in.aspect;
-    for (float d : {near_d, c.split_far})
+    // From the blend band at the previous cascade's end, where the shader starts sampling this one.
+    const float sampled_near = &c == &set.cascades[0] ? near_d : near_d * (1.0f - kCascadeBand);
+    for (float d : {sampled_near, c.split_far})
       for (float sx : {-1.0f, 1.0f})
         for (float sy : {-1.0f, 1.0f}) {
           const glm::vec3 p = in.eye + in.forward * d + right * (sx * tx * d) + up * (sy * ty * d);
@@ -113,6 +115,29 @@ TEST(Cascades, AKeptCascadeServesASmallMoveButNotAJumpOrATurnedSun) {
     EXPECT_TRUE(cascade_covers(kept.cascades[size_t(i)], fit_cascades(step).cascades[size_t(i)])) << i;
     EXPECT_FALSE(cascade_covers(kept.cascades[size_t(i)], fit_cascades(jump).cascades[size_t(i)])) << i;
     EXPECT_FALSE(cascade_covers(kept.cascades[size_t(i)], fit_cascades(turned).cascades[size_t(i)])) << i;
+  }
+}
+
+// A camera looking 30 degrees down with a low sun behind its left shoulder turns by 20 degrees:
+// every slice still lies inside its kept map's rectangle across the light, but the turn is more
+// than plan_shadows widens a kept cascade's receivers for (casters outside them were never drawn
+// into it), so no kept cascade serves.
+TEST(Cascades, ATurnPastWhatTheReceiversAllowIsNotCoveredThoughTheRectangleHoldsIt) {
+  CascadeInput a = valley_camera();
+  a.margin = 1.08f;
+  a.shadow_distance = 150;
+  const float pitch = glm::radians(-30.0f), az = glm::radians(330.0f), el = glm::radians(20.0f);
+  a.forward = glm::vec3(std::cos(pitch), std::sin(pitch), 0);
+  a.light_direction = -glm::vec3(std::cos(el) * std::cos(az), std::sin(el), std::cos(el) * std::sin(az));
+  CascadeInput yawed = a;
+  const float t = glm::radians(20.0f);
+  yawed.forward = glm::vec3(std::cos(t) * a.forward.x, a.forward.y, std::sin(t) * a.forward.x);
+  const CascadeSet kept = fit_cascades(a), fresh = fit_cascades(yawed);
+  for (int i = 0; i < kCascades; ++i) {
+    const Cascade &k = kept.cascades[size_t(i)], &f = fresh.cascades[size_t(i)];
+    ASSERT_TRUE(glm::all(glm::greaterThanEqual(f.slice_lo, k.map_lo)) && glm::all(glm::lessThanEqual(f.slice_hi, k.map_hi)))
+        << "cascade " << i << ": the case needs the rectangle to hold the turned slice";
+    EXPECT_FALSE(cascade_covers(k, f)) << "cascade " << i;
   }
 }
 

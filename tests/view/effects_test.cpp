@@ -99,7 +99,7 @@ TEST(Effects, MShowsTheCascadesDepthMaps) {
   const Image plain = frame(kCamera, "m_off.png"), shown = frame(std::string(kCamera) + "--frames 2 --press M", "m_on.png");
   ASSERT_TRUE(is_shot(plain, kW, kH));
   ASSERT_TRUE(is_shot(shown, kW, kH));
-  // Three tiles along the bottom of the frame: grey depths, unlike the green ground there.
+  // A tile a cascade along the bottom of the frame: grey depths, unlike the green ground there.
   const glm::vec3 tile = shown.mean(0.05f, 0.8f, 0.3f, 0.95f), ground = plain.mean(0.05f, 0.8f, 0.3f, 0.95f);
   EXPECT_LT(std::abs(tile.r - tile.g), 8.0f) << "grey";
   EXPECT_GT(ground.g - ground.r, 20.0f) << "green without M";

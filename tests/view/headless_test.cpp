@@ -145,13 +145,13 @@ TEST(HeadlessView, DrawCallsDoNotGrowWithTheNumberOfTrees) {
   EXPECT_EQ(d12, d60);
   EXPECT_EQ(s60_none, 0) << "no shadow pass without shadows";
   // With shadows (from lower down, where the shadowed ground is in view) each cascade gathers
-  // its own list of what falls in its box: at most the camera's groups again per cascade,
-  // however many trees.
+  // its own list of what falls in its box: at most the camera's groups again per cascade (the
+  // first frame draws all four), however many trees.
   const std::string lower = " --camera 0,30,-35:0,0,0";
   auto [c12, sh12, ci12] = pass_draws(12, "", lower);
   auto [c60, sh60, ci60] = pass_draws(60, "", lower);
   EXPECT_GT(sh60, 0) << "the cascades draw";
-  EXPECT_LE(sh60, c60 * 3);
+  EXPECT_LE(sh60, c60 * 4);
   EXPECT_EQ(c12, c60);
 }
 

@@ -55,8 +55,9 @@ const char* kHelpText =
     "  --lamp-shadows on|off the lamps and the campfire cast shadows (default on)\n"
     "  --smoke on|off       the scene's chimneys smoke and its fires burn (default on)\n"
     "  --thinning on|off    a dense forest draws fewer of its crowded trees far away (default on)\n"
-    "  --wind S             the scene's wind times S, 0 to 4: 0 is calm, the trees at rest and\n"
-    "                       the smoke rising straight, as Blender renders them (default 1)\n"
+    "  --wind S             the scene's wind times S, 0 to 2: the trees' sway, the lake's\n"
+    "                       waves, the smoke's drift; 0 is calm, the trees at rest as Blender\n"
+    "                       renders them (default 1)\n"
     "\n"
     "keys: W/A/S/D move, E up, R down, arrows turn, mouse looks while captured (TAB),\n"
     "      C prints the camera, 1 wireframe, 2 points, 3 solid, N day/night, F fog,\n"
@@ -238,7 +239,7 @@ void rendering_options(cli::Args& args, ViewerSettings& s) {
   option(args, "--wind", [&](const std::string& v) {
     char* end = nullptr;
     const float f = std::strtof(v.c_str(), &end);
-    if (v.empty() || *end || !(f >= 0.0f && f <= kMaxWind)) return std::string("--wind needs a number from 0 (calm) to 4");
+    if (v.empty() || *end || !(f >= 0.0f && f <= kMaxWind)) return std::string("--wind needs a number from 0 (calm) to 2");
     s.wind = f;
     return std::string();
   });

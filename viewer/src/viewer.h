@@ -33,7 +33,7 @@ struct ViewerSettings {
   bool lamp_shadows = true;  // the lamps' shadows (passes/lamp_shadows.h)
   bool smoke = true;        // smoke and fire (passes/smoke.h)
   bool thinning = true;     // dense forests thin out with distance (runtime/thinning.h)
-  float wind = 1.0f;        // the scene's wind times this: 0 calm (trees at rest, smoke rising straight)
+  float wind = 1.0f;        // the scene's wind times this: 0 calm (trees at rest, the lake's waves least)
 };
 
 // Parses argv into settings. Returns false with a message on a usage error; sets `exit_now`

@@ -28,18 +28,20 @@ std::vector<BatchCrown> batch_crowns(pack::PackKind kind, std::span<const pack::
   for (const pack::Mesh& mesh : meshes) {
     const size_t first = std::min<size_t>(mesh.first_batch, batches.size());
     const size_t end = std::min<size_t>(first + mesh.batch_count, batches.size());
-    for (size_t t = first; t < end; ++t) {
-      if (alpha(batches[t]) != pack::AlphaMode::Opaque || out[t].part != CrownPart::None) continue;
-      glm::vec3 lo(1e30f), hi(-1e30f);
-      for (size_t c = first; c < end; ++c)
-        if (out[c].part == CrownPart::Leaves && batches[c].lod == batches[t].lod) {
-          lo = glm::min(lo, glm::vec3(batches[c].bounds.min[0], batches[c].bounds.min[1], batches[c].bounds.min[2]));
-          hi = glm::max(hi, glm::vec3(batches[c].bounds.max[0], batches[c].bounds.max[1], batches[c].bounds.max[2]));
-        }
-      if (lo.x > hi.x) continue;
-      const glm::vec3 half = 0.5f * (hi - lo);
-      out[t] = {CrownPart::Trunk, Canopy{0.5f * (lo + hi), 1.0f / std::max(half.x, half.z), 1.0f / half.y}};
-    }
+    uint32_t finest = UINT32_MAX;
+    for (size_t c = first; c < end; ++c)
+      if (out[c].part == CrownPart::Leaves) finest = std::min(finest, batches[c].lod);
+    glm::vec3 lo(1e30f), hi(-1e30f);
+    for (size_t c = first; c < end; ++c)
+      if (out[c].part == CrownPart::Leaves && batches[c].lod == finest) {
+        lo = glm::min(lo, glm::vec3(batches[c].bounds.min[0], batches[c].bounds.min[1], batches[c].bounds.min[2]));
+        hi = glm::max(hi, glm::vec3(batches[c].bounds.max[0], batches[c].bounds.max[1], batches[c].bounds.max[2]));
+      }
+    if (!(lo.x <= hi.x)) continue;  // no crown: a post, not a tree
+    const glm::vec3 half = 0.5f * (hi - lo);
+    const Canopy box{0.5f * (lo + hi), 1.0f / std::max(half.x, half.z), 1.0f / half.y};
+    for (size_t t = first; t < end; ++t)
+      if (alpha(batches[t]) == pack::AlphaMode::Opaque && out[t].part == CrownPart::None) out[t] = {CrownPart::Trunk, box};
   }
   return out;
 }

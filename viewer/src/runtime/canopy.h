@@ -27,14 +27,15 @@ std::optional<Canopy> canopy_of(pack::PackKind kind, const pack::Batch& batch, p
 enum class CrownPart : int { None = 0, Leaves = 1, Trunk = 2 };  // the batch table's is_crown
 struct BatchCrown {
   CrownPart part = CrownPart::None;
-  Canopy box;  // Leaves: its own box (canopy_of); Trunk: its level's crown batches' box together
+  Canopy box;  // Leaves: its own box (canopy_of); Trunk: the mesh's finest crown batches' box
 };
 
 // Every batch's part in a crown: a crown batch (canopy_of) is Leaves; an opaque batch of a tree
-// mesh whose level (batch lod) has crown batches is a Trunk standing in their box, which shades
-// it where it stands inside (mesh.vert): a pine's trunk deep in its needles sees as little of the
-// sky as they do, as in Cycles (forest_edge: 24/255 of red against Cycles's 7, the sky through
-// the needles). A level without crown batches (a far form's card alone) has no trunk.
+// mesh with crown batches is a Trunk standing in the box of the finest level's (as crowns_of
+// takes them: a coarser level's far card spans the whole tree, trunk and all), which shades it
+// where it stands inside (mesh.vert): a pine's trunk deep in its needles sees as little of the
+// sky as they do, as in Cycles (forest_edge: 24/255 of red against Cycles's 7). A mesh without
+// crown batches has no trunk.
 std::vector<BatchCrown> batch_crowns(pack::PackKind kind, std::span<const pack::Mesh> meshes,
                                      std::span<const pack::Batch> batches, std::span<const pack::Material> materials);
 

@@ -20,8 +20,11 @@ std::array<float, kCascades> cascade_splits(float n, float f, float lambda) {
   return s;
 }
 
+// The sphere bounds what the kept map's depth range and receivers (plan_shadows) allow for: a
+// turn of some 9 degrees, a move along the light; the rectangle what its texels span.
 bool cascade_covers(const Cascade& kept, const Cascade& fresh) {
   return glm::dot(kept.light_direction, fresh.light_direction) > 0.99999f &&
+         glm::length(fresh.centre - kept.centre) + fresh.slice_radius <= kept.radius &&
          glm::all(glm::greaterThanEqual(fresh.slice_lo, kept.map_lo)) && glm::all(glm::lessThanEqual(fresh.slice_hi, kept.map_hi));
 }
 
@@ -31,6 +34,36 @@ int auto_shadow_size(bool software, int frame_width, int frame_height) {
   while (size < std::max(frame_width, frame_height) && size < 1024) size *= 2;
   return size;
 }
+
+namespace {
+
+struct MapRectangle {
+  glm::vec2 slice_lo, slice_hi;  // the slice's own bounds across the light
+  glm::vec2 corner, extent;      // what the map spans
+};
+
+// Across the light (x, y): the slice's rectangle, widened by the margin and a texel a side (the
+// snapping moves it by up to one) and rounded up to steps of a sixteenth of the sphere's
+// diameter, no wider than the sphere's square (as the camera turns, the rectangle changes now
+// and then, by a step; a move alone does not change it), its corner snapped to whole texels.
+// Against the sphere's square, the texels are 1.07x to 1.78x finer along one side and 1.14x to
+// 2.67x along the other from the Look views' day cameras, and the casters outside the rectangle
+// are left out.
+MapRectangle map_rectangle(const glm::vec3 (&corners)[8], const CascadeInput& in, const glm::mat4& light_view, float radius) {
+  MapRectangle r{glm::vec2(1e30f), glm::vec2(-1e30f), {}, {}};
+  for (const glm::vec3& c : corners) {
+    const glm::vec2 q = glm::vec2(light_view * glm::vec4(in.eye + c, 1.0f));
+    r.slice_lo = glm::min(r.slice_lo, q);
+    r.slice_hi = glm::max(r.slice_hi, q);
+  }
+  const float step = 2.0f * radius / 16.0f, slack = 2.0f * (2.0f * radius / float(in.map_size));
+  r.extent = glm::min(glm::ceil(((r.slice_hi - r.slice_lo) * in.margin + slack) / step) * step, glm::vec2(2.0f * radius + slack));
+  const glm::vec2 texel = r.extent / float(in.map_size);
+  r.corner = glm::floor((0.5f * (r.slice_lo + r.slice_hi - r.extent)) / texel) * texel;
+  return r;
+}
+
+}  // namespace
 
 CascadeSet fit_cascades(const CascadeInput& in) {
   CascadeSet out;
@@ -56,36 +89,24 @@ CascadeSet fit_cascades(const CascadeInput& in) {
   for (int i = 0; i < kCascades; ++i) {
     const float slice_far = splits[size_t(i)];
     // The slice's bounding sphere, from its eight corners relative to the eye. Its radius
-    // depends only on the projection; rounding it up keeps float noise from changing it.
+    // depends only on the projection; rounding it up keeps float noise from changing it. The
+    // slice as the shader samples this map: from the blend band at the previous one's end.
     glm::vec3 corners[8];
     glm::vec3 centre(0.0f);
+    const float sampled_near = i == 0 ? slice_near : slice_near * (1.0f - kCascadeBand);
     for (int c = 0; c < 8; ++c) {
-      const float d = (c & 4) ? slice_far : slice_near;
+      const float d = (c & 4) ? slice_far : sampled_near;
       corners[c] = fwd * d + right * (((c & 1) ? 1.0f : -1.0f) * tx * d) + up * (((c & 2) ? 1.0f : -1.0f) * ty * d);
       centre += corners[c] / 8.0f;
     }
     float radius = 0;
     for (const glm::vec3& c : corners) radius = std::max(radius, glm::length(c - centre));
+    const float slice_radius = radius;
     radius = std::ceil(radius * in.margin * 16.0f) / 16.0f;
     const glm::vec3 lc = glm::vec3(light_view * glm::vec4(in.eye + centre, 1.0f));
 
-    // Across the light (x, y): the slice's rectangle, widened by the margin and a texel a side
-    // (the snapping below moves it by up to one) and rounded up to steps of a sixteenth of the
-    // sphere's diameter, no wider than the sphere's square (as the camera turns, the rectangle
-    // changes now and then, by a step; a move alone does not change it), its corner snapped to
-    // whole texels. Against the sphere's square, the texels are 1.07x to 1.78x finer along
-    // one side and 1.14x to 2.67x along the other from the Look views' day cameras, and the
-    // casters outside the rectangle are left out.
-    glm::vec2 lo(1e30f), hi(-1e30f);
-    for (const glm::vec3& c : corners) {
-      const glm::vec2 q = glm::vec2(light_view * glm::vec4(in.eye + c, 1.0f));
-      lo = glm::min(lo, q);
-      hi = glm::max(hi, q);
-    }
-    const float step = 2.0f * radius / 16.0f, slack = 2.0f * (2.0f * radius / float(in.map_size));
-    const glm::vec2 extent = glm::min(glm::ceil(((hi - lo) * in.margin + slack) / step) * step, glm::vec2(2.0f * radius + slack));
-    const glm::vec2 texel = extent / float(in.map_size);
-    const glm::vec2 corner = glm::floor((0.5f * (lo + hi - extent)) / texel) * texel;
+    const MapRectangle rect = map_rectangle(corners, in, light_view, radius);
+    const glm::vec2 corner = rect.corner, extent = rect.extent, texel = extent / float(in.map_size);
     // Depth: from the caster nearest the light (or the sphere, if nearer; but no farther out
     // than caster_reach, so that a world kilometres wide keeps the maps' depths spread over what
     // can cast here) to the sphere's far side; nothing beyond it is seen in this slice.
@@ -99,10 +120,12 @@ CascadeSet fit_cascades(const CascadeInput& in) {
     k.split_far = slice_far;
     k.texel_world = std::max(texel.x, texel.y);
     k.radius = radius;
+    k.slice_radius = slice_radius;
+    k.centre = in.eye + centre;
     k.map_lo = corner;
     k.map_hi = corner + extent;
-    k.slice_lo = lo;
-    k.slice_hi = hi;
+    k.slice_lo = rect.slice_lo;
+    k.slice_hi = rect.slice_hi;
     k.light_direction = L;
     slice_near = slice_far;
   }
@@ -145,7 +168,7 @@ ShadowPlan plan_shadows(const ShadowFrame& f, const CascadeSet& kept, bool kept_
   // (from the blend band at the previous cascade's end to its own end), widened in angle (tan of
   // the half angles 1/0.7) and in depth (a quarter nearer, a tenth farther, and a metre), since
   // the outer cascades are redrawn every third frame and the camera may have moved or turned
-  // meanwhile (as far as cascade_covers lets a kept cascade serve: a few degrees; a turn
+  // meanwhile (as far as cascade_covers lets a kept cascade serve: about 9 degrees; a turn
   // brings the slice's near corners nearer along the new view). A caster whose shadow falls
   // only on nearer or farther slices is left out of this cascade: a near tree's shadow is drawn
   // in the near cascade alone, not again in the coarse ones.

@@ -36,14 +36,17 @@ struct Cascade {
   float split_far = 0;        // view depth where the cascade ends
   float texel_world = 0;      // world size of one texel (the longer side: texels need not be square)
   float radius = 0;           // of the slice's bounding sphere, margin included
+  float slice_radius = 0;     // of the slice's bounding sphere alone
+  glm::vec3 centre{0.0f};     // of the sphere, in the world
   // Rectangles across the light, in the light's view space (which depends on its direction alone):
   glm::vec2 map_lo{0.0f}, map_hi{0.0f};      // what the map spans
   glm::vec2 slice_lo{0.0f}, slice_hi{0.0f};  // the slice's own bounds
   glm::vec3 light_direction{0.0f, -1.0f, 0.0f};
 };
 
-// Whether `kept`, drawn earlier, still serves where `fresh` is needed: same light, and the
-// slice `fresh` bounds inside the rectangle `kept`'s map spans.
+// Whether `kept`, drawn earlier, still serves where `fresh` is needed: same light, the slice
+// `fresh` bounds inside `kept`'s sphere (which its depth range and receivers allow for) and
+// inside the rectangle its map spans.
 bool cascade_covers(const Cascade& kept, const Cascade& fresh);
 
 struct CascadeSet {

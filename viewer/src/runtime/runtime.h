@@ -107,8 +107,10 @@ struct ViewState {
 // The densest fog 7 makes: at 0.12 per metre, a thing 10 m away is three-quarters hidden; more
 // would hide the valley from the camera.
 inline constexpr float kMaxFogDensity = 0.12f;
-// The strongest wind --wind asks for, times the scene's: a gale that bends the crowns a metre.
-inline constexpr float kMaxWind = 4.0f;
+// The strongest wind --wind asks for, times the scene's. The trees' bounds have no room for the
+// sway (a 15 m tree's top leans up to 0.9 m at 1, 1.8 m at 2), so a crown at the frame's edge
+// can be culled a little early; more would make that plain.
+inline constexpr float kMaxWind = 2.0f;
 
 // The weathers, one at a time: P, T and K switch them, the panel chooses one.
 enum class Weather { Clear, Rain, Storm, Snow };
