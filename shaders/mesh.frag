@@ -124,7 +124,7 @@ float eaves_cover(vec3 p, vec3 out_dir) {
 // How open this point is in its tree's crown (0 .. 1; 1 for anything not in one): a leaf's is
 // mesh.vert's canopy_openness. A trunk where it stands in the crown is as open as the leaves on
 // the crown's axis at its height; below the crown it sees the sky around (forest_open shades what
-// the crowns overhead take), the change over the crown's lowest fifth of a half height.
+// the crowns overhead take), changing over a fifth of a half height either side of its bottom.
 float crown_openness() {
   if (v_canopy >= 0.0) return v_canopy;
   float y = v_canopy + MEADOW_TRUNK_CANOPY;

@@ -62,9 +62,10 @@ vec3 water_normal(vec2 xz) {
 // What the key light gives water, per unit of irradiance / pi: blinn_phong's diffuse, and the
 // specular lobe as Blender's Principled BSDF has it, GGX with alpha = roughness^2 (Smith's
 // shadowing, Schlick's Fresnel from F0 = 0.08 s). The water's lobe is narrow (roughness 0.1:
-// alpha 0.01) but has a long tail, which the capped Blinn-Phong lobe of the same exponent lacked:
-// from 60 m over the valley's corner, with the sun some degrees off the lake's mirror direction,
-// Cycles shows the whole lake nearly white (190/255) and the viewer showed it blue.
+// alpha 0.01) but has a long tail, which the capped Blinn-Phong lobe of the same exponent lacked
+// (from 60 m over the valley's corner, 8.5 degrees off the sun's mirror direction, the lake gained
+// a little; Cycles's nearly white lake there is mostly the sky's glow round the sun, which the
+// 8-bit day sky faces clip: docs/rendering.md, "The lake from above").
 vec3 water_sun(vec3 base, vec3 n, vec3 l, vec3 v, float shininess, float spec_strength) {
   float ndl = max(dot(n, l), 0.0);
   if (ndl <= 0.0) return vec3(0.0);
