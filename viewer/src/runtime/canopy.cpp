@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 
 namespace meadow::view {
 
@@ -17,31 +18,56 @@ std::optional<Canopy> canopy_of(pack::PackKind kind, const pack::Batch& batch, p
   return Canopy{0.5f * (lo + hi), 1.0f / radius, 1.0f / half.y};
 }
 
+namespace {
+
+pack::AlphaMode alpha_of(const pack::Batch& b, std::span<const pack::Material> materials) {
+  return b.material < materials.size() ? pack::AlphaMode(materials[b.material].alpha_mode) : pack::AlphaMode::Blend;
+}
+
+// A mesh's batches, [first, end), within the table.
+std::pair<size_t, size_t> batch_range(const pack::Mesh& mesh, size_t batch_count) {
+  const size_t first = std::min<size_t>(mesh.first_batch, batch_count);
+  return {first, std::min<size_t>(first + mesh.batch_count, batch_count)};
+}
+
+// A mesh's crown box in model space: the union of its finest level's crown batches (canopy_of).
+struct Box {
+  glm::vec3 lo{1e30f}, hi{-1e30f};
+  bool valid() const { return lo.x <= hi.x; }
+};
+
+Box finest_crown_box(pack::PackKind kind, const pack::Mesh& mesh, std::span<const pack::Batch> batches,
+                     std::span<const pack::Material> materials) {
+  const auto [first, end] = batch_range(mesh, batches.size());
+  auto crown = [&](size_t b) { return canopy_of(kind, batches[b], alpha_of(batches[b], materials)).has_value(); };
+  uint32_t finest = UINT32_MAX;
+  for (size_t b = first; b < end; ++b)
+    if (crown(b)) finest = std::min(finest, batches[b].lod);
+  Box box;
+  for (size_t b = first; b < end; ++b)
+    if (batches[b].lod == finest && crown(b)) {
+      box.lo = glm::min(box.lo, glm::vec3(batches[b].bounds.min[0], batches[b].bounds.min[1], batches[b].bounds.min[2]));
+      box.hi = glm::max(box.hi, glm::vec3(batches[b].bounds.max[0], batches[b].bounds.max[1], batches[b].bounds.max[2]));
+    }
+  return box;
+}
+
+}  // namespace
+
 std::vector<BatchCrown> batch_crowns(pack::PackKind kind, std::span<const pack::Mesh> meshes,
                                      std::span<const pack::Batch> batches, std::span<const pack::Material> materials) {
   std::vector<BatchCrown> out(batches.size());
-  auto alpha = [&](const pack::Batch& b) {
-    return b.material < materials.size() ? pack::AlphaMode(materials[b.material].alpha_mode) : pack::AlphaMode::Blend;
-  };
   for (size_t b = 0; b < batches.size(); ++b)
-    if (const auto crown = canopy_of(kind, batches[b], alpha(batches[b]))) out[b] = {CrownPart::Leaves, *crown};
+    if (const auto crown = canopy_of(kind, batches[b], alpha_of(batches[b], materials))) out[b] = {CrownPart::Leaves, *crown};
   for (const pack::Mesh& mesh : meshes) {
-    const size_t first = std::min<size_t>(mesh.first_batch, batches.size());
-    const size_t end = std::min<size_t>(first + mesh.batch_count, batches.size());
-    uint32_t finest = UINT32_MAX;
-    for (size_t c = first; c < end; ++c)
-      if (out[c].part == CrownPart::Leaves) finest = std::min(finest, batches[c].lod);
-    glm::vec3 lo(1e30f), hi(-1e30f);
-    for (size_t c = first; c < end; ++c)
-      if (out[c].part == CrownPart::Leaves && batches[c].lod == finest) {
-        lo = glm::min(lo, glm::vec3(batches[c].bounds.min[0], batches[c].bounds.min[1], batches[c].bounds.min[2]));
-        hi = glm::max(hi, glm::vec3(batches[c].bounds.max[0], batches[c].bounds.max[1], batches[c].bounds.max[2]));
-      }
-    if (!(lo.x <= hi.x)) continue;  // no crown: a post, not a tree
-    const glm::vec3 half = 0.5f * (hi - lo);
-    const Canopy box{0.5f * (lo + hi), 1.0f / std::max(half.x, half.z), 1.0f / half.y};
+    const Box crown = finest_crown_box(kind, mesh, batches, materials);
+    if (!crown.valid()) continue;  // no crown: a post, not a tree
+    const glm::vec3 half = 0.5f * (crown.hi - crown.lo);
+    const Canopy box{0.5f * (crown.lo + crown.hi), 1.0f / std::max(half.x, half.z), 1.0f / half.y};
+    const auto [first, end] = batch_range(mesh, batches.size());
     for (size_t t = first; t < end; ++t)
-      if (alpha(batches[t]) == pack::AlphaMode::Opaque && out[t].part == CrownPart::None) out[t] = {CrownPart::Trunk, box};
+      if (alpha_of(batches[t], materials) == pack::AlphaMode::Opaque && out[t].part == CrownPart::None)
+        out[t] = {CrownPart::Trunk, box};
   }
   return out;
 }
@@ -53,29 +79,8 @@ namespace meadow::view {
 std::vector<Crown> crowns_of(pack::PackKind kind, std::span<const pack::Instance> instances,
                              std::span<const pack::Mesh> meshes, std::span<const pack::Batch> batches,
                              std::span<const pack::Material> materials) {
-  // Each mesh's crown box in model space: the union of its finest level's crown batches.
-  struct Box {
-    glm::vec3 lo{1e30f}, hi{-1e30f};
-    bool valid() const { return lo.x <= hi.x; }
-  };
   std::vector<Box> boxes(meshes.size());
-  for (size_t m = 0; m < meshes.size(); ++m) {
-    const pack::Mesh& mesh = meshes[m];
-    uint32_t finest = UINT32_MAX;
-    for (uint32_t pass = 0; pass < 2; ++pass)
-      for (uint32_t b = mesh.first_batch; b < mesh.first_batch + mesh.batch_count && b < batches.size(); ++b) {
-        const pack::Batch& batch = batches[b];
-        if (batch.material >= materials.size() ||
-            !canopy_of(kind, batch, pack::AlphaMode(materials[batch.material].alpha_mode)))
-          continue;
-        if (pass == 0) {
-          finest = std::min(finest, batch.lod);
-        } else if (batch.lod == finest) {
-          boxes[m].lo = glm::min(boxes[m].lo, glm::vec3(batch.bounds.min[0], batch.bounds.min[1], batch.bounds.min[2]));
-          boxes[m].hi = glm::max(boxes[m].hi, glm::vec3(batch.bounds.max[0], batch.bounds.max[1], batch.bounds.max[2]));
-        }
-      }
-  }
+  for (size_t m = 0; m < meshes.size(); ++m) boxes[m] = finest_crown_box(kind, meshes[m], batches, materials);
   std::vector<Crown> out;
   for (const pack::Instance& in : instances) {
     if (in.mesh >= boxes.size() || !boxes[in.mesh].valid()) continue;
