@@ -55,11 +55,16 @@ bool ShadowsPass::fit(const std::map<std::string, GpuPack>& packs, ShadowFrame f
 // Each cascade's depth from the light: opaque casters, then cutout ones through the alpha test
 // (leaves cast leaf-shaped shadows, cards from both sides), both through mesh.vert, so wind moves
 // shadows with the trees. Each cascade's depth range reaches back to the scene's farthest caster
-// towards the light (depth clamp is a guard, not a need); a slope-scaled offset keeps surfaces
-// from shadowing themselves.
+// towards the light (depth clamp is a guard, not a need). The receiver's offset along its normal
+// (shadows.glsl) is what keeps surfaces from shadowing themselves; the casters' slope-scaled
+// offset is only half a depth slope. At two slopes (as before) the roof's shadow under the
+// eaves, a window box's on the wall and a path's edge came loose from what casts them: the
+// Look views gained 0.002 to 0.010 SSIM(1/4) at half a slope (house_close 0.877 to 0.888), with
+// no acne at a quarter either, where the MAD began to rise. (The constant offset counts for
+// little in a float depth map.)
 void ShadowsPass::run(PassContext& c, const ScenePrograms& programs, const std::function<void(int)>& bind_view) {
   const PipelineDesc opaque{
-      .depth_order = DepthOrder::Standard, .depth_clamp = Switch::On, .slope_bias = 2.0f, .constant_bias = 2.0f};
+      .depth_order = DepthOrder::Standard, .depth_clamp = Switch::On, .slope_bias = 0.5f, .constant_bias = 1.0f};
   PipelineDesc cutout = opaque;
   cutout.cull = CullMode::None;
   for (int k = 0; k < kCascades; ++k) {
