@@ -106,19 +106,26 @@ float open_sky(vec3 p) {
 
 // How much a roof close overhead hides of the sky a wall looks out at: 1 where the first surface
 // from straight above, a third of a metre out in front of the face, lies 0.1 to 0.6 m over the
-// point (the top of a wall under its eaves), falling to 0 where it lies 1.4 m or more over it or
-// nothing does. The sky a wall sees past an overhang grows with the depth below it; face_open,
-// judged a metre out (past a 0.5 m overhang), does not see the overhang at all. Each comparison
-// is a hardware 2x2 one; the three heights keep a roof's sloping edge, which the map holds in
-// texels, from showing as steps on a gable.
+// point (the top of a wall under its eaves), falling to 0 where it lies 1.4 m or more over it,
+// or a few centimetres or less, or nothing does. The sky a wall sees past an overhang grows
+// with the depth below it; face_open, judged a metre out (past a 0.5 m overhang), does not see
+// the overhang at all.
+// Each of the map's four nearest texels gives its height over the point, and so a cover that
+// changes smoothly with it; the four are blended by where the point lies between them. (A
+// comparison each, as the hardware makes them, changed in steps: a roof's edge climbs a gable
+// about 12 cm a texel, which showed as stairs in the shade under it.) At a roof's edge the
+// blend gives partial cover, as the comparisons did.
+layout(binding = MEADOW_TEX_SKY_HEIGHTS) uniform sampler2D u_sky_heights;  // the same map, as depths
 float eaves_cover(vec3 p, vec3 out_dir) {
   vec3 c;
   if (!sky_occluder_at(p + out_dir * 0.33, c)) return 0.0;
-  float m = 1.0 / sky_occluder_range;  // a metre, in the map's depth
-  float over = 1.0 - texture(u_sky_occluder, vec3(c.xy, c.z - 0.1 * m));  // 1: something over it
-  float below = (texture(u_sky_occluder, vec3(c.xy, c.z - 0.6 * m)) + texture(u_sky_occluder, vec3(c.xy, c.z - 1.0 * m)) +
-                 texture(u_sky_occluder, vec3(c.xy, c.z - 1.4 * m))) / 3.0;  // 1: nothing that far over it
-  return clamp(over + below - 1.0, 0.0, 1.0);
+  vec2 size = vec2(textureSize(u_sky_heights, 0));
+  vec2 texels = c.xy * size - 0.5;
+  vec2 f = fract(texels);
+  // textureGather's order: texels (0,1), (1,1), (1,0), (0,0) of the 2x2 footprint.
+  vec4 over = (c.z - textureGather(u_sky_heights, (floor(texels) + 1.0) / size)) * sky_occluder_range;  // metres
+  vec4 cover = smoothstep(0.02, 0.1, over) * clamp((1.4 - over) / 0.8, 0.0, 1.0);
+  return mix(mix(cover.w, cover.z, f.x), mix(cover.x, cover.y, f.x), f.y);
 }
 
 // How open this point is in its tree's crown (0 .. 1; 1 for anything not in one): a leaf's is
