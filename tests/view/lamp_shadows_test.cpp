@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "runtime/lamp_shadows.h"
+#include "runtime/thinning.h"
 #include "runtime/runtime.h"
 
 using namespace meadow::view;
@@ -179,8 +180,11 @@ TEST(LampShadows, OnlyTreesTheMapsDrawMakeALampsMapFollowTheWind) {
   // Thinning off (no ranks): the tree 4 m away counts; out of range, none does.
   EXPECT_TRUE(casting_trees_in_range(trees, {}, at, 10.0f));
   EXPECT_FALSE(casting_trees_in_range(trees, {}, at, 2.0f));
-  // The near tree at rank 1: no shadow view draws it, so it sways in no lamp's map.
-  const std::vector<uint8_t> near_thinned = {0, 1, 0}, far_thinned = {1, 0, 1};
+  // The near tree drawn only whole: no shadow view draws it, so it sways in no lamp's map. (A
+  // tree the far cascades leave out, kRankNotFar, still casts in a lamp's.)
+  using meadow::view::kRankKept, meadow::view::kRankNotFar, meadow::view::kRankWhole;
+  const std::vector<uint8_t> near_thinned = {kRankKept, kRankWhole, kRankKept}, far_thinned = {kRankWhole, kRankKept, kRankWhole};
+  EXPECT_TRUE(casting_trees_in_range(trees, std::vector<uint8_t>{kRankWhole, kRankNotFar, kRankWhole}, at, 10.0f));
   EXPECT_FALSE(casting_trees_in_range(trees, near_thinned, at, 10.0f));
   EXPECT_TRUE(casting_trees_in_range(trees, far_thinned, at, 10.0f));
   // A wider range reaches a tree at rank 0 again.

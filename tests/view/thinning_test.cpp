@@ -34,7 +34,7 @@ TEST(Thinning, TreesThatStandApartAreAllKept) {
   const auto ranks = thinning_ranks(forest);
   ASSERT_EQ(ranks.size(), forest.size());
   // No two nearer than their crowns' radius: all rank 0.
-  EXPECT_EQ(count_rank(ranks, 0), forest.size());
+  EXPECT_EQ(count_rank(ranks, kRankKept), forest.size());
 }
 
 TEST(Thinning, ACrowdKeepsAFewTreesTheFirstListedFirst) {
@@ -44,10 +44,11 @@ TEST(Thinning, ACrowdKeepsAFewTreesTheFirstListedFirst) {
   std::vector<pack::Instance> crowd;
   for (uint32_t i = 0; i < kDenseStand; ++i) crowd.push_back(tree_at(0.05f * float(i % 4), 0.05f * float(i / 4)));
   const auto ranks = thinning_ranks(crowd);
-  EXPECT_EQ(count_rank(ranks, 0), kThinKeep);
-  EXPECT_EQ(count_rank(ranks, 1), crowd.size() - kThinKeep);
+  EXPECT_EQ(count_rank(ranks, kRankKept), kThinKeep);
+  EXPECT_EQ(count_rank(ranks, kRankWhole), crowd.size() - kThinKeep);
+  EXPECT_EQ(count_rank(ranks, kRankNotFar), 0u) << "not a dense stand: the far cascades take every kept tree";
   // Among crowns of one size the order listed decides: the first are kept.
-  for (size_t i = 0; i < kThinKeep; ++i) EXPECT_EQ(ranks[i], 0) << i;
+  for (size_t i = 0; i < kThinKeep; ++i) EXPECT_EQ(ranks[i], kRankKept) << i;
   EXPECT_TRUE(std::is_sorted(ranks.begin(), ranks.end()));
 }
 
@@ -56,20 +57,25 @@ TEST(Thinning, AStandDenserThanTheDefaultScenesKeepsFewerOfACrowd) {
   std::vector<pack::Instance> crowd;
   for (uint32_t i = 0; i <= kDenseStand; ++i) crowd.push_back(tree_at(0.05f * float(i % 4), 0.05f * float(i / 4)));
   auto ranks = thinning_ranks(crowd);
-  EXPECT_EQ(count_rank(ranks, 0), kThinKeepDense);
-  for (size_t i = 0; i < kThinKeepDense; ++i) EXPECT_EQ(ranks[i], 0) << i;
+  // Of the kThinKeepDense it keeps, the far cascades take the first kThinKeepFar.
+  EXPECT_EQ(count_rank(ranks, kRankKept), kThinKeepFar);
+  EXPECT_EQ(count_rank(ranks, kRankNotFar), kThinKeepDense - kThinKeepFar);
+  for (size_t i = 0; i < kThinKeepFar; ++i) EXPECT_EQ(ranks[i], kRankKept) << i;
+  for (size_t i = kThinKeepFar; i < kThinKeepDense; ++i) EXPECT_EQ(ranks[i], kRankNotFar) << i;
   EXPECT_TRUE(std::is_sorted(ranks.begin(), ranks.end()));
   // 100 at one spot: the same few.
   crowd.clear();
   for (int i = 0; i < 100; ++i) crowd.push_back(tree_at(0.05f * float(i % 10), 0.05f * float(i / 10)));
   ranks = thinning_ranks(crowd);
-  EXPECT_EQ(count_rank(ranks, 0), kThinKeepDense);
+  EXPECT_EQ(count_rank(ranks, kRankKept) + count_rank(ranks, kRankNotFar), kThinKeepDense);
+  EXPECT_EQ(count_rank(ranks, kRankKept), kThinKeepFar);
   // Two dense stands 3 m apart, beyond the 2 m reach of their crowns: each its own crowd.
   crowd.clear();
   for (int i = 0; i < 20; ++i) crowd.push_back(tree_at(0.01f * float(i), 0, 2.0f));  // dense: 19 others each
   for (int i = 0; i < 20; ++i) crowd.push_back(tree_at(3.0f + 0.01f * float(i), 0, 2.0f));
   ranks = thinning_ranks(crowd);
-  EXPECT_EQ(count_rank(ranks, 0), 2 * kThinKeepDense);
+  EXPECT_EQ(count_rank(ranks, kRankKept) + count_rank(ranks, kRankNotFar), 2 * kThinKeepDense);
+  EXPECT_EQ(count_rank(ranks, kRankKept), 2 * kThinKeepFar);
 }
 
 TEST(Thinning, TheTreeThatMakesAStandDenseMayStandInTheNextCellAtTheEdgeOfItsReach) {
@@ -84,11 +90,11 @@ TEST(Thinning, TheTreeThatMakesAStandDenseMayStandInTheNextCellAtTheEdgeOfItsRea
     stand.push_back(tree_at(0.05f - off, 0.05f, 2.0f));
     const auto ranks = thinning_ranks(stand);
     if (off < 2.0f) {
-      EXPECT_EQ(count_rank(ranks, 0), kThinKeepDense) << off;
-      EXPECT_EQ(ranks.back(), 1) << off;
+      EXPECT_EQ(count_rank(ranks, kRankKept) + count_rank(ranks, kRankNotFar), kThinKeepDense) << off;
+      EXPECT_EQ(ranks.back(), kRankWhole) << off;
     } else {
-      EXPECT_EQ(count_rank(ranks, 0), kThinKeep + 1) << off;
-      EXPECT_EQ(ranks.back(), 0) << off;
+      EXPECT_EQ(count_rank(ranks, kRankKept), kThinKeep + 1) << off;
+      EXPECT_EQ(ranks.back(), kRankKept) << off;
     }
   }
 }
@@ -100,8 +106,14 @@ TEST(Thinning, ACrowdKeepsItsLargestCrowns) {
   std::vector<pack::Instance> crowd;
   for (size_t i = 0; i < count; ++i) crowd.push_back(tree_at(0.01f * float(i), 0, i % every == every - 1 ? 4.0f : 2.0f));
   const auto ranks = thinning_ranks(crowd);
-  for (size_t i = every - 1; i < count; i += every) EXPECT_EQ(ranks[i], 0) << "the large crown " << i;
-  EXPECT_EQ(count_rank(ranks, 0), kThinKeepDense);
+  for (size_t i = every - 1; i < count; i += every) EXPECT_NE(ranks[i], kRankWhole) << "the large crown " << i;
+  EXPECT_EQ(count_rank(ranks, kRankKept) + count_rank(ranks, kRankNotFar), kThinKeepDense);
+  // The far cascades keep the largest of those.
+  for (size_t i = 0; i < count; ++i) {
+    if (ranks[i] == kRankKept) {
+      EXPECT_EQ(i % every, every - 1) << "a far cascade's tree " << i;
+    }
+  }
 }
 
 TEST(Thinning, ClosenessIsMeasuredInTheCrownsOwnSize) {
@@ -113,14 +125,16 @@ TEST(Thinning, ClosenessIsMeasuredInTheCrownsOwnSize) {
     big.push_back(tree_at(float(i), 0, 20.0f));
   }
   EXPECT_EQ(count_rank(thinning_ranks(small), 0), small.size());
-  EXPECT_EQ(count_rank(thinning_ranks(big), 0), kThinKeep);
+  EXPECT_EQ(count_rank(thinning_ranks(big), kRankKept), kThinKeep);
 }
 
 TEST(Thinning, RanksAreThoseOfTheRuleTreeByTreeInAScatteredForest) {
   // A seeded scatter over 80 m with crowns of 0.5 to 6 m, denser in one corner, its neighbours
   // in many grid cells, against the rule applied to every pair: largest crowns first (then in
-  // order), a tree is rank 1 once kThinKeep rank 0 trees stand within the reach of it, or
-  // kThinKeepDense where kDenseStand trees of any rank do.
+  // order), a tree is drawn only whole once kThinKeep kept trees stand within the reach of it,
+  // or kThinKeepDense where kDenseStand trees of any rank do; then, in the same order, a kept
+  // tree with kDenseStand trees about it is left out of the far cascades once kThinKeepFar of
+  // the trees they keep stand within its reach.
   uint32_t seed = 7;
   auto rand = [&] {
     seed = seed * 1664525u + 1013904223u;
@@ -141,37 +155,50 @@ TEST(Thinning, RanksAreThoseOfTheRuleTreeByTreeInAScatteredForest) {
     const float reach = kThinReach * 0.5f * (radius(i) + radius(j));
     return dx * dx + dz * dz < reach * reach;
   };
-  std::vector<size_t> kept;
-  std::vector<uint8_t> want(forest.size(), 1);
+  std::vector<size_t> kept, far;
+  std::vector<uint8_t> want(forest.size(), kRankWhole);
+  std::vector<bool> is_dense(forest.size(), false);
   size_t dense = 0;
   for (size_t i : order) {
     uint32_t around = 0, close = 0;
     for (size_t j = 0; j < forest.size(); ++j) around += j != i && near(i, j);
     for (size_t j : kept) close += near(i, j);
-    dense += around >= kDenseStand;
-    if (close < (around >= kDenseStand ? kThinKeepDense : kThinKeep)) {
-      want[i] = 0;
+    is_dense[i] = around >= kDenseStand;
+    dense += is_dense[i];
+    if (close < (is_dense[i] ? kThinKeepDense : kThinKeep)) {
+      want[i] = kRankKept;
       kept.push_back(i);
     }
   }
+  for (size_t i : kept) {
+    uint32_t close = 0;
+    for (size_t j : far) close += near(i, j);
+    if (is_dense[i] && close >= kThinKeepFar) {
+      want[i] = kRankNotFar;
+    } else {
+      far.push_back(i);
+    }
+  }
   EXPECT_EQ(ranks, want);
+  EXPECT_GT(count_rank(want, kRankNotFar), 20u) << "the far cascades thin the dense corner";
   EXPECT_GT(dense, 100u) << "the corner is a dense stand";
   EXPECT_LT(dense, 1000u) << "the rest is not";
-  EXPECT_GT(count_rank(want, 1), 50u) << "the dense corner thins";
-  EXPECT_GT(count_rank(want, 0), 500u);
+  EXPECT_GT(count_rank(want, kRankWhole), 50u) << "the dense corner thins";
+  EXPECT_GT(count_rank(want, kRankKept), 500u);
 }
 
 TEST(Thinning, WholeTreesAreAllDrawnAndFartherOnlyTheKeptOnes) {
-  EXPECT_EQ(drawn_rank(0), 1);  // whole trees: every rank
-  EXPECT_EQ(drawn_rank(1), 0);  // half detail
-  EXPECT_EQ(drawn_rank(2), 0);  // far forms
-  EXPECT_EQ(drawn_rank(3), 0);
-  EXPECT_EQ(drawn_rank(0, true), 0);  // a view that thins whole trees too
+  EXPECT_EQ(drawn_rank(0), kRankWhole);  // whole trees: every rank
+  EXPECT_EQ(drawn_rank(1), kRankNotFar);  // half detail: the kept ones
+  EXPECT_EQ(drawn_rank(2), kRankNotFar);  // far forms
+  EXPECT_EQ(drawn_rank(3), kRankNotFar);
+  EXPECT_EQ(drawn_rank(0, true), kRankNotFar);  // a view that thins whole trees too
+  for (uint32_t lod = 0; lod < 4; ++lod) EXPECT_EQ(drawn_rank(lod, true, true), kRankKept);  // a far cascade
 }
 
 TEST(Thinning, NoTreesAndSizelessTreesAreHandled) {
   EXPECT_TRUE(thinning_ranks({}).empty());
   std::vector<pack::Instance> points(5, tree_at(0, 0, 0.0f));
   const auto ranks = thinning_ranks(points);
-  EXPECT_EQ(count_rank(ranks, 0), points.size());
+  EXPECT_EQ(count_rank(ranks, kRankKept), points.size());
 }

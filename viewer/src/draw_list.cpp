@@ -101,7 +101,7 @@ std::vector<Item> collect(const std::map<std::string, GpuPack>& packs, const Dra
       const glm::vec3 c = 0.5f * (lo + hi);
       const uint32_t lod = lod_seen_from(view.eye, c, 0.5f * glm::length(hi - lo), mesh.lod_count, view.fov_y_radians);
       if (!p.instance_rank.empty() &&
-          p.instance_rank[size_t(&inst - p.instances.data())] > drawn_rank(lod, view.thin_whole_trees)) {
+          p.instance_rank[size_t(&inst - p.instances.data())] > drawn_rank(lod, view.thin_whole_trees, view.far_cascade)) {
         ++counts.thinned;
         continue;
       }

@@ -52,6 +52,8 @@ struct DrawView {
   // A dense forest's thinning (runtime/thinning.h) leaves out a crowd's whole trees too (the
   // shadow views), not only its far ones.
   bool thin_whole_trees = false;
+  // A far shadow cascade: a dense stand casts from fewer of its trees (kThinKeepFar).
+  bool far_cascade = false;
   // What orders the list near to far, so that the depth test rejects hidden fragments before
   // their alpha test: the eye by default; a shadow view orders from its light, whose depth it
   // draws: the sun's along the unit direction its light travels (order_along, which wins when

@@ -38,6 +38,7 @@ bool ShadowsPass::fit(const std::map<std::string, GpuPack>& packs, ShadowFrame f
     v.view_proj = cascades_.cascades[size_t(k)].view_proj;
     v.eye = camera;  // the camera's LODs, so shadows match what is seen
     v.thin_whole_trees = kThinShadowsWhole;
+    v.far_cascade = k >= kThinFarCascade;
     v.receivers_view_proj = plan.receivers[size_t(k)];
     v.caster_sweep = plan.caster_sweep;
     // Nearest the sun first: a leaf hidden behind one already drawn fails the depth test before

@@ -25,7 +25,7 @@ std::vector<Tree> trees_of(std::span<const pack::Instance> instances) {
   return trees;
 }
 
-// A uniform grid over the ground of some of the trees (every tree, or the rank 0 trees so far),
+// A uniform grid over the ground of some of the trees (every tree, or the trees kept so far),
 // `cell` metres a side: a tree's close neighbours are in the 3 x 3 cells about it when `cell`
 // is the widest reach.
 class Grid {
@@ -63,16 +63,16 @@ class Grid {
 
 std::vector<uint8_t> thinning_ranks(std::span<const pack::Instance> instances) {
   const std::vector<Tree> trees = trees_of(instances);
-  std::vector<uint8_t> rank(trees.size(), 1);
+  std::vector<uint8_t> rank(trees.size(), kRankWhole);
   float widest = 0;
   for (const Tree& t : trees) widest = std::max(widest, t.radius);
   if (trees.empty() || widest <= 0) {
-    std::fill(rank.begin(), rank.end(), uint8_t(0));
+    std::fill(rank.begin(), rank.end(), kRankKept);
     return rank;
   }
   // The grid's cell is the widest reach, so that a tree's close neighbours are always in the
-  // cells about it. One grid holds every tree (how dense a tree's stand is), the other the rank
-  // 0 trees so far.
+  // cells about it. One grid holds every tree (how dense a tree's stand is), the other the trees
+  // kept so far (and a third, below, those the far cascades keep).
   const float cell = std::max(kThinReach * widest, 1e-3f);
   Grid all(cell), grid(cell);
   for (uint32_t i = 0; i < trees.size(); ++i) all.add(i, trees[i].ground);
@@ -80,14 +80,29 @@ std::vector<uint8_t> thinning_ranks(std::span<const pack::Instance> instances) {
   std::vector<uint32_t> order(trees.size());
   for (uint32_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return trees[a].radius > trees[b].radius; });
-  // A tree is rank 0 while fewer rank 0 trees stand close to it than its crowd keeps: kThinKeep,
+  // A tree is kept while fewer kept trees stand close to it than its crowd keeps: kThinKeep,
   // or kThinKeepDense in a dense stand (counted only where it decides the rank).
   static_assert(kThinKeepDense <= kThinKeep);
+  std::vector<uint32_t> kept_in_order;
   for (uint32_t i : order) {
     const uint32_t kept = grid.close_to(i, trees, kThinKeep);
     const bool dense = kept >= kThinKeepDense && kept < kThinKeep && all.close_to(i, trees, kDenseStand) >= kDenseStand;
-    rank[i] = kept >= kThinKeep || dense ? 1 : 0;
-    if (rank[i] == 0) grid.add(i, trees[i].ground);
+    rank[i] = kept >= kThinKeep || dense ? kRankWhole : kRankKept;
+    if (rank[i] == kRankKept) {
+      grid.add(i, trees[i].ground);
+      kept_in_order.push_back(i);
+    }
+  }
+  // The far cascades: of the kept trees in a dense stand, in the same order, a tree is left out
+  // once kThinKeepFar of those the far cascades keep stand close to it.
+  static_assert(kThinKeepFar <= kThinKeepDense);
+  Grid far(cell);
+  for (uint32_t i : kept_in_order) {
+    if (far.close_to(i, trees, kThinKeepFar) >= kThinKeepFar && all.close_to(i, trees, kDenseStand) >= kDenseStand) {
+      rank[i] = kRankNotFar;
+      continue;
+    }
+    far.add(i, trees[i].ground);
   }
   return rank;
 }
