@@ -1,16 +1,21 @@
 // Dense forests thin out with distance (runtime/thinning.h), in the real viewer: a crowded stand
 // seen from far away draws a few of its trees and still reads as the same stand; near, it is
-// whole; with --thinning off every tree is drawn; the default scene keeps every tree.
+// whole; with --thinning off every tree is drawn; the default scene keeps every tree. And what
+// else decides which trees a view draws: a tree the wind leans into the view is not culled.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
 
 #include "default_scene.h"
 #include "headless_util.h"
 #include "meadow/pack/reader.h"
+#include "runtime/runtime.h"
 #include "runtime/thinning.h"
 
 using namespace meadow;
@@ -115,4 +120,47 @@ TEST(Thinning, TheDefaultSceneKeepsEveryTreeAndItsCameraThinsNothing) {
   const auto j = nlohmann::json::parse(f);
   EXPECT_EQ(j.value("thinned", -1), 0);
   EXPECT_GT(j["instances_drawn"].get<int>(), 100);
+}
+
+TEST(Thinning, ATreeTheWindCanLeanIntoTheViewIsNotCulled) {
+  // The first oak of the small scene, and a camera looking along -z with the oak's box just
+  // beyond the right edge of its view: outside it as cooked, inside it widened by half the sway
+  // that --wind 2 can give the tree (runtime.h, sway_reach).
+  auto opened = pack::Pack::open(cooked_scene() / "trees.mpk");
+  ASSERT_TRUE(opened.ok()) << opened.error().describe();
+  const auto instances = opened->table<pack::Instance>();
+  const auto meshes = opened->table<pack::Mesh>();
+  ASSERT_FALSE(instances.empty());
+  const pack::Instance& oak = instances[0];
+  ASSERT_NEAR(oak.transform[3], -30.0f, 0.01f);
+  ASSERT_NEAR(oak.transform[11], 20.0f, 0.01f);
+  const glm::vec3 lo = glm::make_vec3(oak.bounds.min), hi = glm::make_vec3(oak.bounds.max);
+  const float reach = meadow::view::sway_reach(meshes[oak.mesh].bounds.max[1], oak.params[1] * 2.0f);
+  ASSERT_GT(reach, 0.2f) << "the scene's wind sways its trees";
+  const glm::mat4 proj = meadow::view::camera_projection(glm::radians(60.0f), 320.0f / 180.0f, 0.1f, 3000.0f);
+  const float z = hi.z + 8.0f;
+  auto sees = [&](float x, float widen) {
+    const glm::mat4 view = glm::lookAt(glm::vec3(x, 4, z), glm::vec3(x, 4, z - 10), glm::vec3(0, 1, 0));
+    const glm::vec3 w(widen, 0, widen);
+    return meadow::view::Frustum::from(proj * view).intersects(lo - w, hi + w);
+  };
+  float out = lo.x - 40.0f, in = lo.x;  // the camera's x: the box half-widened unseen, seen
+  ASSERT_FALSE(sees(out, 0.5f * reach));
+  ASSERT_TRUE(sees(in, 0.5f * reach));
+  for (int i = 0; i < 40; ++i) (sees(0.5f * (out + in), 0.5f * reach) ? in : out) = 0.5f * (out + in);
+  ASSERT_FALSE(sees(in, 0.0f));
+  ASSERT_TRUE(sees(in, reach));
+  char camera[128];
+  std::snprintf(camera, sizeof camera, "%.4f,4,%.4f:%.4f,4,%.4f", in, z, in, z - 10.0f);
+  auto drawn = [&](const std::string& wind) {
+    const fs::path stats = test_dir() / ("sway_" + wind + ".json");
+    fs::remove(stats);
+    Ran r = meadow::test::view(cooked_scene().string() + " --headless --frames 1 --size 320x180 --camera " + camera + " --time 0 --wind " + wind +
+                 " --stats " + stats.string());
+    EXPECT_EQ(r.rc, 0) << r.err;
+    std::ifstream f(stats);
+    return nlohmann::json::parse(f)["instances_drawn"].get<int>();
+  };
+  const int calm = drawn("0"), windy = drawn("2");
+  EXPECT_GT(windy, calm) << "the oak the wind can lean into the view is drawn";
 }

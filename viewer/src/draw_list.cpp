@@ -91,9 +91,12 @@ std::vector<Item> collect(const std::map<std::string, GpuPack>& packs, const Dra
         items.push_back(it);
       }
     }
+    const bool sways = p.kind == pack::PackKind::Trees && view.wind > 0.0f;
     for (const pack::Instance& inst : p.instances) {
       const glm::vec3 lo = glm::make_vec3(inst.bounds.min), hi = glm::make_vec3(inst.bounds.max);
-      if (!seen.visible(lo, hi) || seen.from_eye(lo, hi) > view.instance_distance) {
+      const float reach = sways ? sway_reach(p.meshes[inst.mesh].bounds.max[1], inst.params[1] * view.wind) : 0.0f;
+      const glm::vec3 widen(reach, 0.0f, reach);
+      if (!seen.visible(lo - widen, hi + widen) || seen.from_eye(lo, hi) > view.instance_distance) {
         ++counts.culled;
         continue;
       }

@@ -54,6 +54,9 @@ struct DrawView {
   bool thin_whole_trees = false;
   // A far shadow cascade: a dense stand casts from fewer of its trees (kThinKeepFar).
   bool far_cascade = false;
+  // The frame's wind (FrameState::wind_strength, times each tree's own): a tree's box is widened
+  // by the sway it gives (sway_reach) before it is culled. LODs and order go by the box as cooked.
+  float wind = 0.0f;
   // What orders the list near to far, so that the depth test rejects hidden fragments before
   // their alpha test: the eye by default; a shadow view orders from its light, whose depth it
   // draws: the sun's along the unit direction its light travels (order_along, which wins when

@@ -235,6 +235,7 @@ void Renderer::fit(const FrameInput& in) {
   view.eye = in.camera_position;
   view.fov_y_radians = in.fov_y_radians;
   view.rigs = in.rig_transforms;
+  view.wind = in.world.wind_strength;
   camera_list_.gather(packs_.all(), view);
   const DrawCounts& counts = camera_list_.counts();
   stats_.triangles = counts.triangles;
@@ -482,7 +483,7 @@ bool Renderer::fit_shadows(const FrameInput& in) {
   f.aspect = float(width_) / float(height_);
   f.near_plane = in.near_plane;
   f.light_direction = in.world.light_direction;
-  if (!shadows_.fit(packs_.all(), f, frame_, in.camera_position, in.fov_y_radians, in.rig_transforms)) return false;
+  if (!shadows_.fit(packs_.all(), f, frame_, in.camera_position, in.fov_y_radians, in.world.wind_strength, in.rig_transforms)) return false;
   for (int k = 0; k < kCascades; ++k)
     if (shadows_.due(k))
       write_view(kViewCascade0 + k, shadows_.cascades().cascades[size_t(k)].view_proj, in.camera_position);

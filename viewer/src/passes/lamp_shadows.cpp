@@ -128,6 +128,7 @@ void LampShadowsPass::fit(const std::map<std::string, GpuPack>& packs, std::span
       // is redrawn within a few frames (the static meshes have no LODs).
       v.eye = eye;
       v.fov_y_radians = fov_y_radians;
+      v.wind = wind;
       v.rigs = rigs;
       lists_[size_t(6 * k + f)].gather(packs, v);
     }

@@ -19,7 +19,7 @@ void ShadowsPass::init(int size) {
 }
 
 bool ShadowsPass::fit(const std::map<std::string, GpuPack>& packs, ShadowFrame f, uint64_t frame,
-                      const glm::vec3& camera, float fov_y_radians, std::span<const glm::mat4> rigs) {
+                      const glm::vec3& camera, float fov_y_radians, float wind, std::span<const glm::mat4> rigs) {
   glm::vec3 lo(1e30f), hi(-1e30f);
   for (const auto& [key, p] : packs) {
     lo = glm::min(lo, p.bounds_lo);
@@ -46,6 +46,7 @@ bool ShadowsPass::fit(const std::map<std::string, GpuPack>& packs, ShadowFrame f
     if (plan.caster_sweep != glm::vec3(0.0f)) v.order_along = glm::normalize(plan.caster_sweep);
     v.instance_distance = kInstanceDistance;
     v.fov_y_radians = fov_y_radians;
+    v.wind = wind;
     v.rigs = rigs;
     lists_[size_t(k)].gather(packs, v);
   }

@@ -29,10 +29,10 @@ class ShadowsPass {
   // What casts shadows changed (a pack came or went, a finer mip arrived): redraw every cascade.
   void invalidate() { valid_ = false; }
   // Plans the frame's cascades for `f` (its scene bounds are taken from `packs`) and gathers the
-  // lists of those it draws, with the camera's LODs (from `camera`, `fov_y_radians`); false
-  // when there is nothing to cast or receive.
+  // lists of those it draws, with the camera's LODs (from `camera`, `fov_y_radians`) and the
+  // frame's `wind` (DrawView::wind); false when there is nothing to cast or receive.
   bool fit(const std::map<std::string, GpuPack>& packs, ShadowFrame f, uint64_t frame, const glm::vec3& camera,
-           float fov_y_radians, std::span<const glm::mat4> rigs);
+           float fov_y_radians, float wind, std::span<const glm::mat4> rigs);
   bool due(int k) const { return due_[size_t(k)]; }
   const CascadeSet& cascades() const { return cascades_; }
   // Draws the cascades due this frame; `bind_view(k)` binds cascade k's matrix.

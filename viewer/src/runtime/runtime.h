@@ -2,6 +2,7 @@
 // boats), culling and LOD choice. No OpenGL here, so tests drive it directly.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -107,10 +108,19 @@ struct ViewState {
 // The densest fog 7 makes: at 0.12 per metre, a thing 10 m away is three-quarters hidden; more
 // would hide the valley from the camera.
 inline constexpr float kMaxFogDensity = 0.12f;
-// The strongest wind --wind asks for, times the scene's. The trees' bounds have no room for the
-// sway (a 15 m tree's top leans up to 0.9 m at 1, 1.8 m at 2), so a crown at the frame's edge
-// can be culled a little early; more would make that plain.
+// The strongest wind --wind asks for, times the scene's (a 15 m tree's top leans up to 0.9 m at
+// 1, 1.8 m at 2).
 inline constexpr float kMaxWind = 2.0f;
+
+// The farthest shaders/wind.glsl's wind_offset moves a point `height` metres up a tree (in its
+// own frame), across the ground, at `strength` (the tree's times the frame's): the lean, at most
+// 0.004 h^2 s along the wind and 0.3 of that across it, and the leaves' flutter, at most
+// 0.025 x 2 m of reach x s on each axis. The draw lists widen a tree's box by it, so that a
+// crown the wind leans into the view is not culled.
+inline float sway_reach(float height, float strength) {
+  const float h = std::max(height, 0.0f);
+  return (0.004f * 1.0441f * h * h + 0.025f * 2.0f * 1.7321f) * std::max(strength, 0.0f);
+}
 
 // The weathers, one at a time: P, T and K switch them, the panel chooses one.
 enum class Weather { Clear, Rain, Storm, Snow };
