@@ -113,7 +113,7 @@ float open_sky(vec3 p) {
 // Each of the map's four nearest texels gives its height over the point, and so a cover that
 // changes smoothly with it; the four are blended by where the point lies between them. (A
 // comparison each, as the hardware makes them, changed in steps: a roof's edge climbs a gable
-// about 12 cm a texel, which showed as stairs in the shade under it.) At a roof's edge the
+// about 10 cm a texel, which showed as stairs in the shade under it.) At a roof's edge the
 // blend gives partial cover, as the comparisons did.
 layout(binding = MEADOW_TEX_SKY_HEIGHTS) uniform sampler2D u_sky_heights;  // the same map, as depths
 float eaves_cover(vec3 p, vec3 out_dir) {

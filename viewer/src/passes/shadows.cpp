@@ -61,9 +61,9 @@ bool ShadowsPass::fit(const std::map<std::string, GpuPack>& packs, ShadowFrame f
 // (shadows.glsl) is what keeps surfaces from shadowing themselves; the casters' slope-scaled
 // offset is only half a depth slope. At two slopes (as before) the roof's shadow under the
 // eaves, a window box's on the wall and a path's edge came loose from what casts them: the
-// Look views gained 0.002 to 0.010 SSIM(1/4) at half a slope (house_close 0.877 to 0.888), with
-// no acne at a quarter either, where the MAD began to rise. (The constant offset counts for
-// little in a float depth map.)
+// Look views gained 0.000 to 0.011 SSIM(1/4) at half a slope (house_close 0.877 to 0.888)
+// with no acne; below it the MAD rises. (The constant offset counts for little in a float
+// depth map.)
 void ShadowsPass::run(PassContext& c, const ScenePrograms& programs, const std::function<void(int)>& bind_view) {
   const PipelineDesc opaque{
       .depth_order = DepthOrder::Standard, .depth_clamp = Switch::On, .slope_bias = 0.5f, .constant_bias = 1.0f};

@@ -48,11 +48,12 @@ std::vector<uint8_t> thinning_ranks(std::span<const pack::Instance> instances);
 // scene's against 2.3x (the sun's shadow pass 728 against 296 ms).
 inline constexpr bool kThinShadowsWhole = true;
 
-// The far shadow cascades (kThinFarCascade and beyond: 25 m from the eye and farther) draw
-// fewer still of a dense stand: kThinKeepFar of each crowd of the trees it keeps. There a
-// crown's shadow is a few texels of a coarse map and a dense stand's shade is one mass, which
-// its largest crowns cast about as its five do; the first frame, which draws every cascade,
-// paid most for them. The default scene has no dense stand, so its shadows are as before.
+// The far shadow cascades (kThinFarCascade and beyond: from about 25 m at the default shadow
+// distance) draw fewer still of a dense stand: kThinKeepFar of each crowd of the trees it
+// keeps. There a crown's shadow is a few texels of a coarse map and a dense stand's shade is
+// one mass, which its largest crowns cast about as its five do; the first frame, which draws
+// every cascade, paid most for them. The default scene has no dense stand, so its shadows are
+// as before.
 inline constexpr uint32_t kThinKeepFar = 2;
 inline constexpr int kThinFarCascade = 2;
 
