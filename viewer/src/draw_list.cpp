@@ -91,10 +91,11 @@ std::vector<Item> collect(const std::map<std::string, GpuPack>& packs, const Dra
         items.push_back(it);
       }
     }
-    const bool sways = p.kind == pack::PackKind::Trees && view.wind > 0.0f;
+    const bool sways = !p.instance_sway.empty() && view.wind > 0.0f;
     for (const pack::Instance& inst : p.instances) {
+      const size_t i = size_t(&inst - p.instances.data());
       const glm::vec3 lo = glm::make_vec3(inst.bounds.min), hi = glm::make_vec3(inst.bounds.max);
-      const float reach = sways ? sway_reach(p.meshes[inst.mesh].bounds.max[1], inst.params[1] * view.wind) : 0.0f;
+      const float reach = sways ? p.instance_sway[i] * view.wind : 0.0f;
       const glm::vec3 widen(reach, 0.0f, reach);
       if (!seen.visible(lo - widen, hi + widen) || seen.from_eye(lo, hi) > view.instance_distance) {
         ++counts.culled;
@@ -104,7 +105,7 @@ std::vector<Item> collect(const std::map<std::string, GpuPack>& packs, const Dra
       const glm::vec3 c = 0.5f * (lo + hi);
       const uint32_t lod = lod_seen_from(view.eye, c, 0.5f * glm::length(hi - lo), mesh.lod_count, view.fov_y_radians);
       if (!p.instance_rank.empty() &&
-          p.instance_rank[size_t(&inst - p.instances.data())] > drawn_rank(lod, view.thin_whole_trees, view.far_cascade)) {
+          p.instance_rank[i] > drawn_rank(lod, view.thin_whole_trees, view.far_cascade)) {
         ++counts.thinned;
         continue;
       }

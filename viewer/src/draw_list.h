@@ -55,7 +55,8 @@ struct DrawView {
   // A far shadow cascade: a dense stand casts from fewer of its trees (kThinKeepFar).
   bool far_cascade = false;
   // The frame's wind (FrameState::wind_strength, times each tree's own): a tree's box is widened
-  // by the sway it gives (sway_reach) before it is culled. LODs and order go by the box as cooked.
+  // by the sway it gives (GpuPack::instance_sway times this) before it is culled. LODs and order
+  // go by the box as cooked.
   float wind = 0.0f;
   // What orders the list near to far, so that the depth test rejects hidden fragments before
   // their alpha test: the eye by default; a shadow view orders from its light, whose depth it

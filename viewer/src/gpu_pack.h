@@ -43,6 +43,9 @@ struct GpuPack {
   std::span<const pack::Instance> instances;
   // A trees pack's instances' thinning ranks (runtime/thinning.h); empty for other packs.
   std::vector<uint8_t> instance_rank;
+  // A trees pack's instances' sway across the ground at the frame's wind 1 (sway_reach, with each
+  // tree's own strength; linear in the wind), found once; empty for other packs.
+  std::vector<float> instance_sway;
   // World bounds of everything the pack can draw (a balloon pack: its rigs over their whole paths);
   // empty (lo > hi) for a pack that draws nothing.
   glm::vec3 bounds_lo{1e30f}, bounds_hi{-1e30f};

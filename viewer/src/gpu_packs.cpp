@@ -186,6 +186,9 @@ void GpuPacks::look_up(GpuPack& g, const pack::Pack& p) const {
   for (const pack::Instance& in : g.instances) g.mesh_instanced[in.mesh] = true;
   g.instance_rank.clear();
   if (g.kind == pack::PackKind::Trees && thinning_) g.instance_rank = thinning_ranks(g.instances);
+  g.instance_sway.clear();
+  if (g.kind == pack::PackKind::Trees)
+    for (const pack::Instance& in : g.instances) g.instance_sway.push_back(sway_reach(g.meshes[in.mesh].bounds.max[1], in.params[1]));
   auto grow = [&](const glm::vec3& lo, const glm::vec3& hi) {
     g.bounds_lo = glm::min(g.bounds_lo, lo);
     g.bounds_hi = glm::max(g.bounds_hi, hi);
