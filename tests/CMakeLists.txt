@@ -68,7 +68,7 @@ target_include_directories(cook_bench PRIVATE /usr/include/nlohmann /usr/include
 # The viewer's runtime scene, without GL (quick).
 add_executable(view_runtime_tests view/runtime_test.cpp view/reflectors_test.cpp view/lamp_shadows_test.cpp view/pipeline_desc_test.cpp view/frame_state_test.cpp
                view/cascades_test.cpp view/camera_limits_test.cpp view/canopy_test.cpp view/panel_test.cpp
-               view/thinning_test.cpp)
+               view/thinning_test.cpp view/alpha_mask_test.cpp)
 target_link_libraries(view_runtime_tests PRIVATE meadow_runtime GTest::gtest_main meadow_warnings)
 gtest_discover_tests(view_runtime_tests PROPERTIES LABELS quick DISCOVERY_TIMEOUT 30)
 
@@ -92,7 +92,7 @@ gtest_discover_tests(view_frame_tests PROPERTIES LABELS quick DISCOVERY_TIMEOUT 
 # And in a window under Xvfb (view/window_test.cpp): the panel (F1) is drawn there alone.
 add_executable(view_headless_tests view/headless_test.cpp view/effects_test.cpp view/reload_test.cpp view/responsive_test.cpp
                view/window_test.cpp view/smoke_test.cpp view/boats_test.cpp view/thinning_view_test.cpp
-               view/headless_util.cpp view/default_scene.cpp cook/cook_fixture.cpp)
+               view/headless_util.cpp view/default_scene.cpp cook/cook_fixture.cpp view/alpha_mask_gl_test.cpp)
 
 # Golden images of the default scene (see view/golden_test.cpp; scripts/bless_goldens.sh).
 add_executable(view_golden_tests view/golden_test.cpp view/default_scene.cpp cook/cook_fixture.cpp)
@@ -102,7 +102,7 @@ target_compile_definitions(view_golden_tests PRIVATE MEADOW_VIEW_EXE="$<TARGET_F
                            MEADOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}" MEADOW_GOLDEN_OUT="${CMAKE_BINARY_DIR}/golden")
 add_dependencies(view_golden_tests meadow-view)
 gtest_discover_tests(view_golden_tests PROPERTIES LABELS golden TIMEOUT 600 DISCOVERY_TIMEOUT 30)
-target_link_libraries(view_headless_tests PRIVATE meadow_cook meadow_runtime GTest::gtest_main nlohmann_json::nlohmann_json stb meadow_warnings)
+target_link_libraries(view_headless_tests PRIVATE meadow_cook meadow_runtime meadow_viewer GTest::gtest_main nlohmann_json::nlohmann_json stb meadow_warnings)
 target_include_directories(view_headless_tests PRIVATE /usr/include/stb)
 target_compile_definitions(view_headless_tests PRIVATE MEADOW_VIEW_EXE="$<TARGET_FILE:meadow-view>"
                            MEADOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}" MEADOW_GOLDEN_OUT="${CMAKE_BINARY_DIR}/golden")

@@ -60,7 +60,7 @@ add_custom_command(
 add_library(meadow_runtime STATIC src/runtime/runtime.cpp src/runtime/frame_state.cpp src/runtime/pipeline_desc.cpp src/runtime/cascades.cpp src/runtime/sky_light.cpp
             src/runtime/sources.cpp src/runtime/canopy.cpp
             src/runtime/reflectors.cpp src/runtime/storm.cpp src/runtime/lamp_shadows.cpp src/runtime/panel.cpp
-            src/runtime/thinning.cpp)
+            src/runtime/thinning.cpp src/runtime/alpha_mask.cpp)
 target_include_directories(meadow_runtime PUBLIC src)
 target_link_libraries(meadow_runtime PUBLIC meadow_pack glm::glm PRIVATE meadow_warnings)
 

@@ -22,6 +22,9 @@ struct GpuGeometry {
 
 struct GpuTexture {
   gl::Texture tex;
+  // A cutout material's texture on a software renderer: its alpha alone (R8, read as .a),
+  // which the depth passes sample instead (runtime/alpha_mask.h); none for the others.
+  gl::Texture mask;
   pack::Texture info;
   gl::TextureFormat gl_format;
   int base_level = -1;  // finest mip uploaded so far; -1: none yet

@@ -6,6 +6,7 @@
 
 #include "draw_list.h"
 #include "interface.h"
+#include "runtime/alpha_mask.h"
 #include "runtime/canopy.h"
 #include "runtime/thinning.h"
 #include "shader_sources.h"
@@ -146,7 +147,14 @@ void GpuPacks::make_tables(GpuPack& g, const pack::Pack& p) {
 
 // The textures, allocated, their mips queued (smallest first over every pack).
 void GpuPacks::make_textures(GpuPack& g, const pack::Pack& p, const std::string& key) {
-  for (const pack::Texture& t : p.table<pack::Texture>()) {
+  const auto textures = p.table<pack::Texture>();
+  // The textures a cutout material samples, which get an alpha mask (a software renderer's).
+  std::vector<bool> cutout(textures.size(), false);
+  for (const pack::Material& m : p.table<pack::Material>())
+    if (alpha_masks_ && m.alpha_mode == uint8_t(pack::AlphaMode::Cutout) && m.base_color_texture < textures.size())
+      cutout[m.base_color_texture] = true;
+  for (size_t k = 0; k < textures.size(); ++k) {
+    const pack::Texture& t = textures[k];
     GpuTexture gt;
     gt.info = t;
     const bool cube = t.flags & pack::kTextureCubemap;
@@ -160,6 +168,15 @@ void GpuPacks::make_textures(GpuPack& g, const pack::Pack& p, const std::string&
     glTextureParameteri(gt.tex.id(), GL_TEXTURE_WRAP_T, wrap);
     if (cube) glTextureParameteri(gt.tex.id(), GL_TEXTURE_CUBE_MAP_SEAMLESS, GL_TRUE);
     if (anisotropy_ > 1.0f && !cube) glTextureParameterf(gt.tex.id(), GL_TEXTURE_MAX_ANISOTROPY, anisotropy_);
+    if (cutout[k] && !cube && has_alpha_mask(pack::TextureFormat(t.format))) {
+      gt.mask = gl::make_texture(GL_TEXTURE_2D);
+      glTextureStorage2D(gt.mask.id(), t.mip_count, GL_R8, GLsizei(t.width), GLsizei(t.height));
+      glTextureParameteri(gt.mask.id(), GL_TEXTURE_SWIZZLE_A, GL_RED);
+      glTextureParameteri(gt.mask.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+      glTextureParameteri(gt.mask.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+      glTextureParameteri(gt.mask.id(), GL_TEXTURE_WRAP_S, GL_REPEAT);
+      glTextureParameteri(gt.mask.id(), GL_TEXTURE_WRAP_T, GL_REPEAT);
+    }
     g.textures.push_back(std::move(gt));
   }
   for (uint32_t t = 0; t < g.textures.size(); ++t) {
@@ -248,6 +265,11 @@ void GpuPacks::upload_mip(GpuPack& p, uint32_t t, uint32_t mip) {
       glTextureSubImage3D(gt.tex.id(), GLint(mip), 0, 0, GLint(face), w, h, 1, f.format, GL_UNSIGNED_BYTE, data.data());
     else
       glTextureSubImage2D(gt.tex.id(), GLint(mip), 0, 0, w, h, f.format, GL_UNSIGNED_BYTE, data.data());
+    if (gt.mask.id() != 0) {
+      // Rows of single bytes: the renderer unpacks at an alignment of 1.
+      const std::vector<uint8_t> alpha = alpha_mask_of(pack::TextureFormat(info.format), data, uint32_t(w), uint32_t(h));
+      if (!alpha.empty()) glTextureSubImage2D(gt.mask.id(), GLint(mip), 0, 0, w, h, GL_RED, GL_UNSIGNED_BYTE, alpha.data());
+    }
     bytes_uploaded_ += data.size();
     // The GL copied the texels before returning: the pack's pages of them can go.
     p.source->pack.release(*chunk);
@@ -263,6 +285,7 @@ void GpuPacks::upload_mip(GpuPack& p, uint32_t t, uint32_t mip) {
   if (gt.base_level < 0 || GLint(mip) < gt.base_level) {
     gt.base_level = GLint(mip);
     glTextureParameteri(gt.tex.id(), GL_TEXTURE_BASE_LEVEL, gt.base_level);
+    if (gt.mask.id() != 0) glTextureParameteri(gt.mask.id(), GL_TEXTURE_BASE_LEVEL, gt.base_level);
   }
 }
 

@@ -18,11 +18,15 @@ class GpuPacks {
  public:
   // The GL's limits the packs are built for: the uniform buffer offset alignment (each
   // material's slot in its pack's buffer) and the anisotropy textures are made with (1: none);
-  // `thinning`: trees packs rank their instances for thinning (runtime/thinning.h).
-  void init(GLint ubo_align, float anisotropy, bool thinning) {
+  // `thinning`: trees packs rank their instances for thinning (runtime/thinning.h);
+  // `alpha_masks`: cutout materials' textures get an alpha mask for the depth passes
+  // (GpuTexture::mask), which pays on a software renderer only (a GPU decodes blocks as it
+  // samples them).
+  void init(GLint ubo_align, float anisotropy, bool thinning, bool alpha_masks) {
     ubo_align_ = ubo_align;
     anisotropy_ = anisotropy;
     thinning_ = thinning;
+    alpha_masks_ = alpha_masks;
   }
   // Builds `loaded` on the GPU under `key`, replacing any pack of that key. Geometry and tables
   // are uploaded now; texture mips are queued.
@@ -58,6 +62,7 @@ class GpuPacks {
   GLint ubo_align_ = 256;
   float anisotropy_ = 1.0f;
   bool thinning_ = true;
+  bool alpha_masks_ = false;
   std::map<std::string, GpuPack> packs_;
   std::vector<MipJob> mip_jobs_;  // smallest first
   uint64_t bytes_uploaded_ = 0;

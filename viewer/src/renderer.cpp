@@ -114,7 +114,7 @@ bool Renderer::init(int width, int height, const RendererSettings& settings, std
   // hills' texture seen from 40 m up over the valley took 4.8 s of a 160x90 frame, at any
   // anisotropy from 2 to 8, and 0.05 s without it.
   if (software_) anisotropy_ = 1.0f;
-  packs_.init(ubo_align_, anisotropy_, settings.thinning);
+  packs_.init(ubo_align_, anisotropy_, settings.thinning, software_);
 
   seed_ = settings.seed;
   reflections_ = settings.reflections;

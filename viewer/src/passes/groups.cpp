@@ -6,7 +6,7 @@ namespace meadow::view {
 
 void GroupDrawer::draw(gl::StateCache& state, uint64_t& draw_calls, const DrawList& list,
                        std::optional<pack::AlphaMode> only, GLuint program, const PipelineDesc& desc,
-                       uint64_t settle_every) {
+                       uint64_t settle_every, BaseTexture base) {
   glUseProgram(program);
   glBindBuffer(GL_DRAW_INDIRECT_BUFFER, list.indirect_buffer());
   for (const DrawList::Group& g : list.groups()) {
@@ -22,7 +22,9 @@ void GroupDrawer::draw(gl::StateCache& state, uint64_t& draw_calls, const DrawLi
     glBindBufferRange(GL_UNIFORM_BUFFER, MEADOW_UBO_MATERIAL, p.material_data.id(),
                       GLintptr(g.material) * p.material_stride, sizeof(MaterialUniforms));
     const GpuTexture* tex = p.base_texture(g.material);
-    state.bind_texture(MEADOW_TEX_BASE, tex ? tex->tex.id() : white_);
+    GLuint texture = white_;
+    if (tex) texture = base == BaseTexture::Alpha && tex->mask.id() != 0 ? tex->mask.id() : tex->tex.id();
+    state.bind_texture(MEADOW_TEX_BASE, texture);
     if (g.triangles >= settle_every) settle();  // a large group is binned on its own
     glMultiDrawElementsIndirect(GL_TRIANGLES, geo.index_type,
                                 reinterpret_cast<const void*>(g.first_command * sizeof(DrawCommand)),

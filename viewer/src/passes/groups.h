@@ -15,6 +15,11 @@
 
 namespace meadow::view {
 
+// What a draw's programs read of a material's base texture: all of it, or only its alpha (the
+// depth passes' alpha test), which a cutout material's texture has on its own as well on a
+// software renderer (GpuTexture::mask, runtime/alpha_mask.h; the texture itself otherwise).
+enum class BaseTexture { Colour, Alpha };
+
 class GroupDrawer {
  public:
   static constexpr uint64_t kSettleTriangles = 10000;
@@ -30,9 +35,10 @@ class GroupDrawer {
 
   // Draws the groups of `list` of one alpha mode (all when `only` is empty) with `program`,
   // counting each multi-draw in `draw_calls`; settles every `settle_every` triangles and
-  // around a group that large.
+  // around a group that large. `base`: what `program` reads of the base texture.
   void draw(gl::StateCache& state, uint64_t& draw_calls, const DrawList& list, std::optional<pack::AlphaMode> only,
-            GLuint program, const PipelineDesc& desc, uint64_t settle_every = kSettleTriangles);
+            GLuint program, const PipelineDesc& desc, uint64_t settle_every = kSettleTriangles,
+            BaseTexture base = BaseTexture::Colour);
   // On a software rasterizer, waits until the triangles binned so far are drawn.
   void settle();
 

@@ -151,7 +151,7 @@ void LampShadowsPass::run(PassContext& c, const ScenePrograms& programs, const s
                {{MEADOW_TEX_BASE, programs.caster.id()}}});
       bind_view(k, f);
       c.draw(lists_[i], pack::AlphaMode::Opaque, opaque_.id(), opaque, whole);
-      c.draw(lists_[i], pack::AlphaMode::Cutout, cutout_.id(), cutout, whole);
+      c.draw_depth(lists_[i], pack::AlphaMode::Cutout, cutout_.id(), cutout, whole);
     }
     c.groups.settle();
   }

@@ -58,10 +58,16 @@ struct PassContext {
 
   // Draws `list`'s groups of one alpha mode (all when `only` is empty) with `program`.
   void draw(const DrawList& list, std::optional<pack::AlphaMode> only, GLuint program, const PipelineDesc& desc,
-            uint64_t settle_every = GroupDrawer::kSettleTriangles) {
+            uint64_t settle_every = GroupDrawer::kSettleTriangles, BaseTexture base = BaseTexture::Colour) {
     PipelineDesc d = desc;
     if (mirrored) d.mirrored = Switch::On;
-    groups.draw(state, draw_calls, list, only, program, d, settle_every);
+    groups.draw(state, draw_calls, list, only, program, d, settle_every, base);
+  }
+  // The same for a depth pass's program, which reads only the alpha of a material's texture:
+  // a cutout material's is drawn with its alpha alone (BaseTexture::Alpha).
+  void draw_depth(const DrawList& list, std::optional<pack::AlphaMode> only, GLuint program, const PipelineDesc& desc,
+                  uint64_t settle_every = GroupDrawer::kSettleTriangles) {
+    draw(list, only, program, desc, settle_every, BaseTexture::Alpha);
   }
   // The same frame's context for another target: its colour and depth stand for the camera's
   // (a view drawn by the camera's passes, such as the mirror's), with its own lighting textures.

@@ -33,9 +33,9 @@ void PrepassPass::run(PassContext& c, const ScenePrograms& programs, const DrawL
   if (samples > 1) {
     PipelineDesc coverage = depth_only;
     coverage.alpha_to_coverage = Switch::On;
-    c.draw(list, pack::AlphaMode::Cutout, programs.depth_coverage.id(), coverage);
+    c.draw_depth(list, pack::AlphaMode::Cutout, programs.depth_coverage.id(), coverage);
   } else {
-    c.draw(list, pack::AlphaMode::Cutout, programs.depth_cutout.id(), depth_only);
+    c.draw_depth(list, pack::AlphaMode::Cutout, programs.depth_cutout.id(), depth_only);
   }
 }
 

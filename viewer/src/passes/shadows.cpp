@@ -78,7 +78,7 @@ void ShadowsPass::run(PassContext& c, const ScenePrograms& programs, const std::
     // which costs less frame time than settling them in parts.
     const uint64_t whole = std::numeric_limits<uint64_t>::max();
     c.draw(lists_[size_t(k)], pack::AlphaMode::Opaque, programs.depth_opaque.id(), opaque, whole);
-    c.draw(lists_[size_t(k)], pack::AlphaMode::Cutout, programs.depth_cutout.id(), cutout, whole);
+    c.draw_depth(lists_[size_t(k)], pack::AlphaMode::Cutout, programs.depth_cutout.id(), cutout, whole);
     c.groups.settle();
   }
 }

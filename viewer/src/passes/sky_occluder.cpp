@@ -54,7 +54,7 @@ void SkyOccluderPass::run(PassContext& c, const ScenePrograms& programs) {
   // Standard depth, 0 at the top: the rain reads it as a height (rain.vert).
   const PipelineDesc from_above{.depth_order = DepthOrder::Standard, .cull = CullMode::None, .depth_clamp = Switch::On};
   c.draw(list_, pack::AlphaMode::Opaque, programs.depth_opaque.id(), from_above);
-  c.draw(list_, pack::AlphaMode::Cutout, programs.depth_cutout.id(), from_above);
+  c.draw_depth(list_, pack::AlphaMode::Cutout, programs.depth_cutout.id(), from_above);
 }
 
 }  // namespace meadow::view
