@@ -81,12 +81,18 @@ int differing(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
   return n + int(std::max(a.size(), b.size()) - std::min(a.size(), b.size()));
 }
 
+// The headless context, made once and kept to the process's end: tearing it down unloads
+// Mesa's driver, whose last allocations LeakSanitizer (the asan preset) then reports as leaks.
+Platform* gl_context(std::string& error) {
+  static Platform* platform = Platform::create({.headless = true, .width = 64, .height = 64}, error).release();
+  return platform;
+}
+
 }  // namespace
 
 TEST(AlphaMaskGL, IsLlvmpipesOwnDecodingAtEveryMipThroughThePassesSamplers) {
   std::string error;
-  auto platform = Platform::create({.headless = true, .width = 64, .height = 64}, error);
-  ASSERT_TRUE(platform) << error;
+  ASSERT_TRUE(gl_context(error)) << error;
   const std::string renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   if (renderer.find("llvmpipe") == std::string::npos) GTEST_SKIP() << "the rounding is llvmpipe's; this is " << renderer;
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
