@@ -171,11 +171,8 @@ void GpuPacks::make_textures(GpuPack& g, const pack::Pack& p, const std::string&
     if (cutout[k] && !cube && has_alpha_mask(pack::TextureFormat(t.format))) {
       gt.mask = gl::make_texture(GL_TEXTURE_2D);
       glTextureStorage2D(gt.mask.id(), t.mip_count, GL_R8, GLsizei(t.width), GLsizei(t.height));
+      // Filtered and wrapped only by the sampler each depth pass binds on its unit.
       glTextureParameteri(gt.mask.id(), GL_TEXTURE_SWIZZLE_A, GL_RED);
-      glTextureParameteri(gt.mask.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-      glTextureParameteri(gt.mask.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-      glTextureParameteri(gt.mask.id(), GL_TEXTURE_WRAP_S, GL_REPEAT);
-      glTextureParameteri(gt.mask.id(), GL_TEXTURE_WRAP_T, GL_REPEAT);
     }
     g.textures.push_back(std::move(gt));
   }

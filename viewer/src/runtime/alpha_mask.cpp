@@ -9,7 +9,7 @@ namespace {
 // A BC3 block's alpha: two endpoints and a 3-bit index per texel (16 texels, rows of four,
 // least significant bits first). With the first endpoint the larger, six values between them;
 // otherwise four, and 0 and 255. The values between are rounded as llvmpipe (Mesa 22.3) decodes
-// them, which alpha_mask_test measured over every pair of endpoints: the first endpoint plus
+// them, which alpha_mask_gl_test measured over every pair of endpoints: the first endpoint plus
 // the difference times a weight of i/7 (or i/5) in 256ths, the weight rounded down from 255ths,
 // the product rounded down. That is up to 2 levels in 255 from the exact i/7 (209 and 0 at i
 // = 6 give 31, not 29), which is why this is not the pack library's decoder (texels.cpp, exact).

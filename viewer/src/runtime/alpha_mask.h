@@ -4,8 +4,9 @@
 // occluder) read nothing of a leaf card's texture but its alpha, and a software rasterizer
 // decodes a BC3 block for every texel it fetches, colour and all. On a software renderer an R8
 // copy of the alpha (of a BC3 or RGBA8 texture, not a cubemap), decoded once when the mip
-// arrives, is what those passes sample instead; the shading passes keep the texture itself. The values are llvmpipe's own decoding of the blocks, texel for
-// texel (tests/view/alpha_mask_test.cpp reads both through a shader), so an alpha test or a
+// arrives, is what those passes sample instead; the shading passes keep the texture itself.
+// The values are llvmpipe's own decoding of the blocks, texel for texel
+// (tests/view/alpha_mask_gl_test.cpp reads both through a shader), so an alpha test or a
 // sample's coverage changes only where llvmpipe blends two mips a little otherwise for the
 // compressed texture (docs/rendering.md, "Alpha masks for the depth passes").
 #pragma once
